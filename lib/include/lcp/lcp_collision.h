@@ -1,0 +1,107 @@
+/**
+ * @file lcp_collision.h
+ * @brief Host candidate trajectories and sampled collision checking against the
+ *        predicted neighbours (sec. II-F), with an inevitable-collision-state test
+ *        in the spirit of Fraichard & Asama [18] and the new follower's braking.
+ *
+ * Footprints are lane-aligned rectangles (length x width) grown by the configured
+ * margins; two footprints collide when they overlap in s and in d at a sample.
+ */
+#ifndef LCP_COLLISION_H
+#define LCP_COLLISION_H
+
+#include <stdint.h>
+
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_poly.h"
+#include "lcp/lcp_predict.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * A host trajectory in the tick frame: s(t) = lon(t) on [0, lon_T], then constant
+ * speed; d(t) = lat(t) on [0, lat_T], then constant.
+ */
+typedef struct {
+    lcp_poly_t lon;
+    double lon_T_s;
+    lcp_poly_t lat;
+    double lat_T_s;
+} lcp_host_traj_t;
+
+/** Position and speeds of the host trajectory at t >= 0. Cost O(degree). */
+void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
+                      double *v_mps, double *vd_mps);
+
+/** The first collision found, if any. */
+typedef struct {
+    double t_s;     /**< time of the first overlapping sample */
+    int index;      /**< index into the prediction array, -1 if none */
+} lcp_hit_t;
+
+/** Do a host footprint at (s,d) and the prediction p at time t overlap (with margins)? */
+int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const lcp_prediction_t *p,
+                          double t);
+
+/**
+ * Sample h against every prediction on [t0, t1] every cfg->collision_dt_s (at most
+ * LCP_MAX_COLLISION_SAMPLES samples). @return 1 and *hit on collision, else 0.
+ * Cost: O(samples * n). Memory: none.
+ */
+int lcp_collision_first(const lcp_config_t *cfg, const lcp_host_traj_t *h, const lcp_prediction_t *preds,
+                        unsigned n, double t0, double t1, lcp_hit_t *hit);
+
+/**
+ * Inevitable collision state test at the end t_end of a candidate: from the host's
+ * state at t_end, brake at cfg->ics_brake_mps2 keeping d for cfg->ics_horizon_s and
+ * check against the neighbours that are not behind the host (those behind are bound
+ * by lcp_follower_brake()). @return 1 when that braking manoeuvre still collides.
+ * Cost: O(samples * n).
+ */
+int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
+                      const lcp_prediction_t *preds, unsigned n);
+
+/**
+ * Braking (m/s^2, >= 0) a follower at distance gap_m (bumper to bumper, >= 0) behind the
+ * host needs to keep d_min_m when it closes at v_follower - v_host > 0 with constant
+ * deceleration: dv^2 / (2 (gap - d_min)). Returns a large value (1e3) when the gap is
+ * below d_min and it closes in, or below d_min/2 at all; 0 when it does not close in. Cost O(1).
+ */
+double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps, double d_min_m);
+
+/**
+ * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, computed once
+ * per tick so that each candidate check is a table scan (float keeps it at
+ * 2 * 4 * LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES bytes).
+ */
+typedef struct {
+    unsigned n;            /**< predictions sampled */
+    unsigned samples;      /**< samples per prediction, <= LCP_MAX_COLLISION_SAMPLES */
+    double dt_s;
+    float s_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
+    float d_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
+    float half_len_m[LCP_MAX_OBJECTS];   /**< half footprint length incl. host and margin */
+    float half_wid_m[LCP_MAX_OBJECTS];
+} lcp_scene_t;
+
+/**
+ * Sample n (<= LCP_MAX_OBJECTS) predictions over [0, cfg->horizon_s].
+ * Cost O(n * samples). Memory: *scene only.
+ */
+void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, lcp_scene_t *scene);
+
+/**
+ * Check h against the scene on the grid samples inside [t0, t1] (clipped to the
+ * horizon), objects selected by `mask` (bit i = prediction i; ~0 for all).
+ * @return 1 and *hit (may be NULL) at the first overlap, else 0.
+ * Cost O(samples * popcount(mask)).
+ */
+int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, double t0, double t1,
+                       uint64_t mask, lcp_hit_t *hit);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_COLLISION_H */

@@ -1,0 +1,109 @@
+/**
+ * @file lcp_config.h
+ * @brief Planner parameters: one table of defaults with units and ranges.
+ *
+ * | field                     | default | unit   | range        | meaning |
+ * |---------------------------|---------|--------|--------------|---------|
+ * | tick_s                    | 0.02    | s      | 0.005..0.1   | nominal tick period |
+ * | host_length_m             | 4.7     | m      | 2..20        | host length |
+ * | host_width_m              | 1.85    | m      | 1..3         | host width |
+ * | wheelbase_m               | 2.8     | m      | 1.5..8       | for steering = atan(L * kappa) |
+ * | d_min_m                   | 6.0     | m      | 1..50        | eq. (2)/(4): minimum safe distance |
+ * | alpha_s                   | 0.8     | s      | 0..3         | eq. (2)/(4): time constant |
+ * | beta                      | 1.2     | -      | 1.01..3      | centre cell = beta * host length |
+ * | back_factor               | 1.5     | -      | 1..3         | back cells = back_factor * front size |
+ * | v_max_mps                 | 36.0    | m/s    | 5..70        | speed bound |
+ * | v_set_mps                 | 30.0    | m/s    | 0..v_max     | cruise speed when free |
+ * | a_max_mps2                | 2.0     | m/s^2  | 0.1..4       | acceleration bound (output envelope) |
+ * | a_min_mps2                | -3.5    | m/s^2  | -8..-0.1     | deceleration bound (output envelope) |
+ * | jerk_max_mps3             | 2.5     | m/s^3  | 0.1..20      | longitudinal jerk bound |
+ * | a_lat_max_mps2            | 2.0     | m/s^2  | 0.1..6       | eq. (8) lateral acceleration bound |
+ * | j_lat_max_mps3            | 2.0     | m/s^3  | 0.1..20      | lateral jerk bound (output) |
+ * | time_gap_s                | 1.5     | s      | 0.5..4       | following time gap in lane keeping |
+ * | lon_t_min_s, lon_t_max_s  | 1, 8    | s      | 0.5..20      | segment-1 operation times sampled |
+ * | lon_t_step_s              | 1.0     | s      | 0.1..5       | |
+ * | lon_dv_step_mps           | 1.0     | m/s    | 0.1..10      | final-speed grid step |
+ * | lon_dv_count              | 7       | -      | 1..(LCP_MAX_LON_V+1)/2 | speeds each side of v0 |
+ * | w_dist, w_acc             | 1, 4    | -      | >= 0         | eq. (5) weights |
+ * | lat_t_min_s, lat_t_max_s  | 3, 7    | s      | 1..15        | segment-2 durations sampled |
+ * | lat_t_step_s              | 0.5     | s      | 0.1..5       | |
+ * | lat_end_offset_m          | 0.2     | m      | 0..1         | terminal offsets sampled: -x, 0, +x |
+ * | w_jerk,w_time,w_error     | 1,0.5,10| -      | >= 0         | eq. (7) weights |
+ * | w_heading, w_smooth       | 100, 10 | -      | >= 0         | eq. (7) weights |
+ * | horizon_s                 | 8.0     | s      | 2..12        | prediction / collision horizon |
+ * | collision_dt_s            | 0.2     | s      | 0.05..1      | collision sampling step |
+ * | margin_long_m, margin_lat_m | 1.0, 0.3 | m   | 0..10, 0..2  | footprint margins |
+ * | ics_brake_mps2            | -4.0    | m/s^2  | -10..-1      | ICS test: braking manoeuvre |
+ * | ics_horizon_s             | 3.0     | s      | 0.5..10      | ICS test: how long after a candidate |
+ * | follower_brake_max_mps2   | 2.0     | m/s^2  | 0.1..8       | max braking imposed on new follower |
+ * | history_dt_s              | 0.1     | s      | tick..1      | prediction history sampling |
+ * | track_timeout_s           | 0.5     | s      | 0.05..5      | forget a track not seen this long |
+ * | start_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to start lateral motion |
+ * | abort_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to abort |
+ * | max_behaviour_s           | 25      | s      | 1..300       | give up segment 1 after this long |
+ * | urgency_dist_m            | 400     | m      | 10..5000     | distance where urgency starts |
+ * | urgency_time_s            | 20      | s      | 1..600       | time where urgency starts |
+ * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
+ * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
+ * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
+ * | weights                   | see lcp_behaviour.h | - | finite | classifier W (eq. 10) |
+ */
+#ifndef LCP_CONFIG_H
+#define LCP_CONFIG_H
+
+#include "lcp/lcp_error.h"
+#include "lcp/lcp_limits.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** All planner parameters (see the table above). Plain data; copy freely. */
+typedef struct {
+    double tick_s;
+    double host_length_m, host_width_m, wheelbase_m;
+    double d_min_m, alpha_s, beta, back_factor;
+    double v_max_mps, v_set_mps;
+    double a_max_mps2, a_min_mps2, jerk_max_mps3, a_lat_max_mps2, j_lat_max_mps3;
+    double time_gap_s;
+    double lon_t_min_s, lon_t_max_s, lon_t_step_s, lon_dv_step_mps;
+    unsigned lon_dv_count;
+    double w_dist, w_acc;
+    double lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
+    double w_jerk, w_time, w_error, w_heading, w_smooth;
+    double horizon_s, collision_dt_s, margin_long_m, margin_lat_m;
+    double ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2;
+    double history_dt_s, track_timeout_s;
+    unsigned start_confirm_ticks, abort_confirm_ticks;
+    double max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
+    double preview_dt_s;
+    /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
+    unsigned full_enumeration;
+    /** Classifier weights W[behaviour][row][column] of eq. (10), y_b = sum W * P. */
+    double weights[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+} lcp_config_t;
+
+/**
+ * @brief Fill cfg with the documented defaults (the table above and lcp_behaviour.h).
+ * Cost: O(size of weights). Memory: none beyond *cfg.
+ */
+void lcp_config_default(lcp_config_t *cfg);
+
+/**
+ * @brief Check every field against its range and the sampling grids against the
+ *        compile-time capacities.
+ * @param[out] bad_field if not NULL, set to the name of the first bad field (static string).
+ * @return LCP_OK, LCP_ERR_NULL or LCP_ERR_CONFIG.
+ * Cost: O(size of weights). Memory: none.
+ */
+lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field);
+
+/** Sampled segment-1 operation times for cfg (floor((max-min)/step)+1). */
+unsigned lcp_config_lon_t_count(const lcp_config_t *cfg);
+/** Sampled segment-2 durations for cfg. */
+unsigned lcp_config_lat_t_count(const lcp_config_t *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_CONFIG_H */

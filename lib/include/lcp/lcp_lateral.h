@@ -1,0 +1,90 @@
+/**
+ * @file lcp_lateral.h
+ * @brief Segment 2 ("motion segment"): quintic lateral profiles sampled over the
+ *        lateral duration T and a few terminal offsets, cost eq. (7), slip bound eq. (8),
+ *        collision / ICS / follower-braking checks, cheapest feasible choice.
+ *
+ * Path curvature of the host in the road frame (x along the lane, y = d):
+ *   kappa(t) = kappa_road + (x' y'' - y' x'') / (x'^2 + y'^2)^(3/2).
+ * Eq. (7) terms: jerk integral of d (closed form), w_time * T, terminal error
+ * (d(T) - d_target)^2, heading/curvature error (kappa(T) - kappa_road)^2, and the
+ * smoothness integral of kappa'(t)^2 / speed (composite Simpson, LCP_LAT_SIMPSON_N).
+ * Eq. (8) as printed bounds kappa by ydd_max / x(t)^2; dimensionally that is the
+ * lateral-acceleration (slip) limit |kappa(t)| <= a_lat_max / v(t)^2, used here.
+ */
+#ifndef LCP_LATERAL_H
+#define LCP_LATERAL_H
+
+#include <stdint.h>
+
+#include "lcp/lcp_collision.h"
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_poly.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Simpson intervals of the smoothness integral (even). */
+#define LCP_LAT_SIMPSON_N 16
+
+/** kappa(t) - kappa_road of the host path (s, d) at t. */
+double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t);
+
+/** Cost eq. (7) of (s, d) on [0, T] towards d_target. */
+double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                    double d_target_m, double kappa_road_1pm);
+
+/**
+ * 1 when |d''| <= a_lat_max on [0, T] (exact) and the slip bound
+ * |kappa_road + kappa(t)| <= a_lat_max / v(t)^2 holds on LCP_LAT_SIMPSON_N + 1 samples.
+ */
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                          double kappa_road_1pm);
+
+/** One segment-2 problem. */
+typedef struct {
+    double d0_m, vd0_mps, ad0_mps2;  /**< host lateral state in the tick frame */
+    double d_target_m;               /**< target lane centre (tick frame) */
+    double v0_mps, a0_mps2, vT_mps;  /**< longitudinal: quartic to vT over each T */
+    double kappa_road_1pm;
+    double t_min_s, t_max_s;         /**< durations to sample (cfg step) */
+    int sample_offsets;              /**< 1: also d_target +- lat_end_offset */
+    const lcp_scene_t *scene;
+    const lcp_prediction_t *preds;   /**< the predictions of the scene (ICS, follower) */
+    uint64_t mask;                   /**< scene objects to check */
+    int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */
+} lcp_lat_problem_t;
+
+typedef struct {
+    int found;
+    lcp_host_traj_t traj;
+    double T_s, cost;
+    double follower_brake_mps2;  /**< braking the new follower needs on the chosen one */
+    int follower_index;          /**< prediction index of the new follower, -1 none */
+    int leader_index;            /**< prediction index of the new leader, -1 none */
+    int rejected_follower;       /**< some candidate failed only on the follower bound */
+    uint16_t evaluated, feasible;
+} lcp_lat_result_t;
+
+/**
+ * Sample, check and choose as described above. exhaustive = 0 evaluates in cost order
+ * and stops at the first feasible candidate.
+ * Cost: O(LCP_MAX_LAT_T * LCP_MAX_LAT_END * (LCP_LAT_SIMPSON_N + samples * objects)).
+ * Memory: O(LCP_MAX_LAT_T * LCP_MAX_LAT_END) on the stack.
+ */
+void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res);
+
+/**
+ * New follower/leader in the target lane at the end of traj and the braking the
+ * follower needs (lcp_follower_brake at the moment the host crosses the lane line and
+ * at the end). Cost O(n).
+ */
+double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
+                              const lcp_prediction_t *preds, unsigned n, uint64_t mask,
+                              int8_t target_lane_rel, double lane_line_d_m, int *follower, int *leader);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_LATERAL_H */

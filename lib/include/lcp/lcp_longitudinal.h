@@ -1,0 +1,80 @@
+/**
+ * @file lcp_longitudinal.h
+ * @brief Segment 1 ("behaviour segment"): quartic longitudinal profiles sampled over
+ *        operation time T and final speed, cost eq. (5) in closed form, safety reserve
+ *        eq. (4), bounds, and the choice of the cheapest feasible one.
+ *
+ * Eq. (6) as printed, dd(t) = x_lead(t) - r + t * xdot_lead(t) - x(t), mixes a time and
+ * a speed into a distance that grows without bound; we read it as the distance error
+ * to the place the host should hold relative to the reference vehicle of the gap:
+ *   behind a gap leader:      dd(t) = x_lead(t) - r - l - x(t)
+ *   ahead of a gap follower:  dd(t) = x_fol(t) + r + l - x(t)
+ * with r = d_min + alpha * xdot_ref(T) (eq. 4) and l the half lengths of both cars.
+ * x_ref(t) is the reference's constant-acceleration polynomial, so dd is a quartic and
+ * J = integral(w_dist dd^2 + w_acc a^2) is integrated exactly.
+ */
+#ifndef LCP_LONGITUDINAL_H
+#define LCP_LONGITUDINAL_H
+
+#include <stdint.h>
+
+#include "lcp/lcp_collision.h"
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_poly.h"
+#include "lcp/lcp_predict.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Reference vehicle of the cost: constant-acceleration motion in the tick frame. */
+typedef struct {
+    int kind;          /**< 0 none (cost is acceleration only), +1 leader, -1 follower */
+    double s0_m, v0_mps, a_mps2;
+    double half_lengths_m; /**< (host length + its length) / 2 */
+} lcp_lon_ref_t;
+
+/** Safety reserve r = d_min + alpha * v_ref(T) (eq. 4). */
+double lcp_lon_reserve(const lcp_config_t *cfg, double v_ref_T_mps);
+
+/** Cost eq. (5) of profile s on [0, T] against ref, exactly. */
+double lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, double T, const lcp_lon_ref_t *ref);
+
+/** 1 when s keeps a in [a_min, a_max] and v in [0, v_max] on [0, T] (exact ranges). */
+int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, double T);
+
+/** One segment-1 problem. */
+typedef struct {
+    double v0_mps, a0_mps2;
+    int dv_sign;                 /**< +1 only faster final speeds, -1 only slower, 0 keep speed */
+    lcp_lon_ref_t ref;
+    const lcp_prediction_t *gap_leader;   /**< NULL when the gap has none */
+    const lcp_prediction_t *gap_follower; /**< NULL when the gap has none */
+    const lcp_scene_t *scene;    /**< predictions sampled for the collision check */
+    uint64_t own_lane_mask;      /**< scene objects in the host lane */
+    double lat_d_m;              /**< host lateral position held during segment 1 */
+} lcp_lon_problem_t;
+
+/** The cheapest feasible segment-1 candidate. */
+typedef struct {
+    int found;
+    lcp_poly_t s;
+    double T_s, vT_mps, cost;
+    uint16_t evaluated, feasible;
+} lcp_lon_result_t;
+
+/**
+ * Sample T in [lon_t_min, lon_t_max] and v(T) = v0 + k dv (k per dv_sign), reject
+ * profiles out of bounds, colliding with own-lane neighbours on [0, T], or that do not
+ * end inside the gap (>= d_min to both, follower braking <= follower_brake_max);
+ * return the cheapest. With `exhaustive` = 0, candidates are evaluated in cost order
+ * and the search stops at the first feasible one (same answer, fewer collision checks).
+ * Cost: O(LCP_MAX_LON_T * LCP_MAX_LON_V * samples * objects) worst case.
+ * Memory: O(LCP_MAX_LON_T * LCP_MAX_LON_V) on the stack.
+ */
+void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_LONGITUDINAL_H */

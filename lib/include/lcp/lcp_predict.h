@@ -1,0 +1,87 @@
+/**
+ * @file lcp_predict.h
+ * @brief Neighbour tracks and their Frenet-frame polynomial prediction (sec. II-E).
+ *
+ * Each neighbour keeps a short history of road-frame positions. Its lateral motion
+ * is a cubic d(s) fitted by weighted least squares (Householder QR, Eigen fixed-size
+ * behind a C ABI) to its current position (weight 10), its history (weight 1) and
+ * LCP_PRED_ANCHORS points on the centre line of the lane it is assumed to follow
+ * (weight 3): its own lane when keeping, the adjacent lane when changing. Beyond
+ * the last anchor it stays on that centre line. Its longitudinal motion keeps its
+ * measured acceleration for LCP_PRED_ACCEL_S, then its speed; it never reverses.
+ *
+ * The prediction frame of a tick: s from the host centre now (forward +), d from
+ * the centre of the host's lane now (left +). It does not move with the host.
+ */
+#ifndef LCP_PREDICT_H
+#define LCP_PREDICT_H
+
+#include <stdint.h>
+
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_poly.h"
+#include "lcp/lcp_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** How long a neighbour's measured acceleration is assumed to last (s). */
+#define LCP_PRED_ACCEL_S 2.0
+
+/** One history sample in the road frame (s by host odometry, d from lane 0 centre). */
+typedef struct {
+    double s_m, d_m;
+} lcp_hist_sample_t;
+
+/** A neighbour track: identity and history ring. */
+typedef struct {
+    uint16_t id;
+    uint8_t used;
+    uint8_t count;           /**< samples in hist, <= LCP_HISTORY_LEN */
+    uint8_t head;            /**< index of the newest sample */
+    uint8_t seen;            /**< seen in the current tick */
+    uint64_t last_seen_us;
+    uint64_t last_sample_us;
+    lcp_hist_sample_t hist[LCP_HISTORY_LEN];
+} lcp_track_t;
+
+/** A neighbour's predicted motion in the tick frame. */
+typedef struct {
+    uint16_t id;
+    double s0_m, v0_mps, a_mps2;   /**< longitudinal start, speed, acceleration */
+    lcp_poly_t d_of_s;             /**< d(ds) with ds = s - s0, valid on [0, s_span_m] */
+    double s_span_m;
+    double d_end_m;                /**< lane centre followed beyond s_span_m */
+    double length_m, width_m;
+    int8_t lane_rel;               /**< lane now relative to the host's (-1 right, 0 own, +1 left) */
+    int8_t lane_rel_end;           /**< lane it is predicted to end in */
+} lcp_prediction_t;
+
+/**
+ * Weighted least-squares polynomial fit y ~ sum coef[k] x^k, k <= degree, by
+ * column-pivoting Householder QR on a fixed-size system (Eigen, no heap).
+ * @param n rows used, 1..LCP_PRED_ROWS; degree <= LCP_PRED_DEGREE.
+ * @return LCP_OK, LCP_ERR_RANGE (n/degree out of capacity), LCP_ERR_NOT_FINITE.
+ * Cost: O(n * (degree+1)^2). Memory: ~ (LCP_PRED_ROWS * 4 + 32) doubles of stack.
+ */
+lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const double *w, unsigned n,
+                           unsigned degree, double *coef);
+
+/**
+ * Fit the prediction of one object from its track history.
+ * @param host_s_road_m host odometry now; @param host_lane_d_m d of the host lane centre
+ *        in the road frame; @param lane_width_m lane width.
+ * Cost: one lcp_lsq_poly_fit. Memory: none beyond *out.
+ */
+lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, double host_speed_mps,
+                          double host_s_road_m, double host_lane_d_m, double host_offset_m,
+                          double lane_width_m, lcp_prediction_t *out);
+
+/** Predicted position (tick frame) and speed of p at time t >= 0. Cost O(1). */
+void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_m, double *v_mps);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_PREDICT_H */

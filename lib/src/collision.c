@@ -1,0 +1,192 @@
+/* Sampled collision checking, ICS test, follower braking (sec. II-F). */
+#include "lcp/lcp_collision.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "internal.h"
+
+void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
+                      double *v_mps, double *vd_mps)
+{
+    lcp_poly_t dlon;
+    lcp_poly_t dlat;
+    lcp_poly_deriv(&h->lon, &dlon);
+    lcp_poly_deriv(&h->lat, &dlat);
+    if (t <= h->lon_T_s) {
+        *s_m = lcp_poly_eval(&h->lon, t);
+        *v_mps = lcp_poly_eval(&dlon, t);
+    } else {
+        double vT = lcp_poly_eval(&dlon, h->lon_T_s);
+        *s_m = lcp_poly_eval(&h->lon, h->lon_T_s) + vT * (t - h->lon_T_s);
+        *v_mps = vT;
+    }
+    if (t <= h->lat_T_s) {
+        *d_m = lcp_poly_eval(&h->lat, t);
+        *vd_mps = lcp_poly_eval(&dlat, t);
+    } else {
+        *d_m = lcp_poly_eval(&h->lat, h->lat_T_s);
+        *vd_mps = 0.0;
+    }
+}
+
+int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const lcp_prediction_t *p,
+                          double t)
+{
+    double os;
+    double od;
+    double ov;
+    lcp_predict_at(p, t, &os, &od, &ov);
+    double ls = 0.5 * (cfg->host_length_m + p->length_m) + cfg->margin_long_m;
+    double ld = 0.5 * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m;
+    return fabs(hs - os) < ls && fabs(hd - od) < ld;
+}
+
+static unsigned sample_count(const lcp_config_t *cfg, double t0, double t1)
+{
+    double span = t1 - t0;
+    if (!(span > 0.0)) {
+        return 1u;
+    }
+    double k = ceil(span / cfg->collision_dt_s);
+    if (k > (double)(LCP_MAX_COLLISION_SAMPLES - 1)) {
+        k = (double)(LCP_MAX_COLLISION_SAMPLES - 1);
+    }
+    return (unsigned)k + 1u;
+}
+
+int lcp_collision_first(const lcp_config_t *cfg, const lcp_host_traj_t *h, const lcp_prediction_t *preds,
+                        unsigned n, double t0, double t1, lcp_hit_t *hit)
+{
+    unsigned ns = sample_count(cfg, t0, t1);
+    double dt = ns > 1u ? (t1 - t0) / (double)(ns - 1u) : 0.0;
+    for (unsigned k = 0; k < ns; ++k) {
+        double t = t0 + dt * (double)k;
+        double hs;
+        double hd;
+        double hv;
+        double hvd;
+        lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
+        for (unsigned i = 0; i < n; ++i) {
+            if (lcp_collision_overlap(cfg, hs, hd, &preds[i], t)) {
+                if (hit != NULL) {
+                    hit->t_s = t;
+                    hit->index = (int)i;
+                }
+                return 1;
+            }
+        }
+    }
+    if (hit != NULL) {
+        hit->t_s = 0.0;
+        hit->index = -1;
+    }
+    return 0;
+}
+
+int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
+                      const lcp_prediction_t *preds, unsigned n)
+{
+    double s0;
+    double d0;
+    double v0;
+    double vd0;
+    lcp_host_traj_at(h, t_end, &s0, &d0, &v0, &vd0);
+    double b = -cfg->ics_brake_mps2; /* > 0 */
+    unsigned ns = sample_count(cfg, 0.0, cfg->ics_horizon_s);
+    double dt = ns > 1u ? cfg->ics_horizon_s / (double)(ns - 1u) : 0.0;
+    for (unsigned k = 0; k < ns; ++k) {
+        double tau = dt * (double)k;
+        double t_stop = v0 / b;
+        double ds = tau < t_stop ? v0 * tau - 0.5 * b * tau * tau : 0.5 * v0 * t_stop;
+        double hs = s0 + ds;
+        for (unsigned i = 0; i < n; ++i) {
+            double os;
+            double od;
+            double ov;
+            lcp_predict_at(&preds[i], t_end, &os, &od, &ov);
+            if (os < s0) {
+                continue; /* behind at t_end: the follower's braking bound covers it */
+            }
+            if (lcp_collision_overlap(cfg, hs, d0, &preds[i], t_end + tau)) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps, double d_min_m)
+{
+    double dv = v_follower_mps - v_host_mps;
+    if (gap_m < 0.5 * d_min_m) {
+        return 1e3; /* too close whatever the speeds */
+    }
+    if (dv <= 0.0) {
+        return 0.0;
+    }
+    double room = gap_m - d_min_m;
+    if (room <= 0.0) {
+        return 1e3;
+    }
+    return dv * dv / (2.0 * room);
+}
+
+void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, lcp_scene_t *scene)
+{
+    unsigned ns = sample_count(cfg, 0.0, cfg->horizon_s);
+    scene->n = n > LCP_MAX_OBJECTS ? LCP_MAX_OBJECTS : n;
+    scene->samples = ns;
+    scene->dt_s = ns > 1u ? cfg->horizon_s / (double)(ns - 1u) : 0.0;
+    for (unsigned i = 0; i < scene->n; ++i) {
+        const lcp_prediction_t *p = &preds[i];
+        scene->half_len_m[i] = (float)(0.5 * (cfg->host_length_m + p->length_m) + cfg->margin_long_m);
+        scene->half_wid_m[i] = (float)(0.5 * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m);
+        for (unsigned k = 0; k < ns; ++k) {
+            double s;
+            double d;
+            double v;
+            lcp_predict_at(p, scene->dt_s * (double)k, &s, &d, &v);
+            scene->s_m[i][k] = (float)s;
+            scene->d_m[i][k] = (float)d;
+        }
+    }
+}
+
+int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, double t0, double t1,
+                       uint64_t mask, lcp_hit_t *hit)
+{
+    if (scene->samples == 0u || !(scene->dt_s > 0.0)) {
+        return 0;
+    }
+    double k0d = ceil(t0 / scene->dt_s);
+    double k1d = floor(t1 / scene->dt_s);
+    unsigned k0 = k0d < 0.0 ? 0u : (unsigned)k0d;
+    unsigned k1 = k1d >= (double)scene->samples ? scene->samples - 1u : (k1d < 0.0 ? 0u : (unsigned)k1d);
+    for (unsigned k = k0; k <= k1; ++k) {
+        double t = scene->dt_s * (double)k;
+        double hs;
+        double hd;
+        double hv;
+        double hvd;
+        lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
+        for (unsigned i = 0; i < scene->n; ++i) {
+            if (!((mask >> i) & 1u)) {
+                continue;
+            }
+            if (fabs(hs - (double)scene->s_m[i][k]) < (double)scene->half_len_m[i] &&
+                fabs(hd - (double)scene->d_m[i][k]) < (double)scene->half_wid_m[i]) {
+                if (hit != NULL) {
+                    hit->t_s = t;
+                    hit->index = (int)i;
+                }
+                return 1;
+            }
+        }
+    }
+    if (hit != NULL) {
+        hit->t_s = 0.0;
+        hit->index = -1;
+    }
+    return 0;
+}

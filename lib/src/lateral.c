@@ -1,0 +1,258 @@
+/* Segment 2: quintic lateral profiles, cost eq. (7), slip bound eq. (8). */
+#include "lcp/lcp_lateral.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "internal.h"
+#include "lcp/lcp_longitudinal.h"
+
+typedef struct {
+    double x1, x2, x3, y1, y2, y3;
+} derivs_t;
+
+static void derivs(const lcp_poly_t *s, const lcp_poly_t *d, double t, derivs_t *o)
+{
+    lcp_poly_t p1;
+    lcp_poly_t p2;
+    lcp_poly_t p3;
+    lcp_poly_deriv(s, &p1);
+    lcp_poly_deriv(&p1, &p2);
+    lcp_poly_deriv(&p2, &p3);
+    o->x1 = lcp_poly_eval(&p1, t);
+    o->x2 = lcp_poly_eval(&p2, t);
+    o->x3 = lcp_poly_eval(&p3, t);
+    lcp_poly_deriv(d, &p1);
+    lcp_poly_deriv(&p1, &p2);
+    lcp_poly_deriv(&p2, &p3);
+    o->y1 = lcp_poly_eval(&p1, t);
+    o->y2 = lcp_poly_eval(&p2, t);
+    o->y3 = lcp_poly_eval(&p3, t);
+}
+
+/* Speeds below this are treated as this for curvature (no division by ~0). */
+#define LAT_V_FLOOR 0.5
+
+double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t)
+{
+    derivs_t q;
+    derivs(s, d, t, &q);
+    double v2 = fmax(q.x1 * q.x1 + q.y1 * q.y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    return (q.x1 * q.y2 - q.y1 * q.x2) / (v2 * sqrt(v2));
+}
+
+/* d kappa / dt, analytic. */
+static double curvature_rate(const derivs_t *q)
+{
+    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    double v3 = v2 * sqrt(v2);
+    double num = q->x1 * q->y2 - q->y1 * q->x2;
+    double dnum = q->x1 * q->y3 - q->y1 * q->x3;
+    double dv2 = 2.0 * (q->x1 * q->x2 + q->y1 * q->y2);
+    return dnum / v3 - 1.5 * num * dv2 / (v2 * v3);
+}
+
+double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                    double d_target_m, double kappa_road_1pm)
+{
+    lcp_poly_t j;
+    lcp_poly_deriv(d, &j);
+    lcp_poly_deriv(&j, &j);
+    lcp_poly_deriv(&j, &j);
+    double cost = cfg->w_jerk * lcp_poly_integral_sq(&j, T);
+    cost += cfg->w_time * T;
+    double e = lcp_poly_eval(d, T) - d_target_m;
+    cost += cfg->w_error * e * e;
+    /* kappa(T) - kappa_road: the path curvature error left at the end. */
+    double ke = lcp_lat_curvature(s, d, T);
+    cost += cfg->w_heading * ke * ke;
+    (void)kappa_road_1pm; /* the road part cancels in kappa(T) - kappa_road */
+    /* Smoothness: integral of kappa'^2 / speed by composite Simpson. */
+    double h = T / (double)LCP_LAT_SIMPSON_N;
+    double acc = 0.0;
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        derivs_t q;
+        derivs(s, d, h * (double)k, &q);
+        double kr = curvature_rate(&q);
+        double sp = fmax(sqrt(q.x1 * q.x1 + q.y1 * q.y1), LAT_V_FLOOR);
+        double f = kr * kr / sp;
+        double wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? 1.0 : ((k % 2u) ? 4.0 : 2.0);
+        acc += wgt * f;
+    }
+    cost += cfg->w_smooth * acc * h / 3.0;
+    return cost;
+}
+
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                          double kappa_road_1pm)
+{
+    lcp_poly_t a;
+    double mn;
+    double mx;
+    lcp_poly_deriv(d, &a);
+    lcp_poly_deriv(&a, &a);
+    if (lcp_poly_range(&a, 0.0, T, &mn, &mx) != LCP_OK) {
+        return 0;
+    }
+    if (mn < -cfg->a_lat_max_mps2 || mx > cfg->a_lat_max_mps2) {
+        return 0;
+    }
+    double h = T / (double)LCP_LAT_SIMPSON_N;
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        double t = h * (double)k;
+        derivs_t q;
+        derivs(s, d, t, &q);
+        double v2 = q.x1 * q.x1 + q.y1 * q.y1;
+        double kappa = kappa_road_1pm + lcp_lat_curvature(s, d, t);
+        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
+                              const lcp_prediction_t *preds, unsigned n, uint64_t mask,
+                              int8_t target_lane_rel, double lane_line_d_m, int *follower, int *leader)
+{
+    /* Moment the host centre crosses the lane line (first sample past it), else T/2. */
+    double t_cross = 0.5 * T;
+    double hs;
+    double hd;
+    double hv;
+    double hvd;
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        double t = T * (double)k / (double)LCP_LAT_SIMPSON_N;
+        lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
+        if ((target_lane_rel > 0 && hd >= lane_line_d_m) || (target_lane_rel < 0 && hd <= lane_line_d_m)) {
+            t_cross = t;
+            break;
+        }
+    }
+    double worst = 0.0;
+    *follower = -1;
+    *leader = -1;
+    const double times[2] = {t_cross, T};
+    for (unsigned m = 0; m < 2; ++m) {
+        double t = times[m];
+        lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
+        double best_back = -1e9;
+        double best_front = 1e9;
+        int fi = -1;
+        int li = -1;
+        for (unsigned i = 0; i < n; ++i) {
+            if (!((mask >> i) & 1u) || preds[i].lane_rel_end != target_lane_rel) {
+                continue;
+            }
+            double os;
+            double od;
+            double ov;
+            lcp_predict_at(&preds[i], t, &os, &od, &ov);
+            if (os <= hs && os > best_back) {
+                best_back = os;
+                fi = (int)i;
+            }
+            if (os > hs && os < best_front) {
+                best_front = os;
+                li = (int)i;
+            }
+        }
+        if (fi >= 0) {
+            double os;
+            double od;
+            double ov;
+            lcp_predict_at(&preds[fi], t, &os, &od, &ov);
+            double gap = hs - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
+            double b = lcp_follower_brake(gap, ov, hv, cfg->d_min_m);
+            worst = fmax(worst, b);
+        }
+        if (m == 1u) {
+            *follower = fi;
+            *leader = li;
+        }
+    }
+    return worst;
+}
+
+typedef struct {
+    lcp_host_traj_t traj;
+    double T, cost;
+} lat_cand_t;
+
+void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
+{
+    lat_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
+    unsigned nc = 0;
+    memset(res, 0, sizeof *res);
+    res->follower_index = -1;
+    res->leader_index = -1;
+    const double offsets[LCP_MAX_LAT_END] = {0.0, -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
+    unsigned n_off = pb->sample_offsets ? LCP_MAX_LAT_END : 1u;
+    for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
+        double T = pb->t_min_s + cfg->lat_t_step_s * (double)it;
+        if (T > pb->t_max_s + 1e-9) {
+            break;
+        }
+        for (unsigned io = 0; io < n_off; ++io) {
+            lat_cand_t *x = &c[nc];
+            double dT = pb->d_target_m + offsets[io];
+            if (lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, dT, 0.0, 0.0, T, &x->traj.lat) != LCP_OK ||
+                lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, T, &x->traj.lon) != LCP_OK) {
+                continue;
+            }
+            x->traj.lat_T_s = T;
+            x->traj.lon_T_s = T;
+            res->evaluated++;
+            if (!lcp_lon_within_bounds(cfg, &x->traj.lon, T) ||
+                !lcp_lat_within_bounds(cfg, &x->traj.lon, &x->traj.lat, T, pb->kappa_road_1pm)) {
+                continue;
+            }
+            x->T = T;
+            x->cost = lcp_lat_cost(cfg, &x->traj.lon, &x->traj.lat, T, pb->d_target_m, pb->kappa_road_1pm);
+            ++nc;
+        }
+    }
+    uint8_t done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
+    memset(done, 0, sizeof done);
+    for (unsigned round = 0; round < nc; ++round) {
+        unsigned best = nc;
+        for (unsigned i = 0; i < nc; ++i) {
+            if (!done[i] && (best == nc || c[i].cost < c[best].cost)) {
+                best = i;
+            }
+        }
+        done[best] = 1;
+        lat_cand_t *x = &c[best];
+        /* Whole horizon: the host keeps its end speed after T in the new lane. */
+        if (lcp_scene_collides(pb->scene, &x->traj, 0.0, cfg->horizon_s, pb->mask, NULL)) {
+            continue;
+        }
+        if (lcp_collision_ics(cfg, &x->traj, x->T, pb->preds, pb->scene->n)) {
+            continue;
+        }
+        int fi;
+        int li;
+        /* Lane line between the host's lane now and the target lane. */
+        double lane_line = 0.5 * pb->d_target_m;
+        double fb = lcp_lat_follower_brake(cfg, &x->traj, x->T, pb->preds, pb->scene->n, pb->mask,
+                                           pb->target_lane_rel, lane_line, &fi, &li);
+        if (fb > cfg->follower_brake_max_mps2) {
+            res->rejected_follower = 1;
+            continue;
+        }
+        res->feasible++;
+        if (!res->found || x->cost < res->cost) {
+            res->found = 1;
+            res->traj = x->traj;
+            res->T_s = x->T;
+            res->cost = x->cost;
+            res->follower_brake_mps2 = fb;
+            res->follower_index = fi;
+            res->leader_index = li;
+        }
+        if (!exhaustive) {
+            break;
+        }
+    }
+}

@@ -1,0 +1,154 @@
+/* Segment 1: quartic longitudinal profiles, cost eq. (5), reserve eq. (4). */
+#include "lcp/lcp_longitudinal.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "internal.h"
+
+double lcp_lon_reserve(const lcp_config_t *cfg, double v_ref_T_mps)
+{
+    return cfg->d_min_m + cfg->alpha_s * fmax(0.0, v_ref_T_mps);
+}
+
+double lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, double T, const lcp_lon_ref_t *ref)
+{
+    lcp_poly_t a;
+    lcp_poly_deriv(s, &a);
+    lcp_poly_deriv(&a, &a);
+    double j = cfg->w_acc * lcp_poly_integral_sq(&a, T);
+    if (ref->kind != 0) {
+        double r = lcp_lon_reserve(cfg, ref->v0_mps + ref->a_mps2 * T);
+        double off = (double)ref->kind * -(r + ref->half_lengths_m);
+        lcp_poly_t target;
+        memset(&target, 0, sizeof target);
+        target.n = 3;
+        target.c[0] = ref->s0_m + off;
+        target.c[1] = ref->v0_mps;
+        target.c[2] = 0.5 * ref->a_mps2;
+        lcp_poly_t dd;
+        lcp_poly_axpy(&target, -1.0, s, &dd);
+        j += cfg->w_dist * lcp_poly_integral_sq(&dd, T);
+    }
+    return j;
+}
+
+int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, double T)
+{
+    lcp_poly_t v;
+    lcp_poly_t a;
+    double mn;
+    double mx;
+    lcp_poly_deriv(s, &v);
+    lcp_poly_deriv(&v, &a);
+    if (lcp_poly_range(&a, 0.0, T, &mn, &mx) != LCP_OK) {
+        return 0;
+    }
+    /* Tolerance so a profile starting exactly at a bound is not rejected by rounding. */
+    if (mn < cfg->a_min_mps2 - 1e-9 || mx > cfg->a_max_mps2 + 1e-9) {
+        return 0;
+    }
+    if (lcp_poly_range(&v, 0.0, T, &mn, &mx) != LCP_OK) {
+        return 0;
+    }
+    return mn >= -1e-9 && mx <= cfg->v_max_mps + 1e-9;
+}
+
+/* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
+static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, double sT, double vT, double T)
+{
+    double os;
+    double od;
+    double ov;
+    if (pb->gap_leader != NULL) {
+        lcp_predict_at(pb->gap_leader, T, &os, &od, &ov);
+        double gap = os - sT - 0.5 * (cfg->host_length_m + pb->gap_leader->length_m);
+        if (gap < cfg->d_min_m) {
+            return 0;
+        }
+    }
+    if (pb->gap_follower != NULL) {
+        lcp_predict_at(pb->gap_follower, T, &os, &od, &ov);
+        double gap = sT - os - 0.5 * (cfg->host_length_m + pb->gap_follower->length_m);
+        if (gap < cfg->d_min_m || lcp_follower_brake(gap, ov, vT, cfg->d_min_m) > cfg->follower_brake_max_mps2) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+typedef struct {
+    lcp_poly_t s;
+    double T, vT, cost;
+} cand_t;
+
+void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
+{
+    cand_t c[LCP_MAX_LON_T * LCP_MAX_LON_V];
+    unsigned nc = 0;
+    unsigned nt = lcp_config_lon_t_count(cfg);
+    int kmax = (int)cfg->lon_dv_count;
+    memset(res, 0, sizeof *res);
+    for (unsigned it = 0; it < nt; ++it) {
+        double T = cfg->lon_t_min_s + cfg->lon_t_step_s * (double)it;
+        int klo = pb->dv_sign > 0 ? 1 : (pb->dv_sign < 0 ? -kmax : 0);
+        int khi = pb->dv_sign > 0 ? kmax : (pb->dv_sign < 0 ? -1 : 0);
+        for (int k = klo; k <= khi && nc < LCP_MAX_LON_T * LCP_MAX_LON_V; ++k) {
+            double vT = pb->v0_mps + cfg->lon_dv_step_mps * (double)k;
+            if (vT < 0.0 || vT > cfg->v_max_mps) {
+                continue;
+            }
+            cand_t *x = &c[nc];
+            if (lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, vT, 0.0, T, &x->s) != LCP_OK) {
+                continue;
+            }
+            res->evaluated++;
+            if (!lcp_lon_within_bounds(cfg, &x->s, T)) {
+                continue;
+            }
+            x->T = T;
+            x->vT = vT;
+            x->cost = lcp_lon_cost(cfg, &x->s, T, &pb->ref);
+            ++nc;
+        }
+    }
+    /* Evaluate in cost order (selection of the next cheapest); in the default mode the
+     * first feasible one is the answer, so the costly checks stop there. */
+    uint8_t done[LCP_MAX_LON_T * LCP_MAX_LON_V];
+    memset(done, 0, sizeof done);
+    for (unsigned round = 0; round < nc; ++round) {
+        unsigned best = nc;
+        for (unsigned i = 0; i < nc; ++i) {
+            if (!done[i] && (best == nc || c[i].cost < c[best].cost)) {
+                best = i;
+            }
+        }
+        done[best] = 1;
+        cand_t *x = &c[best];
+        lcp_host_traj_t h;
+        h.lon = x->s;
+        h.lon_T_s = x->T;
+        memset(&h.lat, 0, sizeof h.lat);
+        h.lat.n = 1;
+        h.lat.c[0] = pb->lat_d_m;
+        h.lat_T_s = 0.0;
+        if (lcp_scene_collides(pb->scene, &h, 0.0, x->T, pb->own_lane_mask, NULL)) {
+            continue;
+        }
+        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&x->s, x->T), x->vT, x->T)) {
+            continue;
+        }
+        res->feasible++;
+        if (!res->found || x->cost < res->cost) {
+            res->found = 1;
+            res->s = x->s;
+            res->T_s = x->T;
+            res->vT_mps = x->vT;
+            res->cost = x->cost;
+        }
+        if (!exhaustive) {
+            break;
+        }
+    }
+}

@@ -1,0 +1,124 @@
+/* The driving-scene pattern (sec. IV, Fig. 11). */
+#include "lcp/lcp_pattern.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "internal.h"
+#include "lcp/lcp_grid.h"
+
+#define PAT_DIST_SCALE_M 100.0
+#define PAT_SPEED_SCALE_MPS 20.0
+#define PAT_CURV_SCALE_1PM 0.01
+#define PAT_ACCEL_SCALE_MPS2 3.0
+#define PAT_LAT_SPEED_SCALE_MPS 2.0
+#define PAT_HIST_STEP_US 500000u
+
+void lcp_pattern_reset(lcp_pattern_t *p)
+{
+    memset(p, 0, sizeof *p);
+}
+
+void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const lcp_request_t *req,
+                        const lcp_object_t *objs, unsigned n, lcp_side_t side,
+                        double col[LCP_PATTERN_ROWS])
+{
+    /* Nearest body distance per pattern cell; +inf = free. */
+    double best[LCP_PC_COUNT];
+    double speed[LCP_PC_COUNT];
+    for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
+        best[k] = INFINITY;
+        speed[k] = 0.0;
+    }
+    int tgt = side == LCP_SIDE_LEFT ? 1 : (side == LCP_SIDE_RIGHT ? -1 : 0);
+    for (unsigned i = 0; i < n; ++i) {
+        const lcp_object_t *o = &objs[i];
+        lcp_grid_cells_t c;
+        lcp_grid_cells(cfg, o->rel_vs_mps, &c);
+        uint8_t lanes = lcp_grid_lanes(host->lat_offset_m, host->lane_width_m, o->rel_d_m, o->width_m);
+        double half = 0.5 * (o->length_m + cfg->host_length_m);
+        double gap = fmax(0.0, fabs(o->rel_s_m) - half);
+        double lo = o->rel_s_m - 0.5 * o->length_m;
+        double hi = o->rel_s_m + 0.5 * o->length_m;
+        int front = lo > c.centre_half_m && lo <= c.front_end_m;
+        int back = hi < -c.centre_half_m && hi >= c.back_end_m;
+        int side_cell = hi >= -c.centre_half_m && lo <= c.centre_half_m;
+        int cells[3] = {-1, -1, -1};
+        if (lanes & 0x2u) { /* own lane */
+            cells[0] = front ? LCP_PC_OWN_FRONT : (back ? LCP_PC_OWN_BACK : -1);
+        }
+        if (tgt != 0 && (lanes & (1u << (unsigned)(tgt + 1)))) {
+            cells[1] = front ? LCP_PC_TGT_FRONT : (back ? LCP_PC_TGT_BACK : (side_cell ? LCP_PC_TGT_SIDE : -1));
+        }
+        for (unsigned m = 0; m < 2; ++m) {
+            int k = cells[m];
+            if (k < 0 || gap >= best[k]) {
+                continue;
+            }
+            best[k] = gap;
+            double rel = o->rel_vs_mps;
+            speed[k] = (k == LCP_PC_OWN_BACK || k == LCP_PC_TGT_BACK) ? -rel : rel;
+        }
+    }
+    col[LCP_PR_BIAS] = 1.0;
+    for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
+        int occ = best[k] < INFINITY;
+        col[LCP_PR_OCC(k)] = occ ? 1.0 : -1.0;
+        col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], PAT_DIST_SCALE_M) : 1.0;
+        col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], PAT_SPEED_SCALE_MPS) : 0.0;
+    }
+    col[LCP_PR_CURVATURE] = lcp_norm_sym(host->curvature_1pm, PAT_CURV_SCALE_1PM);
+    col[LCP_PR_HOST_SPEED] = lcp_norm01(host->speed_mps, cfg->v_max_mps);
+    col[LCP_PR_HOST_ACCEL] = lcp_norm_sym(host->accel_mps2, PAT_ACCEL_SCALE_MPS2);
+    col[LCP_PR_HOST_LAT_SPEED] = lcp_norm_sym(host->speed_mps * sin(host->heading_err_rad), PAT_LAT_SPEED_SCALE_MPS);
+    col[LCP_PR_HOST_LAT_ACCEL] = lcp_norm_sym(host->yaw_rate_radps * host->speed_mps, PAT_ACCEL_SCALE_MPS2);
+    /* Urgency rises from -1 (no constraint / far) to +1 (at the end). */
+    double ud = -1.0;
+    double ut = -1.0;
+    if (req != NULL && req->has_end) {
+        ud = -lcp_norm01(req->dist_to_end_m, cfg->urgency_dist_m);
+        if (req->time_to_end_s > 0.0) {
+            ut = -lcp_norm01(req->time_to_end_s, cfg->urgency_time_s);
+        } else if (host->speed_mps > 0.5) {
+            ut = -lcp_norm01(req->dist_to_end_m / host->speed_mps, cfg->urgency_time_s);
+        }
+    }
+    col[LCP_PR_URGENCY_DIST] = ud;
+    col[LCP_PR_URGENCY_TIME] = ut;
+}
+
+void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[LCP_PATTERN_ROWS],
+                        const double *fut)
+{
+    const unsigned nh = LCP_PATTERN_HIST_COLS - 1u; /* past columns */
+    for (unsigned c = 0; c < nh; ++c) {
+        /* Column c is (nh - c) * 0.5 s ago; ring index back from head. */
+        unsigned age = nh - c; /* 1 = newest stored */
+        const double *src;
+        if (p->count == 0u) {
+            src = now_col;
+        } else {
+            unsigned a = age <= p->count ? age : p->count;
+            src = p->hist[(p->head + nh - (a - 1u)) % nh];
+        }
+        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+            p->P[r][c] = src[r];
+        }
+    }
+    for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+        p->P[r][nh] = now_col[r];
+        for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
+            p->P[r][LCP_PATTERN_HIST_COLS + f] = fut[f * LCP_PATTERN_ROWS + r];
+        }
+    }
+    if (p->count == 0u || now_us - p->last_push_us >= PAT_HIST_STEP_US) {
+        unsigned slot = p->count == 0u ? 0u : (p->head + 1u) % nh;
+        memcpy(p->hist[slot], now_col, sizeof p->hist[slot]);
+        p->head = slot;
+        if (p->count < nh) {
+            p->count++;
+        }
+        p->last_push_us = now_us;
+    }
+}

@@ -1,0 +1,74 @@
+/* Tracking: trajectory to commands, and the output envelope. */
+#include "lcp/lcp_tracking.h"
+
+#include <math.h>
+
+#include "internal.h"
+
+#define IDM_DELTA 4.0
+#define IDM_B_COMF_MPS2 2.0
+#define ENV_V_FLOOR_MPS 5.0
+
+double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps)
+{
+    double v0 = fmax(cfg->v_set_mps, 0.1);
+    double free_term = 1.0 - pow(fmax(v_mps, 0.0) / v0, IDM_DELTA);
+    double inter = 0.0;
+    if (gap_m >= 0.0) {
+        double s_star = 0.5 * cfg->d_min_m + v_mps * cfg->time_gap_s +
+                        v_mps * (v_mps - v_lead_mps) / (2.0 * sqrt(cfg->a_max_mps2 * IDM_B_COMF_MPS2));
+        s_star = fmax(s_star, 0.5 * cfg->d_min_m);
+        double g = fmax(gap_m, 0.1);
+        inter = (s_star / g) * (s_star / g);
+    }
+    return cfg->a_max_mps2 * (free_term - inter);
+}
+
+double lcp_track_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,
+                         double kappa_road_1pm)
+{
+    double L = fmax(v_mps * preview_s, 5.0);
+    /* Lateral offset of the preview point from the host's straight-ahead line. */
+    double e = d_ref_m - (d_m + L * sin(heading_rad));
+    return kappa_road_1pm + 2.0 * e * cos(heading_rad) / (L * L);
+}
+
+void lcp_track_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, double a_prev, double k_prev,
+                        double *a, double *kappa, lcp_envelope_stats_t *stats)
+{
+    if (!lcp_finite(*a)) {
+        *a = lcp_finite(a_prev) ? a_prev : 0.0;
+        stats->not_finite++;
+    }
+    if (!lcp_finite(*kappa)) {
+        *kappa = lcp_finite(k_prev) ? k_prev : 0.0;
+        stats->not_finite++;
+    }
+    double v = fmax(lcp_finite(v_mps) ? v_mps : 0.0, ENV_V_FLOOR_MPS);
+    double da = cfg->jerk_max_mps3 * dt_s;
+    double x = lcp_clamp(*a, a_prev - da, a_prev + da);
+    if (x != *a) {
+        stats->jerk_clipped++;
+    }
+    double y = lcp_clamp(x, cfg->a_min_mps2, cfg->a_max_mps2);
+    if (y != x) {
+        stats->accel_clipped++;
+    }
+    *a = y;
+    double kmax = cfg->a_lat_max_mps2 / (v * v);
+    double dk = cfg->j_lat_max_mps3 / (v * v) * dt_s;
+    double k1 = lcp_clamp(*kappa, k_prev - dk, k_prev + dk);
+    if (k1 != *kappa) {
+        stats->curvature_rate_clipped++;
+    }
+    double k2 = lcp_clamp(k1, -kmax, kmax);
+    if (k2 != k1) {
+        stats->curvature_clipped++;
+    }
+    *kappa = k2;
+}
+
+double lcp_track_steer(const lcp_config_t *cfg, double kappa_1pm)
+{
+    return atan(cfg->wheelbase_m * kappa_1pm);
+}

@@ -1,0 +1,72 @@
+/* Neighbour tracks: history by id, and their predictions for this tick. */
+#include <math.h>
+#include <string.h>
+
+#include "planner_internal.h"
+
+static lcp_track_t *find_or_alloc(lcp_planner_t *p, uint16_t id, uint64_t now_us)
+{
+    lcp_track_t *free_slot = NULL;
+    for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
+        lcp_track_t *t = &p->tracks[i];
+        if (t->used && t->id == id) {
+            return t;
+        }
+        if (!t->used && free_slot == NULL) {
+            free_slot = t;
+        }
+    }
+    if (free_slot != NULL) {
+        memset(free_slot, 0, sizeof *free_slot);
+        free_slot->used = 1;
+        free_slot->id = id;
+        free_slot->last_seen_us = now_us;
+    }
+    return free_slot;
+}
+
+void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in)
+{
+    const lcp_host_t *h = &in->host;
+    const uint64_t hist_us = (uint64_t)llround(p->cfg.history_dt_s * 1e6);
+    const uint64_t timeout_us = (uint64_t)llround(p->cfg.track_timeout_s * 1e6);
+    double lane_d = lcp_lane_centre_road(h);
+
+    for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
+        p->tracks[i].seen = 0;
+    }
+    p->n_preds = 0;
+    for (unsigned i = 0; i < in->object_count; ++i) {
+        const lcp_object_t *o = &in->objects[i];
+        /* Sanitised inputs have at most LCP_MAX_OBJECTS unique ids, and stale tracks
+         * are freed below, so a slot exists unless all are held by recently seen ids. */
+        lcp_track_t *t = find_or_alloc(p, o->id, now_us);
+        if (t != NULL) {
+            t->seen = 1;
+            t->last_seen_us = now_us;
+            if (t->count == 0u || now_us - t->last_sample_us >= hist_us) {
+                unsigned slot = t->count == 0u ? 0u : (t->head + 1u) % LCP_HISTORY_LEN;
+                t->hist[slot].s_m = p->host_s_road_m + o->rel_s_m;
+                t->hist[slot].d_m = lane_d + h->lat_offset_m + o->rel_d_m;
+                t->head = (uint8_t)slot;
+                if (t->count < LCP_HISTORY_LEN) {
+                    t->count++;
+                }
+                t->last_sample_us = now_us;
+            }
+        }
+        lcp_prediction_t *pr = &p->preds[p->n_preds++];
+        /* The current position enters the fit with its own (higher) weight; the
+         * newest history sample may repeat it, which only adds weight 1. */
+        if (lcp_predict_fit(o, t, h->speed_mps, p->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
+                            pr) != LCP_OK) {
+            p->counters.prediction_fallbacks++;
+        }
+    }
+    for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
+        lcp_track_t *t = &p->tracks[i];
+        if (t->used && !t->seen && now_us - t->last_seen_us > timeout_us) {
+            t->used = 0;
+        }
+    }
+}

@@ -1,0 +1,3 @@
+from lcptools.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,2 @@
+"""placeholder replaced below"""
+def add_parser(sub): pass
