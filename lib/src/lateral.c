@@ -7,6 +7,7 @@
 
 #include "internal.h"
 #include "lcp/lcp_longitudinal.h"
+#include "lcp/lcp_tracking.h"
 
 typedef struct {
     double x1, x2, x3, y1, y2, y3;
@@ -133,6 +134,27 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
     double worst = 0.0;
     *follower = -1;
     *leader = -1;
+    /* The gap must stay the same gap: no target-lane vehicle may change from ahead of
+     * the host to behind it (or back) during the move, since squeezing past a car
+     * diagonally is not a lane change anyone expects. */
+    for (unsigned i = 0; i < n; ++i) {
+        if (!((mask >> i) & 1u) || preds[i].lane_rel_end != target_lane_rel) {
+            continue;
+        }
+        double os;
+        double od;
+        double ov;
+        lcp_predict_at(&preds[i], 0.0, &os, &od, &ov);
+        int ahead0 = os > 0.0;
+        for (unsigned k = 1; k <= LCP_LAT_SIMPSON_N; ++k) {
+            double t = T * (double)k / (double)LCP_LAT_SIMPSON_N;
+            lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
+            lcp_predict_at(&preds[i], t, &os, &od, &ov);
+            if ((os > hs) != ahead0) {
+                return 1e3;
+            }
+        }
+    }
     const double times[2] = {t_cross, T};
     for (unsigned m = 0; m < 2; ++m) {
         double t = times[m];
@@ -165,6 +187,17 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             lcp_predict_at(&preds[fi], t, &os, &od, &ov);
             double gap = hs - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
             double b = lcp_follower_brake(gap, ov, hv, cfg->d_min_m);
+            worst = fmax(worst, b);
+        }
+        if (li >= 0) {
+            /* The host behind its new leader: the braking the following law (the one
+             * that will drive it there) asks for, so the plan and its execution agree. */
+            double os;
+            double od;
+            double ov;
+            lcp_predict_at(&preds[li], t, &os, &od, &ov);
+            double gap = os - hs - 0.5 * (cfg->host_length_m + preds[li].length_m);
+            double b = gap < 0.5 * cfg->d_min_m ? 1e3 : -lcp_track_follow_accel(cfg, hv, gap, ov);
             worst = fmax(worst, b);
         }
         if (m == 1u) {

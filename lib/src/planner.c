@@ -133,11 +133,14 @@ static double follow_accel(const lcp_planner_t *p, double v, int lane_a, int lan
     return a;
 }
 
-/* Gap in the target lane for a behaviour: leader and follower predictions (or NULL). */
+/* Gap in the target lane for a behaviour: leader and follower predictions (or NULL).
+ * Gaps are the spaces between consecutive target-lane vehicles (sorted by s), plus the
+ * open ends. Lane change and wait aim for the gap beside the host; accelerate for the
+ * nearest gap ahead of the vehicles beside/ahead of us that is long enough
+ * (host length + 2 d_min); decelerate for the nearest long-enough gap behind. */
 static lcp_gap_t choose_gap(const lcp_planner_t *p, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                             const lcp_prediction_t **follower)
 {
-    /* Target-lane vehicles, sorted by s (insertion sort on indices; n <= LCP_MAX_OBJECTS). */
     unsigned idx[LCP_MAX_OBJECTS];
     unsigned m = 0;
     for (unsigned i = 0; i < p->n_preds; ++i) {
@@ -150,45 +153,41 @@ static lcp_gap_t choose_gap(const lcp_planner_t *p, int tgt, lcp_behaviour_t b, 
             idx[j] = i;
         }
     }
-    *leader = NULL;
-    *follower = NULL;
     const double hl = 0.5 * p->cfg.host_length_m;
-    if (b == LCP_BEH_ACCELERATE) {
-        /* Ahead of the first vehicle beside or ahead of us. */
-        for (unsigned k = 0; k < m; ++k) {
-            const lcp_prediction_t *x = &p->preds[idx[k]];
-            if (x->s0_m + 0.5 * x->length_m + hl > 0.0) {
-                *follower = x;
-                *leader = k + 1u < m ? &p->preds[idx[k + 1u]] : NULL;
-                return LCP_GAP_AHEAD;
+    const double need = p->cfg.host_length_m + 2.0 * p->cfg.d_min_m;
+    /* gap j: follower = veh[j-1], leader = veh[j]; j = 0 .. m */
+#define GAP_F(j) ((j) > 0u ? &p->preds[idx[(j) - 1u]] : NULL)
+#define GAP_L(j) ((j) < m ? &p->preds[idx[(j)]] : NULL)
+    unsigned beside = m;
+    for (unsigned j = 0; j < m; ++j) {
+        if (p->preds[idx[j]].s0_m >= 0.0) {
+            beside = j;
+            break;
+        }
+    }
+    unsigned pick = beside;
+    lcp_gap_t kind = LCP_GAP_BESIDE;
+    if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
+        int up = b == LCP_BEH_ACCELERATE;
+        for (unsigned n = 0; n <= m; ++n) {
+            unsigned j = up ? n : m - n;
+            const lcp_prediction_t *F = GAP_F(j);
+            const lcp_prediction_t *L = GAP_L(j);
+            int placed = up ? (F != NULL && F->s0_m + 0.5 * F->length_m + hl > 0.0)
+                            : (L != NULL && L->s0_m - 0.5 * L->length_m - hl < 0.0);
+            double size = (F != NULL && L != NULL) ? L->s0_m - F->s0_m - 0.5 * (L->length_m + F->length_m) : 1e9;
+            if (placed && size >= need) {
+                pick = j;
+                kind = up ? LCP_GAP_AHEAD : LCP_GAP_BEHIND;
+                break;
             }
         }
-        *follower = m > 0 ? &p->preds[idx[m - 1u]] : NULL;
-        return LCP_GAP_BESIDE;
     }
-    if (b == LCP_BEH_DECELERATE) {
-        /* Behind the last vehicle beside or behind us. */
-        for (unsigned k = m; k-- > 0;) {
-            const lcp_prediction_t *x = &p->preds[idx[k]];
-            if (x->s0_m - 0.5 * x->length_m - hl < 0.0) {
-                *leader = x;
-                *follower = k > 0 ? &p->preds[idx[k - 1u]] : NULL;
-                return LCP_GAP_BEHIND;
-            }
-        }
-        *leader = m > 0 ? &p->preds[idx[0]] : NULL;
-        return LCP_GAP_BESIDE;
-    }
-    for (unsigned k = 0; k < m; ++k) {
-        const lcp_prediction_t *x = &p->preds[idx[k]];
-        if (x->s0_m >= 0.0) {
-            *leader = x;
-            *follower = k > 0 ? &p->preds[idx[k - 1u]] : NULL;
-            return LCP_GAP_BESIDE;
-        }
-    }
-    *follower = m > 0 ? &p->preds[idx[m - 1u]] : NULL;
-    return LCP_GAP_BESIDE;
+    *follower = GAP_F(pick);
+    *leader = GAP_L(pick);
+#undef GAP_F
+#undef GAP_L
+    return kind;
 }
 
 /* Plan a lateral move from the host's current lateral state to d_target (tick frame). */
@@ -295,6 +294,7 @@ static void behaviour_segment(lcp_planner_t *p, tick_t *k, uint8_t allowed)
     if (!k->host_ok || !k->lane_ok || !k->objects_ok) {
         p->counters.cancels++;
         finish_segment(p, LCP_SEG_CANCELLED, LCP_REASON_CANCEL_INPUT, out);
+        p->armed = 1; /* retry when the inputs are back */
         return;
     }
     double t_in = (double)(k->now_us - p->seg_start_us) * 1e-6;
@@ -483,6 +483,9 @@ static void lateral_segment(lcp_planner_t *p, tick_t *k)
     if (t >= p->t_lateral_s && (fabs(d_host_road - goal) < DONE_TOL_M || t >= p->t_lateral_s + DONE_GRACE_S)) {
         finish_segment(p, aborting ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE,
                        aborting ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE, out);
+        if (aborting) {
+            p->armed = 1; /* the request still stands: try again from the origin lane */
+        }
         k->a_cmd = follow_accel(p, k->v, 0, 0);
         k->d_ref_preview = 0.0;
         return;

@@ -77,7 +77,7 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
 
 /**
  * New follower/leader in the target lane at the end of traj and the braking the
- * follower needs (lcp_follower_brake at the moment the host crosses the lane line and
+* follower needs, and the host behind the new leader, (lcp_follower_brake at the moment the host crosses the lane line and
  * at the end). Cost O(n).
  */
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,

@@ -1,0 +1,115 @@
+#include "sim_helper.h"
+
+#include <math.h>
+#include <string.h>
+
+#define HOST_L 4.7
+#define HOST_W 1.85
+#define LAG_S 0.2
+
+void sim_init(sim_t *w, double v0, uint8_t lane, uint8_t lane_count)
+{
+    memset(w, 0, sizeof *w);
+    w->v = v0;
+    w->lane_width = 3.5;
+    w->lane_count = lane_count;
+    w->d = lane * w->lane_width;
+    w->tick_s = 0.02;
+    w->min_gap = 1e9;
+}
+
+sim_obj_t *sim_add(sim_t *w, uint16_t id, int lane, double s, double v)
+{
+    sim_obj_t *o = &w->obj[w->n++];
+    memset(o, 0, sizeof *o);
+    o->id = id;
+    o->s = s;
+    o->d = lane * w->lane_width;
+    o->v = v;
+    o->length = 4.5;
+    o->width = 1.8;
+    o->change_at_s = -1.0;
+    return o;
+}
+
+int sim_lane(const sim_t *w)
+{
+    return (int)lround(w->d / w->lane_width);
+}
+
+void sim_inputs(const sim_t *w, lcp_inputs_t *in)
+{
+    memset(in, 0, sizeof *in);
+    int lane = sim_lane(w);
+    if (lane < 0) {
+        lane = 0;
+    }
+    if (lane >= w->lane_count) {
+        lane = w->lane_count - 1;
+    }
+    in->host.speed_mps = w->v;
+    in->host.accel_mps2 = w->a;
+    in->host.yaw_rate_radps = w->kappa * w->v;
+    in->host.steer_angle_rad = atan(2.8 * w->kappa);
+    in->host.lat_offset_m = w->d - lane * w->lane_width;
+    in->host.heading_err_rad = w->psi;
+    in->host.lane_width_m = w->lane_width;
+    in->host.curvature_1pm = w->curvature;
+    in->host.lane_index = (uint8_t)lane;
+    in->host.lane_count = w->lane_count;
+    in->request = w->request;
+    in->valid = LCP_VALID_ALL;
+    for (int i = 0; i < w->n && i < LCP_MAX_OBJECTS; ++i) {
+        const sim_obj_t *o = &w->obj[i];
+        if (fabs(o->s - w->s) > 200.0) {
+            continue; /* beyond sensor range */
+        }
+        lcp_object_t *x = &in->objects[in->object_count++];
+        x->id = o->id;
+        x->rel_s_m = o->s - w->s;
+        x->rel_d_m = o->d - w->d;
+        x->rel_vs_mps = o->v - w->v;
+        x->accel_mps2 = o->a;
+        x->length_m = o->length;
+        x->width_m = o->width;
+        double t = w->t;
+        if (o->change_at_s >= 0.0 && t >= o->change_at_s && t < o->change_at_s + o->change_T) {
+            x->behaviour = o->change_to_d > o->d_start ? LCP_OBJ_CHANGE_LEFT : LCP_OBJ_CHANGE_RIGHT;
+        }
+    }
+}
+
+void sim_step(sim_t *w, const lcp_outputs_t *out)
+{
+    double dt = w->tick_s;
+    /* first-order lag toward the commands */
+    w->a += (out->accel_mps2 - w->a) * dt / LAG_S;
+    w->kappa += (out->curvature_1pm - w->kappa) * dt / LAG_S;
+    w->v = fmax(0.0, w->v + w->a * dt);
+    /* straight road in the frame: heading error integrates curvature minus road curvature */
+    w->psi += (w->kappa - w->curvature) * w->v * dt;
+    w->s += w->v * cos(w->psi) * dt;
+    w->d += w->v * sin(w->psi) * dt;
+    w->t += dt;
+    for (int i = 0; i < w->n; ++i) {
+        sim_obj_t *o = &w->obj[i];
+        o->v = fmax(0.0, o->v + o->a * dt);
+        o->s += o->v * dt;
+        if (o->change_at_s >= 0.0 && w->t >= o->change_at_s) {
+            double u = (w->t - o->change_at_s) / o->change_T;
+            if (u > 1.0) {
+                u = 1.0;
+            }
+            double sm = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+            o->d = o->d_start + (o->change_to_d - o->d_start) * sm;
+        }
+        double ds = fabs(o->s - w->s) - 0.5 * (o->length + HOST_L);
+        double dd = fabs(o->d - w->d) - 0.5 * (o->width + HOST_W);
+        if (ds < 0.0 && dd < 0.0) {
+            w->collided = 1;
+        }
+        if (dd < 0.0 && ds < w->min_gap) {
+            w->min_gap = ds;
+        }
+    }
+}

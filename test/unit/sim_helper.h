@@ -1,0 +1,45 @@
+/* A small closed-loop world for planner tests: a kinematic host driven by the planner's
+ * commands (first-order actuator lag) and neighbours with constant speed (optionally a
+ * lane change of their own). Positions are absolute road coordinates, lane 0 centre at
+ * d = 0; the helper converts them to the planner's relative inputs. */
+#ifndef LCP_TEST_SIM_HELPER_H
+#define LCP_TEST_SIM_HELPER_H
+
+#include <stdint.h>
+
+#include "lcp/lcp.h"
+
+#define SIM_MAX_OBJ 32
+
+typedef struct {
+    uint16_t id;
+    double s, d, v, a, length, width;
+    double change_at_s;   /* start of its own lane change (time), < 0 none */
+    double change_to_d;   /* target lateral position */
+    double change_T;      /* duration */
+    double d_start;
+} sim_obj_t;
+
+typedef struct {
+    double t, s, d, v, a, psi, kappa;
+    double lane_width;
+    uint8_t lane_count;
+    double curvature;
+    int n;
+    sim_obj_t obj[SIM_MAX_OBJ];
+    lcp_request_t request;
+    double tick_s;
+    int collided;            /* 1 once any overlap of bodies happened */
+    double min_gap;          /* smallest bumper gap to any object sharing the lane */
+} sim_t;
+
+void sim_init(sim_t *w, double v0, uint8_t lane, uint8_t lane_count);
+sim_obj_t *sim_add(sim_t *w, uint16_t id, int lane, double s, double v);
+/* Fill planner inputs from the world. */
+void sim_inputs(const sim_t *w, lcp_inputs_t *in);
+/* Advance the world by one tick with the planner outputs. */
+void sim_step(sim_t *w, const lcp_outputs_t *out);
+/* Host lane index from its d. */
+int sim_lane(const sim_t *w);
+
+#endif
