@@ -6,6 +6,9 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(LcpOptions)     # LCP_* options, validated
 include(LcpWarnings)    # warning and floating-point flags shared by every target
 
+# Eigen is header-only and target-independent, so the host's copy serves cross builds too.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
+
 add_subdirectory(lib)
 
 if(NOT LCP_LIB_ONLY)

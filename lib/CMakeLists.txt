@@ -23,7 +23,6 @@ target_link_libraries(lcp PRIVATE $<BUILD_INTERFACE:lcp_flags>)
 
 # Eigen: header-only, fixed-size only, never allocating, no exceptions/RTTI, no asserts
 # (the core never prints or aborts), no vectorisation (same arithmetic on every target).
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_include_directories(lcp SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
 target_compile_definitions(lcp PRIVATE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE
                            EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO)

@@ -21,7 +21,7 @@ typedef struct {
 } row_weight_t;
 
 static const row_weight_t k_row_weights[] = {
-    {LCP_PR_BIAS, {0.40, 0.30, 0.10, -0.30}},
+    {LCP_PR_BIAS, {0.40, 0.30, 0.00, -0.30}},
     {LCP_PR_OCC(LCP_PC_TGT_SIDE), {-2.00, 0.40, 0.20, 0.20}},
     {LCP_PR_OCC(LCP_PC_TGT_FRONT), {-0.30, 0.10, -0.30, 0.10}},
     {LCP_PR_OCC(LCP_PC_TGT_BACK), {-0.30, 0.10, 0.10, -0.30}},
@@ -30,12 +30,12 @@ static const row_weight_t k_row_weights[] = {
     {LCP_PR_SPEED(LCP_PC_TGT_FRONT), {0.30, 0.00, -0.30, 0.30}},
     {LCP_PR_SPEED(LCP_PC_TGT_SIDE), {0.00, 1.50, -1.50, 0.50}},
     {LCP_PR_SPEED(LCP_PC_TGT_BACK), {0.40, -1.50, 1.20, -0.50}},
-    {LCP_PR_OCC(LCP_PC_OWN_FRONT), {0.10, 0.10, -0.60, 0.10}},
+    {LCP_PR_OCC(LCP_PC_OWN_FRONT), {0.10, 0.10, -0.40, 0.10}},
     {LCP_PR_DIST(LCP_PC_OWN_FRONT), {0.00, 0.00, 0.30, 0.00}},
     {LCP_PR_OCC(LCP_PC_OWN_BACK), {0.00, 0.00, 0.10, -0.60}},
     {LCP_PR_HOST_SPEED, {0.00, 0.00, -0.40, 0.20}},
-    {LCP_PR_URGENCY_DIST, {0.30, -1.00, -0.60, 1.60}},
-    {LCP_PR_URGENCY_TIME, {0.20, -0.50, -0.30, 0.80}},
+    {LCP_PR_URGENCY_DIST, {0.30, -1.00, -1.00, 2.00}},
+    {LCP_PR_URGENCY_TIME, {0.20, -0.50, -0.50, 1.00}},
 };
 
 void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS])

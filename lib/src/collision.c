@@ -93,8 +93,10 @@ int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double 
     double vd0;
     lcp_host_traj_at(h, t_end, &s0, &d0, &v0, &vd0);
     double b = -cfg->ics_brake_mps2; /* > 0 */
-    unsigned ns = sample_count(cfg, 0.0, cfg->ics_horizon_s);
-    double dt = ns > 1u ? cfg->ics_horizon_s / (double)(ns - 1u) : 0.0;
+    /* Look until the host has stopped, and at least ics_horizon_s. */
+    double horizon = fmax(cfg->ics_horizon_s, v0 / b);
+    unsigned ns = sample_count(cfg, 0.0, horizon);
+    double dt = ns > 1u ? horizon / (double)(ns - 1u) : 0.0;
     for (unsigned k = 0; k < ns; ++k) {
         double tau = dt * (double)k;
         double t_stop = v0 / b;

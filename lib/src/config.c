@@ -52,8 +52,8 @@ void lcp_config_default(lcp_config_t *cfg)
     cfg->start_confirm_ticks = 3;
     cfg->abort_confirm_ticks = 3;
     cfg->max_behaviour_s = 25.0;
-    cfg->urgency_dist_m = 400.0;
-    cfg->urgency_time_s = 20.0;
+    cfg->urgency_dist_m = 1000.0;
+    cfg->urgency_time_s = 40.0;
     cfg->invalid_decel_mps2 = -1.5;
     cfg->preview_dt_s = 0.5;
     cfg->full_enumeration = 0;

@@ -1,7 +1,10 @@
 // Weighted least-squares polynomial fit with Eigen fixed-size QR behind a C ABI.
-// No Eigen type crosses the API; EIGEN_NO_MALLOC is set for the library, so any
-// dynamic allocation would fail to compile-time-free code paths (and assert in the
-// EIGEN_RUNTIME_NO_MALLOC test build).
+//
+// The QR factorisation is done with Givens rotations (Eigen::JacobiRotation applied
+// to fixed-size matrices): for a 16 x 4 system it is as cheap as Householder, and,
+// unlike Eigen's Householder/blocked paths, it instantiates no dynamic-size kernels,
+// so the object file references no allocator at all (test lib_no_forbidden_symbols).
+// No Eigen type crosses the API; EIGEN_NO_MALLOC is set for the library.
 #include "lcp/lcp_predict.h"
 
 #include <Eigen/Dense>
@@ -19,7 +22,7 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
     constexpr int kRows = LCP_PRED_ROWS;
     constexpr int kCols = LCP_PRED_DEGREE + 1;
     // Unused rows and columns stay zero: zero rows do not change the solution, and
-    // column pivoting gives zero for the columns beyond `degree`.
+    // columns beyond `degree` get a zero pivot, hence a zero coefficient.
     Eigen::Matrix<double, kRows, kCols> A = Eigen::Matrix<double, kRows, kCols>::Zero();
     Eigen::Matrix<double, kRows, 1> b = Eigen::Matrix<double, kRows, 1>::Zero();
     for (unsigned i = 0; i < n; ++i) {
@@ -34,8 +37,33 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
         }
         b(static_cast<int>(i)) = sw * y[i];
     }
-    Eigen::ColPivHouseholderQR<Eigen::Matrix<double, kRows, kCols>> qr(A);
-    const Eigen::Matrix<double, kCols, 1> sol = qr.solve(b);
+    // Q^T A = R by Givens rotations, bottom-up in each column; the same rotations on b.
+    for (int j = 0; j < kCols; ++j) {
+        for (int i = kRows - 1; i > j; --i) {
+            if (A(i, j) == 0.0) {
+                continue;
+            }
+            Eigen::JacobiRotation<double> G;
+            G.makeGivens(A(i - 1, j), A(i, j));
+            A.applyOnTheLeft(i - 1, i, G.adjoint());
+            b.applyOnTheLeft(i - 1, i, G.adjoint());
+        }
+    }
+    // Back substitution on R; a (numerically) zero pivot means the column is not
+    // determined by the data (too few distinct abscissae): its coefficient is 0.
+    double rmax = 0.0;
+    for (int k = 0; k < kCols; ++k) {
+        rmax = std::fmax(rmax, std::fabs(A(k, k)));
+    }
+    const double tol = 1e-12 * (rmax > 0.0 ? rmax : 1.0);
+    Eigen::Matrix<double, kCols, 1> sol = Eigen::Matrix<double, kCols, 1>::Zero();
+    for (int k = kCols - 1; k >= 0; --k) {
+        double acc = b(k);
+        for (int m = k + 1; m < kCols; ++m) {
+            acc -= A(k, m) * sol(m);
+        }
+        sol(k) = std::fabs(A(k, k)) > tol ? acc / A(k, k) : 0.0;
+    }
     for (unsigned k = 0; k <= LCP_PRED_DEGREE; ++k) {
         const double v = k <= degree ? sol(static_cast<int>(k)) : 0.0;
         if (!std::isfinite(v)) {

@@ -55,7 +55,8 @@ int lcp_collision_first(const lcp_config_t *cfg, const lcp_host_traj_t *h, const
 
 /**
  * Inevitable collision state test at the end t_end of a candidate: from the host's
- * state at t_end, brake at cfg->ics_brake_mps2 keeping d for cfg->ics_horizon_s and
+ * state at t_end, brake at cfg->ics_brake_mps2 keeping d until stopped (at least
+ * cfg->ics_horizon_s) and
  * check against the neighbours that are not behind the host (those behind are bound
  * by lcp_follower_brake()). @return 1 when that braking manoeuvre still collides.
  * Cost: O(samples * n).

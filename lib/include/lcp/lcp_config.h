@@ -41,8 +41,8 @@
  * | start_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to start lateral motion |
  * | abort_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to abort |
  * | max_behaviour_s           | 25      | s      | 1..300       | give up segment 1 after this long |
- * | urgency_dist_m            | 400     | m      | 10..5000     | distance where urgency starts |
- * | urgency_time_s            | 20      | s      | 1..600       | time where urgency starts |
+ * | urgency_dist_m            | 1000    | m      | 10..5000     | distance where urgency starts |
+ * | urgency_time_s            | 40      | s      | 1..600       | time where urgency starts |
  * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |

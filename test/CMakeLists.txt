@@ -1,0 +1,52 @@
+# Tests: cmocka unit tests (test/unit), run through ctest. Python tests live in test/py
+# and test/vcan and are run by `tools/lcp test`.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+add_library(lcp_test_support STATIC unit/sim_helper.c)
+target_include_directories(lcp_test_support PUBLIC unit)
+target_link_libraries(lcp_test_support PUBLIC lcp PRIVATE lcp_flags)
+
+# lcp_unit_test(NAME SOURCES...): one cmocka executable, one ctest entry.
+function(lcp_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE lcp lcp_test_support PkgConfig::CMOCKA lcp_flags m)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+lcp_unit_test(test_poly unit/test_poly.c)
+lcp_unit_test(test_grid unit/test_grid.c)
+lcp_unit_test(test_predict unit/test_predict.c)
+lcp_unit_test(test_collision unit/test_collision.c)
+lcp_unit_test(test_segments unit/test_segments.c)
+lcp_unit_test(test_behaviour unit/test_behaviour.c)
+lcp_unit_test(test_config unit/test_config.c)
+lcp_unit_test(test_planner unit/test_planner.c)
+lcp_unit_test(test_inputs unit/test_inputs.c)
+
+# Determinism across optimisation levels: the same 60+ s closed-loop run, built from the
+# same sources at -O0 and at -O2, must print the same hash of every output.
+set(LCP_CORE_SOURCES_FOR_O0 "")
+get_target_property(_lcp_srcs lcp SOURCES)
+foreach(s ${_lcp_srcs})
+  list(APPEND LCP_CORE_SOURCES_FOR_O0 ${PROJECT_SOURCE_DIR}/lib/${s})
+endforeach()
+foreach(opt O0 O2)
+  add_executable(det_run_${opt} unit/det_run.c unit/sim_helper.c ${LCP_CORE_SOURCES_FOR_O0})
+  target_include_directories(det_run_${opt} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
+                             ${PROJECT_SOURCE_DIR}/lib/src unit)
+  target_include_directories(det_run_${opt} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+  target_compile_definitions(det_run_${opt} PRIVATE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE
+                             EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO)
+  target_compile_options(det_run_${opt} PRIVATE -${opt} $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+  target_link_libraries(det_run_${opt} PRIVATE lcp_flags m)
+endforeach()
+add_test(NAME determinism_O0_vs_O2
+         COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:det_run_O0> -DB=$<TARGET_FILE:det_run_O2>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_outputs.cmake)
+
+# lib/ must not reference an allocator, stdio, a clock or exit.
+add_test(NAME lib_no_forbidden_symbols
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIB=$<TARGET_FILE:lcp>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_symbols.cmake)

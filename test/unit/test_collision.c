@@ -1,0 +1,109 @@
+/* Collision checking: constructed hit / miss / inevitable cases, follower braking. */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "lcp/lcp.h"
+
+static lcp_config_t cfg;
+
+static int setup(void **state)
+{
+    (void)state;
+    lcp_config_default(&cfg);
+    return 0;
+}
+
+static lcp_prediction_t pred(double s0, double d, double v, double a)
+{
+    lcp_prediction_t p;
+    memset(&p, 0, sizeof p);
+    p.s0_m = s0;
+    p.v0_mps = v;
+    p.a_mps2 = a;
+    p.d_of_s.n = 1;
+    p.d_of_s.c[0] = d;
+    p.s_span_m = 1e9;
+    p.d_end_m = d;
+    p.length_m = 4.5;
+    p.width_m = 1.8;
+    return p;
+}
+
+/* Host at constant speed v, constant d. */
+static lcp_host_traj_t cruise(double v, double d)
+{
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    h.lon.n = 2;
+    h.lon.c[1] = v;
+    h.lon_T_s = 0.0;
+    h.lat.n = 1;
+    h.lat.c[0] = d;
+    return h;
+}
+
+static void test_hit_and_miss(void **state)
+{
+    (void)state;
+    lcp_scene_t sc;
+    lcp_hit_t hit;
+    /* Slower car 30 m ahead in the same lane, closing at 5 m/s. Contact when the gap
+     * 30 - (4.7+4.5)/2 - margin 1.0 = 24.4 m is used up: t = 4.88 s -> first sample 5.0 s. */
+    lcp_prediction_t p[2] = {pred(30.0, 0.0, 20.0, 0.0), pred(30.0, 3.5, 20.0, 0.0)};
+    lcp_scene_build(&cfg, p, 1, &sc);
+    lcp_host_traj_t h = cruise(25.0, 0.0);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, ~0ull, &hit), 1);
+    ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
+    assert_int_equal(hit.index, 0);
+    assert_int_equal(lcp_collision_first(&cfg, &h, p, 1, 0.0, 8.0, &hit), 1);
+    ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
+    /* Same car in the next lane (3.5 m > (1.85+1.8)/2 + 0.3): no hit. */
+    lcp_scene_build(&cfg, p + 1, 1, &sc);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, ~0ull, &hit), 0);
+    assert_int_equal(hit.index, -1);
+    /* Masked-out objects are not checked; windows outside the contact are clean. */
+    lcp_scene_build(&cfg, p, 2, &sc);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, 0x2u, NULL), 0);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 4.6, ~0ull, NULL), 0);
+}
+
+static void test_inevitable_collision_state(void **state)
+{
+    (void)state;
+    /* At the end of a candidate the host is at 25 m/s, 15 m behind a car standing
+     * still: braking at 4 m/s^2 needs 78 m -> ICS. 120 m behind it: not ICS. */
+    lcp_prediction_t p = pred(15.0, 0.0, 0.0, 0.0);
+    lcp_host_traj_t h = cruise(25.0, 0.0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 1);
+    p = pred(120.0, 0.0, 0.0, 0.0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+    /* Boundary: stopping distance 78.125 m + half lengths 4.6 + margin 1.0 = 83.7 m. */
+    p = pred(84.5, 0.0, 0.0, 0.0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+    p = pred(82.5, 0.0, 0.0, 0.0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 1);
+    /* A car behind the host is not an ICS reason (bound by the follower braking). */
+    p = pred(-6.0, 0.0, 30.0, 0.0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+}
+
+static void test_follower_brake(void **state)
+{
+    (void)state;
+    /* dv = 5 m/s, room 20 - 6 = 14 m: 25 / 28 m/s^2. */
+    ASSERT_NEAR(lcp_follower_brake(20.0, 30.0, 25.0, 6.0), 25.0 / 28.0, 1e-12);
+    ASSERT_NEAR(lcp_follower_brake(20.0, 20.0, 25.0, 6.0), 0.0, 1e-12);
+    assert_true(lcp_follower_brake(5.0, 30.0, 25.0, 6.0) >= 1e3);
+    assert_true(lcp_follower_brake(2.0, 20.0, 25.0, 6.0) >= 1e3); /* too close at any speed */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_hit_and_miss, setup),
+        cmocka_unit_test_setup(test_inevitable_collision_state, setup),
+        cmocka_unit_test_setup(test_follower_brake, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

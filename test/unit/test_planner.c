@@ -1,0 +1,213 @@
+/* Closed-loop planner scenarios: the paper's Fig. 12 cases, an exit, a cut-in (abort),
+ * a withdrawn request (cancel), idle following, and determinism. */
+#include "test_util.h"
+
+#include "scenario_run.h"
+
+static lcp_planner_t P;
+
+static void init_planner(double v_set)
+{
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.v_set_mps = v_set;
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+}
+
+/* Release the request once the change completes (the driver lets go of the stalk). */
+static void release_on_complete(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    (void)ctx;
+    if (o->segment == LCP_SEG_COMPLETE) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void test_fig12a_fast_target_traffic_waits(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, -10.0, 32.0);
+    sim_add(&w, 2, 0, -40.0, 32.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    run_result_t r;
+    run_scenario(&P, &w, 30.0, release_on_complete, NULL, &r);
+    assert_int_equal(r.first_behaviour, LCP_BEH_WAIT);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_false(w.collided);
+    /* It changed behind the fast cars: both are ahead of the host at the end. */
+    assert_true(w.obj[0].s > w.s && w.obj[1].s > w.s);
+    assert_true(r.all_finite);
+    assert_true(r.max_abs_accel <= 3.5 + 1e-9);
+    assert_true(r.max_abs_jerk <= 2.5 + 1e-6);
+}
+
+static void test_fig12b_slow_target_traffic_accelerates(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, 0.0, 20.0);
+    sim_add(&w, 2, 0, -25.0, 20.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    run_result_t r;
+    run_scenario(&P, &w, 30.0, release_on_complete, NULL, &r);
+    assert_int_equal(r.first_behaviour, LCP_BEH_ACCELERATE);
+    assert_true(r.categories_seen[LCP_CAT_C] > 0); /* started with the target side occupied */
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_false(w.collided);
+    assert_true(w.obj[0].s < w.s && w.obj[1].s < w.s); /* it went ahead of both */
+}
+
+static void exit_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    double end = *(const double *)ctx;
+    w->request.dist_to_end_m = end - w->s > 0.0 ? end - w->s : 0.0;
+    release_on_complete(w, o, NULL);
+}
+
+static void test_tight_exit_decelerates(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, 0.0, 25.0);
+    sim_add(&w, 2, 0, 20.0, 25.0);
+    double end = 300.0;
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, end, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 30.0, exit_hook, &end, &r);
+    assert_int_equal(r.first_behaviour, LCP_BEH_DECELERATE);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_false(w.collided);
+    assert_true(w.obj[0].s > w.s); /* dropped in behind the platoon */
+    /* In the exit lane well before the exit. */
+    assert_true(r.t_complete * 25.0 < end);
+}
+
+/* The driver lets go of the stalk when the planner reports the return done. */
+static void release_on_abort_done(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    (void)ctx;
+    if (o->reason == LCP_REASON_ABORT_DONE) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void test_cut_in_during_motion_aborts(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 2, 3); /* leftmost lane, changing right into lane 1 */
+    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
+    o->change_at_s = 1.0;   /* from lane 0 into lane 1, beside the host */
+    o->change_T = 2.5;
+    o->d_start = 0.0;
+    o->change_to_d = 3.5;
+    w.request.direction = LCP_SIDE_RIGHT;
+    run_result_t r;
+    run_scenario(&P, &w, 12.0, release_on_abort_done, NULL, &r);
+    assert_true(r.t_motion >= 0.0 && r.t_motion < 1.0);         /* the change had started */
+    assert_true(r.reasons_seen[LCP_REASON_ABORT_GAP_CLOSED] > 0);
+    assert_true(r.segments_seen[LCP_SEG_ABORTING] > 0);
+    assert_true(r.reasons_seen[LCP_REASON_ABORT_DONE] > 0);
+    assert_int_equal(sim_lane(&w), 2);                            /* back in the origin lane */
+    assert_false(w.collided);
+    assert_true(P.counters.aborts >= 1);
+}
+
+static void withdraw_at_2s(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    (void)o;
+    (void)ctx;
+    if (w->t >= 2.0) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void test_withdrawn_request_cancels(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, -10.0, 32.0); /* fast traffic: the planner waits */
+    sim_add(&w, 2, 0, -40.0, 32.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    run_result_t r;
+    run_scenario(&P, &w, 8.0, withdraw_at_2s, NULL, &r);
+    assert_int_equal(r.segments_seen[LCP_SEG_CANCELLED], 1);
+    assert_int_equal(r.reasons_seen[LCP_REASON_CANCEL_WITHDRAWN], 1);
+    assert_int_equal(r.segments_seen[LCP_SEG_MOTION], 0);
+    assert_int_equal(sim_lane(&w), 1);
+    ASSERT_NEAR(w.d, 3.5, 0.05);
+}
+
+static void test_idle_follows_leader_and_keeps_lane(void **state)
+{
+    (void)state;
+    init_planner(30.0);
+    sim_t w;
+    sim_init(&w, 30.0, 0, 2);
+    w.d = 0.6; /* start off-centre */
+    sim_add(&w, 3, 0, 60.0, 20.0);
+    run_result_t r;
+    run_scenario(&P, &w, 40.0, NULL, NULL, &r);
+    assert_false(w.collided);
+    ASSERT_NEAR(w.d, 0.0, 0.05);          /* centred */
+    ASSERT_NEAR(w.v, 20.0, 0.3);          /* matched the leader */
+    double gap = w.obj[0].s - w.s - 4.6;
+    assert_true(gap > 20.0 && gap < 45.0); /* about d_min/2 + 1.5 s * 20 m/s */
+    assert_int_equal(r.segments_seen[LCP_SEG_IDLE], 2000);
+    assert_true(r.max_abs_jerk <= 2.5 + 1e-6);
+}
+
+static void test_no_target_lane(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 0, 2);
+    w.request.direction = LCP_SIDE_RIGHT; /* already in the rightmost lane */
+    run_result_t r;
+    run_scenario(&P, &w, 1.0, NULL, NULL, &r);
+    assert_int_equal(r.reasons_seen[LCP_REASON_NO_TARGET_LANE], 50);
+    assert_int_equal(r.segments_seen[LCP_SEG_IDLE], 50);
+}
+
+/* The same long sequence twice (through several lane changes) gives the same hash. */
+static void test_deterministic_repeat(void **state)
+{
+    (void)state;
+    uint64_t h[2];
+    for (unsigned k = 0; k < 2; ++k) {
+        init_planner(25.0);
+        sim_t w;
+        sim_init(&w, 25.0, 1, 3);
+        sim_add(&w, 1, 0, 0.0, 20.0);
+        sim_add(&w, 2, 0, -25.0, 20.0);
+        sim_add(&w, 3, 2, 40.0, 27.0);
+        w.request.direction = LCP_SIDE_RIGHT;
+        run_result_t r;
+        run_scenario(&P, &w, 65.0, release_on_complete, NULL, &r);
+        h[k] = r.hash;
+    }
+    assert_true(h[0] == h[1]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fig12a_fast_target_traffic_waits),
+        cmocka_unit_test(test_fig12b_slow_target_traffic_accelerates),
+        cmocka_unit_test(test_tight_exit_decelerates),
+        cmocka_unit_test(test_cut_in_during_motion_aborts),
+        cmocka_unit_test(test_withdrawn_request_cancels),
+        cmocka_unit_test(test_idle_follows_leader_and_keeps_lane),
+        cmocka_unit_test(test_no_target_lane),
+        cmocka_unit_test(test_deterministic_repeat),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,108 @@
+/* Least-squares fit and Frenet prediction of neighbours. */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "lcp/lcp.h"
+
+static void test_fit_recovers_cubic_from_noise(void **state)
+{
+    (void)state;
+    const double c[4] = {0.5, -0.8, 0.3, 0.05};
+    double x[LCP_PRED_ROWS], y[LCP_PRED_ROWS], w[LCP_PRED_ROWS], coef[4];
+    uint32_t seed = 3;
+    for (unsigned i = 0; i < LCP_PRED_ROWS; ++i) {
+        x[i] = -1.0 + 3.0 * i / (LCP_PRED_ROWS - 1.0);
+        double noise = (test_rand(&seed) - 0.5) * 2e-3;
+        y[i] = c[0] + c[1] * x[i] + c[2] * x[i] * x[i] + c[3] * x[i] * x[i] * x[i] + noise;
+        w[i] = 1.0;
+    }
+    assert_int_equal(lcp_lsq_poly_fit(x, y, w, LCP_PRED_ROWS, 3, coef), LCP_OK);
+    for (unsigned k = 0; k < 4; ++k) ASSERT_NEAR(coef[k], c[k], 2e-3);
+    /* Exact data: exact recovery. */
+    for (unsigned i = 0; i < LCP_PRED_ROWS; ++i) y[i] = c[0] + c[1] * x[i] + c[2] * x[i] * x[i] + c[3] * pow(x[i], 3);
+    assert_int_equal(lcp_lsq_poly_fit(x, y, w, LCP_PRED_ROWS, 3, coef), LCP_OK);
+    for (unsigned k = 0; k < 4; ++k) ASSERT_NEAR(coef[k], c[k], 1e-10);
+    /* A line through 2 points with degree 3 asked: determined part exact, rest zero. */
+    double x2[2] = {0, 1}, y2[2] = {1, 3}, w2[2] = {1, 1};
+    assert_int_equal(lcp_lsq_poly_fit(x2, y2, w2, 2, 3, coef), LCP_OK);
+    ASSERT_NEAR(coef[0] + coef[1] + coef[2] + coef[3], 3.0, 1e-9);
+    ASSERT_NEAR(coef[0], 1.0, 1e-9);
+    /* Bad arguments. */
+    y[2] = NAN;
+    assert_int_equal(lcp_lsq_poly_fit(x, y, w, LCP_PRED_ROWS, 3, coef), LCP_ERR_NOT_FINITE);
+    assert_int_equal(lcp_lsq_poly_fit(x, y, w, LCP_PRED_ROWS + 1, 3, coef), LCP_ERR_RANGE);
+    assert_int_equal(lcp_lsq_poly_fit(x, y, w, 4, 4, coef), LCP_ERR_RANGE);
+}
+
+static void test_keeping_vehicle_converges_to_its_lane(void **state)
+{
+    (void)state;
+    lcp_object_t o = {0};
+    o.id = 5;
+    o.rel_s_m = 20.0;
+    o.rel_d_m = -3.5 + 0.4; /* right lane, 0.4 m off its centre */
+    o.rel_vs_mps = 2.0;
+    o.length_m = 4.5;
+    o.width_m = 1.8;
+    lcp_prediction_t p;
+    assert_int_equal(lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    double s, d, v;
+    lcp_predict_at(&p, 0.0, &s, &d, &v);
+    ASSERT_NEAR(s, 20.0, 1e-12);
+    ASSERT_NEAR(d, -3.1, 0.05);     /* starts where it is */
+    ASSERT_NEAR(v, 27.0, 1e-12);
+    lcp_predict_at(&p, 6.0, &s, &d, &v);
+    ASSERT_NEAR(s, 20.0 + 27.0 * 6.0, 1e-9);
+    ASSERT_NEAR(d, -3.5, 1e-9);      /* and ends on the lane centre */
+    assert_int_equal(p.lane_rel, -1);
+    assert_int_equal(p.lane_rel_end, -1);
+}
+
+static void test_changing_vehicle_goes_to_target_lane(void **state)
+{
+    (void)state;
+    lcp_object_t o = {0};
+    o.rel_s_m = 30.0;
+    o.rel_d_m = -2.5;
+    o.length_m = 4.5;
+    o.width_m = 1.8;
+    o.behaviour = LCP_OBJ_CHANGE_LEFT; /* cutting into the host lane */
+    lcp_track_t t;
+    memset(&t, 0, sizeof t);
+    /* History: it moved from -3.5 to -2.5 over the last 1.0 s while travelling 25 m. */
+    for (unsigned k = 0; k < 11; ++k) {
+        t.hist[k].s_m = 30.0 - 25.0 + 2.5 * k;
+        t.hist[k].d_m = -3.5 + 0.1 * k;
+    }
+    t.count = 11;
+    t.head = 10;
+    t.used = 1;
+    lcp_prediction_t p;
+    assert_int_equal(lcp_predict_fit(&o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    assert_int_equal(p.lane_rel, -1);
+    assert_int_equal(p.lane_rel_end, 0);
+    double s, d, v;
+    lcp_predict_at(&p, 5.0, &s, &d, &v);
+    ASSERT_NEAR(d, 0.0, 1e-9);
+    lcp_predict_at(&p, 0.5, &s, &d, &v);
+    assert_true(d > -2.5 && d < 0.0); /* moving toward the host lane */
+    /* A braking vehicle stops and never reverses. */
+    o.behaviour = LCP_OBJ_KEEP;
+    o.rel_vs_mps = -20.0; /* 5 m/s */
+    o.accel_mps2 = -5.0;
+    lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
+    lcp_predict_at(&p, 8.0, &s, &d, &v);
+    ASSERT_NEAR(v, 0.0, 1e-12);
+    ASSERT_NEAR(s, 30.0 + 2.5, 1e-9); /* v^2 / 2a = 25 / 10 */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_fit_recovers_cubic_from_noise),
+        cmocka_unit_test(test_keeping_vehicle_converges_to_its_lane),
+        cmocka_unit_test(test_changing_vehicle_goes_to_target_lane),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,191 @@
+/* Segment 1 (quartic, eq. 4-5) and segment 2 (quintic, eq. 7-8). */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "lcp/lcp.h"
+
+static lcp_config_t cfg;
+
+static int setup(void **state)
+{
+    (void)state;
+    lcp_config_default(&cfg);
+    return 0;
+}
+
+/* Eq. (5) by composite Simpson with the reference evaluated pointwise. */
+static double cost_by_quadrature(const lcp_poly_t *s, double T, const lcp_lon_ref_t *ref, unsigned n)
+{
+    lcp_poly_t v, a;
+    lcp_poly_deriv(s, &v);
+    lcp_poly_deriv(&v, &a);
+    double r = cfg.d_min_m + cfg.alpha_s * (ref->v0_mps + ref->a_mps2 * T);
+    double h = T / n, acc = 0.0;
+    for (unsigned k = 0; k <= n; ++k) {
+        double t = h * k;
+        double x_ref = ref->s0_m + ref->v0_mps * t + 0.5 * ref->a_mps2 * t * t;
+        double target = ref->kind > 0 ? x_ref - r - ref->half_lengths_m : x_ref + r + ref->half_lengths_m;
+        double dd = target - lcp_poly_eval(s, t);
+        double at = lcp_poly_eval(&a, t);
+        double f = cfg.w_dist * dd * dd + cfg.w_acc * at * at;
+        acc += (k == 0 || k == n ? 1.0 : (k % 2 ? 4.0 : 2.0)) * f;
+    }
+    return acc * h / 3.0;
+}
+
+static void test_lon_cost_closed_form(void **state)
+{
+    (void)state;
+    ASSERT_NEAR(lcp_lon_reserve(&cfg, 25.0), 6.0 + 0.8 * 25.0, 1e-12); /* eq. (4) */
+    lcp_lon_ref_t refs[3] = {
+        {1, 40.0, 22.0, 0.0, 4.6},
+        {-1, -20.0, 28.0, 0.5, 4.6},
+        {1, 15.0, 30.0, -1.0, 4.6},
+    };
+    for (unsigned i = 0; i < 3; ++i) {
+        for (double T = 1.0; T <= 8.0; T += 1.5) {
+            lcp_poly_t s;
+            lcp_quartic_lon(25.0, 0.3, 25.0 + (double)i - 1.0, 0.0, T, &s);
+            double exact = lcp_lon_cost(&cfg, &s, T, &refs[i]);
+            double num = cost_by_quadrature(&s, T, &refs[i], 2000);
+            ASSERT_NEAR(exact, num, 1e-6 * fmax(1.0, num));
+        }
+    }
+    /* Without a reference the cost is w_acc * integral a^2: for a linear speed change
+     * at constant jerk... take a0 = 0, aT = 0, v 20 -> 22 over 2 s: a = 1.5 (1 - (2t/T - 1)^2)... */
+    lcp_lon_ref_t none = {0, 0, 0, 0, 0};
+    lcp_poly_t s, v, a;
+    lcp_quartic_lon(20.0, 0.0, 22.0, 0.0, 2.0, &s);
+    lcp_poly_deriv(&s, &v);
+    lcp_poly_deriv(&v, &a);
+    /* a(t) = 6 dv t (T - t) / T^3 = 1.5 t (2 - t); integral of a^2 on [0,2] = 2.25 * 16/15 = 2.4. */
+    ASSERT_NEAR(lcp_poly_eval(&a, 1.0), 1.5, 1e-12);
+    ASSERT_NEAR(lcp_lon_cost(&cfg, &s, 2.0, &none), cfg.w_acc * 2.4, 1e-9);
+}
+
+static void test_lon_bounds(void **state)
+{
+    (void)state;
+    lcp_poly_t s;
+    /* 20 -> 22 m/s over 2 s peaks at 1.5 m/s^2: inside [-3.5, 2]. 20 -> 26 over 2 s: 4.5 > 2. */
+    lcp_quartic_lon(20.0, 0.0, 22.0, 0.0, 2.0, &s);
+    assert_true(lcp_lon_within_bounds(&cfg, &s, 2.0));
+    lcp_quartic_lon(20.0, 0.0, 26.0, 0.0, 2.0, &s);
+    assert_false(lcp_lon_within_bounds(&cfg, &s, 2.0));
+    /* Speed bound: ending above v_max is rejected even with gentle acceleration. */
+    lcp_quartic_lon(35.0, 0.0, 37.0, 0.0, 8.0, &s);
+    assert_false(lcp_lon_within_bounds(&cfg, &s, 8.0));
+    /* Negative speed on the way: 2 -> 0 m/s with a strong initial deceleration. */
+    lcp_quartic_lon(2.0, -3.4, 0.0, 0.0, 4.0, &s);
+    assert_false(lcp_lon_within_bounds(&cfg, &s, 4.0));
+}
+
+static void test_lon_plan_picks_cheapest_feasible(void **state)
+{
+    (void)state;
+    /* Empty scene, decelerate behind a leader 30 m ahead at 20 m/s (host 25 m/s). The
+     * pruned search (cost order, first feasible) must equal the exhaustive one. */
+    lcp_prediction_t leader;
+    memset(&leader, 0, sizeof leader);
+    leader.s0_m = 30.0;
+    leader.v0_mps = 20.0;
+    leader.length_m = 4.5;
+    leader.width_m = 1.8;
+    leader.d_of_s.n = 1;
+    leader.d_of_s.c[0] = -3.5;
+    leader.d_end_m = -3.5;
+    leader.s_span_m = 1e9;
+    lcp_scene_t sc;
+    lcp_scene_build(&cfg, &leader, 1, &sc);
+    lcp_lon_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.v0_mps = 25.0;
+    pb.dv_sign = -1;
+    pb.ref = (lcp_lon_ref_t){1, 30.0, 20.0, 0.0, 4.6};
+    pb.gap_leader = &leader;
+    pb.scene = &sc;
+    pb.own_lane_mask = 0;
+    lcp_lon_result_t fast, full;
+    lcp_lon_plan(&cfg, &pb, 0, &fast);
+    lcp_lon_plan(&cfg, &pb, 1, &full);
+    assert_true(fast.found && full.found);
+    ASSERT_NEAR(fast.cost, full.cost, 0.0);
+    ASSERT_NEAR(fast.T_s, full.T_s, 0.0);
+    assert_true(fast.vT_mps < 25.0);
+    assert_true(full.feasible >= fast.feasible);
+    assert_true(full.evaluated == fast.evaluated); /* same grid sampled */
+    /* The chosen profile ends at least d_min behind the leader. */
+    double sT = lcp_poly_eval(&fast.s, fast.T_s);
+    assert_true(30.0 + 20.0 * fast.T_s - sT - 4.6 >= cfg.d_min_m);
+}
+
+static void test_lat_curvature_and_slip(void **state)
+{
+    (void)state;
+    /* Constant speed along s, d = c t^2: kappa(0) = 2c / v^2 exactly (x'=v, y'=0). */
+    lcp_poly_t s = {{0, 20.0}, 2};
+    lcp_poly_t d = {{0, 0, 0.5}, 3};
+    ASSERT_NEAR(lcp_lat_curvature(&s, &d, 0.0), 1.0 / 400.0, 1e-15);
+    /* A circle-like check at t > 0 against the plane-curve formula by finite differences. */
+    double t = 1.3, h = 1e-4;
+    double x1 = (lcp_poly_eval(&s, t + h) - lcp_poly_eval(&s, t - h)) / (2 * h);
+    double y1 = (lcp_poly_eval(&d, t + h) - lcp_poly_eval(&d, t - h)) / (2 * h);
+    double y2 = (lcp_poly_eval(&d, t + h) - 2 * lcp_poly_eval(&d, t) + lcp_poly_eval(&d, t - h)) / (h * h);
+    ASSERT_NEAR(lcp_lat_curvature(&s, &d, t), x1 * y2 / pow(x1 * x1 + y1 * y1, 1.5), 1e-8);
+    /* Slip bound eq. (8): lateral acceleration a_lat = kappa v^2. A 3.5 m change in 2 s at
+     * 20 m/s peaks at 5.77 * 3.5 / 4 = 5.05 m/s^2 lateral: rejected (bound 2). In 6 s: 0.56: ok. */
+    lcp_poly_t q;
+    lcp_quintic(0, 0, 0, 3.5, 0, 0, 2.0, &q);
+    assert_false(lcp_lat_within_bounds(&cfg, &s, &q, 2.0, 0.0));
+    lcp_quintic(0, 0, 0, 3.5, 0, 0, 6.0, &q);
+    assert_true(lcp_lat_within_bounds(&cfg, &s, &q, 6.0, 0.0));
+    /* The slip bound includes the road: on a curve of radius 250 m at 20 m/s the road
+     * alone uses 1.6 of 2 m/s^2; a 6 s change adds up to ~0.56 and must be rejected,
+     * while its lateral acceleration d'' alone (0.56 < 2) would pass. */
+    assert_false(lcp_lat_within_bounds(&cfg, &s, &q, 6.0, 1.0 / 250.0));
+    /* At 30 m/s, v^2 = 900: kappa bound 0.00222; the road at 0.002 leaves 0.00022. */
+    lcp_poly_t s30 = {{0, 30.0}, 2};
+    lcp_quintic(0, 0, 0, 3.5, 0, 0, 7.0, &q);
+    assert_true(lcp_lat_within_bounds(&cfg, &s30, &q, 7.0, 0.0));
+    assert_false(lcp_lat_within_bounds(&cfg, &s30, &q, 7.0, 0.002));
+}
+
+static void test_lat_cost_terms(void **state)
+{
+    (void)state;
+    lcp_config_t c = cfg;
+    lcp_poly_t s = {{0, 25.0}, 2}, d;
+    lcp_quintic(0, 0, 0, 3.5, 0, 0, 5.0, &d);
+    /* Jerk alone: d''' = 60 h/T^3 (1 - 6u + 6u^2) -> integral = 720 h^2 / T^5. */
+    c.w_jerk = 1;
+    c.w_time = c.w_error = c.w_heading = c.w_smooth = 0;
+    ASSERT_NEAR(lcp_lat_cost(&c, &s, &d, 5.0, 3.5, 0.0), 720.0 * 3.5 * 3.5 / 3125.0, 1e-9);
+    /* Time and terminal error. */
+    c.w_jerk = 0;
+    c.w_time = 2.0;
+    c.w_error = 10.0;
+    ASSERT_NEAR(lcp_lat_cost(&c, &s, &d, 5.0, 3.3, 0.0), 10.0 + 10.0 * 0.04, 1e-9);
+    /* Heading/curvature error is zero for a quintic that ends straight. */
+    c.w_time = c.w_error = 0;
+    c.w_heading = 1.0;
+    ASSERT_NEAR(lcp_lat_cost(&c, &s, &d, 5.0, 3.5, 0.0), 0.0, 1e-15);
+    /* Smoothness grows when the same change is done faster. */
+    c.w_heading = 0;
+    c.w_smooth = 1.0;
+    lcp_poly_t d3;
+    lcp_quintic(0, 0, 0, 3.5, 0, 0, 3.0, &d3);
+    assert_true(lcp_lat_cost(&c, &s, &d3, 3.0, 3.5, 0.0) > lcp_lat_cost(&c, &s, &d, 5.0, 3.5, 0.0));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_lon_cost_closed_form, setup),
+        cmocka_unit_test_setup(test_lon_bounds, setup),
+        cmocka_unit_test_setup(test_lon_plan_picks_cheapest_feasible, setup),
+        cmocka_unit_test_setup(test_lat_curvature_and_slip, setup),
+        cmocka_unit_test_setup(test_lat_cost_terms, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
