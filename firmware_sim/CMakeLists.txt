@@ -1,1 +1,9 @@
-# placeholder until the ECU lands
+# firmware_sim/: the ECU-sim host process lcp-ecu (thin shell around lib/).
+add_library(lcp_ecu_core STATIC e2e.c rx.c tx.c gate.c config_file.c ecu.c stream.c socketcan.c)
+target_include_directories(lcp_ecu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc PRIVATE lcp_flags)
+# Host code on Linux: POSIX/Linux APIs (SocketCAN, epoll, timerfd) need _GNU_SOURCE
+# per file; the C standard stays C11 without extensions.
+
+add_executable(lcp-ecu main.c)
+target_link_libraries(lcp-ecu PRIVATE lcp_ecu_core lcp_flags)

@@ -1,0 +1,138 @@
+/* Config file parsing: key = value overrides of lcp_config_t. */
+#include "config_file.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum { K_DOUBLE, K_UNSIGNED, K_ECU_DOUBLE } kind_t;
+typedef struct {
+    const char *name;
+    size_t offset;
+    kind_t kind;
+} key_t_;
+
+#define D(f) {#f, offsetof(lcp_config_t, f), K_DOUBLE}
+#define U(f) {#f, offsetof(lcp_config_t, f), K_UNSIGNED}
+static const key_t_ k_keys[] = {
+    D(tick_s), D(host_length_m), D(host_width_m), D(wheelbase_m), D(d_min_m), D(alpha_s), D(beta),
+    D(back_factor), D(v_max_mps), D(v_set_mps), D(a_max_mps2), D(a_min_mps2), D(jerk_max_mps3),
+    D(a_lat_max_mps2), D(j_lat_max_mps3), D(time_gap_s), D(lon_t_min_s), D(lon_t_max_s), D(lon_t_step_s),
+    D(lon_dv_step_mps), U(lon_dv_count), D(w_dist), D(w_acc), D(lat_t_min_s), D(lat_t_max_s), D(lat_t_step_s),
+    D(lat_end_offset_m), D(w_jerk), D(w_time), D(w_error), D(w_heading), D(w_smooth), D(horizon_s),
+    D(collision_dt_s), D(margin_long_m), D(margin_lat_m), D(ics_brake_mps2), D(ics_horizon_s),
+    D(follower_brake_max_mps2), D(history_dt_s), D(track_timeout_s), U(start_confirm_ticks),
+    U(abort_confirm_ticks), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(invalid_decel_mps2),
+    D(preview_dt_s), U(full_enumeration),
+    {"gate_steer_rate_max_radps", offsetof(lcp_ecu_file_opts_t, gate_steer_rate_max_radps), K_ECU_DOUBLE},
+};
+#undef D
+#undef U
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s)) {
+        ++s;
+    }
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1])) {
+        *--e = '\0';
+    }
+    return s;
+}
+
+int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg,
+                     size_t msg_len)
+{
+    char line[512];
+    unsigned lineno = 0;
+    const char *p = text;
+    while (*p != '\0') {
+        const char *nl = strchr(p, '\n');
+        size_t len = nl != NULL ? (size_t)(nl - p) : strlen(p);
+        ++lineno;
+        if (len >= sizeof line) {
+            snprintf(msg, msg_len, "%s:%u: line too long", name, lineno);
+            return -1;
+        }
+        memcpy(line, p, len);
+        line[len] = '\0';
+        p += len + (nl != NULL ? 1u : 0u);
+        char *hash = strchr(line, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        char *s = trim(line);
+        if (*s == '\0') {
+            continue;
+        }
+        char *eq = strchr(s, '=');
+        if (eq == NULL) {
+            snprintf(msg, msg_len, "%s:%u: expected 'key = value', got '%s'", name, lineno, s);
+            return -1;
+        }
+        *eq = '\0';
+        char *key = trim(s);
+        char *val = trim(eq + 1);
+        const key_t_ *k = NULL;
+        for (size_t i = 0; i < sizeof k_keys / sizeof k_keys[0]; ++i) {
+            if (strcmp(k_keys[i].name, key) == 0) {
+                k = &k_keys[i];
+            }
+        }
+        if (k == NULL) {
+            snprintf(msg, msg_len, "%s:%u: unknown key '%s'", name, lineno, key);
+            return -1;
+        }
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(val, &end);
+        if (*val == '\0' || end == NULL || *end != '\0' || errno != 0 || !isfinite(v)) {
+            snprintf(msg, msg_len, "%s:%u: key '%s': '%s' is not a finite number", name, lineno, key, val);
+            return -1;
+        }
+        if (k->kind == K_UNSIGNED) {
+            if (v < 0.0 || v > 1e6 || floor(v) != v) {
+                snprintf(msg, msg_len, "%s:%u: key '%s': '%s' is not a whole number >= 0", name, lineno, key, val);
+                return -1;
+            }
+            *(unsigned *)(void *)((char *)cfg + k->offset) = (unsigned)v;
+        } else if (k->kind == K_ECU_DOUBLE) {
+            *(double *)(void *)((char *)opts + k->offset) = v;
+        } else {
+            *(double *)(void *)((char *)cfg + k->offset) = v;
+        }
+    }
+    const char *bad = NULL;
+    if (lcp_config_validate(cfg, &bad) != LCP_OK) {
+        snprintf(msg, msg_len, "%s: key '%s' is out of its range (see lcp_config.h)", name, bad != NULL ? bad : "?");
+        return -1;
+    }
+    if (!(opts->gate_steer_rate_max_radps > 0.0 && opts->gate_steer_rate_max_radps <= 5.0)) {
+        snprintf(msg, msg_len, "%s: key 'gate_steer_rate_max_radps' must be in (0, 5]", name);
+        return -1;
+    }
+    return 0;
+}
+
+int lcp_config_load(const char *path, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg, size_t msg_len)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        snprintf(msg, msg_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    static char buf[65536]; /* config files are small; larger is an error */
+    size_t n = fread(buf, 1, sizeof buf - 1u, f);
+    int too_big = !feof(f);
+    fclose(f);
+    if (too_big) {
+        snprintf(msg, msg_len, "%s: larger than %zu bytes", path, sizeof buf - 1u);
+        return -1;
+    }
+    buf[n] = '\0';
+    return lcp_config_parse(path, buf, cfg, opts, msg, msg_len);
+}

@@ -1,0 +1,33 @@
+/**
+ * @file config_file.h
+ * @brief Planner config file: planner defaults overridden by `key = value` lines.
+ *
+ * Format: one `key = value` per line; `#` starts a comment; blank lines ignored. Keys
+ * are the field names of lcp_config_t (lib/include/lcp/lcp_config.h) and the ECU's own
+ * `gate_steer_rate_max_radps`; values are decimal numbers. An unknown key, a value that
+ * is not a number, or a config that lcp_config_validate() rejects is an error that
+ * names the file, the line and the key.
+ */
+#ifndef LCP_CONFIG_FILE_H
+#define LCP_CONFIG_FILE_H
+
+#include <stddef.h>
+
+#include "lcp/lcp.h"
+
+/** ECU options that live in the same file. */
+typedef struct {
+    double gate_steer_rate_max_radps;
+} lcp_ecu_file_opts_t;
+
+/**
+ * Apply `text` (the file contents) to cfg/opts. name is used in messages.
+ * @return 0 on success, else -1 with a one-line message in msg.
+ */
+int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg,
+                     size_t msg_len);
+
+/** Read the file at path and lcp_config_parse() it. */
+int lcp_config_load(const char *path, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg, size_t msg_len);
+
+#endif

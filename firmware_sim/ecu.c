@@ -1,0 +1,59 @@
+/* The ECU core: rx -> planner -> gate -> tx. */
+#include "ecu.h"
+
+#include <string.h>
+
+int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts, uint32_t period_us,
+                 int bus_clock)
+{
+    memset(e, 0, sizeof *e);
+    lcp_config_t c = *cfg;
+    c.tick_s = (double)period_us * 1e-6;
+    if (lcp_planner_init(&e->planner, &c) != LCP_OK) {
+        return -1;
+    }
+    lcp_rx_init(&e->rx);
+    lcp_tx_init(&e->tx);
+    lcp_gate_init(&e->gate);
+    e->gate_cfg.a_min_mps2 = c.a_min_mps2;
+    e->gate_cfg.a_max_mps2 = c.a_max_mps2;
+    e->gate_cfg.jerk_max_mps3 = c.jerk_max_mps3;
+    e->gate_cfg.a_lat_max_mps2 = c.a_lat_max_mps2;
+    e->gate_cfg.wheelbase_m = c.wheelbase_m;
+    e->gate_cfg.steer_rate_max_radps = opts->gate_steer_rate_max_radps;
+    e->period_us = period_us;
+    e->bus_clock = bus_clock;
+    return 0;
+}
+
+lcp_rx_result_t lcp_ecu_on_frame(lcp_ecu_t *e, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us)
+{
+    e->frames_in++;
+    return lcp_rx_frame(&e->rx, id, dlc, data, now_us);
+}
+
+static uint16_t sat16(uint64_t x)
+{
+    return x > 65535u ? 65535u : (uint16_t)x;
+}
+
+unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES])
+{
+    lcp_inputs_t in;
+    uint8_t faults = lcp_rx_fill_inputs(&e->rx, now_us, e->bus_clock, &in);
+    lcp_planner_tick(&e->planner, now_us, &in, &e->out);
+    lcp_gate_apply(&e->gate, &e->gate_cfg, in.host.speed_mps, (double)e->period_us * 1e-6, &e->out.accel_mps2,
+                   &e->out.curvature_1pm, &e->out.steer_angle_rad);
+    e->last_faults = faults;
+    e->ticks++;
+    lcp_tx_diag_t d;
+    d.tick_time_us = sat16(e->last_tick_us);
+    d.worst_tick_us = sat16(e->worst_tick_us);
+    d.deadline_misses = sat16(e->deadline_misses);
+    d.e2e_errors = sat16((uint64_t)e->rx.crc_errors + e->rx.counter_errors);
+    d.clipped = sat16((uint64_t)e->gate.clipped + e->gate.not_finite + e->tx.clamped);
+    d.timeouts = sat16(e->rx.timeouts);
+    d.tx_dropped = sat16(e->tx_dropped);
+    d.rx_errors = sat16((uint64_t)e->rx_errors + e->rx.malformed);
+    return lcp_tx_build(&e->tx, &e->out, faults, tick, &d, (tick % LCP_ECU_SLOW_EVERY) == 0u, out);
+}

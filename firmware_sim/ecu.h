@@ -1,0 +1,51 @@
+/**
+ * @file ecu.h
+ * @brief The ECU core, independent of transport and clock: frames in, one planner tick,
+ *        gated and encoded frames out. main.c wires it to a transport and a clock;
+ *        tests drive it directly.
+ */
+#ifndef LCP_ECU_H
+#define LCP_ECU_H
+
+#include <stdint.h>
+
+#include "config_file.h"
+#include "gate.h"
+#include "lcp/lcp.h"
+#include "rx.h"
+#include "tx.h"
+
+/** Slow frames (diag, preview, scores, pattern) go out every this many ticks. */
+#define LCP_ECU_SLOW_EVERY 5u
+
+typedef struct {
+    lcp_planner_t planner;
+    lcp_rx_t rx;
+    lcp_tx_t tx;
+    lcp_gate_t gate;
+    lcp_gate_cfg_t gate_cfg;
+    uint32_t period_us;
+    int bus_clock;           /* 1: one tick per SIM_SYNC, time = tick * period */
+    uint32_t ticks;
+    uint32_t last_tick_us, worst_tick_us;
+    uint32_t deadline_misses;
+    uint32_t tx_dropped, rx_errors;
+    uint64_t frames_in, frames_out;
+    uint8_t last_faults;
+    lcp_outputs_t out;
+} lcp_ecu_t;
+
+/** Initialise with a validated planner config. @return 0, or -1 (config invalid). */
+int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts, uint32_t period_us,
+                 int bus_clock);
+
+/** One received frame at bus time now_us. */
+lcp_rx_result_t lcp_ecu_on_frame(lcp_ecu_t *e, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us);
+
+/**
+ * One tick at now_us, stamped `tick`: inputs from rx, planner, gate, encode.
+ * @return number of frames in out.
+ */
+unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES]);
+
+#endif

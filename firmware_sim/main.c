@@ -1,0 +1,465 @@
+/* lcp-ecu: the ECU-sim host process. Owns sockets, timers, signals and logs; calls lib/.
+ *
+ *   lcp-ecu --iface vcan0 [--clock realtime|bus] [--period-ms 20] [--config FILE] [--log FILE]
+ *   lcp-ecu --stream IN --out OUT [--clock bus|trace] [--period-ms 20] [--config FILE] [--log FILE]
+ *
+ * Exit codes: 0 clean stop (SIGINT/SIGTERM or end of stream), 1 bad config file,
+ * 2 missing/down interface or no CAN in the kernel, 3 I/O error, 64 bad usage.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/epoll.h>
+#include <sys/signalfd.h>
+#include <sys/timerfd.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "config_file.h"
+#include "ecu.h"
+#include "transport.h"
+
+#define EXIT_CONFIG 1
+#define EXIT_IFACE 2
+#define EXIT_IO 3
+#define EXIT_USAGE 64
+
+typedef struct {
+    const char *iface, *stream_in, *stream_out, *config, *log;
+    const char *clock; /* realtime | bus | trace */
+    unsigned period_ms;
+} options_t;
+
+static lcp_ecu_t g_ecu; /* ~100 KiB: static, not on the stack */
+static FILE *g_log;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: lcp-ecu --iface IFACE [--clock realtime|bus] [--period-ms N] [--config FILE] [--log FILE]\n"
+            "       lcp-ecu --stream IN --out OUT [--clock bus|trace] [--period-ms N] [--config FILE] [--log FILE]\n"
+            "  --iface IFACE   SocketCAN interface (CAN_RAW), e.g. vcan0\n"
+            "  --stream IN     read candump -l lines from IN ('-' = stdin) instead of a socket\n"
+            "  --out OUT       write output frames as candump -l lines to OUT ('-' = stdout)\n"
+            "  --clock C       realtime: tick every period (timerfd); bus: one tick per SIM_SYNC frame\n"
+            "                  (default); trace (stream only): tick every period on the trace timestamps\n"
+            "  --period-ms N   tick period, 5..100 ms (default 20)\n"
+            "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h)\n"
+            "  --log FILE      event log (segment changes, faults)\n");
+}
+
+static uint64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+static void log_events(uint64_t now_us, const lcp_outputs_t *o, uint8_t faults)
+{
+    static int last_seg = -1, last_reason = -1, last_faults = -1;
+    if (g_log == NULL) {
+        return;
+    }
+    if ((int)o->segment != last_seg || (int)o->reason != last_reason || (int)faults != last_faults) {
+        fprintf(g_log, "%" PRIu64 ".%06" PRIu64 " tick=%" PRIu32 " segment=%s behaviour=%s reason=%s faults=0x%02x\n",
+                now_us / 1000000u, now_us % 1000000u, o->tick, lcp_segment_name(o->segment),
+                lcp_behaviour_name(o->behaviour), lcp_reason_name(o->reason), faults);
+        fflush(g_log);
+        last_seg = (int)o->segment;
+        last_reason = (int)o->reason;
+        last_faults = (int)faults;
+    }
+}
+
+static void summary(void)
+{
+    const lcp_ecu_t *e = &g_ecu;
+    fprintf(stderr,
+            "lcp-ecu: %" PRIu32 " ticks, frames in %" PRIu64 " out %" PRIu64 ", faults: crc %" PRIu32 " counter %" PRIu32
+            " timeouts %" PRIu32 " objlist %" PRIu32 " malformed %" PRIu32 ", tx dropped %" PRIu32 ", rx errors %" PRIu32
+            ", clipped %" PRIu32 ", deadline misses %" PRIu32 ", worst tick %" PRIu32 " us\n",
+            e->ticks, e->frames_in, e->frames_out, e->rx.crc_errors, e->rx.counter_errors, e->rx.timeouts,
+            e->rx.objlist_errors, e->rx.malformed, e->tx_dropped, e->rx_errors,
+            e->gate.clipped + e->gate.not_finite + e->tx.clamped, e->deadline_misses, e->worst_tick_us);
+}
+
+/* Run one tick and hand its frames to `emit`. Timing figures only where `timed`. */
+typedef int (*emit_fn)(void *ctx, uint64_t t_us, const lcp_tx_frame_t *f);
+
+static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void *ctx)
+{
+    lcp_tx_frame_t out[LCP_TX_MAX_FRAMES];
+    uint64_t t0 = timed ? mono_us() : 0u;
+    unsigned n = lcp_ecu_tick(&g_ecu, now_us, tick, out);
+    if (timed) {
+        uint64_t dt = mono_us() - t0;
+        g_ecu.last_tick_us = (uint32_t)(dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : dt);
+        if (g_ecu.last_tick_us > g_ecu.worst_tick_us) {
+            g_ecu.worst_tick_us = g_ecu.last_tick_us;
+        }
+        if (dt > g_ecu.period_us) {
+            g_ecu.deadline_misses++;
+        }
+    }
+    log_events(now_us, &g_ecu.out, g_ecu.last_faults);
+    for (unsigned i = 0; i < n; ++i) {
+        int r = emit(ctx, now_us, &out[i]);
+        if (r < 0) {
+            return -1;
+        }
+        if (r == 0) {
+            g_ecu.frames_out++;
+        }
+    }
+    return 0;
+}
+
+/* ---- stream mode ---- */
+
+typedef struct {
+    FILE *out;
+    char iface[32];
+} stream_ctx_t;
+
+static int stream_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
+{
+    stream_ctx_t *c = vctx;
+    lcp_frame_t fr;
+    memset(&fr, 0, sizeof fr);
+    fr.id = f->id;
+    fr.dlc = 8;
+    memcpy(fr.data, f->data, 8);
+    char line[LCP_STREAM_LINE_MAX];
+    lcp_stream_format(line, sizeof line, t_us, c->iface, &fr);
+    if (fputs(line, c->out) == EOF) {
+        fprintf(stderr, "lcp-ecu: write error on output: %s\n", strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+static volatile sig_atomic_t g_stop;
+static void on_signal(int s)
+{
+    (void)s;
+    g_stop = 1;
+}
+
+static int run_stream(const options_t *o)
+{
+    FILE *in = strcmp(o->stream_in, "-") == 0 ? stdin : fopen(o->stream_in, "r");
+    if (in == NULL) {
+        fprintf(stderr, "lcp-ecu: cannot open %s: %s\n", o->stream_in, strerror(errno));
+        return EXIT_IO;
+    }
+    stream_ctx_t ctx;
+    memset(&ctx, 0, sizeof ctx);
+    ctx.out = strcmp(o->stream_out, "-") == 0 ? stdout : fopen(o->stream_out, "w");
+    if (ctx.out == NULL) {
+        fprintf(stderr, "lcp-ecu: cannot open %s: %s\n", o->stream_out, strerror(errno));
+        return EXIT_IO;
+    }
+    strcpy(ctx.iface, "lcp0");
+    int trace_clock = strcmp(o->clock, "trace") == 0;
+    const uint64_t period = (uint64_t)o->period_ms * 1000u;
+    uint64_t next_tick_us = 0;
+    uint32_t tick = 0;
+    uint32_t last_sync = 0;
+    int have_sync = 0;
+    char line[LCP_STREAM_LINE_MAX * 2];
+    unsigned long lineno = 0;
+    while (!g_stop && fgets(line, sizeof line, in) != NULL) {
+        ++lineno;
+        if (line[0] == '\n' || line[0] == '#') {
+            continue;
+        }
+        lcp_frame_t f;
+        uint64_t t_us;
+        char iface[32];
+        if (lcp_stream_parse(line, &f, &t_us, iface, sizeof iface) != 0) {
+            fprintf(stderr, "lcp-ecu: %s:%lu: malformed candump line, skipped: %.60s", o->stream_in, lineno, line);
+            if (strchr(line, '\n') == NULL) {
+                fputc('\n', stderr);
+            }
+            g_ecu.rx_errors++;
+            continue;
+        }
+        if (trace_clock) {
+            if (next_tick_us == 0u) {
+                next_tick_us = t_us;
+            }
+            while (t_us >= next_tick_us) {
+                if (do_tick(next_tick_us, tick++, 0, stream_emit, &ctx) < 0) {
+                    return EXIT_IO;
+                }
+                next_tick_us += period;
+            }
+        }
+        if (f.flags & (LCP_FRAME_ERR | LCP_FRAME_FD | LCP_FRAME_RTR | LCP_FRAME_EFF)) {
+            if (f.flags & LCP_FRAME_ERR) {
+                g_ecu.rx_errors++;
+            }
+            continue;
+        }
+        /* Bus clock: frames belong to the tick of the next sync; time = tick * period. */
+        uint64_t now = trace_clock ? t_us : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
+        lcp_rx_result_t r = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+        if (r == LCP_RX_SYNC_TICK && !trace_clock) {
+            uint32_t st = g_ecu.rx.sync_tick;
+            if (!have_sync) {
+                /* First sync: the frames seen before it get this tick's time. */
+                lcp_rx_rebase(&g_ecu.rx, (uint64_t)st * period);
+                have_sync = 1;
+            }
+            last_sync = st;
+            if (do_tick((uint64_t)st * period, st, 0, stream_emit, &ctx) < 0) {
+                return EXIT_IO;
+            }
+            fflush(ctx.out); /* lockstep peers wait for this tick's frames */
+        }
+    }
+    if (ferror(in)) {
+        fprintf(stderr, "lcp-ecu: read error on %s: %s\n", o->stream_in, strerror(errno));
+        return EXIT_IO;
+    }
+    fflush(ctx.out);
+    if (ctx.out != stdout) {
+        fclose(ctx.out);
+    }
+    if (in != stdin) {
+        fclose(in);
+    }
+    return 0;
+}
+
+/* ---- SocketCAN mode ---- */
+
+typedef struct {
+    int fd;
+} sc_ctx_t;
+
+static int sc_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
+{
+    (void)t_us;
+    sc_ctx_t *c = vctx;
+    lcp_frame_t fr;
+    memset(&fr, 0, sizeof fr);
+    fr.id = f->id;
+    fr.dlc = 8;
+    memcpy(fr.data, f->data, 8);
+    int r = lcp_sc_send(c->fd, &fr);
+    if (r == 1) {
+        g_ecu.tx_dropped++;
+        return 1;
+    }
+    if (r < 0) {
+        g_ecu.rx_errors++; /* socket error: counted, reported, the tick goes on */
+        return 1;
+    }
+    return 0;
+}
+
+static int run_socketcan(const options_t *o)
+{
+    char msg[256];
+    int fd = lcp_sc_open(o->iface, msg, sizeof msg);
+    if (fd < 0) {
+        fprintf(stderr, "lcp-ecu: %s\n", msg);
+        return EXIT_IFACE;
+    }
+    int realtime = strcmp(o->clock, "realtime") == 0;
+    const uint64_t period = (uint64_t)o->period_ms * 1000u;
+    sigset_t mask;
+    sigemptyset(&mask);
+    sigaddset(&mask, SIGINT);
+    sigaddset(&mask, SIGTERM);
+    sigprocmask(SIG_BLOCK, &mask, NULL);
+    int sfd = signalfd(-1, &mask, SFD_NONBLOCK);
+    int tfd = -1;
+    if (realtime) {
+        tfd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK);
+        struct itimerspec its;
+        memset(&its, 0, sizeof its);
+        its.it_interval.tv_nsec = (long)(period * 1000u);
+        its.it_value.tv_nsec = (long)(period * 1000u);
+        timerfd_settime(tfd, 0, &its, NULL);
+    }
+    int ep = epoll_create1(0);
+    struct epoll_event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.events = EPOLLIN;
+    ev.data.fd = fd;
+    epoll_ctl(ep, EPOLL_CTL_ADD, fd, &ev);
+    ev.data.fd = sfd;
+    epoll_ctl(ep, EPOLL_CTL_ADD, sfd, &ev);
+    if (tfd >= 0) {
+        ev.data.fd = tfd;
+        epoll_ctl(ep, EPOLL_CTL_ADD, tfd, &ev);
+    }
+    fprintf(stderr, "lcp-ecu: on %s, %s clock, period %u ms\n", o->iface, realtime ? "realtime" : "bus", o->period_ms);
+    sc_ctx_t ctx = {fd};
+    const uint64_t t_start = mono_us();
+    uint32_t tick = 0;
+    uint32_t last_sync = 0;
+    int have_sync = 0;
+    int stop = 0;
+    while (!stop) {
+        struct epoll_event evs[4];
+        int n = epoll_wait(ep, evs, 4, 1000);
+        if (n < 0 && errno != EINTR) {
+            fprintf(stderr, "lcp-ecu: epoll_wait: %s\n", strerror(errno));
+            break;
+        }
+        for (int i = 0; i < n; ++i) {
+            int efd = evs[i].data.fd;
+            if (efd == sfd) {
+                stop = 1;
+            } else if (efd == tfd) {
+                uint64_t expirations = 0;
+                if (read(tfd, &expirations, sizeof expirations) == (ssize_t)sizeof expirations) {
+                    if (expirations > 1u) {
+                        g_ecu.deadline_misses += (uint32_t)(expirations - 1u);
+                    }
+                    if (do_tick(mono_us() - t_start, tick++, 1, sc_emit, &ctx) < 0) {
+                        stop = 1;
+                    }
+                }
+            } else if (efd == fd) {
+                /* Drain: up to a burst per wakeup so the timer is not starved. */
+                for (unsigned burst = 0; burst < 256u; ++burst) {
+                    lcp_frame_t f;
+                    int r = lcp_sc_recv(fd, &f);
+                    if (r == 0) {
+                        break;
+                    }
+                    if (r < 0) {
+                        g_ecu.rx_errors++;
+                        if (errno == ENETDOWN || errno == ENODEV) {
+                            fprintf(stderr, "lcp-ecu: %s went away: %s\n", o->iface, strerror(errno));
+                            stop = 1;
+                        }
+                        break;
+                    }
+                    if (f.flags & LCP_FRAME_ERR) {
+                        g_ecu.rx_errors++;
+                        continue;
+                    }
+                    if (f.flags & (LCP_FRAME_RTR | LCP_FRAME_EFF)) {
+                        continue;
+                    }
+                    uint64_t now = realtime ? mono_us() - t_start
+                                            : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
+                    lcp_rx_result_t rr = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+                    if (rr == LCP_RX_SYNC_TICK && !realtime) {
+                        if (!have_sync) {
+                            lcp_rx_rebase(&g_ecu.rx, (uint64_t)g_ecu.rx.sync_tick * period);
+                        }
+                        have_sync = 1;
+                        last_sync = g_ecu.rx.sync_tick;
+                        if (do_tick((uint64_t)last_sync * period, last_sync, 1, sc_emit, &ctx) < 0) {
+                            stop = 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    close(ep);
+    if (tfd >= 0) {
+        close(tfd);
+    }
+    close(sfd);
+    close(fd);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    options_t o;
+    memset(&o, 0, sizeof o);
+    o.period_ms = 20;
+    static const struct option longopts[] = {
+        {"iface", required_argument, NULL, 'i'}, {"stream", required_argument, NULL, 's'},
+        {"out", required_argument, NULL, 'o'},   {"clock", required_argument, NULL, 'c'},
+        {"period-ms", required_argument, NULL, 'p'}, {"config", required_argument, NULL, 'f'},
+        {"log", required_argument, NULL, 'l'},   {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int ch;
+    while ((ch = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'i': o.iface = optarg; break;
+        case 's': o.stream_in = optarg; break;
+        case 'o': o.stream_out = optarg; break;
+        case 'c': o.clock = optarg; break;
+        case 'f': o.config = optarg; break;
+        case 'l': o.log = optarg; break;
+        case 'p': {
+            char *end;
+            unsigned long v = strtoul(optarg, &end, 10);
+            if (*end != '\0' || v < 5 || v > 100) {
+                fprintf(stderr, "lcp-ecu: --period-ms must be a whole number in 5..100, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            o.period_ms = (unsigned)v;
+            break;
+        }
+        case 'h': usage(stdout); return 0;
+        default: usage(stderr); return EXIT_USAGE;
+        }
+    }
+    if (optind < argc || (o.iface == NULL) == (o.stream_in == NULL) || (o.stream_in != NULL && o.stream_out == NULL)) {
+        fprintf(stderr, "lcp-ecu: give either --iface IFACE or --stream IN --out OUT\n");
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (o.clock == NULL) {
+        o.clock = "bus";
+    }
+    int ok_clock = o.iface != NULL ? (strcmp(o.clock, "realtime") == 0 || strcmp(o.clock, "bus") == 0)
+                                   : (strcmp(o.clock, "bus") == 0 || strcmp(o.clock, "trace") == 0);
+    if (!ok_clock) {
+        fprintf(stderr, "lcp-ecu: --clock %s is not valid here (socket: realtime|bus, stream: bus|trace)\n", o.clock);
+        return EXIT_USAGE;
+    }
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    lcp_ecu_file_opts_t fopts = {0.5};
+    if (o.config != NULL) {
+        char msg[256];
+        if (lcp_config_load(o.config, &cfg, &fopts, msg, sizeof msg) != 0) {
+            fprintf(stderr, "lcp-ecu: %s\n", msg);
+            return EXIT_CONFIG;
+        }
+    }
+    int bus = strcmp(o.clock, "bus") == 0;
+    if (lcp_ecu_init(&g_ecu, &cfg, &fopts, o.period_ms * 1000u, bus) != 0) {
+        fprintf(stderr, "lcp-ecu: planner config rejected (period %u ms)\n", o.period_ms);
+        return EXIT_CONFIG;
+    }
+    if (o.log != NULL) {
+        g_log = fopen(o.log, "w");
+        if (g_log == NULL) {
+            fprintf(stderr, "lcp-ecu: cannot open log %s: %s\n", o.log, strerror(errno));
+            return EXIT_IO;
+        }
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    int rc = o.iface != NULL ? run_socketcan(&o) : run_stream(&o);
+    summary();
+    if (g_log != NULL) {
+        fclose(g_log);
+    }
+    return rc;
+}

@@ -1,0 +1,105 @@
+/**
+ * @file rx.h
+ * @brief Receive side: decode input frames, E2E and timeout checks (one static table in
+ *        the style of opendbc's RX checks), object-list assembly, planner inputs.
+ *
+ * Every protected input message has: a timeout (timeout_cycles x its DBC cycle time),
+ * the E2E check (bad CRC, repeated or skipped counter: the frame is dropped, the last
+ * good values are kept), and a leaky bucket of counter errors (+2 per error, -1 per good
+ * frame; the message counts as invalid while the bucket exceeds LCP_RX_BUCKET_LIMIT).
+ * The object list is a header plus an A and a B frame per slot; a list becomes current
+ * when all frames of its cycle arrived with matching ids, and is inconsistent (fault
+ * bit, counted) when a new header arrives first or the ids of A and B differ.
+ */
+#ifndef LCP_RX_H
+#define LCP_RX_H
+
+#include <stdint.h>
+
+#include "e2e.h"
+#include "lcp/lcp.h"
+
+/** Inputs watched by the validity table. */
+typedef enum {
+    LCP_RX_SYNC = 0,
+    LCP_RX_HOST_MOTION,
+    LCP_RX_HOST_LANE,
+    LCP_RX_REQUEST,
+    LCP_RX_OBJ_HEADER,
+    LCP_RX_COUNT
+} lcp_rx_msg_t;
+
+/** Status fault bits (LCP_STATUS.Faults). */
+#define LCP_FAULT_HOST 0x01u
+#define LCP_FAULT_LANE 0x02u
+#define LCP_FAULT_OBJECTS 0x04u
+#define LCP_FAULT_REQUEST 0x08u
+#define LCP_FAULT_SYNC 0x10u
+#define LCP_FAULT_CRC 0x20u
+#define LCP_FAULT_COUNTER 0x40u
+#define LCP_FAULT_OBJLIST 0x80u
+
+#define LCP_RX_BUCKET_LIMIT 6u
+
+/** What happened to one received frame. */
+typedef enum {
+    LCP_RX_IGNORED = 0,   /**< not an input of the ECU */
+    LCP_RX_ACCEPTED,
+    LCP_RX_SYNC_TICK,     /**< a good SIM_SYNC: tick now (bus clock) */
+    LCP_RX_BAD_CRC,
+    LCP_RX_BAD_COUNTER,
+    LCP_RX_MALFORMED      /**< wrong length or undecodable */
+} lcp_rx_result_t;
+
+typedef struct {
+    uint64_t last_ok_us;
+    uint8_t seen;
+    uint8_t bucket;
+    uint8_t timed_out;       /* edge detector for the timeout counter */
+    lcp_e2e_rx_t e2e;
+} lcp_rx_state_t;
+
+typedef struct {
+    uint8_t have_a, have_b;
+    lcp_object_t obj;
+    uint8_t id_a, id_b;
+} lcp_rx_slot_t;
+
+typedef struct {
+    lcp_rx_state_t st[LCP_RX_COUNT];
+    lcp_e2e_rx_t obj_a_e2e[32], obj_b_e2e[32];
+    /* last good decoded values */
+    lcp_host_t host;
+    lcp_request_t request;
+    uint32_t sync_tick;
+    /* object list: pending cycle and current list */
+    uint8_t pending_active, pending_count;
+    lcp_rx_slot_t pending[32];
+    uint8_t list_count;
+    lcp_object_t list[32];
+    uint64_t list_ok_us;
+    uint8_t have_list;
+    uint8_t objlist_fault;   /* set on inconsistency, cleared by the next good list */
+    uint8_t tick_crc_err, tick_counter_err; /* since the last fill */
+    /* counters */
+    uint32_t crc_errors, counter_errors, timeouts, objlist_errors, malformed, ignored;
+} lcp_rx_t;
+
+void lcp_rx_init(lcp_rx_t *rx);
+
+/** Handle one received classic frame at bus time now_us. */
+lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us);
+
+/**
+ * Treat everything received so far as received at now_us. Used once by the bus clock:
+ * frames before the first SIM_SYNC have no bus time of their own.
+ */
+void lcp_rx_rebase(lcp_rx_t *rx, uint64_t now_us);
+
+/**
+ * Planner inputs from the last good values and their validity at now_us.
+ * @return fault bits (LCP_FAULT_*). sync_required: SIM_SYNC is part of validity.
+ */
+uint8_t lcp_rx_fill_inputs(lcp_rx_t *rx, uint64_t now_us, int sync_required, lcp_inputs_t *in);
+
+#endif

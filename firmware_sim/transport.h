@@ -1,0 +1,50 @@
+/**
+ * @file transport.h
+ * @brief The two transports of lcp-ecu behind one frame type: SocketCAN CAN_RAW
+ *        (socketcan.c) and candump-format streams on files or pipes (stream.c).
+ */
+#ifndef LCP_TRANSPORT_H
+#define LCP_TRANSPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define LCP_FRAME_EFF 0x1u  /**< 29-bit id */
+#define LCP_FRAME_RTR 0x2u  /**< remote request */
+#define LCP_FRAME_ERR 0x4u  /**< error frame (SocketCAN CAN_ERR_FLAG) */
+#define LCP_FRAME_FD 0x8u   /**< CAN FD frame (not an input of ours) */
+
+typedef struct {
+    uint32_t id;
+    uint8_t dlc;
+    uint8_t flags;
+    uint8_t data[64];
+} lcp_frame_t;
+
+/* ---- SocketCAN (socketcan.c) ---- */
+
+/**
+ * Open CAN_RAW on iface, non-blocking, with receive filters for the ECU's inputs and
+ * error frames enabled. @return fd, or -1 with a one-line reason in msg
+ * (no such interface, interface down, kernel without CAN, permission).
+ */
+int lcp_sc_open(const char *iface, char *msg, size_t msg_len);
+/** @return 1 frame read, 0 nothing to read, -1 socket error (errno set). */
+int lcp_sc_recv(int fd, lcp_frame_t *f);
+/** @return 0 sent, 1 dropped because the transmit queue is full (ENOBUFS/EAGAIN), -1 error. */
+int lcp_sc_send(int fd, const lcp_frame_t *f);
+
+/* ---- candump -l lines (stream.c) ---- */
+
+/** Longest line we read or write (CAN FD with 64 bytes fits). */
+#define LCP_STREAM_LINE_MAX 256
+
+/**
+ * Parse "(sec.usec) iface ID#DATA" (also ID#R, ID##F<data> for FD, 8-digit ids for EFF).
+ * @return 0, or -1 for a malformed line.
+ */
+int lcp_stream_parse(const char *line, lcp_frame_t *f, uint64_t *t_us, char *iface, size_t iface_len);
+/** Format a frame as a candump -l line (with '\n'). @return length written. */
+int lcp_stream_format(char *buf, size_t n, uint64_t t_us, const char *iface, const lcp_frame_t *f);
+
+#endif

@@ -1,0 +1,44 @@
+/**
+ * @file tx.h
+ * @brief Transmit side: planner outputs and diagnostics -> E2E-protected frames.
+ *        Every value is clamped to its DBC range before the (non-saturating) generated
+ *        encoder sees it.
+ */
+#ifndef LCP_TX_H
+#define LCP_TX_H
+
+#include <stdint.h>
+
+#include "lcp/lcp.h"
+
+/** Most frames one tick sends: command, status, status2, diag, diag2, 8 preview, scores, 4 pattern. */
+#define LCP_TX_MAX_FRAMES 18u
+
+typedef struct {
+    uint32_t id;
+    uint8_t data[8];
+} lcp_tx_frame_t;
+
+typedef struct {
+    uint16_t tick_time_us, worst_tick_us, deadline_misses, e2e_errors;
+    uint16_t clipped, timeouts, tx_dropped, rx_errors;
+} lcp_tx_diag_t;
+
+typedef struct {
+    uint8_t cmd_counter, status_counter, status2_counter;
+    uint32_t clamped; /* values clamped to their DBC range before encoding */
+} lcp_tx_t;
+
+void lcp_tx_init(lcp_tx_t *tx);
+
+/** Clamp x to [lo, hi]; NaN -> lo (the generated encoders must never see NaN). Counts in tx. */
+double lcp_tx_clamp(lcp_tx_t *tx, double x, double lo, double hi);
+
+/**
+ * Frames of one tick. slow = 1 on every 5th tick adds diag, preview, scores, pattern.
+ * @return number of frames written to out (<= LCP_TX_MAX_FRAMES).
+ */
+unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint32_t tick, const lcp_tx_diag_t *diag,
+                      int slow, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES]);
+
+#endif
