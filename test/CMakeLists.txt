@@ -50,3 +50,7 @@ add_test(NAME determinism_O0_vs_O2
 add_test(NAME lib_no_forbidden_symbols
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIB=$<TARGET_FILE:lcp>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_symbols.cmake)
+
+# ECU side (firmware_sim): E2E, validity, encode clamps, gate, config, candump lines.
+lcp_unit_test(test_ecu unit/test_ecu.c)
+target_link_libraries(test_ecu PRIVATE lcp_ecu_core)

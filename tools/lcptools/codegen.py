@@ -52,7 +52,8 @@ def generate(dbc_path: str, out_dir: str) -> None:
         " * 'E <id hex> v1 v2 ...' (physical, in DBC signal order) -> packed payload. */",
         "#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>", "#include <inttypes.h>",
         '#include "lcp_dbc.h"', '#include "lcp_dbc_meta.h"', "",
-        "static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }", "",
+        "/* Same rule as firmware_sim/tx.c: NaN and values below the range map to its minimum. */",
+        "static double clampd(double x, double lo, double hi) { return !(x >= lo) ? lo : (x > hi ? hi : x); }", "",
         "static int decode(unsigned id, const uint8_t *d) {", "    switch (id) {",
     ]
     for m in db.messages:

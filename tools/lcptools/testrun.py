@@ -1,2 +1,176 @@
-"""placeholder replaced below"""
-def add_parser(sub): pass
+"""`lcp test`: build with warnings as errors and run every test there is.
+
+Steps (each one reported, none silently skipped):
+  1. dev build (Debug, -Werror) and its cmocka suite through ctest;
+  2. asan build (ASan + UBSan) and the same suite;
+  3. cortex-m4f cross build of lib/ (arm-none-eabi-gcc), sizes printed;
+  4. pytest natively (test/py: codec differential, DBC, stream mode, tools);
+  5. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
+     inside the VM of `lcp vm` (booted once for the whole step).
+It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lcptools import bus, vm
+from lcptools.paths import BUILD, ROOT, VENV_PYTHON
+
+
+@dataclass
+class Tally:
+    passed: int = 0
+    failed: int = 0
+    notes: list[str] = field(default_factory=list)
+
+    def add(self, step: str, passed: int, failed: int, note: str = "") -> None:
+        self.passed += passed
+        self.failed += failed
+        self.notes.append(f"{step}: {passed} passed, {failed} failed{(' - ' + note) if note else ''}")
+
+
+def _say(msg: str) -> None:
+    print(f"\n=== lcp test: {msg}", flush=True)
+
+
+def _run(argv: list[str], **kw) -> int:
+    print("$ " + " ".join(str(a) for a in argv), flush=True)
+    return subprocess.run(argv, cwd=ROOT, **kw).returncode
+
+
+def _build(preset: str) -> bool:
+    if _run(["cmake", "--preset", preset, "-Wno-dev"], stdout=subprocess.DEVNULL) != 0:
+        return False
+    return _run(["cmake", "--build", "--preset", preset, "--", "-k", "0"]) == 0
+
+
+_CTEST_RE = re.compile(r"(\d+)% tests passed, (\d+) tests? failed out of (\d+)")
+
+
+def _ctest(preset: str, tally: Tally, step: str) -> None:
+    r = subprocess.run(["ctest", "--preset", preset], cwd=ROOT, capture_output=True, text=True)
+    sys.stdout.write(r.stdout[-6000:])
+    sys.stdout.write(r.stderr[-2000:])
+    m = _CTEST_RE.search(r.stdout)
+    if not m:
+        tally.add(step, 0, 1, "ctest printed no summary")
+        return
+    failed, total = int(m.group(2)), int(m.group(3))
+    tally.add(step, total - failed, failed)
+
+
+def _junit_counts(path: Path) -> tuple[int, int, int]:
+    """(passed, failed, skipped) from a pytest junit XML file."""
+    root = ET.parse(path).getroot()
+    suites = [root] if root.tag == "testsuite" else list(root)
+    tests = failures = errors = skipped = 0
+    for s in suites:
+        tests += int(s.get("tests", 0))
+        failures += int(s.get("failures", 0))
+        errors += int(s.get("errors", 0))
+        skipped += int(s.get("skipped", 0))
+    return tests - failures - errors - skipped, failures + errors, skipped
+
+
+def _pytest(args: list[str], junit: Path, tally: Tally, step: str, runner=None) -> None:
+    junit.unlink(missing_ok=True)
+    cmd = [str(VENV_PYTHON), "-m", "pytest", "-q", "-rfEs", f"--junitxml={junit}", *args]
+    if runner is None:
+        rc = _run(cmd)
+    else:
+        rc = runner(cmd)
+    if not junit.exists():
+        tally.add(step, 0, 1, f"pytest wrote no report (exit {rc})")
+        return
+    p, f, s = _junit_counts(junit)
+    if s:
+        # A skipped test is not a pass: report it as a failure so nothing hides.
+        tally.add(step, p, f + s, f"{s} skipped (counted as failed)")
+    elif p == 0 and f == 0:
+        tally.add(step, 0, 1, "no test ran")
+    else:
+        tally.add(step, p, f)
+
+
+def _vcan_step(tally: Tally, args) -> None:
+    junit = BUILD / "pytest-vcan.xml"
+    targets = ["test/vcan"] + (["-k", args.k] if args.k else [])
+    if bus.kernel_has_can():
+        ok, msg = bus.bus_up("vcan0")
+        print(f"lcp test: host kernel has CAN; {msg}")
+        if not ok:
+            tally.add("vcan (host)", 0, 1, msg)
+            return
+        _pytest(targets, junit, tally, "vcan (host)")
+        return
+    print("lcp test: this kernel has no CAN: running the SocketCAN tests in the VM (one boot)")
+
+    def in_vm(cmd: list[str]) -> int:
+        try:
+            return vm.run(cmd, timeout_s=args.vm_timeout, cwd=ROOT)
+        except vm.VmError as e:
+            print(f"lcp test: the VM could not run the SocketCAN tests: {e}", flush=True)
+            return 125
+
+    _pytest(targets, junit, tally, "vcan (VM)", runner=in_vm)
+
+
+def run(args) -> int:
+    t0 = time.monotonic()
+    tally = Tally()
+    os.environ.setdefault("LCP_ROOT", str(ROOT))
+
+    _say("dev build (-Werror) + cmocka unit tests")
+    if _build("dev"):
+        _ctest("dev", tally, "ctest dev")
+    else:
+        tally.add("dev build", 0, 1, "build failed")
+
+    if not args.quick:
+        _say("asan/ubsan build + cmocka unit tests")
+        if _build("asan"):
+            _ctest("asan", tally, "ctest asan")
+        else:
+            tally.add("asan build", 0, 1, "build failed")
+
+        _say("cortex-m4f cross build of lib/")
+        if _build("cortex-m4f"):
+            lib = BUILD / "cortex-m4f" / "lib" / "liblcp.a"
+            r = subprocess.run(["arm-none-eabi-size", "-t", str(lib)], capture_output=True, text=True)
+            print(r.stdout.strip().splitlines()[-1] if r.stdout else r.stderr)
+            tally.add("cortex-m4f build", 1, 0)
+        else:
+            tally.add("cortex-m4f build", 0, 1, "cross build failed")
+
+    _say("pytest (native)")
+    native = ["test/py"] + (["-k", args.k] if args.k else [])
+    _pytest(native, BUILD / "pytest-native.xml", tally, "pytest native")
+
+    _say("pytest on a real vcan0")
+    _vcan_step(tally, args)
+
+    print("\n=== lcp test: summary")
+    for n in tally.notes:
+        print("  " + n)
+    print(f"  ({time.monotonic() - t0:.0f} s)")
+    print(f"{tally.passed} passed, {tally.failed} failed", flush=True)
+    return 0 if tally.failed == 0 else 1
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "test", help="build (warnings as errors) and run every test: cmocka, pytest, SocketCAN on a real vcan0",
+        description=__doc__, formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
+    )
+    p.add_argument("-k", default=None, help="only pytest tests matching this expression (cmocka always run)")
+    p.add_argument("--quick", action="store_true", help="skip the asan and cortex-m4f builds")
+    p.add_argument("--vm-timeout", type=float, default=900.0, help="hard limit for the VM step in seconds")
+    p.set_defaults(func=run)

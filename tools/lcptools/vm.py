@@ -80,6 +80,9 @@ mount --bind /dev /host/dev
 mkdir -p /host/dev/pts /host/dev/shm
 mount -t devpts devpts /host/dev/pts
 mount -t tmpfs tmpfs /host/dev/shm
+# A guest-local /tmp: unlinked temporary files (pytest's capture, O_TMPFILE) do not
+# work over 9p. The job folder therefore lives in the cache, not in /tmp.
+mount -t tmpfs tmpfs /host/tmp
 chroot /host /bin/sh "$job/run.sh" </dev/null >/dev/console 2>&1
 sync
 poweroff -f
@@ -250,7 +253,9 @@ def run(
     kernel = ensure_kernel()
     initrd = ensure_initramfs(kernel)
     cwd = (cwd or Path.cwd()).resolve()
-    job = Path(tempfile.mkdtemp(prefix="lcp-vm-job-"))
+    jobs = cache_dir() / "vm" / "jobs"
+    jobs.mkdir(parents=True, exist_ok=True)
+    job = Path(tempfile.mkdtemp(prefix="job-", dir=jobs))
     try:
         (job / "run.sh").write_text(
             RUN_SCRIPT.format(

@@ -1,0 +1,231 @@
+/* ECU side (firmware_sim): E2E vectors, validity logic, clamp-before-encode, output gate,
+ * config file parsing, candump lines. */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "config_file.h"
+#include "e2e.h"
+#include "ecu.h"
+#include "gate.h"
+#include "lcp_dbc.h"
+#include "rx.h"
+#include "transport.h"
+#include "tx.h"
+
+/* Vectors computed with the Python reference crccheck.crc.Crc8SaeJ1850 (see
+ * test/py/test_e2e.py, which recomputes them). */
+static void test_crc_vectors(void **state)
+{
+    (void)state;
+    assert_int_equal(lcp_e2e_crc8_j1850((const uint8_t *)"", 0), 0x00);
+    assert_int_equal(lcp_e2e_crc8_j1850((const uint8_t *)"\x00", 1), 0x3B);
+    assert_int_equal(lcp_e2e_crc8_j1850((const uint8_t *)"123456789", 9), 0x4B); /* the check value */
+    const uint8_t a[9] = {0x10, 0x01, 0x02, 0, 0, 0, 0, 0, 0};
+    assert_int_equal(lcp_e2e_crc8_j1850(a, 9), 0x87);
+    const uint8_t b[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    assert_int_equal(lcp_e2e_crc8_j1850(b, 9), 0x21);
+    uint8_t ff[9];
+    memset(ff, 0xFF, sizeof ff);
+    assert_int_equal(lcp_e2e_crc8_j1850(ff, 9), 0xD7);
+    /* Frame CRC = CRC over (id lo, id hi, bytes 1..7) = CRC of 10 01 01 02 00 00 00 00 00. */
+    uint8_t f[8] = {0, 0x01, 0x02, 0, 0, 0, 0, 0};
+    assert_int_equal(lcp_e2e_frame_crc(0x0110, f), 0xEC);
+}
+
+static void test_counter_logic(void **state)
+{
+    (void)state;
+    lcp_e2e_rx_t st = {0, 0};
+    uint8_t f[8] = {0};
+    lcp_e2e_protect(0x110, 5, f);
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_OK);   /* first frame */
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_REPEATED);
+    lcp_e2e_protect(0x110, 6, f);
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_OK);
+    lcp_e2e_protect(0x110, 8, f);
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_SKIPPED);
+    lcp_e2e_protect(0x110, 9, f);
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_OK);   /* resynchronised */
+    lcp_e2e_protect(0x110, 10, f);
+    f[4] ^= 1;
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_BAD_CRC);
+    lcp_e2e_protect(0x111, 10, f);                                 /* right bytes, wrong data id */
+    assert_int_equal(lcp_e2e_check(&st, 0x110, f), LCP_E2E_BAD_CRC);
+    /* wrap 15 -> 0 */
+    lcp_e2e_rx_t w = {1, 15};
+    lcp_e2e_protect(0x110, 0, f);
+    assert_int_equal(lcp_e2e_check(&w, 0x110, f), LCP_E2E_OK);
+}
+
+static void motion_frame(uint8_t counter, double speed, uint8_t out[8])
+{
+    /* HOST_MOTION is receive-only for the ECU codec: pack by hand from the DBC layout
+     * (Speed: 16 bits from bit 12, scale 0.01). */
+    uint16_t raw = (uint16_t)lround(speed / 0.01);
+    memset(out, 0, 8);
+    out[1] = (uint8_t)((raw & 0x0Fu) << 4);
+    out[2] = (uint8_t)(raw >> 4);
+    out[3] = (uint8_t)(raw >> 12);
+    lcp_e2e_protect(0x110, counter, out);
+}
+
+static void test_rx_timeout_and_bucket(void **state)
+{
+    (void)state;
+    static lcp_rx_t rx;
+    lcp_rx_init(&rx);
+    uint8_t f[8];
+    lcp_inputs_t in;
+    motion_frame(0, 20.0, f);
+    assert_int_equal(lcp_rx_frame(&rx, 0x110, 8, f, 0), LCP_RX_ACCEPTED);
+    ASSERT_NEAR(rx.host.speed_mps, 20.0, 0.005);
+    assert_true(lcp_rx_fill_inputs(&rx, 100000, 0, &in) == (LCP_FAULT_LANE | LCP_FAULT_OBJECTS | LCP_FAULT_REQUEST));
+    assert_true(in.valid & LCP_VALID_HOST);
+    /* Timeout = 5 cycles of 20 ms. */
+    assert_true(lcp_rx_fill_inputs(&rx, 100000, 0, &in) & LCP_FAULT_LANE);
+    assert_false(lcp_rx_fill_inputs(&rx, 100000, 0, &in) & LCP_FAULT_HOST);
+    assert_true(lcp_rx_fill_inputs(&rx, 100001, 0, &in) & LCP_FAULT_HOST);
+    assert_int_equal(rx.timeouts, 1);
+    /* A bad CRC keeps the last good value. */
+    motion_frame(1, 30.0, f);
+    f[0] ^= 0xFF;
+    assert_int_equal(lcp_rx_frame(&rx, 0x110, 8, f, 120000), LCP_RX_BAD_CRC);
+    ASSERT_NEAR(rx.host.speed_mps, 20.0, 0.005);
+    assert_true(lcp_rx_fill_inputs(&rx, 120000, 0, &in) & LCP_FAULT_CRC);
+    /* Repeated counters fill the leaky bucket until the input is invalid though fresh. */
+    motion_frame(1, 30.0, f);
+    assert_int_equal(lcp_rx_frame(&rx, 0x110, 8, f, 140000), LCP_RX_ACCEPTED);
+    for (unsigned k = 0; k < 4; ++k) {
+        assert_int_equal(lcp_rx_frame(&rx, 0x110, 8, f, 140000), LCP_RX_BAD_COUNTER);
+    }
+    assert_true(lcp_rx_fill_inputs(&rx, 140000, 0, &in) & LCP_FAULT_HOST);
+    /* Good frames drain it again. */
+    for (uint8_t c = 2; c < 8; ++c) {
+        motion_frame(c, 30.0, f);
+        assert_int_equal(lcp_rx_frame(&rx, 0x110, 8, f, 150000), LCP_RX_ACCEPTED);
+    }
+    assert_false(lcp_rx_fill_inputs(&rx, 150000, 0, &in) & LCP_FAULT_HOST);
+    /* Wrong length and unknown ids. */
+    assert_int_equal(lcp_rx_frame(&rx, 0x110, 4, f, 150000), LCP_RX_MALFORMED);
+    assert_int_equal(lcp_rx_frame(&rx, 0x7AB, 8, f, 150000), LCP_RX_IGNORED);
+    assert_int_equal(rx.malformed, 1);
+}
+
+static void test_clamp_before_encode(void **state)
+{
+    (void)state;
+    lcp_tx_t tx;
+    lcp_tx_init(&tx);
+    ASSERT_NEAR(lcp_tx_clamp(&tx, 5.0, -3.5, 2.0), 2.0, 0);
+    ASSERT_NEAR(lcp_tx_clamp(&tx, -9.0, -3.5, 2.0), -3.5, 0);
+    ASSERT_NEAR(lcp_tx_clamp(&tx, NAN, -3.5, 2.0), -3.5, 0);
+    ASSERT_NEAR(lcp_tx_clamp(&tx, 1.0, -3.5, 2.0), 1.0, 0);
+    assert_int_equal(tx.clamped, 3);
+    /* Through the frame builder: an out-of-range command lands on the range end, not
+     * on a wrapped raw value. */
+    lcp_outputs_t o;
+    memset(&o, 0, sizeof o);
+    o.accel_mps2 = 40.0;
+    o.curvature_1pm = -1.0;
+    lcp_tx_frame_t fr[LCP_TX_MAX_FRAMES];
+    lcp_tx_diag_t d;
+    memset(&d, 0, sizeof d);
+    unsigned n = lcp_tx_build(&tx, &o, 0, 7, &d, 1, fr);
+    assert_int_equal(n, 3 + 2 + 0 + 1 + 4); /* no preview points in o */
+    /* unpack by hand: TargetAccel is 11 bits signed from bit 12 */
+    int raw = (int)((fr[0].data[1] >> 4) | ((unsigned)fr[0].data[2] << 4) | (((unsigned)fr[0].data[3] & 0x7u) << 12));
+    raw = (raw & 0x400) ? raw - 0x800 : raw;
+    ASSERT_NEAR(raw * 0.005, 2.0, 0.005);
+    assert_int_equal(fr[0].id, 0x180);
+    assert_int_equal(lcp_e2e_frame_crc(0x180, fr[0].data), fr[0].data[0]);
+}
+
+static void test_gate(void **state)
+{
+    (void)state;
+    lcp_gate_t g;
+    lcp_gate_init(&g);
+    lcp_gate_cfg_t c = {-3.5, 2.0, 2.5, 2.0, 0.5, 2.8};
+    double a = 1.0, k = 0.0, s = 0.0;
+    lcp_gate_apply(&g, &c, 30.0, 0.02, &a, &k, &s);
+    ASSERT_NEAR(a, 1.0, 0);
+    a = -3.0; /* jerk limited: 1.0 - 2.5 * 0.02 */
+    lcp_gate_apply(&g, &c, 30.0, 0.02, &a, &k, &s);
+    ASSERT_NEAR(a, 0.95, 1e-12);
+    a = NAN;
+    k = INFINITY;
+    lcp_gate_apply(&g, &c, 30.0, 0.02, &a, &k, &s);
+    assert_true(isfinite(a) && isfinite(k) && isfinite(s));
+    assert_int_equal(g.not_finite, 2);
+    /* Curvature bound a_lat / v^2 and the steering rate. */
+    lcp_gate_init(&g);
+    a = 0;
+    k = 0.1;
+    lcp_gate_apply(&g, &c, 20.0, 0.02, &a, &k, &s);
+    ASSERT_NEAR(k, 2.0 / 400.0, 1e-15);
+    k = -0.005; /* steer from +0.014 to -0.014 rad exceeds 0.5 rad/s * 20 ms */
+    lcp_gate_apply(&g, &c, 20.0, 0.02, &a, &k, &s);
+    ASSERT_NEAR(s, atan(2.8 * 0.005) - 0.01, 1e-12);
+    assert_true(g.clipped >= 2);
+}
+
+static void test_config_parse(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    lcp_ecu_file_opts_t o = {0.5};
+    char msg[256];
+    assert_int_equal(lcp_config_parse("t.cfg", "d_min_m = 7.5\n  # c\nstart_confirm_ticks=5\n", &cfg, &o, msg, sizeof msg), 0);
+    ASSERT_NEAR(cfg.d_min_m, 7.5, 0);
+    assert_int_equal(cfg.start_confirm_ticks, 5);
+    assert_int_equal(lcp_config_parse("t.cfg", "\nnope = 1\n", &cfg, &o, msg, sizeof msg), -1);
+    assert_string_equal(msg, "t.cfg:2: unknown key 'nope'");
+    assert_int_equal(lcp_config_parse("t.cfg", "start_confirm_ticks = 2.5\n", &cfg, &o, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "whole number"));
+    assert_int_equal(lcp_config_parse("t.cfg", "a_max_mps2 = 9\n", &cfg, &o, msg, sizeof msg), -1);
+    assert_non_null(strstr(msg, "'a_max_mps2' is out of its range"));
+    assert_int_equal(lcp_config_parse("t.cfg", "novalue\n", &cfg, &o, msg, sizeof msg), -1);
+}
+
+static void test_candump_lines(void **state)
+{
+    (void)state;
+    lcp_frame_t f;
+    uint64_t t;
+    char ifn[16];
+    assert_int_equal(lcp_stream_parse("(1436509053.850870) vcan0 123#DEADBEEF\n", &f, &t, ifn, sizeof ifn), 0);
+    assert_true(t == 1436509053850870ull);
+    assert_string_equal(ifn, "vcan0");
+    assert_int_equal(f.id, 0x123);
+    assert_int_equal(f.dlc, 4);
+    assert_int_equal(f.data[3], 0xEF);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 12345678#01", &f, &t, ifn, sizeof ifn), 0);
+    assert_true(f.flags & LCP_FRAME_EFF);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 123#R", &f, &t, ifn, sizeof ifn), 0);
+    assert_true(f.flags & LCP_FRAME_RTR);
+    assert_int_equal(lcp_stream_parse("(1.1) can0 123#00", &f, &t, ifn, sizeof ifn), -1);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 123#0", &f, &t, ifn, sizeof ifn), -1);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 1234#00", &f, &t, ifn, sizeof ifn), -1);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 123#001122334455667788", &f, &t, ifn, sizeof ifn), -1);
+    char buf[LCP_STREAM_LINE_MAX];
+    f.id = 0x180;
+    f.dlc = 2;
+    f.flags = 0;
+    f.data[0] = 0xAB;
+    f.data[1] = 0x01;
+    lcp_stream_format(buf, sizeof buf, 2000020u, "lcp0", &f);
+    assert_string_equal(buf, "(0000000002.000020) lcp0 180#AB01\n");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc_vectors),      cmocka_unit_test(test_counter_logic),
+        cmocka_unit_test(test_rx_timeout_and_bucket), cmocka_unit_test(test_clamp_before_encode),
+        cmocka_unit_test(test_gate),             cmocka_unit_test(test_config_parse),
+        cmocka_unit_test(test_candump_lines),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

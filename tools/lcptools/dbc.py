@@ -1,0 +1,80 @@
+"""The bus as the tools see it: dbc/lcp.dbc through cantools, plus the E2E layer.
+
+E2E (see dbc/lcp.dbc and firmware_sim/e2e.h): byte 0 is CRC-8 SAE J1850 over the
+message's data id (low byte, high byte) and bytes 1..7; byte 1 bits 0..3 is an alive
+counter. The CRC reference is crccheck's Crc8SaeJ1850 (poly 0x1D, init/xorout 0xFF).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any
+
+import cantools
+from crccheck.crc import Crc8SaeJ1850
+
+from lcptools.paths import DBC
+
+
+@lru_cache(maxsize=1)
+def database() -> cantools.database.Database:
+    return cantools.database.load_file(str(DBC), strict=True)
+
+
+def data_id(msg: cantools.database.Message) -> int | None:
+    attr = msg.dbc.attributes.get("LcpE2EDataId") if msg.dbc else None
+    return int(attr.value) if attr is not None and attr.value else None
+
+
+def frame_crc(did: int, payload: bytes) -> int:
+    return Crc8SaeJ1850.calc(bytes([did & 0xFF, did >> 8]) + bytes(payload[1:8]))
+
+
+def protect(did: int, counter: int, payload: bytes) -> bytes:
+    b = bytearray(payload)
+    b[1] = (b[1] & 0xF0) | (counter & 0x0F)
+    b[0] = frame_crc(did, bytes(b))
+    return bytes(b)
+
+
+def check(did: int, payload: bytes) -> bool:
+    return frame_crc(did, payload) == payload[0]
+
+
+@dataclass
+class Encoder:
+    """Encodes messages by name with E2E counters kept per message."""
+
+    counters: dict[int, int] = field(default_factory=dict)
+
+    def encode(self, name: str, signals: dict[str, Any], *, corrupt_crc: bool = False,
+               skip_counter: bool = False) -> tuple[int, bytes]:
+        db = database()
+        msg = db.get_message_by_name(name)
+        did = data_id(msg)
+        sig = {s.name: 0 for s in msg.signals}
+        sig.update(signals)
+        for s in msg.signals:  # clamp to the DBC range: cantools refuses out-of-range values
+            v = sig[s.name]
+            if isinstance(v, str):
+                continue
+            if s.minimum is not None and v < s.minimum:
+                sig[s.name] = s.minimum
+            if s.maximum is not None and v > s.maximum:
+                sig[s.name] = s.maximum
+        payload = msg.encode(sig, strict=False, scaling=True, padding=False)
+        payload = bytes(payload).ljust(8, b"\x00")
+        if did is not None:
+            c = self.counters.get(msg.frame_id, -1)
+            c = (c + (2 if skip_counter else 1)) & 0x0F
+            self.counters[msg.frame_id] = c
+            payload = protect(did, c, payload)
+            if corrupt_crc:
+                payload = bytes([payload[0] ^ 0x5A]) + payload[1:]
+        return msg.frame_id, payload
+
+
+def decode(frame_id: int, payload: bytes) -> tuple[str, dict[str, Any]]:
+    msg = database().get_message_by_frame_id(frame_id)
+    return msg.name, msg.decode(payload, decode_choices=False, scaling=True)

@@ -1,0 +1,96 @@
+"""Input frames of one tick, built from a scene with the DBC (cantools) and E2E.
+
+Schedule (DBC cycle times, tick = 20 ms): HOST_MOTION and HOST_LANE every tick,
+LC_REQUEST and the object list (OBJ_HEADER, then OBJ_A_kk / OBJ_B_kk per slot) every
+5th tick, and SIM_SYNC last, so the ECU ticks after it has all inputs of the tick.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from lcptools.dbc import Encoder
+
+SIDES = {"none": 0, "left": 1, "right": 2}
+
+
+@dataclass
+class Host:
+    speed: float = 25.0
+    accel: float = 0.0
+    yaw_rate: float = 0.0
+    steer: float = 0.0
+    lat_offset: float = 0.0
+    heading: float = 0.0
+    curvature: float = 0.0
+    lane_width: float = 3.5
+    lane_index: int = 1
+    lane_count: int = 3
+
+
+@dataclass
+class Request:
+    direction: int = 0
+    has_end: int = 0
+    dist_to_end: float = 0.0
+    time_to_end: float = 0.0
+    traffic_side: int = 0
+
+
+@dataclass
+class Obj:
+    id: int
+    rel_s: float
+    rel_d: float
+    rel_vs: float = 0.0
+    rel_vd: float = 0.0
+    accel: float = 0.0
+    length: float = 4.5
+    width: float = 1.8
+    behaviour: int = 0
+
+
+@dataclass
+class FrameSource:
+    enc: Encoder = field(default_factory=Encoder)
+    obj_cycle: int = 0
+    slow_every: int = 5
+
+    def host_frames(self, h: Host) -> list[tuple[int, bytes]]:
+        return [
+            self.enc.encode("HOST_MOTION", {"Speed": h.speed, "Accel": h.accel, "YawRate": h.yaw_rate,
+                                            "SteerAngle": h.steer}),
+            self.enc.encode("HOST_LANE", {"LatOffset": h.lat_offset, "HeadingErr": h.heading,
+                                          "Curvature": h.curvature, "LaneWidth": h.lane_width,
+                                          "LaneIndex": h.lane_index, "LaneCount": h.lane_count}),
+        ]
+
+    def request_frame(self, r: Request) -> tuple[int, bytes]:
+        return self.enc.encode("LC_REQUEST", {"Direction": r.direction, "HasEnd": r.has_end,
+                                              "TrafficSide": r.traffic_side, "DistToEnd": r.dist_to_end,
+                                              "TimeToEnd": r.time_to_end})
+
+    def object_frames(self, objs: list[Obj]) -> list[tuple[int, bytes]]:
+        objs = objs[:32]
+        out = [self.enc.encode("OBJ_HEADER", {"Cycle": self.obj_cycle & 0xFF, "Count": len(objs)})]
+        self.obj_cycle += 1
+        for k, o in enumerate(objs):
+            out.append(self.enc.encode(f"OBJ_A_{k:02d}", {"Id": o.id & 0xFF, "RelS": o.rel_s, "RelD": o.rel_d,
+                                                          "RelVs": o.rel_vs, "Behaviour": o.behaviour}))
+            out.append(self.enc.encode(f"OBJ_B_{k:02d}", {"Id": o.id & 0xFF, "RelVd": o.rel_vd, "Accel": o.accel,
+                                                          "Length": o.length, "Width": o.width}))
+        return out
+
+    def sync_frame(self, tick: int) -> tuple[int, bytes]:
+        return self.enc.encode("SIM_SYNC", {"Tick": tick})
+
+    def tick_frames(self, tick: int, host: Host, req: Request, objs: list[Obj], *,
+                    send_objects: bool = True) -> list[tuple[int, bytes]]:
+        """All frames due at `tick` (SIM_SYNC last)."""
+        frames = self.host_frames(host)
+        if tick % self.slow_every == 0:
+            frames.append(self.request_frame(req))
+            if send_objects:
+                frames += self.object_frames(objs)
+        frames.append(self.sync_frame(tick))
+        return frames
