@@ -67,6 +67,9 @@ int lcp_stream_parse(const char *line, lcp_frame_t *f, uint64_t *t_us, char *ifa
         p += 2;
         if (*p == '.') ++p; /* candump's optional byte separators */
     }
+    while (*p == ' ' || *p == '\t') ++p;
+    /* Optional direction flag of candump -x / python-can: R (received) or T (sent). */
+    if ((*p == 'R' || *p == 'T') && (p[1] == '\0' || p[1] == '\n' || p[1] == '\r' || p[1] == ' ')) ++p;
     while (*p == ' ' || *p == '\r' || *p == '\n' || *p == '\t') ++p;
     if (*p != '\0') return -1;
     f->dlc = (uint8_t)n;

@@ -197,7 +197,7 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             double ov;
             lcp_predict_at(&preds[li], t, &os, &od, &ov);
             double gap = os - hs - 0.5 * (cfg->host_length_m + preds[li].length_m);
-            double b = gap < 0.5 * cfg->d_min_m ? 1e3 : -lcp_track_follow_accel(cfg, hv, gap, ov);
+            double b = gap < 0.5 * cfg->d_min_m ? 1e3 : -lcp_track_follow_accel(cfg, hv, gap, ov, cfg->v_max_mps);
             worst = fmax(worst, b);
         }
         if (m == 1u) {

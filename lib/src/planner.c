@@ -118,19 +118,25 @@ static int leader_in_lane(const lcp_planner_t *p, int lane, double *gap_m, doubl
     return best;
 }
 
-/* IDM acceleration behind the leaders of the given lanes (min over them). */
-static double follow_accel(const lcp_planner_t *p, double v, int lane_a, int lane_b)
+/* IDM acceleration behind the leaders of the given lanes (min over them), free-road
+ * speed v_desired. */
+static double follow_accel_to(const lcp_planner_t *p, double v, int lane_a, int lane_b, double v_desired)
 {
     double gap;
     double vl;
-    double a = lcp_track_follow_accel(&p->cfg, v, -1.0, 0.0);
+    double a = lcp_track_follow_accel(&p->cfg, v, -1.0, 0.0, v_desired);
     if (leader_in_lane(p, lane_a, &gap, &vl) >= 0) {
-        a = fmin(a, lcp_track_follow_accel(&p->cfg, v, gap, vl));
+        a = fmin(a, lcp_track_follow_accel(&p->cfg, v, gap, vl, v_desired));
     }
     if (lane_b != lane_a && leader_in_lane(p, lane_b, &gap, &vl) >= 0) {
-        a = fmin(a, lcp_track_follow_accel(&p->cfg, v, gap, vl));
+        a = fmin(a, lcp_track_follow_accel(&p->cfg, v, gap, vl, v_desired));
     }
     return a;
+}
+
+static double follow_accel(const lcp_planner_t *p, double v, int lane_a, int lane_b)
+{
+    return follow_accel_to(p, v, lane_a, lane_b, p->cfg.v_set_mps);
 }
 
 /* Gap in the target lane for a behaviour: leader and follower predictions (or NULL).
@@ -384,7 +390,8 @@ static void behaviour_segment(lcp_planner_t *p, tick_t *k, uint8_t allowed)
         lcp_poly_t a;
         lcp_poly_deriv(&p->lon_plan, &a);
         lcp_poly_deriv(&a, &a);
-        k->a_cmd = fmin(lcp_poly_eval(&a, fmin(T_LOOK_S, p->lon_T_s)), follow_accel(p, k->v, 0, 0));
+        /* The plan may leave v_set on purpose; only the own-lane leader limits it. */
+        k->a_cmd = fmin(lcp_poly_eval(&a, fmin(T_LOOK_S, p->lon_T_s)), follow_accel_to(p, k->v, 0, 0, cfg->v_max_mps));
     } else {
         p->gap = choose_gap(p, tgt, b, &L, &F);
         p->have_lon_plan = 0;
@@ -517,7 +524,7 @@ static void lateral_segment(lcp_planner_t *p, tick_t *k)
     double a_plan = t + T_LOOK_S < p->plan.lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : 0.0;
     double to_target = (p->segment == LCP_SEG_ABORTING ? p->origin_d_road_m : p->target_d_road_m) - k->lane_d_road;
     int lane_goal = (int)lround(to_target / k->in.host.lane_width_m);
-    k->a_cmd = fmin(a_plan, follow_accel(p, k->v, 0, lane_goal));
+    k->a_cmd = fmin(a_plan, follow_accel_to(p, k->v, 0, lane_goal, cfg->v_max_mps));
     if (inputs_lost || out->reason == LCP_REASON_NO_SAFE_OPTION) {
         k->a_cmd = fmin(k->a_cmd, cfg->invalid_decel_mps2);
     }

@@ -9,9 +9,10 @@
 #define IDM_B_COMF_MPS2 2.0
 #define ENV_V_FLOOR_MPS 5.0
 
-double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps)
+double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
+                              double v_desired_mps)
 {
-    double v0 = fmax(cfg->v_set_mps, 0.1);
+    double v0 = fmax(v_desired_mps, 0.1);
     double free_term = 1.0 - pow(fmax(v_mps, 0.0) / v0, IDM_DELTA);
     double inter = 0.0;
     if (gap_m >= 0.0) {

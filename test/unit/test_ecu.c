@@ -203,6 +203,8 @@ static void test_candump_lines(void **state)
     assert_int_equal(f.data[3], 0xEF);
     assert_int_equal(lcp_stream_parse("(1.000001) can0 12345678#01", &f, &t, ifn, sizeof ifn), 0);
     assert_true(f.flags & LCP_FRAME_EFF);
+    assert_int_equal(lcp_stream_parse("(1.000001) can0 123#0102 R\n", &f, &t, ifn, sizeof ifn), 0);
+    assert_int_equal(f.dlc, 2); /* python-can direction flag */
     assert_int_equal(lcp_stream_parse("(1.000001) can0 123#R", &f, &t, ifn, sizeof ifn), 0);
     assert_true(f.flags & LCP_FRAME_RTR);
     assert_int_equal(lcp_stream_parse("(1.1) can0 123#00", &f, &t, ifn, sizeof ifn), -1);

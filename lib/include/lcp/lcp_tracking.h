@@ -15,9 +15,12 @@ extern "C" {
 /**
  * Following law for lane keeping (IDM, Treiber et al.): desired gap
  * s* = d_min/2 + v * time_gap + v * (v - v_lead) / (2 sqrt(a_max * 2)), free-road term
- * toward v_set. gap_m < 0 means no leader. Returns an unclamped acceleration. Cost O(1).
+ * toward v_desired_mps (cfg->v_set_mps in lane keeping; v_max while a segment-1 plan
+ * deliberately changes speed, so only the leader limits it). gap_m < 0 means no
+ * leader. Returns an unclamped acceleration. Cost O(1).
  */
-double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps);
+double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
+                              double v_desired_mps);
 
 /**
  * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time

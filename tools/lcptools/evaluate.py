@@ -1,0 +1,165 @@
+"""Evaluation of one closed-loop run: safety, comfort, timing, and the scenario's criteria."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from lcptools.loop import Run
+from lcptools.scenario import BEHAVIOURS, CATEGORIES
+
+BEH_NAMES = {v: k for k, v in BEHAVIOURS.items()} | {4: "none"}
+SEG_NAMES = {0: "idle", 1: "behaviour", 2: "motion", 3: "complete", 4: "cancelled", 5: "aborting"}
+CAT_NAMES = {0: "-"} | {v: k for k, v in CATEGORIES.items()}
+REASONS = ["idle", "no_target_lane", "input_invalid", "bad_input", "selected", "fallback", "no_feasible",
+           "gap_confirming", "motion_started", "motion", "unsafe_confirming", "finish_safer", "abort_gap_closed",
+           "abort_input", "aborting", "abort_done", "complete", "cancel_withdrawn", "cancel_no_gap", "cancel_input",
+           "follower_brake", "no_safe_option"]
+
+
+def _p95(xs: list[float]) -> float:
+    if not xs:
+        return 0.0
+    ys = sorted(xs)
+    return ys[min(len(ys) - 1, int(math.ceil(0.95 * len(ys))) - 1)]
+
+
+def evaluate(run: Run) -> dict[str, Any]:
+    sc = run.scenario
+    rows = run.rows
+    dt = 0.02
+    w = sc.road.lane_width_m
+    hl = sc.host.length_m
+    lengths = {n.id: n.length_m for n in sc.neighbours}
+    widths = {n.id: n.width_m for n in sc.neighbours}
+    # Comfort.
+    lon_a = [r["host_a"] for r in rows]
+    lat_a = [r["host_v"] ** 2 * r["host_kappa"] for r in rows]
+    lon_j = [(b - a) / dt for a, b in zip(lon_a, lon_a[1:])]
+    lat_j = [(b - a) / dt for a, b in zip(lat_a, lat_a[1:])]
+    # Gaps, TTC and headway to every neighbour sharing the host's lane (by body overlap).
+    per: dict[int, dict[str, float]] = {}
+    for r in rows:
+        for nid, s, d, v, _a in r["neighbours"]:
+            if abs(d - r["host_d"]) >= 0.5 * (widths[nid] + sc.host.width_m):
+                continue
+            gap = abs(s - r["host_s"]) - 0.5 * (lengths[nid] + hl)
+            ahead = s > r["host_s"]
+            closing = (r["host_v"] - v) if ahead else (v - r["host_v"])
+            e = per.setdefault(nid, {"min_gap_m": math.inf, "min_ttc_s": math.inf, "min_headway_s": math.inf})
+            e["min_gap_m"] = min(e["min_gap_m"], gap)
+            if closing > 0.1 and gap > 0:
+                e["min_ttc_s"] = min(e["min_ttc_s"], gap / closing)
+            follower_v = r["host_v"] if ahead else v
+            if follower_v > 0.5 and gap > 0:
+                e["min_headway_s"] = min(e["min_headway_s"], gap / follower_v)
+    # Timeline of segment / behaviour / reason changes.
+    timeline = []
+    last = None
+    for r in rows:
+        key = (r["segment"], r["behaviour"], r["reason"])
+        if key != last:
+            timeline.append({"t": round(r["t"], 2), "segment": SEG_NAMES.get(r["segment"], "?"),
+                             "behaviour": BEH_NAMES.get(r["behaviour"], "?"),
+                             "reason": REASONS[r["reason"]] if r["reason"] < len(REASONS) else "?"})
+            last = key
+    seg1 = [r for r in rows if r["segment"] == 1]
+    first_behaviour = BEH_NAMES.get(seg1[0]["behaviour"]) if seg1 else None
+    motion = [r for r in rows if r["segment"] == 2]
+    t_start = motion[0]["t"] if motion else None
+    complete = [r for r in rows if r["segment"] == 3]
+    t_complete = complete[0]["t"] if complete else None
+    s_complete = complete[0]["host_s"] if complete else None
+    aborted = any(r["segment"] == 5 for r in rows)
+    cancelled = any(r["segment"] == 4 and REASONS[r["reason"]].startswith("cancel") for r in rows)
+    categories = sorted({CAT_NAMES[r["category"]] for r in seg1 if r["category"]})
+    # Braking imposed on the new follower: the lowest acceleration of any neighbour that
+    # ends behind the host in its final lane, from the start of the motion on.
+    follower_brake = 0.0
+    if t_start is not None:
+        final = rows[-1]
+        behind = {nid for nid, s, d, v, a in final["neighbours"]
+                  if s < final["host_s"] and round(d / w) == final["lane"]}
+        for r in rows:
+            if r["t"] >= t_start:
+                for nid, s, d, v, a in r["neighbours"]:
+                    if nid in behind:
+                        follower_brake = max(follower_brake, -a)
+    end_ok = None
+    if sc.road.end_m is not None:
+        end_ok = s_complete is not None and s_complete < sc.road.end_m
+    collisions = rows[-1]["collisions"] if rows else []
+    m = {
+        "scenario": sc.name, "transport": run.transport, "ticks": len(rows),
+        "collision": bool(collisions), "collided_with": collisions,
+        "first_behaviour": first_behaviour, "categories": categories,
+        "lane_change_start_s": t_start, "lateral_duration_s": motion[0]["t_lateral"] if motion else None,
+        "complete_s": t_complete, "complete_distance_m": s_complete,
+        "aborted": aborted, "cancelled": cancelled, "final_lane": rows[-1]["lane"] if rows else None,
+        "end_constraint_met": end_ok,
+        "peak_lon_accel_mps2": max((abs(x) for x in lon_a), default=0.0), "p95_lon_accel_mps2": _p95([abs(x) for x in lon_a]),
+        "peak_lat_accel_mps2": max((abs(x) for x in lat_a), default=0.0), "p95_lat_accel_mps2": _p95([abs(x) for x in lat_a]),
+        "peak_lon_jerk_mps3": max((abs(x) for x in lon_j), default=0.0), "p95_lon_jerk_mps3": _p95([abs(x) for x in lon_j]),
+        "peak_lat_jerk_mps3": max((abs(x) for x in lat_j), default=0.0), "p95_lat_jerk_mps3": _p95([abs(x) for x in lat_j]),
+        "neighbours": {str(k): v for k, v in per.items()},
+        "follower_brake_mps2": follower_brake,
+        "timeline": timeline,
+        "sim_s_per_wall_s": (len(rows) * dt / run.wall_s) if run.wall_s > 0 else None,
+    }
+    m["criteria"] = criteria(run, m)
+    m["passed"] = all(c["ok"] for c in m["criteria"])
+    return m
+
+
+def criteria(run: Run, m: dict[str, Any]) -> list[dict[str, Any]]:
+    e = run.scenario.expect
+    out: list[dict[str, Any]] = []
+
+    def add(name: str, ok: bool, detail: str) -> None:
+        out.append({"criterion": name, "ok": bool(ok), "detail": detail})
+
+    if e.no_collision:
+        add("no_collision", not m["collision"], f"collided with {m['collided_with']}" if m["collision"] else "none")
+    if e.behaviours is not None:
+        add("behaviours", m["first_behaviour"] in e.behaviours, f"first {m['first_behaviour']}, expected {e.behaviours}")
+    if e.final_lane is not None:
+        add("final_lane", m["final_lane"] == e.final_lane, f"lane {m['final_lane']}, expected {e.final_lane}")
+    if e.complete_before_s is not None:
+        ok = m["complete_s"] is not None and m["complete_s"] <= e.complete_before_s
+        add("complete_before_s", ok, f"completed at {m['complete_s']}, limit {e.complete_before_s}")
+    if e.aborted is not None:
+        add("aborted", m["aborted"] == e.aborted, f"aborted={m['aborted']}")
+    if e.cancelled is not None:
+        add("cancelled", m["cancelled"] == e.cancelled, f"cancelled={m['cancelled']}")
+    if e.categories is not None:
+        missing = [c for c in e.categories if c not in m["categories"]]
+        add("categories", not missing, f"seen {m['categories']}, expected {e.categories}")
+    if e.max_abs_accel_mps2 is not None:
+        add("max_abs_accel", m["peak_lon_accel_mps2"] <= e.max_abs_accel_mps2 + 1e-6,
+            f"peak {m['peak_lon_accel_mps2']:.2f} <= {e.max_abs_accel_mps2}")
+    if e.max_abs_jerk_mps3 is not None:
+        add("max_abs_jerk", m["peak_lon_jerk_mps3"] <= e.max_abs_jerk_mps3 + 1e-6,
+            f"peak {m['peak_lon_jerk_mps3']:.2f} <= {e.max_abs_jerk_mps3}")
+    if e.before_end is not None:
+        add("before_end", bool(m["end_constraint_met"]) == e.before_end,
+            f"completed at s={m['complete_distance_m']}, end at {run.scenario.road.end_m}")
+    return out
+
+
+def table(results: list[dict[str, Any]]) -> str:
+    """A fixed-width summary table of several evaluations."""
+    cols = [("scenario", 24), ("pass", 5), ("first", 11), ("cat", 7), ("start", 6), ("done", 6), ("lane", 4),
+            ("abort", 5), ("min gap", 7), ("a_pk", 5), ("aLat", 5), ("j_pk", 5)]
+    lines = [" ".join(f"{n:<{w}}" for n, w in cols)]
+    for m in results:
+        gaps = [v["min_gap_m"] for v in m["neighbours"].values() if math.isfinite(v["min_gap_m"])]
+
+        def f(x: Any, nd: int = 1) -> str:
+            return "-" if x is None else (f"{x:.{nd}f}" if isinstance(x, float) else str(x))
+
+        vals = [m["scenario"], "PASS" if m["passed"] else "FAIL", f(m["first_behaviour"]), ",".join(m["categories"]) or "-",
+                f(m["lane_change_start_s"]), f(m["complete_s"]), f(m["final_lane"]), "yes" if m["aborted"] else "no",
+                f(min(gaps)) if gaps else "-", f(m["peak_lon_accel_mps2"]), f(m["peak_lat_accel_mps2"]),
+                f(m["peak_lon_jerk_mps3"])]
+        lines.append(" ".join(f"{str(v)[:w]:<{w}}" for v, (_, w) in zip(vals, cols)))
+    return "\n".join(lines)

@@ -1,0 +1,121 @@
+"""Closed loop: the world sends its frames, the ECU answers, the world moves.
+
+One tick: HOST_MOTION/HOST_LANE (+ LC_REQUEST and the object list every 5th tick, as
+their DBC cycle times say), each with E2E counter and CRC, then SIM_SYNC; then wait for
+the ECU's frames of that tick (LCP_STATUS2 carries the tick; on slow ticks the last
+frame is LCP_PATTERN group 3); decode them with the DBC, apply the command, step.
+The same code runs over SocketCAN on vcan0 and over StreamBus (lcp-ecu on pipes).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import can
+
+from lcptools.dbc import check, data_id, database
+from lcptools.frames import FrameSource
+from lcptools.scenario import Scenario
+from lcptools.world import World
+
+SLOW_EVERY = 5
+
+
+class LoopError(RuntimeError):
+    pass
+
+
+@dataclass
+class Run:
+    scenario: Scenario
+    rows: list[dict[str, Any]] = field(default_factory=list)
+    wall_s: float = 0.0
+    transport: str = ""
+
+
+def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float) -> dict[str, Any]:
+    db = database()
+    got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    slow = tick % SLOW_EVERY == 0
+    deadline = time.monotonic() + timeout_s
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
+                            f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
+        m = bus.recv(timeout=min(left, 1.0))
+        if m is None:
+            continue
+        try:
+            msg = db.get_message_by_frame_id(m.arbitration_id)
+        except KeyError:
+            continue
+        if msg.senders != ["LCP_ECU"]:
+            continue  # our own frames looped back, or another sender
+        did = data_id(msg)
+        payload = bytes(m.data)
+        if did is not None and not check(did, payload):
+            raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {msg.name}")
+        sig = msg.decode(payload, decode_choices=False)
+        if msg.name == "LCP_PREVIEW":
+            got["preview"][int(sig["Point"])] = sig
+        elif msg.name == "LCP_PATTERN":
+            got["pattern"][int(sig["Group"])] = sig
+        else:
+            got[msg.name] = sig
+        if msg.name == "LCP_STATUS2" and sig["Tick"] != tick:
+            raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
+        done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
+        if done_fast and (not slow or 3 in got["pattern"]):
+            return got
+
+
+def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = False,
+        timeout_s: float = 10.0, progress=None) -> Run:
+    world = World(sc)
+    src = FrameSource()
+    result = Run(scenario=sc, transport=transport)
+    n_ticks = int(round(sc.duration_s / world.dt))
+    t0 = time.monotonic()
+    last_pattern: list[float] = [0.0] * 23
+    last_scores = {}
+    segment = 0
+    for k in range(n_ticks):
+        world.update_request(segment)
+        frames = src.tick_frames(k, world.host_frame(), world.request_frame(), world.objects())
+        for fid, data in frames:
+            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False,
+                                 timestamp=k * world.dt, channel=transport or None))
+        out = _wait_outputs(bus, k, timeout_s)
+        cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
+        segment = int(st["Segment"])
+        if out["pattern"]:
+            last_pattern = [out["pattern"][g][f"Row{i}"] for g in range(4) for i in range(6)][:23]
+        if "LCP_SCORES" in out:
+            last_scores = out["LCP_SCORES"]
+        h = world.host
+        result.rows.append({
+            "t": world.t, "tick": k, "host_s": h.s, "host_d": h.d, "host_v": h.v, "host_a": h.a,
+            "host_psi": h.psi, "host_kappa": h.kappa, "host_steer": h.steer, "lane": world.lane_of(h.d),
+            "request": world.request_dir,
+            "cmd_accel": cmd["TargetAccel"], "cmd_curvature": cmd["TargetCurvature"], "cmd_steer": cmd["TargetSteer"],
+            "active": cmd["Active"], "behaviour": int(st["Behaviour"]), "segment": segment, "side": int(st["Side"]),
+            "grid8": int(st["Grid8"]), "state5": int(st["State5"]), "category": int(st["Category"]),
+            "gap": int(st["Gap"]), "reason": int(st["Reason"]), "faults": int(st["Faults"]),
+            "t_lateral": st2["TLateral"], "t_behaviour": st2["TBehaviour"], "follower_brake": st2["FollowerBrake"],
+            "scores": [last_scores.get(n, 0.0) for n in ("ScoreLC", "ScoreWait", "ScoreAcc", "ScoreDec")],
+            "pattern": list(last_pattern),
+            "neighbours": [(n.id, n.s, n.d, n.v, n.a) for n in world.nbs],
+            "collisions": sorted(world.collisions),
+        })
+        world.step(cmd["TargetAccel"], cmd["TargetSteer"])
+        if realtime:
+            sleep = t0 + (k + 1) * world.dt - time.monotonic()
+            if sleep > 0:
+                time.sleep(sleep)
+        if progress is not None:
+            progress(k + 1, n_ticks)
+    result.wall_s = time.monotonic() - t0
+    return result

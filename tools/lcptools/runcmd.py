@@ -1,0 +1,160 @@
+"""`lcp run`: run scenarios in closed loop against lcp-ecu, evaluate, plot, summarise."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Iterator
+
+import can
+from tqdm import tqdm
+
+from lcptools import evaluate, loop, scenario
+from lcptools.paths import ROOT, ecu_binary
+from lcptools.streambus import StreamBus
+
+
+def expand(paths: list[str]) -> list[Path]:
+    out: list[Path] = []
+    for p in paths:
+        q = Path(p)
+        if q.is_dir():
+            out += sorted(q.glob("*.yaml"))
+        else:
+            out.append(q)
+    return out
+
+
+def config_file(sc: scenario.Scenario, folder: Path) -> Path | None:
+    if not sc.planner:
+        return None
+    f = folder / f"{sc.name}.cfg"
+    f.write_text("".join(f"{k} = {v!r}\n" for k, v in sc.planner.items()))
+    return f
+
+
+@contextmanager
+def ecu_on_iface(iface: str, cfg: Path | None, preset: str) -> Iterator[subprocess.Popen]:
+    argv = [str(ecu_binary(preset)), "--iface", iface, "--clock", "bus"]
+    if cfg is not None:
+        argv += ["--config", str(cfg)]
+    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.2)
+    if proc.poll() is not None:
+        err = proc.stderr.read() if proc.stderr else ""
+        raise loop.LoopError(f"lcp-ecu did not start on {iface}: {err.strip()}")
+    try:
+        yield proc
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            proc.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+
+
+def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool = False,
+            progress: bool = False) -> loop.Run:
+    sc = scenario.load(path)
+    with tempfile.TemporaryDirectory(prefix="lcp-run-") as tmp:
+        cfg = config_file(sc, Path(tmp))
+        bar = tqdm(total=int(round(sc.duration_s / 0.02)), desc=sc.name, unit="tick", leave=False,
+                   disable=not progress, file=sys.stderr)
+
+        def tick(k: int, n: int) -> None:
+            bar.update(1)
+
+        try:
+            if transport == "stream":
+                bus = StreamBus(ecu=ecu_binary(preset), config=cfg)
+                try:
+                    return loop.run(sc, bus, transport="stream", progress=tick)
+                finally:
+                    bus.shutdown()
+            with ecu_on_iface(iface, cfg, preset):
+                with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as bus:
+                    return loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
+                                    timeout_s=30.0)
+        finally:
+            bar.close()
+
+
+def _worker(args: tuple[str, str, str, str, str | None]) -> dict[str, Any]:
+    path, transport, iface, preset, plots = args
+    r = run_one(Path(path), transport, iface, preset)
+    m = evaluate.evaluate(r)
+    if plots:
+        m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
+    return m
+
+
+def main(args) -> int:
+    try:
+        paths = expand(args.paths)
+        for p in paths:
+            scenario.load(p)  # fail early with the file's own message
+    except scenario.ScenarioError as e:
+        print(f"lcp run: {e}", file=sys.stderr)
+        return 2
+    if not paths:
+        print("lcp run: no scenario files given", file=sys.stderr)
+        return 2
+    if not ecu_binary(args.preset).exists():
+        print(f"lcp run: {ecu_binary(args.preset)} is not built (cmake --build --preset {args.preset})", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    plots = None if args.no_plots else str(out)
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots) for p in paths]
+    results: list[dict[str, Any]] = []
+    parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
+    bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
+    try:
+        if parallel:
+            with ProcessPoolExecutor(max_workers=args.jobs) as ex:
+                futs = {ex.submit(_worker, j): j for j in jobs}
+                for f in as_completed(futs):
+                    results.append(f.result())
+                    bar.update(1)
+        else:
+            for j in jobs:
+                results.append(_worker(j))
+                bar.update(1)
+    except loop.LoopError as e:
+        print(f"lcp run: {e}", file=sys.stderr)
+        return 1
+    finally:
+        bar.close()
+    results.sort(key=lambda m: m["scenario"])
+    for m in results:
+        (out / f"{m['scenario']}.json").write_text(json.dumps(m, indent=2, default=str))
+    print(evaluate.table(results))
+    failed = [m for m in results if not m["passed"]]
+    for m in failed:
+        bad = [c for c in m["criteria"] if not c["ok"]]
+        print(f"  {m['scenario']}: " + "; ".join(f"{c['criterion']}: {c['detail']}" for c in bad))
+    print(f"{len(results) - len(failed)} passed, {len(failed)} failed  (results in {out})")
+    return 1 if failed else 0
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("run", help="run scenario files in closed loop against lcp-ecu and evaluate them",
+                       description="Run scenarios (YAML files or folders of them) in closed loop against lcp-ecu, "
+                       "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
+                       "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.")
+    p.add_argument("paths", nargs="+", help="scenario files or folders")
+    p.add_argument("--transport", choices=["stream", "socketcan"], default="stream")
+    p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
+    p.add_argument("-j", "--jobs", type=int, default=2, help="parallel runs over the stream transport (default 2)")
+    p.add_argument("--out", default=str(ROOT / "out" / "runs"), help="results folder (default out/runs)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    p.set_defaults(func=main)

@@ -1,0 +1,82 @@
+"""A python-can bus over an `lcp-ecu --stream - --out -` subprocess.
+
+The same simulator code runs over SocketCAN (`can.Bus(interface="socketcan")`) and
+over this adapter: frames sent are written to the ECU's stdin as candump -l lines
+(python-can's CanutilsLogWriter), frames received are read from its stdout
+(CanutilsLogReader). Writes are flushed after each SIM_SYNC, which is when the ECU
+ticks, so lockstep works over plain pipes and runs as fast as both sides allow.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import threading
+import queue
+from pathlib import Path
+from typing import Any
+
+import can
+
+SIM_SYNC_ID = 0x100
+
+
+class StreamBus(can.BusABC):
+    def __init__(self, channel: Any = "lcp0", ecu: str | Path | None = None, config: str | Path | None = None,
+                 **kwargs: Any) -> None:
+        from lcptools.paths import ecu_binary
+
+        exe = str(ecu or ecu_binary())
+        argv = [exe, "--stream", "-", "--out", "-", "--clock", "bus"]
+        if config is not None:
+            argv += ["--config", str(config)]
+        self._proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                      text=True, bufsize=1)
+        assert self._proc.stdin is not None and self._proc.stdout is not None
+        self._writer = can.CanutilsLogWriter(self._proc.stdin, channel=str(channel))
+        self._rx: queue.Queue[can.Message | None] = queue.Queue()
+        self._reader = threading.Thread(target=self._pump, daemon=True)
+        self._reader.start()
+        self.channel_info = f"lcp-ecu stream ({exe})"
+        self.stderr_text = ""
+        super().__init__(channel=channel, **kwargs)
+
+    def _pump(self) -> None:
+        assert self._proc.stdout is not None
+        for msg in can.CanutilsLogReader(self._proc.stdout):
+            self._rx.put(msg)
+        self._rx.put(None)
+
+    def send(self, msg: can.Message, timeout: float | None = None) -> None:
+        if self._proc.poll() is not None:
+            raise can.CanOperationError(f"lcp-ecu exited with {self._proc.returncode}")
+        self._writer.on_message_received(msg)
+        if msg.arbitration_id == SIM_SYNC_ID:
+            assert self._proc.stdin is not None
+            self._proc.stdin.flush()
+
+    def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
+        try:
+            m = self._rx.get(timeout=timeout)
+        except queue.Empty:
+            return None, False
+        if m is None:
+            self._rx.put(None)  # stay at end of stream
+            return None, False
+        return m, False
+
+    def shutdown(self) -> None:
+        if self._proc.stdin and not self._proc.stdin.closed:
+            try:
+                self._proc.stdin.close()
+            except BrokenPipeError:
+                pass
+        try:
+            self._proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self._proc.kill()
+            self._proc.wait()
+        if self._proc.stderr is not None:
+            self.stderr_text = self._proc.stderr.read()
+            self._proc.stderr.close()
+        self._reader.join(timeout=5)
+        super().shutdown()
