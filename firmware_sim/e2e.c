@@ -7,7 +7,8 @@ uint8_t lcp_e2e_crc8_j1850(const uint8_t *data, size_t n)
     for (size_t i = 0; i < n; ++i) {
         crc = (uint8_t)(crc ^ data[i]);
         for (unsigned b = 0; b < 8u; ++b) {
-            crc = (uint8_t)((crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x1Du) : (uint8_t)(crc << 1));
+            unsigned c2 = (unsigned)crc << 1;
+            crc = (uint8_t)((crc & 0x80u) ? (c2 ^ 0x1Du) : c2);
         }
     }
     return (uint8_t)(crc ^ 0xFFu);
