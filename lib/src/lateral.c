@@ -180,25 +180,32 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
                 li = (int)i;
             }
         }
-        if (fi >= 0) {
-            double os;
-            double od;
-            double ov;
-            lcp_predict_at(&preds[fi], t, &os, &od, &ov);
-            double gap = hs - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
-            double b = lcp_follower_brake(gap, ov, hv, cfg->d_min_m);
-            worst = fmax(worst, b);
-        }
+        /* The host behind its new leader first: the braking the following law (the one
+         * that will drive it there) asks for must stay small, so that plan and execution
+         * agree; the follower is then judged against a host that brakes that much. */
+        double b_lead = 0.0;
         if (li >= 0) {
-            /* The host behind its new leader: the braking the following law (the one
-             * that will drive it there) asks for, so the plan and its execution agree. */
             double os;
             double od;
             double ov;
             lcp_predict_at(&preds[li], t, &os, &od, &ov);
             double gap = os - hs - 0.5 * (cfg->host_length_m + preds[li].length_m);
-            double b = gap < 0.5 * cfg->d_min_m ? 1e3 : -lcp_track_follow_accel(cfg, hv, gap, ov, cfg->v_max_mps);
-            worst = fmax(worst, b);
+            b_lead = gap < 0.5 * cfg->d_min_m ? 1e3 : fmax(0.0, -lcp_track_follow_accel(cfg, hv, gap, ov, cfg->v_max_mps));
+            if (b_lead > cfg->leader_brake_max_mps2) {
+                return 1e3;
+            }
+        }
+        if (fi >= 0) {
+            double os;
+            double od;
+            double ov;
+            lcp_predict_at(&preds[fi], t, &os, &od, &ov);
+            double t_stop = b_lead > 0.0 ? hv / b_lead : t;
+            double tb = fmin(t, t_stop);
+            double hs_eff = hs - 0.5 * b_lead * tb * tb;
+            double hv_eff = fmax(0.0, hv - b_lead * t);
+            double gap = hs_eff - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
+            worst = fmax(worst, lcp_follower_brake(gap, ov, hv_eff, cfg->d_min_m));
         }
         if (m == 1u) {
             *follower = fi;

@@ -6,8 +6,23 @@
 #include "internal.h"
 
 #define IDM_DELTA 4.0
-#define IDM_B_COMF_MPS2 2.0
+#define IDM_B_COMF_MPS2 1.5
 #define ENV_V_FLOOR_MPS 5.0
+#define ACC_COOLNESS 0.99
+
+/* Constant-acceleration heuristic (CAH) of the ACC model: the deceleration needed if the
+ * leader keeps its acceleration and nobody overreacts. */
+static double cah_accel(double v, double gap, double v_lead, double a_lead)
+{
+    double al = fmin(a_lead, 0.0);
+    double g = fmax(gap, 0.1);
+    if (v_lead * (v - v_lead) <= -2.0 * g * al) {
+        double den = v_lead * v_lead - 2.0 * g * al;
+        return den > 1e-9 ? v * v * al / den : al;
+    }
+    double dv = v - v_lead;
+    return al - (dv > 0.0 ? dv * dv / (2.0 * g) : 0.0);
+}
 
 double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
                               double v_desired_mps)
@@ -22,7 +37,19 @@ double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_
         double g = fmax(gap_m, 0.1);
         inter = (s_star / g) * (s_star / g);
     }
-    return cfg->a_max_mps2 * (free_term - inter);
+    double a_idm = cfg->a_max_mps2 * (free_term - inter);
+    if (gap_m < 0.0) {
+        return a_idm;
+    }
+    /* ACC model (Kesting, Treiber, Helbing 2010): where plain IDM overreacts to a short gap
+     * behind a leader that is not closing in (typical right after a lane change), blend
+     * toward the CAH so the host re-opens the gap comfortably instead of braking hard. */
+    double a_cah = cah_accel(v_mps, gap_m, v_lead_mps, 0.0);
+    if (a_idm >= a_cah) {
+        return a_idm;
+    }
+    return (1.0 - ACC_COOLNESS) * a_idm +
+           ACC_COOLNESS * (a_cah + IDM_B_COMF_MPS2 * tanh((a_idm - a_cah) / IDM_B_COMF_MPS2));
 }
 
 double lcp_track_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,

@@ -36,6 +36,7 @@
  * | ics_brake_mps2            | -4.0    | m/s^2  | -10..-1      | ICS test: braking manoeuvre |
  * | ics_horizon_s             | 3.0     | s      | 0.5..10      | ICS test: how long after a candidate |
  * | follower_brake_max_mps2   | 2.0     | m/s^2  | 0.1..8       | max braking imposed on new follower |
+ * | leader_brake_max_mps2     | 1.0     | m/s^2  | 0.1..4       | max braking behind the new leader |
  * | history_dt_s              | 0.1     | s      | tick..1      | prediction history sampling |
  * | track_timeout_s           | 0.5     | s      | 0.05..5      | forget a track not seen this long |
  * | start_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to start lateral motion |
@@ -72,7 +73,7 @@ typedef struct {
     double lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
     double w_jerk, w_time, w_error, w_heading, w_smooth;
     double horizon_s, collision_dt_s, margin_long_m, margin_lat_m;
-    double ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2;
+    double ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
     double history_dt_s, track_timeout_s;
     unsigned start_confirm_ticks, abort_confirm_ticks;
     double max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;

@@ -77,6 +77,9 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
 
 /**
  * New follower/leader in the target lane at the end of traj and the braking the
+ * follower needs; 1e3 when the host itself would have to brake more than
+ * leader_brake_max behind its new leader (the follower is judged against a host that
+ * brakes that much).
 * follower needs, and the host behind the new leader, (lcp_follower_brake at the moment the host crosses the lane line and
  * at the end). Cost O(n).
  */

@@ -13,8 +13,10 @@ extern "C" {
 #endif
 
 /**
- * Following law for lane keeping (IDM, Treiber et al.): desired gap
- * s* = d_min/2 + v * time_gap + v * (v - v_lead) / (2 sqrt(a_max * 2)), free-road term
+ * Following law for lane keeping: the ACC model of Kesting, Treiber & Helbing (2010),
+ * i.e. IDM blended with the constant-acceleration heuristic (coolness 0.99) so a short
+ * gap behind a leader that is not closing in is re-opened gently. IDM desired gap
+ * s* = d_min/2 + v * time_gap + v * (v - v_lead) / (2 sqrt(a_max * 1.5)), free-road term
  * toward v_desired_mps (cfg->v_set_mps in lane keeping; v_max while a segment-1 plan
  * deliberately changes speed, so only the leader limits it). gap_m < 0 means no
  * leader. Returns an unclamped acceleration. Cost O(1).
