@@ -1,0 +1,42 @@
+"""Trace replay in lockstep over vcan0 gives the golden outputs; record writes traces."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import can
+
+from lcptools.paths import ROOT
+
+GOLDEN_DIR = ROOT / "test" / "golden"
+
+
+def test_replay_lockstep_over_vcan_matches_golden(vcan0: str) -> None:
+    r = subprocess.run([sys.executable, "-m", "lcptools", "replay", str(GOLDEN_DIR / "fig12b_input.log"),
+                        "--iface", vcan0, "--golden", str(GOLDEN_DIR / "fig12b_output.log")],
+                       capture_output=True, text=True, timeout=600)
+    print(r.stdout, r.stderr)
+    assert r.returncode == 0
+    assert "outputs match the golden trace" in r.stdout
+
+
+def test_record(vcan0: str, tmp_path: Path) -> None:
+    out = tmp_path / "rec.asc"
+    rec = subprocess.Popen([sys.executable, "-m", "lcptools", "record", str(out), "--iface", vcan0])
+    deadline = time.monotonic() + 90.0  # python-can and cantools import slowly under emulation
+    while not out.exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert out.exists(), "lcp record did not start"
+    time.sleep(0.5)
+    with can.Bus(interface="socketcan", channel=vcan0) as b:
+        for k in range(5):
+            b.send(can.Message(arbitration_id=0x300 + k, data=bytes([k]), is_extended_id=False))
+    time.sleep(1.0)
+    rec.send_signal(signal.SIGINT)
+    assert rec.wait(timeout=60) == 0
+    got = [m.arbitration_id for m in can.LogReader(str(out))]
+    assert got[-5:] == [0x300, 0x301, 0x302, 0x303, 0x304]

@@ -1,0 +1,251 @@
+"""Traces: `lcp record`, `lcp replay`, `lcp decode` (python-can readers/writers, cantools).
+
+Any format python-can knows works, chosen by file suffix (.log candump, .asc, .blf,
+.csv, .trc, ...). A replay sends the trace's *input* frames (those the ECU receives
+per the DBC) to lcp-ecu, records what it answers and compares that, decoded signal by
+signal, with a golden trace of outputs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Iterable
+
+import can
+
+from lcptools.dbc import database
+from lcptools.paths import ecu_binary
+
+SYNC_ID = 0x100
+STATUS2_ID = 0x182
+
+
+def input_ids() -> set[int]:
+    return {m.frame_id for m in database().messages if "LCP_ECU" in m.receivers}
+
+
+def output_ids() -> set[int]:
+    return {m.frame_id for m in database().messages if m.senders == ["LCP_ECU"]}
+
+
+def read(path: str | Path) -> list[can.Message]:
+    try:
+        return [m for m in can.LogReader(str(path)) if not m.is_error_frame]
+    except (OSError, ValueError) as e:
+        raise SystemExit(f"lcp: cannot read trace {path}: {e}") from None
+
+
+def decode_rows(msgs: Iterable[can.Message], only: set[str] | None = None) -> list[tuple[float, str, dict[str, Any]]]:
+    db = database()
+    out = []
+    for m in msgs:
+        try:
+            msg = db.get_message_by_frame_id(m.arbitration_id)
+        except KeyError:
+            continue
+        if only and msg.name not in only:
+            continue
+        try:
+            sig = msg.decode(bytes(m.data), decode_choices=True, allow_truncated=True)
+        except Exception as e:  # noqa: BLE001 - a broken frame is shown, not fatal
+            sig = {"<undecodable>": str(e)}
+        out.append((m.timestamp, msg.name, sig))
+    return out
+
+
+def cmd_decode(args) -> int:
+    only = set(args.only.split(",")) if args.only else None
+    for t, name, sig in decode_rows(read(args.trace), only):
+        vals = " ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in sig.items())
+        print(f"{t:14.6f} {name:<14} {vals}")
+    return 0
+
+
+def cmd_record(args) -> int:
+    try:
+        bus = can.Bus(interface="socketcan", channel=args.iface)
+    except OSError as e:
+        print(f"lcp record: cannot open {args.iface}: {e}", file=sys.stderr)
+        return 2
+    logger = can.Logger(args.out)
+    notifier = can.Notifier(bus, [logger])
+    stop = {"flag": False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(flag=True))
+    t_end = time.monotonic() + args.duration if args.duration else None
+    try:
+        while not stop["flag"] and (t_end is None or time.monotonic() < t_end):
+            time.sleep(0.05)
+    finally:
+        notifier.stop()
+        logger.stop()
+        bus.shutdown()
+    print(f"lcp record: wrote {args.out}")
+    return 0
+
+
+def _ticks(msgs: list[can.Message]) -> dict[tuple[int, str], dict[str, Any]]:
+    """ECU outputs keyed by (tick, message name[#point/group]) for comparison."""
+    db = database()
+    out: dict[tuple[int, str], dict[str, Any]] = {}
+    tick = -1
+    for m in msgs:
+        if m.arbitration_id not in output_ids():
+            continue
+        msg = db.get_message_by_frame_id(m.arbitration_id)
+        sig = msg.decode(bytes(m.data), decode_choices=False)
+        if msg.name == "LCP_COMMAND":
+            tick += 1  # the first output frame of every tick
+        key = msg.name
+        if msg.name == "LCP_PREVIEW":
+            key += f"#{int(sig['Point'])}"
+        elif msg.name == "LCP_PATTERN":
+            key += f"#{int(sig['Group'])}"
+        out[(tick, key)] = sig
+    return out
+
+
+#: Wall-clock figures: real on a socket, zero on the stream transport; never compared.
+WALL_CLOCK = {("LCP_DIAG", "TickTimeUs"), ("LCP_DIAG", "WorstTickUs"), ("LCP_DIAG", "DeadlineMisses")}
+
+
+def diff(golden: list[can.Message], got: list[can.Message], limit: int = 20) -> list[str]:
+    """Readable differences of decoded signals (at most `limit` lines; wall-clock
+    diagnostics excluded)."""
+    g, o = _ticks(golden), _ticks(got)
+    lines = []
+    for key in sorted(set(g) | set(o)):
+        if key not in o:
+            lines.append(f"tick {key[0]} {key[1]}: missing in the replay")
+        elif key not in g:
+            lines.append(f"tick {key[0]} {key[1]}: not in the golden trace")
+        else:
+            for s, v in g[key].items():
+                if (key[1], s) in WALL_CLOCK:
+                    continue
+                if o[key].get(s) != v:
+                    lines.append(f"tick {key[0]} {key[1]}.{s}: golden {v}, replay {o[key].get(s)}")
+        if len(lines) >= limit:
+            lines.append("... (more differences not shown)")
+            break
+    return lines
+
+
+def replay_stream(inputs: list[can.Message], config: str | None = None) -> list[can.Message]:
+    with tempfile.TemporaryDirectory(prefix="lcp-replay-") as tmp:
+        src = Path(tmp) / "in.log"
+        with can.CanutilsLogWriter(str(src), channel="vcan0") as w:
+            for m in inputs:
+                w.on_message_received(m)
+        argv = [str(ecu_binary()), "--stream", str(src), "--out", str(Path(tmp) / "out.log")]
+        if config:
+            argv += ["--config", config]
+        r = subprocess.run(argv, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise SystemExit(f"lcp replay: lcp-ecu failed: {r.stderr.strip()}")
+        return list(can.LogReader(str(Path(tmp) / "out.log")))
+
+
+def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config: str | None = None) -> list[can.Message]:
+    argv = [str(ecu_binary()), "--iface", iface, "--clock", "bus"]
+    if config:
+        argv += ["--config", config]
+    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.3)
+    if proc.poll() is not None:
+        raise SystemExit(f"lcp replay: lcp-ecu did not start: {proc.stderr.read() if proc.stderr else ''}")
+    got: list[can.Message] = []
+    try:
+        with can.Bus(interface="socketcan", channel=iface) as bus:
+            if timing == "realtime":
+                # MessageSync reproduces the trace's own timing; the ECU still ticks per SIM_SYNC.
+                for m in can.MessageSync(inputs, timestamps=True):
+                    bus.send(m)
+                    while (r := bus.recv(timeout=0)) is not None:
+                        if r.arbitration_id in output_ids():
+                            got.append(r)
+                t_end = time.monotonic() + 1.0
+                while time.monotonic() < t_end:
+                    r = bus.recv(timeout=0.1)
+                    if r is not None and r.arbitration_id in output_ids():
+                        got.append(r)
+            else:
+                for m in inputs:
+                    bus.send(m)
+                    if m.arbitration_id == SYNC_ID:  # lockstep: wait for this tick's outputs
+                        deadline = time.monotonic() + 10.0
+                        while time.monotonic() < deadline:
+                            r = bus.recv(timeout=1.0)
+                            if r is None:
+                                continue
+                            if r.arbitration_id in output_ids():
+                                got.append(r)
+                            if r.arbitration_id == STATUS2_ID:
+                                break
+                        # slow-tick frames follow STATUS2 immediately: collect them
+                        while (r := bus.recv(timeout=0.05)) is not None:
+                            if r.arbitration_id in output_ids():
+                                got.append(r)
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=20)
+    return got
+
+
+def cmd_replay(args) -> int:
+    msgs = read(args.trace)
+    ins = input_ids()
+    inputs = [m for m in msgs if m.arbitration_id in ins and not m.is_extended_id]
+    if not any(m.arbitration_id == SYNC_ID for m in inputs):
+        print("lcp replay: the trace has no SIM_SYNC frames (lcp-ecu ticks on them); record it with the simulator",
+              file=sys.stderr)
+        return 2
+    if args.stream:
+        got = replay_stream(inputs, args.config)
+    else:
+        got = replay_socketcan(inputs, args.iface, args.timing, args.config)
+    print(f"lcp replay: {len(inputs)} input frames in, {len(got)} output frames out")
+    if args.out:
+        with can.Logger(args.out) as log:
+            for m in got:
+                log.on_message_received(m)
+        print(f"lcp replay: outputs written to {args.out}")
+    if args.golden:
+        lines = diff(read(args.golden), got)
+        if lines:
+            print("lcp replay: outputs differ from the golden trace:")
+            print("\n".join("  " + ln for ln in lines))
+            return 1
+        print("lcp replay: outputs match the golden trace")
+    return 0
+
+
+def add_parsers(sub) -> None:
+    p = sub.add_parser("decode", help="print any trace decoded with the DBC")
+    p.add_argument("trace", help="trace file (.log, .asc, .blf, ...)")
+    p.add_argument("--only", help="comma-separated message names to show")
+    p.set_defaults(func=cmd_decode)
+
+    p = sub.add_parser("record", help="record a SocketCAN bus to a trace file (format by suffix)")
+    p.add_argument("out", help="output file: .log (candump), .asc, .blf, .csv, ...")
+    p.add_argument("--iface", default="vcan0")
+    p.add_argument("--duration", type=float, default=None, help="seconds (default: until Ctrl-C)")
+    p.set_defaults(func=cmd_record)
+
+    p = sub.add_parser("replay", help="replay a trace's inputs into lcp-ecu, record and compare its outputs",
+                       description="Replay the input frames of TRACE into lcp-ecu (on --iface, or --stream without "
+                       "a socket), record the ECU's outputs, and compare them with --golden (decoded signal diff).")
+    p.add_argument("trace")
+    p.add_argument("--stream", action="store_true", help="run lcp-ecu on the stream transport (no socket)")
+    p.add_argument("--iface", default="vcan0")
+    p.add_argument("--timing", choices=["lockstep", "realtime"], default="lockstep",
+                   help="lockstep: as fast as the ECU answers; realtime: the trace's timing (MessageSync)")
+    p.add_argument("--golden", help="trace of expected outputs")
+    p.add_argument("--out", help="write the recorded outputs here (format by suffix)")
+    p.add_argument("--config", help="lcp-ecu config file")
+    p.set_defaults(func=cmd_replay)
