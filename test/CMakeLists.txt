@@ -54,3 +54,7 @@ add_test(NAME lib_no_forbidden_symbols
 # ECU side (firmware_sim): E2E, validity, encode clamps, gate, config, candump lines.
 lcp_unit_test(test_ecu unit/test_ecu.c)
 target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
+
+# Benchmarks (figures, not tests): tools/lcp bench runs them.
+add_executable(bench_tick bench/bench_tick.c)
+target_link_libraries(bench_tick PRIVATE lcp lcp_test_support lcp_flags m pthread)

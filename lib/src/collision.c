@@ -9,21 +9,16 @@
 void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
                       double *v_mps, double *vd_mps)
 {
-    lcp_poly_t dlon;
-    lcp_poly_t dlat;
-    lcp_poly_deriv(&h->lon, &dlon);
-    lcp_poly_deriv(&h->lat, &dlat);
     if (t <= h->lon_T_s) {
-        *s_m = lcp_poly_eval(&h->lon, t);
-        *v_mps = lcp_poly_eval(&dlon, t);
+        *s_m = lcp_poly_eval_d(&h->lon, t, v_mps);
     } else {
-        double vT = lcp_poly_eval(&dlon, h->lon_T_s);
-        *s_m = lcp_poly_eval(&h->lon, h->lon_T_s) + vT * (t - h->lon_T_s);
+        double vT;
+        double sT = lcp_poly_eval_d(&h->lon, h->lon_T_s, &vT);
+        *s_m = sT + vT * (t - h->lon_T_s);
         *v_mps = vT;
     }
     if (t <= h->lat_T_s) {
-        *d_m = lcp_poly_eval(&h->lat, t);
-        *vd_mps = lcp_poly_eval(&dlat, t);
+        *d_m = lcp_poly_eval_d(&h->lat, t, vd_mps);
     } else {
         *d_m = lcp_poly_eval(&h->lat, h->lat_T_s);
         *vd_mps = 0.0;

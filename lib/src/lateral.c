@@ -13,23 +13,36 @@ typedef struct {
     double x1, x2, x3, y1, y2, y3;
 } derivs_t;
 
+/* First three derivatives of s(t) and d(t), computed once per candidate. */
+typedef struct {
+    lcp_poly_t s1, s2, s3, d1, d2, d3;
+} deriv_polys_t;
+
+static void deriv_polys(const lcp_poly_t *s, const lcp_poly_t *d, deriv_polys_t *o)
+{
+    lcp_poly_deriv(s, &o->s1);
+    lcp_poly_deriv(&o->s1, &o->s2);
+    lcp_poly_deriv(&o->s2, &o->s3);
+    lcp_poly_deriv(d, &o->d1);
+    lcp_poly_deriv(&o->d1, &o->d2);
+    lcp_poly_deriv(&o->d2, &o->d3);
+}
+
+static void derivs_at(const deriv_polys_t *p, double t, derivs_t *o)
+{
+    o->x1 = lcp_poly_eval(&p->s1, t);
+    o->x2 = lcp_poly_eval(&p->s2, t);
+    o->x3 = lcp_poly_eval(&p->s3, t);
+    o->y1 = lcp_poly_eval(&p->d1, t);
+    o->y2 = lcp_poly_eval(&p->d2, t);
+    o->y3 = lcp_poly_eval(&p->d3, t);
+}
+
 static void derivs(const lcp_poly_t *s, const lcp_poly_t *d, double t, derivs_t *o)
 {
-    lcp_poly_t p1;
-    lcp_poly_t p2;
-    lcp_poly_t p3;
-    lcp_poly_deriv(s, &p1);
-    lcp_poly_deriv(&p1, &p2);
-    lcp_poly_deriv(&p2, &p3);
-    o->x1 = lcp_poly_eval(&p1, t);
-    o->x2 = lcp_poly_eval(&p2, t);
-    o->x3 = lcp_poly_eval(&p3, t);
-    lcp_poly_deriv(d, &p1);
-    lcp_poly_deriv(&p1, &p2);
-    lcp_poly_deriv(&p2, &p3);
-    o->y1 = lcp_poly_eval(&p1, t);
-    o->y2 = lcp_poly_eval(&p2, t);
-    o->y3 = lcp_poly_eval(&p3, t);
+    deriv_polys_t p;
+    deriv_polys(s, d, &p);
+    derivs_at(&p, t, o);
 }
 
 /* Speeds below this are treated as this for curvature (no division by ~0). */
@@ -54,46 +67,42 @@ static double curvature_rate(const derivs_t *q)
     return dnum / v3 - 1.5 * num * dv2 / (v2 * v3);
 }
 
-double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                    double d_target_m, double kappa_road_1pm)
+static double curvature_of(const derivs_t *q)
 {
-    lcp_poly_t j;
-    lcp_poly_deriv(d, &j);
-    lcp_poly_deriv(&j, &j);
-    lcp_poly_deriv(&j, &j);
-    double cost = cfg->w_jerk * lcp_poly_integral_sq(&j, T);
+    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * sqrt(v2));
+}
+
+/* Eq. (7) with the derivative polynomials at hand. */
+static double cost_cached(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
+                          double d_target_m)
+{
+    double cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
     cost += cfg->w_time * T;
     double e = lcp_poly_eval(d, T) - d_target_m;
     cost += cfg->w_error * e * e;
-    /* kappa(T) - kappa_road: the path curvature error left at the end. */
-    double ke = lcp_lat_curvature(s, d, T);
+    derivs_t qT;
+    derivs_at(dp, T, &qT);
+    double ke = curvature_of(&qT); /* kappa(T) - kappa_road: the road part cancels */
     cost += cfg->w_heading * ke * ke;
-    (void)kappa_road_1pm; /* the road part cancels in kappa(T) - kappa_road */
-    /* Smoothness: integral of kappa'^2 / speed by composite Simpson. */
     double h = T / (double)LCP_LAT_SIMPSON_N;
     double acc = 0.0;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
         derivs_t q;
-        derivs(s, d, h * (double)k, &q);
+        derivs_at(dp, h * (double)k, &q);
         double kr = curvature_rate(&q);
         double sp = fmax(sqrt(q.x1 * q.x1 + q.y1 * q.y1), LAT_V_FLOOR);
-        double f = kr * kr / sp;
         double wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? 1.0 : ((k % 2u) ? 4.0 : 2.0);
-        acc += wgt * f;
+        acc += wgt * kr * kr / sp;
     }
-    cost += cfg->w_smooth * acc * h / 3.0;
-    return cost;
+    return cost + cfg->w_smooth * acc * h / 3.0;
 }
 
-int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                          double kappa_road_1pm)
+static int bounds_cached(const lcp_config_t *cfg, const deriv_polys_t *dp, double T, double kappa_road_1pm)
 {
-    lcp_poly_t a;
     double mn;
     double mx;
-    lcp_poly_deriv(d, &a);
-    lcp_poly_deriv(&a, &a);
-    if (lcp_poly_range(&a, 0.0, T, &mn, &mx) != LCP_OK) {
+    if (lcp_poly_range(&dp->d2, 0.0, T, &mn, &mx) != LCP_OK) {
         return 0;
     }
     if (mn < -cfg->a_lat_max_mps2 || mx > cfg->a_lat_max_mps2) {
@@ -101,16 +110,68 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
     }
     double h = T / (double)LCP_LAT_SIMPSON_N;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        double t = h * (double)k;
         derivs_t q;
-        derivs(s, d, t, &q);
+        derivs_at(dp, h * (double)k, &q);
         double v2 = q.x1 * q.x1 + q.y1 * q.y1;
-        double kappa = kappa_road_1pm + lcp_lat_curvature(s, d, t);
+        double kappa = kappa_road_1pm + curvature_of(&q);
         if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
             return 0;
         }
     }
     return 1;
+}
+
+/* Bounds and cost in one pass over the Simpson samples (the planner's hot path).
+ * Same arithmetic as bounds_cached() followed by cost_cached(). */
+static int bounds_and_cost(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
+                           double d_target_m, double kappa_road_1pm, double *cost_out)
+{
+    double mn;
+    double mx;
+    if (lcp_poly_range(&dp->d2, 0.0, T, &mn, &mx) != LCP_OK || mn < -cfg->a_lat_max_mps2 ||
+        mx > cfg->a_lat_max_mps2) {
+        return 0;
+    }
+    double h = T / (double)LCP_LAT_SIMPSON_N;
+    double acc = 0.0;
+    derivs_t q;
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        derivs_at(dp, h * (double)k, &q);
+        double v2 = q.x1 * q.x1 + q.y1 * q.y1;
+        double kappa = kappa_road_1pm + curvature_of(&q);
+        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
+            return 0;
+        }
+        double kr = curvature_rate(&q);
+        double sp = fmax(sqrt(v2), LAT_V_FLOOR);
+        double wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? 1.0 : ((k % 2u) ? 4.0 : 2.0);
+        acc += wgt * kr * kr / sp;
+    }
+    double cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
+    cost += cfg->w_time * T;
+    double e = lcp_poly_eval(d, T) - d_target_m;
+    cost += cfg->w_error * e * e;
+    double ke = curvature_of(&q); /* the last sample is t = T */
+    cost += cfg->w_heading * ke * ke;
+    *cost_out = cost + cfg->w_smooth * acc * h / 3.0;
+    return 1;
+}
+
+double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                    double d_target_m, double kappa_road_1pm)
+{
+    (void)kappa_road_1pm;
+    deriv_polys_t dp;
+    deriv_polys(s, d, &dp);
+    return cost_cached(cfg, &dp, d, T, d_target_m);
+}
+
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
+                          double kappa_road_1pm)
+{
+    deriv_polys_t dp;
+    deriv_polys(s, d, &dp);
+    return bounds_cached(cfg, &dp, T, kappa_road_1pm);
 }
 
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
@@ -215,10 +276,26 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
     return worst;
 }
 
+/* Candidates are kept compact (grid indices and cost) and rebuilt when checked, so the
+ * search needs only 16 bytes of stack per candidate. */
 typedef struct {
-    lcp_host_traj_t traj;
-    double T, cost;
+    uint8_t it, io;
+    double cost;
 } lat_cand_t;
+
+static int build(const lcp_lat_problem_t *pb, const double *offsets, double step, unsigned it, unsigned io,
+                 lcp_host_traj_t *traj, double *T)
+{
+    *T = pb->t_min_s + step * (double)it;
+    if (lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, pb->d_target_m + offsets[io], 0.0, 0.0, *T, &traj->lat) !=
+            LCP_OK ||
+        lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, *T, &traj->lon) != LCP_OK) {
+        return 0;
+    }
+    traj->lat_T_s = *T;
+    traj->lon_T_s = *T;
+    return 1;
+}
 
 void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
 {
@@ -230,26 +307,28 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
     const double offsets[LCP_MAX_LAT_END] = {0.0, -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
     unsigned n_off = pb->sample_offsets ? LCP_MAX_LAT_END : 1u;
     for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
-        double T = pb->t_min_s + cfg->lat_t_step_s * (double)it;
-        if (T > pb->t_max_s + 1e-9) {
+        if (pb->t_min_s + cfg->lat_t_step_s * (double)it > pb->t_max_s + 1e-9) {
             break;
         }
         for (unsigned io = 0; io < n_off; ++io) {
-            lat_cand_t *x = &c[nc];
-            double dT = pb->d_target_m + offsets[io];
-            if (lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, dT, 0.0, 0.0, T, &x->traj.lat) != LCP_OK ||
-                lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, T, &x->traj.lon) != LCP_OK) {
+            lcp_host_traj_t traj;
+            double T;
+            if (!build(pb, offsets, cfg->lat_t_step_s, it, io, &traj, &T)) {
                 continue;
             }
-            x->traj.lat_T_s = T;
-            x->traj.lon_T_s = T;
             res->evaluated++;
-            if (!lcp_lon_within_bounds(cfg, &x->traj.lon, T) ||
-                !lcp_lat_within_bounds(cfg, &x->traj.lon, &x->traj.lat, T, pb->kappa_road_1pm)) {
+            if (!lcp_lon_within_bounds(cfg, &traj.lon, T)) {
                 continue;
             }
-            x->T = T;
-            x->cost = lcp_lat_cost(cfg, &x->traj.lon, &x->traj.lat, T, pb->d_target_m, pb->kappa_road_1pm);
+            deriv_polys_t dp;
+            deriv_polys(&traj.lon, &traj.lat, &dp);
+            double cost;
+            if (!bounds_and_cost(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, &cost)) {
+                continue;
+            }
+            c[nc].it = (uint8_t)it;
+            c[nc].io = (uint8_t)io;
+            c[nc].cost = cost;
             ++nc;
         }
     }
@@ -263,30 +342,34 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
             }
         }
         done[best] = 1;
-        lat_cand_t *x = &c[best];
-        /* Whole horizon: the host keeps its end speed after T in the new lane. */
-        if (lcp_scene_collides(pb->scene, &x->traj, 0.0, cfg->horizon_s, pb->mask, NULL)) {
-            continue;
-        }
-        if (lcp_collision_ics(cfg, &x->traj, x->T, pb->preds, pb->scene->n)) {
-            continue;
-        }
-        int fi;
-        int li;
-        /* Lane line between the host's lane now and the target lane. */
-        double lane_line = 0.5 * pb->d_target_m;
-        double fb = lcp_lat_follower_brake(cfg, &x->traj, x->T, pb->preds, pb->scene->n, pb->mask,
-                                           pb->target_lane_rel, lane_line, &fi, &li);
-        if (fb > cfg->follower_brake_max_mps2) {
-            res->rejected_follower = 1;
-            continue;
+        lcp_host_traj_t traj;
+        double T;
+        build(pb, offsets, cfg->lat_t_step_s, c[best].it, c[best].io, &traj, &T);
+        int fi = -1;
+        int li = -1;
+        double fb = 0.0;
+        if (pb->scene != NULL) {
+            /* Whole horizon: the host keeps its end speed after T in the new lane. */
+            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, pb->mask, NULL)) {
+                continue;
+            }
+            if (lcp_collision_ics(cfg, &traj, T, pb->preds, pb->scene->n)) {
+                continue;
+            }
+            /* Lane line between the host's lane now and the target lane. */
+            fb = lcp_lat_follower_brake(cfg, &traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
+                                        0.5 * pb->d_target_m, &fi, &li);
+            if (fb > cfg->follower_brake_max_mps2) {
+                res->rejected_follower = 1;
+                continue;
+            }
         }
         res->feasible++;
-        if (!res->found || x->cost < res->cost) {
+        if (!res->found || c[best].cost < res->cost) {
             res->found = 1;
-            res->traj = x->traj;
-            res->T_s = x->T;
-            res->cost = x->cost;
+            res->traj = traj;
+            res->T_s = T;
+            res->cost = c[best].cost;
             res->follower_brake_mps2 = fb;
             res->follower_index = fi;
             res->leader_index = li;

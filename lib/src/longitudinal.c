@@ -78,10 +78,20 @@ static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, dou
     return 1;
 }
 
+/* Compact candidates (grid indices and cost); the profile is rebuilt when checked. */
 typedef struct {
-    lcp_poly_t s;
-    double T, vT, cost;
+    uint8_t it;
+    int8_t k;
+    double cost;
 } cand_t;
+
+static void build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned it, int k, lcp_poly_t *s, double *T,
+                  double *vT)
+{
+    *T = cfg->lon_t_min_s + cfg->lon_t_step_s * (double)it;
+    *vT = pb->v0_mps + cfg->lon_dv_step_mps * (double)k;
+    lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, *vT, 0.0, *T, s);
+}
 
 void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
 {
@@ -91,25 +101,23 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
     int kmax = (int)cfg->lon_dv_count;
     memset(res, 0, sizeof *res);
     for (unsigned it = 0; it < nt; ++it) {
-        double T = cfg->lon_t_min_s + cfg->lon_t_step_s * (double)it;
         int klo = pb->dv_sign > 0 ? 1 : (pb->dv_sign < 0 ? -kmax : 0);
         int khi = pb->dv_sign > 0 ? kmax : (pb->dv_sign < 0 ? -1 : 0);
         for (int k = klo; k <= khi && nc < LCP_MAX_LON_T * LCP_MAX_LON_V; ++k) {
-            double vT = pb->v0_mps + cfg->lon_dv_step_mps * (double)k;
+            lcp_poly_t s;
+            double T;
+            double vT;
+            build(cfg, pb, it, k, &s, &T, &vT);
             if (vT < 0.0 || vT > cfg->v_max_mps) {
                 continue;
             }
-            cand_t *x = &c[nc];
-            if (lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, vT, 0.0, T, &x->s) != LCP_OK) {
-                continue;
-            }
             res->evaluated++;
-            if (!lcp_lon_within_bounds(cfg, &x->s, T)) {
+            if (!lcp_lon_within_bounds(cfg, &s, T)) {
                 continue;
             }
-            x->T = T;
-            x->vT = vT;
-            x->cost = lcp_lon_cost(cfg, &x->s, T, &pb->ref);
+            c[nc].it = (uint8_t)it;
+            c[nc].k = (int8_t)k;
+            c[nc].cost = lcp_lon_cost(cfg, &s, T, &pb->ref);
             ++nc;
         }
     }
@@ -125,27 +133,28 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
             }
         }
         done[best] = 1;
-        cand_t *x = &c[best];
         lcp_host_traj_t h;
-        h.lon = x->s;
-        h.lon_T_s = x->T;
+        double T;
+        double vT;
+        build(cfg, pb, c[best].it, c[best].k, &h.lon, &T, &vT);
+        h.lon_T_s = T;
         memset(&h.lat, 0, sizeof h.lat);
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
         h.lat_T_s = 0.0;
-        if (lcp_scene_collides(pb->scene, &h, 0.0, x->T, pb->own_lane_mask, NULL)) {
+        if (lcp_scene_collides(pb->scene, &h, 0.0, T, pb->own_lane_mask, NULL)) {
             continue;
         }
-        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&x->s, x->T), x->vT, x->T)) {
+        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {
             continue;
         }
         res->feasible++;
-        if (!res->found || x->cost < res->cost) {
+        if (!res->found || c[best].cost < res->cost) {
             res->found = 1;
-            res->s = x->s;
-            res->T_s = x->T;
-            res->vT_mps = x->vT;
-            res->cost = x->cost;
+            res->s = h.lon;
+            res->T_s = T;
+            res->vT_mps = vT;
+            res->cost = c[best].cost;
         }
         if (!exhaustive) {
             break;

@@ -22,7 +22,7 @@
 
 /* Per-tick working data (on the stack of lcp_planner_tick). */
 typedef struct {
-    lcp_inputs_t in;
+    const lcp_inputs_t *in;  /* sanitised inputs (in the planner's workspace) */
     const lcp_config_t *cfg;
     uint64_t now_us;
     double dt_s;
@@ -209,13 +209,13 @@ static void plan_lateral(const lcp_planner_t *p, const tick_t *k, double d0, dou
     pb.v0_mps = k->v;
     pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
     pb.vT_mps = fmin(k->v, p->cfg.v_max_mps);
-    pb.kappa_road_1pm = k->in.host.curvature_1pm;
+    pb.kappa_road_1pm = k->in->host.curvature_1pm;
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;
     pb.sample_offsets = 1;
-    pb.scene = &p->scene;
+    pb.scene = checked ? &p->scene : NULL;
     pb.preds = p->preds;
-    pb.mask = checked ? ~(uint64_t)0 : 0u;
+    pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
     lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res);
 }
@@ -285,11 +285,46 @@ static void finish_segment(lcp_planner_t *p, lcp_segment_t seg, lcp_reason_t why
 
 /* ---- segment 1 ---------------------------------------------------------------- */
 
+/* Segment 2 from the current state into the target lane, fully checked. */
+static void plan_change_now(const lcp_planner_t *p, const tick_t *k, int tgt, lcp_lat_result_t *lat)
+{
+    plan_lateral(p, k, k->d_tick, k->vd_tick, 0.0, (double)tgt * k->in->host.lane_width_m, tgt, k->cfg->lat_t_min_s,
+                 k->cfg->lat_t_max_s, 1, lat);
+}
+
+/* Segment-1 plan for accelerate or decelerate toward its gap. */
+static void plan_adjust(const lcp_planner_t *p, const tick_t *k, int tgt, lcp_behaviour_t b, lcp_lon_result_t *res,
+                        const lcp_prediction_t **gl, const lcp_prediction_t **gf, lcp_gap_t *gap)
+{
+    const lcp_config_t *cfg = k->cfg;
+    *gap = choose_gap(p, tgt, b, gl, gf);
+    lcp_lon_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.v0_mps = k->v;
+    pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, cfg->a_min_mps2, cfg->a_max_mps2);
+    pb.dv_sign = b == LCP_BEH_ACCELERATE ? 1 : -1;
+    const lcp_prediction_t *ref = b == LCP_BEH_ACCELERATE ? *gf : *gl;
+    if (ref != NULL) {
+        pb.ref.kind = b == LCP_BEH_ACCELERATE ? -1 : 1;
+        pb.ref.s0_m = ref->s0_m;
+        pb.ref.v0_mps = ref->v0_mps;
+        pb.ref.a_mps2 = ref->a_mps2;
+        pb.ref.half_lengths_m = 0.5 * (cfg->host_length_m + ref->length_m);
+    }
+    pb.gap_leader = *gl;
+    pb.gap_follower = *gf;
+    pb.scene = &p->scene;
+    pb.own_lane_mask = lanes_mask(p, 0, 0);
+    pb.lat_d_m = k->d_tick;
+    lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, res);
+}
+
+
 static void behaviour_segment(lcp_planner_t *p, tick_t *k, uint8_t allowed)
 {
     const lcp_config_t *cfg = k->cfg;
     lcp_outputs_t *out = k->out;
-    const lcp_request_t *rq = &k->in.request;
+    const lcp_request_t *rq = &k->in->request;
     int tgt = side_sign(p->side);
 
     if (!k->request_ok || rq->direction != p->side) {
@@ -307,72 +342,84 @@ static void behaviour_segment(lcp_planner_t *p, tick_t *k, uint8_t allowed)
     double need_m = k->v * cfg->lat_t_min_s + cfg->d_min_m;
     int too_late = rq->has_end && (rq->dist_to_end_m < need_m ||
                                    (rq->time_to_end_s > 0.0 && rq->time_to_end_s < cfg->lat_t_min_s));
-    if (t_in > cfg->max_behaviour_s || too_late || !target_lane_exists(&k->in.host, p->side)) {
+    if (t_in > cfg->max_behaviour_s || too_late || !target_lane_exists(&k->in->host, p->side)) {
         p->counters.cancels++;
         finish_segment(p, LCP_SEG_CANCELLED, LCP_REASON_CANCEL_NO_GAP, out);
         return;
     }
 
-    /* Can we change now? (segment 2 from the current state, full check) */
+    /* Behaviours in the classifier's order (restricted to the category), each checked
+     * for feasibility only when reached: the first feasible one is chosen. Wait is
+     * always feasible. Change-now needs a feasible segment-2 plan; accelerate and
+     * decelerate need a feasible segment-1 plan. With full_enumeration every plan is
+     * computed every tick (the benchmark baseline); the choice is the same. */
     lcp_lat_result_t lat;
-    plan_lateral(p, k, k->d_tick, k->vd_tick, 0.0, (double)tgt * k->in.host.lane_width_m, tgt, cfg->lat_t_min_s,
-                 cfg->lat_t_max_s, 1, &lat);
-    out->candidates = (uint16_t)(out->candidates + lat.evaluated);
-    out->feasible = (uint16_t)(out->feasible + lat.feasible);
-
-    /* Classifier over the allowed behaviours, with feasibility fallback. */
-    uint8_t excluded = 0;
-    if (!lat.found) {
-        excluded |= LCP_BEH_BIT(LCP_BEH_LANE_CHANGE);
-    }
-    lcp_behaviour_t first = lcp_behaviour_select(out->scores, allowed, 0);
+    memset(&lat, 0, sizeof lat);
+    int lat_done = 0;
     lcp_lon_result_t lon[LCP_BEHAVIOURS];
     memset(lon, 0, sizeof lon);
+    uint8_t lon_done = 0;
     const lcp_prediction_t *gl[LCP_BEHAVIOURS] = {NULL, NULL, NULL, NULL};
     const lcp_prediction_t *gf[LCP_BEHAVIOURS] = {NULL, NULL, NULL, NULL};
     lcp_gap_t gaps[LCP_BEHAVIOURS] = {LCP_GAP_NONE, LCP_GAP_NONE, LCP_GAP_NONE, LCP_GAP_NONE};
-    uint64_t own_mask = lanes_mask(p, 0, 0);
-    for (unsigned b = LCP_BEH_ACCELERATE; b <= LCP_BEH_DECELERATE; ++b) {
-        if (!cfg->full_enumeration && !(allowed & LCP_BEH_BIT(b))) {
-            continue;
-        }
-        gaps[b] = choose_gap(p, tgt, (lcp_behaviour_t)b, &gl[b], &gf[b]);
-        lcp_lon_problem_t pb;
-        memset(&pb, 0, sizeof pb);
-        pb.v0_mps = k->v;
-        pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, cfg->a_min_mps2, cfg->a_max_mps2);
-        pb.dv_sign = b == LCP_BEH_ACCELERATE ? 1 : -1;
-        const lcp_prediction_t *ref = b == LCP_BEH_ACCELERATE ? gf[b] : gl[b];
-        if (ref != NULL) {
-            pb.ref.kind = b == LCP_BEH_ACCELERATE ? -1 : 1;
-            pb.ref.s0_m = ref->s0_m;
-            pb.ref.v0_mps = ref->v0_mps;
-            pb.ref.a_mps2 = ref->a_mps2;
-            pb.ref.half_lengths_m = 0.5 * (cfg->host_length_m + ref->length_m);
-        }
-        pb.gap_leader = gl[b];
-        pb.gap_follower = gf[b];
-        pb.scene = &p->scene;
-        pb.own_lane_mask = own_mask;
-        pb.lat_d_m = k->d_tick;
-        lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, &lon[b]);
-        out->candidates = (uint16_t)(out->candidates + lon[b].evaluated);
-        out->feasible = (uint16_t)(out->feasible + lon[b].feasible);
-        if (!lon[b].found) {
-            excluded |= LCP_BEH_BIT(b);
+    const int full = cfg->full_enumeration != 0u;
+    if (full) {
+        plan_change_now(p, k, tgt, &lat);
+        lat_done = 1;
+        for (unsigned b = LCP_BEH_ACCELERATE; b <= LCP_BEH_DECELERATE; ++b) {
+            plan_adjust(p, k, tgt, (lcp_behaviour_t)b, &lon[b], &gl[b], &gf[b], &gaps[b]);
+            lon_done |= LCP_BEH_BIT(b);
         }
     }
-    lcp_behaviour_t b = lcp_behaviour_select(out->scores, allowed, excluded);
-    if (b == LCP_BEH_NONE) {
-        b = LCP_BEH_WAIT; /* always possible: keep the lane */
+    lcp_behaviour_t first = lcp_behaviour_select(out->scores, allowed, 0);
+    uint8_t excluded = 0;
+    lcp_behaviour_t b = LCP_BEH_NONE;
+    for (unsigned round = 0; round < LCP_BEHAVIOURS; ++round) {
+        lcp_behaviour_t cand = lcp_behaviour_select(out->scores, allowed, excluded);
+        if (cand == LCP_BEH_NONE || cand == LCP_BEH_WAIT) {
+            b = LCP_BEH_WAIT;
+            break;
+        }
+        if (cand == LCP_BEH_LANE_CHANGE) {
+            if (!lat_done) {
+                plan_change_now(p, k, tgt, &lat);
+                lat_done = 1;
+            }
+            if (lat.found) {
+                b = cand;
+                break;
+            }
+        } else {
+            if (!(lon_done & LCP_BEH_BIT(cand))) {
+                plan_adjust(p, k, tgt, cand, &lon[cand], &gl[cand], &gf[cand], &gaps[cand]);
+                lon_done |= LCP_BEH_BIT(cand);
+            }
+            if (lon[cand].found) {
+                b = cand;
+                break;
+            }
+        }
+        excluded |= LCP_BEH_BIT(cand);
     }
+    /* Accelerate and decelerate end in a change: check it each tick so it starts as soon
+     * as it is feasible. */
+    if ((b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) && (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) &&
+        !lat_done) {
+        plan_change_now(p, k, tgt, &lat);
+        lat_done = 1;
+    }
+    for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
+        out->candidates = (uint16_t)(out->candidates + lon[i].evaluated);
+        out->feasible = (uint16_t)(out->feasible + lon[i].feasible);
+    }
+    out->candidates = (uint16_t)(out->candidates + lat.evaluated);
+    out->feasible = (uint16_t)(out->feasible + lat.feasible);
     p->behaviour = b;
     out->reason = b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
-    if (first == LCP_BEH_LANE_CHANGE && !lat.found && lat.rejected_follower) {
+    if (first == LCP_BEH_LANE_CHANGE && lat_done && !lat.found && lat.rejected_follower) {
         out->reason = LCP_REASON_FOLLOWER_BRAKE;
     }
-    if (b == LCP_BEH_WAIT && excluded == (allowed & (uint8_t)~LCP_BEH_BIT(LCP_BEH_WAIT)) && allowed != LCP_BEH_BIT(LCP_BEH_WAIT) &&
-        first != LCP_BEH_WAIT) {
+    if (b == LCP_BEH_WAIT && first != LCP_BEH_WAIT && out->reason != LCP_REASON_FOLLOWER_BRAKE) {
         out->reason = LCP_REASON_NO_FEASIBLE;
     }
 
@@ -423,7 +470,7 @@ static void behaviour_segment(lcp_planner_t *p, tick_t *k, uint8_t allowed)
     }
     commit_plan(p, k, &lat.traj, lat.T_s);
     p->origin_d_road_m = k->lane_d_road;
-    p->target_d_road_m = k->lane_d_road + (double)tgt * k->in.host.lane_width_m;
+    p->target_d_road_m = k->lane_d_road + (double)tgt * k->in->host.lane_width_m;
     p->segment = LCP_SEG_MOTION;
     p->unsafe_count = 0;
     p->counters.lane_changes++;
@@ -443,8 +490,8 @@ static void finish_or_abort(lcp_planner_t *p, tick_t *k, lcp_reason_t abort_reas
     double d_tick = d - k->lane_d_road;
     double to_target = p->target_d_road_m - k->lane_d_road;
     double to_origin = p->origin_d_road_m - k->lane_d_road;
-    int tgt_rel = (int)lround(to_target / k->in.host.lane_width_m);
-    int org_rel = (int)lround(to_origin / k->in.host.lane_width_m);
+    int tgt_rel = (int)lround(to_target / k->in->host.lane_width_m);
+    int org_rel = (int)lround(to_origin / k->in->host.lane_width_m);
     double progress = fabs(d - p->origin_d_road_m) / fmax(fabs(p->target_d_road_m - p->origin_d_road_m), 0.1);
 
     lcp_lat_result_t fin;
@@ -498,7 +545,7 @@ static void lateral_segment(lcp_planner_t *p, tick_t *k)
         return;
     }
     if (!aborting) {
-        int withdrawn = !k->request_ok || k->in.request.direction != p->side;
+        int withdrawn = !k->request_ok || k->in->request.direction != p->side;
         lcp_host_traj_t h;
         plan_from_now(p, k, t, &h);
         int unsafe = lcp_scene_collides(&p->scene, &h, 0.0, cfg->horizon_s, ~(uint64_t)0, NULL) ||
@@ -523,7 +570,7 @@ static void lateral_segment(lcp_planner_t *p, tick_t *k)
     lcp_poly_deriv(&a, &a);
     double a_plan = t + T_LOOK_S < p->plan.lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : 0.0;
     double to_target = (p->segment == LCP_SEG_ABORTING ? p->origin_d_road_m : p->target_d_road_m) - k->lane_d_road;
-    int lane_goal = (int)lround(to_target / k->in.host.lane_width_m);
+    int lane_goal = (int)lround(to_target / k->in->host.lane_width_m);
     k->a_cmd = fmin(a_plan, follow_accel_to(p, k->v, 0, lane_goal, cfg->v_max_mps));
     if (inputs_lost || out->reason == LCP_REASON_NO_SAFE_OPTION) {
         k->a_cmd = fmin(k->a_cmd, cfg->invalid_decel_mps2);
@@ -571,9 +618,9 @@ static void pattern_step(lcp_planner_t *p, tick_t *k, lcp_side_t side)
 {
     double now_col[LCP_PATTERN_ROWS];
     double fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
-    const lcp_host_t *h = &k->in.host;
-    lcp_pattern_column(k->cfg, h, &k->in.request, k->in.objects, k->in.object_count, side, now_col);
-    lcp_object_t objs[LCP_MAX_OBJECTS];
+    const lcp_host_t *h = &k->in->host;
+    lcp_pattern_column(k->cfg, h, &k->in->request, k->in->objects, k->in->object_count, side, now_col);
+    lcp_object_t *objs = p->work_objects;
     for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
         double tau = (double)(f + 1u);
         for (unsigned i = 0; i < p->n_preds; ++i) {
@@ -581,12 +628,12 @@ static void pattern_step(lcp_planner_t *p, tick_t *k, lcp_side_t side)
             double d;
             double v;
             lcp_predict_at(&p->preds[i], tau, &s, &d, &v);
-            objs[i] = k->in.objects[i];
+            objs[i] = k->in->objects[i];
             objs[i].rel_s_m = s - k->v * tau;
             objs[i].rel_d_m = d - h->lat_offset_m;
             objs[i].rel_vs_mps = v - k->v;
         }
-        lcp_request_t rq = k->in.request;
+        lcp_request_t rq = k->in->request;
         rq.dist_to_end_m = fmax(0.0, rq.dist_to_end_m - k->v * tau);
         rq.time_to_end_s = rq.time_to_end_s > 0.0 ? fmax(1e-3, rq.time_to_end_s - tau) : 0.0;
         lcp_pattern_column(k->cfg, h, &rq, objs, p->n_preds, side, fut[f]);
@@ -615,7 +662,8 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t
     k.cfg = &p->cfg;
     k.out = out;
     k.now_us = now_us;
-    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &k.in, &p->counters.objects_dropped);
+    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped);
+    k.in = &p->work_inputs;
     k.dt_s = p->cfg.tick_s;
     if (p->have_last) {
         if (now_us <= p->last_us || now_us - p->last_us > LCP_MAX_TICK_GAP_US) {
@@ -637,20 +685,20 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t
     out->input_error = ierr;
     out->tick = p->counters.ticks;
 
-    const lcp_host_t *h = &k.in.host;
-    k.host_ok = (k.in.valid & LCP_VALID_HOST) != 0u;
-    k.lane_ok = (k.in.valid & LCP_VALID_LANE) != 0u;
-    k.objects_ok = (k.in.valid & LCP_VALID_OBJECTS) != 0u;
-    k.request_ok = (k.in.valid & LCP_VALID_REQUEST) != 0u;
+    const lcp_host_t *h = &k.in->host;
+    k.host_ok = (k.in->valid & LCP_VALID_HOST) != 0u;
+    k.lane_ok = (k.in->valid & LCP_VALID_LANE) != 0u;
+    k.objects_ok = (k.in->valid & LCP_VALID_OBJECTS) != 0u;
+    k.request_ok = (k.in->valid & LCP_VALID_REQUEST) != 0u;
     k.v = h->speed_mps;
     k.lane_d_road = lcp_lane_centre_road(h);
     k.d_tick = h->lat_offset_m;
     k.vd_tick = h->speed_mps * sin(h->heading_err_rad);
     p->host_s_road_m += k.v * k.dt_s;
 
-    lcp_tracks_update(p, now_us, &k.in);
+    lcp_tracks_update(p, now_us, k.in);
     lcp_scene_build(&p->cfg, p->preds, p->n_preds, &p->scene);
-    out->grid8 = lcp_grid_occupancy(&p->cfg, h, k.in.objects, k.in.object_count);
+    out->grid8 = lcp_grid_occupancy(&p->cfg, h, k.in->objects, k.in->object_count);
 
     /* One-tick segments fall back to idle. */
     if (p->segment == LCP_SEG_COMPLETE || p->segment == LCP_SEG_CANCELLED) {
@@ -659,7 +707,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t
         p->behaviour = LCP_BEH_NONE;
         p->gap = LCP_GAP_NONE;
     }
-    const lcp_request_t *rq = &k.in.request;
+    const lcp_request_t *rq = &k.in->request;
     if (!k.request_ok || rq->direction == LCP_SIDE_NONE) {
         p->armed = 1;
     }

@@ -13,6 +13,18 @@ double lcp_poly_eval(const lcp_poly_t *p, double t)
     return y;
 }
 
+double lcp_poly_eval_d(const lcp_poly_t *p, double t, double *dp_dt)
+{
+    double y = 0.0;
+    double dy = 0.0;
+    for (unsigned i = p->n; i-- > 0;) {
+        dy = dy * t + y;
+        y = y * t + p->c[i];
+    }
+    *dp_dt = dy;
+    return y;
+}
+
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
     lcp_poly_t r;

@@ -25,6 +25,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
     memset(out, 0, sizeof *out);
     out->id = obj->id;
     out->s0_m = obj->rel_s_m;
+    out->s_poly0_m = obj->rel_s_m;
     out->v0_mps = fmax(0.0, host_speed_mps + obj->rel_vs_mps);
     out->a_mps2 = obj->accel_mps2;
     out->length_m = obj->length_m;
@@ -105,7 +106,8 @@ void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_
         ds = p->v0_mps * ta + 0.5 * a * ta * ta + v1 * (t - ta);
         v = v1;
     }
-    double d = ds <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, ds) : p->d_end_m;
+    double x = p->s0_m + ds - p->s_poly0_m;
+    double d = x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
     *s_m = p->s0_m + ds;
     *d_m = d;
     *v_mps = v;

@@ -21,6 +21,9 @@ static lcp_track_t *find_or_alloc(lcp_planner_t *p, uint16_t id, uint64_t now_us
         free_slot->used = 1;
         free_slot->id = id;
         free_slot->last_seen_us = now_us;
+        /* Sampling phase by slot: the history samples (and so the refits) of different
+         * tracks fall on different ticks, which bounds the fits per tick. */
+        free_slot->last_sample_us = now_us - (uint64_t)(free_slot - p->tracks) % 5u * (uint64_t)llround(p->cfg.tick_s * 1e6);
     }
     return free_slot;
 }
@@ -45,6 +48,7 @@ void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in
             t->seen = 1;
             t->last_seen_us = now_us;
             if (t->count == 0u || now_us - t->last_sample_us >= hist_us) {
+                t->has_fit = 0; /* a new sample: refit */
                 unsigned slot = t->count == 0u ? 0u : (t->head + 1u) % LCP_HISTORY_LEN;
                 t->hist[slot].s_m = p->host_s_road_m + o->rel_s_m;
                 t->hist[slot].d_m = lane_d + h->lat_offset_m + o->rel_d_m;
@@ -56,12 +60,39 @@ void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in
             }
         }
         lcp_prediction_t *pr = &p->preds[p->n_preds++];
-        /* The current position enters the fit with its own (higher) weight; the
-         * newest history sample may repeat it, which only adds weight 1. */
-        if (lcp_predict_fit(o, t, h->speed_mps, p->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
-                            pr) != LCP_OK) {
-            p->counters.prediction_fallbacks++;
+        if (t == NULL || !t->has_fit || t->fit_behaviour != (uint8_t)o->behaviour) {
+            /* The current position enters the fit with its own (higher) weight; the
+             * newest history sample may repeat it, which only adds weight 1. */
+            if (lcp_predict_fit(o, t, h->speed_mps, p->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
+                                pr) != LCP_OK) {
+                p->counters.prediction_fallbacks++;
+            }
+            if (t != NULL) { /* keep the fit in the road frame */
+                t->has_fit = 1;
+                t->fit_behaviour = (uint8_t)o->behaviour;
+                t->fit_d = pr->d_of_s;
+                t->fit_d.c[0] += lane_d;
+                t->fit_s_road_m = p->host_s_road_m + pr->s_poly0_m;
+                t->fit_span_m = pr->s_span_m;
+                t->fit_d_end_road_m = pr->d_end_m + lane_d;
+            }
+            continue;
         }
+        /* Reuse the fit: current longitudinal state, lateral curve moved to this frame. */
+        memset(pr, 0, sizeof *pr);
+        pr->id = o->id;
+        pr->s0_m = o->rel_s_m;
+        pr->v0_mps = fmax(0.0, h->speed_mps + o->rel_vs_mps);
+        pr->a_mps2 = o->accel_mps2;
+        pr->length_m = o->length_m;
+        pr->width_m = o->width_m;
+        pr->d_of_s = t->fit_d;
+        pr->d_of_s.c[0] -= lane_d;
+        pr->s_poly0_m = t->fit_s_road_m - p->host_s_road_m;
+        pr->s_span_m = t->fit_span_m;
+        pr->d_end_m = t->fit_d_end_road_m - lane_d;
+        pr->lane_rel = (int8_t)lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
+        pr->lane_rel_end = (int8_t)lround(pr->d_end_m / h->lane_width_m);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         lcp_track_t *t = &p->tracks[i];

@@ -50,7 +50,7 @@ typedef struct {
     double kappa_road_1pm;
     double t_min_s, t_max_s;         /**< durations to sample (cfg step) */
     int sample_offsets;              /**< 1: also d_target +- lat_end_offset */
-    const lcp_scene_t *scene;
+    const lcp_scene_t *scene;        /**< NULL: no collision / ICS / follower checks at all */
     const lcp_prediction_t *preds;   /**< the predictions of the scene (ICS, follower) */
     uint64_t mask;                   /**< scene objects to check */
     int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */

@@ -94,6 +94,9 @@ typedef struct {
     uint16_t gap_leader_id, gap_follower_id;
     double prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
+    /* Per-tick workspace (kept here, not on the stack, to bound the stack per tick). */
+    lcp_inputs_t work_inputs;
+    lcp_object_t work_objects[LCP_MAX_OBJECTS];
 } lcp_planner_t;
 
 /**

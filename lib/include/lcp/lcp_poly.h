@@ -25,6 +25,8 @@ typedef struct {
 
 /** p(t) by Horner's rule. */
 double lcp_poly_eval(const lcp_poly_t *p, double t);
+/** p(t) and, in *dp_dt, p'(t), in one Horner pass. */
+double lcp_poly_eval_d(const lcp_poly_t *p, double t, double *dp_dt);
 /** out = dp/dt (out may alias p). */
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out);
 /** out = a * b. @return LCP_ERR_RANGE if the product needs more than LCP_POLY_MAX_COEF. */

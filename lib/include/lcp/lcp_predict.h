@@ -44,13 +44,20 @@ typedef struct {
     uint64_t last_seen_us;
     uint64_t last_sample_us;
     lcp_hist_sample_t hist[LCP_HISTORY_LEN];
+    /* The last lateral fit, in the road frame, reused until the next history sample
+     * (refits are spread over ticks by the sampling phase of each track slot). */
+    uint8_t has_fit;
+    uint8_t fit_behaviour;
+    lcp_poly_t fit_d;              /* d_road(x), x = s_road - fit_s_road_m */
+    double fit_s_road_m, fit_span_m, fit_d_end_road_m;
 } lcp_track_t;
 
 /** A neighbour's predicted motion in the tick frame. */
 typedef struct {
     uint16_t id;
     double s0_m, v0_mps, a_mps2;   /**< longitudinal start, speed, acceleration */
-    lcp_poly_t d_of_s;             /**< d(ds) with ds = s - s0, valid on [0, s_span_m] */
+    lcp_poly_t d_of_s;             /**< d(x) with x = s - s_poly0_m, valid for x <= s_span_m */
+    double s_poly0_m;              /**< origin of d_of_s (tick frame; = s0_m when just fitted) */
     double s_span_m;
     double d_end_m;                /**< lane centre followed beyond s_span_m */
     double length_m, width_m;

@@ -1,0 +1,208 @@
+/* Tick-time benchmark of lcp_planner_tick on representative closed-loop sequences.
+ *
+ *   bench_tick [--objects N] [--ticks N] [--baseline] [--seq idle|wait|adjust|motion|abort|all] [--stack]
+ *
+ * Sequences: idle, wait, adjust, motion, abort (see k_seqs). Each is a closed-loop episode (test/unit/sim_helper.c world) repeated until
+ * --ticks ticks of the wanted segment were measured; N background objects (other lanes,
+ * 60..190 m away) are added so prediction and collision checks see them. Prints one
+ * JSON object per sequence: median/p99/max wall time per tick (CLOCK_MONOTONIC), mean
+ * candidates per tick. --baseline sets full_enumeration (no gating, no pruning).
+ * --stack runs the ticks on a painted 256 KiB thread stack and reports the high-water
+ * mark. Timing is a measurement, not a test: nothing here asserts a time. */
+#define _GNU_SOURCE
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim_helper.h"
+
+static lcp_planner_t g_planner;
+
+typedef struct {
+    const char *name;
+    lcp_segment_t want; /* segment whose ticks are measured; LCP_SEG_IDLE for idle */
+} seq_t;
+
+static const seq_t k_seqs[] = {
+    {"idle", LCP_SEG_IDLE},             /* lane keeping, no request */
+    {"wait", LCP_SEG_BEHAVIOUR},        /* segment 1, fast target traffic: wait */
+    {"adjust", LCP_SEG_BEHAVIOUR},      /* segment 1 with full sampling: decelerate for an exit */
+    {"motion", LCP_SEG_MOTION},         /* segment 2 */
+    {"abort", LCP_SEG_ABORTING},        /* return after a cut-in */
+};
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static void add_background(sim_t *w, int n)
+{
+    for (int i = 0; i < n; ++i) {
+        int lane = i % 3;
+        double s = (i % 2 ? 1.0 : -1.0) * (60.0 + 10.0 * (double)(i / 2));
+        sim_obj_t *o = sim_add(w, (uint16_t)(100 + i), lane, s, 25.0 + (double)(i % 5) - 2.0);
+        (void)o;
+    }
+}
+
+/* Set up one episode of sequence `which`. */
+static void episode(sim_t *w, const char *which, int n_bg)
+{
+    sim_init(w, 25.0, 1, 3);
+    if (strcmp(which, "adjust") == 0) {
+        sim_add(w, 1, 0, 0.0, 25.0);
+        sim_add(w, 2, 0, 20.0, 25.0);
+        w->request = (lcp_request_t){LCP_SIDE_RIGHT, 1, 300.0, 0.0};
+    } else if (strcmp(which, "wait") == 0) {
+        /* A long stream of fast cars in the target lane: segment 1 (wait) throughout. */
+        for (int k = 0; k < 4; ++k) sim_add(w, (uint16_t)(1 + k), 0, -10.0 - 25.0 * k, 32.0);
+        w->request.direction = LCP_SIDE_RIGHT;
+    } else if (strcmp(which, "motion") == 0) {
+        w->request.direction = LCP_SIDE_RIGHT;
+    } else if (strcmp(which, "abort") == 0) {
+        sim_init(w, 25.0, 2, 3);
+        sim_obj_t *o = sim_add(w, 7, 0, 2.0, 25.0);
+        o->change_at_s = 1.0;
+        o->change_T = 2.5;
+        o->d_start = 0.0;
+        o->change_to_d = 3.5;
+        w->request.direction = LCP_SIDE_RIGHT;
+    }
+    add_background(w, n_bg - w->n > 0 ? n_bg - w->n : 0);
+    while (w->n > n_bg && n_bg >= 0 && strcmp(which, "idle") == 0) {
+        w->n--; /* idle: exactly n_bg objects */
+    }
+}
+
+typedef struct {
+    const char *which;
+    int n_obj, baseline;
+    unsigned want_ticks;
+    uint64_t *samples;
+    unsigned n_samples;
+    double cand_sum;
+    unsigned total_ticks;
+} job_t;
+
+static const unsigned char *g_job_frame; /* stack position when run_job starts */
+
+static void run_job(job_t *j)
+{
+    g_job_frame = (const unsigned char *)__builtin_frame_address(0);
+    /* Static, so that the painted stack measures the planner, not the bench. */
+    static lcp_config_t cfg;
+    static sim_t w;
+    static lcp_inputs_t in;
+    static lcp_outputs_t out;
+    lcp_config_default(&cfg);
+    cfg.v_set_mps = 25.0;
+    cfg.full_enumeration = j->baseline ? 1u : 0u;
+    lcp_segment_t want = LCP_SEG_IDLE;
+    for (unsigned i = 0; i < sizeof k_seqs / sizeof k_seqs[0]; ++i) {
+        if (strcmp(k_seqs[i].name, j->which) == 0) want = k_seqs[i].want;
+    }
+    uint64_t t_us = 1000000u;
+    j->n_samples = 0;
+    j->cand_sum = 0.0;
+    j->total_ticks = 0;
+    while (j->n_samples < j->want_ticks && j->total_ticks < 50u * j->want_ticks) {
+        lcp_planner_init(&g_planner, &cfg);
+        episode(&w, j->which, j->n_obj);
+        for (unsigned k = 0; k < 800u && j->n_samples < j->want_ticks; ++k) {
+            if (w.request.has_end) {
+                w.request.dist_to_end_m = w.s < 300.0 ? 300.0 - w.s : 0.0;
+            }
+            sim_inputs(&w, &in);
+            uint64_t t0 = now_ns();
+            lcp_planner_tick(&g_planner, t_us, &in, &out);
+            uint64_t dt = now_ns() - t0;
+            t_us += 20000u;
+            j->total_ticks++;
+            if (out.segment == want) {
+                j->samples[j->n_samples++] = dt;
+                j->cand_sum += out.candidates;
+            }
+            if (out.segment == LCP_SEG_COMPLETE) w.request.direction = LCP_SIDE_NONE;
+            sim_step(&w, &out);
+        }
+    }
+}
+
+#define STACK_BYTES (256u * 1024u)
+static unsigned char g_stack[STACK_BYTES] __attribute__((aligned(64)));
+
+static void *thread_main(void *arg)
+{
+    run_job((job_t *)arg);
+    return NULL;
+}
+
+int main(int argc, char **argv)
+{
+    int n_obj = 32, baseline = 0, stack = 0;
+    unsigned ticks = 10000;
+    const char *seq = "all";
+    for (int i = 1; i < argc; ++i) {
+        if (!strcmp(argv[i], "--objects") && i + 1 < argc) n_obj = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--ticks") && i + 1 < argc) ticks = (unsigned)atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--seq") && i + 1 < argc) seq = argv[++i];
+        else if (!strcmp(argv[i], "--baseline")) baseline = 1;
+        else if (!strcmp(argv[i], "--stack")) stack = 1;
+        else {
+            fprintf(stderr, "usage: bench_tick [--objects N] [--ticks N] [--seq idle|wait|adjust|motion|abort|all] [--baseline] [--stack]\n");
+            return 64;
+        }
+    }
+    if (n_obj < 0 || n_obj > LCP_MAX_OBJECTS) {
+        fprintf(stderr, "bench_tick: --objects must be in 0..%d\n", LCP_MAX_OBJECTS);
+        return 64;
+    }
+    uint64_t *samples = malloc(sizeof(uint64_t) * ticks); /* the bench allocates, lib/ never does */
+    if (samples == NULL) return 1;
+    for (unsigned i = 0; i < sizeof k_seqs / sizeof k_seqs[0]; ++i) {
+        if (strcmp(seq, "all") != 0 && strcmp(seq, k_seqs[i].name) != 0) continue;
+        job_t j = {k_seqs[i].name, n_obj, baseline, ticks, samples, 0, 0.0, 0};
+        size_t hw = 0;
+        if (stack) {
+            memset(g_stack, 0xA5, sizeof g_stack);
+            pthread_attr_t a;
+            pthread_attr_init(&a);
+            pthread_attr_setstack(&a, g_stack, sizeof g_stack);
+            pthread_t th;
+            pthread_create(&th, &a, thread_main, &j);
+            pthread_join(th, NULL);
+            size_t k = 0;
+            while (k < sizeof g_stack && g_stack[k] == 0xA5) ++k;
+            /* Depth below run_job's frame: the planner tick and the bench's own calls
+             * (sim_inputs/sim_step are shallow), not the thread start-up above it. */
+            hw = (size_t)(g_job_frame - (g_stack + k));
+        } else {
+            run_job(&j);
+        }
+        if (j.n_samples == 0) {
+            printf("{\"seq\":\"%s\",\"objects\":%d,\"baseline\":%d,\"ticks\":0}\n", j.which, n_obj, baseline);
+            continue;
+        }
+        qsort(samples, j.n_samples, sizeof samples[0], cmp_u64);
+        printf("{\"seq\":\"%s\",\"objects\":%d,\"baseline\":%d,\"ticks\":%u,\"median_us\":%.2f,\"p99_us\":%.2f,"
+               "\"max_us\":%.2f,\"candidates_per_tick\":%.1f,\"stack_bytes\":%zu,\"sizeof_planner\":%zu}\n",
+               j.which, n_obj, baseline, j.n_samples, (double)samples[j.n_samples / 2] / 1e3,
+               (double)samples[(j.n_samples * 99u) / 100u] / 1e3, (double)samples[j.n_samples - 1] / 1e3,
+               j.cand_sum / (double)j.n_samples,
+               hw, sizeof(lcp_planner_t));
+    }
+    free(samples);
+    return 0;
+}
