@@ -197,11 +197,12 @@ int main(int argc, char **argv)
         }
         qsort(samples, j.n_samples, sizeof samples[0], cmp_u64);
         printf("{\"seq\":\"%s\",\"objects\":%d,\"baseline\":%d,\"ticks\":%u,\"median_us\":%.2f,\"p99_us\":%.2f,"
-               "\"max_us\":%.2f,\"candidates_per_tick\":%.1f,\"stack_bytes\":%zu,\"sizeof_planner\":%zu}\n",
+               "\"max_us\":%.2f,\"candidates_per_tick\":%.1f,\"stack_bytes\":%zu,\"sizeof_planner\":%zu,"
+               "\"total_ticks\":%u}\n",
                j.which, n_obj, baseline, j.n_samples, (double)samples[j.n_samples / 2] / 1e3,
                (double)samples[(j.n_samples * 99u) / 100u] / 1e3, (double)samples[j.n_samples - 1] / 1e3,
                j.cand_sum / (double)j.n_samples,
-               hw, sizeof(lcp_planner_t));
+               hw, sizeof(lcp_planner_t), j.total_ticks);
     }
     free(samples);
     return 0;

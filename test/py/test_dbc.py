@@ -4,16 +4,7 @@ from __future__ import annotations
 
 from lcptools.dbc import data_id, database
 
-BITRATE = 500_000
-
-
-def worst_case_bits(n_bytes: int) -> int:
-    """Classic CAN, 11-bit id, worst-case bit stuffing (Davis et al. 2007), with 3-bit IFS."""
-    return 47 + 8 * n_bytes + (34 + 8 * n_bytes - 1) // 4
-
-
-def nominal_bits(n_bytes: int) -> int:
-    return 47 + 8 * n_bytes
+from lcptools.dbc import bus_load, frame_bits
 
 
 def test_strict_load_and_completeness() -> None:
@@ -43,20 +34,11 @@ def test_strict_load_and_completeness() -> None:
     assert st.get_signal_by_name("Reason").choices[12] == "ABORT_GAP_CLOSED"
 
 
-def bus_load(bits_fn) -> float:
-    db = database()
-    bits_per_s = sum(bits_fn(m.length) * 1000.0 / m.cycle_time for m in db.messages)
-    # LCP_PREVIEW carries 8 points and LCP_PATTERN 4 row groups per cycle.
-    extra = {"LCP_PREVIEW": 7, "LCP_PATTERN": 3}
-    for name, k in extra.items():
-        m = db.get_message_by_name(name)
-        bits_per_s += k * bits_fn(m.length) * 1000.0 / m.cycle_time
-    return bits_per_s / BITRATE
-
-
 def test_bus_load_budget() -> None:
-    nominal = bus_load(nominal_bits)
-    worst = bus_load(worst_case_bits)
+    nominal = bus_load(False)
+    worst = bus_load(True)
     print(f"\nbus load at 500 kbit/s, 32 objects: nominal {nominal:.1%}, worst-case stuffing {worst:.1%}")
-    assert worst_case_bits(8) == 135
+    assert frame_bits(8, True) == 135 and frame_bits(8, False) == 111
+    # Independent count: 6 frames every 20 ms, 1 + 1 + 64 + 2 + 8 + 1 + 4 = 81 frames every 100 ms.
+    assert abs(worst - (6 * 50 + 81 * 10) * 135 / 500_000) < 1e-12
     assert worst <= 0.40

@@ -78,3 +78,24 @@ class Encoder:
 def decode(frame_id: int, payload: bytes) -> tuple[str, dict[str, Any]]:
     msg = database().get_message_by_frame_id(frame_id)
     return msg.name, msg.decode(payload, decode_choices=False, scaling=True)
+
+
+BITRATE_BPS = 500_000
+#: Frames per cycle beyond one: LCP_PREVIEW carries 8 points, LCP_PATTERN 4 row groups.
+FRAMES_PER_CYCLE = {"LCP_PREVIEW": 8, "LCP_PATTERN": 4}
+
+
+def frame_bits(n_bytes: int, worst_case_stuffing: bool) -> int:
+    """Bits on the wire of a classic CAN frame with an 11-bit id, incl. 3-bit IFS:
+    47 + 8n nominal; worst-case stuffing adds floor((34 + 8n - 1) / 4) (Davis et al. 2007)."""
+    bits = 47 + 8 * n_bytes
+    return bits + ((34 + 8 * n_bytes - 1) // 4 if worst_case_stuffing else 0)
+
+
+def bus_load(worst_case_stuffing: bool, bitrate_bps: int = BITRATE_BPS) -> float:
+    """Share of the bus used by the whole message set at nominal cycle times (32 objects)."""
+    total = 0.0
+    for m in database().messages:
+        k = FRAMES_PER_CYCLE.get(m.name, 1)
+        total += k * frame_bits(m.length, worst_case_stuffing) * 1000.0 / m.cycle_time
+    return total / bitrate_bps

@@ -1,0 +1,260 @@
+"""`lcp bench`: the figures a planner ECU is judged by, each with how it was measured.
+
+Prints one table and writes it as JSON (out/bench/bench.json). Wall times are
+measurements on this (shared, noisy) host, not assertions; instruction counts
+(callgrind), sizes and allocation counts are repeatable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from lcptools import bus, vm
+from lcptools.dbc import bus_load
+from lcptools.paths import BUILD, ROOT, VENV_PYTHON
+
+BUDGETS = {
+    "tick_max_us_32": 100.0, "heap_allocs_after_start": 0, "stack_bytes": 8192, "state_bytes": 65536,
+    "m4f_text_bytes": 96 * 1024, "bus_load": 0.40, "replay_x_realtime": 200.0,
+}
+SEQS = ["idle", "wait", "adjust", "motion", "abort"]
+
+
+def _run(argv: list[str], **kw) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, **kw)
+
+
+def _build() -> None:
+    for preset in ("release", "cortex-m4f"):
+        if _run(["cmake", "--preset", preset, "-Wno-dev"]).returncode or \
+                _run(["cmake", "--build", "--preset", preset]).returncode:
+            raise SystemExit(f"lcp bench: the {preset} build failed (cmake --build --preset {preset})")
+
+
+def _bench_tick(*args: str) -> list[dict[str, Any]]:
+    exe = BUILD / "release" / "test" / "bench_tick"
+    r = _run([str(exe), *args])
+    if r.returncode:
+        raise SystemExit(f"lcp bench: bench_tick failed: {r.stderr}")
+    return [json.loads(ln) for ln in r.stdout.splitlines() if ln.startswith("{")]
+
+
+def tick_times(ticks: int) -> dict[str, Any]:
+    rows = []
+    for n in (0, 8, 16, 32):
+        rows += _bench_tick("--objects", str(n), "--ticks", str(ticks))
+    base = _bench_tick("--objects", "32", "--ticks", str(ticks), "--baseline")
+    stack = _bench_tick("--objects", "32", "--ticks", "1000", "--stack")
+    return {"rows": rows, "baseline": base, "stack": stack}
+
+
+def callgrind(seq: str, ticks: int = 1000) -> float | None:
+    """Instructions per lcp_planner_tick call (callgrind, collection only inside the tick)."""
+    exe = BUILD / "release" / "test" / "bench_tick"
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "cg.out"
+        r = _run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", "--toggle-collect=lcp_planner_tick",
+                  str(exe), "--objects", "32", "--ticks", str(ticks), "--seq", seq])
+        if r.returncode or not out.exists():
+            return None
+        total = None
+        for line in out.read_text().splitlines():
+            if line.startswith("totals:") or line.startswith("summary:"):
+                total = int(line.split()[1])
+        rows = [json.loads(ln) for ln in r.stdout.splitlines() if ln.startswith("{")]
+        if total is None or not rows:
+            return None
+        return total / rows[0]["total_ticks"]
+
+
+def _trace(path: Path, ticks: int, n_objects: int) -> None:
+    """An open-loop input trace: host at 25 m/s, a right-change request, n objects."""
+    from lcptools.frames import FrameSource, Host, Obj, Request
+
+    src = FrameSource()
+    lines = []
+    objs = [Obj(i + 1, -80.0 + 160.0 * i / max(n_objects - 1, 1), -3.5 * ((i % 3) - 1), rel_vs=(i % 5) - 2.0)
+            for i in range(n_objects)]
+    for k in range(ticks):
+        for fid, data in src.tick_frames(k, Host(), Request(direction=2 if k >= 10 else 0), objs):
+            lines.append(f"({k // 50:010d}.{(k % 50) * 20000:06d}) vcan0 {fid:03X}#{data.hex().upper()}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def heap_after_start() -> dict[str, Any]:
+    """Allocations of lcp-ecu for a 400-tick and a 1600-tick stream: the difference is what
+    it allocates after start-up (valgrind memcheck's heap summary)."""
+    exe = BUILD / "release" / "firmware_sim" / "lcp-ecu"
+    counts: dict[int, int | None] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for ticks in (400, 1600):
+            f = Path(tmp) / f"in{ticks}.log"
+            _trace(f, ticks, 8)
+            r = _run(["valgrind", "--tool=memcheck", str(exe), "--stream", str(f), "--out", os.devnull])
+            m = re.search(r"total heap usage: ([\d,]+) allocs", r.stderr)
+            counts[ticks] = int(m.group(1).replace(",", "")) if m else None
+    nm = _run(["nm", "-u", str(BUILD / "release" / "lib" / "liblcp.a")]).stdout
+    alloc_syms = sorted({s for s in re.findall(r"\bU (\S+)", nm)
+                         if s.split("@")[0] in {"malloc", "calloc", "realloc", "free", "_Znwm", "_Znam", "_ZdlPv"}})
+    delta = None if None in counts.values() else counts[1600] - counts[400]  # type: ignore[operator]
+    return {"allocs_400_ticks": counts[400], "allocs_1600_ticks": counts[1600], "after_start": delta,
+            "lib_allocator_symbols": alloc_syms}
+
+
+def code_size() -> dict[str, int]:
+    r = _run(["arm-none-eabi-size", "-t", str(BUILD / "cortex-m4f" / "lib" / "liblcp.a")])
+    last = r.stdout.strip().splitlines()[-1].split()
+    return {"text": int(last[0]), "data": int(last[1]), "bss": int(last[2])}
+
+
+def replay_native() -> dict[str, Any]:
+    """Simulated seconds per wall second over the stream transport, 60 s: a trace with 32
+    objects replayed by lcp-ecu alone, and the closed-loop simulator driving lcp-ecu."""
+    from lcptools import loop, scenario
+    from lcptools.streambus import StreamBus
+
+    exe = BUILD / "release" / "firmware_sim" / "lcp-ecu"
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "in.log"
+        _trace(f, 3000, 32)
+        t0 = time.monotonic()
+        r = _run([str(exe), "--stream", str(f), "--out", os.devnull])
+        wall = time.monotonic() - t0
+    trace_x = 60.0 / wall if r.returncode == 0 else None
+    sc = scenario.load(ROOT / "tools" / "scenarios" / "fig12a_wait.yaml")
+    sc = replace(sc, duration_s=60.0)
+    b = StreamBus(ecu=exe)
+    try:
+        run = loop.run(sc, b, transport="stream")
+    finally:
+        b.shutdown()
+    return {"trace_replay_x": trace_x, "trace_wall_s": wall, "closed_loop_x": 60.0 / run.wall_s,
+            "closed_loop_wall_s": run.wall_s}
+
+
+def vcan_figures(timeout_s: float) -> dict[str, Any]:
+    out = BUILD / "bench-vcan.json"
+    out.unlink(missing_ok=True)
+    cmd = [str(VENV_PYTHON), "-m", "lcptools.bench_vcan", "--out", str(out)]
+    emulated = not bus.kernel_has_can()
+    try:
+        if emulated:
+            rc = vm.run(cmd, timeout_s=timeout_s, cwd=ROOT)
+        else:
+            ok, msg = bus.bus_up("vcan0")
+            if not ok:
+                return {"error": msg}
+            rc = subprocess.run(cmd, cwd=ROOT).returncode
+    except vm.VmError as e:
+        return {"error": str(e)}
+    if rc != 0 or not out.exists():
+        return {"error": f"bench_vcan exited {rc}"}
+    d = json.loads(out.read_text())
+    d["emulated"] = emulated
+    return d
+
+
+def fmt(x: Any, nd: int = 1) -> str:
+    if x is None:
+        return "-"
+    return f"{x:.{nd}f}" if isinstance(x, float) else str(x)
+
+
+def main(args) -> int:
+    t_start = time.monotonic()
+    print("lcp bench: building release and cortex-m4f", file=sys.stderr)
+    _build()
+    res: dict[str, Any] = {"host": os.uname().nodename, "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    print("lcp bench: tick times (bench_tick)", file=sys.stderr)
+    res["tick"] = tick_times(args.ticks)
+    print("lcp bench: instructions per tick (callgrind)", file=sys.stderr)
+    res["instructions_per_tick"] = {s: callgrind(s) for s in ("idle", "adjust", "motion")}
+    print("lcp bench: heap (valgrind memcheck), size, bus load, replay speed", file=sys.stderr)
+    res["heap"] = heap_after_start()
+    res["m4f_size"] = code_size()
+    res["bus_load"] = {"nominal": bus_load(False), "worst_case_stuffing": bus_load(True)}
+    res["replay"] = replay_native()
+    if not args.no_vcan:
+        print("lcp bench: latency and closed loop over vcan0", file=sys.stderr)
+        res["vcan"] = vcan_figures(args.vm_timeout)
+    res["wall_s"] = time.monotonic() - t_start
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench.json").write_text(json.dumps(res, indent=2))
+    print(report(res))
+    print(f"\n(written to {out / 'bench.json'}; {res['wall_s']:.0f} s)")
+    return 0
+
+
+def report(res: dict[str, Any]) -> str:
+    L = []
+    t = res["tick"]
+    L.append("Tick time of lcp_planner_tick (release, this host, CLOCK_MONOTONIC around each call;")
+    L.append(f"sequences: closed-loop episodes repeated until the given segment has its ticks)")
+    L.append(f"{'sequence':<9} {'obj':>3} {'ticks':>6} {'median us':>9} {'p99 us':>8} {'max us':>8} {'cand/tick':>9}")
+    for r in t["rows"]:
+        L.append(f"{r['seq']:<9} {r['objects']:>3} {r['ticks']:>6} {r['median_us']:>9.2f} {r['p99_us']:>8.2f} "
+                 f"{r['max_us']:>8.2f} {r['candidates_per_tick']:>9.1f}")
+    L.append("baseline (32 objects, full_enumeration: no category gating, no cost-ordered early stop):")
+    rows32 = {r["seq"]: r for r in t["rows"] if r["objects"] == 32}
+    for b in t["baseline"]:
+        d = rows32.get(b["seq"])
+        ratio = b["median_us"] / d["median_us"] if d and d["median_us"] > 0 else None
+        L.append(f"{b['seq']:<9} {b['objects']:>3} {b['ticks']:>6} {b['median_us']:>9.2f} {b['p99_us']:>8.2f} "
+                 f"{b['max_us']:>8.2f} {b['candidates_per_tick']:>9.1f}   median x{fmt(ratio)} vs gated")
+    ipt = res["instructions_per_tick"]
+    L.append("Instructions per tick (valgrind callgrind, --toggle-collect=lcp_planner_tick, 32 objects): " +
+             ", ".join(f"{k} {fmt(v, 0)}" for k, v in ipt.items()))
+    stack = max(r["stack_bytes"] for r in t["stack"])
+    state = t["stack"][0]["sizeof_planner"]
+    h = res["heap"]
+    sz = res["m4f_size"]
+    bl = res["bus_load"]
+    rp = res["replay"]
+    max32 = max(r["max_us"] for r in t["rows"] if r["objects"] == 32)
+    L.append("")
+    L.append(f"{'figure':<46} {'value':>14} {'budget':>10}  how")
+    rows = [
+        ("tick max, 32 objects [us]", fmt(max32, 1), "<= 100", "max over all sequences above (wall time)"),
+        ("heap allocations after start-up", fmt(h["after_start"]), "0",
+         f"valgrind memcheck, lcp-ecu --stream 1600 vs 400 ticks ({h['allocs_1600_ticks']} vs {h['allocs_400_ticks']})"),
+        ("lib/ allocator symbols", ",".join(h["lib_allocator_symbols"]) or "none", "none", "nm -u liblcp.a"),
+        ("stack per tick [B]", str(stack), "<= 8192", "painted thread stack, depth below the caller"),
+        ("sizeof(lcp_planner_t) [B]", str(state), "<= 65536", "sizeof"),
+        ("lib/ text, Cortex-M4F [B]", str(sz["text"]), "<= 98304", f"arm-none-eabi-size (data {sz['data']}, bss {sz['bss']})"),
+        ("bus load, 500 kbit/s, 32 objects", f"{bl['nominal']:.1%} / {bl['worst_case_stuffing']:.1%}", "<= 40%",
+         "DBC cycle times; nominal / worst-case stuffing"),
+        ("trace replay, stream [x real time]", fmt(rp["trace_replay_x"], 0), ">= 200", "lcp-ecu --stream, 60 s, 32 objects"),
+        ("closed loop, stream [x real time]", fmt(rp["closed_loop_x"], 0), "-", "simulator + lcp-ecu on pipes, 60 s"),
+    ]
+    v = res.get("vcan")
+    if v and "error" not in v:
+        mark = " (emulated VM)" if v.get("emulated") else ""
+        rows.append(("sync-to-command latency vcan0 p50/p99 [us]", f"{v['latency_p50_us']:.0f} / {v['latency_p99_us']:.0f}",
+                     "-", f"python-can, {v['latency_samples']} ticks{mark}"))
+        rows.append(("closed loop over vcan0 [x real time]", fmt(v["closed_loop_x"], 1), "-", f"20 s scenario{mark}"))
+    elif v:
+        rows.append(("vcan0 figures", "-", "-", v["error"]))
+    for r in rows:
+        L.append(f"{r[0]:<46} {r[1]:>14} {r[2]:>10}  {r[3]}")
+    return "\n".join(L)
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("bench", help="benchmarks: tick time, instructions, heap, stack, size, bus load, replay speed",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--ticks", type=int, default=10000, help="measured ticks per sequence (default 10000)")
+    p.add_argument("--out", default=str(ROOT / "out" / "bench"))
+    p.add_argument("--no-vcan", action="store_true", help="skip the vcan0 figures (no VM boot)")
+    p.add_argument("--vm-timeout", type=float, default=900.0)
+    p.set_defaults(func=main)
