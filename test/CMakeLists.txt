@@ -37,7 +37,9 @@ foreach(opt O0 O2)
   target_include_directories(det_run_${opt} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
                              ${PROJECT_SOURCE_DIR}/lib/src unit)
   target_include_directories(det_run_${opt} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
-  target_compile_definitions(det_run_${opt} PRIVATE EIGEN_NO_MALLOC EIGEN_NO_DEBUG EIGEN_DONT_VECTORIZE
+  # Eigen asserts on, EIGEN_RUNTIME_NO_MALLOC (instead of EIGEN_NO_MALLOC, which Eigen
+  # gives precedence): an allocation inside the fit would abort this run.
+  target_compile_definitions(det_run_${opt} PRIVATE EIGEN_RUNTIME_NO_MALLOC EIGEN_DONT_VECTORIZE
                              EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO)
   target_compile_options(det_run_${opt} PRIVATE -${opt} $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
   target_link_libraries(det_run_${opt} PRIVATE lcp_flags m)

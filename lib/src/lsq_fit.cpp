@@ -19,6 +19,13 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
     if (n == 0 || n > LCP_PRED_ROWS || degree > LCP_PRED_DEGREE) {
         return LCP_ERR_RANGE;
     }
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+    // Test builds: any heap allocation by Eigen inside the fit trips an assertion.
+    struct NoMalloc {
+        NoMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
+        ~NoMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
+    } const no_malloc_guard;
+#endif
     constexpr int kRows = LCP_PRED_ROWS;
     constexpr int kCols = LCP_PRED_DEGREE + 1;
     // Unused rows and columns stay zero: zero rows do not change the solution, and

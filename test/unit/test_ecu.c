@@ -1,3 +1,7 @@
+#define _GNU_SOURCE /* pipe2 */
+#include <fcntl.h>
+#include <unistd.h>
+
 /* ECU side (firmware_sim): E2E vectors, validity logic, clamp-before-encode, output gate,
  * config file parsing, candump lines. */
 #include "test_util.h"
@@ -221,13 +225,47 @@ static void test_candump_lines(void **state)
     assert_string_equal(buf, "(0000000002.000020) lcp0 180#AB01\n");
 }
 
+/* The transport never blocks the tick: a full transmit queue (EAGAIN/ENOBUFS) drops the
+ * frame and says so. A full non-blocking pipe stands in for a full socket queue here:
+ * lcp_sc_send/lcp_sc_recv are plain read()/write() on the descriptor. */
+static void test_full_tx_queue_drops(void **state)
+{
+    (void)state;
+    int fds[2];
+    assert_int_equal(pipe2(fds, O_NONBLOCK), 0);
+    lcp_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.id = 0x180;
+    f.dlc = 8;
+    int r;
+    unsigned sent = 0;
+    while ((r = lcp_sc_send(fds[1], &f)) == 0) {
+        ++sent;
+    }
+    assert_int_equal(r, 1); /* dropped, not blocked */
+    assert_true(sent > 0);
+    lcp_frame_t g;
+    assert_int_equal(lcp_sc_recv(fds[0], &g), 1);
+    assert_int_equal(g.id, 0x180);
+    assert_int_equal(g.dlc, 8);
+    close(fds[1]);
+    close(fds[0]);
+    /* Nothing to read: 0; a truncated frame: an error. */
+    assert_int_equal(pipe2(fds, O_NONBLOCK), 0);
+    assert_int_equal(lcp_sc_recv(fds[0], &g), 0);
+    assert_int_equal(write(fds[1], "abc", 3), 3);
+    assert_int_equal(lcp_sc_recv(fds[0], &g), -1);
+    close(fds[1]);
+    close(fds[0]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_vectors),      cmocka_unit_test(test_counter_logic),
         cmocka_unit_test(test_rx_timeout_and_bucket), cmocka_unit_test(test_clamp_before_encode),
         cmocka_unit_test(test_gate),             cmocka_unit_test(test_config_parse),
-        cmocka_unit_test(test_candump_lines),
+        cmocka_unit_test(test_candump_lines),    cmocka_unit_test(test_full_tx_queue_drops),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
