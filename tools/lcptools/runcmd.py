@@ -87,9 +87,10 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
             bar.close()
 
 
-def _worker(args: tuple[str, str, str, str, str | None]) -> dict[str, Any]:
-    path, transport, iface, preset, plots = args
-    r = run_one(Path(path), transport, iface, preset)
+def _worker(args: tuple) -> dict[str, Any]:
+    path, transport, iface, preset, plots = args[:5]
+    realtime = bool(args[5]) if len(args) > 5 else False
+    r = run_one(Path(path), transport, iface, preset, realtime=realtime)
     m = evaluate.evaluate(r)
     if plots:
         m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
@@ -113,7 +114,10 @@ def main(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     plots = None if args.no_plots else str(out)
-    jobs = [(str(p), args.transport, args.iface, args.preset, plots) for p in paths]
+    if args.realtime and args.transport != "socketcan":
+        print("lcp run: --realtime needs --transport socketcan", file=sys.stderr)
+        return 2
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -157,4 +161,5 @@ def add_parser(sub) -> None:
     p.add_argument("--out", default=str(ROOT / "out" / "runs"), help="results folder (default out/runs)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    p.add_argument("--realtime", action="store_true", help="pace the ticks at wall-clock time (socketcan only)")
     p.set_defaults(func=main)

@@ -102,7 +102,8 @@ def _pytest(args: list[str], junit: Path, tally: Tally, step: str, runner=None) 
 
 def _vcan_step(tally: Tally, args) -> None:
     junit = BUILD / "pytest-vcan.xml"
-    targets = ["test/vcan"] + (["-k", args.k] if args.k else [])
+    # -rP shows what the passing bus tests printed (kernel, `ip -details link show vcan0`).
+    targets = ["-rP", "test/vcan"] + (["-k", args.k] if args.k else [])
     if bus.kernel_has_can():
         ok, msg = bus.bus_up("vcan0")
         print(f"lcp test: host kernel has CAN; {msg}")
