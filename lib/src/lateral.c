@@ -276,12 +276,8 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
     return worst;
 }
 
-/* Candidates are kept compact (grid indices and cost) and rebuilt when checked, so the
- * search needs only 16 bytes of stack per candidate. */
-typedef struct {
-    uint8_t it, io;
-    double cost;
-} lat_cand_t;
+/* Candidates are kept compact (lcp_cand_t: time index, end-offset index, cost) and
+ * rebuilt when checked, so the search needs only 16 bytes of stack per candidate. */
 
 static int build(const lcp_lat_problem_t *pb, const double *offsets, double step, unsigned it, unsigned io,
                  lcp_host_traj_t *traj, double *T)
@@ -299,7 +295,7 @@ static int build(const lcp_lat_problem_t *pb, const double *offsets, double step
 
 void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
 {
-    lat_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
+    lcp_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     unsigned nc = 0;
     memset(res, 0, sizeof *res);
     res->follower_index = -1;
@@ -326,25 +322,18 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
             if (!bounds_and_cost(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, &cost)) {
                 continue;
             }
-            c[nc].it = (uint8_t)it;
-            c[nc].io = (uint8_t)io;
+            c[nc].i0 = (unsigned char)it;
+            c[nc].i1 = (signed char)io;
             c[nc].cost = cost;
             ++nc;
         }
     }
-    uint8_t done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
+    unsigned char done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     memset(done, 0, sizeof done);
-    for (unsigned round = 0; round < nc; ++round) {
-        unsigned best = nc;
-        for (unsigned i = 0; i < nc; ++i) {
-            if (!done[i] && (best == nc || c[i].cost < c[best].cost)) {
-                best = i;
-            }
-        }
-        done[best] = 1;
+    for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
         double T;
-        build(pb, offsets, cfg->lat_t_step_s, c[best].it, c[best].io, &traj, &T);
+        build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T);
         int fi = -1;
         int li = -1;
         double fb = 0.0;

@@ -78,13 +78,8 @@ static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, dou
     return 1;
 }
 
-/* Compact candidates (grid indices and cost); the profile is rebuilt when checked. */
-typedef struct {
-    uint8_t it;
-    int8_t k;
-    double cost;
-} cand_t;
-
+/* Candidates are compact (lcp_cand_t: time index, speed step, cost); the profile is
+ * rebuilt when checked. */
 static void build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned it, int k, lcp_poly_t *s, double *T,
                   double *vT)
 {
@@ -95,7 +90,7 @@ static void build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned
 
 void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
 {
-    cand_t c[LCP_MAX_LON_T * LCP_MAX_LON_V];
+    lcp_cand_t c[LCP_MAX_LON_T * LCP_MAX_LON_V];
     unsigned nc = 0;
     unsigned nt = lcp_config_lon_t_count(cfg);
     int kmax = (int)cfg->lon_dv_count;
@@ -115,28 +110,21 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
             if (!lcp_lon_within_bounds(cfg, &s, T)) {
                 continue;
             }
-            c[nc].it = (uint8_t)it;
-            c[nc].k = (int8_t)k;
+            c[nc].i0 = (unsigned char)it;
+            c[nc].i1 = (signed char)k;
             c[nc].cost = lcp_lon_cost(cfg, &s, T, &pb->ref);
             ++nc;
         }
     }
     /* Evaluate in cost order (selection of the next cheapest); in the default mode the
      * first feasible one is the answer, so the costly checks stop there. */
-    uint8_t done[LCP_MAX_LON_T * LCP_MAX_LON_V];
+    unsigned char done[LCP_MAX_LON_T * LCP_MAX_LON_V];
     memset(done, 0, sizeof done);
-    for (unsigned round = 0; round < nc; ++round) {
-        unsigned best = nc;
-        for (unsigned i = 0; i < nc; ++i) {
-            if (!done[i] && (best == nc || c[i].cost < c[best].cost)) {
-                best = i;
-            }
-        }
-        done[best] = 1;
+    for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t h;
         double T;
         double vT;
-        build(cfg, pb, c[best].it, c[best].k, &h.lon, &T, &vT);
+        build(cfg, pb, c[best].i0, c[best].i1, &h.lon, &T, &vT);
         h.lon_T_s = T;
         memset(&h.lat, 0, sizeof h.lat);
         h.lat.n = 1;
