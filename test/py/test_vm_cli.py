@@ -76,3 +76,27 @@ def test_bus_up_explains_missing_can() -> None:
         assert r.returncode == 1 and "no CAN support" in r.stderr
     else:
         assert r.returncode in (0, 1)
+
+
+def test_bootstrap_without_root_prints_the_command(tmp_path: Path) -> None:
+    """tools/lcp as an unprivileged user with a package missing: the exact apt-get
+    command, exit 1, nothing installed."""
+    import tempfile
+
+    d = Path(tempfile.mkdtemp(prefix="lcp-apt-", dir="/tmp"))  # readable by the unprivileged user
+    d.chmod(0o755)
+    apt = d / "apt.txt"
+    apt.write_text("# test list\ncmake\nlcp-no-such-package\n")
+    apt.chmod(0o644)
+    # A copy of the script where that user can read it, wherever this checkout lives.
+    (d / "tools").mkdir(mode=0o755)
+    script = d / "tools" / "lcp"
+    shutil.copy(ROOT / "tools" / "lcp", script)
+    script.chmod(0o755)
+    r = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", str(script),
+                        "--help"], capture_output=True, text=True, timeout=60,
+                       env={"PATH": "/usr/bin:/bin", "LCP_APT_LIST": str(apt)})
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "missing Debian packages: lcp-no-such-package" in r.stderr
+    assert "apt-get update && apt-get install -y --no-install-recommends lcp-no-such-package" in r.stderr
+    shutil.rmtree(d)

@@ -138,7 +138,16 @@ def ensure_kernel(cache: Path | None = None) -> Kernel:
     base = (cache or cache_dir()) / "vm"
     base.mkdir(parents=True, exist_ok=True)
     pinned = base / "kernel-package"
-    pkg = pinned.read_text().strip() if pinned.exists() else resolve_kernel_package()
+    if pinned.exists():
+        pkg = pinned.read_text().strip()
+    else:
+        try:
+            pkg = resolve_kernel_package()
+        except VmError:
+            if os.geteuid() != 0:
+                raise
+            _run_quiet(["apt-get", "update", "-q"])  # package lists may have been cleaned
+            pkg = resolve_kernel_package()
     version = pkg.removeprefix("linux-image-")
     root = base / pkg
     vmlinuz = root / "boot" / f"vmlinuz-{version}"
