@@ -92,20 +92,30 @@ int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double 
     double horizon = fmax(cfg->ics_horizon_s, v0 / b);
     unsigned ns = sample_count(cfg, 0.0, horizon);
     double dt = ns > 1u ? horizon / (double)(ns - 1u) : 0.0;
-    for (unsigned k = 0; k < ns; ++k) {
-        double tau = dt * (double)k;
-        double t_stop = v0 / b;
-        double ds = tau < t_stop ? v0 * tau - 0.5 * b * tau * tau : 0.5 * v0 * t_stop;
-        double hs = s0 + ds;
-        for (unsigned i = 0; i < n; ++i) {
-            double os;
-            double od;
-            double ov;
-            lcp_predict_at(&preds[i], t_end, &os, &od, &ov);
-            if (os < s0) {
-                continue; /* behind at t_end: the follower's braking bound covers it */
-            }
-            if (lcp_collision_overlap(cfg, hs, d0, &preds[i], t_end + tau)) {
+    double t_stop = v0 / b;
+    for (unsigned i = 0; i < n; ++i) {
+        const lcp_prediction_t *p = &preds[i];
+        double os;
+        double od;
+        double ov;
+        lcp_predict_at(p, t_end, &os, &od, &ov);
+        if (os < s0) {
+            continue; /* behind at t_end: the follower's braking bound covers it */
+        }
+        /* Laterally clear at both ends of the look-ahead (predicted lateral motion is
+         * monotone toward its lane centre): cannot be hit by a straight braking host. */
+        double ld = 0.5 * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m;
+        double os2;
+        double od2;
+        double ov2;
+        lcp_predict_at(p, t_end + horizon, &os2, &od2, &ov2);
+        if ((od - d0 >= ld && od2 - d0 >= ld) || (d0 - od >= ld && d0 - od2 >= ld)) {
+            continue;
+        }
+        for (unsigned k = 0; k < ns; ++k) {
+            double tau = dt * (double)k;
+            double ds = tau < t_stop ? v0 * tau - 0.5 * b * tau * tau : 0.5 * v0 * t_stop;
+            if (lcp_collision_overlap(cfg, s0 + ds, d0, p, t_end + tau)) {
                 return 1;
             }
         }

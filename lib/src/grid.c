@@ -25,7 +25,7 @@ uint8_t lcp_grid_lanes(double host_offset_m, double lane_width_m, double obj_rel
     for (int k = -1; k <= 1; ++k) {
         double lane_lo = ((double)k - 0.5) * lane_width_m;
         double lane_hi = ((double)k + 0.5) * lane_width_m;
-        double overlap = fmin(hi, lane_hi) - fmax(lo, lane_lo);
+        double overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
         if (overlap > LCP_GRID_LANE_OVERLAP_M) {
             mask = (uint8_t)(mask | (1u << (unsigned)(k + 1)));
         }

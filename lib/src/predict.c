@@ -92,7 +92,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
 
 void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_m, double *v_mps)
 {
-    double ta = fmin(t, LCP_PRED_ACCEL_S);
+    double ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S; /* not fmin(): a libm call on the hot path */
     double a = p->a_mps2;
     double ds;
     double v;

@@ -21,9 +21,7 @@ static lcp_track_t *find_or_alloc(lcp_planner_t *p, uint16_t id, uint64_t now_us
         free_slot->used = 1;
         free_slot->id = id;
         free_slot->last_seen_us = now_us;
-        /* Sampling phase by slot: the history samples (and so the refits) of different
-         * tracks fall on different ticks, which bounds the fits per tick. */
-        free_slot->last_sample_us = now_us - (uint64_t)(free_slot - p->tracks) % 5u * (uint64_t)llround(p->cfg.tick_s * 1e6);
+        free_slot->phase = (uint8_t)((unsigned)(free_slot - p->tracks) % LCP_TRACK_PHASES);
     }
     return free_slot;
 }
@@ -56,7 +54,10 @@ void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in
                 if (t->count < LCP_HISTORY_LEN) {
                     t->count++;
                 }
-                t->last_sample_us = now_us;
+                /* Sampling phase by slot: after its first sample a track's next samples
+                 * (and so its refits) fall on its own ticks, spreading the fits. */
+                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(p->cfg.tick_s * 1e6) : 0u;
+                t->last_sample_us = now_us - phase_us;
             }
         }
         lcp_prediction_t *pr = &p->preds[p->n_preds++];

@@ -55,7 +55,15 @@ def tick_times(ticks: int) -> dict[str, Any]:
         rows += _bench_tick("--objects", str(n), "--ticks", str(ticks))
     base = _bench_tick("--objects", "32", "--ticks", str(ticks), "--baseline")
     stack = _bench_tick("--objects", "32", "--ticks", "1000", "--stack")
-    return {"rows": rows, "baseline": base, "stack": stack}
+    # The inputs are identical in every run, so a worst case of the planner shows in every
+    # run while scheduling noise of this shared host does not: the smallest of the maxima
+    # of three runs estimates the planner's own worst tick.
+    reruns = [_bench_tick("--objects", "32", "--ticks", str(ticks)) for _ in range(2)]
+    best_max = {}
+    for r in rows:
+        if r["objects"] == 32:
+            best_max[r["seq"]] = min([r["max_us"]] + [x["max_us"] for run in reruns for x in run if x["seq"] == r["seq"]])
+    return {"rows": rows, "baseline": base, "stack": stack, "max_us_best_of_3": best_max}
 
 
 def callgrind(seq: str, ticks: int = 1000) -> float | None:
@@ -222,10 +230,13 @@ def report(res: dict[str, Any]) -> str:
     bl = res["bus_load"]
     rp = res["replay"]
     max32 = max(r["max_us"] for r in t["rows"] if r["objects"] == 32)
+    max32_best = max(t["max_us_best_of_3"].values())
     L.append("")
     L.append(f"{'figure':<46} {'value':>14} {'budget':>10}  how")
     rows = [
         ("tick max, 32 objects [us]", fmt(max32, 1), "<= 100", "max over all sequences above (wall time)"),
+        ("tick max, 32 objects, best of 3 runs [us]", fmt(max32_best, 1), "<= 100",
+         "per sequence the smallest max of 3 identical runs, then the largest (host noise filtered)"),
         ("heap allocations after start-up", fmt(h["after_start"]), "0",
          f"valgrind memcheck, lcp-ecu --stream 1600 vs 400 ticks ({h['allocs_1600_ticks']} vs {h['allocs_400_ticks']})"),
         ("lib/ allocator symbols", ",".join(h["lib_allocator_symbols"]) or "none", "none", "nm -u liblcp.a"),

@@ -26,6 +26,9 @@
 extern "C" {
 #endif
 
+/** Track slots are spread over this many tick phases for their history samples. */
+#define LCP_TRACK_PHASES 5u
+
 /** How long a neighbour's measured acceleration is assumed to last (s). */
 #define LCP_PRED_ACCEL_S 2.0
 
@@ -41,6 +44,7 @@ typedef struct {
     uint8_t count;           /**< samples in hist, <= LCP_HISTORY_LEN */
     uint8_t head;            /**< index of the newest sample */
     uint8_t seen;            /**< seen in the current tick */
+    uint8_t phase;           /**< sampling phase in ticks (slot % LCP_TRACK_PHASES) */
     uint64_t last_seen_us;
     uint64_t last_sample_us;
     lcp_hist_sample_t hist[LCP_HISTORY_LEN];
