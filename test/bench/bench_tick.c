@@ -1,6 +1,7 @@
 /* Tick-time benchmark of lcp_planner_tick on representative closed-loop sequences.
  *
  *   bench_tick [--objects N] [--ticks N] [--baseline] [--seq idle|wait|adjust|motion|abort|all] [--stack]
+ *              [--repeat R]
  *
  * Sequences: idle, wait, adjust, motion, abort (see k_seqs). Each is a closed-loop episode (test/unit/sim_helper.c world) repeated until
  * --ticks ticks of the wanted segment were measured; N background objects (other lanes,
@@ -8,7 +9,11 @@
  * JSON object per sequence: median/p99/max wall time per tick (CLOCK_MONOTONIC), mean
  * candidates per tick. --baseline sets full_enumeration (no gating, no pruning).
  * --stack runs the ticks on a painted 256 KiB thread stack and reports the high-water
- * mark. Timing is a measurement, not a test: nothing here asserts a time. */
+ * mark. --repeat R runs each sequence R times with identical inputs and also reports
+ * "filtered_max_us": the largest over ticks of each tick's smallest time over the R
+ * runs: the planner's own worst tick without this shared host's scheduling noise (noise
+ * rarely hits the same tick in every run; the planner's work is the same in each).
+ * Timing is a measurement, not a test: nothing here asserts a time. */
 #define _GNU_SOURCE
 #include <pthread.h>
 #include <stdint.h>
@@ -151,7 +156,7 @@ static void *thread_main(void *arg)
 
 int main(int argc, char **argv)
 {
-    int n_obj = 32, baseline = 0, stack = 0;
+    int n_obj = 32, baseline = 0, stack = 0, repeat = 1;
     unsigned ticks = 10000;
     const char *seq = "all";
     for (int i = 1; i < argc; ++i) {
@@ -160,6 +165,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--seq") && i + 1 < argc) seq = argv[++i];
         else if (!strcmp(argv[i], "--baseline")) baseline = 1;
         else if (!strcmp(argv[i], "--stack")) stack = 1;
+        else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: bench_tick [--objects N] [--ticks N] [--seq idle|wait|adjust|motion|abort|all] [--baseline] [--stack]\n");
             return 64;
@@ -169,8 +175,13 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_tick: --objects must be in 0..%d\n", LCP_MAX_OBJECTS);
         return 64;
     }
+    if (repeat < 1 || repeat > 9) {
+        fprintf(stderr, "bench_tick: --repeat must be in 1..9\n");
+        return 64;
+    }
     uint64_t *samples = malloc(sizeof(uint64_t) * ticks); /* the bench allocates, lib/ never does */
-    if (samples == NULL) return 1;
+    uint64_t *mins = malloc(sizeof(uint64_t) * ticks);
+    if (samples == NULL || mins == NULL) return 1;
     for (unsigned i = 0; i < sizeof k_seqs / sizeof k_seqs[0]; ++i) {
         if (strcmp(seq, "all") != 0 && strcmp(seq, k_seqs[i].name) != 0) continue;
         job_t j = {k_seqs[i].name, n_obj, baseline, ticks, samples, 0, 0.0, 0};
@@ -191,6 +202,21 @@ int main(int argc, char **argv)
         } else {
             run_job(&j);
         }
+        /* Per-tick minimum over the repeats (identical inputs, identical work); the
+         * other statistics are those of the last run. */
+        unsigned n_min = j.n_samples;
+        memcpy(mins, samples, sizeof(uint64_t) * n_min);
+        for (int r = 1; r < repeat; ++r) {
+            run_job(&j);
+            if (j.n_samples < n_min) n_min = j.n_samples;
+            for (unsigned q = 0; q < n_min; ++q) {
+                if (samples[q] < mins[q]) mins[q] = samples[q];
+            }
+        }
+        uint64_t fmax_ns = 0;
+        for (unsigned q = 0; q < n_min; ++q) {
+            if (mins[q] > fmax_ns) fmax_ns = mins[q];
+        }
         if (j.n_samples == 0) {
             printf("{\"seq\":\"%s\",\"objects\":%d,\"baseline\":%d,\"ticks\":0}\n", j.which, n_obj, baseline);
             continue;
@@ -198,12 +224,13 @@ int main(int argc, char **argv)
         qsort(samples, j.n_samples, sizeof samples[0], cmp_u64);
         printf("{\"seq\":\"%s\",\"objects\":%d,\"baseline\":%d,\"ticks\":%u,\"median_us\":%.2f,\"p99_us\":%.2f,"
                "\"max_us\":%.2f,\"candidates_per_tick\":%.1f,\"stack_bytes\":%zu,\"sizeof_planner\":%zu,"
-               "\"total_ticks\":%u}\n",
+               "\"total_ticks\":%u,\"filtered_max_us\":%.2f,\"repeat\":%d}\n",
                j.which, n_obj, baseline, j.n_samples, (double)samples[j.n_samples / 2] / 1e3,
                (double)samples[(j.n_samples * 99u) / 100u] / 1e3, (double)samples[j.n_samples - 1] / 1e3,
                j.cand_sum / (double)j.n_samples,
-               hw, sizeof(lcp_planner_t), j.total_ticks);
+               hw, sizeof(lcp_planner_t), j.total_ticks, (double)fmax_ns / 1e3, repeat);
     }
     free(samples);
+    free(mins);
     return 0;
 }

@@ -51,19 +51,12 @@ def _bench_tick(*args: str) -> list[dict[str, Any]]:
 
 def tick_times(ticks: int) -> dict[str, Any]:
     rows = []
-    for n in (0, 8, 16, 32):
+    for n in (0, 8, 16):
         rows += _bench_tick("--objects", str(n), "--ticks", str(ticks))
+    rows += _bench_tick("--objects", "32", "--ticks", str(ticks), "--repeat", "3")
     base = _bench_tick("--objects", "32", "--ticks", str(ticks), "--baseline")
     stack = _bench_tick("--objects", "32", "--ticks", "1000", "--stack")
-    # The inputs are identical in every run, so a worst case of the planner shows in every
-    # run while scheduling noise of this shared host does not: the smallest of the maxima
-    # of three runs estimates the planner's own worst tick.
-    reruns = [_bench_tick("--objects", "32", "--ticks", str(ticks)) for _ in range(2)]
-    best_max = {}
-    for r in rows:
-        if r["objects"] == 32:
-            best_max[r["seq"]] = min([r["max_us"]] + [x["max_us"] for run in reruns for x in run if x["seq"] == r["seq"]])
-    return {"rows": rows, "baseline": base, "stack": stack, "max_us_best_of_3": best_max}
+    return {"rows": rows, "baseline": base, "stack": stack}
 
 
 def callgrind(seq: str, ticks: int = 1000) -> float | None:
@@ -209,10 +202,12 @@ def report(res: dict[str, Any]) -> str:
     t = res["tick"]
     L.append("Tick time of lcp_planner_tick (release, this host, CLOCK_MONOTONIC around each call;")
     L.append(f"sequences: closed-loop episodes repeated until the given segment has its ticks)")
-    L.append(f"{'sequence':<9} {'obj':>3} {'ticks':>6} {'median us':>9} {'p99 us':>8} {'max us':>8} {'cand/tick':>9}")
+    L.append(f"{'sequence':<9} {'obj':>3} {'ticks':>6} {'median us':>9} {'p99 us':>8} {'max us':>8} {'cand/tick':>9}"
+             f" {'filtered max':>12}")
     for r in t["rows"]:
+        fm = f"{r['filtered_max_us']:>12.2f}" if r.get("repeat", 1) > 1 else f"{'':>12}"
         L.append(f"{r['seq']:<9} {r['objects']:>3} {r['ticks']:>6} {r['median_us']:>9.2f} {r['p99_us']:>8.2f} "
-                 f"{r['max_us']:>8.2f} {r['candidates_per_tick']:>9.1f}")
+                 f"{r['max_us']:>8.2f} {r['candidates_per_tick']:>9.1f} {fm}")
     L.append("baseline (32 objects, full_enumeration: no category gating, no cost-ordered early stop):")
     rows32 = {r["seq"]: r for r in t["rows"] if r["objects"] == 32}
     for b in t["baseline"]:
@@ -230,13 +225,13 @@ def report(res: dict[str, Any]) -> str:
     bl = res["bus_load"]
     rp = res["replay"]
     max32 = max(r["max_us"] for r in t["rows"] if r["objects"] == 32)
-    max32_best = max(t["max_us_best_of_3"].values())
+    max32_filtered = max(r["filtered_max_us"] for r in t["rows"] if r["objects"] == 32)
     L.append("")
     L.append(f"{'figure':<46} {'value':>14} {'budget':>10}  how")
     rows = [
         ("tick max, 32 objects [us]", fmt(max32, 1), "<= 100", "max over all sequences above (wall time)"),
-        ("tick max, 32 objects, best of 3 runs [us]", fmt(max32_best, 1), "<= 100",
-         "per sequence the smallest max of 3 identical runs, then the largest (host noise filtered)"),
+        ("tick max, 32 objects, noise filtered [us]", fmt(max32_filtered, 1), "<= 100",
+         "3 identical runs: max over ticks of each tick's fastest run (bench_tick --repeat 3)"),
         ("heap allocations after start-up", fmt(h["after_start"]), "0",
          f"valgrind memcheck, lcp-ecu --stream 1600 vs 400 ticks ({h['allocs_1600_ticks']} vs {h['allocs_400_ticks']})"),
         ("lib/ allocator symbols", ",".join(h["lib_allocator_symbols"]) or "none", "none", "nm -u liblcp.a"),
