@@ -55,16 +55,25 @@ def _build(preset: str) -> bool:
 _CTEST_RE = re.compile(r"(\d+)% tests passed, (\d+) tests? failed out of (\d+)")
 
 
+_CMOCKA_RE = re.compile(r"^\d+: \[  (PASSED|FAILED)  \] \d+ test")
+
+
 def _ctest(preset: str, tally: Tally, step: str) -> None:
-    r = subprocess.run(["ctest", "--preset", preset], cwd=ROOT, capture_output=True, text=True)
-    sys.stdout.write(r.stdout[-6000:])
+    r = subprocess.run(["ctest", "--preset", preset, "-V"], cwd=ROOT, capture_output=True, text=True)
+    # Each cmocka executable's own summary, then ctest's; everything when something failed.
+    lines = r.stdout.splitlines()
+    failed_run = "tests failed out of" in r.stdout and not re.search(r" 0 tests failed out of", r.stdout)
+    for ln in lines:
+        if failed_run or _CMOCKA_RE.match(ln) or "tests passed" in ln or "Test #" in ln or ln.startswith("The following"):
+            print(ln)
     sys.stdout.write(r.stderr[-2000:])
     m = _CTEST_RE.search(r.stdout)
     if not m:
         tally.add(step, 0, 1, "ctest printed no summary")
         return
     failed, total = int(m.group(2)), int(m.group(3))
-    tally.add(step, total - failed, failed)
+    cases = sum(int(re.search(r"\] (\d+) test", ln).group(1)) for ln in lines if _CMOCKA_RE.match(ln))
+    tally.add(step, total - failed, failed, f"{cases} cmocka cases inside")
 
 
 def _junit_counts(path: Path) -> tuple[int, int, int]:
