@@ -23,7 +23,7 @@ static const key_t_ k_keys[] = {
     D(a_lat_max_mps2), D(j_lat_max_mps3), D(time_gap_s), D(lon_t_min_s), D(lon_t_max_s), D(lon_t_step_s),
     D(lon_dv_step_mps), U(lon_dv_count), D(w_dist), D(w_acc), D(lat_t_min_s), D(lat_t_max_s), D(lat_t_step_s),
     D(lat_end_offset_m), D(w_jerk), D(w_time), D(w_error), D(w_heading), D(w_smooth), D(horizon_s),
-    D(collision_dt_s), D(margin_long_m), D(margin_lat_m), D(ics_brake_mps2), D(ics_horizon_s),
+    D(collision_dt_s), D(margin_long_m), D(margin_lat_m), D(start_margin_m), D(ics_brake_mps2), D(ics_horizon_s),
     D(follower_brake_max_mps2), D(leader_brake_max_mps2), D(history_dt_s), D(track_timeout_s), U(start_confirm_ticks),
     U(abort_confirm_ticks), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(invalid_decel_mps2),
     D(preview_dt_s), U(full_enumeration),

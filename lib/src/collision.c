@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "internal.h"
+#include "lcp/lcp_tracking.h"
 
 void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
                       double *v_mps, double *vd_mps)
@@ -161,8 +162,12 @@ void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, uns
 }
 
 int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, double t0, double t1,
-                       uint64_t mask, lcp_hit_t *hit)
+                       const lcp_check_t *chk, lcp_hit_t *hit)
 {
+    if (hit != NULL) {
+        hit->t_s = 0.0;
+        hit->index = -1;
+    }
     if (scene->samples == 0u || !(scene->dt_s > 0.0)) {
         return 0;
     }
@@ -170,6 +175,23 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
     double k1d = floor(t1 / scene->dt_s);
     unsigned k0 = k0d < 0.0 ? 0u : (unsigned)k0d;
     unsigned k1 = k1d >= (double)scene->samples ? scene->samples - 1u : (k1d < 0.0 ? 0u : (unsigned)k1d);
+    /* Followers: objects behind the host when the check of objects behind ends. From
+     * then on they are not checked (their job, bounded by lcp_follower_brake). */
+    uint64_t followers = 0;
+    double kbd = floor(chk->behind_until_s / scene->dt_s);
+    if (kbd < (double)scene->samples) {
+        unsigned kb = kbd < 0.0 ? 0u : (unsigned)kbd;
+        double hs;
+        double hd;
+        double hv;
+        double hvd;
+        lcp_host_traj_at(h, scene->dt_s * (double)kb, &hs, &hd, &hv, &hvd);
+        for (unsigned i = 0; i < scene->n; ++i) {
+            if ((double)scene->s_m[i][kb] < hs) {
+                followers |= (uint64_t)1u << i;
+            }
+        }
+    }
     for (unsigned k = k0; k <= k1; ++k) {
         double t = scene->dt_s * (double)k;
         double hs;
@@ -177,11 +199,12 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
         double hv;
         double hvd;
         lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
+        uint64_t mask = t <= chk->behind_until_s ? chk->mask : (chk->mask & ~followers);
         for (unsigned i = 0; i < scene->n; ++i) {
             if (!((mask >> i) & 1u)) {
                 continue;
             }
-            if (fabs(hs - (double)scene->s_m[i][k]) < (double)scene->half_len_m[i] &&
+            if (fabs(hs - (double)scene->s_m[i][k]) < (double)scene->half_len_m[i] + chk->extra_long_m &&
                 fabs(hd - (double)scene->d_m[i][k]) < (double)scene->half_wid_m[i]) {
                 if (hit != NULL) {
                     hit->t_s = t;
@@ -191,9 +214,15 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
             }
         }
     }
-    if (hit != NULL) {
-        hit->t_s = 0.0;
-        hit->index = -1;
-    }
     return 0;
+}
+
+double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_follower_mps, double v_host_mps)
+{
+    double kin = lcp_follower_brake(gap_m, v_follower_mps, v_host_mps, cfg->d_min_m);
+    if (kin >= 1e3) {
+        return kin;
+    }
+    double law = -lcp_track_follow_accel(cfg, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
+    return fmax(kin, fmax(0.0, law));
 }

@@ -44,6 +44,7 @@ void lcp_config_default(lcp_config_t *cfg)
     cfg->collision_dt_s = 0.2;
     cfg->margin_long_m = 1.0;
     cfg->margin_lat_m = 0.3;
+    cfg->start_margin_m = 3.0;
     cfg->ics_brake_mps2 = -4.0;
     cfg->ics_horizon_s = 3.0;
     cfg->follower_brake_max_mps2 = 2.0;
@@ -89,7 +90,7 @@ static const range_t k_ranges[] = {
     R(lat_t_min_s, 1.0, 15.0), R(lat_t_max_s, 1.0, 15.0), R(lat_t_step_s, 0.1, 5.0),
     R(lat_end_offset_m, 0.0, 1.0), R(w_jerk, 0.0, 1e6), R(w_time, 0.0, 1e6), R(w_error, 0.0, 1e6),
     R(w_heading, 0.0, 1e6), R(w_smooth, 0.0, 1e6), R(horizon_s, 2.0, 12.0),
-    R(collision_dt_s, 0.05, 1.0), R(margin_long_m, 0.0, 10.0), R(margin_lat_m, 0.0, 2.0),
+    R(collision_dt_s, 0.05, 1.0), R(margin_long_m, 0.0, 10.0), R(margin_lat_m, 0.0, 2.0), R(start_margin_m, 0.0, 20.0),
     R(ics_brake_mps2, -10.0, -1.0), R(ics_horizon_s, 0.5, 10.0),
     R(follower_brake_max_mps2, 0.1, 8.0), R(leader_brake_max_mps2, 0.1, 4.0), R(history_dt_s, 0.005, 1.0), R(track_timeout_s, 0.05, 5.0),
     R(max_behaviour_s, 1.0, 300.0), R(urgency_dist_m, 10.0, 5000.0), R(urgency_time_s, 1.0, 600.0),

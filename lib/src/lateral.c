@@ -265,8 +265,13 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             double tb = fmin(t, t_stop);
             double hs_eff = hs - 0.5 * b_lead * tb * tb;
             double hv_eff = fmax(0.0, hv - b_lead * t);
+            if (m == 1u) {
+                /* After the change the host goes back to its set speed: a follower that is
+                 * faster than that must be able to live with it, not just with vT. */
+                hv_eff = fmin(hv_eff, cfg->v_set_mps);
+            }
             double gap = hs_eff - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
-            worst = fmax(worst, lcp_follower_brake(gap, ov, hv_eff, cfg->d_min_m));
+            worst = fmax(worst, lcp_follower_brake_need(cfg, gap, ov, hv_eff));
         }
         if (m == 1u) {
             *follower = fi;
@@ -339,7 +344,8 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
         double fb = 0.0;
         if (pb->scene != NULL) {
             /* Whole horizon: the host keeps its end speed after T in the new lane. */
-            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, pb->mask, NULL)) {
+            const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
+            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, &chk, NULL)) {
                 continue;
             }
             if (lcp_collision_ics(cfg, &traj, T, pb->preds, pb->scene->n)) {
@@ -348,7 +354,7 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
             /* Lane line between the host's lane now and the target lane. */
             fb = lcp_lat_follower_brake(cfg, &traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
                                         0.5 * pb->d_target_m, &fi, &li);
-            if (fb > cfg->follower_brake_max_mps2) {
+            if (fb > pb->follower_brake_max_mps2) {
                 res->rejected_follower = 1;
                 continue;
             }

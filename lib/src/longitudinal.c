@@ -71,7 +71,9 @@ static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, dou
     if (pb->gap_follower != NULL) {
         lcp_predict_at(pb->gap_follower, T, &os, &od, &ov);
         double gap = sT - os - 0.5 * (cfg->host_length_m + pb->gap_follower->length_m);
-        if (gap < cfg->d_min_m || lcp_follower_brake(gap, ov, vT, cfg->d_min_m) > cfg->follower_brake_max_mps2) {
+        /* Judged at the set speed the host returns to after the change (see lateral.c). */
+        double v_after = vT < cfg->v_set_mps ? vT : cfg->v_set_mps;
+        if (gap < cfg->d_min_m || lcp_follower_brake_need(cfg, gap, ov, v_after) > cfg->follower_brake_max_mps2) {
             return 0;
         }
     }
@@ -130,7 +132,10 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
         h.lat_T_s = 0.0;
-        if (lcp_scene_collides(pb->scene, &h, 0.0, T, pb->own_lane_mask, NULL)) {
+        /* In its own lane the host keeps its followers' job theirs (the state table already
+         * forbids decelerating with the own back cell occupied). */
+        const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, 0.0};
+        if (lcp_scene_collides(pb->scene, &h, 0.0, T, &chk, NULL)) {
             continue;
         }
         if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {

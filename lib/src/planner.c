@@ -198,7 +198,8 @@ static lcp_gap_t choose_gap(const lcp_planner_t *p, int tgt, lcp_behaviour_t b, 
 
 /* Plan a lateral move from the host's current lateral state to d_target (tick frame). */
 static void plan_lateral(const lcp_planner_t *p, const tick_t *k, double d0, double vd0, double ad0, double d_target,
-                         int target_rel, double t_min, double t_max, int checked, lcp_lat_result_t *res)
+                         int target_rel, double t_min, double t_max, int checked, double extra_margin_m,
+                         lcp_lat_result_t *res)
 {
     lcp_lat_problem_t pb;
     memset(&pb, 0, sizeof pb);
@@ -217,6 +218,11 @@ static void plan_lateral(const lcp_planner_t *p, const tick_t *k, double d0, dou
     pb.preds = p->preds;
     pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
+    pb.extra_margin_m = extra_margin_m;
+    /* Schmitt trigger on the follower bound: a change that was not feasible on the last
+     * tick becomes feasible only with 20 % to spare, so feasibility does not flicker at
+     * the threshold. */
+    pb.follower_brake_max_mps2 = p->cfg.follower_brake_max_mps2 * (p->lc_feasible_prev ? 1.0 : 0.8);
     lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res);
 }
 
@@ -286,10 +292,11 @@ static void finish_segment(lcp_planner_t *p, lcp_segment_t seg, lcp_reason_t why
 /* ---- segment 1 ---------------------------------------------------------------- */
 
 /* Segment 2 from the current state into the target lane, fully checked. */
-static void plan_change_now(const lcp_planner_t *p, const tick_t *k, int tgt, lcp_lat_result_t *lat)
+static void plan_change_now(lcp_planner_t *p, const tick_t *k, int tgt, lcp_lat_result_t *lat)
 {
     plan_lateral(p, k, k->d_tick, k->vd_tick, 0.0, (double)tgt * k->in->host.lane_width_m, tgt, k->cfg->lat_t_min_s,
-                 k->cfg->lat_t_max_s, 1, lat);
+                 k->cfg->lat_t_max_s, 1, k->cfg->start_margin_m, lat);
+    p->lc_feasible_prev = (uint8_t)(lat->found != 0);
 }
 
 /* Segment-1 plan for accelerate or decelerate toward its gap. */
@@ -497,8 +504,8 @@ static void finish_or_abort(lcp_planner_t *p, tick_t *k, lcp_reason_t abort_reas
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
     double rest = fmax(1.0, p->t_lateral_s - t);
-    plan_lateral(p, k, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, &fin);
-    plan_lateral(p, k, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, &ab);
+    plan_lateral(p, k, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, 0.0, &fin);
+    plan_lateral(p, k, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, &ab);
     k->out->candidates = (uint16_t)(k->out->candidates + fin.evaluated + ab.evaluated);
     k->out->feasible = (uint16_t)(k->out->feasible + fin.feasible + ab.feasible);
     if (fin.found && (progress >= 0.5 || !ab.found)) {
@@ -513,7 +520,7 @@ static void finish_or_abort(lcp_planner_t *p, tick_t *k, lcp_reason_t abort_reas
     } else {
         /* Neither is clear: return unchecked (the origin lane is where we came from)
          * and brake comfortably. */
-        plan_lateral(p, k, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 0, &ab);
+        plan_lateral(p, k, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 0, 0.0, &ab);
         if (ab.found) {
             commit_plan(p, k, &ab.traj, ab.T_s);
         }
@@ -548,7 +555,8 @@ static void lateral_segment(lcp_planner_t *p, tick_t *k)
         int withdrawn = !k->request_ok || k->in->request.direction != p->side;
         lcp_host_traj_t h;
         plan_from_now(p, k, t, &h);
-        int unsafe = lcp_scene_collides(&p->scene, &h, 0.0, cfg->horizon_s, ~(uint64_t)0, NULL) ||
+        const lcp_check_t chk = {~(uint64_t)0, 0.0, h.lat_T_s};
+        int unsafe = lcp_scene_collides(&p->scene, &h, 0.0, cfg->horizon_s, &chk, NULL) ||
                      lcp_collision_ics(cfg, &h, h.lat_T_s, p->preds, p->n_preds);
         p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
         if (inputs_lost) {

@@ -29,6 +29,7 @@ sim_obj_t *sim_add(sim_t *w, uint16_t id, int lane, double s, double v)
     o->length = 4.5;
     o->width = 1.8;
     o->change_at_s = -1.0;
+    o->v_desired = v;
     return o;
 }
 
@@ -93,6 +94,28 @@ void sim_step(sim_t *w, const lcp_outputs_t *out)
     w->t += dt;
     for (int i = 0; i < w->n; ++i) {
         sim_obj_t *o = &w->obj[i];
+        if (o->idm) {
+            /* IDM (a 1.5, b 2, T 1.2 s, s0 2 m) behind the nearest body ahead in its lane. */
+            double gap = 1e9;
+            double vl = o->v;
+            int lane = (int)lround(o->d / w->lane_width);
+            if ((int)lround(w->d / w->lane_width) == lane && w->s > o->s) {
+                gap = w->s - o->s - 0.5 * (HOST_L + o->length);
+                vl = w->v;
+            }
+            for (int j = 0; j < w->n; ++j) {
+                const sim_obj_t *q = &w->obj[j];
+                if (j != i && (int)lround(q->d / w->lane_width) == lane && q->s > o->s &&
+                    q->s - o->s - 0.5 * (q->length + o->length) < gap) {
+                    gap = q->s - o->s - 0.5 * (q->length + o->length);
+                    vl = q->v;
+                }
+            }
+            double s_star = 2.0 + o->v * 1.2 + o->v * (o->v - vl) / (2.0 * sqrt(3.0));
+            double acc = 1.5 * (1.0 - pow(o->v / fmax(o->v_desired, 0.1), 4.0)) -
+                         1.5 * pow(fmax(s_star, 2.0) / fmax(gap, 0.1), 2.0);
+            o->a = fmax(-8.0, fmin(1.5, acc));
+        }
         o->v = fmax(0.0, o->v + o->a * dt);
         o->s += o->v * dt;
         if (o->change_at_s >= 0.0 && w->t >= o->change_at_s) {

@@ -18,6 +18,8 @@ typedef struct {
     double change_to_d;   /* target lateral position */
     double change_T;      /* duration */
     double d_start;
+    int idm;              /* 1: reacts to its leader (incl. the host) by IDM, desired speed = v0 */
+    double v_desired;
 } sim_obj_t;
 
 typedef struct {

@@ -53,19 +53,33 @@ static void test_hit_and_miss(void **state)
     lcp_prediction_t p[2] = {pred(30.0, 0.0, 20.0, 0.0), pred(30.0, 3.5, 20.0, 0.0)};
     lcp_scene_build(&cfg, p, 1, &sc);
     lcp_host_traj_t h = cruise(25.0, 0.0);
-    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, ~0ull, &hit), 1);
+    const lcp_check_t all = {~0ull, 0.0, 8.0};
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &all, &hit), 1);
     ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
     assert_int_equal(hit.index, 0);
     assert_int_equal(lcp_collision_first(&cfg, &h, p, 1, 0.0, 8.0, &hit), 1);
     ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
     /* Same car in the next lane (3.5 m > (1.85+1.8)/2 + 0.3): no hit. */
     lcp_scene_build(&cfg, p + 1, 1, &sc);
-    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, ~0ull, &hit), 0);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &all, &hit), 0);
     assert_int_equal(hit.index, -1);
     /* Masked-out objects are not checked; windows outside the contact are clean. */
     lcp_scene_build(&cfg, p, 2, &sc);
-    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, 0x2u, NULL), 0);
-    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 4.6, ~0ull, NULL), 0);
+    const lcp_check_t second = {0x2u, 0.0, 8.0};
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &second, NULL), 0);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 4.6, &all, NULL), 0);
+    /* A start margin of 3 m brings the contact forward by 3 m / 5 m/s = 0.6 s -> 4.4 s. */
+    lcp_scene_build(&cfg, p, 1, &sc);
+    const lcp_check_t start = {~0ull, 3.0, 8.0};
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &start, &hit), 1);
+    ASSERT_NEAR(hit.t_s, 4.4, 1e-9);
+    /* A faster car behind: a hit at 5 s counts only while objects behind are checked. */
+    lcp_prediction_t back = pred(-30.0, 0.0, 30.0, 0.0);
+    lcp_scene_build(&cfg, &back, 1, &sc);
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &all, &hit), 1);
+    ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
+    const lcp_check_t front_only_after_2s = {~0ull, 0.0, 2.0};
+    assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &front_only_after_2s, NULL), 0);
 }
 
 static void test_inevitable_collision_state(void **state)
@@ -96,6 +110,14 @@ static void test_follower_brake(void **state)
     ASSERT_NEAR(lcp_follower_brake(20.0, 20.0, 25.0, 6.0), 0.0, 1e-12);
     assert_true(lcp_follower_brake(5.0, 30.0, 25.0, 6.0) >= 1e3);
     assert_true(lcp_follower_brake(2.0, 20.0, 25.0, 6.0) >= 1e3); /* too close at any speed */
+    /* The need also covers the following law: 27 m/s behind a 20 m/s host at 20 m. The
+     * kinematic bound says 49 / 28 = 1.75; a driver keeping a time gap brakes harder. */
+    ASSERT_NEAR(lcp_follower_brake(20.0, 27.0, 20.0, 6.0), 1.75, 1e-12);
+    double need = lcp_follower_brake_need(&cfg, 20.0, 27.0, 20.0);
+    assert_true(need > 2.0);
+    ASSERT_NEAR(need, -lcp_track_follow_accel(&cfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
+    /* Far behind and slower: nothing needed. */
+    ASSERT_NEAR(lcp_follower_brake_need(&cfg, 80.0, 20.0, 25.0), 0.0, 1e-12);
 }
 
 int main(void)

@@ -5,6 +5,7 @@
 #include "scenario_run.h"
 
 static lcp_planner_t P;
+static run_result_t r_global;
 
 static void init_planner(double v_set)
 {
@@ -113,6 +114,7 @@ static void test_cut_in_during_motion_aborts(void **state)
     run_scenario(&P, &w, 12.0, release_on_abort_done, NULL, &r);
     assert_true(r.t_motion >= 0.0 && r.t_motion < 1.0);         /* the change had started */
     assert_true(r.reasons_seen[LCP_REASON_ABORT_GAP_CLOSED] > 0);
+    assert_int_equal(r.reasons_seen[LCP_REASON_UNSAFE_CONFIRMING], 2); /* abort_confirm_ticks - 1 */
     assert_true(r.segments_seen[LCP_SEG_ABORTING] > 0);
     assert_true(r.reasons_seen[LCP_REASON_ABORT_DONE] > 0);
     assert_int_equal(sim_lane(&w), 2);                            /* back in the origin lane */
@@ -164,6 +166,91 @@ static void test_idle_follows_leader_and_keeps_lane(void **state)
     assert_true(r.max_abs_jerk <= 2.5 + 1e-6);
 }
 
+/* Records the first segment-1 outputs and the follower braking when motion starts. */
+typedef struct {
+    int have_first;
+    lcp_outputs_t first;
+    double brake_at_start;
+} capture_t;
+
+static void capture(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    capture_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR && !c->have_first) {
+        c->first = *o;
+        c->have_first = 1;
+    }
+    if (o->reason == LCP_REASON_MOTION_STARTED) {
+        c->brake_at_start = o->follower_brake_mps2;
+    }
+    release_on_complete(w, o, NULL);
+}
+
+static void follower_case(double brake_max, capture_t *c, sim_t *w)
+{
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.v_set_mps = 25.0;
+    cfg.follower_brake_max_mps2 = brake_max;
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, 25.0, 1, 3);
+    sim_obj_t *o = sim_add(w, 1, 0, -30.0, 28.0); /* closing at 3 m/s from 30 m behind */
+    o->idm = 1;                                     /* and it reacts to whoever is ahead */
+    w->request.direction = LCP_SIDE_RIGHT;
+    memset(c, 0, sizeof *c);
+    c->brake_at_start = -1.0;
+    run_scenario(&P, w, 25.0, capture, c, &r_global);
+}
+
+static void test_follower_braking_bound(void **state)
+{
+    (void)state;
+    capture_t c;
+    sim_t w;
+    /* A car 30 m behind in the target lane, 3 m/s faster, reacting (IDM) once the host is
+     * in its lane. The grid sees a free lane (category B), but changing in front of it at
+     * once would make it brake too hard: the planner first accelerates, then changes ahead
+     * of it with the braking it imposes within the default bound (2 m/s^2). */
+    follower_case(2.0, &c, &w);
+    assert_int_equal(c.first.category, LCP_CAT_B);
+    assert_int_equal(r_global.first_behaviour, LCP_BEH_ACCELERATE);
+    double t_default = r_global.t_motion;
+    assert_true(t_default > 0.5);
+    assert_true(c.brake_at_start > 0.5 && c.brake_at_start <= 2.0);
+    assert_true(r_global.t_complete > 0.0);
+    assert_true(w.obj[0].s < w.s); /* ahead of it */
+    assert_false(w.collided);
+    /* A strict bound (0.1 m/s^2, the smallest allowed): not in front of it, then: the
+     * planner waits or adjusts, changes later, and imposes at most 0.1 m/s^2. */
+    follower_case(0.1, &c, &w);
+    assert_true(r_global.reasons_seen[LCP_REASON_FOLLOWER_BRAKE] > 0);
+    assert_true(r_global.t_motion > t_default);
+    assert_true(c.brake_at_start >= 0.0 && c.brake_at_start <= 0.1);
+    assert_false(w.collided);
+}
+
+static void test_gap_and_hysteresis(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, 0.0, 20.0);
+    sim_add(&w, 2, 0, -25.0, 20.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    capture_t c = {0};
+    run_scenario(&P, &w, 25.0, capture, &c, &r_global);
+    /* Accelerate aims explicitly for the gap ahead of the car beside us. */
+    assert_int_equal(c.first.behaviour, LCP_BEH_ACCELERATE);
+    assert_int_equal(c.first.gap, LCP_GAP_AHEAD);
+    assert_int_equal(c.first.gap_follower_id, 1);
+    assert_int_equal(c.first.gap_leader_id, 0xFFFF);
+    assert_true(c.first.t_behaviour_s >= 1.0);
+    /* The change starts after start_confirm_ticks (3) feasible ticks: 2 confirming. */
+    assert_int_equal(r_global.reasons_seen[LCP_REASON_GAP_CONFIRMING], 2);
+    assert_int_equal(r_global.reasons_seen[LCP_REASON_MOTION_STARTED], 1);
+}
+
 static void test_no_target_lane(void **state)
 {
     (void)state;
@@ -207,6 +294,8 @@ int main(void)
         cmocka_unit_test(test_withdrawn_request_cancels),
         cmocka_unit_test(test_idle_follows_leader_and_keeps_lane),
         cmocka_unit_test(test_no_target_lane),
+        cmocka_unit_test(test_follower_braking_bound),
+        cmocka_unit_test(test_gap_and_hysteresis),
         cmocka_unit_test(test_deterministic_repeat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -93,14 +93,32 @@ typedef struct {
  */
 void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, lcp_scene_t *scene);
 
+/** What a scene check looks at. */
+typedef struct {
+    uint64_t mask;         /**< scene objects to check (bit i = prediction i; ~0 for all) */
+    double extra_long_m;   /**< added longitudinal margin: manoeuvres start only with room to
+                                spare and continue with the nominal margin (no chatter) */
+    double behind_until_s; /**< objects behind the host at this time (its followers then) are
+                                checked only up to it: after the host has moved over, keeping
+                                the distance is the follower's job (lcp_follower_brake) */
+} lcp_check_t;
+
 /**
  * Check h against the scene on the grid samples inside [t0, t1] (clipped to the
- * horizon), objects selected by `mask` (bit i = prediction i; ~0 for all).
- * @return 1 and *hit (may be NULL) at the first overlap, else 0.
+ * horizon) as `chk` says. @return 1 and *hit (may be NULL) at the first overlap, else 0.
  * Cost O(samples * popcount(mask)).
  */
 int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, double t0, double t1,
-                       uint64_t mask, lcp_hit_t *hit);
+                       const lcp_check_t *chk, lcp_hit_t *hit);
+
+/**
+ * Braking (m/s^2, >= 0) a new follower needs behind the host: the larger of the
+ * kinematic bound lcp_follower_brake() and the braking the following law of
+ * lcp_tracking.h (the ACC model) would apply at that gap and speed difference. The
+ * second is MOBIL's safety criterion (Kesting et al.) with that model: drivers keep a
+ * time gap, they do not just avoid contact. Cost O(1).
+ */
+double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_follower_mps, double v_host_mps);
 
 #ifdef __cplusplus
 }

@@ -33,6 +33,7 @@
  * | horizon_s                 | 8.0     | s      | 2..12        | prediction / collision horizon |
  * | collision_dt_s            | 0.2     | s      | 0.05..1      | collision sampling step |
  * | margin_long_m, margin_lat_m | 1.0, 0.3 | m   | 0..10, 0..2  | footprint margins |
+ * | start_margin_m            | 3.0     | m      | 0..20        | extra longitudinal margin to start a manoeuvre |
  * | ics_brake_mps2            | -4.0    | m/s^2  | -10..-1      | ICS test: braking manoeuvre |
  * | ics_horizon_s             | 3.0     | s      | 0.5..10      | ICS test: how long after a candidate |
  * | follower_brake_max_mps2   | 2.0     | m/s^2  | 0.1..8       | max braking imposed on new follower |
@@ -72,7 +73,7 @@ typedef struct {
     double w_dist, w_acc;
     double lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
     double w_jerk, w_time, w_error, w_heading, w_smooth;
-    double horizon_s, collision_dt_s, margin_long_m, margin_lat_m;
+    double horizon_s, collision_dt_s, margin_long_m, margin_lat_m, start_margin_m;
     double ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
     double history_dt_s, track_timeout_s;
     unsigned start_confirm_ticks, abort_confirm_ticks;

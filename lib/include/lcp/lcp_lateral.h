@@ -54,6 +54,8 @@ typedef struct {
     const lcp_prediction_t *preds;   /**< the predictions of the scene (ICS, follower) */
     uint64_t mask;                   /**< scene objects to check */
     int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */
+    double extra_margin_m;           /**< longitudinal margin added for a start (0 to continue) */
+    double follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
 } lcp_lat_problem_t;
 
 typedef struct {

@@ -80,6 +80,7 @@ typedef struct {
     uint8_t armed;             /* a new request may start a change */
     uint64_t seg_start_us;
     unsigned confirm_count, unsafe_count;
+    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
     /* committed lateral plan (motion / abort), road frame origin at plan start */
     lcp_host_traj_t plan;
     uint64_t plan_t0_us;
