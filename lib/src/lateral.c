@@ -192,92 +192,85 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             break;
         }
     }
-    double worst = 0.0;
-    *follower = -1;
-    *leader = -1;
-    /* The gap must stay the same gap: no target-lane vehicle may change from ahead of
-     * the host to behind it (or back) during the move, since squeezing past a car
-     * diagonally is not a lane change anyone expects. */
+    const double times[3] = {0.0, t_cross, T};
+    double h_s[3];
+    double h_v[3];
+    for (unsigned m = 0; m < 3; ++m) {
+        lcp_host_traj_at(traj, times[m], &h_s[m], &hd, &h_v[m], &hvd);
+    }
+    /* Target-lane vehicles at the three times: the gap must stay the same gap (no vehicle
+     * changes from ahead of the host to behind it, or back: squeezing past a car
+     * diagonally is not a lane change anyone expects), and the nearest behind / ahead are
+     * the new follower / leader at the lane crossing and at the end. */
+    int fi[3] = {-1, -1, -1};
+    int li[3] = {-1, -1, -1};
+    double f_s[3] = {-1e9, -1e9, -1e9};
+    double l_s[3] = {1e9, 1e9, 1e9};
+    double f_v[3] = {0, 0, 0};
+    double l_v[3] = {0, 0, 0};
     for (unsigned i = 0; i < n; ++i) {
         if (!((mask >> i) & 1u) || preds[i].lane_rel_end != target_lane_rel) {
             continue;
         }
-        double os;
-        double od;
-        double ov;
-        lcp_predict_at(&preds[i], 0.0, &os, &od, &ov);
-        int ahead0 = os > 0.0;
-        for (unsigned k = 1; k <= LCP_LAT_SIMPSON_N; ++k) {
-            double t = T * (double)k / (double)LCP_LAT_SIMPSON_N;
-            lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
-            lcp_predict_at(&preds[i], t, &os, &od, &ov);
-            if ((os > hs) != ahead0) {
-                return 1e3;
-            }
-        }
-    }
-    const double times[2] = {t_cross, T};
-    for (unsigned m = 0; m < 2; ++m) {
-        double t = times[m];
-        lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
-        double best_back = -1e9;
-        double best_front = 1e9;
-        int fi = -1;
-        int li = -1;
-        for (unsigned i = 0; i < n; ++i) {
-            if (!((mask >> i) & 1u) || preds[i].lane_rel_end != target_lane_rel) {
-                continue;
-            }
+        int ahead0 = 0;
+        for (unsigned m = 0; m < 3; ++m) {
             double os;
             double od;
             double ov;
-            lcp_predict_at(&preds[i], t, &os, &od, &ov);
-            if (os <= hs && os > best_back) {
-                best_back = os;
-                fi = (int)i;
+            lcp_predict_at(&preds[i], times[m], &os, &od, &ov);
+            int ahead = os > h_s[m];
+            if (m == 0u) {
+                ahead0 = ahead;
+            } else if (ahead != ahead0) {
+                *follower = -1;
+                *leader = -1;
+                return 1e3;
             }
-            if (os > hs && os < best_front) {
-                best_front = os;
-                li = (int)i;
+            if (!ahead && os > f_s[m]) {
+                f_s[m] = os;
+                f_v[m] = ov;
+                fi[m] = (int)i;
+            }
+            if (ahead && os < l_s[m]) {
+                l_s[m] = os;
+                l_v[m] = ov;
+                li[m] = (int)i;
             }
         }
+    }
+    double worst = 0.0;
+    for (unsigned m = 1; m < 3; ++m) {
+        double t = times[m];
         /* The host behind its new leader first: the braking the following law (the one
          * that will drive it there) asks for must stay small, so that plan and execution
          * agree; the follower is then judged against a host that brakes that much. */
         double b_lead = 0.0;
-        if (li >= 0) {
-            double os;
-            double od;
-            double ov;
-            lcp_predict_at(&preds[li], t, &os, &od, &ov);
-            double gap = os - hs - 0.5 * (cfg->host_length_m + preds[li].length_m);
-            b_lead = gap < 0.5 * cfg->d_min_m ? 1e3 : fmax(0.0, -lcp_track_follow_accel(cfg, hv, gap, ov, cfg->v_max_mps));
+        if (li[m] >= 0) {
+            double gap = l_s[m] - h_s[m] - 0.5 * (cfg->host_length_m + preds[li[m]].length_m);
+            b_lead = gap < 0.5 * cfg->d_min_m ? 1e3
+                                              : fmax(0.0, -lcp_track_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
             if (b_lead > cfg->leader_brake_max_mps2) {
+                *follower = fi[2];
+                *leader = li[2];
                 return 1e3;
             }
         }
-        if (fi >= 0) {
-            double os;
-            double od;
-            double ov;
-            lcp_predict_at(&preds[fi], t, &os, &od, &ov);
-            double t_stop = b_lead > 0.0 ? hv / b_lead : t;
+        if (fi[m] >= 0) {
+            double t_stop = b_lead > 0.0 ? h_v[m] / b_lead : t;
             double tb = fmin(t, t_stop);
-            double hs_eff = hs - 0.5 * b_lead * tb * tb;
-            double hv_eff = fmax(0.0, hv - b_lead * t);
-            if (m == 1u) {
+            double hs_eff = h_s[m] - 0.5 * b_lead * tb * tb;
+            double hv_eff = fmax(0.0, h_v[m] - b_lead * t);
+            if (m == 2u) {
                 /* After the change the host goes back to its set speed: a follower that is
                  * faster than that must be able to live with it, not just with vT. */
                 hv_eff = fmin(hv_eff, cfg->v_set_mps);
             }
-            double gap = hs_eff - os - 0.5 * (cfg->host_length_m + preds[fi].length_m);
-            worst = fmax(worst, lcp_follower_brake_need(cfg, gap, ov, hv_eff));
-        }
-        if (m == 1u) {
-            *follower = fi;
-            *leader = li;
+            double gap = hs_eff - f_s[m] - 0.5 * (cfg->host_length_m + preds[fi[m]].length_m);
+            worst = fmax(worst, lcp_follower_brake_need(cfg, gap, f_v[m], hv_eff));
         }
     }
+    *follower = fi[2];
+    *leader = li[2];
     return worst;
 }
 
@@ -343,19 +336,21 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
         int li = -1;
         double fb = 0.0;
         if (pb->scene != NULL) {
-            /* Whole horizon: the host keeps its end speed after T in the new lane. */
-            const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
-            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, &chk, NULL)) {
+            /* Cheapest check first (a candidate must pass all three, so the order does not
+             * change the answer): the gap and its follower/leader bounds, then the
+             * inevitable-collision test, then the sampled collision check. */
+            fb = lcp_lat_follower_brake(cfg, &traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
+                                        0.5 * pb->d_target_m, &fi, &li);
+            if (fb > pb->follower_brake_max_mps2) {
+                res->rejected_follower = 1;
                 continue;
             }
             if (lcp_collision_ics(cfg, &traj, T, pb->preds, pb->scene->n)) {
                 continue;
             }
-            /* Lane line between the host's lane now and the target lane. */
-            fb = lcp_lat_follower_brake(cfg, &traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                        0.5 * pb->d_target_m, &fi, &li);
-            if (fb > pb->follower_brake_max_mps2) {
-                res->rejected_follower = 1;
+            /* Whole horizon: the host keeps its end speed after T in the new lane. */
+            const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
+            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, &chk, NULL)) {
                 continue;
             }
         }

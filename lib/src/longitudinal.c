@@ -132,13 +132,14 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
         h.lat_T_s = 0.0;
-        /* In its own lane the host keeps its followers' job theirs (the state table already
-         * forbids decelerating with the own back cell occupied). */
-        const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, 0.0};
-        if (lcp_scene_collides(pb->scene, &h, 0.0, T, &chk, NULL)) {
+        /* Cheap end-of-profile gap test first, then the sampled check. In its own lane the
+         * host leaves its followers' job to them (the state table already forbids
+         * decelerating with the own back cell occupied). */
+        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {
             continue;
         }
-        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {
+        const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, 0.0};
+        if (lcp_scene_collides(pb->scene, &h, 0.0, T, &chk, NULL)) {
             continue;
         }
         res->feasible++;
