@@ -29,36 +29,45 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     t = np.array([r["t"] for r in rows])
     files = []
 
-    # 1. Top-down view, host and neighbours, colour = time.
-    fig, ax = plt.subplots(figsize=(12, 3.6))
+    # 1. Top-down views: on the road (s, d), and relative to the host (s - s_host, d),
+    #    which shows the gaps opening and closing as in the paper's Fig. 12.
+    fig, (ax, axr) = plt.subplots(2, 1, figsize=(12, 6.4))
     w = sc.road.lane_width_m
     s_all = [r["host_s"] for r in rows] + [n[1] for r in rows for n in r["neighbours"]]
     s_lo, s_hi = min(s_all), max(s_all)
-    for k in range(sc.road.lanes + 1):
-        ax.axhline((k - 0.5) * w, color="0.6", lw=1, ls="-" if k in (0, sc.road.lanes) else "--")
+    ids = [n.id for n in sc.neighbours]
+    for a_ in (ax, axr):
+        for k in range(sc.road.lanes + 1):
+            a_.axhline((k - 0.5) * w, color="0.6", lw=1, ls="-" if k in (0, sc.road.lanes) else "--")
+        a_.set_ylim(-0.5 * w - 0.5, (sc.road.lanes - 0.5) * w + 0.5)
+        a_.set_ylabel("d [m]")
     if sc.road.end_m is not None:
         ax.axvline(sc.road.end_m, color="red", lw=1.5, label=sc.road.end_kind)
-    ids = [n.id for n in sc.neighbours]
+        ax.legend(fontsize=7, loc="upper right")
     for i, nid in enumerate(ids):
-        s = [r["neighbours"][i][1] for r in rows]
-        d = [r["neighbours"][i][2] for r in rows]
-        ax.scatter(s[::10], d[::10], c=t[::10], cmap="Blues", s=6, vmin=0, vmax=t[-1])
-        ax.annotate(f"#{nid}", (s[0], d[0]), fontsize=7)
+        s_ = [r["neighbours"][i][1] for r in rows]
+        d_ = [r["neighbours"][i][2] for r in rows]
+        ax.scatter(s_[::10], d_[::10], c=t[::10], cmap="Blues", s=6, vmin=0, vmax=t[-1])
+        ax.annotate(f"#{nid}", (s_[0], d_[0]), fontsize=7)
+        rel = [sn - r["host_s"] for sn, r in zip(s_, rows)]
+        axr.scatter(rel[::10], d_[::10], c=t[::10], cmap="Blues", s=6, vmin=0, vmax=t[-1])
+        axr.annotate(f"#{nid}", (rel[0], d_[0]), fontsize=7)
     sc_h = ax.scatter([r["host_s"] for r in rows][::10], [r["host_d"] for r in rows][::10], c=t[::10],
                       cmap="Reds", s=8, vmin=0, vmax=t[-1])
-    fig.colorbar(sc_h, ax=ax, label="t [s] (host red, others blue)")
+    axr.scatter([0.0] * len(rows[::10]), [r["host_d"] for r in rows][::10], c=t[::10], cmap="Reds", s=8,
+                vmin=0, vmax=t[-1])
+    fig.colorbar(sc_h, ax=[ax, axr], label="t [s] (host red, others blue)")
     ax.set_xlim(s_lo - 5, s_hi + 5)
-    ax.set_ylim(-0.5 * w - 0.5, (sc.road.lanes - 0.5) * w + 0.5)
     ax.set_xlabel("s [m]")
-    ax.set_ylabel("d [m]")
-    ax.set_title(f"{sc.name}: top-down view")
-    fig.tight_layout()
+    axr.set_xlim(-100, 100)
+    axr.set_xlabel("s - s_host [m]")
+    ax.set_title(f"{sc.name}: top-down view (road frame, and relative to the host)")
     files.append(out_dir / f"{sc.name}_topdown.png")
     fig.savefig(files[-1], dpi=110)
     plt.close(fig)
 
     # 2. Time series and timeline.
-    fig, axs = plt.subplots(5, 1, figsize=(11, 10), sharex=True)
+    fig, axs = plt.subplots(6, 1, figsize=(11, 12), sharex=True)
     axs[0].plot(t, [r["host_v"] for r in rows], label="host speed")
     for i, nid in enumerate(ids):
         axs[0].plot(t, [r["neighbours"][i][3] for r in rows], lw=0.8, ls="--", label=f"#{nid}")
@@ -74,12 +83,15 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     axs[2].legend(fontsize=7)
     axs[3].plot(t, [r["host_d"] for r in rows])
     axs[3].set_ylabel("d [m]")
-    axs[4].step(t, [r["segment"] for r in rows], where="post", label="segment")
-    axs[4].step(t, [r["behaviour"] for r in rows], where="post", label="behaviour")
+    axs[4].step(t, [r["segment"] for r in rows], where="post", color="tab:blue")
     axs[4].set_yticks(range(6))
-    axs[4].set_yticklabels([f"{SEG_NAMES[k]}/{BEH_NAMES.get(k, '')}" for k in range(6)], fontsize=7)
-    axs[4].legend(fontsize=7)
-    axs[4].set_xlabel("t [s]")
+    axs[4].set_yticklabels([SEG_NAMES[k] for k in range(6)], fontsize=7)
+    axs[4].set_ylabel("segment")
+    axs[5].step(t, [r["behaviour"] for r in rows], where="post", color="tab:orange")
+    axs[5].set_yticks(range(5))
+    axs[5].set_yticklabels([BEH_NAMES[k] for k in range(5)], fontsize=7)
+    axs[5].set_ylabel("behaviour")
+    axs[5].set_xlabel("t [s]")
     axs[0].set_title(f"{sc.name}: time series and behaviour/segment timeline")
     fig.tight_layout()
     files.append(out_dir / f"{sc.name}_series.png")
