@@ -16,6 +16,8 @@ import re
 import sys
 from pathlib import Path
 
+from typing import cast
+
 import cantools
 
 
@@ -27,7 +29,7 @@ def c_name(name: str) -> str:
 
 
 def generate(dbc_path: str, out_dir: str) -> None:
-    db = cantools.database.load_file(dbc_path, strict=True)
+    db = cast(cantools.database.can.Database, cantools.database.load_file(dbc_path, strict=True))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     meta = [
@@ -41,6 +43,8 @@ def generate(dbc_path: str, out_dir: str) -> None:
             meta.append(f"#define LCP_DBC_{mu}_E2E_DATA_ID ({did.value}u)")
         for s in m.signals:
             su = c_name(s.name).upper()
+            if s.minimum is None or s.maximum is None:
+                raise SystemExit(f"{dbc_path}: {m.name}.{s.name} has no [min|max] range")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MIN ({float(s.minimum)!r})")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MAX ({float(s.maximum)!r})")
     meta += ["", "#endif", ""]

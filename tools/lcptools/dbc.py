@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 import cantools
 from crccheck.crc import Crc8SaeJ1850
@@ -18,8 +18,15 @@ from lcptools.paths import DBC
 
 
 @lru_cache(maxsize=1)
-def database() -> cantools.database.Database:
-    return cantools.database.load_file(str(DBC), strict=True)
+def database() -> cantools.database.can.Database:
+    return cast(cantools.database.can.Database, cantools.database.load_file(str(DBC), strict=True))
+
+
+def decode_signals(msg: cantools.database.can.Message, payload: bytes, *, choices: bool = False,
+                   truncated: bool = False) -> dict[str, Any]:
+    """Decoded physical signal values of one payload (cantools, scaled)."""
+    return cast(dict[str, Any], msg.decode(payload, decode_choices=choices, scaling=True,
+                                           allow_truncated=truncated))
 
 
 def data_id(msg: cantools.database.Message) -> int | None:
@@ -53,7 +60,7 @@ class Encoder:
         db = database()
         msg = db.get_message_by_name(name)
         did = data_id(msg)
-        sig = {s.name: 0 for s in msg.signals}
+        sig: dict[str, Any] = {s.name: 0 for s in msg.signals}
         sig.update(signals)
         for s in msg.signals:  # clamp to the DBC range: cantools refuses out-of-range values
             v = sig[s.name]
@@ -77,7 +84,7 @@ class Encoder:
 
 def decode(frame_id: int, payload: bytes) -> tuple[str, dict[str, Any]]:
     msg = database().get_message_by_frame_id(frame_id)
-    return msg.name, msg.decode(payload, decode_choices=False, scaling=True)
+    return msg.name, decode_signals(msg, payload)
 
 
 BITRATE_BPS = 500_000
@@ -97,5 +104,5 @@ def bus_load(worst_case_stuffing: bool, bitrate_bps: int = BITRATE_BPS) -> float
     total = 0.0
     for m in database().messages:
         k = FRAMES_PER_CYCLE.get(m.name, 1)
-        total += k * frame_bits(m.length, worst_case_stuffing) * 1000.0 / m.cycle_time
+        total += k * frame_bits(m.length, worst_case_stuffing) * 1000.0 / float(m.cycle_time or 0)
     return total / bitrate_bps

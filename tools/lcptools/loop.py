@@ -15,7 +15,7 @@ from typing import Any
 
 import can
 
-from lcptools.dbc import check, data_id, database
+from lcptools.dbc import check, data_id, database, decode_signals
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
 from lcptools.world import World
@@ -58,7 +58,7 @@ def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float) -> dict[str, Any
         payload = bytes(m.data)
         if did is not None and not check(did, payload):
             raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {msg.name}")
-        sig = msg.decode(payload, decode_choices=False)
+        sig = decode_signals(msg, payload)
         if msg.name == "LCP_PREVIEW":
             got["preview"][int(sig["Point"])] = sig
         elif msg.name == "LCP_PATTERN":

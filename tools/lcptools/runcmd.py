@@ -74,7 +74,7 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 
         try:
             if transport == "stream":
-                bus = StreamBus(ecu=ecu_binary(preset), config=cfg)
+                bus: can.BusABC = StreamBus(ecu=ecu_binary(preset), config=cfg)
                 try:
                     return loop.run(sc, bus, transport="stream", progress=tick)
                 finally:

@@ -51,7 +51,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import yaml
 
@@ -137,7 +137,7 @@ class _Ctx:
     def __init__(self, path: str) -> None:
         self.path = path
 
-    def fail(self, where: str, expected: str, got: Any) -> None:
+    def fail(self, where: str, expected: str, got: Any) -> NoReturn:
         raise ScenarioError(f"{self.path}: {where}: expected {expected}, got {got!r}")
 
     def mapping(self, d: Any, where: str, allowed: set[str]) -> dict[str, Any]:
@@ -150,25 +150,37 @@ class _Ctx:
                 raise ScenarioError(f"{self.path}: {where}.{k}: unknown key (allowed: {', '.join(sorted(allowed))})")
         return d
 
-    def num(self, d: dict[str, Any], key: str, where: str, default: float | None, lo: float, hi: float,
-            *, optional: bool = False) -> float | None:
+    def opt_num(self, d: dict[str, Any], key: str, where: str, default: float | None, lo: float,
+                hi: float) -> float | None:
         v = d.get(key, default)
         if v is None:
-            if optional:
-                return None
-            self.fail(f"{where}.{key}", f"a number in [{lo}, {hi}]", v)
+            return None
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not (lo <= float(v) <= hi):
             self.fail(f"{where}.{key}", f"a number in [{lo}, {hi}]", v)
         return float(v)
 
-    def integer(self, d: dict[str, Any], key: str, where: str, default: int | None, lo: int, hi: int,
-                *, optional: bool = False) -> int | None:
+    def num(self, d: dict[str, Any], key: str, where: str, default: float | None, lo: float, hi: float) -> float:
+        v = self.opt_num(d, key, where, default, lo, hi)
+        if v is None:
+            self.fail(f"{where}.{key}", f"a number in [{lo}, {hi}]", v)
+        assert v is not None
+        return v
+
+    def opt_integer(self, d: dict[str, Any], key: str, where: str, default: int | None, lo: int,
+                    hi: int) -> int | None:
         v = d.get(key, default)
-        if v is None and optional:
+        if v is None:
             return None
         if isinstance(v, bool) or not isinstance(v, int) or not (lo <= v <= hi):
             self.fail(f"{where}.{key}", f"a whole number in [{lo}, {hi}]", v)
         return int(v)
+
+    def integer(self, d: dict[str, Any], key: str, where: str, default: int | None, lo: int, hi: int) -> int:
+        v = self.opt_integer(d, key, where, default, lo, hi)
+        if v is None:
+            self.fail(f"{where}.{key}", f"a whole number in [{lo}, {hi}]", v)
+        assert v is not None
+        return v
 
     def choice(self, d: dict[str, Any], key: str, where: str, default: str, options: list[str]) -> str:
         v = d.get(key, default)
@@ -211,7 +223,7 @@ def _behaviour(c: _Ctx, b: Any, where: str, lanes: int) -> dict[str, Any]:
         return {"type": "lane_change", "at_s": c.num(b, "at_s", where, None, 0, 600),
                 "to_lane": c.integer(b, "to_lane", where, None, 0, lanes - 1),
                 "duration_s": c.num(b, "duration_s", where, 3.0, 0.5, 20),
-                "speed_mps": c.num(b, "speed_mps", where, None, 0, 70, optional=True)}
+                "speed_mps": c.opt_num(b, "speed_mps", where, None, 0, 70)}
     if t == "idm":
         c.mapping(b, where, {"type", "desired_speed_mps", "time_gap_s"})
         return {"type": "idm", "desired_speed_mps": c.num(b, "desired_speed_mps", where, None, 0, 70),
@@ -229,7 +241,7 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
     road = Road(lanes=c.integer(r, "lanes", "road", 3, 1, 8), lane_width_m=c.num(r, "lane_width_m", "road", 3.5, 2.5, 5.5),
                 curvature_1pm=c.num(r, "curvature_1pm", "road", 0.0, -0.02, 0.02),
                 traffic_side=c.choice(r, "traffic_side", "road", "right", ["right", "left"]),
-                end_m=c.num(r, "end_m", "road", None, 1.0, 5000.0, optional=True),
+                end_m=c.opt_num(r, "end_m", "road", None, 1.0, 5000.0),
                 end_kind=c.choice(r, "end_kind", "road", "exit", ["exit", "lane_end"]))
     h = c.mapping(top.get("host"), "host", {"lane", "speed_mps", "length_m", "width_m", "wheelbase_m",
                                             "accel_lag_s", "steer_lag_s"})
@@ -242,7 +254,7 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
     q = c.mapping(top.get("request"), "request", {"direction", "at_s", "withdraw_at_s", "release"})
     req = RequestSpec(direction=c.choice(q, "direction", "request", "none", list(SIDES)),
                       at_s=c.num(q, "at_s", "request", 0.0, 0, 600),
-                      withdraw_at_s=c.num(q, "withdraw_at_s", "request", None, 0, 600, optional=True),
+                      withdraw_at_s=c.opt_num(q, "withdraw_at_s", "request", None, 0, 600),
                       release=c.choice(q, "release", "request", "complete", ["complete", "hold"]))
     planner = top.get("planner") or {}
     if not isinstance(planner, dict) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
@@ -274,19 +286,19 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
     cats = e.get("categories")
     if cats is not None and (not isinstance(cats, list) or not all(x in CATEGORIES for x in cats)):
         c.fail("expect.categories", "a list of A, B, C, D", cats)
-    expect = Expect(behaviours=beh, final_lane=c.integer(e, "final_lane", "expect", None, 0, road.lanes - 1, optional=True),
-                    complete_before_s=c.num(e, "complete_before_s", "expect", None, 0, 600, optional=True),
+    expect = Expect(behaviours=beh, final_lane=c.opt_integer(e, "final_lane", "expect", None, 0, road.lanes - 1),
+                    complete_before_s=c.opt_num(e, "complete_before_s", "expect", None, 0, 600),
                     no_collision=bool(c.flag(e, "no_collision", "expect", True)),
                     aborted=c.flag(e, "aborted", "expect", None), cancelled=c.flag(e, "cancelled", "expect", None),
                     categories=cats,
-                    max_abs_accel_mps2=c.num(e, "max_abs_accel_mps2", "expect", None, 0, 20, optional=True),
-                    max_abs_jerk_mps3=c.num(e, "max_abs_jerk_mps3", "expect", None, 0, 1000, optional=True),
+                    max_abs_accel_mps2=c.opt_num(e, "max_abs_accel_mps2", "expect", None, 0, 20),
+                    max_abs_jerk_mps3=c.opt_num(e, "max_abs_jerk_mps3", "expect", None, 0, 1000),
                     before_end=c.flag(e, "before_end", "expect", None))
     name = top.get("name") or Path(path).stem
     if not isinstance(name, str):
         c.fail("name", "a string", name)
     return Scenario(name=name, description=str(top.get("description", "")),
-                    duration_s=float(c.num(top, "duration_s", "(top)", 30.0, 0.1, 600)),
+                    duration_s=c.num(top, "duration_s", "(top)", 30.0, 0.1, 600),
                     road=road, host=host, request=req, planner={k: float(v) for k, v in planner.items()},
                     neighbours=neighbours, expect=expect, path=Path(path))
 

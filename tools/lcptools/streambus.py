@@ -13,7 +13,7 @@ import subprocess
 import threading
 import queue
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO, cast
 
 import can
 
@@ -32,7 +32,7 @@ class StreamBus(can.BusABC):
         self._proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                       text=True, bufsize=1)
         assert self._proc.stdin is not None and self._proc.stdout is not None
-        self._writer = can.CanutilsLogWriter(self._proc.stdin, channel=str(channel))
+        self._writer = can.CanutilsLogWriter(cast(TextIO, self._proc.stdin), channel=str(channel))
         self._rx: queue.Queue[can.Message | None] = queue.Queue()
         self._reader = threading.Thread(target=self._pump, daemon=True)
         self._reader.start()
@@ -42,7 +42,7 @@ class StreamBus(can.BusABC):
 
     def _pump(self) -> None:
         assert self._proc.stdout is not None
-        for msg in can.CanutilsLogReader(self._proc.stdout):
+        for msg in can.CanutilsLogReader(cast(TextIO, self._proc.stdout)):
             self._rx.put(msg)
         self._rx.put(None)
 

@@ -72,7 +72,11 @@ def _ctest(preset: str, tally: Tally, step: str) -> None:
         tally.add(step, 0, 1, "ctest printed no summary")
         return
     failed, total = int(m.group(2)), int(m.group(3))
-    cases = sum(int(re.search(r"\] (\d+) test", ln).group(1)) for ln in lines if _CMOCKA_RE.match(ln))
+    cases = 0
+    for ln in lines:
+        mm = re.search(r"\] (\d+) test", ln) if _CMOCKA_RE.match(ln) else None
+        if mm is not None:
+            cases += int(mm.group(1))
     tally.add(step, total - failed, failed, f"{cases} cmocka cases inside")
 
 

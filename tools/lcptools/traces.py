@@ -19,7 +19,7 @@ from typing import Any, Iterable
 
 import can
 
-from lcptools.dbc import database
+from lcptools.dbc import database, decode_signals
 from lcptools.paths import ecu_binary
 
 SYNC_ID = 0x100
@@ -52,7 +52,7 @@ def decode_rows(msgs: Iterable[can.Message], only: set[str] | None = None) -> li
         if only and msg.name not in only:
             continue
         try:
-            sig = msg.decode(bytes(m.data), decode_choices=True, allow_truncated=True)
+            sig = decode_signals(msg, bytes(m.data), choices=True, truncated=True)
         except Exception as e:  # noqa: BLE001 - a broken frame is shown, not fatal
             sig = {"<undecodable>": str(e)}
         out.append((m.timestamp, msg.name, sig))
@@ -98,7 +98,7 @@ def _ticks(msgs: list[can.Message]) -> dict[tuple[int, str], dict[str, Any]]:
         if m.arbitration_id not in output_ids():
             continue
         msg = db.get_message_by_frame_id(m.arbitration_id)
-        sig = msg.decode(bytes(m.data), decode_choices=False)
+        sig = decode_signals(msg, bytes(m.data))
         if msg.name == "LCP_COMMAND":
             tick += 1  # the first output frame of every tick
         key = msg.name

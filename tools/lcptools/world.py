@@ -78,7 +78,7 @@ class World:
     def request_frame(self) -> Request:
         end = self.sc.road.end_m
         has_end = end is not None
-        dist = max(0.0, end - self.host.s) if has_end else 0.0
+        dist = max(0.0, end - self.host.s) if end is not None else 0.0
         return Request(direction=self.request_dir, has_end=int(has_end), dist_to_end=min(dist, 5000.0),
                        traffic_side=0 if self.sc.road.traffic_side == "right" else 1)
 
