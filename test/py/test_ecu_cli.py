@@ -54,3 +54,25 @@ def test_malformed_stream_lines_are_reported_and_skipped() -> None:
     assert r.returncode == 0
     assert r.stderr.count("malformed candump line") == 2
     assert "malformed 1" in r.stderr  # the 1-byte SIM_SYNC: wrong length
+
+
+def test_trace_clock_ticks_on_timestamps() -> None:
+    """--clock trace: one tick per period of the trace's own timestamps (no SIM_SYNC
+    needed), for traces recorded from a car."""
+    from make_golden import INPUT
+
+    lines = [ln for ln in INPUT.read_text().splitlines() if " 100#" not in ln]  # drop the syncs
+    r = subprocess.run([str(ecu_binary()), "--stream", "-", "--out", "-", "--clock", "trace"],
+                       input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    commands = [ln for ln in r.stdout.splitlines() if " 180#" in ln]
+    assert 398 <= len(commands) <= 400  # 8 s of trace at 20 ms
+    assert "400 ticks" in r.stderr or "399 ticks" in r.stderr or "398 ticks" in r.stderr
+    from lcptools.dbc import decode
+
+    segments = set()
+    for ln in r.stdout.splitlines():
+        if " 181#" in ln:
+            _, sig = decode(0x181, bytes.fromhex(ln.split("#")[1]))
+            segments.add(sig["Segment"])
+    assert 2 in segments  # the planner ran the lane change (MOTION) on trace time
