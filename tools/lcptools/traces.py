@@ -73,6 +73,7 @@ def cmd_record(args) -> int:
     except OSError as e:
         print(f"lcp record: cannot open {args.iface}: {e}", file=sys.stderr)
         return 2
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     logger = can.Logger(args.out)
     notifier = can.Notifier(bus, [logger])
     stop = {"flag": False}
@@ -211,6 +212,7 @@ def cmd_replay(args) -> int:
         got = replay_socketcan(inputs, args.iface, args.timing, args.config)
     print(f"lcp replay: {len(inputs)} input frames in, {len(got)} output frames out")
     if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         with can.Logger(args.out) as log:
             for m in got:
                 log.on_message_received(m)
