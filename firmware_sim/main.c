@@ -120,6 +120,15 @@ static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void
     return 0;
 }
 
+/* An encoded output frame (8 bytes, 11-bit id) as a transport frame. */
+static void to_frame(const lcp_tx_frame_t *f, lcp_frame_t *fr)
+{
+    memset(fr, 0, sizeof *fr);
+    fr->id = f->id;
+    fr->dlc = 8;
+    memcpy(fr->data, f->data, 8);
+}
+
 /* ---- stream mode ---- */
 
 typedef struct {
@@ -131,10 +140,7 @@ static int stream_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
 {
     stream_ctx_t *c = vctx;
     lcp_frame_t fr;
-    memset(&fr, 0, sizeof fr);
-    fr.id = f->id;
-    fr.dlc = 8;
-    memcpy(fr.data, f->data, 8);
+    to_frame(f, &fr);
     char line[LCP_STREAM_LINE_MAX];
     lcp_stream_format(line, sizeof line, t_us, c->iface, &fr);
     if (fputs(line, c->out) == EOF) {
@@ -249,10 +255,7 @@ static int sc_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
     (void)t_us;
     sc_ctx_t *c = vctx;
     lcp_frame_t fr;
-    memset(&fr, 0, sizeof fr);
-    fr.id = f->id;
-    fr.dlc = 8;
-    memcpy(fr.data, f->data, 8);
+    to_frame(f, &fr);
     int r = lcp_sc_send(c->fd, &fr);
     if (r == 1) {
         g_ecu.tx_dropped++;
