@@ -2,7 +2,7 @@
 # stops configuration with a message that names it.
 
 set(LCP_KNOWN_OPTIONS LCP_LIB_ONLY LCP_BUILD_TESTS LCP_SANITIZE LCP_COVERAGE LCP_PYTHON
-    LCP_EIGEN_RUNTIME_CHECK)
+    LCP_EIGEN_RUNTIME_CHECK LCP_MAX_OBJECTS)
 
 option(LCP_LIB_ONLY "Build only lib/ (cross builds)" OFF)
 option(LCP_BUILD_TESTS "Build the cmocka unit tests" ON)
@@ -20,6 +20,10 @@ foreach(opt LCP_LIB_ONLY LCP_BUILD_TESTS LCP_COVERAGE LCP_EIGEN_RUNTIME_CHECK)
 endforeach()
 if(NOT LCP_SANITIZE MATCHES "^(none|address,undefined)$")
   message(FATAL_ERROR "LCP_SANITIZE=${LCP_SANITIZE}: expected none or address,undefined")
+endif()
+set(LCP_MAX_OBJECTS 32 CACHE STRING "Neighbour objects per tick (1..64); part of the library ABI")
+if(NOT LCP_MAX_OBJECTS MATCHES "^[0-9]+$" OR LCP_MAX_OBJECTS LESS 1 OR LCP_MAX_OBJECTS GREATER 64)
+  message(FATAL_ERROR "LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS}: expected a whole number in 1..64")
 endif()
 if(LCP_COVERAGE AND NOT LCP_SANITIZE STREQUAL "none")
   message(FATAL_ERROR "LCP_COVERAGE and LCP_SANITIZE cannot be combined")

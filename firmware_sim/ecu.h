@@ -14,9 +14,18 @@
 #include "lcp/lcp.h"
 #include "rx.h"
 #include "tx.h"
+#include "lcp_dbc.h"
+#include "lcp_dbc_meta.h"
 
-/** Slow frames (diag, preview, scores, pattern) go out every this many ticks. */
-#define LCP_ECU_SLOW_EVERY 5u
+/** Slow frames (diag, preview, scores, pattern) go out every this many ticks: their DBC
+ *  cycle time over the command's (the tick). */
+#define LCP_ECU_SLOW_EVERY (LCP_DBC_LCP_DIAG_CYCLE_TIME_MS / LCP_DBC_LCP_COMMAND_CYCLE_TIME_MS)
+_Static_assert(LCP_DBC_LCP_DIAG_CYCLE_TIME_MS % LCP_DBC_LCP_COMMAND_CYCLE_TIME_MS == 0, "slow cycle is not a tick multiple");
+_Static_assert(LCP_DBC_LCP_DIAG2_CYCLE_TIME_MS == LCP_DBC_LCP_DIAG_CYCLE_TIME_MS &&
+                   LCP_DBC_LCP_PREVIEW_CYCLE_TIME_MS == LCP_DBC_LCP_DIAG_CYCLE_TIME_MS &&
+                   LCP_DBC_LCP_SCORES_CYCLE_TIME_MS == LCP_DBC_LCP_DIAG_CYCLE_TIME_MS &&
+                   LCP_DBC_LCP_PATTERN_CYCLE_TIME_MS == LCP_DBC_LCP_DIAG_CYCLE_TIME_MS,
+               "the slow frames do not share one cycle time");
 
 typedef struct {
     lcp_planner_t planner;

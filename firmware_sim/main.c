@@ -35,7 +35,7 @@ typedef struct {
     unsigned period_ms;
 } options_t;
 
-static lcp_ecu_t g_ecu; /* ~100 KiB: static, not on the stack */
+static lcp_ecu_t g_ecu; /* planner + rx/tx state, sizeof ~60 KiB with 32 objects: static, not on the stack */
 static FILE *g_log;
 
 static void usage(FILE *f)
@@ -127,6 +127,23 @@ static void to_frame(const lcp_tx_frame_t *f, lcp_frame_t *fr)
     fr->id = f->id;
     fr->dlc = 8;
     memcpy(fr->data, f->data, 8);
+}
+
+/* Report a failed system call in one line (which call, why); returns -1. */
+static int sys_fail(const char *call)
+{
+    fprintf(stderr, "lcp-ecu: %s: %s\n", call, strerror(errno));
+    return -1;
+}
+
+static void close_fds(int a, int b, int c, int d)
+{
+    const int fds[4] = {a, b, c, d};
+    for (unsigned i = 0; i < 4u; ++i) {
+        if (fds[i] >= 0) {
+            (void)close(fds[i]);
+        }
+    }
 }
 
 /* ---- stream mode ---- */
@@ -227,16 +244,19 @@ static int run_stream(const options_t *o)
             if (do_tick((uint64_t)st * period, st, 0, stream_emit, &ctx) < 0) {
                 return EXIT_IO;
             }
-            fflush(ctx.out); /* lockstep peers wait for this tick's frames */
+            if (fflush(ctx.out) != 0) { /* lockstep peers wait for this tick's frames */
+                sys_fail("fflush(output)");
+                return EXIT_IO;
+            }
         }
     }
     if (ferror(in)) {
         fprintf(stderr, "lcp-ecu: read error on %s: %s\n", o->stream_in, strerror(errno));
         return EXIT_IO;
     }
-    fflush(ctx.out);
-    if (ctx.out != stdout) {
-        fclose(ctx.out);
+    if (fflush(ctx.out) != 0 || (ctx.out != stdout && fclose(ctx.out) != 0)) {
+        sys_fail("closing the output");
+        return EXIT_IO;
     }
     if (in != stdin) {
         fclose(in);
@@ -268,42 +288,70 @@ static int sc_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
     return 0;
 }
 
+/* Signals as a file descriptor, the tick timer (period_us > 0: realtime clock) and one
+ * epoll set over them and the CAN socket. Every call is checked. */
+static int open_events(int can_fd, uint64_t period_us, int *sfd, int *tfd, int *ep)
+{
+    sigset_t mask;
+    if (sigemptyset(&mask) != 0 || sigaddset(&mask, SIGINT) != 0 || sigaddset(&mask, SIGTERM) != 0) {
+        return sys_fail("sigaddset");
+    }
+    if (sigprocmask(SIG_BLOCK, &mask, NULL) != 0) {
+        return sys_fail("sigprocmask");
+    }
+    if ((*sfd = signalfd(-1, &mask, SFD_NONBLOCK)) < 0) {
+        return sys_fail("signalfd");
+    }
+    if (period_us > 0u) {
+        if ((*tfd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK)) < 0) {
+            return sys_fail("timerfd_create");
+        }
+        struct itimerspec its;
+        memset(&its, 0, sizeof its);
+        its.it_interval.tv_sec = (time_t)(period_us / 1000000u);
+        its.it_interval.tv_nsec = (long)((period_us % 1000000u) * 1000u);
+        its.it_value = its.it_interval;
+        if (timerfd_settime(*tfd, 0, &its, NULL) != 0) {
+            return sys_fail("timerfd_settime");
+        }
+    }
+    if ((*ep = epoll_create1(0)) < 0) {
+        return sys_fail("epoll_create1");
+    }
+    const int fds[3] = {can_fd, *sfd, *tfd};
+    for (unsigned i = 0; i < 3u; ++i) {
+        if (fds[i] < 0) {
+            continue;
+        }
+        struct epoll_event ev;
+        memset(&ev, 0, sizeof ev);
+        ev.events = EPOLLIN;
+        ev.data.fd = fds[i];
+        if (epoll_ctl(*ep, EPOLL_CTL_ADD, fds[i], &ev) != 0) {
+            return sys_fail("epoll_ctl(EPOLL_CTL_ADD)");
+        }
+    }
+    return 0;
+}
+
 static int run_socketcan(const options_t *o)
 {
     char msg[256];
-    int fd = lcp_sc_open(o->iface, msg, sizeof msg);
+    uint32_t ids[LCP_RX_MAX_IDS];
+    unsigned n_ids = lcp_rx_input_ids(ids, LCP_RX_MAX_IDS);
+    int fd = lcp_sc_open(o->iface, ids, n_ids, msg, sizeof msg);
     if (fd < 0) {
         fprintf(stderr, "lcp-ecu: %s\n", msg);
         return EXIT_IFACE;
     }
     int realtime = strcmp(o->clock, "realtime") == 0;
     const uint64_t period = (uint64_t)o->period_ms * 1000u;
-    sigset_t mask;
-    sigemptyset(&mask);
-    sigaddset(&mask, SIGINT);
-    sigaddset(&mask, SIGTERM);
-    sigprocmask(SIG_BLOCK, &mask, NULL);
-    int sfd = signalfd(-1, &mask, SFD_NONBLOCK);
+    int sfd = -1;
     int tfd = -1;
-    if (realtime) {
-        tfd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK);
-        struct itimerspec its;
-        memset(&its, 0, sizeof its);
-        its.it_interval.tv_nsec = (long)(period * 1000u);
-        its.it_value.tv_nsec = (long)(period * 1000u);
-        timerfd_settime(tfd, 0, &its, NULL);
-    }
-    int ep = epoll_create1(0);
-    struct epoll_event ev;
-    memset(&ev, 0, sizeof ev);
-    ev.events = EPOLLIN;
-    ev.data.fd = fd;
-    epoll_ctl(ep, EPOLL_CTL_ADD, fd, &ev);
-    ev.data.fd = sfd;
-    epoll_ctl(ep, EPOLL_CTL_ADD, sfd, &ev);
-    if (tfd >= 0) {
-        ev.data.fd = tfd;
-        epoll_ctl(ep, EPOLL_CTL_ADD, tfd, &ev);
+    int ep = -1;
+    if (open_events(fd, realtime ? period : 0u, &sfd, &tfd, &ep) != 0) {
+        close_fds(fd, sfd, tfd, ep);
+        return EXIT_IO;
     }
     fprintf(stderr, "lcp-ecu: on %s, %s clock, period %u ms\n", o->iface, realtime ? "realtime" : "bus", o->period_ms);
     sc_ctx_t ctx = {fd};
@@ -373,12 +421,7 @@ static int run_socketcan(const options_t *o)
             }
         }
     }
-    close(ep);
-    if (tfd >= 0) {
-        close(tfd);
-    }
-    close(sfd);
-    close(fd);
+    close_fds(ep, tfd, sfd, fd);
     return 0;
 }
 

@@ -27,8 +27,27 @@ static const rx_rule_t k_rules[LCP_RX_COUNT] = {
                            LCP_DBC_OBJ_HEADER_CYCLE_TIME_MS, 3},
 };
 
-#define OBJ_A_BASE LCP_DBC_OBJ_A_00_FRAME_ID
-#define OBJ_B_BASE LCP_DBC_OBJ_B_00_FRAME_ID
+#define OBJ_A_BASE LCP_DBC_OBJ_A_FIRST_ID
+#define OBJ_B_BASE LCP_DBC_OBJ_B_FIRST_ID
+
+static int is_object_id(uint32_t id)
+{
+    return (id >= OBJ_A_BASE && id < OBJ_A_BASE + LCP_DBC_OBJ_SLOTS) ||
+           (id >= OBJ_B_BASE && id < OBJ_B_BASE + LCP_DBC_OBJ_SLOTS);
+}
+
+unsigned lcp_rx_input_ids(uint32_t *ids, unsigned max)
+{
+    unsigned n = 0;
+    for (unsigned i = 0; i < LCP_RX_COUNT && n < max; ++i) {
+        ids[n++] = k_rules[i].frame_id;
+    }
+    for (unsigned k = 0; k < LCP_DBC_OBJ_SLOTS && n + 1u < max; ++k) {
+        ids[n++] = OBJ_A_BASE + k;
+        ids[n++] = OBJ_B_BASE + k;
+    }
+    return n;
+}
 
 void lcp_rx_init(lcp_rx_t *rx)
 {
@@ -88,7 +107,7 @@ static void decode_request(lcp_rx_t *rx, const uint8_t *d)
 {
     struct lcp_dbc_lc_request_t m;
     lcp_dbc_lc_request_unpack(&m, d, 8);
-    rx->request.direction = m.direction <= 2u ? (lcp_side_t)m.direction : LCP_SIDE_NONE;
+    rx->request.direction = m.direction < (unsigned)LCP_SIDE_COUNT_ ? (lcp_side_t)m.direction : LCP_SIDE_NONE;
     rx->request.has_end = m.has_end;
     rx->request.dist_to_end_m = lcp_dbc_lc_request_dist_to_end_decode(m.dist_to_end);
     rx->request.time_to_end_s = lcp_dbc_lc_request_time_to_end_decode(m.time_to_end);
@@ -109,8 +128,8 @@ static void header(lcp_rx_t *rx, const uint8_t *d)
     }
     memset(rx->pending, 0, sizeof rx->pending);
     rx->pending_active = 1;
-    rx->pending_count = m.count <= 32u ? m.count : 32u;
-    if (m.count > 32u) {
+    rx->pending_count = m.count <= LCP_DBC_OBJ_SLOTS ? m.count : (uint8_t)LCP_DBC_OBJ_SLOTS;
+    if (m.count > LCP_DBC_OBJ_SLOTS) {
         object_list_fault(rx);
     }
 }
@@ -139,7 +158,7 @@ static void try_commit(lcp_rx_t *rx, uint64_t now_us)
 
 static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d, uint64_t now_us)
 {
-    int is_a = id < OBJ_B_BASE;
+    int is_a = id >= OBJ_A_BASE && id < OBJ_A_BASE + LCP_DBC_OBJ_SLOTS;
     unsigned slot = is_a ? id - OBJ_A_BASE : id - OBJ_B_BASE;
     uint16_t data_id = (uint16_t)id; /* LcpE2EDataId = frame id for every object frame */
     lcp_e2e_status_t e = lcp_e2e_check(is_a ? &rx->obj_a_e2e[slot] : &rx->obj_b_e2e[slot], data_id, d);
@@ -151,7 +170,7 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
         return LCP_RX_ACCEPTED;
     }
     lcp_rx_slot_t *s = &rx->pending[slot];
-    /* All 32 slot messages share one layout; decode through slot 0's functions. */
+    /* All slot messages share one layout (test_dbc checks it); decode through slot 0's functions. */
     if (is_a) {
         struct lcp_dbc_obj_a_00_t m;
         lcp_dbc_obj_a_00_unpack(&m, d, 8);
@@ -160,7 +179,7 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
         s->obj.rel_s_m = lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
         s->obj.rel_d_m = lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
         s->obj.rel_vs_mps = lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
-        s->obj.behaviour = m.behaviour <= 2u ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
+        s->obj.behaviour = m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
         s->have_a = 1;
     } else {
         struct lcp_dbc_obj_b_00_t m;
@@ -186,7 +205,7 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
             known = 1;
         }
     }
-    int is_obj = id >= OBJ_A_BASE && id < OBJ_B_BASE + 32u;
+    int is_obj = is_object_id(id);
     if (!known && !is_obj) {
         rx->ignored++;
         return LCP_RX_IGNORED;
@@ -285,8 +304,9 @@ uint8_t lcp_rx_fill_inputs(lcp_rx_t *rx, uint64_t now_us, int sync_required, lcp
         faults |= LCP_FAULT_OBJECTS;
     }
     /* The last good list is kept (and marked invalid) when the current one is bad. */
-    in->object_count = rx->list_count;
-    memcpy(in->objects, rx->list, sizeof(lcp_object_t) * rx->list_count);
+    unsigned n = rx->list_count <= LCP_MAX_OBJECTS ? rx->list_count : LCP_MAX_OBJECTS; /* #error above */
+    in->object_count = (uint8_t)n;
+    memcpy(in->objects, rx->list, sizeof(lcp_object_t) * n);
     if (sync_required && !fresh(rx, LCP_RX_SYNC, now_us)) {
         faults |= LCP_FAULT_SYNC;
     }

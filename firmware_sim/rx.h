@@ -18,6 +18,12 @@
 
 #include "e2e.h"
 #include "lcp/lcp.h"
+#include "lcp_dbc_meta.h"
+
+/* The object slots come from the DBC; each decoded list goes into lcp_inputs_t.objects. */
+#if LCP_DBC_OBJ_SLOTS > LCP_MAX_OBJECTS
+#error "dbc/lcp.dbc has more object slots than LCP_MAX_OBJECTS: build lcp-ecu with LCP_MAX_OBJECTS >= the slots"
+#endif
 
 /** Inputs watched by the validity table. */
 typedef enum {
@@ -67,16 +73,16 @@ typedef struct {
 
 typedef struct {
     lcp_rx_state_t st[LCP_RX_COUNT];
-    lcp_e2e_rx_t obj_a_e2e[32], obj_b_e2e[32];
+    lcp_e2e_rx_t obj_a_e2e[LCP_DBC_OBJ_SLOTS], obj_b_e2e[LCP_DBC_OBJ_SLOTS];
     /* last good decoded values */
     lcp_host_t host;
     lcp_request_t request;
     uint32_t sync_tick;
     /* object list: pending cycle and current list */
     uint8_t pending_active, pending_count;
-    lcp_rx_slot_t pending[32];
+    lcp_rx_slot_t pending[LCP_DBC_OBJ_SLOTS];
     uint8_t list_count;
-    lcp_object_t list[32];
+    lcp_object_t list[LCP_DBC_OBJ_SLOTS];
     uint64_t list_ok_us;
     uint8_t have_list;
     uint8_t objlist_fault;   /* set on inconsistency, cleared by the next good list */
@@ -86,6 +92,13 @@ typedef struct {
 } lcp_rx_t;
 
 void lcp_rx_init(lcp_rx_t *rx);
+
+/** Input frame ids of the ECU (the validity table and every object slot), for receive
+ *  filters. @return how many were written (at most max). */
+unsigned lcp_rx_input_ids(uint32_t *ids, unsigned max);
+
+/** Most input frame ids: the validity table plus two frames per object slot. */
+#define LCP_RX_MAX_IDS (LCP_RX_COUNT + 2u * LCP_DBC_OBJ_SLOTS)
 
 /** Handle one received classic frame at bus time now_us. */
 lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us);

@@ -14,8 +14,12 @@
 
 #include "transport.h"
 
-int lcp_sc_open(const char *iface, char *msg, size_t msg_len)
+int lcp_sc_open(const char *iface, const uint32_t *ids, unsigned n_ids, char *msg, size_t msg_len)
 {
+    if (n_ids == 0u || n_ids > LCP_SC_MAX_FILTERS) {
+        snprintf(msg, msg_len, "%u receive filters requested, 1..%u supported", n_ids, LCP_SC_MAX_FILTERS);
+        return -1;
+    }
     int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         snprintf(msg, msg_len, "socket(PF_CAN): %s%s", strerror(errno),
@@ -41,15 +45,15 @@ int lcp_sc_open(const char *iface, char *msg, size_t msg_len)
         close(fd);
         return -1;
     }
-    /* Inputs only: sync and host frames, the request, the object list range. */
-    struct can_filter flt[] = {
-        {0x100u, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG},
-        {0x110u, 0x7FCu | CAN_EFF_FLAG | CAN_RTR_FLAG}, /* 0x110..0x113 */
-        {0x1F0u, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG},
-        {0x200u, 0x7C0u | CAN_EFF_FLAG | CAN_RTR_FLAG}, /* 0x200..0x23F */
-    };
+    /* Inputs only, one exact filter per id (standard data frames: EFF and RTR bits in
+     * the mask must be 0 in the frame). */
+    struct can_filter flt[LCP_SC_MAX_FILTERS];
+    for (unsigned i = 0; i < n_ids; ++i) {
+        flt[i].can_id = ids[i];
+        flt[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    }
     can_err_mask_t err_mask = CAN_ERR_MASK;
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, flt, sizeof flt) < 0 ||
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, flt, (socklen_t)(n_ids * sizeof flt[0])) < 0 ||
         setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) < 0) {
         snprintf(msg, msg_len, "setsockopt(CAN_RAW_FILTER): %s", strerror(errno));
         close(fd);

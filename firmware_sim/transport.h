@@ -24,11 +24,15 @@ typedef struct {
 /* ---- SocketCAN (socketcan.c) ---- */
 
 /**
- * Open CAN_RAW on iface, non-blocking, with receive filters for the ECU's inputs and
- * error frames enabled. @return fd, or -1 with a one-line reason in msg
- * (no such interface, interface down, kernel without CAN, permission).
+ * Open CAN_RAW on iface, non-blocking, with one exact receive filter per input id
+ * (ids[0..n_ids), standard frames only) and error frames enabled. @return fd, or -1 with
+ * a one-line reason in msg (no such interface, interface down, kernel without CAN,
+ * permission, too many ids).
  */
-int lcp_sc_open(const char *iface, char *msg, size_t msg_len);
+int lcp_sc_open(const char *iface, const uint32_t *ids, unsigned n_ids, char *msg, size_t msg_len);
+
+/** Most receive filters lcp_sc_open installs (the kernel's default limit is 512). */
+#define LCP_SC_MAX_FILTERS 128u
 /** @return 1 frame read, 0 nothing to read, -1 socket error (errno set). */
 int lcp_sc_recv(int fd, lcp_frame_t *f);
 /** @return 0 sent, 1 dropped because the transmit queue is full (ENOBUFS/EAGAIN), -1 error. */

@@ -8,6 +8,9 @@
 #include "lcp_dbc.h"
 #include "lcp_dbc_meta.h"
 
+/* The planner and the bus agree on every enum value and the pattern layout. */
+LCP_DBC_CHECK_PLANNER();
+
 void lcp_tx_init(lcp_tx_t *tx)
 {
     memset(tx, 0, sizeof *tx);
@@ -123,11 +126,11 @@ unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint
         lcp_dbc_lcp_scores_pack(out[n].data, &m, 8);
         ++n;
     }
-    for (unsigned g = 0; g < 4u; ++g) {
+    for (unsigned g = 0; g < LCP_DBC_LCP_PATTERN_GROUPS; ++g) {
         struct lcp_dbc_lcp_pattern_t m;
-        double r[6];
-        for (unsigned k = 0; k < 6u; ++k) {
-            unsigned row = 6u * g + k;
+        double r[LCP_DBC_LCP_PATTERN_ROWS_PER_FRAME];
+        for (unsigned k = 0; k < LCP_DBC_LCP_PATTERN_ROWS_PER_FRAME; ++k) {
+            unsigned row = LCP_DBC_LCP_PATTERN_ROWS_PER_FRAME * g + k;
             r[k] = row < LCP_PATTERN_ROWS ? o->pattern_now[row] : 0.0;
         }
         m.group = (uint8_t)g;

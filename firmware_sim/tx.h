@@ -10,9 +10,11 @@
 #include <stdint.h>
 
 #include "lcp/lcp.h"
+#include "lcp_dbc_meta.h"
 
-/** Most frames one tick sends: command, status, status2, diag, diag2, 8 preview, scores, 4 pattern. */
-#define LCP_TX_MAX_FRAMES 18u
+/** Most frames one tick sends: command, status, status2, diag, diag2, one preview frame
+ *  per point, scores, and the pattern groups. */
+#define LCP_TX_MAX_FRAMES (5u + LCP_PREVIEW_POINTS + 1u + LCP_DBC_LCP_PATTERN_GROUPS)
 
 typedef struct {
     uint32_t id;

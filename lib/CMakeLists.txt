@@ -1,25 +1,39 @@
 # lib/: the planner core. Pure computation: no heap, no I/O, no clock.
+# Rooms (lib/src/): math/ (polynomials, least squares), world/ (tracks, predictions,
+# scene, lane and gap queries), decide/ (grid, state table, pattern, classifier),
+# plan/ (segment-1 and segment-2 candidate search), segments/ (state machine and the
+# segment steps), control/ (following law, tracking, envelope); planner.c runs the tick.
 add_library(lcp STATIC
   src/error.c
   src/config.c
-  src/poly.c
-  src/grid.c
-  src/state_table.c
-  src/lsq_fit.cpp
-  src/predict.c
-  src/tracks.c
-  src/collision.c
-  src/longitudinal.c
-  src/lateral.c
-  src/pattern.c
-  src/behaviour.c
-  src/tracking.c
-  src/inputs.c
   src/names.c
+  src/inputs.c
+  src/math/poly.c
+  src/math/lsq_fit.cpp
+  src/world/predict.c
+  src/world/tracks.c
+  src/world/collision.c
+  src/world/world.c
+  src/decide/grid.c
+  src/decide/state_table.c
+  src/decide/pattern.c
+  src/decide/behaviour.c
+  src/plan/longitudinal.c
+  src/plan/lateral.c
+  src/control/control.c
+  src/segments/fsm.c
+  src/segments/change.c
+  src/segments/behaviour_step.c
+  src/segments/lateral_step.c
+  src/outputs.c
   src/planner.c)
-target_include_directories(lcp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+add_library(lcp::lcp ALIAS lcp)
+target_include_directories(lcp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:include>
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lcp PRIVATE $<BUILD_INTERFACE:lcp_flags>)
+# Capacities are part of the ABI (struct sizes): every user of the library sees them.
+target_compile_definitions(lcp PUBLIC LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS})
 
 # Eigen: header-only, fixed-size only, never allocating, no exceptions/RTTI, no asserts
 # (the core never prints or aborts), no vectorisation (same arithmetic on every target).
@@ -30,3 +44,19 @@ target_compile_options(lcp PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fn
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(lcp PUBLIC m)
 endif()
+
+# Install: headers, liblcp.a, lcpConfig.cmake (find_package(lcp) -> lcp::lcp), lcp.pc.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS lcp EXPORT lcpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/lcp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(EXPORT lcpTargets NAMESPACE lcp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcp)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/lcpConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/lcpConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lcpConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lcpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lcpConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lcp)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/lcp.pc.in ${CMAKE_CURRENT_BINARY_DIR}/lcp.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lcp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

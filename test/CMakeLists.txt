@@ -4,7 +4,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 add_library(lcp_test_support STATIC unit/sim_helper.c)
-target_include_directories(lcp_test_support PUBLIC unit)
+# Unit tests may include lib/'s private headers by path (lib/src/private_api.h).
+target_include_directories(lcp_test_support PUBLIC unit ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(lcp_test_support PUBLIC lcp PRIVATE lcp_flags)
 
 # lcp_unit_test(NAME SOURCES...): one cmocka executable, one ctest entry.
@@ -39,8 +40,10 @@ foreach(opt O0 O2)
   target_include_directories(det_run_${opt} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
   # Eigen asserts on, EIGEN_RUNTIME_NO_MALLOC (instead of EIGEN_NO_MALLOC, which Eigen
   # gives precedence): an allocation inside the fit would abort this run.
+  # LCP_FSM_TRAP: an illegal segment transition stops the run.
   target_compile_definitions(det_run_${opt} PRIVATE EIGEN_RUNTIME_NO_MALLOC EIGEN_DONT_VECTORIZE
-                             EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO)
+                             EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO LCP_FSM_TRAP
+                             LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS})
   target_compile_options(det_run_${opt} PRIVATE -${opt} $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
   target_link_libraries(det_run_${opt} PRIVATE lcp_flags m)
 endforeach()

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "lcp/lcp_behaviour.h"
+#include "decide/behaviour.h"
 
 void lcp_config_default(lcp_config_t *cfg)
 {

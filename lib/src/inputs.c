@@ -1,12 +1,71 @@
 /* Input validation: everything the planner reads is checked before use. */
-#include "planner_internal.h"
+#include "planner_state.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
+
+/* Physical ranges of the inputs (the same as the comments of lcp_types.h; the DBC's
+ * signal ranges lie inside them, checked by test_ecu). One row per field, in the order
+ * the first error is reported. */
+#define HOST(field, lo, hi) {offsetof(lcp_host_t, field), #field, (lo), (hi)}
+static const lcp_input_range_t k_motion[] = {
+    HOST(speed_mps, 0.0, 70.0), HOST(accel_mps2, -15.0, 15.0), HOST(yaw_rate_radps, -2.0, 2.0),
+    HOST(steer_angle_rad, -1.0, 1.0),
+};
+/* lat_offset_m is checked against the lane width after these. */
+static const lcp_input_range_t k_lane[] = {
+    HOST(lane_width_m, 2.5, 5.5), HOST(heading_err_rad, -0.5, 0.5), HOST(curvature_1pm, -0.02, 0.02),
+};
+#undef HOST
+#define OBJ(field, lo, hi) {offsetof(lcp_object_t, field), #field, (lo), (hi)}
+static const lcp_input_range_t k_object[] = {
+    OBJ(rel_s_m, -250.0, 250.0), OBJ(rel_d_m, -20.0, 20.0), OBJ(rel_vs_mps, -70.0, 70.0),
+    OBJ(rel_vd_mps, -10.0, 10.0), OBJ(accel_mps2, -15.0, 15.0), OBJ(length_m, 0.5, 30.0),
+    OBJ(width_m, 0.3, 4.0),
+};
+#undef OBJ
+#define LANE_COUNT_MAX 8u
+#define END_DIST_MAX_M 5000.0
+#define END_TIME_MAX_S 600.0
 
 static int in_range(double x, double lo, double hi)
 {
     return isfinite(x) && x >= lo && x <= hi;
+}
+
+static lcp_err_t value_error(double x)
+{
+    return isfinite(x) ? LCP_ERR_RANGE : LCP_ERR_NOT_FINITE;
+}
+
+/* The error of the first field of `rec` outside its row of `t`, LCP_OK if none. */
+static lcp_err_t check_rows(const void *rec, const lcp_input_range_t *t, unsigned n)
+{
+    for (unsigned k = 0; k < n; ++k) {
+        double v = *(const double *)(const void *)((const char *)rec + t[k].offset);
+        if (!in_range(v, t[k].lo, t[k].hi)) {
+            return value_error(v);
+        }
+    }
+    return LCP_OK;
+}
+
+#define ROWS(t) (unsigned)(sizeof(t) / sizeof((t)[0]))
+
+const lcp_input_range_t *lcp_input_ranges(lcp_input_group_t group, unsigned *count)
+{
+    switch (group) {
+    case LCP_INPUT_MOTION:
+        *count = ROWS(k_motion);
+        return k_motion;
+    case LCP_INPUT_LANE:
+        *count = ROWS(k_lane);
+        return k_lane;
+    default:
+        *count = ROWS(k_object);
+        return k_object;
+    }
 }
 
 static void note(lcp_err_t *first, lcp_err_t e)
@@ -16,23 +75,13 @@ static void note(lcp_err_t *first, lcp_err_t e)
     }
 }
 
-static lcp_err_t value_error(double x)
-{
-    return isfinite(x) ? LCP_ERR_RANGE : LCP_ERR_NOT_FINITE;
-}
-
 static int object_ok(const lcp_object_t *o, lcp_err_t *err)
 {
-    const double v[7] = {o->rel_s_m, o->rel_d_m, o->rel_vs_mps, o->rel_vd_mps, o->accel_mps2, o->length_m, o->width_m};
-    const double lo[7] = {-250.0, -20.0, -70.0, -10.0, -15.0, 0.5, 0.3};
-    const double hi[7] = {250.0, 20.0, 70.0, 10.0, 15.0, 30.0, 4.0};
-    for (unsigned k = 0; k < 7; ++k) {
-        if (!in_range(v[k], lo[k], hi[k])) {
-            *err = value_error(v[k]);
-            return 0;
-        }
+    *err = check_rows(o, k_object, ROWS(k_object));
+    if (*err != LCP_OK) {
+        return 0;
     }
-    if ((unsigned)o->behaviour > (unsigned)LCP_OBJ_CHANGE_RIGHT) {
+    if ((unsigned)o->behaviour >= (unsigned)LCP_OBJ_COUNT_) {
         *err = LCP_ERR_RANGE;
         return 0;
     }
@@ -46,33 +95,24 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     out->valid = (uint8_t)(in->valid & LCP_VALID_ALL);
     const lcp_host_t *h = &in->host;
 
-    if (!in_range(h->speed_mps, 0.0, 70.0) || !in_range(h->accel_mps2, -15.0, 15.0) ||
-        !in_range(h->yaw_rate_radps, -2.0, 2.0) || !in_range(h->steer_angle_rad, -1.0, 1.0)) {
-        double bad = !in_range(h->speed_mps, 0.0, 70.0) ? h->speed_mps
-                     : !in_range(h->accel_mps2, -15.0, 15.0) ? h->accel_mps2
-                     : !in_range(h->yaw_rate_radps, -2.0, 2.0) ? h->yaw_rate_radps : h->steer_angle_rad;
-        note(&first, value_error(bad));
+    lcp_err_t e = check_rows(h, k_motion, ROWS(k_motion));
+    if (e != LCP_OK) {
+        note(&first, e);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_HOST);
         out->host.speed_mps = 0.0;
         out->host.accel_mps2 = 0.0;
         out->host.yaw_rate_radps = 0.0;
         out->host.steer_angle_rad = 0.0;
     }
-    int lane_ok = in_range(h->lane_width_m, 2.5, 5.5) && in_range(h->heading_err_rad, -0.5, 0.5) &&
-                  in_range(h->curvature_1pm, -0.02, 0.02);
-    if (lane_ok && !in_range(h->lat_offset_m, -h->lane_width_m, h->lane_width_m)) {
-        lane_ok = 0;
+    e = check_rows(h, k_lane, ROWS(k_lane));
+    if (e == LCP_OK && !in_range(h->lat_offset_m, -h->lane_width_m, h->lane_width_m)) {
+        e = value_error(h->lat_offset_m);
     }
-    if (!lane_ok) {
-        double bad = !in_range(h->lane_width_m, 2.5, 5.5) ? h->lane_width_m
-                     : !in_range(h->heading_err_rad, -0.5, 0.5) ? h->heading_err_rad
-                     : !in_range(h->curvature_1pm, -0.02, 0.02) ? h->curvature_1pm : h->lat_offset_m;
-        note(&first, value_error(bad));
-    } else if (h->lane_count < 1u || h->lane_count > 8u || h->lane_index >= h->lane_count) {
-        note(&first, LCP_ERR_LANE);
-        lane_ok = 0;
+    if (e == LCP_OK && (h->lane_count < 1u || h->lane_count > LANE_COUNT_MAX || h->lane_index >= h->lane_count)) {
+        e = LCP_ERR_LANE;
     }
-    if (!lane_ok) {
+    if (e != LCP_OK) {
+        note(&first, e);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_LANE);
         out->host.lat_offset_m = 0.0;
         out->host.heading_err_rad = 0.0;
@@ -83,9 +123,9 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     }
 
     const lcp_request_t *r = &in->request;
-    int req_ok = (unsigned)r->direction <= (unsigned)LCP_SIDE_RIGHT;
+    int req_ok = (unsigned)r->direction < (unsigned)LCP_SIDE_COUNT_;
     if (req_ok && r->has_end) {
-        req_ok = in_range(r->dist_to_end_m, 0.0, 5000.0) && in_range(r->time_to_end_s, 0.0, 600.0);
+        req_ok = in_range(r->dist_to_end_m, 0.0, END_DIST_MAX_M) && in_range(r->time_to_end_s, 0.0, END_TIME_MAX_S);
     }
     if (!req_ok) {
         note(&first, LCP_ERR_RANGE);
@@ -102,7 +142,7 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     unsigned kept = 0;
     for (unsigned i = 0; i < n; ++i) {
         const lcp_object_t *o = &in->objects[i];
-        lcp_err_t e = LCP_OK;
+        e = LCP_OK;
         if (!object_ok(o, &e)) {
             note(&first, e);
             (*dropped)++;

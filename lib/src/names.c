@@ -1,31 +1,19 @@
-/* Static names of the planner's enums (for logs, status decoding and tools). */
+/* Static names of the planner's enums, from the X-macro lists of lcp_types.h. */
 #include "lcp/lcp_planner.h"
 
-const char *lcp_behaviour_name(lcp_behaviour_t b)
-{
-    static const char *const n[] = {"lane_change", "wait", "accelerate", "decelerate", "none"};
-    return (unsigned)b <= (unsigned)LCP_BEH_NONE ? n[b] : "?";
-}
+#define LCP_NAME_(name, value, text) [value] = text,
 
-const char *lcp_segment_name(lcp_segment_t s)
-{
-    static const char *const n[] = {"idle", "behaviour", "motion", "complete", "cancelled", "aborting"};
-    return (unsigned)s <= (unsigned)LCP_SEG_ABORTING ? n[s] : "?";
-}
+#define LCP_NAME_FN_(fn, type, list, count)                        \
+    const char *fn(type v)                                         \
+    {                                                              \
+        static const char *const n[count] = {list(LCP_NAME_)};     \
+        return (unsigned)v < (unsigned)(count) ? n[v] : "?";       \
+    }
 
-const char *lcp_category_name(lcp_category_t c)
-{
-    static const char *const n[] = {"-", "A", "B", "C", "D"};
-    return (unsigned)c <= (unsigned)LCP_CAT_D ? n[c] : "?";
-}
-
-const char *lcp_reason_name(lcp_reason_t r)
-{
-    static const char *const n[LCP_REASON_COUNT_] = {
-        "idle", "no_target_lane", "input_invalid", "bad_input", "selected", "fallback", "no_feasible",
-        "gap_confirming", "motion_started", "motion", "unsafe_confirming", "finish_safer",
-        "abort_gap_closed", "abort_input", "aborting", "abort_done", "complete", "cancel_withdrawn",
-        "cancel_no_gap", "cancel_input", "follower_brake", "no_safe_option",
-    };
-    return (unsigned)r < (unsigned)LCP_REASON_COUNT_ ? n[r] : "?";
-}
+LCP_NAME_FN_(lcp_behaviour_name, lcp_behaviour_t, LCP_BEHAVIOUR_LIST, LCP_BEH_COUNT_)
+LCP_NAME_FN_(lcp_segment_name, lcp_segment_t, LCP_SEGMENT_LIST, LCP_SEG_COUNT_)
+LCP_NAME_FN_(lcp_reason_name, lcp_reason_t, LCP_REASON_LIST, LCP_REASON_COUNT_)
+LCP_NAME_FN_(lcp_category_name, lcp_category_t, LCP_CATEGORY_LIST, LCP_CAT_COUNT_)
+LCP_NAME_FN_(lcp_side_name, lcp_side_t, LCP_SIDE_LIST, LCP_SIDE_COUNT_)
+LCP_NAME_FN_(lcp_gap_name, lcp_gap_t, LCP_GAP_LIST, LCP_GAP_COUNT_)
+LCP_NAME_FN_(lcp_obj_behaviour_name, lcp_obj_behaviour_t, LCP_OBJ_BEHAVIOUR_LIST, LCP_OBJ_COUNT_)

@@ -30,7 +30,7 @@ int main(void)
     w.request.direction = LCP_SIDE_RIGHT;
     run_result_t r;
     run_scenario(&P, &w, 70.0, script, NULL, &r);
-    printf("hash %016" PRIx64 " lane %d changes %u aborts %u\n", r.hash, sim_lane(&w), P.counters.lane_changes,
-           P.counters.aborts);
+    printf("hash %016" PRIx64 " lane %d changes %u aborts %u\n", r.hash, sim_lane(&w), lcp_planner_counters(&P)->lane_changes,
+           lcp_planner_counters(&P)->aborts);
     return 0;
 }

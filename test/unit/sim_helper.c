@@ -1,11 +1,16 @@
 #include "sim_helper.h"
 
+#include "control/control.h"
+
 #include <math.h>
 #include <string.h>
 
 #define HOST_L 4.7
 #define HOST_W 1.85
 #define LAG_S 0.2
+
+/* Traffic drivers (the same parameters as tools/lcptools/world.py's IDM neighbours). */
+static const lcp_idm_t k_traffic_idm = {1.5, 2.0, 1.2, 2.0, 4.0};
 
 void sim_init(sim_t *w, double v0, uint8_t lane, uint8_t lane_count)
 {
@@ -95,25 +100,26 @@ void sim_step(sim_t *w, const lcp_outputs_t *out)
     for (int i = 0; i < w->n; ++i) {
         sim_obj_t *o = &w->obj[i];
         if (o->idm) {
-            /* IDM (a 1.5, b 2, T 1.2 s, s0 2 m) behind the nearest body ahead in its lane. */
+            /* The shared IDM (control/control.h) behind the nearest body ahead in its lane. */
             double gap = 1e9;
+            int have_leader = 0;
             double vl = o->v;
             int lane = (int)lround(o->d / w->lane_width);
             if ((int)lround(w->d / w->lane_width) == lane && w->s > o->s) {
                 gap = w->s - o->s - 0.5 * (HOST_L + o->length);
                 vl = w->v;
+                have_leader = 1;
             }
             for (int j = 0; j < w->n; ++j) {
                 const sim_obj_t *q = &w->obj[j];
                 if (j != i && (int)lround(q->d / w->lane_width) == lane && q->s > o->s &&
                     q->s - o->s - 0.5 * (q->length + o->length) < gap) {
                     gap = q->s - o->s - 0.5 * (q->length + o->length);
+                    have_leader = 1;
                     vl = q->v;
                 }
             }
-            double s_star = 2.0 + o->v * 1.2 + o->v * (o->v - vl) / (2.0 * sqrt(3.0));
-            double acc = 1.5 * (1.0 - pow(o->v / fmax(o->v_desired, 0.1), 4.0)) -
-                         1.5 * pow(fmax(s_star, 2.0) / fmax(gap, 0.1), 2.0);
+            double acc = lcp_idm_accel(&k_traffic_idm, o->v, have_leader ? fmax(gap, 0.0) : -1.0, vl, o->v_desired);
             o->a = fmax(-8.0, fmin(1.5, acc));
         }
         o->v = fmax(0.0, o->v + o->a * dt);

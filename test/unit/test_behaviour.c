@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 static lcp_config_t cfg;
 
@@ -70,7 +71,15 @@ static void test_pattern_column_features(void **state)
     o[1].rel_d_m = 0.0;
     o[1].rel_vs_mps = -4.0;  /* closing */
     double col[LCP_PATTERN_ROWS];
-    lcp_pattern_column(&cfg, &h, &rq, o, 2, LCP_SIDE_RIGHT, col);
+    lcp_body_t bodies[2];
+    for (unsigned i = 0; i < 2; ++i) { /* the world's bodies: d from the host lane centre */
+        bodies[i].s_m = o[i].rel_s_m;
+        bodies[i].d_m = o[i].rel_d_m + h.lat_offset_m;
+        bodies[i].vs_rel_mps = o[i].rel_vs_mps;
+        bodies[i].length_m = o[i].length_m;
+        bodies[i].width_m = o[i].width_m;
+    }
+    lcp_pattern_column(&cfg, &h, &rq, bodies, 2, LCP_SIDE_RIGHT, col);
     for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) assert_true(col[r] >= -1.0 && col[r] <= 1.0);
     ASSERT_NEAR(col[LCP_PR_BIAS], 1.0, 0);
     ASSERT_NEAR(col[LCP_PR_OCC(LCP_PC_TGT_SIDE)], 1.0, 0);

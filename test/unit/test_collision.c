@@ -1,9 +1,11 @@
 /* Collision checking: constructed hit / miss / inevitable cases, follower braking. */
 #include "test_util.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 static lcp_config_t cfg;
 
@@ -43,6 +45,60 @@ static lcp_host_traj_t cruise(double v, double d)
     return h;
 }
 
+/* Independent reference of the scene check: every prediction evaluated in double at the
+ * scene's sample times, footprints with lcp_collision_overlap (no float table, no mask,
+ * no follower rule). Returns the first hit time, or -1. */
+static double ref_first_hit(const lcp_host_traj_t *h, const lcp_prediction_t *p, unsigned n, double t1)
+{
+    unsigned ns = (unsigned)ceil(cfg.horizon_s / cfg.collision_dt_s) + 1u;
+    double dt = cfg.horizon_s / (double)(ns - 1u);
+    for (unsigned k = 0; k < ns && dt * (double)k <= t1 + 1e-12; ++k) {
+        double t = dt * (double)k;
+        double s;
+        double d;
+        double v;
+        double vd;
+        lcp_host_traj_at(h, t, &s, &d, &v, &vd);
+        for (unsigned i = 0; i < n; ++i) {
+            if (lcp_collision_overlap(&cfg, s, d, &p[i], t)) {
+                return t;
+            }
+        }
+    }
+    return -1.0;
+}
+
+/* Randomised differential test: the float scene table and the double reference agree on
+ * hit / no hit and on the first hit time, except where a footprint edge lies within the
+ * float rounding of a sample (counted, must stay rare). */
+static void test_scene_matches_double_reference(void **state)
+{
+    (void)state;
+    uint32_t rng = 12345u;
+    unsigned agree = 0;
+    unsigned cases = 2000;
+    for (unsigned c = 0; c < cases; ++c) {
+        lcp_prediction_t p[4];
+        unsigned n = 1u + (unsigned)(test_rand(&rng) * 4.0) % 4u;
+        for (unsigned i = 0; i < n; ++i) {
+            p[i] = pred(-60.0 + 160.0 * test_rand(&rng), -4.0 + 8.0 * test_rand(&rng),
+                        15.0 + 15.0 * test_rand(&rng), -2.0 + 3.0 * test_rand(&rng));
+        }
+        lcp_host_traj_t h = cruise(15.0 + 15.0 * test_rand(&rng), -2.0 + 4.0 * test_rand(&rng));
+        lcp_scene_t sc;
+        lcp_scene_build(&cfg, p, n, &sc);
+        const lcp_check_t all = {~0ull, 0.0, cfg.horizon_s};
+        lcp_hit_t hit;
+        int got = lcp_scene_collides(&sc, &h, 0.0, cfg.horizon_s, &all, &hit);
+        double want = ref_first_hit(&h, p, n, cfg.horizon_s);
+        if (got == (want >= 0.0) && (!got || fabs(hit.t_s - want) < 1e-9)) {
+            ++agree;
+        }
+    }
+    /* Random footprints rarely land within float rounding of an edge. */
+    assert_true(agree >= cases - 2u);
+}
+
 static void test_hit_and_miss(void **state)
 {
     (void)state;
@@ -57,8 +113,7 @@ static void test_hit_and_miss(void **state)
     assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &all, &hit), 1);
     ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
     assert_int_equal(hit.index, 0);
-    assert_int_equal(lcp_collision_first(&cfg, &h, p, 1, 0.0, 8.0, &hit), 1);
-    ASSERT_NEAR(hit.t_s, 5.0, 1e-9);
+    ASSERT_NEAR(ref_first_hit(&h, p, 1, 8.0), 5.0, 1e-9); /* the double reference agrees */
     /* Same car in the next lane (3.5 m > (1.85+1.8)/2 + 0.3): no hit. */
     lcp_scene_build(&cfg, p + 1, 1, &sc);
     assert_int_equal(lcp_scene_collides(&sc, &h, 0.0, 8.0, &all, &hit), 0);
@@ -115,7 +170,7 @@ static void test_follower_brake(void **state)
     ASSERT_NEAR(lcp_follower_brake(20.0, 27.0, 20.0, 6.0), 1.75, 1e-12);
     double need = lcp_follower_brake_need(&cfg, 20.0, 27.0, 20.0);
     assert_true(need > 2.0);
-    ASSERT_NEAR(need, -lcp_track_follow_accel(&cfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
+    ASSERT_NEAR(need, -lcp_ctrl_follow_accel(&cfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
     /* Far behind and slower: nothing needed. */
     ASSERT_NEAR(lcp_follower_brake_need(&cfg, 80.0, 20.0, 25.0), 0.0, 1e-12);
 }
@@ -124,6 +179,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_hit_and_miss, setup),
+        cmocka_unit_test_setup(test_scene_matches_double_reference, setup),
         cmocka_unit_test_setup(test_inevitable_collision_state, setup),
         cmocka_unit_test_setup(test_follower_brake, setup),
     };

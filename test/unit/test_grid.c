@@ -2,6 +2,7 @@
 #include "test_util.h"
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 static lcp_config_t cfg;
 
@@ -49,6 +50,25 @@ static lcp_object_t obj(double s, double d, double dv)
     return o;
 }
 
+/* The world's body of an object: d from the host lane centre (world/world.c). */
+static unsigned bodies_of(const lcp_host_t *h, const lcp_object_t *o, unsigned n, lcp_body_t *b)
+{
+    for (unsigned i = 0; i < n; ++i) {
+        b[i].s_m = o[i].rel_s_m;
+        b[i].d_m = o[i].rel_d_m + h->lat_offset_m;
+        b[i].vs_rel_mps = o[i].rel_vs_mps;
+        b[i].length_m = o[i].length_m;
+        b[i].width_m = o[i].width_m;
+    }
+    return n;
+}
+
+static uint8_t occupancy(const lcp_host_t *h, const lcp_object_t *o, unsigned n)
+{
+    lcp_body_t b[8];
+    return lcp_grid_occupancy(&cfg, h->lane_width_m, b, bodies_of(h, o, n, b));
+}
+
 static void test_occupancy(void **state)
 {
     (void)state;
@@ -61,16 +81,16 @@ static void test_occupancy(void **state)
     o[3] = obj(-20.0, -3.5, 0.0);  /* right, too far back at equal speed (cell ends -11.82) */
     o[4] = obj(30.0, 0.0, 0.0);    /* own lane, beyond the front cell */
     o[5] = obj(0.0, 7.0, 0.0);     /* two lanes left: outside the grid */
-    assert_int_equal(lcp_grid_occupancy(&cfg, &h, o, 6), LCP_CELL_F | LCP_CELL_R | LCP_CELL_LB);
+    assert_int_equal(occupancy(&h, o, 6), LCP_CELL_F | LCP_CELL_R | LCP_CELL_LB);
     /* A car straddling the line between own lane and the right lane occupies both. */
     o[0] = obj(0.0, -1.75, 0.0);
-    assert_int_equal(lcp_grid_occupancy(&cfg, &h, o, 1), LCP_CELL_R);
+    assert_int_equal(occupancy(&h, o, 1), LCP_CELL_R);
     o[0] = obj(-12.0, -1.75, 0.0);
-    assert_int_equal(lcp_grid_occupancy(&cfg, &h, o, 1), LCP_CELL_B | LCP_CELL_RB);
+    assert_int_equal(occupancy(&h, o, 1), LCP_CELL_B | LCP_CELL_RB);
     /* The host's own lateral offset shifts lanes: host 1.5 m left in its lane. */
     h.lat_offset_m = 1.5;
     o[0] = obj(0.0, -5.0, 0.0); /* 3.5 m right of the host lane centre */
-    assert_int_equal(lcp_grid_occupancy(&cfg, &h, o, 1), LCP_CELL_R);
+    assert_int_equal(occupancy(&h, o, 1), LCP_CELL_R);
 }
 
 /* Independent statement of the category rules, written from the paper's words. */

@@ -55,9 +55,9 @@ static void test_nan_and_range(void **state)
     assert_int_equal(tick(&in, &out), LCP_ERR_NOT_FINITE);
     base(&in);
     in.objects[1].rel_vs_mps = NAN; /* one bad object is dropped, the rest is used */
-    uint32_t dropped = P.counters.objects_dropped;
+    uint32_t dropped = lcp_planner_counters(&P)->objects_dropped;
     assert_int_equal(tick(&in, &out), LCP_ERR_NOT_FINITE);
-    assert_int_equal(P.counters.objects_dropped, dropped + 1);
+    assert_int_equal(lcp_planner_counters(&P)->objects_dropped, dropped + 1);
     assert_true(out.grid8 != 0); /* the good object still occupies its cell */
     base(&in);
     in.request.direction = (lcp_side_t)7;

@@ -119,7 +119,7 @@ static void test_cut_in_during_motion_aborts(void **state)
     assert_true(r.reasons_seen[LCP_REASON_ABORT_DONE] > 0);
     assert_int_equal(sim_lane(&w), 2);                            /* back in the origin lane */
     assert_false(w.collided);
-    assert_true(P.counters.aborts >= 1);
+    assert_true(lcp_planner_counters(&P)->aborts >= 1);
 }
 
 static void withdraw_at_2s(sim_t *w, const lcp_outputs_t *o, void *ctx)

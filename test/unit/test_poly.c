@@ -2,6 +2,7 @@
 #include "test_util.h"
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 /* Composite Simpson on [0, T] of p(t)^2, n even: an independent reference. */
 static double simpson_sq(const lcp_poly_t *p, double T, unsigned n)

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 static void test_fit_recovers_cubic_from_noise(void **state)
 {

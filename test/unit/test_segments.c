@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "lcp/lcp.h"
+#include "private_api.h"
 
 static lcp_config_t cfg;
 

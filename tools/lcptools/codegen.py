@@ -2,8 +2,10 @@
 
 Writes, from dbc/lcp.dbc:
   lcp_dbc_meta.h  physical MIN/MAX per signal (for clamp-before-encode), the E2E data
-                  id of each protected message, and the receive table rows
-                  (frame id, cycle time) the ECU's validity checks are built from;
+                  id of each protected message, the object slots (count, first ids),
+                  the pattern frame layout, the VAL_ choices of LCP_STATUS, and
+                  compile-time checks that the planner (lcp_types.h, lcp_limits.h)
+                  agrees with all of it;
   codec_probe.c   a test program that decodes (and encodes) every message with the
                   generated cantools C codec, for the differential test against the
                   Python cantools decoder (test/py/test_codec_diff.py).
@@ -28,6 +30,62 @@ def c_name(name: str) -> str:
     return re.sub(r"([a-z0-9])([A-Z])", r"\1_\2", s).lower()
 
 
+#: LCP_STATUS signals with a VAL_ table and the planner enum prefix they carry.
+STATUS_ENUMS = {"Behaviour": ("LCP_BEH_", "LCP_BEH_COUNT_"), "Segment": ("LCP_SEG_", "LCP_SEG_COUNT_"),
+                "Side": ("LCP_SIDE_", "LCP_SIDE_COUNT_"), "Category": ("LCP_CAT_", "LCP_CAT_COUNT_"),
+                "Gap": ("LCP_GAP_", "LCP_GAP_COUNT_"), "Reason": ("LCP_REASON_", "LCP_REASON_COUNT_"),
+                "InputError": ("LCP_", "LCP_ERR_COUNT_")}
+
+
+def object_slots(db: cantools.database.can.Database, where: str) -> tuple[int, int, int]:
+    """(slot count, first OBJ_A id, first OBJ_B id); the slot ids must be contiguous."""
+    slots: dict[str, list[int]] = {"A": [], "B": []}
+    for m in db.messages:
+        mm = re.fullmatch(r"OBJ_([AB])_(\d+)", m.name)
+        if mm:
+            slots[mm.group(1)].append(m.frame_id)
+    a, b = sorted(slots["A"]), sorted(slots["B"])
+    if not a or len(a) != len(b) or a != list(range(a[0], a[0] + len(a))) or b != list(range(b[0], b[0] + len(b))):
+        raise SystemExit(f"{where}: OBJ_A_nn / OBJ_B_nn must be two equal runs of contiguous frame ids")
+    return len(a), a[0], b[0]
+
+
+def facts(db: cantools.database.can.Database, where: str) -> list[str]:
+    """Facts the firmware takes from the bus description, and checks against lib/."""
+    n, a0, b0 = object_slots(db, where)
+    pat = db.get_message_by_name("LCP_PATTERN")
+    rows_attr = pat.dbc.attributes.get("LcpPatternRows") if pat.dbc else None
+    if rows_attr is None or not rows_attr.value:
+        raise SystemExit(f"{where}: LCP_PATTERN needs the LcpPatternRows attribute")
+    group = pat.get_signal_by_name("Group")
+    per_frame = sum(1 for sg in pat.signals if re.fullmatch(r"Row\d+", sg.name))
+    groups = int(group.maximum or 0) + 1
+    if groups * per_frame < int(rows_attr.value):
+        raise SystemExit(f"{where}: LCP_PATTERN carries {groups} x {per_frame} rows < LcpPatternRows")
+    out = ["", "/* Object slots: one id per slot for the A and B halves (contiguous). */",
+           f"#define LCP_DBC_OBJ_SLOTS ({n}u)", f"#define LCP_DBC_OBJ_A_FIRST_ID ({a0:#x}u)",
+           f"#define LCP_DBC_OBJ_B_FIRST_ID ({b0:#x}u)",
+           "/* LCP_PATTERN: rows of the pattern column, frames (groups) per cycle, rows per frame. */",
+           f"#define LCP_DBC_LCP_PATTERN_ROWS ({int(rows_attr.value)}u)", f"#define LCP_DBC_LCP_PATTERN_GROUPS ({groups}u)",
+           f"#define LCP_DBC_LCP_PATTERN_ROWS_PER_FRAME ({per_frame}u)"]
+    st = db.get_message_by_name("LCP_STATUS")
+    checks = ["", "/* The planner and the bus agree (compile-time; include after lcp/lcp.h). */",
+              "#define LCP_DBC_CHECK_PLANNER() \\",
+              "    _Static_assert(LCP_DBC_LCP_PATTERN_ROWS == LCP_PATTERN_ROWS, \"LcpPatternRows != LCP_PATTERN_ROWS\"); \\"]
+    for sig, (prefix, count) in STATUS_ENUMS.items():
+        sg = st.get_signal_by_name(sig)
+        if not sg.choices:
+            raise SystemExit(f"{where}: LCP_STATUS.{sig} needs a VAL_ table")
+        su = c_name(sig).upper()
+        for v, name in sg.choices.items():
+            cname = f"{prefix}{'ERR_' if sig == 'InputError' and str(name) != 'OK' else ''}{name}"
+            out.append(f"#define LCP_DBC_LCP_STATUS_{su}_{name} ({int(v)})")
+            checks.append(f"    _Static_assert({cname} == {int(v)}, \"DBC LCP_STATUS.{sig} {name} != {cname}\"); \\")
+        checks.append(f"    _Static_assert({count} == {len(sg.choices)}, \"DBC LCP_STATUS.{sig} has not every value of {count}\"); \\")
+    checks.append("    _Static_assert(1, \"\")")
+    return out + checks
+
+
 def generate(dbc_path: str, out_dir: str) -> None:
     db = cast(cantools.database.can.Database, cantools.database.load_file(dbc_path, strict=True))
     out = Path(out_dir)
@@ -47,6 +105,7 @@ def generate(dbc_path: str, out_dir: str) -> None:
                 raise SystemExit(f"{dbc_path}: {m.name}.{s.name} has no [min|max] range")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MIN ({float(s.minimum)!r})")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MAX ({float(s.maximum)!r})")
+    meta += facts(db, dbc_path)
     meta += ["", "#endif", ""]
     (out / "lcp_dbc_meta.h").write_text("\n".join(meta))
 

@@ -4,7 +4,7 @@
  *
  * Usage:
  * @code
- *   static lcp_planner_t planner;          // ~ sizeof(lcp_planner_t), no heap anywhere
+ *   static lcp_planner_t planner;          // LCP_PLANNER_STORAGE_BYTES, no heap anywhere
  *   lcp_config_t cfg; lcp_config_default(&cfg);
  *   if (lcp_planner_init(&planner, &cfg) != LCP_OK) { ... }
  *   every tick: lcp_planner_tick(&planner, now_us, &inputs, &outputs);
@@ -21,30 +21,34 @@
  * first feasible one; lcp_config_t.full_enumeration switches that (and the category
  * gating) off for benchmarking the baseline.
  *
- * State machine (lcp_segment_t): IDLE -> BEHAVIOUR on a new request (the request must
- * return to NONE after a change completes or is cancelled before another one starts);
- * BEHAVIOUR -> MOTION when the change is feasible for start_confirm_ticks ticks and the
- * classifier does not prefer to wait; BEHAVIOUR -> CANCELLED on withdrawal, input loss,
- * timeout or a deadline that can no longer be met; MOTION -> COMPLETE at the target lane
- * centre; MOTION -> ABORTING (or finish) after abort_confirm_ticks unsafe ticks or on
- * input loss; ABORTING -> CANCELLED (reason ABORT_DONE) back in the origin lane.
+ * State machine (lcp_segment_t, transition table in lib/src/segments/fsm.c): IDLE ->
+ * BEHAVIOUR on a new request (the request must return to NONE after a change completes
+ * or is cancelled before another one starts); BEHAVIOUR -> MOTION when the change is
+ * feasible for start_confirm_ticks ticks and the classifier does not prefer to wait;
+ * BEHAVIOUR -> CANCELLED on withdrawal, input loss, timeout or a deadline that can no
+ * longer be met; MOTION -> COMPLETE at the target lane centre; MOTION -> ABORTING (or a
+ * new MOTION plan that finishes) after abort_confirm_ticks unsafe ticks or on input loss;
+ * ABORTING -> CANCELLED (reason ABORT_DONE) back in the origin lane; COMPLETE and
+ * CANCELLED last one tick; any -> IDLE when time jumps.
  */
 #ifndef LCP_PLANNER_H
 #define LCP_PLANNER_H
 
 #include <stdint.h>
 
-#include "lcp/lcp_collision.h"
 #include "lcp/lcp_config.h"
 #include "lcp/lcp_error.h"
-#include "lcp/lcp_pattern.h"
-#include "lcp/lcp_predict.h"
-#include "lcp/lcp_tracking.h"
+#include "lcp/lcp_limits.h"
 #include "lcp/lcp_types.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/** Counters of output-envelope interventions (lcp_counters_t.envelope). */
+typedef struct {
+    uint32_t accel_clipped, jerk_clipped, curvature_clipped, curvature_rate_clipped, not_finite;
+} lcp_envelope_stats_t;
 
 /** Counters kept across ticks (conditions that do not fail a tick are counted here). */
 typedef struct {
@@ -53,51 +57,32 @@ typedef struct {
     uint32_t objects_dropped;  /**< objects ignored (bad values, duplicates, overflow) */
     uint32_t time_errors;      /**< now_us went backwards / jumped */
     uint32_t prediction_fallbacks; /**< prediction fits that failed */
+    uint32_t plan_errors;      /**< segment plans that returned an error (treated as infeasible) */
+    uint32_t illegal_transitions; /**< segment changes the transition table refused */
     uint32_t lane_changes, aborts, cancels;
     lcp_envelope_stats_t envelope;
 } lcp_counters_t;
 
 /**
- * All planner state. Plain data, fixed size; fields are private to lib/ (read
- * `counters` if you like, write nothing).
+ * Bytes of planner state for the compile-time limits: an upper bound of the private
+ * state (lib/src/planner_state.h), checked there by _Static_assert. It grows with the
+ * config, the inputs, and per object with its track history, prediction and scene
+ * samples.
  */
-typedef struct {
-    lcp_config_t cfg;
-    uint32_t magic;
-    uint64_t last_us;
-    uint8_t have_last;
-    double host_s_road_m;      /* odometry along the lane */
-    lcp_track_t tracks[LCP_MAX_OBJECTS];
-    lcp_prediction_t preds[LCP_MAX_OBJECTS];
-    unsigned n_preds;
-    lcp_scene_t scene;
-    lcp_pattern_t pattern;
-    /* state machine */
-    lcp_segment_t segment;
-    lcp_side_t side;
-    lcp_behaviour_t behaviour;
-    lcp_gap_t gap;
-    uint8_t armed;             /* a new request may start a change */
-    uint64_t seg_start_us;
-    unsigned confirm_count, unsafe_count;
-    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
-    /* committed lateral plan (motion / abort), road frame origin at plan start */
-    lcp_host_traj_t plan;
-    uint64_t plan_t0_us;
-    double plan_s0_road_m, plan_d0_road_m;
-    double target_d_road_m, origin_d_road_m;
-    double t_lateral_s, t_behaviour_s;
-    /* segment-1 plan of this tick */
-    lcp_poly_t lon_plan;
-    double lon_T_s;
-    uint8_t have_lon_plan;
-    double follower_brake_mps2;
-    uint16_t gap_leader_id, gap_follower_id;
-    double prev_accel_mps2, prev_curv_1pm;
-    lcp_counters_t counters;
-    /* Per-tick workspace (kept here, not on the stack, to bound the stack per tick). */
-    lcp_inputs_t work_inputs;
-    lcp_object_t work_objects[LCP_MAX_OBJECTS];
+#define LCP_PLANNER_STORAGE_BYTES                                                                      \
+    (sizeof(lcp_config_t) + sizeof(lcp_inputs_t) + 8192u +                                              \
+     (unsigned)LCP_MAX_OBJECTS * (448u + 8u * (unsigned)LCP_MAX_COLLISION_SAMPLES + 16u * (unsigned)LCP_HISTORY_LEN))
+
+/**
+ * All planner state, opaque: plain storage of a fixed size that the caller owns (static,
+ * on a stack, in a struct). Only lcp_planner_*() touch it; read the counters with
+ * lcp_planner_counters().
+ */
+typedef union {
+    unsigned char opaque_[LCP_PLANNER_STORAGE_BYTES];
+    double align_double_;
+    uint64_t align_u64_;
+    void *align_ptr_;
 } lcp_planner_t;
 
 /**
@@ -122,11 +107,21 @@ lcp_err_t lcp_planner_init(lcp_planner_t *planner, const lcp_config_t *cfg);
 lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_inputs_t *inputs,
                            lcp_outputs_t *outputs);
 
-/** Static name of a behaviour / segment / reason / category (for logs and tools). */
+/**
+ * The planner's counters, or NULL when planner is NULL or not initialised.
+ * Cost O(1). Memory: none (points into *planner).
+ */
+const lcp_counters_t *lcp_planner_counters(const lcp_planner_t *planner);
+
+/** Static name of a behaviour / segment / reason / category / side / gap / object
+ *  behaviour (the X-macro lists of lcp_types.h); "?" out of range. Cost O(1). */
 const char *lcp_behaviour_name(lcp_behaviour_t b);
 const char *lcp_segment_name(lcp_segment_t s);
 const char *lcp_reason_name(lcp_reason_t r);
 const char *lcp_category_name(lcp_category_t c);
+const char *lcp_side_name(lcp_side_t s);
+const char *lcp_gap_name(lcp_gap_t g);
+const char *lcp_obj_behaviour_name(lcp_obj_behaviour_t b);
 
 #ifdef __cplusplus
 }

@@ -19,74 +19,102 @@
 extern "C" {
 #endif
 
+/* Every enum that goes on the bus is an X-macro list X(NAME, value, "name"): the enum,
+ * its lcp_*_name() table and the DBC's VAL_ table (checked by test/py/test_dbc_facts.py)
+ * describe the same values. */
+
 /** Side of a lane change. */
-typedef enum { LCP_SIDE_NONE = 0, LCP_SIDE_LEFT = 1, LCP_SIDE_RIGHT = 2 } lcp_side_t;
+#define LCP_SIDE_LIST(X) X(NONE, 0, "none") X(LEFT, 1, "left") X(RIGHT, 2, "right")
 
 /** A neighbour's own behaviour (from perception or V2V, as in the paper's sec. II-D). */
-typedef enum {
-    LCP_OBJ_KEEP = 0,          /**< keeps its lane */
-    LCP_OBJ_CHANGE_LEFT = 1,   /**< changing to the lane on its left */
-    LCP_OBJ_CHANGE_RIGHT = 2   /**< changing to the lane on its right */
-} lcp_obj_behaviour_t;
+#define LCP_OBJ_BEHAVIOUR_LIST(X) \
+    X(KEEP, 0, "keep")                 /* keeps its lane */ \
+    X(CHANGE_LEFT, 1, "change_left")   /* changing to the lane on its left */ \
+    X(CHANGE_RIGHT, 2, "change_right") /* changing to the lane on its right */
 
 /** Behaviours of segment 1, numbered as the paper's eq. (9): y in {0..3}. */
-typedef enum {
-    LCP_BEH_LANE_CHANGE = 0,   /**< change lane now */
-    LCP_BEH_WAIT = 1,          /**< keep speed and wait for the gap */
-    LCP_BEH_ACCELERATE = 2,    /**< accelerate, then change */
-    LCP_BEH_DECELERATE = 3,    /**< decelerate, then change */
-    LCP_BEH_NONE = 4           /**< no lane change in progress */
-} lcp_behaviour_t;
+#define LCP_BEHAVIOUR_LIST(X) \
+    X(LANE_CHANGE, 0, "lane_change") /* change lane now */ \
+    X(WAIT, 1, "wait")               /* keep speed and wait for the gap */ \
+    X(ACCELERATE, 2, "accelerate")   /* accelerate, then change */ \
+    X(DECELERATE, 3, "decelerate")   /* decelerate, then change */ \
+    X(NONE, 4, "none")               /* no lane change in progress */
+
+#define LCP_ENUM_ITEM_(prefix, name, value) prefix##name = value,
+#define LCP_ENUM_SIDE_(name, value, text) LCP_ENUM_ITEM_(LCP_SIDE_, name, value)
+#define LCP_ENUM_OBJ_(name, value, text) LCP_ENUM_ITEM_(LCP_OBJ_, name, value)
+#define LCP_ENUM_BEH_(name, value, text) LCP_ENUM_ITEM_(LCP_BEH_, name, value)
+/** See LCP_SIDE_LIST. */
+typedef enum { LCP_SIDE_LIST(LCP_ENUM_SIDE_) LCP_SIDE_COUNT_ } lcp_side_t;
+/** See LCP_OBJ_BEHAVIOUR_LIST. */
+typedef enum { LCP_OBJ_BEHAVIOUR_LIST(LCP_ENUM_OBJ_) LCP_OBJ_COUNT_ } lcp_obj_behaviour_t;
+/** See LCP_BEHAVIOUR_LIST. */
+typedef enum { LCP_BEHAVIOUR_LIST(LCP_ENUM_BEH_) LCP_BEH_COUNT_ } lcp_behaviour_t;
 
 /** Bit for behaviour b in an allowed-behaviour mask. */
 #define LCP_BEH_BIT(b) ((uint8_t)(1u << (unsigned)(b)))
 
-/** Where the planner is in the lane-change model. */
-typedef enum {
-    LCP_SEG_IDLE = 0,          /**< no request: lane keeping and following */
-    LCP_SEG_BEHAVIOUR = 1,     /**< segment 1: adjusting speed/position for a gap */
-    LCP_SEG_MOTION = 2,        /**< segment 2: lateral motion into the target lane */
-    LCP_SEG_COMPLETE = 3,      /**< the change finished (shown for one tick) */
-    LCP_SEG_CANCELLED = 4,     /**< given up before lateral motion (shown for one tick) */
-    LCP_SEG_ABORTING = 5       /**< returning to the origin lane */
-} lcp_segment_t;
+/**
+ * Where the planner is in the lane-change model. X-macro list (NAME, value, "name"):
+ * the enum and lcp_segment_name() are generated from it, and the DBC's VAL_ table of
+ * LCP_STATUS.Segment is checked against it by a test.
+ */
+#define LCP_SEGMENT_LIST(X) \
+    X(IDLE, 0, "idle")           /* no request: lane keeping and following */ \
+    X(BEHAVIOUR, 1, "behaviour") /* segment 1: adjusting speed/position for a gap */ \
+    X(MOTION, 2, "motion")       /* segment 2: lateral motion into the target lane */ \
+    X(COMPLETE, 3, "complete")   /* the change finished (shown for one tick) */ \
+    X(CANCELLED, 4, "cancelled") /* given up before lateral motion (shown for one tick) */ \
+    X(ABORTING, 5, "aborting")   /* returning to the origin lane */
 
 /** Category of a 5-cell state (paper sec. III-A). */
-typedef enum {
-    LCP_CAT_NONE = 0, LCP_CAT_A = 1, LCP_CAT_B = 2, LCP_CAT_C = 3, LCP_CAT_D = 4
-} lcp_category_t;
+#define LCP_CATEGORY_LIST(X) X(NONE, 0, "-") X(A, 1, "A") X(B, 2, "B") X(C, 3, "C") X(D, 4, "D")
 
 /** Which gap in the target lane the planner aims for. */
-typedef enum {
-    LCP_GAP_NONE = 0, LCP_GAP_AHEAD = 1, LCP_GAP_BESIDE = 2, LCP_GAP_BEHIND = 3
-} lcp_gap_t;
+#define LCP_GAP_LIST(X) X(NONE, 0, "none") X(AHEAD, 1, "ahead") X(BESIDE, 2, "beside") X(BEHIND, 3, "behind")
 
-/** Why the planner does what it does (one per tick; values go on the bus). */
-typedef enum {
-    LCP_REASON_IDLE = 0,                /**< no request, lane keeping */
-    LCP_REASON_NO_TARGET_LANE = 1,      /**< requested side has no lane */
-    LCP_REASON_INPUT_INVALID = 2,       /**< required inputs invalid or stale */
-    LCP_REASON_BAD_INPUT = 3,           /**< inputs rejected (see outputs.input_error) */
-    LCP_REASON_SELECTED = 4,            /**< behaviour chosen by the classifier, plan found */
-    LCP_REASON_FALLBACK = 5,            /**< chosen behaviour infeasible, next best used */
-    LCP_REASON_NO_FEASIBLE = 6,         /**< no allowed behaviour has a feasible plan: wait */
-    LCP_REASON_GAP_CONFIRMING = 7,      /**< gap feasible, hysteresis counting */
-    LCP_REASON_MOTION_STARTED = 8,      /**< lateral motion started */
-    LCP_REASON_MOTION = 9,              /**< lateral motion in progress */
-    LCP_REASON_UNSAFE_CONFIRMING = 10,  /**< motion plan unsafe, hysteresis counting */
-    LCP_REASON_FINISH_SAFER = 11,       /**< unsafe, but finishing is safer than aborting */
-    LCP_REASON_ABORT_GAP_CLOSED = 12,   /**< gap closed during motion: returning */
-    LCP_REASON_ABORT_INPUT = 13,        /**< inputs lost during motion: returning */
-    LCP_REASON_ABORTING = 14,           /**< return in progress */
-    LCP_REASON_ABORT_DONE = 15,         /**< back in the origin lane */
-    LCP_REASON_COMPLETE = 16,           /**< lane change complete */
-    LCP_REASON_CANCEL_WITHDRAWN = 17,   /**< request withdrawn in segment 1 */
-    LCP_REASON_CANCEL_NO_GAP = 18,      /**< no gap will open in time (deadline/end) */
-    LCP_REASON_CANCEL_INPUT = 19,       /**< inputs lost in segment 1 */
-    LCP_REASON_FOLLOWER_BRAKE = 20,     /**< gap rejected: new follower would brake too hard */
-    LCP_REASON_NO_SAFE_OPTION = 21,     /**< neither finish nor abort is clear: braking */
-    LCP_REASON_COUNT_
-} lcp_reason_t;
+#define LCP_ENUM_SEG_(name, value, text) LCP_ENUM_ITEM_(LCP_SEG_, name, value)
+#define LCP_ENUM_CAT_(name, value, text) LCP_ENUM_ITEM_(LCP_CAT_, name, value)
+#define LCP_ENUM_GAP_(name, value, text) LCP_ENUM_ITEM_(LCP_GAP_, name, value)
+/** See LCP_SEGMENT_LIST. */
+typedef enum { LCP_SEGMENT_LIST(LCP_ENUM_SEG_) LCP_SEG_COUNT_ } lcp_segment_t;
+/** See LCP_CATEGORY_LIST. */
+typedef enum { LCP_CATEGORY_LIST(LCP_ENUM_CAT_) LCP_CAT_COUNT_ } lcp_category_t;
+/** See LCP_GAP_LIST. */
+typedef enum { LCP_GAP_LIST(LCP_ENUM_GAP_) LCP_GAP_COUNT_ } lcp_gap_t;
+
+/**
+ * Why the planner does what it does (one per tick; values go on the bus). X-macro list
+ * (NAME, value, "name"): the enum and lcp_reason_name() come from it; the DBC's VAL_
+ * table of LCP_STATUS.Reason is checked against it by a test.
+ */
+#define LCP_REASON_LIST(X) \
+    X(IDLE, 0, "idle") /* no request, lane keeping */ \
+    X(NO_TARGET_LANE, 1, "no_target_lane") /* requested side has no lane */ \
+    X(INPUT_INVALID, 2, "input_invalid") /* required inputs invalid or stale */ \
+    X(BAD_INPUT, 3, "bad_input") /* inputs rejected (see outputs.input_error) */ \
+    X(SELECTED, 4, "selected") /* behaviour chosen by the classifier, plan found */ \
+    X(FALLBACK, 5, "fallback") /* chosen behaviour infeasible, next best used */ \
+    X(NO_FEASIBLE, 6, "no_feasible") /* no allowed behaviour has a feasible plan: wait */ \
+    X(GAP_CONFIRMING, 7, "gap_confirming") /* gap feasible, hysteresis counting */ \
+    X(MOTION_STARTED, 8, "motion_started") /* lateral motion started */ \
+    X(MOTION, 9, "motion") /* lateral motion in progress */ \
+    X(UNSAFE_CONFIRMING, 10, "unsafe_confirming") /* motion plan unsafe, hysteresis counting */ \
+    X(FINISH_SAFER, 11, "finish_safer") /* unsafe, but finishing is safer than aborting */ \
+    X(ABORT_GAP_CLOSED, 12, "abort_gap_closed") /* gap closed during motion: returning */ \
+    X(ABORT_INPUT, 13, "abort_input") /* inputs lost during motion: returning */ \
+    X(ABORTING, 14, "aborting") /* return in progress */ \
+    X(ABORT_DONE, 15, "abort_done") /* back in the origin lane */ \
+    X(COMPLETE, 16, "complete") /* lane change complete */ \
+    X(CANCEL_WITHDRAWN, 17, "cancel_withdrawn") /* request withdrawn in segment 1 */ \
+    X(CANCEL_NO_GAP, 18, "cancel_no_gap") /* no gap will open in time (deadline/end) */ \
+    X(CANCEL_INPUT, 19, "cancel_input") /* inputs lost in segment 1 */ \
+    X(FOLLOWER_BRAKE, 20, "follower_brake") /* gap rejected: new follower would brake too hard */ \
+    X(NO_SAFE_OPTION, 21, "no_safe_option") /* neither finish nor abort is clear: braking */
+
+#define LCP_ENUM_REASON_(name, value, text) LCP_ENUM_ITEM_(LCP_REASON_, name, value)
+/** See LCP_REASON_LIST. */
+typedef enum { LCP_REASON_LIST(LCP_ENUM_REASON_) LCP_REASON_COUNT_ } lcp_reason_t;
 
 /** Validity bits set by the bus layer (1 = valid and fresh). */
 #define LCP_VALID_HOST    0x01u  /**< host motion (speed, accel, yaw rate, steering) */
@@ -139,6 +167,58 @@ typedef struct {
     uint8_t valid;             /**< LCP_VALID_* bits from the bus layer */
 } lcp_inputs_t;
 
+/** Cell bits of outputs.grid8 (L = left lane, R = right lane; the host's cell has none). */
+#define LCP_CELL_LF 0x01u  /**< left front */
+#define LCP_CELL_F  0x02u  /**< own lane front */
+#define LCP_CELL_RF 0x04u  /**< right front */
+#define LCP_CELL_L  0x08u  /**< left side (centre) */
+#define LCP_CELL_R  0x10u  /**< right side (centre) */
+#define LCP_CELL_LB 0x20u  /**< left back */
+#define LCP_CELL_B  0x40u  /**< own lane back */
+#define LCP_CELL_RB 0x80u  /**< right back */
+
+/** Bits of outputs.state5 (paper Fig. 6): own front, own back, target front/side/back. */
+#define LCP_S5_OWN_FRONT 0x10u
+#define LCP_S5_OWN_BACK  0x08u
+#define LCP_S5_TGT_FRONT 0x04u
+#define LCP_S5_TGT_SIDE  0x02u
+#define LCP_S5_TGT_BACK  0x01u
+
+/**
+ * Rows of the driving-scene pattern (outputs.pattern_now, the LCP_PATTERN frames), each
+ * normalised to [-1, 1]:
+ *   0            bias (always 1)
+ *   1 + 3k + 0   cell k occupied: +1, free: -1
+ *   1 + 3k + 1   distance to its nearest body: -1 touching .. +1 at >= 100 m (free: +1)
+ *   1 + 3k + 2   its speed relative to the host, opening +: front cells v_obj - v_host,
+ *                back cells v_host - v_obj, target side v_obj - v_host; / 20 m/s (free: 0)
+ *                for k = own front, own back, target front, target side, target back
+ *   16           road curvature / 0.01 1/m
+ *   17           host speed: -1 at 0 .. +1 at v_max
+ *   18           host longitudinal acceleration / 3 m/s^2
+ *   19           host lateral speed in its lane / 2 m/s
+ *   20           host lateral acceleration (yaw rate * speed) / 3 m/s^2
+ *   21           distance urgency: -1 no constraint or >= urgency_dist .. +1 at the end
+ *   22           time urgency: -1 no constraint or >= urgency_time .. +1 at the end
+ */
+#define LCP_PR_BIAS 0
+#define LCP_PR_CELL0 1 /* + 3 * cell + {0 occ, 1 dist, 2 speed} */
+#define LCP_PR_CURVATURE 16
+#define LCP_PR_HOST_SPEED 17
+#define LCP_PR_HOST_ACCEL 18
+#define LCP_PR_HOST_LAT_SPEED 19
+#define LCP_PR_HOST_LAT_ACCEL 20
+#define LCP_PR_URGENCY_DIST 21
+#define LCP_PR_URGENCY_TIME 22
+/** Cells of the pattern, in row order. */
+enum { LCP_PC_OWN_FRONT = 0, LCP_PC_OWN_BACK, LCP_PC_TGT_FRONT, LCP_PC_TGT_SIDE, LCP_PC_TGT_BACK, LCP_PC_COUNT };
+#define LCP_PR_OCC(cell) (LCP_PR_CELL0 + 3 * (cell))
+#define LCP_PR_DIST(cell) (LCP_PR_CELL0 + 3 * (cell) + 1)
+#define LCP_PR_SPEED(cell) (LCP_PR_CELL0 + 3 * (cell) + 2)
+#if LCP_PR_URGENCY_TIME + 1 != LCP_PATTERN_ROWS
+#error "pattern rows and LCP_PATTERN_ROWS disagree"
+#endif
+
 /** One point of the planned host trajectory, relative to the host now. */
 typedef struct {
     double t_s, s_m, d_m, v_mps;
@@ -153,8 +233,8 @@ typedef struct {
     lcp_behaviour_t behaviour;
     lcp_segment_t segment;
     lcp_side_t side;           /**< side of the change being worked on */
-    uint8_t grid8;             /**< occupancy of the 8 cells, bit LCP_CELL_* (lcp_grid.h) */
-    uint8_t state5;            /**< 5-cell state for side (lcp_grid.h), 0..31 */
+    uint8_t grid8;             /**< occupancy of the 8 cells, bits LCP_CELL_* */
+    uint8_t state5;            /**< 5-cell state for side, bits LCP_S5_*, 0..31 */
     lcp_category_t category;
     uint8_t allowed;           /**< LCP_BEH_BIT mask the category allows */
     lcp_gap_t gap;             /**< gap aimed for */
@@ -164,7 +244,7 @@ typedef struct {
     double t_lateral_s;        /**< chosen lateral duration of segment 2 (0 when none) */
     double follower_brake_mps2; /**< braking the new follower would need (>= 0) */
     double scores[LCP_BEHAVIOURS]; /**< classifier scores y = W.P per behaviour */
-    double pattern_now[LCP_PATTERN_ROWS]; /**< current column of the driving-scene pattern */
+    double pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
     lcp_reason_t reason;
     lcp_err_t input_error;     /**< why inputs were rejected this tick, LCP_OK if not */
     uint32_t tick;             /**< ticks since init */

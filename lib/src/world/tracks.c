@@ -1,14 +1,14 @@
-/* Neighbour tracks: history by id, and their predictions for this tick. */
+/* Neighbour tracks of the world model: history by id, and their predictions this tick. */
 #include <math.h>
 #include <string.h>
 
-#include "planner_internal.h"
+#include "world/world.h"
 
-static lcp_track_t *find_or_alloc(lcp_planner_t *p, uint16_t id, uint64_t now_us)
+static lcp_track_t *find_or_alloc(lcp_world_t *w, uint16_t id, uint64_t now_us)
 {
     lcp_track_t *free_slot = NULL;
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
-        lcp_track_t *t = &p->tracks[i];
+        lcp_track_t *t = &w->tracks[i];
         if (t->used && t->id == id) {
             return t;
         }
@@ -21,34 +21,35 @@ static lcp_track_t *find_or_alloc(lcp_planner_t *p, uint16_t id, uint64_t now_us
         free_slot->used = 1;
         free_slot->id = id;
         free_slot->last_seen_us = now_us;
-        free_slot->phase = (uint8_t)((unsigned)(free_slot - p->tracks) % LCP_TRACK_PHASES);
+        free_slot->phase = (uint8_t)((unsigned)(free_slot - w->tracks) % LCP_TRACK_PHASES);
     }
     return free_slot;
 }
 
-void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in)
+void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks)
 {
+    const lcp_inputs_t *in = w->in;
     const lcp_host_t *h = &in->host;
-    const uint64_t hist_us = (uint64_t)llround(p->cfg.history_dt_s * 1e6);
-    const uint64_t timeout_us = (uint64_t)llround(p->cfg.track_timeout_s * 1e6);
-    double lane_d = lcp_lane_centre_road(h);
+    const uint64_t hist_us = (uint64_t)llround(w->cfg->history_dt_s * 1e6);
+    const uint64_t timeout_us = (uint64_t)llround(w->cfg->track_timeout_s * 1e6);
+    double lane_d = w->lane_d_road_m;
 
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
-        p->tracks[i].seen = 0;
+        w->tracks[i].seen = 0;
     }
-    p->n_preds = 0;
+    w->n = 0;
     for (unsigned i = 0; i < in->object_count; ++i) {
         const lcp_object_t *o = &in->objects[i];
         /* Sanitised inputs have at most LCP_MAX_OBJECTS unique ids, and stale tracks
          * are freed below, so a slot exists unless all are held by recently seen ids. */
-        lcp_track_t *t = find_or_alloc(p, o->id, now_us);
+        lcp_track_t *t = find_or_alloc(w, o->id, now_us);
         if (t != NULL) {
             t->seen = 1;
             t->last_seen_us = now_us;
             if (t->count == 0u || now_us - t->last_sample_us >= hist_us) {
                 t->has_fit = 0; /* a new sample: refit */
                 unsigned slot = t->count == 0u ? 0u : (t->head + 1u) % LCP_HISTORY_LEN;
-                t->hist[slot].s_m = p->host_s_road_m + o->rel_s_m;
+                t->hist[slot].s_m = w->host_s_road_m + o->rel_s_m;
                 t->hist[slot].d_m = lane_d + h->lat_offset_m + o->rel_d_m;
                 t->head = (uint8_t)slot;
                 if (t->count < LCP_HISTORY_LEN) {
@@ -56,24 +57,24 @@ void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in
                 }
                 /* Sampling phase by slot: after its first sample a track's next samples
                  * (and so its refits) fall on its own ticks, spreading the fits. */
-                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(p->cfg.tick_s * 1e6) : 0u;
+                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(w->cfg->tick_s * 1e6) : 0u;
                 t->last_sample_us = now_us - phase_us;
             }
         }
-        lcp_prediction_t *pr = &p->preds[p->n_preds++];
+        lcp_prediction_t *pr = &w->preds[w->n++];
         if (t == NULL || !t->has_fit || t->fit_behaviour != (uint8_t)o->behaviour) {
             /* The current position enters the fit with its own (higher) weight; the
              * newest history sample may repeat it, which only adds weight 1. */
-            if (lcp_predict_fit(o, t, h->speed_mps, p->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
+            if (lcp_predict_fit(o, t, h->speed_mps, w->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
                                 pr) != LCP_OK) {
-                p->counters.prediction_fallbacks++;
+                (*fallbacks)++;
             }
             if (t != NULL) { /* keep the fit in the road frame */
                 t->has_fit = 1;
                 t->fit_behaviour = (uint8_t)o->behaviour;
                 t->fit_d = pr->d_of_s;
                 t->fit_d.c[0] += lane_d;
-                t->fit_s_road_m = p->host_s_road_m + pr->s_poly0_m;
+                t->fit_s_road_m = w->host_s_road_m + pr->s_poly0_m;
                 t->fit_span_m = pr->s_span_m;
                 t->fit_d_end_road_m = pr->d_end_m + lane_d;
             }
@@ -89,14 +90,14 @@ void lcp_tracks_update(lcp_planner_t *p, uint64_t now_us, const lcp_inputs_t *in
         pr->width_m = o->width_m;
         pr->d_of_s = t->fit_d;
         pr->d_of_s.c[0] -= lane_d;
-        pr->s_poly0_m = t->fit_s_road_m - p->host_s_road_m;
+        pr->s_poly0_m = t->fit_s_road_m - w->host_s_road_m;
         pr->s_span_m = t->fit_span_m;
         pr->d_end_m = t->fit_d_end_road_m - lane_d;
         pr->lane_rel = (int8_t)lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
         pr->lane_rel_end = (int8_t)lround(pr->d_end_m / h->lane_width_m);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
-        lcp_track_t *t = &p->tracks[i];
+        lcp_track_t *t = &w->tracks[i];
         if (t->used && !t->seen && now_us - t->last_seen_us > timeout_us) {
             t->used = 0;
         }

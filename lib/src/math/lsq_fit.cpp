@@ -5,7 +5,7 @@
 // unlike Eigen's Householder/blocked paths, it instantiates no dynamic-size kernels,
 // so the object file references no allocator at all (test lib_no_forbidden_symbols).
 // No Eigen type crosses the API; EIGEN_NO_MALLOC is set for the library.
-#include "lcp/lcp_predict.h"
+#include "math/lsq.h"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,8 +1,24 @@
-/* Private helpers shared by lib/src files (not installed). */
-#ifndef LCP_INTERNAL_H
-#define LCP_INTERNAL_H
+/* Private helpers and named constants shared by lib/src files (not installed). */
+#ifndef LCP_UTIL_H
+#define LCP_UTIL_H
 
 #include <math.h>
+
+/* ---- named constants (sentinels and fixed model numbers) ------------------------- */
+
+/** Braking (m/s^2) that stands for "infeasible": a gap that needs it is never taken.
+ *  Far above any real deceleration, so bounds compare against it without a special case. */
+#define LCP_BRAKE_INFEASIBLE_MPS2 1e3
+/** A distance (m) standing for "nobody there" (beyond any sensor range). */
+#define LCP_FAR_M 1e9
+/** Schmitt trigger of the follower bound: a change that was infeasible on the last tick
+ *  becomes feasible only when the new follower needs at most this share of the bound. */
+#define LCP_START_FOLLOWER_SHARE 0.8
+/** Share of the lateral move after which an unsafe change finishes rather than returns. */
+#define LCP_FINISH_PROGRESS 0.5
+/** Speed (m/s) below which the curvature bounds of the envelope are taken at this speed
+ *  (kappa limits ~ 1 / v^2 would allow any steering near standstill). */
+#define LCP_ENVELOPE_V_FLOOR_MPS 5.0
 
 static inline double lcp_clamp(double x, double lo, double hi)
 {
@@ -51,4 +67,4 @@ static inline unsigned lcp_cand_next(const lcp_cand_t *c, unsigned char *done, u
     return best;
 }
 
-#endif
+#endif /* LCP_UTIL_H */

@@ -1,6 +1,5 @@
 /**
- * @file lcp_longitudinal.h
- * @brief Segment 1 ("behaviour segment"): quartic longitudinal profiles sampled over
+ * Segment 1 ("behaviour segment"): quartic longitudinal profiles sampled over
  *        operation time T and final speed, cost eq. (5) in closed form, safety reserve
  *        eq. (4), bounds, and the choice of the cheapest feasible one.
  *
@@ -13,15 +12,15 @@
  * x_ref(t) is the reference's constant-acceleration polynomial, so dd is a quartic and
  * J = integral(w_dist dd^2 + w_acc a^2) is integrated exactly.
  */
-#ifndef LCP_LONGITUDINAL_H
-#define LCP_LONGITUDINAL_H
+#ifndef LCP_PLAN_LONGITUDINAL_H
+#define LCP_PLAN_LONGITUDINAL_H
 
 #include <stdint.h>
 
-#include "lcp/lcp_collision.h"
+#include "world/collision.h"
 #include "lcp/lcp_config.h"
-#include "lcp/lcp_poly.h"
-#include "lcp/lcp_predict.h"
+#include "math/poly.h"
+#include "world/predict.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -70,11 +69,13 @@ typedef struct {
  * return the cheapest. With `exhaustive` = 0, candidates are evaluated in cost order
  * and the search stops at the first feasible one (same answer, fewer collision checks).
  * Cost: O(LCP_MAX_LON_T * LCP_MAX_LON_V * samples * objects) worst case.
+ * @return LCP_OK; LCP_ERR_NULL; LCP_ERR_SINGULAR when an operation time <= 0 was sampled
+ *         (those candidates are skipped; *res holds the rest).
  * Memory: O(LCP_MAX_LON_T * LCP_MAX_LON_V) on the stack.
  */
-void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res);
+lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res);
 
 #ifdef __cplusplus
 }
 #endif
-#endif /* LCP_LONGITUDINAL_H */
+#endif /* LCP_PLAN_LONGITUDINAL_H */

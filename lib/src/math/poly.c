@@ -1,5 +1,5 @@
 /* Polynomials in time: boundary value problems, ranges, exact integrals. */
-#include "lcp/lcp_poly.h"
+#include "math/poly.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,13 +1,13 @@
 /* Segment 2: quintic lateral profiles, cost eq. (7), slip bound eq. (8). */
-#include "lcp/lcp_lateral.h"
+#include "plan/lateral.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
-#include "lcp/lcp_longitudinal.h"
-#include "lcp/lcp_tracking.h"
+#include "util.h"
+#include "plan/longitudinal.h"
+#include "control/control.h"
 
 typedef struct {
     double x1, x2, x3, y1, y2, y3;
@@ -38,22 +38,13 @@ static void derivs_at(const deriv_polys_t *p, double t, derivs_t *o)
     o->y3 = lcp_poly_eval(&p->d3, t);
 }
 
-static void derivs(const lcp_poly_t *s, const lcp_poly_t *d, double t, derivs_t *o)
-{
-    deriv_polys_t p;
-    deriv_polys(s, d, &p);
-    derivs_at(&p, t, o);
-}
-
 /* Speeds below this are treated as this for curvature (no division by ~0). */
 #define LAT_V_FLOOR 0.5
 
-double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t)
+static double curvature_of(const derivs_t *q)
 {
-    derivs_t q;
-    derivs(s, d, t, &q);
-    double v2 = fmax(q.x1 * q.x1 + q.y1 * q.y1, LAT_V_FLOOR * LAT_V_FLOOR);
-    return (q.x1 * q.y2 - q.y1 * q.x2) / (v2 * sqrt(v2));
+    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * sqrt(v2));
 }
 
 /* d kappa / dt, analytic. */
@@ -67,70 +58,31 @@ static double curvature_rate(const derivs_t *q)
     return dnum / v3 - 1.5 * num * dv2 / (v2 * v3);
 }
 
-static double curvature_of(const derivs_t *q)
+double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t)
 {
-    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
-    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * sqrt(v2));
+    deriv_polys_t p;
+    derivs_t q;
+    deriv_polys(s, d, &p);
+    derivs_at(&p, t, &q);
+    return curvature_of(&q);
 }
 
-/* Eq. (7) with the derivative polynomials at hand. */
-static double cost_cached(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
-                          double d_target_m)
-{
-    double cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
-    cost += cfg->w_time * T;
-    double e = lcp_poly_eval(d, T) - d_target_m;
-    cost += cfg->w_error * e * e;
-    derivs_t qT;
-    derivs_at(dp, T, &qT);
-    double ke = curvature_of(&qT); /* kappa(T) - kappa_road: the road part cancels */
-    cost += cfg->w_heading * ke * ke;
-    double h = T / (double)LCP_LAT_SIMPSON_N;
-    double acc = 0.0;
-    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        derivs_t q;
-        derivs_at(dp, h * (double)k, &q);
-        double kr = curvature_rate(&q);
-        double sp = fmax(sqrt(q.x1 * q.x1 + q.y1 * q.y1), LAT_V_FLOOR);
-        double wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? 1.0 : ((k % 2u) ? 4.0 : 2.0);
-        acc += wgt * kr * kr / sp;
-    }
-    return cost + cfg->w_smooth * acc * h / 3.0;
-}
-
-static int bounds_cached(const lcp_config_t *cfg, const deriv_polys_t *dp, double T, double kappa_road_1pm)
+/* The one evaluation of a candidate: bounds (eq. 8 and |d''| <= a_lat_max) and cost
+ * eq. (7) in one pass over the Simpson samples. Returns 1 when within the bounds.
+ * stop_early = 1 (the planner's hot path) returns 0 at the first violation without a
+ * cost; 0 computes the cost whatever the bounds say. */
+static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
+                    double d_target_m, double kappa_road_1pm, int stop_early, double *cost_out)
 {
     double mn;
     double mx;
-    if (lcp_poly_range(&dp->d2, 0.0, T, &mn, &mx) != LCP_OK) {
-        return 0;
-    }
-    if (mn < -cfg->a_lat_max_mps2 || mx > cfg->a_lat_max_mps2) {
-        return 0;
-    }
-    double h = T / (double)LCP_LAT_SIMPSON_N;
-    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        derivs_t q;
-        derivs_at(dp, h * (double)k, &q);
-        double v2 = q.x1 * q.x1 + q.y1 * q.y1;
-        double kappa = kappa_road_1pm + curvature_of(&q);
-        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* Bounds and cost in one pass over the Simpson samples (the planner's hot path).
- * Same arithmetic as bounds_cached() followed by cost_cached(). */
-static int bounds_and_cost(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
-                           double d_target_m, double kappa_road_1pm, double *cost_out)
-{
-    double mn;
-    double mx;
+    int within = 1;
     if (lcp_poly_range(&dp->d2, 0.0, T, &mn, &mx) != LCP_OK || mn < -cfg->a_lat_max_mps2 ||
         mx > cfg->a_lat_max_mps2) {
-        return 0;
+        within = 0;
+        if (stop_early) {
+            return 0;
+        }
     }
     double h = T / (double)LCP_LAT_SIMPSON_N;
     double acc = 0.0;
@@ -140,7 +92,10 @@ static int bounds_and_cost(const lcp_config_t *cfg, const deriv_polys_t *dp, con
         double v2 = q.x1 * q.x1 + q.y1 * q.y1;
         double kappa = kappa_road_1pm + curvature_of(&q);
         if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
-            return 0;
+            within = 0;
+            if (stop_early) {
+                return 0;
+            }
         }
         double kr = curvature_rate(&q);
         double sp = fmax(sqrt(v2), LAT_V_FLOOR);
@@ -151,27 +106,29 @@ static int bounds_and_cost(const lcp_config_t *cfg, const deriv_polys_t *dp, con
     cost += cfg->w_time * T;
     double e = lcp_poly_eval(d, T) - d_target_m;
     cost += cfg->w_error * e * e;
-    double ke = curvature_of(&q); /* the last sample is t = T */
+    double ke = curvature_of(&q); /* the last sample is t = T: kappa(T) - kappa_road */
     cost += cfg->w_heading * ke * ke;
     *cost_out = cost + cfg->w_smooth * acc * h / 3.0;
-    return 1;
+    return within;
 }
 
 double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
                     double d_target_m, double kappa_road_1pm)
 {
-    (void)kappa_road_1pm;
     deriv_polys_t dp;
+    double cost = 0.0;
     deriv_polys(s, d, &dp);
-    return cost_cached(cfg, &dp, d, T, d_target_m);
+    (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &cost);
+    return cost;
 }
 
 int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
                           double kappa_road_1pm)
 {
     deriv_polys_t dp;
+    double cost = 0.0;
     deriv_polys(s, d, &dp);
-    return bounds_cached(cfg, &dp, T, kappa_road_1pm);
+    return lat_eval(cfg, &dp, d, T, 0.0, kappa_road_1pm, 1, &cost);
 }
 
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
@@ -204,8 +161,8 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
      * the new follower / leader at the lane crossing and at the end. */
     int fi[3] = {-1, -1, -1};
     int li[3] = {-1, -1, -1};
-    double f_s[3] = {-1e9, -1e9, -1e9};
-    double l_s[3] = {1e9, 1e9, 1e9};
+    double f_s[3] = {-LCP_FAR_M, -LCP_FAR_M, -LCP_FAR_M};
+    double l_s[3] = {LCP_FAR_M, LCP_FAR_M, LCP_FAR_M};
     double f_v[3] = {0, 0, 0};
     double l_v[3] = {0, 0, 0};
     for (unsigned i = 0; i < n; ++i) {
@@ -224,7 +181,7 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             } else if (ahead != ahead0) {
                 *follower = -1;
                 *leader = -1;
-                return 1e3;
+                return LCP_BRAKE_INFEASIBLE_MPS2;
             }
             if (!ahead && os > f_s[m]) {
                 f_s[m] = os;
@@ -247,12 +204,12 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
         double b_lead = 0.0;
         if (li[m] >= 0) {
             double gap = l_s[m] - h_s[m] - 0.5 * (cfg->host_length_m + preds[li[m]].length_m);
-            b_lead = gap < 0.5 * cfg->d_min_m ? 1e3
-                                              : fmax(0.0, -lcp_track_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
+            b_lead = gap < 0.5 * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
+                                              : fmax(0.0, -lcp_ctrl_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
             if (b_lead > cfg->leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];
-                return 1e3;
+                return LCP_BRAKE_INFEASIBLE_MPS2;
             }
         }
         if (fi[m] >= 0) {
@@ -277,24 +234,28 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
 /* Candidates are kept compact (lcp_cand_t: time index, end-offset index, cost) and
  * rebuilt when checked, so the search needs only 16 bytes of stack per candidate. */
 
-static int build(const lcp_lat_problem_t *pb, const double *offsets, double step, unsigned it, unsigned io,
-                 lcp_host_traj_t *traj, double *T)
+static lcp_err_t build(const lcp_lat_problem_t *pb, const double *offsets, double step, unsigned it, unsigned io,
+                       lcp_host_traj_t *traj, double *T)
 {
     *T = pb->t_min_s + step * (double)it;
-    if (lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, pb->d_target_m + offsets[io], 0.0, 0.0, *T, &traj->lat) !=
-            LCP_OK ||
-        lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, *T, &traj->lon) != LCP_OK) {
-        return 0;
+    lcp_err_t err = lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, pb->d_target_m + offsets[io], 0.0, 0.0, *T,
+                                &traj->lat);
+    if (err == LCP_OK) {
+        err = lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, *T, &traj->lon);
     }
     traj->lat_T_s = *T;
     traj->lon_T_s = *T;
-    return 1;
+    return err;
 }
 
-void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
+lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
 {
+    if (cfg == NULL || pb == NULL || res == NULL || (pb->scene != NULL && pb->preds == NULL)) {
+        return LCP_ERR_NULL;
+    }
     lcp_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     unsigned nc = 0;
+    lcp_err_t first_err = LCP_OK;
     memset(res, 0, sizeof *res);
     res->follower_index = -1;
     res->leader_index = -1;
@@ -307,7 +268,9 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
         for (unsigned io = 0; io < n_off; ++io) {
             lcp_host_traj_t traj;
             double T;
-            if (!build(pb, offsets, cfg->lat_t_step_s, it, io, &traj, &T)) {
+            lcp_err_t err = build(pb, offsets, cfg->lat_t_step_s, it, io, &traj, &T);
+            if (err != LCP_OK) {
+                first_err = first_err == LCP_OK ? err : first_err;
                 continue;
             }
             res->evaluated++;
@@ -317,7 +280,7 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
             deriv_polys_t dp;
             deriv_polys(&traj.lon, &traj.lat, &dp);
             double cost;
-            if (!bounds_and_cost(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, &cost)) {
+            if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &cost)) {
                 continue;
             }
             c[nc].i0 = (unsigned char)it;
@@ -331,7 +294,7 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
         double T;
-        build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T);
+        (void)build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T); /* built once above */
         int fi = -1;
         int li = -1;
         double fb = 0.0;
@@ -368,4 +331,5 @@ void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exha
             break;
         }
     }
+    return first_err;
 }

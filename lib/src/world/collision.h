@@ -1,20 +1,19 @@
 /**
- * @file lcp_collision.h
- * @brief Host candidate trajectories and sampled collision checking against the
+ * Host candidate trajectories and sampled collision checking against the
  *        predicted neighbours (sec. II-F), with an inevitable-collision-state test
  *        in the spirit of Fraichard & Asama [18] and the new follower's braking.
  *
  * Footprints are lane-aligned rectangles (length x width) grown by the configured
  * margins; two footprints collide when they overlap in s and in d at a sample.
  */
-#ifndef LCP_COLLISION_H
-#define LCP_COLLISION_H
+#ifndef LCP_WORLD_COLLISION_H
+#define LCP_WORLD_COLLISION_H
 
 #include <stdint.h>
 
 #include "lcp/lcp_config.h"
-#include "lcp/lcp_poly.h"
-#include "lcp/lcp_predict.h"
+#include "math/poly.h"
+#include "world/predict.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,14 +45,6 @@ int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const l
                           double t);
 
 /**
- * Sample h against every prediction on [t0, t1] every cfg->collision_dt_s (at most
- * LCP_MAX_COLLISION_SAMPLES samples). @return 1 and *hit on collision, else 0.
- * Cost: O(samples * n). Memory: none.
- */
-int lcp_collision_first(const lcp_config_t *cfg, const lcp_host_traj_t *h, const lcp_prediction_t *preds,
-                        unsigned n, double t0, double t1, lcp_hit_t *hit);
-
-/**
  * Inevitable collision state test at the end t_end of a candidate: from the host's
  * state at t_end, brake at cfg->ics_brake_mps2 keeping d until stopped (at least
  * cfg->ics_horizon_s) and
@@ -67,8 +58,9 @@ int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double 
 /**
  * Braking (m/s^2, >= 0) a follower at distance gap_m (bumper to bumper, >= 0) behind the
  * host needs to keep d_min_m when it closes at v_follower - v_host > 0 with constant
- * deceleration: dv^2 / (2 (gap - d_min)). Returns a large value (1e3) when the gap is
- * below d_min and it closes in, or below d_min/2 at all; 0 when it does not close in. Cost O(1).
+ * deceleration: dv^2 / (2 (gap - d_min)). Returns LCP_BRAKE_INFEASIBLE_MPS2 (util.h) when
+ * the gap is below d_min and it closes in, or below d_min/2 at all; 0 when it does not
+ * close in. Cost O(1).
  */
 double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps, double d_min_m);
 
@@ -114,7 +106,7 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
 /**
  * Braking (m/s^2, >= 0) a new follower needs behind the host: the larger of the
  * kinematic bound lcp_follower_brake() and the braking the following law of
- * lcp_tracking.h (the ACC model) would apply at that gap and speed difference. The
+ * control/control.h (the ACC model) would apply at that gap and speed difference. The
  * second is MOBIL's safety criterion (Kesting et al.) with that model: drivers keep a
  * time gap, they do not just avoid contact. Cost O(1).
  */
@@ -123,4 +115,4 @@ double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_f
 #ifdef __cplusplus
 }
 #endif
-#endif /* LCP_COLLISION_H */
+#endif /* LCP_WORLD_COLLISION_H */

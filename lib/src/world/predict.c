@@ -1,11 +1,12 @@
 /* Frenet-frame polynomial prediction of neighbours (sec. II-E). */
-#include "lcp/lcp_predict.h"
+#include "world/predict.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
+#include "util.h"
+#include "math/lsq.h"
 
 /* Fit abscissae are scaled so the cubic's columns are of similar size. */
 #define PRED_X_SCALE_M 50.0

@@ -1,9 +1,9 @@
 /* Behaviour selection: y = W . P (eq. 10) with documented default weights. */
-#include "lcp/lcp_behaviour.h"
+#include "decide/behaviour.h"
 
 #include <string.h>
 
-#include "lcp/lcp_pattern.h"
+#include "decide/pattern.h"
 
 /* Per-feature weights for LC, WAIT, ACC, DEC (rows as in lcp_pattern.h).
  * Reading guide (T* = target lane cell, speed rows are "opening" speeds):

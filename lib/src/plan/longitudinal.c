@@ -1,11 +1,11 @@
 /* Segment 1: quartic longitudinal profiles, cost eq. (5), reserve eq. (4). */
-#include "lcp/lcp_longitudinal.h"
+#include "plan/longitudinal.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
+#include "util.h"
 
 double lcp_lon_reserve(const lcp_config_t *cfg, double v_ref_T_mps)
 {
@@ -82,16 +82,20 @@ static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, dou
 
 /* Candidates are compact (lcp_cand_t: time index, speed step, cost); the profile is
  * rebuilt when checked. */
-static void build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned it, int k, lcp_poly_t *s, double *T,
-                  double *vT)
+static lcp_err_t build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned it, int k, lcp_poly_t *s,
+                       double *T, double *vT)
 {
     *T = cfg->lon_t_min_s + cfg->lon_t_step_s * (double)it;
     *vT = pb->v0_mps + cfg->lon_dv_step_mps * (double)k;
-    lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, *vT, 0.0, *T, s);
+    return lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, *vT, 0.0, *T, s);
 }
 
-void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
+lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
 {
+    if (cfg == NULL || pb == NULL || res == NULL || pb->scene == NULL) {
+        return LCP_ERR_NULL;
+    }
+    lcp_err_t first_err = LCP_OK;
     lcp_cand_t c[LCP_MAX_LON_T * LCP_MAX_LON_V];
     unsigned nc = 0;
     unsigned nt = lcp_config_lon_t_count(cfg);
@@ -104,7 +108,11 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
             lcp_poly_t s;
             double T;
             double vT;
-            build(cfg, pb, it, k, &s, &T, &vT);
+            lcp_err_t err = build(cfg, pb, it, k, &s, &T, &vT);
+            if (err != LCP_OK) {
+                first_err = first_err == LCP_OK ? err : first_err;
+                continue;
+            }
             if (vT < 0.0 || vT > cfg->v_max_mps) {
                 continue;
             }
@@ -126,7 +134,7 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
         lcp_host_traj_t h;
         double T;
         double vT;
-        build(cfg, pb, c[best].i0, c[best].i1, &h.lon, &T, &vT);
+        (void)build(cfg, pb, c[best].i0, c[best].i1, &h.lon, &T, &vT); /* built once above */
         h.lon_T_s = T;
         memset(&h.lat, 0, sizeof h.lat);
         h.lat.n = 1;
@@ -154,4 +162,5 @@ void lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exha
             break;
         }
     }
+    return first_err;
 }

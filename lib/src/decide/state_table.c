@@ -19,7 +19,7 @@
  */
 #include <stddef.h>
 
-#include "lcp/lcp_grid.h"
+#include "decide/grid.h"
 
 typedef struct {
     lcp_category_t category;

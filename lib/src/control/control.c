@@ -1,13 +1,15 @@
-/* Tracking: trajectory to commands, and the output envelope. */
-#include "lcp/lcp_tracking.h"
+/* Control: the following law, trajectory to commands, and the output envelope. */
+#include "control/control.h"
 
 #include <math.h>
 
-#include "internal.h"
+#include "util.h"
 
 #define IDM_DELTA 4.0
 #define IDM_B_COMF_MPS2 1.5
-#define ENV_V_FLOOR_MPS 5.0
+/* Pure pursuit looks at least this far ahead (m): a short look-ahead at low speed
+ * would turn small lateral errors into large curvatures. */
+#define PURSUIT_MIN_LOOKAHEAD_M 5.0
 #define ACC_COOLNESS 0.99
 
 /* Constant-acceleration heuristic (CAH) of the ACC model: the deceleration needed if the
@@ -24,20 +26,36 @@ static double cah_accel(double v, double gap, double v_lead, double a_lead)
     return al - (dv > 0.0 ? dv * dv / (2.0 * g) : 0.0);
 }
 
-double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
-                              double v_desired_mps)
+double lcp_idm_accel(const lcp_idm_t *m, double v_mps, double gap_m, double v_lead_mps, double v_desired_mps)
 {
     double v0 = fmax(v_desired_mps, 0.1);
-    double free_term = 1.0 - pow(fmax(v_mps, 0.0) / v0, IDM_DELTA);
+    double free_term = 1.0 - pow(fmax(v_mps, 0.0) / v0, m->delta);
     double inter = 0.0;
     if (gap_m >= 0.0) {
-        double s_star = 0.5 * cfg->d_min_m + v_mps * cfg->time_gap_s +
-                        v_mps * (v_mps - v_lead_mps) / (2.0 * sqrt(cfg->a_max_mps2 * IDM_B_COMF_MPS2));
-        s_star = fmax(s_star, 0.5 * cfg->d_min_m);
+        double s_star = m->s0_m + v_mps * m->time_gap_s +
+                        v_mps * (v_mps - v_lead_mps) / (2.0 * sqrt(m->a_max_mps2 * m->b_comf_mps2));
+        s_star = fmax(s_star, m->s0_m);
         double g = fmax(gap_m, 0.1);
         inter = (s_star / g) * (s_star / g);
     }
-    double a_idm = cfg->a_max_mps2 * (free_term - inter);
+    return m->a_max_mps2 * (free_term - inter);
+}
+
+void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m)
+{
+    m->a_max_mps2 = cfg->a_max_mps2;
+    m->b_comf_mps2 = IDM_B_COMF_MPS2;
+    m->time_gap_s = cfg->time_gap_s;
+    m->s0_m = 0.5 * cfg->d_min_m;
+    m->delta = IDM_DELTA;
+}
+
+double lcp_ctrl_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
+                             double v_desired_mps)
+{
+    lcp_idm_t m;
+    lcp_idm_of_config(cfg, &m);
+    double a_idm = lcp_idm_accel(&m, v_mps, gap_m, v_lead_mps, v_desired_mps);
     if (gap_m < 0.0) {
         return a_idm;
     }
@@ -52,16 +70,16 @@ double lcp_track_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_
            ACC_COOLNESS * (a_cah + IDM_B_COMF_MPS2 * tanh((a_idm - a_cah) / IDM_B_COMF_MPS2));
 }
 
-double lcp_track_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,
+double lcp_ctrl_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,
                          double kappa_road_1pm)
 {
-    double L = fmax(v_mps * preview_s, 5.0);
+    double L = fmax(v_mps * preview_s, PURSUIT_MIN_LOOKAHEAD_M);
     /* Lateral offset of the preview point from the host's straight-ahead line. */
     double e = d_ref_m - (d_m + L * sin(heading_rad));
     return kappa_road_1pm + 2.0 * e * cos(heading_rad) / (L * L);
 }
 
-void lcp_track_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, double a_prev, double k_prev,
+void lcp_ctrl_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, double a_prev, double k_prev,
                         double *a, double *kappa, lcp_envelope_stats_t *stats)
 {
     if (!lcp_finite(*a)) {
@@ -72,7 +90,7 @@ void lcp_track_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, doub
         *kappa = lcp_finite(k_prev) ? k_prev : 0.0;
         stats->not_finite++;
     }
-    double v = fmax(lcp_finite(v_mps) ? v_mps : 0.0, ENV_V_FLOOR_MPS);
+    double v = fmax(lcp_finite(v_mps) ? v_mps : 0.0, LCP_ENVELOPE_V_FLOOR_MPS);
     double da = cfg->jerk_max_mps3 * dt_s;
     double x = lcp_clamp(*a, a_prev - da, a_prev + da);
     if (x != *a) {
@@ -96,7 +114,7 @@ void lcp_track_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, doub
     *kappa = k2;
 }
 
-double lcp_track_steer(const lcp_config_t *cfg, double kappa_1pm)
+double lcp_ctrl_steer(const lcp_config_t *cfg, double kappa_1pm)
 {
     return atan(cfg->wheelbase_m * kappa_1pm);
 }

@@ -1,5 +1,5 @@
-/* Adaptive 9-cell grid (eq. 2) and projection to the 5-cell state (Fig. 6). */
-#include "lcp/lcp_grid.h"
+/* Adaptive 9-cell grid (eq. 2), the one cell-membership rule, the 5-cell state (Fig. 6). */
+#include "decide/grid.h"
 
 #include <math.h>
 
@@ -15,12 +15,10 @@ void lcp_grid_cells(const lcp_config_t *cfg, double rel_speed_mps, lcp_grid_cell
     cells->back_end_m = -half - cfg->back_factor * (cfg->d_min_m + cfg->alpha_s * closing_back);
 }
 
-uint8_t lcp_grid_lanes(double host_offset_m, double lane_width_m, double obj_rel_d_m, double obj_width_m)
+uint8_t lcp_grid_lanes(double lane_width_m, double d_m, double width_m)
 {
-    /* Object centre relative to the centre of the host's lane. */
-    double d = obj_rel_d_m + host_offset_m;
-    double lo = d - 0.5 * obj_width_m;
-    double hi = d + 0.5 * obj_width_m;
+    double lo = d_m - 0.5 * width_m;
+    double hi = d_m + 0.5 * width_m;
     uint8_t mask = 0;
     for (int k = -1; k <= 1; ++k) {
         double lane_lo = ((double)k - 0.5) * lane_width_m;
@@ -33,45 +31,45 @@ uint8_t lcp_grid_lanes(double host_offset_m, double lane_width_m, double obj_rel
     return mask;
 }
 
-static unsigned rows_overlapped(const lcp_grid_cells_t *c, double s, double len)
+lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *body)
 {
-    double lo = s - 0.5 * len;
-    double hi = s + 0.5 * len;
-    unsigned rows = 0; /* bit 0 front, bit 1 centre, bit 2 back */
-    if (hi > c->centre_half_m && lo <= c->front_end_m) {
-        rows |= 1u;
+    lcp_grid_cells_t c;
+    lcp_grid_cells(cfg, body->vs_rel_mps, &c);
+    double lo = body->s_m - 0.5 * body->length_m;
+    double hi = body->s_m + 0.5 * body->length_m;
+    unsigned rows = 0;
+    if (hi > c.centre_half_m && lo <= c.front_end_m) {
+        rows |= LCP_ROW_FRONT;
     }
-    if (hi >= -c->centre_half_m && lo <= c->centre_half_m) {
-        rows |= 2u;
+    if (hi >= -c.centre_half_m && lo <= c.centre_half_m) {
+        rows |= LCP_ROW_CENTRE;
     }
-    if (lo < -c->centre_half_m && hi >= c->back_end_m) {
-        rows |= 4u;
+    if (lo < -c.centre_half_m && hi >= c.back_end_m) {
+        rows |= LCP_ROW_BACK;
     }
-    return rows;
+    lcp_grid_place_t p;
+    p.lanes = lcp_grid_lanes(lane_width_m, body->d_m, body->width_m);
+    p.rows = (uint8_t)rows;
+    return p;
 }
 
-uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, const lcp_host_t *host,
-                           const lcp_object_t *objects, unsigned n_objects)
+uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n)
 {
-    /* cell bit for [lane -1,0,+1][row front, centre, back]; the host's own cell is 0. */
+    /* cell bit for [lane right, own, left][row front, centre, back]; the host's cell is 0. */
     static const uint8_t bit[3][3] = {
         {LCP_CELL_RF, LCP_CELL_R, LCP_CELL_RB},
         {LCP_CELL_F, 0u, LCP_CELL_B},
         {LCP_CELL_LF, LCP_CELL_L, LCP_CELL_LB},
     };
     uint8_t g = 0;
-    for (unsigned i = 0; i < n_objects; ++i) {
-        const lcp_object_t *o = &objects[i];
-        lcp_grid_cells_t c;
-        lcp_grid_cells(cfg, o->rel_vs_mps, &c);
-        unsigned rows = rows_overlapped(&c, o->rel_s_m, o->length_m);
-        uint8_t lanes = lcp_grid_lanes(host->lat_offset_m, host->lane_width_m, o->rel_d_m, o->width_m);
+    for (unsigned i = 0; i < n; ++i) {
+        lcp_grid_place_t p = lcp_grid_place(cfg, lane_width_m, &bodies[i]);
         for (unsigned k = 0; k < 3; ++k) {
-            if (!(lanes & (1u << k))) {
+            if (!(p.lanes & (1u << k))) {
                 continue;
             }
             for (unsigned r = 0; r < 3; ++r) {
-                if (rows & (1u << r)) {
+                if (p.rows & (1u << r)) {
                     g = (uint8_t)(g | bit[k][r]);
                 }
             }

@@ -1,10 +1,9 @@
 /**
- * @file lcp_predict.h
- * @brief Neighbour tracks and their Frenet-frame polynomial prediction (sec. II-E).
+ * Neighbour tracks and their Frenet-frame polynomial prediction (sec. II-E).
  *
  * Each neighbour keeps a short history of road-frame positions. Its lateral motion
- * is a cubic d(s) fitted by weighted least squares (Householder QR, Eigen fixed-size
- * behind a C ABI) to its current position (weight 10), its history (weight 1) and
+ * is a cubic d(s) fitted by weighted least squares (Givens QR, Eigen fixed-size
+ * behind a C ABI, math/lsq.h) to its current position (weight 10), its history (weight 1) and
  * LCP_PRED_ANCHORS points on the centre line of the lane it is assumed to follow
  * (weight 3): its own lane when keeping, the adjacent lane when changing. Beyond
  * the last anchor it stays on that centre line. Its longitudinal motion keeps its
@@ -13,13 +12,13 @@
  * The prediction frame of a tick: s from the host centre now (forward +), d from
  * the centre of the host's lane now (left +). It does not move with the host.
  */
-#ifndef LCP_PREDICT_H
-#define LCP_PREDICT_H
+#ifndef LCP_WORLD_PREDICT_H
+#define LCP_WORLD_PREDICT_H
 
 #include <stdint.h>
 
 #include "lcp/lcp_config.h"
-#include "lcp/lcp_poly.h"
+#include "math/poly.h"
 #include "lcp/lcp_types.h"
 
 #ifdef __cplusplus
@@ -70,16 +69,6 @@ typedef struct {
 } lcp_prediction_t;
 
 /**
- * Weighted least-squares polynomial fit y ~ sum coef[k] x^k, k <= degree, by
- * column-pivoting Householder QR on a fixed-size system (Eigen, no heap).
- * @param n rows used, 1..LCP_PRED_ROWS; degree <= LCP_PRED_DEGREE.
- * @return LCP_OK, LCP_ERR_RANGE (n/degree out of capacity), LCP_ERR_NOT_FINITE.
- * Cost: O(n * (degree+1)^2). Memory: ~ (LCP_PRED_ROWS * 4 + 32) doubles of stack.
- */
-lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const double *w, unsigned n,
-                           unsigned degree, double *coef);
-
-/**
  * Fit the prediction of one object from its track history.
  * @param host_s_road_m host odometry now; @param host_lane_d_m d of the host lane centre
  *        in the road frame; @param lane_width_m lane width.
@@ -95,4 +84,4 @@ void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_
 #ifdef __cplusplus
 }
 #endif
-#endif /* LCP_PREDICT_H */
+#endif /* LCP_WORLD_PREDICT_H */

@@ -1,11 +1,11 @@
 /* Sampled collision checking, ICS test, follower braking (sec. II-F). */
-#include "lcp/lcp_collision.h"
+#include "world/collision.h"
 
 #include <math.h>
 #include <stddef.h>
 
-#include "internal.h"
-#include "lcp/lcp_tracking.h"
+#include "util.h"
+#include "control/control.h"
 
 void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
                       double *v_mps, double *vd_mps)
@@ -49,35 +49,6 @@ static unsigned sample_count(const lcp_config_t *cfg, double t0, double t1)
         k = (double)(LCP_MAX_COLLISION_SAMPLES - 1);
     }
     return (unsigned)k + 1u;
-}
-
-int lcp_collision_first(const lcp_config_t *cfg, const lcp_host_traj_t *h, const lcp_prediction_t *preds,
-                        unsigned n, double t0, double t1, lcp_hit_t *hit)
-{
-    unsigned ns = sample_count(cfg, t0, t1);
-    double dt = ns > 1u ? (t1 - t0) / (double)(ns - 1u) : 0.0;
-    for (unsigned k = 0; k < ns; ++k) {
-        double t = t0 + dt * (double)k;
-        double hs;
-        double hd;
-        double hv;
-        double hvd;
-        lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
-        for (unsigned i = 0; i < n; ++i) {
-            if (lcp_collision_overlap(cfg, hs, hd, &preds[i], t)) {
-                if (hit != NULL) {
-                    hit->t_s = t;
-                    hit->index = (int)i;
-                }
-                return 1;
-            }
-        }
-    }
-    if (hit != NULL) {
-        hit->t_s = 0.0;
-        hit->index = -1;
-    }
-    return 0;
 }
 
 int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
@@ -128,14 +99,14 @@ double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps
 {
     double dv = v_follower_mps - v_host_mps;
     if (gap_m < 0.5 * d_min_m) {
-        return 1e3; /* too close whatever the speeds */
+        return LCP_BRAKE_INFEASIBLE_MPS2; /* too close whatever the speeds */
     }
     if (dv <= 0.0) {
         return 0.0;
     }
     double room = gap_m - d_min_m;
     if (room <= 0.0) {
-        return 1e3;
+        return LCP_BRAKE_INFEASIBLE_MPS2;
     }
     return dv * dv / (2.0 * room);
 }
@@ -220,9 +191,9 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
 double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_follower_mps, double v_host_mps)
 {
     double kin = lcp_follower_brake(gap_m, v_follower_mps, v_host_mps, cfg->d_min_m);
-    if (kin >= 1e3) {
+    if (kin >= LCP_BRAKE_INFEASIBLE_MPS2) {
         return kin;
     }
-    double law = -lcp_track_follow_accel(cfg, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
+    double law = -lcp_ctrl_follow_accel(cfg, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
     return fmax(kin, fmax(0.0, law));
 }

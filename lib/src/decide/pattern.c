@@ -1,12 +1,12 @@
 /* The driving-scene pattern (sec. IV, Fig. 11). */
-#include "lcp/lcp_pattern.h"
+#include "decide/pattern.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
-#include "internal.h"
-#include "lcp/lcp_grid.h"
+#include "util.h"
+#include "decide/grid.h"
 
 #define PAT_DIST_SCALE_M 100.0
 #define PAT_SPEED_SCALE_MPS 20.0
@@ -20,9 +20,26 @@ void lcp_pattern_reset(lcp_pattern_t *p)
     memset(p, 0, sizeof *p);
 }
 
+/* Pattern cell of a body in lane bit `lane` (own or target), -1 for none: see pattern.h. */
+static int pattern_cell(lcp_grid_place_t p, unsigned lane_bit, int target)
+{
+    if (!(p.lanes & lane_bit)) {
+        return -1;
+    }
+    if (p.rows & LCP_ROW_CENTRE) {
+        return target ? LCP_PC_TGT_SIDE : -1;
+    }
+    if (p.rows & LCP_ROW_FRONT) {
+        return target ? LCP_PC_TGT_FRONT : LCP_PC_OWN_FRONT;
+    }
+    if (p.rows & LCP_ROW_BACK) {
+        return target ? LCP_PC_TGT_BACK : LCP_PC_OWN_BACK;
+    }
+    return -1;
+}
+
 void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const lcp_request_t *req,
-                        const lcp_object_t *objs, unsigned n, lcp_side_t side,
-                        double col[LCP_PATTERN_ROWS])
+                        const lcp_body_t *bodies, unsigned n, lcp_side_t side, double col[LCP_PATTERN_ROWS])
 {
     /* Nearest body distance per pattern cell; +inf = free. */
     double best[LCP_PC_COUNT];
@@ -33,31 +50,20 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
     }
     int tgt = side == LCP_SIDE_LEFT ? 1 : (side == LCP_SIDE_RIGHT ? -1 : 0);
     for (unsigned i = 0; i < n; ++i) {
-        const lcp_object_t *o = &objs[i];
-        lcp_grid_cells_t c;
-        lcp_grid_cells(cfg, o->rel_vs_mps, &c);
-        uint8_t lanes = lcp_grid_lanes(host->lat_offset_m, host->lane_width_m, o->rel_d_m, o->width_m);
+        const lcp_body_t *o = &bodies[i];
+        lcp_grid_place_t pl = lcp_grid_place(cfg, host->lane_width_m, o);
         double half = 0.5 * (o->length_m + cfg->host_length_m);
-        double gap = fmax(0.0, fabs(o->rel_s_m) - half);
-        double lo = o->rel_s_m - 0.5 * o->length_m;
-        double hi = o->rel_s_m + 0.5 * o->length_m;
-        int front = lo > c.centre_half_m && lo <= c.front_end_m;
-        int back = hi < -c.centre_half_m && hi >= c.back_end_m;
-        int side_cell = hi >= -c.centre_half_m && lo <= c.centre_half_m;
-        int cells[3] = {-1, -1, -1};
-        if (lanes & 0x2u) { /* own lane */
-            cells[0] = front ? LCP_PC_OWN_FRONT : (back ? LCP_PC_OWN_BACK : -1);
-        }
-        if (tgt != 0 && (lanes & (1u << (unsigned)(tgt + 1)))) {
-            cells[1] = front ? LCP_PC_TGT_FRONT : (back ? LCP_PC_TGT_BACK : (side_cell ? LCP_PC_TGT_SIDE : -1));
-        }
+        double gap = fmax(0.0, fabs(o->s_m) - half);
+        int cells[2];
+        cells[0] = pattern_cell(pl, LCP_LANE_OWN, 0);
+        cells[1] = tgt != 0 ? pattern_cell(pl, 1u << (unsigned)(tgt + 1), 1) : -1;
         for (unsigned m = 0; m < 2; ++m) {
             int k = cells[m];
             if (k < 0 || gap >= best[k]) {
                 continue;
             }
             best[k] = gap;
-            double rel = o->rel_vs_mps;
+            double rel = o->vs_rel_mps;
             speed[k] = (k == LCP_PC_OWN_BACK || k == LCP_PC_TGT_BACK) ? -rel : rel;
         }
     }
@@ -121,4 +127,20 @@ void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[
         }
         p->last_push_us = now_us;
     }
+}
+
+void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w, lcp_side_t side,
+                      double now_col[LCP_PATTERN_ROWS])
+{
+    double fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
+    const lcp_host_t *h = &w->in->host;
+    lcp_pattern_column(cfg, h, &w->in->request, w->now, w->n, side, now_col);
+    for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
+        double tau = (double)(f + 1u);
+        lcp_request_t rq = w->in->request;
+        rq.dist_to_end_m = fmax(0.0, rq.dist_to_end_m - w->v_mps * tau);
+        rq.time_to_end_s = rq.time_to_end_s > 0.0 ? fmax(1e-3, rq.time_to_end_s - tau) : 0.0;
+        lcp_pattern_column(cfg, h, &rq, lcp_world_bodies_at(w, tau), w->n, side, fut[f]);
+    }
+    lcp_pattern_update(p, w->now_us, now_col, &fut[0][0]);
 }

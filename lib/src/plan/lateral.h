@@ -1,6 +1,5 @@
 /**
- * @file lcp_lateral.h
- * @brief Segment 2 ("motion segment"): quintic lateral profiles sampled over the
+ * Segment 2 ("motion segment"): quintic lateral profiles sampled over the
  *        lateral duration T and a few terminal offsets, cost eq. (7), slip bound eq. (8),
  *        collision / ICS / follower-braking checks, cheapest feasible choice.
  *
@@ -12,14 +11,14 @@
  * Eq. (8) as printed bounds kappa by ydd_max / x(t)^2; dimensionally that is the
  * lateral-acceleration (slip) limit |kappa(t)| <= a_lat_max / v(t)^2, used here.
  */
-#ifndef LCP_LATERAL_H
-#define LCP_LATERAL_H
+#ifndef LCP_PLAN_LATERAL_H
+#define LCP_PLAN_LATERAL_H
 
 #include <stdint.h>
 
-#include "lcp/lcp_collision.h"
+#include "world/collision.h"
 #include "lcp/lcp_config.h"
-#include "lcp/lcp_poly.h"
+#include "math/poly.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -31,13 +30,15 @@ extern "C" {
 /** kappa(t) - kappa_road of the host path (s, d) at t. */
 double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t);
 
-/** Cost eq. (7) of (s, d) on [0, T] towards d_target. */
+/** Cost eq. (7) of (s, d) on [0, T] towards d_target, whatever the bounds say (the same
+ *  evaluation lcp_lat_plan uses, lateral.c lat_eval). Cost O(LCP_LAT_SIMPSON_N). */
 double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
                     double d_target_m, double kappa_road_1pm);
 
 /**
  * 1 when |d''| <= a_lat_max on [0, T] (exact) and the slip bound
- * |kappa_road + kappa(t)| <= a_lat_max / v(t)^2 holds on LCP_LAT_SIMPSON_N + 1 samples.
+ * |kappa_road + kappa(t)| <= a_lat_max / v(t)^2 holds on LCP_LAT_SIMPSON_N + 1 samples
+ * (the same evaluation lcp_lat_plan uses). Cost O(LCP_LAT_SIMPSON_N).
  */
 int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
                           double kappa_road_1pm);
@@ -72,18 +73,21 @@ typedef struct {
 /**
  * Sample, check and choose as described above. exhaustive = 0 evaluates in cost order
  * and stops at the first feasible candidate.
+ * @return LCP_OK; LCP_ERR_NULL; LCP_ERR_SINGULAR when a duration <= 0 was sampled
+ *         (those candidates are skipped; *res holds the rest).
  * Cost: O(LCP_MAX_LAT_T * LCP_MAX_LAT_END * (LCP_LAT_SIMPSON_N + samples * objects)).
  * Memory: O(LCP_MAX_LAT_T * LCP_MAX_LAT_END) on the stack.
  */
-void lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res);
+lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res);
 
 /**
- * New follower/leader in the target lane at the end of traj and the braking the
- * follower needs; 1e3 when the host itself would have to brake more than
- * leader_brake_max behind its new leader (the follower is judged against a host that
- * brakes that much).
-* follower needs, and the host behind the new leader, (lcp_follower_brake at the moment the host crosses the lane line and
- * at the end). Cost O(n).
+ * New follower and leader in the target lane (lane_rel_end == target_lane_rel, masked)
+ * and the braking the new follower needs, judged at the moment the host centre crosses
+ * the lane line at lane_line_d_m and at the end T (lcp_follower_brake_need, the host at
+ * most at v_set after the change). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane vehicle
+ * changes from ahead of the host to behind it (squeezing past diagonally), or when the
+ * host itself would have to brake more than leader_brake_max behind its new leader.
+ * *follower / *leader: prediction indices at T, -1 none. Cost O(n).
  */
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
@@ -92,4 +96,4 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
 #ifdef __cplusplus
 }
 #endif
-#endif /* LCP_LATERAL_H */
+#endif /* LCP_PLAN_LATERAL_H */

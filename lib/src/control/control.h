@@ -1,0 +1,72 @@
+/**
+ * The control layer (trajectory tracking): planned trajectory -> target acceleration,
+ * curvature and steering angle; the output envelope every command passes through; and
+ * the one car-following law (IDM / ACC model) that the planner, its feasibility checks
+ * and the test simulators share.
+ */
+#ifndef LCP_CONTROL_H
+#define LCP_CONTROL_H
+
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_planner.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Parameters of the Intelligent Driver Model (Treiber, Hennecke, Helbing 2000). */
+typedef struct {
+    double a_max_mps2;  /**< maximum acceleration a */
+    double b_comf_mps2; /**< comfortable deceleration b */
+    double time_gap_s;  /**< desired time gap T */
+    double s0_m;        /**< jam distance s0 (also the floor of the desired gap) */
+    double delta;       /**< free-road exponent */
+} lcp_idm_t;
+
+/**
+ * IDM acceleration at speed v_mps behind a leader gap_m ahead (bumper to bumper) at
+ * v_lead_mps, free-road speed v_desired_mps; gap_m < 0 means no leader:
+ *   s* = max(s0, s0 + v T + v (v - v_lead) / (2 sqrt(a b)))
+ *   a  = a_max (1 - (v / v_desired)^delta - (s* / max(gap, 0.1))^2).
+ * Unclamped. Cost O(1).
+ */
+double lcp_idm_accel(const lcp_idm_t *m, double v_mps, double gap_m, double v_lead_mps, double v_desired_mps);
+
+/** The planner's IDM: a = a_max_mps2, b = 1.5 m/s^2, T = time_gap_s, s0 = d_min_m / 2, delta 4. */
+void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m);
+
+/**
+ * Following law for lane keeping: the ACC model of Kesting, Treiber & Helbing (2010),
+ * i.e. the planner's IDM (lcp_idm_of_config) blended with the constant-acceleration
+ * heuristic (coolness 0.99) so a short gap behind a leader that is not closing in is
+ * re-opened gently. Free-road term toward v_desired_mps (cfg->v_set_mps in lane
+ * keeping; v_max while a segment-1 plan deliberately changes speed, so only the leader
+ * limits it). gap_m < 0 means no leader. Returns an unclamped acceleration. Cost O(1).
+ */
+double lcp_ctrl_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
+                             double v_desired_mps);
+
+/**
+ * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time
+ * preview_s ahead (tick frame), from the host at lateral d_m with heading error
+ * heading_rad, plus the road curvature. Cost O(1).
+ */
+double lcp_ctrl_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,
+                        double kappa_road_1pm);
+
+/**
+ * Put (a, kappa) inside the envelope: a in [a_min, a_max], |a - a_prev| <= jerk_max dt,
+ * |kappa| <= a_lat_max / v^2, |kappa - kappa_prev| <= j_lat_max / v^2 * dt (v at least
+ * LCP_ENVELOPE_V_FLOOR_MPS for these bounds), non-finite values replaced by the previous
+ * ones; every intervention is counted in *stats. Cost O(1).
+ */
+void lcp_ctrl_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, double a_prev, double k_prev, double *a,
+                       double *kappa, lcp_envelope_stats_t *stats);
+
+/** Road-wheel angle atan(wheelbase * kappa). Cost O(1). */
+double lcp_ctrl_steer(const lcp_config_t *cfg, double kappa_1pm);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_CONTROL_H */

@@ -1,0 +1,55 @@
+/* The outputs' view of the planner state: trajectory preview and status fields. */
+#include <stddef.h>
+#include <string.h>
+
+#include "planner_state.h"
+
+void lcp_outputs_preview(const lcp_state_t *p, lcp_outputs_t *out)
+{
+    lcp_host_traj_t h;
+    lcp_segment_t seg = p->fsm.segment;
+    if (seg == LCP_SEG_MOTION || seg == LCP_SEG_ABORTING) {
+        lcp_change_from(p, lcp_change_t(p), &h);
+    } else {
+        memset(&h, 0, sizeof h);
+        if (seg == LCP_SEG_BEHAVIOUR && p->have_lon_plan) {
+            h.lon = p->lon_plan;
+            h.lon_T_s = p->lon_T_s;
+        } else {
+            h.lon.n = 2;
+            h.lon.c[1] = p->world.v_mps;
+        }
+        h.lat.n = 1;
+        h.lat.c[0] = 0.0;
+    }
+    out->preview_count = LCP_PREVIEW_POINTS;
+    for (unsigned i = 0; i < LCP_PREVIEW_POINTS; ++i) {
+        double t = p->cfg.preview_dt_s * (double)i;
+        double s;
+        double d;
+        double v;
+        double vd;
+        lcp_host_traj_at(&h, t, &s, &d, &v, &vd);
+        out->preview[i].t_s = t;
+        out->preview[i].s_m = s;
+        out->preview[i].d_m = d;
+        out->preview[i].v_mps = v;
+    }
+}
+
+void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out)
+{
+    lcp_segment_t seg = p->fsm.segment;
+    int idle = seg == LCP_SEG_IDLE;
+    int lateral = seg == LCP_SEG_MOTION || seg == LCP_SEG_ABORTING;
+    out->segment = seg;
+    out->side = idle ? LCP_SIDE_NONE : p->fsm.side;
+    out->behaviour = idle ? LCP_BEH_NONE : p->behaviour;
+    out->active = (uint8_t)(seg == LCP_SEG_BEHAVIOUR || lateral);
+    out->gap = idle ? LCP_GAP_NONE : p->gap;
+    out->gap_leader_id = idle ? LCP_NO_ID : p->gap_leader_id;
+    out->gap_follower_id = idle ? LCP_NO_ID : p->gap_follower_id;
+    out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : 0.0;
+    out->t_lateral_s = lateral ? p->plan.T_s : 0.0;
+    out->follower_brake_mps2 = idle ? 0.0 : p->follower_brake_mps2;
+}

@@ -1,0 +1,132 @@
+/* The planner's private state and the interfaces between its rooms (not installed). */
+#ifndef LCP_PLANNER_STATE_H
+#define LCP_PLANNER_STATE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "decide/pattern.h"
+#include "lcp/lcp_planner.h"
+#include "math/poly.h"
+#include "plan/lateral.h"
+#include "world/collision.h"
+#include "world/world.h"
+
+#define LCP_PLANNER_MAGIC 0x4C435031u /* "LCP1" */
+#define LCP_NO_ID 0xFFFFu
+
+/** The state machine's state: written only through lcp_fsm_set() (segments/fsm.c). */
+typedef struct {
+    lcp_segment_t segment;
+    lcp_side_t side;           /* side of the change being worked on */
+    uint64_t seg_start_us;     /* when the current segment began */
+} lcp_fsm_t;
+
+/** The committed lateral plan of segment 2 / abort, in the road frame (d from lane 0). */
+typedef struct {
+    lcp_host_traj_t traj;
+    uint64_t t0_us;            /* plan time 0 */
+    double T_s;                /* lateral duration chosen */
+    double target_d_road_m, origin_d_road_m;
+} lcp_commit_t;
+
+/** Everything the planner keeps across ticks. */
+typedef struct {
+    lcp_config_t cfg;
+    uint32_t magic;
+    uint64_t last_us;
+    uint8_t have_last;
+    lcp_world_t world;
+    lcp_pattern_t pattern;
+    lcp_fsm_t fsm;
+    /* memory of the segments */
+    lcp_behaviour_t behaviour;
+    lcp_gap_t gap;
+    uint8_t armed;             /* a new request may start a change */
+    unsigned confirm_count, unsafe_count;
+    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
+    lcp_commit_t plan;
+    double t_behaviour_s;
+    lcp_poly_t lon_plan;       /* segment-1 plan of this tick */
+    double lon_T_s;
+    uint8_t have_lon_plan;
+    double follower_brake_mps2;
+    uint16_t gap_leader_id, gap_follower_id;
+    double prev_accel_mps2, prev_curv_1pm;
+    lcp_counters_t counters;
+    lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
+} lcp_state_t;
+
+/** What a segment step decides in one tick (planner.c applies it). */
+typedef struct {
+    double a_cmd_mps2;         /* longitudinal command before guards and envelope */
+    double d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
+    lcp_reason_t reason;       /* the reason of this tick, decided once */
+    uint16_t candidates, feasible;
+} lcp_step_t;
+
+/* ---- inputs.c ------------------------------------------------------------------ */
+
+/** One input field's physical range (a row of the tables in inputs.c). */
+typedef struct {
+    size_t offset;             /* in lcp_host_t (motion, lane) or lcp_object_t (objects) */
+    const char *name;          /* the field name */
+    double lo, hi;
+} lcp_input_range_t;
+
+typedef enum { LCP_INPUT_MOTION, LCP_INPUT_LANE, LCP_INPUT_OBJECT } lcp_input_group_t;
+
+/** The range table of one input group (tests compare it with the DBC). Cost O(1). */
+const lcp_input_range_t *lcp_input_ranges(lcp_input_group_t group, unsigned *count);
+
+/** Validate and copy inputs; bad objects are dropped and counted in *dropped.
+ *  @return the first error found (LCP_OK if none). Cost O(LCP_MAX_OBJECTS^2). */
+lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped);
+
+/* ---- segments/fsm.c ------------------------------------------------------------ */
+
+/** Move to segment `to` if the transition table allows it (1); else count it in
+ *  counters.illegal_transitions, keep the segment (0) and, in builds with
+ *  LCP_FSM_TRAP, trap. Entering BEHAVIOUR stamps seg_start_us. Cost O(1). */
+int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us);
+
+/** Clear what a segment leaves behind (plans, hysteresis counters) when one ends. */
+void lcp_fsm_end_segment(lcp_state_t *p);
+
+/* ---- segments/behaviour_step.c, segments/lateral_step.c ------------------------ */
+
+/** Segment 1 (behaviour): cancel, choose, command, maybe start the motion. */
+void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP_BEHAVIOURS], lcp_step_t *st);
+
+/** Segment 2 and abort: check, finish or return, track the committed plan. */
+void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
+
+/* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
+
+/** Plan a lateral move from (d0, vd0, ad0) to d_target (tick frame) into lane target_rel,
+ *  durations t_min..t_max; checked = 0 skips every collision check. Plan errors are
+ *  counted (counters.plan_errors) and leave res->found = 0. */
+void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
+                     double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res);
+
+/** Commit a tick-frame lateral plan (stored in the road frame) starting now. */
+void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s);
+
+/** Seconds since the committed plan began. */
+double lcp_change_t(const lcp_state_t *p);
+
+/** Tick-frame view of the committed plan from its time t onwards. */
+void lcp_change_from(const lcp_state_t *p, double t, lcp_host_traj_t *h);
+
+/** Lateral state (road frame) of the committed plan at its time t. */
+void lcp_change_lat_state(const lcp_state_t *p, double t, double *d, double *vd, double *ad);
+
+/* ---- outputs.c ----------------------------------------------------------------- */
+
+/** The trajectory preview points of the outputs. Cost O(LCP_PREVIEW_POINTS). */
+void lcp_outputs_preview(const lcp_state_t *p, lcp_outputs_t *out);
+
+/** Copy the state's view (segment, side, gap, ids, times) into the outputs. */
+void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out);
+
+#endif /* LCP_PLANNER_STATE_H */

@@ -1,0 +1,241 @@
+/* Segment 1, the behaviour segment: wait, accelerate or decelerate for a gap, then start
+ * the lateral motion when the change is feasible (paper sec. III). */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "decide/behaviour.h"
+#include "plan/longitudinal.h"
+#include "planner_state.h"
+#include "util.h"
+
+/* Look-ahead of the acceleration command (actuator lag). */
+#define T_LOOK_S 0.1
+
+/* Plans of one tick, computed lazily: a behaviour's plan only when the choice reaches it. */
+typedef struct {
+    lcp_lat_result_t lat;                   /* change now (segment 2 from here) */
+    int lat_done;
+    lcp_lon_result_t lon[LCP_BEHAVIOURS];   /* accelerate / decelerate toward their gap */
+    uint8_t lon_done;
+    const lcp_prediction_t *gl[LCP_BEHAVIOURS];
+    const lcp_prediction_t *gf[LCP_BEHAVIOURS];
+    lcp_gap_t gaps[LCP_BEHAVIOURS];
+} options_t;
+
+/* Why segment 1 must end now (a CANCEL_* reason), or IDLE when it goes on. */
+static lcp_reason_t cancel_reason(const lcp_state_t *p)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_config_t *cfg = &p->cfg;
+    const lcp_request_t *rq = &w->in->request;
+    if (!w->request_ok || rq->direction != p->fsm.side) {
+        return LCP_REASON_CANCEL_WITHDRAWN;
+    }
+    if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
+        return LCP_REASON_CANCEL_INPUT;
+    }
+    double t_in = (double)(w->now_us - p->fsm.seg_start_us) * 1e-6;
+    double need_m = w->v_mps * cfg->lat_t_min_s + cfg->d_min_m;
+    int too_late = rq->has_end && (rq->dist_to_end_m < need_m ||
+                                   (rq->time_to_end_s > 0.0 && rq->time_to_end_s < cfg->lat_t_min_s));
+    if (t_in > cfg->max_behaviour_s || too_late || !lcp_world_has_lane(w, p->fsm.side)) {
+        return LCP_REASON_CANCEL_NO_GAP;
+    }
+    return LCP_REASON_IDLE;
+}
+
+/* Segment 2 from the current state into the target lane, fully checked, start margin. */
+static void plan_change_now(lcp_state_t *p, int tgt, options_t *o)
+{
+    const lcp_world_t *w = &p->world;
+    lcp_change_plan(p, w->d_m, w->vd_mps, 0.0, (double)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
+                    p->cfg.lat_t_max_s, 1, p->cfg.start_margin_m, &o->lat);
+    p->lc_feasible_prev = (uint8_t)(o->lat.found != 0);
+    o->lat_done = 1;
+}
+
+/* Segment-1 plan for accelerate or decelerate toward its gap. */
+static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, options_t *o)
+{
+    const lcp_config_t *cfg = &p->cfg;
+    const lcp_world_t *w = &p->world;
+    o->gaps[b] = lcp_world_gap(w, tgt, b, &o->gl[b], &o->gf[b]);
+    lcp_lon_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.v0_mps = w->v_mps;
+    pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, cfg->a_min_mps2, cfg->a_max_mps2);
+    pb.dv_sign = b == LCP_BEH_ACCELERATE ? 1 : -1;
+    const lcp_prediction_t *ref = b == LCP_BEH_ACCELERATE ? o->gf[b] : o->gl[b];
+    if (ref != NULL) {
+        pb.ref.kind = b == LCP_BEH_ACCELERATE ? -1 : 1;
+        pb.ref.s0_m = ref->s0_m;
+        pb.ref.v0_mps = ref->v0_mps;
+        pb.ref.a_mps2 = ref->a_mps2;
+        pb.ref.half_lengths_m = 0.5 * (cfg->host_length_m + ref->length_m);
+    }
+    pb.gap_leader = o->gl[b];
+    pb.gap_follower = o->gf[b];
+    pb.scene = &w->scene;
+    pb.own_lane_mask = lcp_world_lane_mask(w, 0, 0);
+    pb.lat_d_m = w->d_m;
+    if (lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, &o->lon[b]) != LCP_OK) {
+        p->counters.plan_errors++;
+        o->lon[b].found = 0;
+    }
+    o->lon_done |= LCP_BEH_BIT(b);
+}
+
+/* The classifier's order (restricted to the category), each behaviour checked for
+ * feasibility only when reached: the first feasible one is chosen; wait is always
+ * feasible. With full_enumeration every plan is computed (the benchmark baseline); the
+ * choice is the same. */
+static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const double scores[LCP_BEHAVIOURS],
+                              options_t *o)
+{
+    if (p->cfg.full_enumeration != 0u) {
+        plan_change_now(p, tgt, o);
+        for (unsigned b = LCP_BEH_ACCELERATE; b <= LCP_BEH_DECELERATE; ++b) {
+            plan_adjust(p, tgt, (lcp_behaviour_t)b, o);
+        }
+    }
+    uint8_t excluded = 0;
+    lcp_behaviour_t b = LCP_BEH_WAIT;
+    for (unsigned round = 0; round < LCP_BEHAVIOURS; ++round) {
+        lcp_behaviour_t cand = lcp_behaviour_select(scores, allowed, excluded);
+        if (cand == LCP_BEH_NONE || cand == LCP_BEH_WAIT) {
+            break;
+        }
+        if (cand == LCP_BEH_LANE_CHANGE) {
+            if (!o->lat_done) {
+                plan_change_now(p, tgt, o);
+            }
+            if (o->lat.found) {
+                b = cand;
+                break;
+            }
+        } else {
+            if (!(o->lon_done & LCP_BEH_BIT(cand))) {
+                plan_adjust(p, tgt, cand, o);
+            }
+            if (o->lon[cand].found) {
+                b = cand;
+                break;
+            }
+        }
+        excluded |= LCP_BEH_BIT(cand);
+    }
+    /* Accelerate and decelerate end in a change: check it each tick so it starts as soon
+     * as it is feasible. */
+    if ((b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) && (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) &&
+        !o->lat_done) {
+        plan_change_now(p, tgt, o);
+    }
+    return b;
+}
+
+/* The reason of a segment-1 tick that goes on (before the start decision). */
+static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const options_t *o)
+{
+    if (first == LCP_BEH_LANE_CHANGE && o->lat_done && !o->lat.found && o->lat.rejected_follower) {
+        return LCP_REASON_FOLLOWER_BRAKE;
+    }
+    if (b == LCP_BEH_WAIT && first != LCP_BEH_WAIT) {
+        return LCP_REASON_NO_FEASIBLE;
+    }
+    return b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
+}
+
+/* Gap report and the longitudinal command of segment 1. */
+static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const options_t *o)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_prediction_t *L = NULL;
+    const lcp_prediction_t *F = NULL;
+    double a_cmd;
+    if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
+        p->gap = o->gaps[b];
+        L = o->gl[b];
+        F = o->gf[b];
+        p->lon_plan = o->lon[b].s;
+        p->lon_T_s = o->lon[b].T_s;
+        p->t_behaviour_s = o->lon[b].T_s;
+        p->have_lon_plan = 1;
+        lcp_poly_t a;
+        lcp_poly_deriv(&p->lon_plan, &a);
+        lcp_poly_deriv(&a, &a);
+        /* The plan may leave v_set on purpose; only the own-lane leader limits it. */
+        a_cmd = fmin(lcp_poly_eval(&a, fmin(T_LOOK_S, p->lon_T_s)), lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
+    } else {
+        p->gap = lcp_world_gap(w, tgt, b, &L, &F);
+        p->have_lon_plan = 0;
+        p->t_behaviour_s = 0.0;
+        a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+    }
+    p->gap_leader_id = L != NULL ? L->id : LCP_NO_ID;
+    p->gap_follower_id = F != NULL ? F->id : LCP_NO_ID;
+    p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : 0.0;
+    return a_cmd;
+}
+
+/* Commit the change-now plan and enter segment 2. */
+static void start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
+{
+    const lcp_world_t *w = &p->world;
+    p->gap = LCP_GAP_BESIDE;
+    if (lat->leader_index >= 0) {
+        p->gap_leader_id = w->preds[lat->leader_index].id;
+    }
+    if (lat->follower_index >= 0) {
+        p->gap_follower_id = w->preds[lat->follower_index].id;
+    }
+    lcp_change_commit(p, &lat->traj, lat->T_s);
+    p->plan.origin_d_road_m = w->lane_d_road_m;
+    p->plan.target_d_road_m = w->lane_d_road_m + (double)tgt * w->in->host.lane_width_m;
+    if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
+        p->unsafe_count = 0;
+        p->counters.lane_changes++;
+    }
+}
+
+void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP_BEHAVIOURS], lcp_step_t *st)
+{
+    lcp_reason_t cancel = cancel_reason(p);
+    if (cancel != LCP_REASON_IDLE) {
+        p->counters.cancels++;
+        lcp_fsm_set(p, LCP_SEG_CANCELLED, p->world.now_us);
+        lcp_fsm_end_segment(p);
+        if (cancel == LCP_REASON_CANCEL_INPUT) {
+            p->armed = 1; /* retry when the inputs are back */
+        }
+        st->reason = cancel;
+        return;
+    }
+    int tgt = lcp_side_sign(p->fsm.side);
+    options_t o;
+    memset(&o, 0, sizeof o);
+    lcp_behaviour_t first = lcp_behaviour_select(scores, allowed, 0);
+    lcp_behaviour_t b = choose(p, tgt, allowed, scores, &o);
+    for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
+        st->candidates = (uint16_t)(st->candidates + o.lon[i].evaluated);
+        st->feasible = (uint16_t)(st->feasible + o.lon[i].feasible);
+    }
+    st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
+    st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
+    p->behaviour = b;
+    lcp_reason_t reason = choice_reason(first, b, &o);
+    st->a_cmd_mps2 = command(p, tgt, b, &o);
+    st->d_ref_preview_m = 0.0;
+
+    /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */
+    int start = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) && o.lat.found && b != LCP_BEH_WAIT;
+    if (!start) {
+        p->confirm_count = 0;
+    } else if (++p->confirm_count < p->cfg.start_confirm_ticks) {
+        reason = LCP_REASON_GAP_CONFIRMING;
+    } else {
+        start_motion(p, tgt, &o.lat);
+        reason = LCP_REASON_MOTION_STARTED;
+    }
+    st->reason = reason;
+}

@@ -1,0 +1,91 @@
+/* The lateral plan of a change (start, continue, finish or return) and its commitment. */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "planner_state.h"
+#include "util.h"
+
+void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
+                     double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res)
+{
+    const lcp_world_t *w = &p->world;
+    lcp_lat_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.d0_m = d0;
+    pb.vd0_mps = vd0;
+    pb.ad0_mps2 = ad0;
+    pb.d_target_m = d_target;
+    pb.v0_mps = w->v_mps;
+    pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    pb.vT_mps = fmin(w->v_mps, p->cfg.v_max_mps);
+    pb.kappa_road_1pm = w->in->host.curvature_1pm;
+    pb.t_min_s = t_min;
+    pb.t_max_s = t_max;
+    pb.sample_offsets = 1;
+    pb.scene = checked ? &w->scene : NULL;
+    pb.preds = w->preds;
+    pb.mask = ~(uint64_t)0;
+    pb.target_lane_rel = (int8_t)target_rel;
+    pb.extra_margin_m = extra_margin_m;
+    /* Schmitt trigger on the follower bound: a change that was not feasible on the last
+     * tick becomes feasible only with room to spare, so feasibility does not flicker at
+     * the threshold. */
+    pb.follower_brake_max_mps2 = p->cfg.follower_brake_max_mps2 * (p->lc_feasible_prev ? 1.0 : LCP_START_FOLLOWER_SHARE);
+    if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
+        p->counters.plan_errors++;
+        res->found = 0;
+    }
+}
+
+void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s)
+{
+    p->plan.traj = *traj;
+    p->plan.traj.lat.c[0] += p->world.lane_d_road_m;
+    p->plan.t0_us = p->world.now_us;
+    p->plan.T_s = T_s;
+}
+
+double lcp_change_t(const lcp_state_t *p)
+{
+    return (double)(p->world.now_us - p->plan.t0_us) * 1e-6;
+}
+
+void lcp_change_from(const lcp_state_t *p, double t, lcp_host_traj_t *h)
+{
+    const lcp_host_traj_t *pl = &p->plan.traj;
+    memset(h, 0, sizeof *h);
+    if (t < pl->lon_T_s) {
+        lcp_poly_shift(&pl->lon, t, &h->lon);
+        h->lon.c[0] = 0.0;
+        h->lon_T_s = pl->lon_T_s - t;
+    } else {
+        lcp_poly_t dv;
+        lcp_poly_deriv(&pl->lon, &dv);
+        h->lon.n = 2;
+        h->lon.c[1] = lcp_poly_eval(&dv, pl->lon_T_s);
+        h->lon_T_s = 0.0;
+    }
+    if (t < pl->lat_T_s) {
+        lcp_poly_shift(&pl->lat, t, &h->lat);
+        h->lat_T_s = pl->lat_T_s - t;
+    } else {
+        h->lat.n = 1;
+        h->lat.c[0] = lcp_poly_eval(&pl->lat, pl->lat_T_s);
+        h->lat_T_s = 0.0;
+    }
+    h->lat.c[0] -= p->world.lane_d_road_m;
+}
+
+void lcp_change_lat_state(const lcp_state_t *p, double t, double *d, double *vd, double *ad)
+{
+    const lcp_host_traj_t *pl = &p->plan.traj;
+    lcp_poly_t d1;
+    lcp_poly_t d2;
+    double tc = fmin(t, pl->lat_T_s);
+    lcp_poly_deriv(&pl->lat, &d1);
+    lcp_poly_deriv(&d1, &d2);
+    *d = lcp_poly_eval(&pl->lat, tc);
+    *vd = t < pl->lat_T_s ? lcp_poly_eval(&d1, tc) : 0.0;
+    *ad = t < pl->lat_T_s ? lcp_poly_eval(&d2, tc) : 0.0;
+}

@@ -1,0 +1,46 @@
+/* The segment state machine: one table of allowed transitions, one writer. */
+#include <stddef.h>
+
+#include "planner_state.h"
+
+#define TO(s) (1u << (unsigned)(s))
+
+/* k_next[from]: segments `from` may change to. Every segment may fall back to IDLE
+ * (a time jump resets the planner); COMPLETE and CANCELLED last one tick. MOTION may
+ * re-enter MOTION (a new plan that finishes the change, reason FINISH_SAFER). */
+static const unsigned k_next[LCP_SEG_COUNT_] = {
+    [LCP_SEG_IDLE] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_BEHAVIOUR),
+    [LCP_SEG_BEHAVIOUR] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED) | TO(LCP_SEG_MOTION),
+    [LCP_SEG_MOTION] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_MOTION) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_ABORTING),
+    [LCP_SEG_COMPLETE] = TO(LCP_SEG_IDLE),
+    [LCP_SEG_CANCELLED] = TO(LCP_SEG_IDLE),
+    [LCP_SEG_ABORTING] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED),
+};
+
+int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us)
+{
+    lcp_segment_t from = p->fsm.segment;
+    if ((unsigned)from >= (unsigned)LCP_SEG_COUNT_ || (unsigned)to >= (unsigned)LCP_SEG_COUNT_ ||
+        !(k_next[from] & TO(to))) {
+        p->counters.illegal_transitions++;
+#ifdef LCP_FSM_TRAP
+        __builtin_trap(); /* test builds: an illegal transition is a bug, stop here */
+#endif
+        return 0;
+    }
+    if (to == LCP_SEG_BEHAVIOUR) {
+        p->fsm.seg_start_us = now_us;
+    }
+    if (to == LCP_SEG_IDLE) {
+        p->fsm.side = LCP_SIDE_NONE;
+    }
+    p->fsm.segment = to;
+    return 1;
+}
+
+void lcp_fsm_end_segment(lcp_state_t *p)
+{
+    p->have_lon_plan = 0;
+    p->confirm_count = 0;
+    p->unsafe_count = 0;
+}

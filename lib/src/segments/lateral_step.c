@@ -1,0 +1,135 @@
+/* Segment 2 (the lateral motion) and the abort back to the origin lane. */
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "planner_state.h"
+#include "util.h"
+
+/* Look-ahead of the acceleration command (actuator lag) and preview of pure pursuit. */
+#define T_LOOK_S 0.1
+#define PURSUIT_PREVIEW_S 1.0
+/* Durations of a return to the origin lane. */
+#define ABORT_T_MIN_S 2.0
+#define ABORT_T_MAX_S 4.0
+/* Lateral error at which a change (or return) counts as done, and how long past its
+ * planned end a plan may take to get there. */
+#define DONE_TOL_M 0.3
+#define DONE_GRACE_S 2.0
+
+/* Decide between finishing and returning; commit the choice; the reason it gives. */
+static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, lcp_step_t *st)
+{
+    const lcp_world_t *w = &p->world;
+    double t = lcp_change_t(p);
+    double d;
+    double vd;
+    double ad;
+    lcp_change_lat_state(p, t, &d, &vd, &ad);
+    double d_tick = d - w->lane_d_road_m;
+    double to_target = p->plan.target_d_road_m - w->lane_d_road_m;
+    double to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
+    int tgt_rel = (int)lround(to_target / w->in->host.lane_width_m);
+    int org_rel = (int)lround(to_origin / w->in->host.lane_width_m);
+    double progress = fabs(d - p->plan.origin_d_road_m) / fmax(fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), 0.1);
+
+    lcp_lat_result_t fin;
+    lcp_lat_result_t ab;
+    double rest = fmax(1.0, p->plan.T_s - t);
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, 0.0, &fin);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, &ab);
+    st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
+    st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
+    lcp_reason_t why;
+    if (fin.found && (progress >= LCP_FINISH_PROGRESS || !ab.found)) {
+        lcp_change_commit(p, &fin.traj, fin.T_s);
+        lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us);
+        why = LCP_REASON_FINISH_SAFER;
+    } else if (ab.found) {
+        lcp_change_commit(p, &ab.traj, ab.T_s);
+        lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
+        p->counters.aborts++;
+        why = abort_reason;
+    } else {
+        /* Neither is clear: return unchecked (the origin lane is where we came from)
+         * and brake comfortably. */
+        lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 0, 0.0, &ab);
+        if (ab.found) {
+            lcp_change_commit(p, &ab.traj, ab.T_s);
+        }
+        lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
+        p->counters.aborts++;
+        why = LCP_REASON_NO_SAFE_OPTION;
+    }
+    p->unsafe_count = 0;
+    return why;
+}
+
+/* The reason of a motion tick that goes on: check the committed plan, finish or abort. */
+static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st)
+{
+    const lcp_world_t *w = &p->world;
+    int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
+    lcp_host_traj_t h;
+    lcp_change_from(p, lcp_change_t(p), &h);
+    const lcp_check_t chk = {~(uint64_t)0, 0.0, h.lat_T_s};
+    int unsafe = lcp_scene_collides(&w->scene, &h, 0.0, p->cfg.horizon_s, &chk, NULL) ||
+                 lcp_collision_ics(&p->cfg, &h, h.lat_T_s, w->preds, w->n);
+    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
+    if (inputs_lost) {
+        return finish_or_abort(p, LCP_REASON_ABORT_INPUT, st);
+    }
+    if (withdrawn) {
+        return finish_or_abort(p, LCP_REASON_CANCEL_WITHDRAWN, st);
+    }
+    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+        return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
+    }
+    return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_MOTION;
+}
+
+/* Track the committed plan: acceleration command and the pursuit reference. */
+static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_host_traj_t *pl = &p->plan.traj;
+    double t = lcp_change_t(p);
+    lcp_poly_t a;
+    lcp_poly_deriv(&pl->lon, &a);
+    lcp_poly_deriv(&a, &a);
+    double a_plan = t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : 0.0;
+    double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    int lane_goal = (int)lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
+    st->a_cmd_mps2 = fmin(a_plan, lcp_world_follow_accel(w, 0, lane_goal, p->cfg.v_max_mps));
+    if (brake) {
+        st->a_cmd_mps2 = fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
+    }
+    double tp = t + PURSUIT_PREVIEW_S;
+    double d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
+    st->d_ref_preview_m = d_ref - w->lane_d_road_m;
+}
+
+void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
+{
+    const lcp_world_t *w = &p->world;
+    int aborting = p->fsm.segment == LCP_SEG_ABORTING;
+    double t = lcp_change_t(p);
+    double goal = aborting ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    double d_host_road = w->lane_d_road_m + w->d_m;
+    int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
+
+    if (t >= p->plan.T_s && (fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
+        lcp_fsm_set(p, aborting ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
+        lcp_fsm_end_segment(p);
+        if (aborting) {
+            p->armed = 1; /* the request still stands: try again from the origin lane */
+        }
+        st->reason = aborting ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
+        st->a_cmd_mps2 = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+        st->d_ref_preview_m = 0.0;
+        return;
+    }
+    lcp_reason_t reason = aborting ? LCP_REASON_ABORTING : check_motion(p, inputs_lost, st);
+    track(p, inputs_lost || reason == LCP_REASON_NO_SAFE_OPTION, st);
+    st->reason = reason;
+}

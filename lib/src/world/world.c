@@ -1,0 +1,182 @@
+/* The world model: built once per tick, then lane and gap queries on it. */
+#include "world/world.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "control/control.h"
+#include "util.h"
+
+void lcp_world_forget(lcp_world_t *w)
+{
+    memset(w->tracks, 0, sizeof w->tracks);
+}
+
+lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, double dt_s,
+                          const lcp_inputs_t *in, uint32_t *fallbacks)
+{
+    if (w == NULL || cfg == NULL || in == NULL || fallbacks == NULL) {
+        return LCP_ERR_NULL;
+    }
+    const lcp_host_t *h = &in->host;
+    w->cfg = cfg;
+    w->in = in;
+    w->now_us = now_us;
+    w->dt_s = dt_s;
+    w->host_ok = (in->valid & LCP_VALID_HOST) != 0u;
+    w->lane_ok = (in->valid & LCP_VALID_LANE) != 0u;
+    w->objects_ok = (in->valid & LCP_VALID_OBJECTS) != 0u;
+    w->request_ok = (in->valid & LCP_VALID_REQUEST) != 0u;
+    w->v_mps = h->speed_mps;
+    w->lane_d_road_m = (double)h->lane_index * h->lane_width_m;
+    w->d_m = h->lat_offset_m;
+    w->vd_mps = h->speed_mps * sin(h->heading_err_rad);
+    w->host_s_road_m += w->v_mps * dt_s;
+    lcp_world_tracks_update(w, now_us, fallbacks);
+    for (unsigned i = 0; i < w->n; ++i) {
+        const lcp_object_t *o = &in->objects[i];
+        lcp_body_t *b = &w->now[i];
+        b->s_m = o->rel_s_m;
+        b->d_m = o->rel_d_m + h->lat_offset_m;
+        b->vs_rel_mps = o->rel_vs_mps;
+        b->length_m = o->length_m;
+        b->width_m = o->width_m;
+    }
+    lcp_scene_build(cfg, w->preds, w->n, &w->scene);
+    return LCP_OK;
+}
+
+const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, double tau_s)
+{
+    if (!(tau_s > 0.0)) {
+        return w->now;
+    }
+    for (unsigned i = 0; i < w->n; ++i) {
+        double s;
+        double d;
+        double v;
+        lcp_predict_at(&w->preds[i], tau_s, &s, &d, &v);
+        lcp_body_t *b = &w->scratch[i];
+        b->s_m = s - w->v_mps * tau_s;
+        b->d_m = d;
+        b->vs_rel_mps = v - w->v_mps;
+        b->length_m = w->now[i].length_m;
+        b->width_m = w->now[i].width_m;
+    }
+    return w->scratch;
+}
+
+int lcp_side_sign(lcp_side_t s)
+{
+    return s == LCP_SIDE_LEFT ? 1 : (s == LCP_SIDE_RIGHT ? -1 : 0);
+}
+
+int lcp_world_has_lane(const lcp_world_t *w, lcp_side_t side)
+{
+    const lcp_host_t *h = &w->in->host;
+    if (side == LCP_SIDE_LEFT) {
+        return h->lane_index + 1u < h->lane_count;
+    }
+    if (side == LCP_SIDE_RIGHT) {
+        return h->lane_index > 0u;
+    }
+    return 0;
+}
+
+static int in_lane(const lcp_prediction_t *p, int lane)
+{
+    return p->lane_rel == lane || p->lane_rel_end == lane;
+}
+
+uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b)
+{
+    uint64_t m = 0;
+    for (unsigned i = 0; i < w->n; ++i) {
+        if (in_lane(&w->preds[i], lane_a) || in_lane(&w->preds[i], lane_b)) {
+            m |= (uint64_t)1u << i;
+        }
+    }
+    return m;
+}
+
+int lcp_world_leader(const lcp_world_t *w, int lane, double *gap_m, double *v_mps)
+{
+    int best = -1;
+    double best_s = LCP_FAR_M;
+    for (unsigned i = 0; i < w->n; ++i) {
+        const lcp_prediction_t *pr = &w->preds[i];
+        if (in_lane(pr, lane) && pr->s0_m > 0.0 && pr->s0_m < best_s) {
+            best_s = pr->s0_m;
+            best = (int)i;
+        }
+    }
+    if (best >= 0) {
+        *gap_m = fmax(0.0, best_s - 0.5 * (w->cfg->host_length_m + w->preds[best].length_m));
+        *v_mps = w->preds[best].v0_mps;
+    }
+    return best;
+}
+
+double lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, double v_desired_mps)
+{
+    double gap;
+    double vl;
+    double a = lcp_ctrl_follow_accel(w->cfg, w->v_mps, -1.0, 0.0, v_desired_mps);
+    if (lcp_world_leader(w, lane_a, &gap, &vl) >= 0) {
+        a = fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+    }
+    if (lane_b != lane_a && lcp_world_leader(w, lane_b, &gap, &vl) >= 0) {
+        a = fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+    }
+    return a;
+}
+
+lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
+                        const lcp_prediction_t **follower)
+{
+    const lcp_prediction_t *pr = w->preds;
+    unsigned idx[LCP_MAX_OBJECTS];
+    unsigned m = 0;
+    for (unsigned i = 0; i < w->n; ++i) {
+        if (in_lane(&pr[i], tgt)) {
+            unsigned j = m++;
+            while (j > 0 && pr[idx[j - 1]].s0_m > pr[i].s0_m) {
+                idx[j] = idx[j - 1];
+                --j;
+            }
+            idx[j] = i;
+        }
+    }
+    const double hl = 0.5 * w->cfg->host_length_m;
+    const double need = w->cfg->host_length_m + 2.0 * w->cfg->d_min_m;
+    /* gap j: follower = vehicle j-1, leader = vehicle j; j = 0 .. m */
+    unsigned beside = m;
+    for (unsigned j = 0; j < m; ++j) {
+        if (pr[idx[j]].s0_m >= 0.0) {
+            beside = j;
+            break;
+        }
+    }
+    unsigned pick = beside;
+    lcp_gap_t kind = LCP_GAP_BESIDE;
+    if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
+        int up = b == LCP_BEH_ACCELERATE;
+        for (unsigned n = 0; n <= m; ++n) {
+            unsigned j = up ? n : m - n;
+            const lcp_prediction_t *F = j > 0u ? &pr[idx[j - 1u]] : NULL;
+            const lcp_prediction_t *L = j < m ? &pr[idx[j]] : NULL;
+            int placed = up ? (F != NULL && F->s0_m + 0.5 * F->length_m + hl > 0.0)
+                            : (L != NULL && L->s0_m - 0.5 * L->length_m - hl < 0.0);
+            double size = (F != NULL && L != NULL) ? L->s0_m - F->s0_m - 0.5 * (L->length_m + F->length_m) : LCP_FAR_M;
+            if (placed && size >= need) {
+                pick = j;
+                kind = up ? LCP_GAP_AHEAD : LCP_GAP_BEHIND;
+                break;
+            }
+        }
+    }
+    *follower = pick > 0u ? &pr[idx[pick - 1u]] : NULL;
+    *leader = pick < m ? &pr[idx[pick]] : NULL;
+    return kind;
+}

@@ -1,0 +1,107 @@
+/**
+ * The world model of one tick: everything the planner knows about the scene, built once
+ * per tick from the sanitised inputs, then only read.
+ *
+ *   tracks       neighbour histories by id (kept across ticks, world/predict.h)
+ *   predictions  one Frenet-frame prediction per object (tick frame, world/predict.h)
+ *   bodies       each object's body now (as measured) for the grid and the pattern
+ *   scene        the predictions sampled on the collision grid (world/collision.h)
+ *   host         speed, lane centre, lateral state, validity of each input group
+ * and the lane and gap queries that the segments ask (leaders, followers, gaps).
+ *
+ * Frames: the tick frame has s from the host centre now (forward +) and d from the
+ * centre of the host's lane now (left +); road-frame d counts from the centre of lane 0.
+ */
+#ifndef LCP_WORLD_H
+#define LCP_WORLD_H
+
+#include <stdint.h>
+
+#include "decide/grid.h"
+#include "lcp/lcp_config.h"
+#include "lcp/lcp_types.h"
+#include "world/collision.h"
+#include "world/predict.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    /* kept across ticks */
+    lcp_track_t tracks[LCP_MAX_OBJECTS];
+    double host_s_road_m;               /**< host odometry along the lane */
+    /* this tick (valid after lcp_world_build) */
+    const lcp_config_t *cfg;
+    const lcp_inputs_t *in;             /**< the sanitised inputs */
+    uint64_t now_us;                    /**< time of this tick */
+    double dt_s;                        /**< time since the last tick */
+    double v_mps;                       /**< host speed */
+    double lane_d_road_m;               /**< host lane centre, road frame */
+    double d_m, vd_mps;                 /**< host lateral position / speed, tick frame */
+    uint8_t host_ok, lane_ok, objects_ok, request_ok; /**< LCP_VALID_* groups valid */
+    unsigned n;                         /**< objects = predictions = bodies */
+    lcp_prediction_t preds[LCP_MAX_OBJECTS];
+    lcp_body_t now[LCP_MAX_OBJECTS];    /**< bodies as measured now */
+    lcp_scene_t scene;
+    lcp_body_t scratch[LCP_MAX_OBJECTS]; /**< bodies at a future time (lcp_world_bodies_at) */
+} lcp_world_t;
+
+/** Forget every track (a time jump makes their histories meaningless). Cost O(tracks). */
+void lcp_world_forget(lcp_world_t *w);
+
+/**
+ * Build this tick's world: host values, odometry (advanced by dt_s), tracks and their
+ * predictions (world/tracks.c), bodies and the scene. `in` must be sanitised and must
+ * outlive the tick. Prediction fits that fail fall back to straight motion and are
+ * counted in *fallbacks.
+ * @return LCP_OK or LCP_ERR_NULL. Cost: one fit per track that has a new history
+ * sample + the scene, O(LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES). Memory: *w only.
+ */
+lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, double dt_s,
+                          const lcp_inputs_t *in, uint32_t *fallbacks);
+
+/**
+ * Update the tracks with this tick's objects and write one prediction per object into
+ * w->preds (world/tracks.c); needs the host fields of *w set. Cost O(n * LCP_MAX_OBJECTS)
+ * plus the fits.
+ */
+void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks);
+
+/** Bodies of the objects at tau >= 0 s with the host at constant speed: w->now for 0,
+ *  the predictions otherwise (written to w->scratch). @return the array. Cost O(n). */
+const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, double tau_s);
+
+/** +1 left, -1 right, 0 none. */
+int lcp_side_sign(lcp_side_t s);
+
+/** Is there a lane on `side` of the host? */
+int lcp_world_has_lane(const lcp_world_t *w, lcp_side_t side);
+
+/** Predictions whose lane now or at the end of their prediction is lane a or b
+ *  (relative to the host lane), as a bit mask over w->preds. Cost O(n). */
+uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
+
+/** Nearest object ahead in relative lane `lane` (now or predicted): index into w->preds,
+ *  or -1; *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
+int lcp_world_leader(const lcp_world_t *w, int lane, double *gap_m, double *v_mps);
+
+/** The following law (control/control.h) behind the leaders of lanes a and b (the lower
+ *  of the two), free-road speed v_desired_mps. Cost O(n). */
+double lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, double v_desired_mps);
+
+/**
+ * The gap in target lane `tgt` (relative) a behaviour aims for: its leader and follower
+ * predictions (NULL at an open end). Gaps are the spaces between consecutive target-lane
+ * vehicles (sorted by s) plus the open ends. Lane change and wait aim for the gap beside
+ * the host; accelerate for the nearest gap ahead of the vehicles beside/ahead of the host
+ * that is long enough (host length + 2 d_min); decelerate for the nearest long-enough gap
+ * behind. Cost O(n^2) (insertion sort of <= LCP_MAX_OBJECTS).
+ */
+lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
+                        const lcp_prediction_t **follower);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LCP_WORLD_H */
