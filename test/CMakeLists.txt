@@ -63,3 +63,9 @@ target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
 # Benchmarks (figures, not tests): tools/lcp bench runs them.
 add_executable(bench_tick bench/bench_tick.c)
 target_link_libraries(bench_tick PRIVATE lcp lcp_test_support lcp_flags m pthread)
+
+# Probe of the shared following law (test/py/test_idm.py compares the Python twin).
+add_executable(law_probe unit/law_probe.c)
+target_link_libraries(law_probe PRIVATE lcp lcp_test_support lcp_flags m)
+add_executable(sim_probe unit/sim_probe.c)
+target_link_libraries(sim_probe PRIVATE lcp lcp_test_support lcp_flags m)

@@ -7,7 +7,6 @@
 
 #define HOST_L 4.7
 #define HOST_W 1.85
-#define LAG_S 0.2
 
 /* Traffic drivers (the same parameters as tools/lcptools/world.py's IDM neighbours). */
 static const lcp_idm_t k_traffic_idm = {1.5, 2.0, 1.2, 2.0, 4.0};
@@ -56,7 +55,7 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
     in->host.speed_mps = w->v;
     in->host.accel_mps2 = w->a;
     in->host.yaw_rate_radps = w->kappa * w->v;
-    in->host.steer_angle_rad = atan(2.8 * w->kappa);
+    in->host.steer_angle_rad = w->steer;
     in->host.lat_offset_m = w->d - lane * w->lane_width;
     in->host.heading_err_rad = w->psi;
     in->host.lane_width_m = w->lane_width;
@@ -85,17 +84,23 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
     }
 }
 
+void sim_host_step(sim_t *w, double accel_cmd_mps2, double steer_cmd_rad)
+{
+    double dt = w->tick_s;
+    w->a += (accel_cmd_mps2 - w->a) * dt / SIM_ACCEL_LAG_S;
+    w->steer += (steer_cmd_rad - w->steer) * dt / SIM_STEER_LAG_S;
+    w->kappa = tan(w->steer) / SIM_WHEELBASE_M;
+    w->v = fmax(0.0, w->v + w->a * dt);
+    double s_dot = w->v * cos(w->psi) / (1.0 - w->curvature * w->d);
+    w->s += s_dot * dt;
+    w->d += w->v * sin(w->psi) * dt;
+    w->psi += (w->v * w->kappa - w->curvature * s_dot) * dt;
+}
+
 void sim_step(sim_t *w, const lcp_outputs_t *out)
 {
     double dt = w->tick_s;
-    /* first-order lag toward the commands */
-    w->a += (out->accel_mps2 - w->a) * dt / LAG_S;
-    w->kappa += (out->curvature_1pm - w->kappa) * dt / LAG_S;
-    w->v = fmax(0.0, w->v + w->a * dt);
-    /* straight road in the frame: heading error integrates curvature minus road curvature */
-    w->psi += (w->kappa - w->curvature) * w->v * dt;
-    w->s += w->v * cos(w->psi) * dt;
-    w->d += w->v * sin(w->psi) * dt;
+    sim_host_step(w, out->accel_mps2, out->steer_angle_rad);
     w->t += dt;
     for (int i = 0; i < w->n; ++i) {
         sim_obj_t *o = &w->obj[i];

@@ -1,7 +1,13 @@
 /* A small closed-loop world for planner tests: a kinematic host driven by the planner's
- * commands (first-order actuator lag) and neighbours with constant speed (optionally a
- * lane change of their own). Positions are absolute road coordinates, lane 0 centre at
- * d = 0; the helper converts them to the planner's relative inputs. */
+ * commands and neighbours with constant speed (optionally a lane change of their own, or
+ * the shared IDM). Positions are absolute road coordinates, lane 0 centre at d = 0; the
+ * helper converts them to the planner's relative inputs.
+ *
+ * The host model is the one of tools/lcptools/world.py (first-order lags on acceleration
+ * and steering angle, kinematic bicycle in the Frenet frame of a constant-curvature
+ * road), so the C tests and the Python tools drive the same car: test/py/test_host_model.py
+ * runs one command sequence through both (sim_probe) and compares. Two copies exist
+ * because the cmocka tests and the determinism probe must run without Python. */
 #ifndef LCP_TEST_SIM_HELPER_H
 #define LCP_TEST_SIM_HELPER_H
 
@@ -23,7 +29,7 @@ typedef struct {
 } sim_obj_t;
 
 typedef struct {
-    double t, s, d, v, a, psi, kappa;
+    double t, s, d, v, a, psi, kappa, steer;
     double lane_width;
     uint8_t lane_count;
     double curvature;
@@ -41,6 +47,12 @@ sim_obj_t *sim_add(sim_t *w, uint16_t id, int lane, double s, double v);
 void sim_inputs(const sim_t *w, lcp_inputs_t *in);
 /* Advance the world by one tick with the planner outputs. */
 void sim_step(sim_t *w, const lcp_outputs_t *out);
+/* Host model constants (world.py's scenario defaults). */
+#define SIM_WHEELBASE_M 2.8
+#define SIM_ACCEL_LAG_S 0.2
+#define SIM_STEER_LAG_S 0.1
+/* Advance only the host by one tick with these commands (the host model above). */
+void sim_host_step(sim_t *w, double accel_cmd_mps2, double steer_cmd_rad);
 /* Host lane index from its d. */
 int sim_lane(const sim_t *w);
 

@@ -29,6 +29,43 @@ def decode_signals(msg: cantools.database.can.Message, payload: bytes, *, choice
                                            allow_truncated=truncated))
 
 
+def choice_names(message: str, signal: str) -> dict[int, str]:
+    """The VAL_ table of a signal as {value: lower-case name} (the planner's enum names)."""
+    sig = database().get_message_by_name(message).get_signal_by_name(signal)
+    return {int(v): str(n).lower() for v, n in (sig.choices or {}).items()}
+
+
+def cycle_ms(message: str) -> int:
+    """GenMsgCycleTime of a message (ms)."""
+    return int(database().get_message_by_name(message).cycle_time or 0)
+
+
+def tick_s() -> float:
+    """The planner tick: the cycle time of SIM_SYNC (one tick per sync)."""
+    return cycle_ms("SIM_SYNC") / 1000.0
+
+
+def every_ticks(message: str) -> int:
+    """How many ticks pass between two frames of `message` (its cycle over the tick's)."""
+    return cycle_ms(message) // cycle_ms("SIM_SYNC")
+
+
+@lru_cache(maxsize=1)
+def object_slots() -> int:
+    """Object slots on the bus (OBJ_A_nn / OBJ_B_nn pairs)."""
+    return sum(1 for m in database().messages if m.name.startswith("OBJ_A_"))
+
+
+@lru_cache(maxsize=1)
+def pattern_layout() -> tuple[int, int, int]:
+    """(pattern rows, LCP_PATTERN frames per cycle, rows per frame), from the DBC."""
+    m = database().get_message_by_name("LCP_PATTERN")
+    rows = int(m.dbc.attributes["LcpPatternRows"].value) if m.dbc else 0
+    groups = int(m.get_signal_by_name("Group").maximum or 0) + 1
+    per_frame = sum(1 for s in m.signals if s.name.startswith("Row"))
+    return rows, groups, per_frame
+
+
 def data_id(msg: cantools.database.Message) -> int | None:
     attr = msg.dbc.attributes.get("LcpE2EDataId") if msg.dbc else None
     return int(attr.value) if attr is not None and attr.value else None

@@ -5,16 +5,14 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from lcptools.dbc import choice_names, tick_s
 from lcptools.loop import Run
-from lcptools.scenario import BEHAVIOURS, CATEGORIES
 
-BEH_NAMES = {v: k for k, v in BEHAVIOURS.items()} | {4: "none"}
-SEG_NAMES = {0: "idle", 1: "behaviour", 2: "motion", 3: "complete", 4: "cancelled", 5: "aborting"}
-CAT_NAMES = {0: "-"} | {v: k for k, v in CATEGORIES.items()}
-REASONS = ["idle", "no_target_lane", "input_invalid", "bad_input", "selected", "fallback", "no_feasible",
-           "gap_confirming", "motion_started", "motion", "unsafe_confirming", "finish_safer", "abort_gap_closed",
-           "abort_input", "aborting", "abort_done", "complete", "cancel_withdrawn", "cancel_no_gap", "cancel_input",
-           "follower_brake", "no_safe_option"]
+# Enum names from the DBC's VAL_ tables of LCP_STATUS (the planner's X-macro lists).
+BEH_NAMES = choice_names("LCP_STATUS", "Behaviour")
+SEG_NAMES = choice_names("LCP_STATUS", "Segment")
+CAT_NAMES = {v: ("-" if n == "none" else n.upper()) for v, n in choice_names("LCP_STATUS", "Category").items()}
+REASONS = choice_names("LCP_STATUS", "Reason")
 
 
 def _p95(xs: list[float]) -> float:
@@ -27,7 +25,7 @@ def _p95(xs: list[float]) -> float:
 def evaluate(run: Run) -> dict[str, Any]:
     sc = run.scenario
     rows = run.rows
-    dt = 0.02
+    dt = tick_s()
     w = sc.road.lane_width_m
     hl = sc.host.length_m
     lengths = {n.id: n.length_m for n in sc.neighbours}
@@ -61,7 +59,7 @@ def evaluate(run: Run) -> dict[str, Any]:
         if key != last:
             timeline.append({"t": round(r["t"], 2), "segment": SEG_NAMES.get(r["segment"], "?"),
                              "behaviour": BEH_NAMES.get(r["behaviour"], "?"),
-                             "reason": REASONS[r["reason"]] if r["reason"] < len(REASONS) else "?"})
+                             "reason": REASONS.get(r["reason"], "?")})
             last = key
     seg1 = [r for r in rows if r["segment"] == 1]
     first_behaviour = BEH_NAMES.get(seg1[0]["behaviour"]) if seg1 else None
@@ -71,7 +69,7 @@ def evaluate(run: Run) -> dict[str, Any]:
     t_complete = complete[0]["t"] if complete else None
     s_complete = complete[0]["host_s"] if complete else None
     aborted = any(r["segment"] == 5 for r in rows)
-    cancelled = any(r["segment"] == 4 and REASONS[r["reason"]].startswith("cancel") for r in rows)
+    cancelled = any(r["segment"] == 4 and REASONS.get(r["reason"], "").startswith("cancel") for r in rows)
     categories = sorted({CAT_NAMES[r["category"]] for r in seg1 if r["category"]})
     # Braking imposed on the new follower: the lowest acceleration of any neighbour that
     # ends behind the host in its final lane, from the start of the motion on.

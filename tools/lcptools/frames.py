@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lcptools.dbc import Encoder
+from lcptools.dbc import Encoder, every_ticks, object_slots
 
 SIDES = {"none": 0, "left": 1, "right": 2}
 
@@ -54,7 +54,7 @@ class Obj:
 class FrameSource:
     enc: Encoder = field(default_factory=Encoder)
     obj_cycle: int = 0
-    slow_every: int = 5
+    slow_every: int = field(default_factory=lambda: every_ticks("OBJ_HEADER"))
 
     def host_frames(self, h: Host) -> list[tuple[int, bytes]]:
         return [
@@ -71,7 +71,7 @@ class FrameSource:
                                               "TimeToEnd": r.time_to_end})
 
     def object_frames(self, objs: list[Obj]) -> list[tuple[int, bytes]]:
-        objs = objs[:32]
+        objs = objs[:object_slots()]
         out = [self.enc.encode("OBJ_HEADER", {"Cycle": self.obj_cycle & 0xFF, "Count": len(objs)})]
         self.obj_cycle += 1
         for k, o in enumerate(objs):

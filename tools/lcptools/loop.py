@@ -3,7 +3,7 @@
 One tick: HOST_MOTION/HOST_LANE (+ LC_REQUEST and the object list every 5th tick, as
 their DBC cycle times say), each with E2E counter and CRC, then SIM_SYNC; then wait for
 the ECU's frames of that tick (LCP_STATUS2 carries the tick; on slow ticks the last
-frame is LCP_PATTERN group 3); decode them with the DBC, apply the command, step.
+frame is the last LCP_PATTERN group); decode them with the DBC, apply the command, step.
 The same code runs over SocketCAN on vcan0 and over StreamBus (lcp-ecu on pipes).
 """
 
@@ -15,12 +15,14 @@ from typing import Any
 
 import can
 
-from lcptools.dbc import check, data_id, database, decode_signals
+from lcptools.dbc import check, data_id, database, decode_signals, every_ticks, pattern_layout
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
 from lcptools.world import World
 
-SLOW_EVERY = 5
+#: Slow output frames (diag, preview, scores, pattern) come every this many ticks (DBC).
+SLOW_EVERY = every_ticks("LCP_PATTERN")
+PATTERN_ROWS, PATTERN_GROUPS, PATTERN_PER_FRAME = pattern_layout()
 
 
 class LoopError(RuntimeError):
@@ -68,7 +70,7 @@ def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float) -> dict[str, Any
         if msg.name == "LCP_STATUS2" and sig["Tick"] != tick:
             raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
         done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
-        if done_fast and (not slow or 3 in got["pattern"]):
+        if done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
             return got
 
 
@@ -79,7 +81,7 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
     result = Run(scenario=sc, transport=transport)
     n_ticks = int(round(sc.duration_s / world.dt))
     t0 = time.monotonic()
-    last_pattern: list[float] = [0.0] * 23
+    last_pattern: list[float] = [0.0] * PATTERN_ROWS
     last_scores = {}
     segment = 0
     for k in range(n_ticks):
@@ -92,7 +94,8 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
         cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
         segment = int(st["Segment"])
         if out["pattern"]:
-            last_pattern = [out["pattern"][g][f"Row{i}"] for g in range(4) for i in range(6)][:23]
+            last_pattern = [out["pattern"][g][f"Row{i}"] for g in range(PATTERN_GROUPS)
+                            for i in range(PATTERN_PER_FRAME)][:PATTERN_ROWS]
         if "LCP_SCORES" in out:
             last_scores = out["LCP_SCORES"]
         h = world.host

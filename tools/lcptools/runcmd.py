@@ -18,6 +18,7 @@ import can
 from tqdm import tqdm
 
 from lcptools import evaluate, loop, scenario
+from lcptools.dbc import tick_s
 from lcptools.paths import ROOT, ecu_binary
 from lcptools.streambus import StreamBus
 
@@ -66,7 +67,7 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
     sc = scenario.load(path)
     with tempfile.TemporaryDirectory(prefix="lcp-run-") as tmp:
         cfg = config_file(sc, Path(tmp))
-        bar = tqdm(total=int(round(sc.duration_s / 0.02)), desc=sc.name, unit="tick", leave=False,
+        bar = tqdm(total=int(round(sc.duration_s / tick_s())), desc=sc.name, unit="tick", leave=False,
                    disable=not progress, file=sys.stderr)
 
         def tick(k: int, n: int) -> None:

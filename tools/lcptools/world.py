@@ -9,7 +9,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from lcptools.dbc import tick_s
 from lcptools.frames import Host, Obj, Request
+from lcptools.idm import Idm
 from lcptools.scenario import SIDES, Scenario
 
 
@@ -48,7 +50,7 @@ class HostState:
 @dataclass
 class World:
     sc: Scenario
-    dt: float = 0.02
+    dt: float = field(default_factory=tick_s)
     t: float = 0.0
     host: HostState = field(init=False)
     nbs: list[Neighbour] = field(init=False)
@@ -133,14 +135,11 @@ class World:
         if b["type"] == "lane_change" and b.get("speed_mps") is not None:
             return max(-3.0, min(2.0, (b["speed_mps"] - n.v) / 1.0))
         if b["type"] == "idm":
-            v0 = max(b["desired_speed_mps"], 0.1)
-            acc = 1.5 * (1.0 - (n.v / v0) ** 4)
+            # The shared IDM (lcptools/idm.py = lib's lcp_idm_accel), traffic parameters.
+            idm = Idm(a_max_mps2=1.5, b_comf_mps2=2.0, time_gap_s=b["time_gap_s"], s0_m=2.0)
             lead = self._leader_gap(n.s, n.d, n.length, n.id)
-            if lead is not None:
-                gap, vl = lead
-                s_star = 2.0 + n.v * b["time_gap_s"] + n.v * (n.v - vl) / (2.0 * math.sqrt(1.5 * 2.0))
-                acc -= 1.5 * (max(s_star, 2.0) / max(gap, 0.1)) ** 2
-            return max(-8.0, min(1.5, acc))
+            gap, vl = (max(lead[0], 0.0), lead[1]) if lead is not None else (None, n.v)
+            return max(-8.0, min(1.5, idm.accel(n.v, gap, vl, b["desired_speed_mps"])))
         return 0.0
 
     def step(self, accel_cmd: float, steer_cmd: float) -> None:
