@@ -12,8 +12,20 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
 add_subdirectory(lib)
 
 if(NOT LCP_LIB_ONLY)
-  include(LcpCodegen)   # C codec generated from dbc/lcp.dbc by cantools
-  add_subdirectory(firmware_sim)
+  # lcp-ecu carries every object slot of the DBC into the planner, so it needs
+  # LCP_MAX_OBJECTS >= the slots (firmware_sim/rx.h has the #error); a smaller planner
+  # is built and tested on its own.
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/dbc/lcp.dbc _lcp_slots REGEX "^BO_ [0-9]+ OBJ_A_[0-9]+:")
+  list(LENGTH _lcp_slots LCP_DBC_OBJ_SLOTS)
+  if(LCP_MAX_OBJECTS LESS LCP_DBC_OBJ_SLOTS)
+    set(LCP_WITH_ECU OFF)
+    message(STATUS "lcp: LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS} < ${LCP_DBC_OBJ_SLOTS} DBC object slots: "
+                   "building lib/ and its tests without lcp-ecu")
+  else()
+    set(LCP_WITH_ECU ON)
+    include(LcpCodegen)   # C codec generated from dbc/lcp.dbc by cantools
+    add_subdirectory(firmware_sim)
+  endif()
   if(LCP_BUILD_TESTS)
     enable_testing()
     add_subdirectory(test)

@@ -25,6 +25,7 @@ lcp_unit_test(test_behaviour unit/test_behaviour.c)
 lcp_unit_test(test_config unit/test_config.c)
 lcp_unit_test(test_planner unit/test_planner.c)
 lcp_unit_test(test_inputs unit/test_inputs.c)
+lcp_unit_test(test_fsm unit/test_fsm.c)
 
 # Determinism across optimisation levels: the same 60+ s closed-loop run, built from the
 # same sources at -O0 and at -O2, must print the same hash of every output.
@@ -57,8 +58,10 @@ add_test(NAME lib_no_forbidden_symbols
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_symbols.cmake)
 
 # ECU side (firmware_sim): E2E, validity, encode clamps, gate, config, candump lines.
-lcp_unit_test(test_ecu unit/test_ecu.c)
-target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
+if(LCP_WITH_ECU)
+  lcp_unit_test(test_ecu unit/test_ecu.c)
+  target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
+endif()
 
 # Benchmarks (figures, not tests): tools/lcp bench runs them.
 add_executable(bench_tick bench/bench_tick.c)

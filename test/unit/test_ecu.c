@@ -16,9 +16,73 @@
 #include "rx.h"
 #include "transport.h"
 #include "tx.h"
+#include "lcp_dbc_meta.h"
+#include "planner_state.h"
+
+#include <strings.h>
 
 /* Vectors computed with the Python reference crccheck.crc.Crc8SaeJ1850 (see
  * test/py/test_e2e.py, which recomputes them). */
+/* The planner's enum names (X-macro lists) are the DBC's VAL_ names, lower case. */
+static void test_dbc_names_are_the_planner_names(void **state)
+{
+    (void)state;
+    static const char *const beh[] = LCP_DBC_LCP_STATUS_BEHAVIOUR_NAMES;
+    static const char *const seg[] = LCP_DBC_LCP_STATUS_SEGMENT_NAMES;
+    static const char *const side[] = LCP_DBC_LCP_STATUS_SIDE_NAMES;
+    static const char *const gap[] = LCP_DBC_LCP_STATUS_GAP_NAMES;
+    static const char *const reason[] = LCP_DBC_LCP_STATUS_REASON_NAMES;
+    static const char *const cat[] = LCP_DBC_LCP_STATUS_CATEGORY_NAMES;
+    for (unsigned v = 0; v < (unsigned)LCP_BEH_COUNT_; ++v) assert_int_equal(strcasecmp(beh[v], lcp_behaviour_name((lcp_behaviour_t)v)), 0);
+    for (unsigned v = 0; v < (unsigned)LCP_SEG_COUNT_; ++v) assert_int_equal(strcasecmp(seg[v], lcp_segment_name((lcp_segment_t)v)), 0);
+    for (unsigned v = 0; v < (unsigned)LCP_SIDE_COUNT_; ++v) assert_int_equal(strcasecmp(side[v], lcp_side_name((lcp_side_t)v)), 0);
+    for (unsigned v = 0; v < (unsigned)LCP_GAP_COUNT_; ++v) assert_int_equal(strcasecmp(gap[v], lcp_gap_name((lcp_gap_t)v)), 0);
+    for (unsigned v = 0; v < (unsigned)LCP_REASON_COUNT_; ++v) assert_int_equal(strcasecmp(reason[v], lcp_reason_name((lcp_reason_t)v)), 0);
+    /* Categories: the planner prints "-" for none. */
+    assert_string_equal(cat[0], "NONE");
+    assert_string_equal(lcp_category_name(LCP_CAT_NONE), "-");
+    for (unsigned v = 1; v < (unsigned)LCP_CAT_COUNT_; ++v) assert_string_equal(cat[v], lcp_category_name((lcp_category_t)v));
+    assert_string_equal(lcp_reason_name(LCP_REASON_COUNT_), "?");
+}
+
+/* The planner's input ranges (inputs.c) are the DBC's signal ranges: whatever the bus can
+ * carry is accepted, nothing it cannot carry is assumed. */
+static void test_input_ranges_are_the_dbc_ranges(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *field;
+        double lo, hi;
+    } k_dbc[] = {
+        {"speed_mps", LCP_DBC_HOST_MOTION_SPEED_MIN, LCP_DBC_HOST_MOTION_SPEED_MAX},
+        {"accel_mps2", LCP_DBC_HOST_MOTION_ACCEL_MIN, LCP_DBC_HOST_MOTION_ACCEL_MAX},
+        {"yaw_rate_radps", LCP_DBC_HOST_MOTION_YAW_RATE_MIN, LCP_DBC_HOST_MOTION_YAW_RATE_MAX},
+        {"steer_angle_rad", LCP_DBC_HOST_MOTION_STEER_ANGLE_MIN, LCP_DBC_HOST_MOTION_STEER_ANGLE_MAX},
+        {"lane_width_m", LCP_DBC_HOST_LANE_LANE_WIDTH_MIN, LCP_DBC_HOST_LANE_LANE_WIDTH_MAX},
+        {"heading_err_rad", LCP_DBC_HOST_LANE_HEADING_ERR_MIN, LCP_DBC_HOST_LANE_HEADING_ERR_MAX},
+        {"curvature_1pm", LCP_DBC_HOST_LANE_CURVATURE_MIN, LCP_DBC_HOST_LANE_CURVATURE_MAX},
+        {"rel_s_m", LCP_DBC_OBJ_A_00_REL_S_MIN, LCP_DBC_OBJ_A_00_REL_S_MAX},
+        {"rel_d_m", LCP_DBC_OBJ_A_00_REL_D_MIN, LCP_DBC_OBJ_A_00_REL_D_MAX},
+        {"rel_vs_mps", LCP_DBC_OBJ_A_00_REL_VS_MIN, LCP_DBC_OBJ_A_00_REL_VS_MAX},
+        {"rel_vd_mps", LCP_DBC_OBJ_B_00_REL_VD_MIN, LCP_DBC_OBJ_B_00_REL_VD_MAX},
+        {"accel_mps2", LCP_DBC_OBJ_B_00_ACCEL_MIN, LCP_DBC_OBJ_B_00_ACCEL_MAX},
+        {"length_m", LCP_DBC_OBJ_B_00_LENGTH_MIN, LCP_DBC_OBJ_B_00_LENGTH_MAX},
+        {"width_m", LCP_DBC_OBJ_B_00_WIDTH_MIN, LCP_DBC_OBJ_B_00_WIDTH_MAX},
+    };
+    unsigned k = 0;
+    for (unsigned g = LCP_INPUT_MOTION; g <= LCP_INPUT_OBJECT; ++g) {
+        unsigned n = 0;
+        const lcp_input_range_t *r = lcp_input_ranges((lcp_input_group_t)g, &n);
+        for (unsigned i = 0; i < n; ++i, ++k) {
+            assert_true(k < sizeof k_dbc / sizeof k_dbc[0]);
+            assert_string_equal(r[i].name, k_dbc[k].field);
+            ASSERT_NEAR(r[i].lo, k_dbc[k].lo, 0.0);
+            ASSERT_NEAR(r[i].hi, k_dbc[k].hi, 0.0);
+        }
+    }
+    assert_int_equal(k, sizeof k_dbc / sizeof k_dbc[0]);
+}
+
 static void test_crc_vectors(void **state)
 {
     (void)state;
@@ -262,6 +326,7 @@ static void test_full_tx_queue_drops(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dbc_names_are_the_planner_names), cmocka_unit_test(test_input_ranges_are_the_dbc_ranges),
         cmocka_unit_test(test_crc_vectors),      cmocka_unit_test(test_counter_logic),
         cmocka_unit_test(test_rx_timeout_and_bucket), cmocka_unit_test(test_clamp_before_encode),
         cmocka_unit_test(test_gate),             cmocka_unit_test(test_config_parse),

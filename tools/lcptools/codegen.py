@@ -82,6 +82,10 @@ def facts(db: cantools.database.can.Database, where: str) -> list[str]:
             out.append(f"#define LCP_DBC_LCP_STATUS_{su}_{name} ({int(v)})")
             checks.append(f"    _Static_assert({cname} == {int(v)}, \"DBC LCP_STATUS.{sig} {name} != {cname}\"); \\")
         checks.append(f"    _Static_assert({count} == {len(sg.choices)}, \"DBC LCP_STATUS.{sig} has not every value of {count}\"); \\")
+        if sorted(int(v) for v in sg.choices) != list(range(len(sg.choices))):
+            raise SystemExit(f"{where}: LCP_STATUS.{sig} choices must be 0..n-1")
+        names = ", ".join(f'"{sg.choices[v]}"' for v in sorted(sg.choices))
+        out.append(f"#define LCP_DBC_LCP_STATUS_{su}_NAMES {{{names}}}")
     checks.append("    _Static_assert(1, \"\")")
     return out + checks
 

@@ -1,11 +1,14 @@
 """`lcp test`: build with warnings as errors and run every test there is.
 
-Steps (each one reported, none silently skipped):
+Stages (each one reported with its time, none silently skipped):
   1. dev build (Debug, -Werror) and its cmocka suite through ctest;
   2. asan build (ASan + UBSan) and the same suite;
-  3. cortex-m4f cross build of lib/ (arm-none-eabi-gcc), sizes printed;
-  4. pytest natively (test/py: codec differential, DBC, stream mode, tools);
-  5. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
+  3. objects8 build (LCP_MAX_OBJECTS=8, lib/ and its tests) and its suite;
+  4. lib/ as a package: LCP_LIB_ONLY build without Python, install, and an
+     out-of-tree consumer through find_package(lcp) and pkg-config;
+  5. cortex-m4f cross build of lib/ (arm-none-eabi-gcc), sizes printed;
+  6. pytest natively (test/py: codec differential, DBC, stream mode, tools);
+  7. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
      inside the VM of `lcp vm` (booted once for the whole step).
 It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
 """
@@ -31,10 +34,17 @@ class Tally:
     failed: int = 0
     notes: list[str] = field(default_factory=list)
 
+    stage_t0: float = 0.0
+
+    def start(self, title: str) -> None:
+        _say(title)
+        self.stage_t0 = time.monotonic()
+
     def add(self, step: str, passed: int, failed: int, note: str = "") -> None:
         self.passed += passed
         self.failed += failed
-        self.notes.append(f"{step}: {passed} passed, {failed} failed{(' - ' + note) if note else ''}")
+        took = time.monotonic() - self.stage_t0 if self.stage_t0 else 0.0
+        self.notes.append(f"{step}: {passed} passed, {failed} failed{(' - ' + note) if note else ''} ({took:.0f} s)")
 
 
 def _say(msg: str) -> None:
@@ -142,20 +152,31 @@ def run(args) -> int:
     tally = Tally()
     os.environ.setdefault("LCP_ROOT", str(ROOT))
 
-    _say("dev build (-Werror) + cmocka unit tests")
+    tally.start("dev build (-Werror) + cmocka unit tests")
     if _build("dev"):
         _ctest("dev", tally, "ctest dev")
     else:
         tally.add("dev build", 0, 1, "build failed")
 
     if not args.quick:
-        _say("asan/ubsan build + cmocka unit tests")
+        tally.start("asan/ubsan build + cmocka unit tests")
         if _build("asan"):
             _ctest("asan", tally, "ctest asan")
         else:
             tally.add("asan build", 0, 1, "build failed")
 
-        _say("cortex-m4f cross build of lib/")
+        tally.start("objects8 build (LCP_MAX_OBJECTS=8) + cmocka unit tests")
+        if _build("objects8"):
+            _ctest("objects8", tally, "ctest objects8")
+        else:
+            tally.add("objects8 build", 0, 1, "build failed")
+
+        tally.start("lib/ as a package: install + find_package(lcp) / pkg-config consumer")
+        rc = _run(["cmake", f"-DSRC={ROOT}", f"-DWORK={BUILD / 'consumer'}", "-P",
+                   str(ROOT / "test" / "cmake" / "consumer_test.cmake")])
+        tally.add("lib package consumer", 2 if rc == 0 else 0, 0 if rc == 0 else 1)
+
+        tally.start("cortex-m4f cross build of lib/")
         if _build("cortex-m4f"):
             lib = BUILD / "cortex-m4f" / "lib" / "liblcp.a"
             r = subprocess.run(["arm-none-eabi-size", "-t", str(lib)], capture_output=True, text=True)
@@ -164,11 +185,11 @@ def run(args) -> int:
         else:
             tally.add("cortex-m4f build", 0, 1, "cross build failed")
 
-    _say("pytest (native)")
+    tally.start("pytest (native)")
     native = ["test/py"] + (["-k", args.k] if args.k else [])
     _pytest(native, BUILD / "pytest-native.xml", tally, "pytest native")
 
-    _say("pytest on a real vcan0")
+    tally.start("pytest on a real vcan0")
     _vcan_step(tally, args)
 
     print("\n=== lcp test: summary")
@@ -185,6 +206,6 @@ def add_parser(sub) -> None:
         description=__doc__, formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
     )
     p.add_argument("-k", default=None, help="only pytest tests matching this expression (cmocka always run)")
-    p.add_argument("--quick", action="store_true", help="skip the asan and cortex-m4f builds")
+    p.add_argument("--quick", action="store_true", help="skip the asan, objects8, package and cortex-m4f stages")
     p.add_argument("--vm-timeout", type=float, default=900.0, help="hard limit for the VM step in seconds")
     p.set_defaults(func=run)
