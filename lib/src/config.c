@@ -3,64 +3,9 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "decide/behaviour.h"
-
-void lcp_config_default(lcp_config_t *cfg)
-{
-    cfg->tick_s = 0.02;
-    cfg->host_length_m = 4.7;
-    cfg->host_width_m = 1.85;
-    cfg->wheelbase_m = 2.8;
-    cfg->d_min_m = 6.0;
-    cfg->alpha_s = 0.8;
-    cfg->beta = 1.2;
-    cfg->back_factor = 1.5;
-    cfg->v_max_mps = 36.0;
-    cfg->v_set_mps = 30.0;
-    cfg->a_max_mps2 = 2.0;
-    cfg->a_min_mps2 = -3.5;
-    cfg->jerk_max_mps3 = 2.5;
-    cfg->a_lat_max_mps2 = 2.0;
-    cfg->j_lat_max_mps3 = 2.0;
-    cfg->time_gap_s = 1.5;
-    cfg->lon_t_min_s = 1.0;
-    cfg->lon_t_max_s = 8.0;
-    cfg->lon_t_step_s = 1.0;
-    cfg->lon_dv_step_mps = 1.0;
-    cfg->lon_dv_count = 7;
-    cfg->w_dist = 1.0;
-    cfg->w_acc = 4.0;
-    cfg->lat_t_min_s = 3.0;
-    cfg->lat_t_max_s = 7.0;
-    cfg->lat_t_step_s = 0.5;
-    cfg->lat_end_offset_m = 0.2;
-    cfg->w_jerk = 1.0;
-    cfg->w_time = 0.5;
-    cfg->w_error = 10.0;
-    cfg->w_heading = 100.0;
-    cfg->w_smooth = 10.0;
-    cfg->horizon_s = 8.0;
-    cfg->collision_dt_s = 0.2;
-    cfg->margin_long_m = 1.0;
-    cfg->margin_lat_m = 0.3;
-    cfg->start_margin_m = 3.0;
-    cfg->ics_brake_mps2 = -4.0;
-    cfg->ics_horizon_s = 3.0;
-    cfg->follower_brake_max_mps2 = 2.0;
-    cfg->leader_brake_max_mps2 = 1.0;
-    cfg->history_dt_s = 0.1;
-    cfg->track_timeout_s = 0.5;
-    cfg->start_confirm_ticks = 3;
-    cfg->abort_confirm_ticks = 3;
-    cfg->max_behaviour_s = 25.0;
-    cfg->urgency_dist_m = 1000.0;
-    cfg->urgency_time_s = 40.0;
-    cfg->invalid_decel_mps2 = -1.5;
-    cfg->preview_dt_s = 0.5;
-    cfg->full_enumeration = 0;
-    lcp_behaviour_default_weights(cfg->weights);
-}
 
 unsigned lcp_config_lon_t_count(const lcp_config_t *cfg)
 {
@@ -72,31 +17,51 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     return (unsigned)floor((cfg->lat_t_max_s - cfg->lat_t_min_s) / cfg->lat_t_step_s + 1e-9) + 1u;
 }
 
+/* Every real-valued field once: default and range (the table of lcp_config.h). */
 typedef struct {
     size_t offset;
     const char *name;
-    double lo, hi;
+    double def, lo, hi;
 } range_t;
 
-#define R(field, lo, hi) {offsetof(lcp_config_t, field), #field, (lo), (hi)}
+#define R(field, def, lo, hi) {offsetof(lcp_config_t, field), #field, (def), (lo), (hi)}
 static const range_t k_ranges[] = {
-    R(tick_s, 0.005, 0.1), R(host_length_m, 2.0, 20.0), R(host_width_m, 1.0, 3.0),
-    R(wheelbase_m, 1.5, 8.0), R(d_min_m, 1.0, 50.0), R(alpha_s, 0.0, 3.0), R(beta, 1.01, 3.0),
-    R(back_factor, 1.0, 3.0), R(v_max_mps, 5.0, 70.0), R(v_set_mps, 0.0, 70.0),
-    R(a_max_mps2, 0.1, 4.0), R(a_min_mps2, -8.0, -0.1), R(jerk_max_mps3, 0.1, 20.0),
-    R(a_lat_max_mps2, 0.1, 6.0), R(j_lat_max_mps3, 0.1, 20.0), R(time_gap_s, 0.5, 4.0),
-    R(lon_t_min_s, 0.5, 20.0), R(lon_t_max_s, 0.5, 20.0), R(lon_t_step_s, 0.1, 5.0),
-    R(lon_dv_step_mps, 0.1, 10.0), R(w_dist, 0.0, 1e6), R(w_acc, 0.0, 1e6),
-    R(lat_t_min_s, 1.0, 15.0), R(lat_t_max_s, 1.0, 15.0), R(lat_t_step_s, 0.1, 5.0),
-    R(lat_end_offset_m, 0.0, 1.0), R(w_jerk, 0.0, 1e6), R(w_time, 0.0, 1e6), R(w_error, 0.0, 1e6),
-    R(w_heading, 0.0, 1e6), R(w_smooth, 0.0, 1e6), R(horizon_s, 2.0, 12.0),
-    R(collision_dt_s, 0.05, 1.0), R(margin_long_m, 0.0, 10.0), R(margin_lat_m, 0.0, 2.0), R(start_margin_m, 0.0, 20.0),
-    R(ics_brake_mps2, -10.0, -1.0), R(ics_horizon_s, 0.5, 10.0),
-    R(follower_brake_max_mps2, 0.1, 8.0), R(leader_brake_max_mps2, 0.1, 4.0), R(history_dt_s, 0.005, 1.0), R(track_timeout_s, 0.05, 5.0),
-    R(max_behaviour_s, 1.0, 300.0), R(urgency_dist_m, 10.0, 5000.0), R(urgency_time_s, 1.0, 600.0),
-    R(invalid_decel_mps2, -4.0, 0.0), R(preview_dt_s, 0.05, 2.0),
+    R(tick_s, 0.02, 0.005, 0.1), R(host_length_m, 4.7, 2.0, 20.0), R(host_width_m, 1.85, 1.0, 3.0),
+    R(wheelbase_m, 2.8, 1.5, 8.0), R(d_min_m, 6.0, 1.0, 50.0), R(alpha_s, 0.8, 0.0, 3.0), R(beta, 1.2, 1.01, 3.0),
+    R(back_factor, 1.5, 1.0, 3.0), R(v_max_mps, 36.0, 5.0, 70.0), R(v_set_mps, 30.0, 0.0, 70.0),
+    R(a_max_mps2, 2.0, 0.1, 4.0), R(a_min_mps2, -3.5, -8.0, -0.1), R(jerk_max_mps3, 2.5, 0.1, 20.0),
+    R(a_lat_max_mps2, 2.0, 0.1, 6.0), R(j_lat_max_mps3, 2.0, 0.1, 20.0), R(time_gap_s, 1.5, 0.5, 4.0),
+    R(lon_t_min_s, 1.0, 0.5, 20.0), R(lon_t_max_s, 8.0, 0.5, 20.0), R(lon_t_step_s, 1.0, 0.1, 5.0),
+    R(lon_dv_step_mps, 1.0, 0.1, 10.0), R(w_dist, 1.0, 0.0, 1e6), R(w_acc, 4.0, 0.0, 1e6),
+    R(lat_t_min_s, 3.0, 1.0, 15.0), R(lat_t_max_s, 7.0, 1.0, 15.0), R(lat_t_step_s, 0.5, 0.1, 5.0),
+    R(lat_end_offset_m, 0.2, 0.0, 1.0), R(w_jerk, 1.0, 0.0, 1e6), R(w_time, 0.5, 0.0, 1e6),
+    R(w_error, 10.0, 0.0, 1e6), R(w_heading, 100.0, 0.0, 1e6), R(w_smooth, 10.0, 0.0, 1e6),
+    R(horizon_s, 8.0, 2.0, 12.0), R(collision_dt_s, 0.2, 0.05, 1.0), R(margin_long_m, 1.0, 0.0, 10.0),
+    R(margin_lat_m, 0.3, 0.0, 2.0), R(start_margin_m, 3.0, 0.0, 20.0), R(ics_brake_mps2, -4.0, -10.0, -1.0),
+    R(ics_horizon_s, 3.0, 0.5, 10.0), R(follower_brake_max_mps2, 2.0, 0.1, 8.0),
+    R(leader_brake_max_mps2, 1.0, 0.1, 4.0), R(history_dt_s, 0.1, 0.005, 1.0), R(track_timeout_s, 0.5, 0.05, 5.0),
+    R(max_behaviour_s, 25.0, 1.0, 300.0), R(urgency_dist_m, 1000.0, 10.0, 5000.0),
+    R(urgency_time_s, 40.0, 1.0, 600.0), R(invalid_decel_mps2, -1.5, -4.0, 0.0), R(preview_dt_s, 0.5, 0.05, 2.0),
 };
 #undef R
+
+static double *field_of(lcp_config_t *cfg, size_t offset)
+{
+    return (double *)(void *)((char *)cfg + offset);
+}
+
+void lcp_config_default(lcp_config_t *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    for (unsigned i = 0; i < sizeof k_ranges / sizeof k_ranges[0]; ++i) {
+        *field_of(cfg, k_ranges[i].offset) = k_ranges[i].def;
+    }
+    cfg->lon_dv_count = 7;
+    cfg->start_confirm_ticks = 3;
+    cfg->abort_confirm_ticks = 3;
+    cfg->full_enumeration = 0;
+    lcp_behaviour_default_weights(cfg->weights);
+}
 
 static lcp_err_t bad(const char **bad_field, const char *name)
 {

@@ -48,7 +48,7 @@
  * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
- * | weights                   | see lcp_behaviour.h | - | finite | classifier W (eq. 10) |
+ * | weights                   | see below | -      | finite       | classifier W (eq. 10), defaults in lib/src/decide/behaviour.c |
  */
 #ifndef LCP_CONFIG_H
 #define LCP_CONFIG_H
@@ -86,7 +86,7 @@ typedef struct {
 } lcp_config_t;
 
 /**
- * @brief Fill cfg with the documented defaults (the table above and lcp_behaviour.h).
+ * @brief Fill cfg with the documented defaults (the table above; W from lib/src/decide/behaviour.c).
  * Cost: O(size of weights). Memory: none beyond *cfg.
  */
 void lcp_config_default(lcp_config_t *cfg);

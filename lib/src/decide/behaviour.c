@@ -5,7 +5,7 @@
 
 #include "decide/pattern.h"
 
-/* Per-feature weights for LC, WAIT, ACC, DEC (rows as in lcp_pattern.h).
+/* Per-feature weights for LC, WAIT, ACC, DEC (rows LCP_PR_* of lcp_types.h).
  * Reading guide (T* = target lane cell, speed rows are "opening" speeds):
  *  - LC likes a free target side (occ row -), room to the target front/back and
  *    opening speeds there, and more so with urgency.

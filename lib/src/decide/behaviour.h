@@ -1,5 +1,5 @@
 /**
- * @file lcp_behaviour.h
+ * decide/behaviour.h
  * @brief Behaviour selection: the linear classifier y = W . P of eq. (10), restricted
  *        to the behaviours the 5-cell category allows.
  *

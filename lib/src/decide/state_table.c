@@ -1,4 +1,4 @@
-/* The 32-entry 5-cell state table (paper Fig. 8, derived; see lcp_grid.h).
+/* The 32-entry 5-cell state table (paper Fig. 8, derived; see decide/grid.h).
  *
  * The paper gives the categories in words and the table as a figure that is not in
  * the text, so the table is derived from the words with these rules:

@@ -1,5 +1,5 @@
 /**
- * @file lcp_poly.h
+ * math/poly.h
  * @brief Polynomials in time: the quartic (segment 1) and quintic (segment 2) boundary
  *        value problems, evaluation, exact ranges and closed-form cost integrals.
  *

@@ -248,18 +248,11 @@ static lcp_err_t build(const lcp_lat_problem_t *pb, const double *offsets, doubl
     return err;
 }
 
-lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
+/* Sample every (duration, end offset), keep those within the bounds with their cost. */
+static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const double *offsets,
+                         lcp_cand_t *c, unsigned *nc, lcp_lat_result_t *res)
 {
-    if (cfg == NULL || pb == NULL || res == NULL || (pb->scene != NULL && pb->preds == NULL)) {
-        return LCP_ERR_NULL;
-    }
-    lcp_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
-    unsigned nc = 0;
     lcp_err_t first_err = LCP_OK;
-    memset(res, 0, sizeof *res);
-    res->follower_index = -1;
-    res->leader_index = -1;
-    const double offsets[LCP_MAX_LAT_END] = {0.0, -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
     unsigned n_off = pb->sample_offsets ? LCP_MAX_LAT_END : 1u;
     for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
         if (pb->t_min_s + cfg->lat_t_step_s * (double)it > pb->t_max_s + 1e-9) {
@@ -283,12 +276,47 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
             if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &cost)) {
                 continue;
             }
-            c[nc].i0 = (unsigned char)it;
-            c[nc].i1 = (signed char)io;
-            c[nc].cost = cost;
-            ++nc;
+            c[*nc].i0 = (unsigned char)it;
+            c[*nc].i1 = (signed char)io;
+            c[*nc].cost = cost;
+            ++*nc;
         }
     }
+    return first_err;
+}
+
+/* The checks of one candidate against the scene, cheapest first (a candidate must pass
+ * all three, so the order does not change the answer): the gap and its follower/leader
+ * bounds, then the inevitable-collision test, then the sampled collision check over the
+ * whole horizon (the host keeps its end speed after T in the new lane). */
+static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, double T,
+                    double *fb, int *fi, int *li, lcp_lat_result_t *res)
+{
+    *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
+                                 0.5 * pb->d_target_m, fi, li);
+    if (*fb > pb->follower_brake_max_mps2) {
+        res->rejected_follower = 1;
+        return 0;
+    }
+    if (lcp_collision_ics(cfg, traj, T, pb->preds, pb->scene->n)) {
+        return 0;
+    }
+    const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
+    return !lcp_scene_collides(pb->scene, traj, 0.0, cfg->horizon_s, &chk, NULL);
+}
+
+lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
+{
+    if (cfg == NULL || pb == NULL || res == NULL || (pb->scene != NULL && pb->preds == NULL)) {
+        return LCP_ERR_NULL;
+    }
+    lcp_cand_t c[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
+    unsigned nc = 0;
+    memset(res, 0, sizeof *res);
+    res->follower_index = -1;
+    res->leader_index = -1;
+    const double offsets[LCP_MAX_LAT_END] = {0.0, -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
+    lcp_err_t err = collect(cfg, pb, offsets, c, &nc, res);
     unsigned char done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     memset(done, 0, sizeof done);
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
@@ -298,24 +326,8 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         int fi = -1;
         int li = -1;
         double fb = 0.0;
-        if (pb->scene != NULL) {
-            /* Cheapest check first (a candidate must pass all three, so the order does not
-             * change the answer): the gap and its follower/leader bounds, then the
-             * inevitable-collision test, then the sampled collision check. */
-            fb = lcp_lat_follower_brake(cfg, &traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                        0.5 * pb->d_target_m, &fi, &li);
-            if (fb > pb->follower_brake_max_mps2) {
-                res->rejected_follower = 1;
-                continue;
-            }
-            if (lcp_collision_ics(cfg, &traj, T, pb->preds, pb->scene->n)) {
-                continue;
-            }
-            /* Whole horizon: the host keeps its end speed after T in the new lane. */
-            const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
-            if (lcp_scene_collides(pb->scene, &traj, 0.0, cfg->horizon_s, &chk, NULL)) {
-                continue;
-            }
+        if (pb->scene != NULL && !feasible(cfg, pb, &traj, T, &fb, &fi, &li, res)) {
+            continue;
         }
         res->feasible++;
         if (!res->found || c[best].cost < res->cost) {
@@ -331,5 +343,5 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
             break;
         }
     }
-    return first_err;
+    return err;
 }
