@@ -35,6 +35,9 @@ typedef struct {
     unsigned period_ms;
 } options_t;
 
+/* Heartbeat period of LCP_ALIVE (its DBC cycle time). */
+#define LCP_ALIVE_PERIOD_MS ((int)LCP_DBC_LCP_ALIVE_CYCLE_TIME_MS)
+
 static lcp_ecu_t g_ecu; /* planner + rx/tx state, sizeof ~60 KiB with 32 objects: static, not on the stack */
 static FILE *g_log;
 
@@ -83,20 +86,50 @@ static void summary(void)
     fprintf(stderr,
             "lcp-ecu: %" PRIu32 " ticks, frames in %" PRIu64 " out %" PRIu64 ", faults: crc %" PRIu32 " counter %" PRIu32
             " timeouts %" PRIu32 " objlist %" PRIu32 " malformed %" PRIu32 ", tx dropped %" PRIu32 ", rx errors %" PRIu32
-            ", clipped %" PRIu32 ", deadline misses %" PRIu32 ", worst tick %" PRIu32 " us\n",
+            ", clipped %" PRIu32 ", deadline misses %" PRIu32 ", worst tick %" PRIu32 " us, syncs lost %" PRIu32
+            " repeated %" PRIu32 "\n",
             e->ticks, e->frames_in, e->frames_out, e->rx.crc_errors, e->rx.counter_errors, e->rx.timeouts,
             e->rx.objlist_errors, e->rx.malformed, e->tx_dropped, e->rx_errors,
-            e->gate.clipped + e->gate.not_finite + e->tx.clamped, e->deadline_misses, e->worst_tick_us);
+            e->gate.clipped + e->gate.not_finite + e->tx.clamped, e->deadline_misses, e->worst_tick_us, e->rx.sync_lost,
+            e->rx.sync_repeats);
 }
 
 /* Run one tick and hand its frames to `emit`. Timing figures only where `timed`. */
 typedef int (*emit_fn)(void *ctx, uint64_t t_us, const lcp_tx_frame_t *f);
 
+/* The frames of the last tick, for answering a repeated SIM_SYNC again unchanged. */
+static lcp_tx_frame_t g_last[LCP_TX_MAX_FRAMES];
+static unsigned g_last_n;
+static uint64_t g_last_t_us;
+
+static int emit_all(const lcp_tx_frame_t *out, unsigned n, uint64_t now_us, emit_fn emit, void *ctx)
+{
+    for (unsigned i = 0; i < n; ++i) {
+        int r = emit(ctx, now_us, &out[i]);
+        if (r < 0) {
+            return -1;
+        }
+        if (r == 0) {
+            g_ecu.frames_out++;
+        }
+    }
+    return 0;
+}
+
+/* A repeated SIM_SYNC: the peer missed our answer; send the same frames again (no tick,
+ * so lockstep stays idempotent). */
+static int answer_again(emit_fn emit, void *ctx)
+{
+    return emit_all(g_last, g_last_n, g_last_t_us, emit, ctx);
+}
+
 static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void *ctx)
 {
-    lcp_tx_frame_t out[LCP_TX_MAX_FRAMES];
+    lcp_tx_frame_t *out = g_last;
     uint64_t t0 = timed ? mono_us() : 0u;
     unsigned n = lcp_ecu_tick(&g_ecu, now_us, tick, out);
+    g_last_n = n;
+    g_last_t_us = now_us;
     if (timed) {
         uint64_t dt = mono_us() - t0;
         g_ecu.last_tick_us = (uint32_t)(dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : dt);
@@ -108,16 +141,7 @@ static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void
         }
     }
     log_events(now_us, &g_ecu.out, g_ecu.last_faults);
-    for (unsigned i = 0; i < n; ++i) {
-        int r = emit(ctx, now_us, &out[i]);
-        if (r < 0) {
-            return -1;
-        }
-        if (r == 0) {
-            g_ecu.frames_out++;
-        }
-    }
-    return 0;
+    return emit_all(out, n, now_us, emit, ctx);
 }
 
 /* An encoded output frame (8 bytes, 11-bit id) as a transport frame. */
@@ -233,6 +257,11 @@ static int run_stream(const options_t *o)
         /* Bus clock: frames belong to the tick of the next sync; time = tick * period. */
         uint64_t now = trace_clock ? t_us : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
         lcp_rx_result_t r = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+        if (r == LCP_RX_SYNC_REPEAT && !trace_clock) {
+            if (answer_again(stream_emit, &ctx) < 0 || fflush(ctx.out) != 0) {
+                return EXIT_IO;
+            }
+        }
         if (r == LCP_RX_SYNC_TICK && !trace_clock) {
             uint32_t st = g_ecu.rx.sync_tick;
             if (!have_sync) {
@@ -353,19 +382,34 @@ static int run_socketcan(const options_t *o)
         close_fds(fd, sfd, tfd, ep);
         return EXIT_IO;
     }
-    fprintf(stderr, "lcp-ecu: on %s, %s clock, period %u ms\n", o->iface, realtime ? "realtime" : "bus", o->period_ms);
     sc_ctx_t ctx = {fd};
     const uint64_t t_start = mono_us();
     uint32_t tick = 0;
     uint32_t last_sync = 0;
     int have_sync = 0;
     int stop = 0;
+    /* Ready: the socket is bound and its filters are set, so a peer that sees this frame
+     * knows its frames will be received. Sent again every second while no tick runs. */
+    lcp_tx_frame_t alive;
+    lcp_tx_alive(&g_ecu.tx, LCP_ALIVE_READY, 0u, &alive);
+    if (sc_emit(&ctx, 0u, &alive) < 0) {
+        close_fds(ep, tfd, sfd, fd);
+        return EXIT_IO;
+    }
+    fprintf(stderr, "lcp-ecu: ready on %s, %s clock, period %u ms\n", o->iface, realtime ? "realtime" : "bus",
+            o->period_ms);
     while (!stop) {
         struct epoll_event evs[4];
-        int n = epoll_wait(ep, evs, 4, 1000);
+        int n = epoll_wait(ep, evs, 4, LCP_ALIVE_PERIOD_MS);
         if (n < 0 && errno != EINTR) {
             fprintf(stderr, "lcp-ecu: epoll_wait: %s\n", strerror(errno));
             break;
+        }
+        if (n == 0) { /* a quiet second: heartbeat */
+            lcp_tx_alive(&g_ecu.tx, have_sync || tick > 0u ? LCP_ALIVE_RUNNING : LCP_ALIVE_READY, g_ecu.ticks, &alive);
+            if (sc_emit(&ctx, 0u, &alive) < 0) {
+                break;
+            }
         }
         for (int i = 0; i < n; ++i) {
             int efd = evs[i].data.fd;
@@ -407,6 +451,9 @@ static int run_socketcan(const options_t *o)
                     uint64_t now = realtime ? mono_us() - t_start
                                             : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
                     lcp_rx_result_t rr = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+                    if (rr == LCP_RX_SYNC_REPEAT && !realtime && answer_again(sc_emit, &ctx) < 0) {
+                        stop = 1;
+                    }
                     if (rr == LCP_RX_SYNC_TICK && !realtime) {
                         if (!have_sync) {
                             lcp_rx_rebase(&g_ecu.rx, (uint64_t)g_ecu.rx.sync_tick * period);

@@ -219,6 +219,18 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
     }
     lcp_rx_state_t *s = &rx->st[which];
     lcp_e2e_status_t e = lcp_e2e_check(&s->e2e, k_rules[which].data_id, data);
+    if (which == LCP_RX_SYNC) {
+        if (e == LCP_E2E_REPEATED && s->seen && memcmp(data, rx->last_sync, 8) == 0) {
+            rx->sync_repeats++;
+            return LCP_RX_SYNC_REPEAT;
+        }
+        if (e == LCP_E2E_SKIPPED) {
+            /* SIM_SYNC is the clock, and its Tick says which tick this is: a lost sync
+             * costs that one tick, not the next one too. Counted, not dropped. */
+            rx->sync_lost++;
+            e = LCP_E2E_OK;
+        }
+    }
     if (e != LCP_E2E_OK) {
         return e2e_fail(rx, s, e);
     }
@@ -228,6 +240,7 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
         struct lcp_dbc_sim_sync_t m;
         lcp_dbc_sim_sync_unpack(&m, data, 8);
         rx->sync_tick = m.tick;
+        memcpy(rx->last_sync, data, 8);
         return LCP_RX_SYNC_TICK;
     }
     case LCP_RX_HOST_MOTION:

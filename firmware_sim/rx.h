@@ -54,7 +54,9 @@ typedef enum {
     LCP_RX_SYNC_TICK,     /**< a good SIM_SYNC: tick now (bus clock) */
     LCP_RX_BAD_CRC,
     LCP_RX_BAD_COUNTER,
-    LCP_RX_MALFORMED      /**< wrong length or undecodable */
+    LCP_RX_MALFORMED,     /**< wrong length or undecodable */
+    LCP_RX_SYNC_REPEAT    /**< the last SIM_SYNC again, byte for byte: a peer that missed our
+                               answer asks again (lockstep recovery); answer the same tick */
 } lcp_rx_result_t;
 
 typedef struct {
@@ -89,6 +91,9 @@ typedef struct {
     uint8_t tick_crc_err, tick_counter_err; /* since the last fill */
     /* counters */
     uint32_t crc_errors, counter_errors, timeouts, objlist_errors, malformed, ignored;
+    uint32_t sync_lost;      /* SIM_SYNC counter jumps: syncs lost on the bus (the tick is still run) */
+    uint32_t sync_repeats;   /* SIM_SYNC repeated byte for byte (answered again) */
+    uint8_t last_sync[8];    /* payload of the last good SIM_SYNC */
 } lcp_rx_t;
 
 void lcp_rx_init(lcp_rx_t *rx);

@@ -31,6 +31,21 @@ double lcp_tx_clamp(lcp_tx_t *tx, double x, double lo, double hi)
     return x;
 }
 
+_Static_assert(LCP_ALIVE_READY == LCP_DBC_LCP_ALIVE_STATE_READY_CHOICE &&
+                   LCP_ALIVE_RUNNING == LCP_DBC_LCP_ALIVE_STATE_RUNNING_CHOICE,
+               "LCP_ALIVE.State values differ from the DBC");
+
+void lcp_tx_alive(lcp_tx_t *tx, unsigned state, uint32_t ticks, lcp_tx_frame_t *out)
+{
+    struct lcp_dbc_lcp_alive_t m;
+    lcp_dbc_lcp_alive_init(&m);
+    m.state = (uint8_t)state;
+    m.ticks = ticks;
+    out->id = LCP_DBC_LCP_ALIVE_FRAME_ID;
+    lcp_dbc_lcp_alive_pack(out->data, &m, 8);
+    lcp_e2e_protect(LCP_DBC_LCP_ALIVE_E2E_DATA_ID, tx->alive_counter++, out->data);
+}
+
 /* Clamp a signal to its DBC range: C(MSG, SIG, value). */
 #define C(M, S, x) lcp_tx_clamp(tx, (x), LCP_DBC_##M##_##S##_MIN, LCP_DBC_##M##_##S##_MAX)
 

@@ -27,7 +27,7 @@ typedef struct {
 } lcp_tx_diag_t;
 
 typedef struct {
-    uint8_t cmd_counter, status_counter, status2_counter;
+    uint8_t cmd_counter, status_counter, status2_counter, alive_counter;
     uint32_t clamped; /* values clamped to their DBC range before encoding */
 } lcp_tx_t;
 
@@ -42,5 +42,12 @@ double lcp_tx_clamp(lcp_tx_t *tx, double x, double lo, double hi);
  */
 unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint32_t tick, const lcp_tx_diag_t *diag,
                       int slow, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES]);
+
+/** LCP_ALIVE state values (the DBC's VAL_ table). */
+#define LCP_ALIVE_READY 0u
+#define LCP_ALIVE_RUNNING 1u
+
+/** The readiness / heartbeat frame: state LCP_ALIVE_*, ticks run so far. */
+void lcp_tx_alive(lcp_tx_t *tx, unsigned state, uint32_t ticks, lcp_tx_frame_t *out);
 
 #endif

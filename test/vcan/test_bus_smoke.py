@@ -26,9 +26,16 @@ def test_cansend_to_python_can(vcan0: str) -> None:
 def test_python_can_to_candump(vcan0: str) -> None:
     dump = subprocess.Popen(["candump", "-L", "-n", "1", f"{vcan0},321:7FF"], stdout=subprocess.PIPE, text=True)
     try:
-        time.sleep(0.5)  # candump binds
+        # candump cannot say when it has bound its socket: send until it has seen one
+        # frame and exited (-n 1), bounded, instead of guessing a start-up time.
         with can.Bus(interface="socketcan", channel=vcan0) as b:
-            b.send(can.Message(arbitration_id=0x321, data=b"\x01\x02\x03", is_extended_id=False))
+            deadline = time.monotonic() + 60.0
+            while dump.poll() is None and time.monotonic() < deadline:
+                b.send(can.Message(arbitration_id=0x321, data=b"\x01\x02\x03", is_extended_id=False))
+                try:
+                    dump.wait(timeout=0.2)
+                except subprocess.TimeoutExpired:
+                    pass
         out, _ = dump.communicate(timeout=10)
     finally:
         dump.kill()

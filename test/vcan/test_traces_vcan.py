@@ -5,7 +5,6 @@ from __future__ import annotations
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import can
@@ -26,17 +25,17 @@ def test_replay_lockstep_over_vcan_matches_golden(vcan0: str) -> None:
 
 def test_record(vcan0: str, tmp_path: Path) -> None:
     out = tmp_path / "rec.asc"
-    rec = subprocess.Popen([sys.executable, "-m", "lcptools", "record", str(out), "--iface", vcan0])
-    deadline = time.monotonic() + 90.0  # python-can and cantools import slowly under emulation
-    while not out.exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert out.exists(), "lcp record did not start"
-    time.sleep(0.5)
+    rec = subprocess.Popen([sys.executable, "-m", "lcptools", "record", str(out), "--iface", vcan0],
+                           stdout=subprocess.PIPE, text=True)
+    assert rec.stdout is not None
+    # Readiness, not a sleep: `lcp record` says when its socket is open (the imports are
+    # slow under emulation, so the wait is long but ends as soon as it is ready).
+    line = rec.stdout.readline()
+    assert "recording on" in line, line
     with can.Bus(interface="socketcan", channel=vcan0) as b:
         for k in range(5):
             b.send(can.Message(arbitration_id=0x300 + k, data=bytes([k]), is_extended_id=False))
-    time.sleep(1.0)
     rec.send_signal(signal.SIGINT)
-    assert rec.wait(timeout=60) == 0
+    assert rec.wait(timeout=120) == 0
     got = [m.arbitration_id for m in can.LogReader(str(out))]
     assert got[-5:] == [0x300, 0x301, 0x302, 0x303, 0x304]

@@ -35,8 +35,9 @@ def main() -> int:
         path = ROOT / "tools" / "scenarios" / name
         dump = None
         if i == 0:  # show what goes over the bus: the first frames of the first run
+            # What candump sees once it is up (the run itself waits for lcp-ecu's readiness;
+            # a late candump only shows later frames).
             dump = subprocess.Popen(["candump", "-n", "24", "-t", "z", a.iface], stdout=subprocess.PIPE, text=True)
-            time.sleep(0.3)
         t0 = time.monotonic()
         run = runcmd.run_one(path, "socketcan", a.iface, a.preset, progress=True)
         m = evaluate.evaluate(run)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import can
 
@@ -35,21 +35,36 @@ class Run:
     rows: list[dict[str, Any]] = field(default_factory=list)
     wall_s: float = 0.0
     transport: str = ""
+    stats: dict[str, int] = field(default_factory=dict)
 
 
-def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float) -> dict[str, Any]:
+#: Without an answer for this long, the tick's frames are sent again, byte for byte: a
+#: frame lost on the bus is delivered, and lcp-ecu answers a repeated SIM_SYNC with the
+#: same frames without ticking again (lockstep recovery).
+RESEND_AFTER_S = 2.0
+
+
+def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
+                  stats: dict[str, int] | None = None) -> dict[str, Any]:
     db = database()
     got: dict[str, Any] = {"preview": {}, "pattern": {}}
     slow = tick % SLOW_EVERY == 0
     deadline = time.monotonic() + timeout_s
+    quiet_since = time.monotonic()
     while True:
         left = deadline - time.monotonic()
         if left <= 0:
             raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
                             f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
-        m = bus.recv(timeout=min(left, 1.0))
+        m = bus.recv(timeout=min(left, 0.5))
         if m is None:
+            if resend is not None and time.monotonic() - quiet_since >= RESEND_AFTER_S:
+                resend()
+                quiet_since = time.monotonic()
+                if stats is not None:
+                    stats["resends"] = stats.get("resends", 0) + 1
             continue
+        quiet_since = time.monotonic()
         try:
             msg = db.get_message_by_frame_id(m.arbitration_id)
         except KeyError:
@@ -87,10 +102,14 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
     for k in range(n_ticks):
         world.update_request(segment)
         frames = src.tick_frames(k, world.host_frame(), world.request_frame(), world.objects())
-        for fid, data in frames:
-            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False,
-                                 timestamp=k * world.dt, channel=transport or None))
-        out = _wait_outputs(bus, k, timeout_s)
+
+        def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+            for fid, data in frames:
+                bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False,
+                                     timestamp=k * world.dt, channel=transport or None))
+
+        send_tick()
+        out = _wait_outputs(bus, k, timeout_s, resend=send_tick, stats=result.stats)
         cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
         segment = int(st["Segment"])
         if out["pattern"]:

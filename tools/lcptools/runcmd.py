@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import signal
 import subprocess
 import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -18,7 +18,8 @@ import can
 from tqdm import tqdm
 
 from lcptools import evaluate, loop, scenario
-from lcptools.dbc import tick_s
+from lcptools.dbc import check, data_id, database, tick_s
+from lcptools.proc import StderrDrain, stop
 from lcptools.paths import ROOT, ecu_binary
 from lcptools.streambus import StreamBus
 
@@ -42,24 +43,48 @@ def config_file(sc: scenario.Scenario, folder: Path) -> Path | None:
     return f
 
 
+@dataclass
+class EcuProcess:
+    """A running lcp-ecu and its drained stderr (its summary line is there after exit)."""
+    proc: subprocess.Popen
+    stderr: StderrDrain
+    returncode: int | None = None
+
+
 @contextmanager
-def ecu_on_iface(iface: str, cfg: Path | None, preset: str) -> Iterator[subprocess.Popen]:
-    argv = [str(ecu_binary(preset)), "--iface", iface, "--clock", "bus"]
+def ecu_on_iface(iface: str, cfg: Path | str | None, preset: str, clock: str = "bus",
+                 extra: list[str] | None = None, ready_timeout_s: float = 120.0) -> Iterator[EcuProcess]:
+    """lcp-ecu on a SocketCAN interface, yielded once it is ready: its LCP_ALIVE frame was
+    seen on the bus (its socket is bound and filtered). Its stderr is drained all along;
+    on exit it is stopped with SIGTERM and its exit code is kept."""
+    argv = [str(ecu_binary(preset)), "--iface", iface, "--clock", clock, *(extra or [])]
     if cfg is not None:
         argv += ["--config", str(cfg)]
-    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
-    time.sleep(0.2)
-    if proc.poll() is not None:
-        err = proc.stderr.read() if proc.stderr else ""
-        raise loop.LoopError(f"lcp-ecu did not start on {iface}: {err.strip()}")
+    alive = database().get_message_by_name("LCP_ALIVE")
+    # Listen before starting it, so its first frame cannot be missed.
+    with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False,
+                 can_filters=[{"can_id": alive.frame_id, "can_mask": 0x7FF, "extended": False}]) as listen:
+        proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
+        drain = StderrDrain(proc.stderr)
+        deadline = time.monotonic() + ready_timeout_s
+        while True:
+            m = listen.recv(timeout=0.5)
+            if m is not None and m.arbitration_id == alive.frame_id and check(data_id(alive) or 0, bytes(m.data)):
+                break
+            if proc.poll() is not None:
+                drain.join()
+                raise loop.LoopError(f"lcp-ecu exited with {proc.returncode} before it was ready on {iface}: "
+                                     f"{drain.text().strip()}")
+            if time.monotonic() > deadline:
+                stop(proc)
+                raise loop.LoopError(f"lcp-ecu sent no LCP_ALIVE on {iface} within {ready_timeout_s:.0f} s: "
+                                     f"{drain.text().strip()}")
+    ecu = EcuProcess(proc, drain)
     try:
-        yield proc
+        yield ecu
     finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.communicate(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        ecu.returncode = stop(proc)
+        drain.join()
 
 
 def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool = False,

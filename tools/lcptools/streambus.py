@@ -17,6 +17,8 @@ from typing import Any, TextIO, cast
 
 import can
 
+from lcptools.proc import StderrDrain
+
 SIM_SYNC_ID = 0x100
 
 
@@ -36,6 +38,7 @@ class StreamBus(can.BusABC):
         self._rx: queue.Queue[can.Message | None] = queue.Queue()
         self._reader = threading.Thread(target=self._pump, daemon=True)
         self._reader.start()
+        self._stderr = StderrDrain(self._proc.stderr)  # drained all along: a flood never blocks lcp-ecu
         self.channel_info = f"lcp-ecu stream ({exe})"
         self.stderr_text = ""
         super().__init__(channel=channel, **kwargs)
@@ -75,8 +78,7 @@ class StreamBus(can.BusABC):
         except subprocess.TimeoutExpired:
             self._proc.kill()
             self._proc.wait()
-        if self._proc.stderr is not None:
-            self.stderr_text = self._proc.stderr.read()
-            self._proc.stderr.close()
+        self._stderr.join()
+        self.stderr_text = self._stderr.text()
         self._reader.join(timeout=5)
         super().shutdown()

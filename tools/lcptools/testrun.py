@@ -11,6 +11,7 @@ Stages (each one reported with its time, none silently skipped):
   7. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
      inside the VM of `lcp vm` (booted once for the whole step).
 It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
+LCP_TEST_LOAD=N runs N busy processes alongside (the loaded-machine mode).
 """
 
 from __future__ import annotations
@@ -147,10 +148,33 @@ def _vcan_step(tally: Tally, args) -> None:
     _pytest(targets, junit, tally, "vcan (VM)", runner=in_vm)
 
 
+def _start_load(n: int) -> list[subprocess.Popen]:
+    """LCP_TEST_LOAD=N: N busy processes occupy the cores for the whole run, as on a
+    shared machine; every wait in the suite must hold up under it."""
+    if n <= 0:
+        return []
+    print(f"lcp test: LCP_TEST_LOAD={n}: {n} busy processes run alongside", flush=True)
+    return [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+
+
 def run(args) -> int:
     t0 = time.monotonic()
     tally = Tally()
     os.environ.setdefault("LCP_ROOT", str(ROOT))
+    try:
+        load = _start_load(int(os.environ.get("LCP_TEST_LOAD", "0") or 0))
+    except ValueError:
+        print("lcp test: LCP_TEST_LOAD must be a whole number", file=sys.stderr)
+        return 2
+    try:
+        return _run_stages(args, tally, t0)
+    finally:
+        for p in load:
+            p.kill()
+            p.wait()
+
+
+def _run_stages(args, tally: Tally, t0: float) -> int:
 
     tally.start("dev build (-Werror) + cmocka unit tests")
     if _build("dev"):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import signal
+import threading
 import subprocess
 import sys
 import tempfile
@@ -30,8 +31,13 @@ def input_ids() -> set[int]:
     return {m.frame_id for m in database().messages if "LCP_ECU" in m.receivers}
 
 
+#: lcp-ecu's frames that are not outputs of a tick: the readiness heartbeat.
+NOT_TICK_OUTPUTS = {"LCP_ALIVE"}
+
+
 def output_ids() -> set[int]:
-    return {m.frame_id for m in database().messages if m.senders == ["LCP_ECU"]}
+    """Frame ids of lcp-ecu's per-tick outputs (LCP_ALIVE, the heartbeat, is not one)."""
+    return {m.frame_id for m in database().messages if m.senders == ["LCP_ECU"] and m.name not in NOT_TICK_OUTPUTS}
 
 
 def read(path: str | Path) -> list[can.Message]:
@@ -76,17 +82,23 @@ def cmd_record(args) -> int:
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     logger = can.Logger(args.out)
     notifier = can.Notifier(bus, [logger])
-    stop = {"flag": False}
-    signal.signal(signal.SIGINT, lambda *_: stop.update(flag=True))
-    t_end = time.monotonic() + args.duration if args.duration else None
+    stop = threading.Event()
+    signal.signal(signal.SIGINT, lambda *_: stop.set())
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    # Readiness: the socket is open and the notifier runs; frames sent from now on are kept.
+    print(f"lcp record: recording on {args.iface}", flush=True)
+    n_late = 0
     try:
-        while not stop["flag"] and (t_end is None or time.monotonic() < t_end):
-            time.sleep(0.05)
+        stop.wait(timeout=args.duration if args.duration else None)
     finally:
         notifier.stop()
+        # Frames already queued on the socket when the stop came are written too.
+        while (m := bus.recv(timeout=0)) is not None:
+            logger.on_message_received(m)
+            n_late += 1
         logger.stop()
         bus.shutdown()
-    print(f"lcp record: wrote {args.out}")
+    print(f"lcp record: wrote {args.out}" + (f" ({n_late} frames drained at stop)" if n_late else ""))
     return 0
 
 
@@ -153,16 +165,12 @@ def replay_stream(inputs: list[can.Message], config: str | None = None) -> list[
 
 
 def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config: str | None = None) -> list[can.Message]:
-    argv = [str(ecu_binary()), "--iface", iface, "--clock", "bus"]
-    if config:
-        argv += ["--config", config]
-    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
-    time.sleep(0.3)
-    if proc.poll() is not None:
-        raise SystemExit(f"lcp replay: lcp-ecu did not start: {proc.stderr.read() if proc.stderr else ''}")
+    from lcptools.loop import LoopError
+    from lcptools.runcmd import ecu_on_iface
+
     got: list[can.Message] = []
     try:
-        with can.Bus(interface="socketcan", channel=iface) as bus:
+        with ecu_on_iface(iface, config, "dev"), can.Bus(interface="socketcan", channel=iface) as bus:
             if timing == "realtime":
                 # MessageSync reproduces the trace's own timing; the ECU still ticks per SIM_SYNC.
                 for m in can.MessageSync(inputs, timestamps=True):
@@ -192,9 +200,8 @@ def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config:
                         while (r := bus.recv(timeout=0.05)) is not None:
                             if r.arbitration_id in output_ids():
                                 got.append(r)
-    finally:
-        proc.send_signal(signal.SIGTERM)
-        proc.communicate(timeout=20)
+    except LoopError as e:
+        raise SystemExit(f"lcp replay: {e}")
     return got
 
 
