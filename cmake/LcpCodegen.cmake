@@ -34,3 +34,13 @@ target_link_libraries(lcp_dbc PRIVATE lcp_flags PUBLIC m)
 add_executable(lcp-codec-probe ${LCP_GEN_DIR}/full/lcp_dbc.c ${LCP_GEN_DIR}/codec_probe.c ${LCP_GEN_DIR}/lcp_dbc_meta.h)
 target_include_directories(lcp-codec-probe PRIVATE ${LCP_GEN_DIR}/full ${LCP_GEN_DIR})
 target_link_libraries(lcp-codec-probe PRIVATE lcp_flags m)
+
+# A decoder of every message under its own prefix (lcp_dbcchk_*), for checkers that
+# decode the ECU's outputs next to the ECU's codec (the fuzz targets).
+add_custom_command(
+  OUTPUT ${LCP_GEN_DIR}/check/lcp_dbcchk.c ${LCP_GEN_DIR}/check/lcp_dbcchk.h
+  COMMAND ${LCP_PYTHON} -m cantools generate_c_source --database-name lcp_dbcchk --use-round -o ${LCP_GEN_DIR}/check ${LCP_DBC}
+  DEPENDS ${LCP_DBC} VERBATIM)
+add_library(lcp_dbc_check STATIC ${LCP_GEN_DIR}/check/lcp_dbcchk.c)
+target_include_directories(lcp_dbc_check PUBLIC ${LCP_GEN_DIR}/check)
+target_link_libraries(lcp_dbc_check PRIVATE lcp_flags PUBLIC m)

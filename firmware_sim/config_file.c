@@ -105,6 +105,9 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
         } else {
             *(double *)(void *)((char *)cfg + k->offset) = v;
         }
+        if (strcmp(key, "tick_s") == 0) {
+            opts->tick_s_set = 1;
+        }
     }
     const char *bad = NULL;
     if (lcp_config_validate(cfg, &bad) != LCP_OK) {

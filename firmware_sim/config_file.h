@@ -12,12 +12,14 @@
 #define LCP_CONFIG_FILE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "lcp/lcp.h"
 
 /** ECU options that live in the same file. */
 typedef struct {
     double gate_steer_rate_max_radps;
+    uint8_t tick_s_set;        /**< the file set tick_s (it then sets the period, see lcp-ecu) */
 } lcp_ecu_file_opts_t;
 
 /**

@@ -1,7 +1,31 @@
 /* The ECU core: rx -> planner -> gate -> tx. */
 #include "ecu.h"
 
+#include <stdio.h>
 #include <string.h>
+
+int lcp_ecu_check_config(const lcp_config_t *cfg, uint32_t period_us, char *msg, size_t msg_len)
+{
+    const double lo = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_MIN;
+    const double hi = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_MAX;
+    const double step = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_SCALE;
+    if (cfg->a_min_mps2 < lo || cfg->a_max_mps2 > hi) {
+        snprintf(msg, msg_len, "a_min_mps2 = %g / a_max_mps2 = %g: LCP_COMMAND.TargetAccel carries [%g, %g] m/s^2 only",
+                 cfg->a_min_mps2, cfg->a_max_mps2, lo, hi);
+        return -1;
+    }
+    if (cfg->jerk_max_mps3 > LCP_ECU_JERK_LIMIT_MPS3) {
+        snprintf(msg, msg_len, "jerk_max_mps3 = %g: lcp-ecu commands at most %g m/s^3", cfg->jerk_max_mps3,
+                 LCP_ECU_JERK_LIMIT_MPS3);
+        return -1;
+    }
+    if (cfg->jerk_max_mps3 * (double)period_us * 1e-6 < step) {
+        snprintf(msg, msg_len, "jerk_max_mps3 = %g: less than one TargetAccel step (%g m/s^2) per %u us tick",
+                 cfg->jerk_max_mps3, step, (unsigned)period_us);
+        return -1;
+    }
+    return 0;
+}
 
 int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts, uint32_t period_us,
                  int bus_clock)
@@ -21,6 +45,7 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
     e->gate_cfg.a_lat_max_mps2 = c.a_lat_max_mps2;
     e->gate_cfg.wheelbase_m = c.wheelbase_m;
     e->gate_cfg.steer_rate_max_radps = opts->gate_steer_rate_max_radps;
+    e->gate_cfg.accel_step_mps2 = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_SCALE;
     e->period_us = period_us;
     e->bus_clock = bus_clock;
     return 0;

@@ -44,6 +44,17 @@ typedef struct {
     lcp_outputs_t out;
 } lcp_ecu_t;
 
+/** Steepest longitudinal jerk lcp-ecu commands (m/s^3): the vehicle interface's limit
+ *  (ISO 15622 keeps ACC below 2.5 m/s^3 on average; this bound leaves room for braking). */
+#define LCP_ECU_JERK_LIMIT_MPS3 5.0
+
+/**
+ * The config against what the bus can carry: a_min/a_max inside LCP_COMMAND.TargetAccel's
+ * DBC range, jerk_max at most LCP_ECU_JERK_LIMIT_MPS3 and at least one TargetAccel step
+ * per tick. @return 0, or -1 with a one-line message naming the key.
+ */
+int lcp_ecu_check_config(const lcp_config_t *cfg, uint32_t period_us, char *msg, size_t msg_len);
+
 /** Initialise with a validated planner config. @return 0, or -1 (config invalid). */
 int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts, uint32_t period_us,
                  int bus_clock);

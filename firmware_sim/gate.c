@@ -38,10 +38,25 @@ void lcp_gate_apply(lcp_gate_t *g, const lcp_gate_cfg_t *cfg, double v_mps, doub
     }
     double v = isfinite(v_mps) && v_mps > 5.0 ? v_mps : 5.0;
     double a = *a_mps2;
-    if (g->primed) {
-        a = clip(g, a, g->a_prev - cfg->jerk_max_mps3 * dt_s, g->a_prev + cfg->jerk_max_mps3 * dt_s);
+    const double q = cfg->accel_step_mps2;
+    if (q > 0.0) {
+        /* On the bus grid, in whole LSBs: the step allowed per tick is rounded down and the
+         * value is one the encoder sends unchanged, so the jerk seen on the bus never
+         * exceeds the bound (rounding a free value could add half an LSB). */
+        double ai = round(a / q);
+        double step = floor(cfg->jerk_max_mps3 * dt_s / q + 1e-9);
+        if (g->primed) {
+            double pi = round(g->a_prev / q);
+            ai = clip(g, ai, pi - step, pi + step);
+        }
+        ai = clip(g, ai, ceil(cfg->a_min_mps2 / q - 1e-9), floor(cfg->a_max_mps2 / q + 1e-9));
+        a = ai * q;
+    } else {
+        if (g->primed) {
+            a = clip(g, a, g->a_prev - cfg->jerk_max_mps3 * dt_s, g->a_prev + cfg->jerk_max_mps3 * dt_s);
+        }
+        a = clip(g, a, cfg->a_min_mps2, cfg->a_max_mps2);
     }
-    a = clip(g, a, cfg->a_min_mps2, cfg->a_max_mps2);
     double kmax = cfg->a_lat_max_mps2 / (v * v);
     double k = clip(g, *kappa_1pm, -kmax, kmax);
     double steer = atan(cfg->wheelbase_m * k);

@@ -14,6 +14,8 @@ typedef struct {
     double a_lat_max_mps2;       /* curvature bound a_lat / v^2 (v >= 5 m/s) */
     double steer_rate_max_radps;
     double wheelbase_m;
+    double accel_step_mps2;      /* bus resolution of the acceleration (0: none): the gate
+                                    works on that grid, so the jerk bound holds on the bus */
 } lcp_gate_cfg_t;
 
 typedef struct {

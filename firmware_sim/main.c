@@ -18,6 +18,7 @@
 #include <sys/signalfd.h>
 #include <sys/timerfd.h>
 #include <time.h>
+#include <math.h>
 #include <unistd.h>
 
 #include "config_file.h"
@@ -33,7 +34,13 @@ typedef struct {
     const char *iface, *stream_in, *stream_out, *config, *log;
     const char *clock; /* realtime | bus | trace */
     unsigned period_ms;
+    int period_given;
 } options_t;
+
+/* Trace clock: ticks run for one forward jump of the trace timestamps at most (1 s of
+ * 20 ms ticks); beyond it the clock moves on, so a jump of hours costs 50 ticks, not
+ * millions, and SIGINT/SIGTERM are seen within one tick. */
+#define LCP_TRACE_MAX_CATCHUP_TICKS 50u
 
 /* Heartbeat period of LCP_ALIVE (its DBC cycle time). */
 #define LCP_ALIVE_PERIOD_MS ((int)LCP_DBC_LCP_ALIVE_CYCLE_TIME_MS)
@@ -223,6 +230,17 @@ static int run_stream(const options_t *o)
     unsigned long lineno = 0;
     while (!g_stop && fgets(line, sizeof line, in) != NULL) {
         ++lineno;
+        if (strchr(line, '\n') == NULL && !feof(in)) {
+            /* Longer than the buffer: one malformed line, the rest of it is skipped too
+             * (a frame hidden in its tail is not a frame of its own). */
+            int c;
+            while ((c = fgetc(in)) != EOF && c != '\n') {
+            }
+            fprintf(stderr, "lcp-ecu: %s:%lu: line longer than %u characters, skipped\n", o->stream_in, lineno,
+                    (unsigned)sizeof line - 2u);
+            g_ecu.rx_errors++;
+            continue;
+        }
         if (line[0] == '\n' || line[0] == '#') {
             continue;
         }
@@ -241,7 +259,16 @@ static int run_stream(const options_t *o)
             if (next_tick_us == 0u) {
                 next_tick_us = t_us;
             }
-            while (t_us >= next_tick_us) {
+            if (t_us >= next_tick_us + LCP_TRACE_MAX_CATCHUP_TICKS * period) {
+                /* A forward jump of the trace clock: run at most the bounded catch-up,
+                 * then move the clock on (the planner sees the gap as a time fault). */
+                uint64_t skip = (t_us - next_tick_us) / period - LCP_TRACE_MAX_CATCHUP_TICKS + 1u;
+                fprintf(stderr, "lcp-ecu: %s:%lu: trace time jumps forward %.3f s; %u catch-up ticks, %" PRIu64
+                        " skipped\n", o->stream_in, lineno, (double)(t_us - next_tick_us) * 1e-6,
+                        (unsigned)LCP_TRACE_MAX_CATCHUP_TICKS, skip);
+                next_tick_us += skip * period;
+            }
+            while (t_us >= next_tick_us && !g_stop) {
                 if (do_tick(next_tick_us, tick++, 0, stream_emit, &ctx) < 0) {
                     return EXIT_IO;
                 }
@@ -279,7 +306,7 @@ static int run_stream(const options_t *o)
             }
         }
     }
-    if (ferror(in)) {
+    if (ferror(in) && !g_stop) { /* a signal interrupting the read is a stop, not an error */
         fprintf(stderr, "lcp-ecu: read error on %s: %s\n", o->stream_in, strerror(errno));
         return EXIT_IO;
     }
@@ -501,6 +528,7 @@ int main(int argc, char **argv)
                 return EXIT_USAGE;
             }
             o.period_ms = (unsigned)v;
+            o.period_given = 1;
             break;
         }
         case 'h': usage(stdout); return 0;
@@ -523,11 +551,31 @@ int main(int argc, char **argv)
     }
     lcp_config_t cfg;
     lcp_config_default(&cfg);
-    lcp_ecu_file_opts_t fopts = {0.5};
+    lcp_ecu_file_opts_t fopts = {.gate_steer_rate_max_radps = 0.5, .tick_s_set = 0};
     if (o.config != NULL) {
         char msg[256];
         if (lcp_config_load(o.config, &cfg, &fopts, msg, sizeof msg) != 0) {
             fprintf(stderr, "lcp-ecu: %s\n", msg);
+            return EXIT_CONFIG;
+        }
+    }
+    if (fopts.tick_s_set) {
+        /* tick_s of the file is the period unless --period-ms says otherwise. */
+        unsigned from_file = (unsigned)lround(cfg.tick_s * 1000.0);
+        if (o.period_given && from_file != o.period_ms) {
+            fprintf(stderr, "lcp-ecu: %s: tick_s = %g conflicts with --period-ms %u\n", o.config, cfg.tick_s, o.period_ms);
+            return EXIT_CONFIG;
+        }
+        if (fabs(cfg.tick_s * 1000.0 - (double)from_file) > 1e-9 || from_file < 5u || from_file > 100u) {
+            fprintf(stderr, "lcp-ecu: %s: tick_s = %g is not a whole number of ms in 5..100\n", o.config, cfg.tick_s);
+            return EXIT_CONFIG;
+        }
+        o.period_ms = from_file;
+    }
+    {
+        char msg[256];
+        if (lcp_ecu_check_config(&cfg, o.period_ms * 1000u, msg, sizeof msg) != 0) {
+            fprintf(stderr, "lcp-ecu: %s: %s\n", o.config != NULL ? o.config : "config", msg);
             return EXIT_CONFIG;
         }
     }
@@ -546,13 +594,15 @@ int main(int argc, char **argv)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
+    if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0 || signal(SIGPIPE, SIG_IGN) == SIG_ERR) {
+        sys_fail("sigaction");
+        return EXIT_IO;
+    }
     int rc = o.iface != NULL ? run_socketcan(&o) : run_stream(&o);
     summary();
-    if (g_log != NULL) {
-        fclose(g_log);
+    if (g_log != NULL && fclose(g_log) != 0) {
+        sys_fail("closing the log");
+        rc = rc == 0 ? EXIT_IO : rc;
     }
     return rc;
 }

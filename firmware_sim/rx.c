@@ -65,7 +65,12 @@ static void good(lcp_rx_state_t *s, uint64_t now_us)
     }
 }
 
-static lcp_rx_result_t e2e_fail(lcp_rx_t *rx, lcp_rx_state_t *s, lcp_e2e_status_t e)
+static void bucket_up(uint8_t *bucket)
+{
+    *bucket = (uint8_t)(*bucket + 2u > LCP_RX_BUCKET_MAX ? LCP_RX_BUCKET_MAX : *bucket + 2u);
+}
+
+static lcp_rx_result_t e2e_fail(lcp_rx_t *rx, uint8_t *bucket, lcp_e2e_status_t e)
 {
     if (e == LCP_E2E_BAD_CRC) {
         rx->crc_errors++;
@@ -74,9 +79,7 @@ static lcp_rx_result_t e2e_fail(lcp_rx_t *rx, lcp_rx_state_t *s, lcp_e2e_status_
     }
     rx->counter_errors++;
     rx->tick_counter_err = 1;
-    if (s != NULL) {
-        s->bucket = (uint8_t)(s->bucket + 2u > 250u ? 250u : s->bucket + 2u);
-    }
+    bucket_up(bucket);
     return LCP_RX_BAD_COUNTER;
 }
 
@@ -119,80 +122,128 @@ static void object_list_fault(lcp_rx_t *rx)
     rx->objlist_fault = 1;
 }
 
-static void header(lcp_rx_t *rx, const uint8_t *d)
+static void start_cycle(lcp_rx_t *rx, uint8_t count)
 {
-    struct lcp_dbc_obj_header_t m;
-    lcp_dbc_obj_header_unpack(&m, d, 8);
-    if (rx->pending_active) {
-        object_list_fault(rx); /* previous cycle never completed */
-    }
     memset(rx->pending, 0, sizeof rx->pending);
     rx->pending_active = 1;
-    rx->pending_count = m.count <= LCP_DBC_OBJ_SLOTS ? m.count : (uint8_t)LCP_DBC_OBJ_SLOTS;
-    if (m.count > LCP_DBC_OBJ_SLOTS) {
-        object_list_fault(rx);
-    }
+    rx->pending_count = count;
 }
 
-static void try_commit(lcp_rx_t *rx, uint64_t now_us)
+/* Commit the pending cycle as the current list. A slot that is incomplete, inconsistent
+ * (A/B ids differ) or over its bucket keeps its last good object for LCP_RX_HOLD_CYCLES
+ * cycles; longer, the list is inconsistent. `complete` = every slot good. */
+static void commit(lcp_rx_t *rx, uint64_t now_us)
 {
+    int fault = 0;
+    lcp_object_t list[LCP_DBC_OBJ_SLOTS];
     for (unsigned k = 0; k < rx->pending_count; ++k) {
-        if (!rx->pending[k].have_a || !rx->pending[k].have_b) {
-            return;
+        const lcp_rx_slot_t *p = &rx->pending[k];
+        lcp_rx_slot_state_t *s = &rx->slot[k];
+        int good = p->have_a && p->have_b && p->id_a == p->id_b && s->bucket <= LCP_RX_BUCKET_LIMIT;
+        if (p->have_a && p->have_b && p->id_a != p->id_b) {
+            rx->objlist_errors++;
+        }
+        if (good) {
+            list[k] = p->obj;
+            s->held = 0;
+        } else if (k < rx->list_count && s->held < LCP_RX_HOLD_CYCLES) {
+            list[k] = rx->list[k]; /* degrade per object: the last good one */
+            s->held++;
+            rx->objects_held++;
+        } else {
+            fault = 1;
         }
     }
-    for (unsigned k = 0; k < rx->pending_count; ++k) {
-        if (rx->pending[k].id_a != rx->pending[k].id_b) {
-            object_list_fault(rx);
-            rx->pending_active = 0;
-            return;
-        }
-        rx->list[k] = rx->pending[k].obj;
+    rx->pending_active = 0;
+    if (fault) {
+        object_list_fault(rx);
+        return;
     }
+    memcpy(rx->list, list, sizeof(lcp_object_t) * rx->pending_count);
     rx->list_count = rx->pending_count;
     rx->list_ok_us = now_us;
     rx->have_list = 1;
     rx->objlist_fault = 0;
-    rx->pending_active = 0;
+}
+
+static int cycle_complete(const lcp_rx_t *rx)
+{
+    for (unsigned k = 0; k < rx->pending_count; ++k) {
+        if (!rx->pending[k].have_a || !rx->pending[k].have_b) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static void header(lcp_rx_t *rx, const uint8_t *d, uint64_t now_us)
+{
+    struct lcp_dbc_obj_header_t m;
+    lcp_dbc_obj_header_unpack(&m, d, 8);
+    if (rx->pending_active) {
+        commit(rx, now_us); /* the previous cycle ended incomplete: commit what it has */
+    }
+    uint8_t count = m.count <= LCP_DBC_OBJ_SLOTS ? m.count : (uint8_t)LCP_DBC_OBJ_SLOTS;
+    if (m.count > LCP_DBC_OBJ_SLOTS) {
+        object_list_fault(rx);
+    }
+    rx->last_count = count;
+    start_cycle(rx, count);
+    if (count == 0u) {
+        commit(rx, now_us); /* an empty list is complete at once */
+    }
 }
 
 static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d, uint64_t now_us)
 {
     int is_a = id >= OBJ_A_BASE && id < OBJ_A_BASE + LCP_DBC_OBJ_SLOTS;
     unsigned slot = is_a ? id - OBJ_A_BASE : id - OBJ_B_BASE;
+    lcp_rx_slot_state_t *ss = &rx->slot[slot];
     uint16_t data_id = (uint16_t)id; /* LcpE2EDataId = frame id for every object frame */
-    lcp_e2e_status_t e = lcp_e2e_check(is_a ? &rx->obj_a_e2e[slot] : &rx->obj_b_e2e[slot], data_id, d);
+    if (!rx->pending_active) {
+        /* Slot frames without a header this cycle: the header was lost; the cycle is
+         * taken with the last count (a slot beyond it is a fault of the list). */
+        rx->headers_lost++;
+        start_cycle(rx, rx->last_count);
+    }
+    int last_frame = !is_a && slot + 1u == rx->pending_count; /* the sender's last frame of a cycle */
+    lcp_e2e_status_t e = lcp_e2e_check(is_a ? &ss->a : &ss->b, data_id, d);
+    lcp_rx_result_t res = LCP_RX_ACCEPTED;
     if (e != LCP_E2E_OK) {
-        return e2e_fail(rx, &rx->st[LCP_RX_OBJ_HEADER], e);
-    }
-    if (!rx->pending_active || slot >= rx->pending_count) {
+        res = e2e_fail(rx, &ss->bucket, e);
+    } else if (slot >= rx->pending_count) {
         object_list_fault(rx); /* a slot outside the announced list */
-        return LCP_RX_ACCEPTED;
-    }
-    lcp_rx_slot_t *s = &rx->pending[slot];
-    /* All slot messages share one layout (test_dbc checks it); decode through slot 0's functions. */
-    if (is_a) {
-        struct lcp_dbc_obj_a_00_t m;
-        lcp_dbc_obj_a_00_unpack(&m, d, 8);
-        s->id_a = m.id;
-        s->obj.id = m.id;
-        s->obj.rel_s_m = lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
-        s->obj.rel_d_m = lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
-        s->obj.rel_vs_mps = lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
-        s->obj.behaviour = m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
-        s->have_a = 1;
     } else {
-        struct lcp_dbc_obj_b_00_t m;
-        lcp_dbc_obj_b_00_unpack(&m, d, 8);
-        s->id_b = m.id;
-        s->obj.rel_vd_mps = lcp_dbc_obj_b_00_rel_vd_decode(m.rel_vd);
-        s->obj.accel_mps2 = lcp_dbc_obj_b_00_accel_decode(m.accel);
-        s->obj.length_m = lcp_dbc_obj_b_00_length_decode(m.length);
-        s->obj.width_m = lcp_dbc_obj_b_00_width_decode(m.width);
-        s->have_b = 1;
+        if (ss->bucket > 0u) {
+            ss->bucket--;
+        }
+        lcp_rx_slot_t *s = &rx->pending[slot];
+        /* All slot messages share one layout (test_dbc checks it); decode through slot 0's functions. */
+        if (is_a) {
+            struct lcp_dbc_obj_a_00_t m;
+            lcp_dbc_obj_a_00_unpack(&m, d, 8);
+            s->id_a = m.id;
+            s->obj.id = m.id;
+            s->obj.rel_s_m = lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
+            s->obj.rel_d_m = lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
+            s->obj.rel_vs_mps = lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
+            s->obj.behaviour = m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
+            s->have_a = 1;
+        } else {
+            struct lcp_dbc_obj_b_00_t m;
+            lcp_dbc_obj_b_00_unpack(&m, d, 8);
+            s->id_b = m.id;
+            s->obj.rel_vd_mps = lcp_dbc_obj_b_00_rel_vd_decode(m.rel_vd);
+            s->obj.accel_mps2 = lcp_dbc_obj_b_00_accel_decode(m.accel);
+            s->obj.length_m = lcp_dbc_obj_b_00_length_decode(m.length);
+            s->obj.width_m = lcp_dbc_obj_b_00_width_decode(m.width);
+            s->have_b = 1;
+        }
     }
-    try_commit(rx, now_us);
-    return LCP_RX_ACCEPTED;
+    if (rx->pending_active && (cycle_complete(rx) || last_frame)) {
+        commit(rx, now_us);
+    }
+    return res;
 }
 
 lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us)
@@ -232,7 +283,7 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
         }
     }
     if (e != LCP_E2E_OK) {
-        return e2e_fail(rx, s, e);
+        return e2e_fail(rx, &s->bucket, e);
     }
     good(s, now_us);
     switch (which) {
@@ -253,8 +304,7 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
         decode_request(rx, data);
         break;
     case LCP_RX_OBJ_HEADER:
-        header(rx, data);
-        try_commit(rx, now_us); /* an empty list is complete at once */
+        header(rx, data, now_us);
         break;
     default:
         break;

@@ -6,10 +6,18 @@
  * Every protected input message has: a timeout (timeout_cycles x its DBC cycle time),
  * the E2E check (bad CRC, repeated or skipped counter: the frame is dropped, the last
  * good values are kept), and a leaky bucket of counter errors (+2 per error, -1 per good
- * frame; the message counts as invalid while the bucket exceeds LCP_RX_BUCKET_LIMIT).
- * The object list is a header plus an A and a B frame per slot; a list becomes current
- * when all frames of its cycle arrived with matching ids, and is inconsistent (fault
- * bit, counted) when a new header arrives first or the ids of A and B differ.
+ * frame, saturating at LCP_RX_BUCKET_MAX; the message counts as invalid while the bucket
+ * exceeds LCP_RX_BUCKET_LIMIT, so it recovers within two good frames of a fault's end).
+ * SIM_SYNC, the clock, takes a skipped counter (a lost sync costs only its tick) and
+ * answers a byte-identical repeat (LCP_RX_SYNC_REPEAT).
+ *
+ * The object list is a header plus an A and a B frame per slot, and degrades per object
+ * (as opendbc's RX checks do per message): each slot has its own E2E state and bucket; a
+ * slot whose frames fail (CRC, counter, A/B ids differ, missing) keeps its object of the
+ * last list for up to LCP_RX_HOLD_CYCLES cycles (counted as held), and only a slot that
+ * stays bad longer makes the list inconsistent (fault bit). A lost header: the cycle's
+ * slot frames are taken with the last header's count. A cycle is committed when all its
+ * slots are complete, or at its end (the last slot's B frame, or the next header).
  */
 #ifndef LCP_RX_H
 #define LCP_RX_H
@@ -46,6 +54,9 @@ typedef enum {
 #define LCP_FAULT_OBJLIST 0x80u
 
 #define LCP_RX_BUCKET_LIMIT 6u
+#define LCP_RX_BUCKET_MAX (LCP_RX_BUCKET_LIMIT + 2u)
+/** Cycles a slot may keep its last good object while its frames are bad or missing. */
+#define LCP_RX_HOLD_CYCLES 2u
 
 /** What happened to one received frame. */
 typedef enum {
@@ -73,15 +84,22 @@ typedef struct {
     uint8_t id_a, id_b;
 } lcp_rx_slot_t;
 
+/** Receive state of one object slot (its A and B frames). */
+typedef struct {
+    lcp_e2e_rx_t a, b;
+    uint8_t bucket;          /* counter errors of this slot, as for messages */
+    uint8_t held;            /* consecutive cycles this slot kept its last good object */
+} lcp_rx_slot_state_t;
+
 typedef struct {
     lcp_rx_state_t st[LCP_RX_COUNT];
-    lcp_e2e_rx_t obj_a_e2e[LCP_DBC_OBJ_SLOTS], obj_b_e2e[LCP_DBC_OBJ_SLOTS];
+    lcp_rx_slot_state_t slot[LCP_DBC_OBJ_SLOTS];
     /* last good decoded values */
     lcp_host_t host;
     lcp_request_t request;
     uint32_t sync_tick;
     /* object list: pending cycle and current list */
-    uint8_t pending_active, pending_count;
+    uint8_t pending_active, pending_count, last_count;
     lcp_rx_slot_t pending[LCP_DBC_OBJ_SLOTS];
     uint8_t list_count;
     lcp_object_t list[LCP_DBC_OBJ_SLOTS];
@@ -92,6 +110,8 @@ typedef struct {
     /* counters */
     uint32_t crc_errors, counter_errors, timeouts, objlist_errors, malformed, ignored;
     uint32_t sync_lost;      /* SIM_SYNC counter jumps: syncs lost on the bus (the tick is still run) */
+    uint32_t objects_held;   /* slot-cycles that kept the last good object (degraded, still valid) */
+    uint32_t headers_lost;   /* cycles whose header was bad or missing (taken with the last count) */
     uint32_t sync_repeats;   /* SIM_SYNC repeated byte for byte (answered again) */
     uint8_t last_sync[8];    /* payload of the last good SIM_SYNC */
 } lcp_rx_t;

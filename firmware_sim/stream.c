@@ -22,10 +22,13 @@ int lcp_stream_parse(const char *line, lcp_frame_t *f, uint64_t *t_us, char *ifa
     while (*p == ' ' || *p == '\t') ++p;
     if (*p++ != '(') return -1;
     char *end;
+    if (!isdigit((unsigned char)*p)) return -1; /* strtoull would take a sign or spaces */
     unsigned long long sec = strtoull(p, &end, 10);
-    if (end == p || *end != '.') return -1;
+    /* Saturated (ERANGE) or beyond what microseconds in 64 bits hold: malformed. */
+    if (end == p || *end != '.' || sec > LCP_STREAM_MAX_SEC) return -1;
     p = end + 1;
     const char *frac = p;
+    if (!isdigit((unsigned char)*p)) return -1;
     unsigned long long usec = strtoull(p, &end, 10);
     if (end - frac != 6 || *end != ')') return -1;
     *t_us = (uint64_t)sec * 1000000u + (uint64_t)usec;

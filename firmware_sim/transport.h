@@ -40,8 +40,11 @@ int lcp_sc_send(int fd, const lcp_frame_t *f);
 
 /* ---- candump -l lines (stream.c) ---- */
 
-/** Longest line we read or write (CAN FD with 64 bytes fits). */
+/** Longest line we read or write (CAN FD with 64 bytes fits). A longer input line is
+ *  one malformed line (reported once, skipped whole). */
 #define LCP_STREAM_LINE_MAX 256
+/** Largest timestamp accepted, in seconds (year 2286; microseconds stay in 64 bits). */
+#define LCP_STREAM_MAX_SEC 9999999999ull
 
 /**
  * Parse "(sec.usec) iface ID#DATA" (also ID#R, ID##F<data> for FD, 8-digit ids for EFF).

@@ -66,12 +66,21 @@ static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t
     lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped);
     *dt_s = p->cfg.tick_s;
     if (p->have_last) {
-        if (now_us <= p->last_us || now_us - p->last_us > LCP_MAX_TICK_GAP_US) {
-            if (ierr == LCP_OK) {
-                ierr = LCP_ERR_TIME;
-            }
+        if (now_us <= p->last_us) {
+            /* Time went backwards: nothing that assumed continuous time holds. */
+            ierr = ierr == LCP_OK ? LCP_ERR_TIME : ierr;
             p->counters.time_errors++;
             reset_state(p);
+        } else if (now_us - p->last_us > LCP_MAX_TICK_GAP_US) {
+            /* A gap (lost syncs, a stalled bus): a fault of this tick, not a reset. The
+             * neighbour histories are forgotten and the object list counts as lost, so
+             * segment 1 cancels, a lateral motion finishes or returns, and the host
+             * slows down (control()); the next tick goes on normally. */
+            ierr = ierr == LCP_OK ? LCP_ERR_TIME : ierr;
+            p->counters.time_errors++;
+            lcp_world_forget(&p->world);
+            p->work_inputs.valid = (uint8_t)(p->work_inputs.valid & ~LCP_VALID_OBJECTS);
+            p->work_inputs.object_count = 0;
         } else {
             *dt_s = (double)(now_us - p->last_us) * 1e-6;
         }
@@ -132,11 +141,14 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     const lcp_world_t *w = &p->world;
     const lcp_host_t *h = &w->in->host;
     double a = st->a_cmd_mps2;
-    if (p->fsm.segment == LCP_SEG_IDLE && !w->objects_ok) {
-        a = fmin(a, 0.0); /* blind: never speed up */
-    }
+    /* Input loss, in every segment: without its own motion the host cannot follow
+     * anything (the comfortable deceleration exactly); without lane or objects it cannot
+     * see where it goes or what is ahead (at most that deceleration). A lost request only
+     * ends the change (segments); it does not slow the car. */
     if (!w->host_ok) {
         a = p->cfg.invalid_decel_mps2;
+    } else if (!w->lane_ok || !w->objects_ok) {
+        a = fmin(a, p->cfg.invalid_decel_mps2);
     }
     double kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : 0.0, st->d_ref_preview_m,
                                     PURSUIT_PREVIEW_S, h->curvature_1pm);

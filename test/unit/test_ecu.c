@@ -214,7 +214,7 @@ static void test_gate(void **state)
     (void)state;
     lcp_gate_t g;
     lcp_gate_init(&g);
-    lcp_gate_cfg_t c = {-3.5, 2.0, 2.5, 2.0, 0.5, 2.8};
+    lcp_gate_cfg_t c = {-3.5, 2.0, 2.5, 2.0, 0.5, 2.8, 0.0};
     double a = 1.0, k = 0.0, s = 0.0;
     lcp_gate_apply(&g, &c, 30.0, 0.02, &a, &k, &s);
     ASSERT_NEAR(a, 1.0, 0);
@@ -243,7 +243,7 @@ static void test_config_parse(void **state)
     (void)state;
     lcp_config_t cfg;
     lcp_config_default(&cfg);
-    lcp_ecu_file_opts_t o = {0.5};
+    lcp_ecu_file_opts_t o = {.gate_steer_rate_max_radps = 0.5, .tick_s_set = 0};
     char msg[256];
     assert_int_equal(lcp_config_parse("t.cfg", "d_min_m = 7.5\n  # c\nstart_confirm_ticks=5\n", &cfg, &o, msg, sizeof msg), 0);
     ASSERT_NEAR(cfg.d_min_m, 7.5, 0);

@@ -109,6 +109,7 @@ def generate(dbc_path: str, out_dir: str) -> None:
                 raise SystemExit(f"{dbc_path}: {m.name}.{s.name} has no [min|max] range")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MIN ({float(s.minimum)!r})")
             meta.append(f"#define LCP_DBC_{mu}_{su}_MAX ({float(s.maximum)!r})")
+            meta.append(f"#define LCP_DBC_{mu}_{su}_SCALE ({float(s.scale)!r})")
     meta += facts(db, dbc_path)
     meta += ["", "#endif", ""]
     (out / "lcp_dbc_meta.h").write_text("\n".join(meta))

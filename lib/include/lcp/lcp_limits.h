@@ -54,7 +54,8 @@
 #define LCP_PREVIEW_POINTS 8
 #endif
 
-/** Largest accepted gap between two ticks; a longer gap resets the planner. */
+/** Largest gap between two ticks taken as continuous time; a longer one is a time fault of
+ *  that tick (object list treated as lost, histories forgotten), not a reset. */
 #define LCP_MAX_TICK_GAP_US 500000u
 
 #if LCP_MAX_OBJECTS < 1 || LCP_MAX_OBJECTS > 64
