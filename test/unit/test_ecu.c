@@ -19,6 +19,7 @@
 #include "lcp_dbc_meta.h"
 #include "planner_state.h"
 
+#include <stdlib.h>
 #include <strings.h>
 
 /* Vectors computed with the Python reference crccheck.crc.Crc8SaeJ1850 (see
@@ -238,6 +239,29 @@ static void test_gate(void **state)
     assert_true(g.clipped >= 2);
 }
 
+/* F7: on the bus grid (0.005 m/s^2), the gate's step is a whole number of LSBs per tick
+ * and its value encodes unchanged, so the jerk on the bus never exceeds the bound. */
+static void test_gate_on_the_bus_grid(void **state)
+{
+    (void)state;
+    lcp_gate_t g;
+    lcp_gate_init(&g);
+    lcp_gate_cfg_t c = {-3.5, 2.0, 2.5, 2.0, 0.5, 2.8, 0.005};
+    uint32_t rng = 99u;
+    double a_prev = 0.0;
+    double k = 0.0, s = 0.0;
+    for (unsigned i = 0; i < 5000u; ++i) {
+        double a = -3.5 + 5.5 * test_rand(&rng);
+        lcp_gate_apply(&g, &c, 30.0, 0.02, &a, &k, &s);
+        double lsb = a / 0.005;
+        ASSERT_NEAR(lsb, round(lsb), 1e-9);                    /* on the grid */
+        long step = lround(a / 0.005) - lround(a_prev / 0.005); /* what the encoder sends */
+        assert_true(i == 0u || labs(step) <= 10);             /* 2.5 m/s^3 * 20 ms = 10 LSB (from the 2nd) */
+        assert_true(a >= -3.5 - 1e-12 && a <= 2.0 + 1e-12);
+        a_prev = a;
+    }
+}
+
 static void test_config_parse(void **state)
 {
     (void)state;
@@ -329,7 +353,7 @@ int main(void)
         cmocka_unit_test(test_dbc_names_are_the_planner_names), cmocka_unit_test(test_input_ranges_are_the_dbc_ranges),
         cmocka_unit_test(test_crc_vectors),      cmocka_unit_test(test_counter_logic),
         cmocka_unit_test(test_rx_timeout_and_bucket), cmocka_unit_test(test_clamp_before_encode),
-        cmocka_unit_test(test_gate),             cmocka_unit_test(test_config_parse),
+        cmocka_unit_test(test_gate),             cmocka_unit_test(test_gate_on_the_bus_grid),             cmocka_unit_test(test_config_parse),
         cmocka_unit_test(test_candump_lines),    cmocka_unit_test(test_full_tx_queue_drops),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -122,6 +122,87 @@ static void test_cut_in_during_motion_aborts(void **state)
     assert_true(lcp_planner_counters(&P)->aborts >= 1);
 }
 
+/* F6: a gap in time (lost syncs) during the lateral motion is a fault of that tick: no
+ * silent reset to IDLE; the change finishes or returns (reason ABORT_INPUT or
+ * FINISH_SAFER on that tick), the host slows, and the change ends in a lane. */
+static void test_time_gap_in_motion_is_a_fault_not_a_reset(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    static sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 1, 60.0, 25.0);
+    w.request.direction = LCP_SIDE_LEFT;
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    uint64_t now = 0;
+    int in_motion = 0;
+    int gap_done = 0;
+    int went_idle_during_change = 0;
+    unsigned reasons_after_gap = 0;
+    for (unsigned k = 0; k < 1500u; ++k) {
+        sim_inputs(&w, &in);
+        now += 20000u;
+        if (in_motion >= 50 && !gap_done) {
+            now += 1000000u; /* one second without ticks */
+            gap_done = 1;
+            lcp_err_t e = lcp_planner_tick(&P, now, &in, &out);
+            assert_int_equal(e, LCP_ERR_TIME);
+            assert_int_equal(out.input_error, LCP_ERR_TIME);
+            assert_true(out.segment == LCP_SEG_MOTION || out.segment == LCP_SEG_ABORTING);
+            assert_true(out.reason == LCP_REASON_ABORT_INPUT || out.reason == LCP_REASON_FINISH_SAFER);
+            reasons_after_gap = out.reason;
+        } else {
+            lcp_planner_tick(&P, now, &in, &out);
+        }
+        if (out.segment == LCP_SEG_MOTION) {
+            ++in_motion;
+        }
+        if (gap_done && out.segment == LCP_SEG_IDLE && (out.reason != LCP_REASON_IDLE)) {
+            went_idle_during_change = 1;
+        }
+        if (out.segment == LCP_SEG_COMPLETE || out.segment == LCP_SEG_CANCELLED) {
+            w.request.direction = LCP_SIDE_NONE;
+        }
+        sim_step(&w, &out);
+    }
+    assert_true(gap_done);
+    assert_true(reasons_after_gap != 0u);
+    assert_false(went_idle_during_change);
+    assert_int_equal(lcp_planner_counters(&P)->time_errors, 1u);
+    assert_false(w.collided);
+    /* it ends in a lane centre, whichever it chose */
+    double off = w.d - 3.5 * (double)sim_lane(&w);
+    assert_true(fabs(off) < 0.3);
+}
+
+/* F8: the object list lost in lane keeping: the host slows toward the comfortable
+ * deceleration (it cannot see what is ahead), it does not only stop speeding up. */
+static void test_object_loss_in_idle_decelerates(void **state)
+{
+    (void)state;
+    init_planner(30.0);
+    static sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    double a_min = 0.0;
+    for (unsigned k = 0; k < 200u; ++k) {
+        sim_inputs(&w, &in);
+        if (k >= 100u) {
+            in.valid = (uint8_t)(in.valid & ~LCP_VALID_OBJECTS);
+        }
+        lcp_planner_tick(&P, 20000u * (uint64_t)(k + 1u), &in, &out);
+        if (k >= 100u && out.accel_mps2 < a_min) {
+            a_min = out.accel_mps2;
+        }
+        sim_step(&w, &out);
+    }
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    ASSERT_NEAR(a_min, cfg.invalid_decel_mps2, 1e-9); /* reached after the jerk ramp */
+}
+
 static void withdraw_at_2s(sim_t *w, const lcp_outputs_t *o, void *ctx)
 {
     (void)o;
@@ -297,6 +378,8 @@ int main(void)
         cmocka_unit_test(test_follower_braking_bound),
         cmocka_unit_test(test_gap_and_hysteresis),
         cmocka_unit_test(test_deterministic_repeat),
+        cmocka_unit_test(test_time_gap_in_motion_is_a_fault_not_a_reset),
+        cmocka_unit_test(test_object_loss_in_idle_decelerates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -89,8 +89,12 @@ def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable
             return got
 
 
+#: A fault injector: (tick, the tick's frames, the encoder) -> the frames to send.
+Injector = Callable[[int, list[tuple[int, bytes]], FrameSource], list[tuple[int, bytes]]]
+
+
 def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = False,
-        timeout_s: float = 10.0, progress=None) -> Run:
+        timeout_s: float = 10.0, progress=None, inject: Injector | None = None) -> Run:
     world = World(sc)
     src = FrameSource()
     result = Run(scenario=sc, transport=transport)
@@ -102,6 +106,8 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
     for k in range(n_ticks):
         world.update_request(segment)
         frames = src.tick_frames(k, world.host_frame(), world.request_frame(), world.objects())
+        if inject is not None:
+            frames = inject(k, frames, src)
 
         def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
             for fid, data in frames:
