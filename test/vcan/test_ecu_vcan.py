@@ -67,12 +67,14 @@ def test_lockstep_and_faults(vcan0: str, ecu) -> None:
         # 2. Corrupted CRC on HOST_MOTION: rejected, CRC fault bit in that tick.
         k = 20
         frames = src.tick_frames(k, host, Request(), objs)
-        bad = src.enc.encode("HOST_MOTION", {"Speed": 10.0}, corrupt_crc=True)
+        bad = src.enc.encode("HOST_MOTION", {"Speed": 10.0, "Accel": 0.0, "YawRate": 0.0, "SteerAngle": 0.0},
+                             corrupt_crc=True)
         out = _lockstep(bus, src, k, [bad] + frames)
         assert out["LCP_STATUS"]["Faults"] & FAULT_CRC
         # 3. Skipped counter: rejected, COUNTER fault bit.
         k = 21
-        skip = src.enc.encode("HOST_LANE", {"LaneWidth": 3.5, "LaneIndex": 1, "LaneCount": 3}, skip_counter=True)
+        skip = src.enc.encode("HOST_LANE", {"LatOffset": 0.0, "HeadingErr": 0.0, "Curvature": 0.0, "LaneWidth": 3.5,
+                                            "LaneIndex": 1, "LaneCount": 3}, skip_counter=True)
         out = _lockstep(bus, src, k, [skip] + src.tick_frames(k, host, Request(), objs))
         assert out["LCP_STATUS"]["Faults"] & FAULT_COUNTER
         # 4. An unknown id is ignored: no fault next tick.

@@ -7,6 +7,7 @@ counter. The CRC reference is crccheck's Crc8SaeJ1850 (poly 0x1D, init/xorout 0x
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any, cast
@@ -66,9 +67,28 @@ def pattern_layout() -> tuple[int, int, int]:
     return rows, groups, per_frame
 
 
+E2E_SIGNALS = ("Crc", "Counter")
+
+
+class EncodeError(ValueError):
+    """A frame that would say something else than asked: it is not sent."""
+
+
+def is_e2e(msg: cantools.database.can.Message) -> bool:
+    """E2E protected: the message's first signals are Crc and Counter (the DBC layout)."""
+    return tuple(s.name for s in msg.signals[:2]) == E2E_SIGNALS
+
+
 def data_id(msg: cantools.database.Message) -> int | None:
+    """The E2E data id of a protected message (its LcpE2EDataId, which may be 0: the
+    attribute is read, not its truthiness); None for an unprotected message. A protected
+    message without the attribute is a DBC error."""
+    if not is_e2e(msg):
+        return None
     attr = msg.dbc.attributes.get("LcpE2EDataId") if msg.dbc else None
-    return int(attr.value) if attr is not None and attr.value else None
+    if attr is None:
+        raise EncodeError(f"{msg.name} has Crc/Counter but no LcpE2EDataId in the DBC")
+    return int(attr.value)
 
 
 def frame_crc(did: int, payload: bytes) -> int:
@@ -88,27 +108,45 @@ def check(did: int, payload: bytes) -> bool:
 
 @dataclass
 class Encoder:
-    """Encodes messages by name with E2E counters kept per message."""
+    """Encodes messages by name, strictly: every signal but Crc/Counter must be given and
+    finite, an unknown signal name is an error (EncodeError naming message and signal),
+    values outside the DBC range are saturated to it and counted per signal in
+    `saturated` (the run summaries report them), and every E2E message is protected with
+    its own counter."""
 
     counters: dict[int, int] = field(default_factory=dict)
+    saturated: dict[str, int] = field(default_factory=dict)
 
     def encode(self, name: str, signals: dict[str, Any], *, corrupt_crc: bool = False,
                skip_counter: bool = False) -> tuple[int, bytes]:
         db = database()
         msg = db.get_message_by_name(name)
-        did = data_id(msg)
-        sig: dict[str, Any] = {s.name: 0 for s in msg.signals}
-        sig.update(signals)
-        for s in msg.signals:  # clamp to the DBC range: cantools refuses out-of-range values
-            v = sig[s.name]
-            if isinstance(v, str):
+        known = {s.name for s in msg.signals}
+        unknown = sorted(set(signals) - known)
+        if unknown:
+            raise EncodeError(f"{name}: no signal {', '.join(unknown)} in the DBC (signals: {', '.join(sorted(known))})")
+        protected = is_e2e(msg)
+        missing = [s.name for s in msg.signals if s.name not in signals and not (protected and s.name in E2E_SIGNALS)]
+        if missing:
+            raise EncodeError(f"{name}: signal {', '.join(missing)} not given")
+        sig: dict[str, Any] = {s: 0 for s in E2E_SIGNALS} if protected else {}
+        for s in msg.signals:
+            if s.name not in signals:
                 continue
-            if s.minimum is not None and v < s.minimum:
-                sig[s.name] = s.minimum
-            if s.maximum is not None and v > s.maximum:
-                sig[s.name] = s.maximum
-        payload = msg.encode(sig, strict=False, scaling=True, padding=False)
-        payload = bytes(payload).ljust(8, b"\x00")
+            v = signals[s.name]
+            if isinstance(v, str):
+                sig[s.name] = v
+                continue
+            if not math.isfinite(float(v)):
+                raise EncodeError(f"{name}.{s.name} = {v}: not a finite number")
+            lo, hi = s.minimum, s.maximum
+            if (lo is not None and v < lo) or (hi is not None and v > hi):
+                key = f"{name}.{s.name}"
+                self.saturated[key] = self.saturated.get(key, 0) + 1
+                v = min(max(v, lo if lo is not None else v), hi if hi is not None else v)
+            sig[s.name] = v
+        payload = bytes(msg.encode(sig, strict=True, scaling=True, padding=False)).ljust(8, b"\x00")
+        did = data_id(msg)
         if did is not None:
             c = self.counters.get(msg.frame_id, -1)
             c = (c + (2 if skip_counter else 1)) & 0x0F

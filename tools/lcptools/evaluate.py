@@ -103,6 +103,9 @@ def evaluate(run: Run) -> dict[str, Any]:
         "follower_brake_mps2": follower_brake,
         "timeline": timeline,
         "sim_s_per_wall_s": (len(rows) * dt / run.wall_s) if run.wall_s > 0 else None,
+        # What the bus could not carry as asked (saturated to the DBC range, objects beyond
+        # the slots) and the lockstep resends: a run that needed them says so.
+        "bus": dict(run.stats),
     }
     m["criteria"] = criteria(run, m)
     m["passed"] = all(c["ok"] for c in m["criteria"])

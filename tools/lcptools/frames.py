@@ -70,8 +70,16 @@ class FrameSource:
                                               "TrafficSide": r.traffic_side, "DistToEnd": r.dist_to_end,
                                               "TimeToEnd": r.time_to_end})
 
+    #: Object lists longer than the bus has slots: how often, and how many objects were cut
+    #: (the nearest are kept: the world sorts them by distance). Reported by the run summary.
+    overflows: int = 0
+    objects_cut: int = 0
+
     def object_frames(self, objs: list[Obj]) -> list[tuple[int, bytes]]:
-        objs = objs[:object_slots()]
+        if len(objs) > object_slots():
+            self.overflows += 1
+            self.objects_cut += len(objs) - object_slots()
+            objs = objs[:object_slots()]
         out = [self.enc.encode("OBJ_HEADER", {"Cycle": self.obj_cycle & 0xFF, "Count": len(objs)})]
         self.obj_cycle += 1
         for k, o in enumerate(objs):

@@ -146,4 +146,9 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
         if progress is not None:
             progress(k + 1, n_ticks)
     result.wall_s = time.monotonic() - t0
+    for key, n in src.enc.saturated.items():
+        result.stats[f"saturated {key}"] = n
+    if src.objects_cut:
+        result.stats["object lists over the slots"] = src.overflows
+        result.stats["objects cut"] = src.objects_cut
     return result

@@ -167,6 +167,9 @@ def main(args) -> int:
     for m in results:
         (out / f"{m['scenario']}.json").write_text(json.dumps(m, indent=2, default=str))
     print(evaluate.table(results))
+    for m in results:
+        if m.get("bus"):
+            print(f"  {m['scenario']}: bus: " + ", ".join(f"{k} x{v}" for k, v in sorted(m["bus"].items())))
     failed = [m for m in results if not m["passed"]]
     for m in failed:
         bad = [c for c in m["criteria"] if not c["ok"]]

@@ -81,24 +81,27 @@ def cmd_record(args) -> int:
         return 2
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     logger = can.Logger(args.out)
-    notifier = can.Notifier(bus, [logger])
     stop = threading.Event()
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
-    # Readiness: the socket is open and the notifier runs; frames sent from now on are kept.
+    # Readiness: the socket is open; frames sent from now on are kept.
     print(f"lcp record: recording on {args.iface}", flush=True)
-    n_late = 0
+    t_end = time.monotonic() + args.duration if args.duration else None
+    n = 0
     try:
-        stop.wait(timeout=args.duration if args.duration else None)
-    finally:
-        notifier.stop()
+        while not stop.is_set() and (t_end is None or time.monotonic() < t_end):
+            m = bus.recv(timeout=0.1)
+            if m is not None:
+                logger.on_message_received(m)
+                n += 1
         # Frames already queued on the socket when the stop came are written too.
         while (m := bus.recv(timeout=0)) is not None:
             logger.on_message_received(m)
-            n_late += 1
+            n += 1
+    finally:
         logger.stop()
         bus.shutdown()
-    print(f"lcp record: wrote {args.out}" + (f" ({n_late} frames drained at stop)" if n_late else ""))
+    print(f"lcp record: wrote {n} frames to {args.out}")
     return 0
 
 
