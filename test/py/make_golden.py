@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 
 from lcptools.frames import FrameSource, Host, Obj, Request  # noqa: E402
+from lcptools.paths import ecu_binary  # noqa: E402
 
 INPUT = ROOT / "test" / "golden" / "fig12b_input.log"
 GOLDEN = ROOT / "test" / "golden" / "fig12b_output.log"
@@ -39,7 +40,7 @@ def make_input() -> str:
 
 
 def run_ecu(inp: Path) -> bytes:
-    exe = ROOT / "build" / "dev" / "firmware_sim" / "lcp-ecu"
+    exe = ecu_binary()
     return subprocess.run([str(exe), "--stream", str(inp), "--out", "-"], capture_output=True, check=True).stdout
 
 

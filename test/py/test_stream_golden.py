@@ -8,6 +8,7 @@ import subprocess
 import can
 
 from lcptools.dbc import check, data_id, database
+from lcptools.paths import ecu_binary
 from make_golden import GOLDEN, INPUT, run_ecu
 
 
@@ -44,7 +45,7 @@ def test_input_same_as_generator() -> None:
 
 
 def test_stream_from_stdin_pipe() -> None:
-    exe = INPUT.parents[2] / "build" / "dev" / "firmware_sim" / "lcp-ecu"
+    exe = ecu_binary()
     r = subprocess.run([str(exe), "--stream", "-", "--out", "-"], input=INPUT.read_bytes(), capture_output=True)
     assert r.returncode == 0
     assert r.stdout == GOLDEN.read_bytes()

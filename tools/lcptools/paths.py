@@ -26,4 +26,8 @@ def build_dir(preset: str) -> Path:
 
 
 def ecu_binary(preset: str = "dev") -> Path:
+    """lcp-ecu of a build preset. $LCP_ECU_PRESET stands in for the dev build (lcp test
+    runs the Python and vcan0 tests on the coverage build, to count what they reach)."""
+    if preset == "dev":
+        preset = os.environ.get("LCP_ECU_PRESET") or "dev"
     return build_dir(preset) / "firmware_sim" / "lcp-ecu"
