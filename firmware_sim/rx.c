@@ -240,7 +240,8 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
             s->have_b = 1;
         }
     }
-    if (rx->pending_active && (cycle_complete(rx) || last_frame)) {
+    /* A frame outside the announced list ends nothing: the fault it raised stands. */
+    if (rx->pending_active && slot < rx->pending_count && (cycle_complete(rx) || last_frame)) {
         commit(rx, now_us);
     }
     return res;

@@ -63,6 +63,8 @@ add_test(NAME lib_no_forbidden_symbols
 if(LCP_WITH_ECU)
   lcp_unit_test(test_ecu unit/test_ecu.c)
   target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
+  lcp_unit_test(test_fw_edges unit/test_fw_edges.c)
+  target_link_libraries(test_fw_edges PRIVATE lcp_ecu_core)
 endif()
 
 # Benchmarks (figures, not tests): tools/lcp bench runs them.

@@ -217,3 +217,41 @@ def test_single_bad_object_frames_do_not_abort_or_cancel() -> None:
             reasons = {REASONS.get(r["reason"], "?") for r in run.rows}
             assert not reasons & ABORTS, (name, k_obj, reasons & ABORTS)
             assert [r["segment"] for r in run.rows] == seg, (name, k_obj)
+
+
+def _reencode(name: str, change: dict, k_from: int, k_to: int) -> Mutator:
+    """Change signals of `name` on ticks [k_from, k_to), keeping its counter, valid CRC."""
+    from lcptools.dbc import data_id, database, protect
+    msg = database().get_message_by_name(name)
+
+    def f(k: int, fr: Frames, src: FrameSource) -> Frames:
+        if not k_from <= k < k_to:
+            return fr
+        out = []
+        for i, d in fr:
+            if i == msg.frame_id:
+                sig = msg.decode(d, decode_choices=False) | change
+                # strict=False: a faulty sender may put values outside the DBC range
+                d = protect(data_id(msg) or 0, d[1] & 0x0F, bytes(msg.encode(sig, strict=False)).ljust(8, b"\0"))
+            out.append((i, d))
+        return out
+    return f
+
+
+def test_object_list_consistency_faults() -> None:
+    """rx.c's object-list faults, each through lcp-ecu: a slot whose A and B ids differ for
+    one cycle keeps its last object (no fault); for three cycles (beyond the hold) the list
+    is inconsistent; a header announcing more slots than the bus has is a fault; a slot
+    with bad frames three cycles running is a fault, one cycle is not."""
+    n = 8
+    one = _run(_reencode("OBJ_B_03", {"Id": 99}, FAULT_AT, FAULT_AT + 1), n)
+    assert all(not int(r["Faults"]) & (F_OBJLIST | F_OBJECTS) for r in one[FAULT_AT:])
+    three = _run(_reencode("OBJ_B_03", {"Id": 99}, FAULT_AT, FAULT_AT + 15), n)
+    flagged = [k for k in range(FAULT_AT, N_TICKS) if int(three[k]["Faults"]) & F_OBJLIST]
+    assert flagged and flagged[0] <= FAULT_AT + 15 and flagged[-1] < FAULT_AT + 25  # and it recovers
+    over = _run(_reencode("OBJ_HEADER", {"Count": 40}, FAULT_AT, FAULT_AT + 1), n)
+    assert any(int(r["Faults"]) & F_OBJLIST for r in over[FAULT_AT:FAULT_AT + 5])
+    bad3 = _run(_between(FAULT_AT, FAULT_AT + 15, _corrupt("OBJ_A_02")), n)
+    assert any(int(r["Faults"]) & F_OBJLIST for r in bad3[FAULT_AT:FAULT_AT + 20])
+    bad1 = _run(_between(FAULT_AT, FAULT_AT + 5, _corrupt("OBJ_A_02")), n)
+    assert not any(int(r["Faults"]) & (F_OBJLIST | F_OBJECTS) for r in bad1[FAULT_AT:])
