@@ -140,6 +140,7 @@ static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void
     if (timed) {
         uint64_t dt = mono_us() - t0;
         g_ecu.last_tick_us = (uint32_t)(dt > 0xFFFFFFFFu ? 0xFFFFFFFFu : dt);
+        /* cppcheck-suppress knownConditionTrueFalse ; both are set across ticks */
         if (g_ecu.last_tick_us > g_ecu.worst_tick_us) {
             g_ecu.worst_tick_us = g_ecu.last_tick_us;
         }

@@ -136,14 +136,15 @@ static void commit(lcp_rx_t *rx, uint64_t now_us)
 {
     int fault = 0;
     lcp_object_t list[LCP_DBC_OBJ_SLOTS];
+    memset(list, 0, sizeof list);
     for (unsigned k = 0; k < rx->pending_count; ++k) {
         const lcp_rx_slot_t *p = &rx->pending[k];
         lcp_rx_slot_state_t *s = &rx->slot[k];
-        int good = p->have_a && p->have_b && p->id_a == p->id_b && s->bucket <= LCP_RX_BUCKET_LIMIT;
+        int slot_ok = p->have_a && p->have_b && p->id_a == p->id_b && s->bucket <= LCP_RX_BUCKET_LIMIT;
         if (p->have_a && p->have_b && p->id_a != p->id_b) {
             rx->objlist_errors++;
         }
-        if (good) {
+        if (slot_ok) {
             list[k] = p->obj;
             s->held = 0;
         } else if (k < rx->list_count && s->held < LCP_RX_HOLD_CYCLES) {
@@ -189,6 +190,7 @@ static void header(lcp_rx_t *rx, const uint8_t *d, uint64_t now_us)
     }
     rx->last_count = count;
     start_cycle(rx, count);
+    /* cppcheck-suppress knownConditionTrueFalse ; m.count comes from the frame (unpack) */
     if (count == 0u) {
         commit(rx, now_us); /* an empty list is complete at once */
     }

@@ -6,3 +6,7 @@ foreach(t stream planner config)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# Seed writer for fuzz_planner (struct layout of this build).
+add_executable(seed_planner seed_planner.c ${PROJECT_SOURCE_DIR}/test/unit/sim_helper.c)
+target_include_directories(seed_planner PRIVATE ${PROJECT_SOURCE_DIR}/test/unit ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(seed_planner PRIVATE lcp lcp_flags m)

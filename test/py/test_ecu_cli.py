@@ -6,6 +6,7 @@ import subprocess
 from pathlib import Path
 
 from lcptools.paths import ecu_binary
+from make_golden import INPUT
 
 
 def run(*args: str) -> subprocess.CompletedProcess[str]:
@@ -76,3 +77,35 @@ def test_trace_clock_ticks_on_timestamps() -> None:
             _, sig = decode(0x181, bytes.fromhex(ln.split("#")[1]))
             segments.add(sig["Segment"])
     assert 2 in segments  # the planner ran the lane change (MOTION) on trace time
+
+
+def test_every_usage_error_says_what(tmp_path: Path) -> None:
+    """Each wrong command line exits 64 (usage) or 3 (I/O) with a line that names it."""
+    cases = [
+        (("--iface", "vcan0", "--stream", "-", "--out", "-"), 64, "either --iface"),
+        (("--stream", "-"), 64, "either --iface"),
+        (("--stream", "-", "--out", "-", "extra"), 64, "either --iface"),
+        (("--stream", "-", "--out", "-", "--period-ms", "abc"), 64, "--period-ms"),
+        (("--stream", "-", "--out", "-", "--period-ms", "101"), 64, "--period-ms"),
+        (("--iface", "vcan0", "--clock", "trace"), 64, "--clock trace"),
+        (("--stream", "-", "--out", "-", "--clock", "sometimes"), 64, "--clock sometimes"),
+        (("--bogus",), 64, "usage"),
+        (("--stream", str(tmp_path / "missing.log"), "--out", "-"), 3, "missing.log"),
+        (("--stream", "-", "--out", str(tmp_path / "no" / "such" / "out.log")), 3, "out.log"),
+        (("--stream", "-", "--out", "-", "--log", str(tmp_path / "no" / "dir" / "x.log")), 3, "x.log"),
+    ]
+    for args, code, text in cases:
+        r = run(*args)
+        assert r.returncode == code, (args, r.returncode, r.stderr)
+        assert text in r.stderr, (args, r.stderr)
+
+
+def test_event_log_records_segment_changes(tmp_path: Path) -> None:
+    """--log writes one line per change of segment, reason or fault bits."""
+    log = tmp_path / "events.log"
+    r = subprocess.run([str(ecu_binary()), "--stream", str(INPUT), "--out", "/dev/null", "--log", str(log)],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    lines = log.read_text().splitlines()
+    assert any("segment=behaviour" in ln for ln in lines) and any("segment=motion" in ln for ln in lines)
+    assert all(" tick=" in ln and " reason=" in ln for ln in lines)

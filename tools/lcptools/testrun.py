@@ -7,9 +7,14 @@ Stages (each one reported with its time, none silently skipped):
   4. lib/ as a package: LCP_LIB_ONLY build without Python, install, and an
      out-of-tree consumer through find_package(lcp) and pkg-config;
   5. cortex-m4f cross build of lib/ (arm-none-eabi-gcc), sizes printed;
-  6. pytest natively (test/py: codec differential, DBC, stream mode, tools);
-  7. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
-     inside the VM of `lcp vm` (booted once for the whole step).
+  6. coverage build (gcov) and its cmocka suite;
+  7. pytest natively (test/py: codec differential, DBC, stream mode, tools, faults),
+     lcp-ecu from the coverage build;
+  8. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
+     inside the VM of `lcp vm` (booted once for the whole step), coverage build too;
+  9. the coverage gate (lib/ lines 95 % branches 90 %, firmware_sim/ 90 % / 80 %);
+ 10. libFuzzer: each target 60 s ($LCP_FUZZ_SECONDS), saved crash inputs replayed;
+ 11. cppcheck + MISRA C:2012 against tools/misra_deviations.txt (`lcp lint`).
 It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
 LCP_TEST_LOAD=N runs N busy processes alongside (the loaded-machine mode).
 """
@@ -209,12 +214,55 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
         else:
             tally.add("cortex-m4f build", 0, 1, "cross build failed")
 
+    covered = False
+    if not args.quick:
+        tally.start("coverage build (gcov) + cmocka unit tests")
+        for gcda in (BUILD / "coverage").rglob("*.gcda"):
+            gcda.unlink()
+        if _build("coverage"):
+            _ctest("coverage", tally, "ctest coverage")
+            covered = True
+            os.environ["LCP_ECU_PRESET"] = "coverage"  # the Python and vcan0 tests count too
+        else:
+            tally.add("coverage build", 0, 1, "build failed")
+
     tally.start("pytest (native)")
     native = ["test/py"] + (["-k", args.k] if args.k else [])
     _pytest(native, BUILD / "pytest-native.xml", tally, "pytest native")
 
     tally.start("pytest on a real vcan0")
     _vcan_step(tally, args)
+    os.environ.pop("LCP_ECU_PRESET", None)
+
+    if covered and not args.k:
+        tally.start("coverage gate")
+        from lcptools import coverage
+
+        res = coverage.measure(out=BUILD / "coverage-report")
+        print(coverage.table(res))
+        print(f"report: {BUILD / 'coverage-report' / 'index.html'}")
+        bad = coverage.gate(res)
+        tally.add("coverage gate", 0 if bad else 1, 1 if bad else 0, "; ".join(bad))
+
+    if not args.quick:
+        from lcptools import fuzz, lint
+
+        seconds = float(os.environ.get("LCP_FUZZ_SECONDS", "60"))
+        tally.start(f"libFuzzer: {len(fuzz.TARGETS)} targets x {seconds:.0f} s")
+        if fuzz.build():
+            for r in fuzz.run_all(seconds):
+                print(f"fuzz_{r.target}: {'ok' if r.ok else 'FAILED'} in {r.seconds:.0f} s - {r.detail}", flush=True)
+                tally.add(f"fuzz_{r.target}", 1 if r.ok else 0, 0 if r.ok else 1, f"{r.runs} runs")
+        else:
+            tally.add("fuzz build", 0, 1, "build failed")
+
+        tally.start("static analysis: cppcheck + MISRA C:2012")
+        res_l = lint.run()
+        for ln in res_l.other + res_l.undeviated + res_l.stale:
+            print(f"lcp lint: {ln}")
+        n_bad = len(res_l.other) + len(res_l.undeviated) + len(res_l.stale)
+        tally.add("cppcheck/MISRA", 0 if n_bad else 1, 1 if n_bad else 0,
+                  f"{sum(res_l.findings.values())} findings under {len(res_l.findings)} deviated rule/room pairs")
 
     print("\n=== lcp test: summary")
     for n in tally.notes:

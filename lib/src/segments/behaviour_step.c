@@ -21,7 +21,7 @@ typedef struct {
     const lcp_prediction_t *gl[LCP_BEHAVIOURS];
     const lcp_prediction_t *gf[LCP_BEHAVIOURS];
     lcp_gap_t gaps[LCP_BEHAVIOURS];
-} options_t;
+} seg1_options_t;
 
 /* Why segment 1 must end now (a CANCEL_* reason), or IDLE when it goes on. */
 static lcp_reason_t cancel_reason(const lcp_state_t *p)
@@ -46,7 +46,7 @@ static lcp_reason_t cancel_reason(const lcp_state_t *p)
 }
 
 /* Segment 2 from the current state into the target lane, fully checked, start margin. */
-static void plan_change_now(lcp_state_t *p, int tgt, options_t *o)
+static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
 {
     const lcp_world_t *w = &p->world;
     lcp_change_plan(p, w->d_m, w->vd_mps, 0.0, (double)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
@@ -56,7 +56,7 @@ static void plan_change_now(lcp_state_t *p, int tgt, options_t *o)
 }
 
 /* Segment-1 plan for accelerate or decelerate toward its gap. */
-static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, options_t *o)
+static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options_t *o)
 {
     const lcp_config_t *cfg = &p->cfg;
     const lcp_world_t *w = &p->world;
@@ -91,7 +91,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, options_t *o
  * feasible. With full_enumeration every plan is computed (the benchmark baseline); the
  * choice is the same. */
 static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const double scores[LCP_BEHAVIOURS],
-                              options_t *o)
+                              seg1_options_t *o)
 {
     if (p->cfg.full_enumeration != 0u) {
         plan_change_now(p, tgt, o);
@@ -135,7 +135,7 @@ static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const do
 }
 
 /* The reason of a segment-1 tick that goes on (before the start decision). */
-static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const options_t *o)
+static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const seg1_options_t *o)
 {
     if (first == LCP_BEH_LANE_CHANGE && o->lat_done && !o->lat.found && o->lat.rejected_follower) {
         return LCP_REASON_FOLLOWER_BRAKE;
@@ -147,7 +147,7 @@ static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, cons
 }
 
 /* Gap report and the longitudinal command of segment 1. */
-static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const options_t *o)
+static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
 {
     const lcp_world_t *w = &p->world;
     const lcp_prediction_t *L = NULL;
@@ -212,7 +212,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP
         return;
     }
     int tgt = lcp_side_sign(p->fsm.side);
-    options_t o;
+    seg1_options_t o;
     memset(&o, 0, sizeof o);
     lcp_behaviour_t first = lcp_behaviour_select(scores, allowed, 0);
     lcp_behaviour_t b = choose(p, tgt, allowed, scores, &o);

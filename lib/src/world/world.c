@@ -136,7 +136,7 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
                         const lcp_prediction_t **follower)
 {
     const lcp_prediction_t *pr = w->preds;
-    unsigned idx[LCP_MAX_OBJECTS];
+    unsigned idx[LCP_MAX_OBJECTS] = {0};
     unsigned m = 0;
     for (unsigned i = 0; i < w->n; ++i) {
         if (in_lane(&pr[i], tgt)) {
