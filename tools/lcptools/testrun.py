@@ -250,9 +250,9 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
         seconds = float(os.environ.get("LCP_FUZZ_SECONDS", "60"))
         tally.start(f"libFuzzer: {len(fuzz.TARGETS)} targets x {seconds:.0f} s")
         if fuzz.build():
-            for r in fuzz.run_all(seconds):
-                print(f"fuzz_{r.target}: {'ok' if r.ok else 'FAILED'} in {r.seconds:.0f} s - {r.detail}", flush=True)
-                tally.add(f"fuzz_{r.target}", 1 if r.ok else 0, 0 if r.ok else 1, f"{r.runs} runs")
+            for fr in fuzz.run_all(seconds):
+                print(f"fuzz_{fr.target}: {'ok' if fr.ok else 'FAILED'} in {fr.seconds:.0f} s - {fr.detail}", flush=True)
+                tally.add(f"fuzz_{fr.target}", 1 if fr.ok else 0, 0 if fr.ok else 1, f"{fr.runs} runs")
         else:
             tally.add("fuzz build", 0, 1, "build failed")
 
@@ -274,7 +274,8 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
 
 def add_parser(sub) -> None:
     p = sub.add_parser(
-        "test", help="build (warnings as errors) and run every test: cmocka, pytest, SocketCAN on a real vcan0",
+        "test", help="build (warnings as errors) and run every test: cmocka, pytest, SocketCAN on vcan0, coverage "
+        "gate, libFuzzer, cppcheck+MISRA",
         description=__doc__, formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
     )
     p.add_argument("-k", default=None, help="only pytest tests matching this expression (cmocka always run)")
