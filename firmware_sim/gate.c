@@ -36,7 +36,7 @@ void lcp_gate_apply(lcp_gate_t *g, const lcp_gate_cfg_t *cfg, double v_mps, doub
         *kappa_1pm = 0.0;
         g->not_finite++;
     }
-    double v = isfinite(v_mps) && v_mps > 5.0 ? v_mps : 5.0;
+    double v = isfinite(v_mps) && v_mps > LCP_GATE_V_FLOOR_MPS ? v_mps : LCP_GATE_V_FLOOR_MPS;
     double a = *a_mps2;
     const double q = cfg->accel_step_mps2;
     if (q > 0.0) {

@@ -9,6 +9,10 @@
 
 #include <stdint.h>
 
+/** Speed (m/s) below which the curvature bound is taken at this speed: the value of
+ *  lib's envelope (LCP_ENVELOPE_V_FLOOR_MPS, checked equal by test_fw_edges). */
+#define LCP_GATE_V_FLOOR_MPS 5.0
+
 typedef struct {
     double a_min_mps2, a_max_mps2, jerk_max_mps3;
     double a_lat_max_mps2;       /* curvature bound a_lat / v^2 (v >= 5 m/s) */

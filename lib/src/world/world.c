@@ -74,12 +74,11 @@ int lcp_side_sign(lcp_side_t s)
 
 int lcp_world_has_lane(const lcp_world_t *w, lcp_side_t side)
 {
-    const lcp_host_t *h = &w->in->host;
     if (side == LCP_SIDE_LEFT) {
-        return h->lane_index + 1u < h->lane_count;
+        return w->in->host.lane_index + 1u < w->in->host.lane_count;
     }
     if (side == LCP_SIDE_RIGHT) {
-        return h->lane_index > 0u;
+        return w->in->host.lane_index > 0u;
     }
     return 0;
 }
