@@ -139,3 +139,21 @@ int lcp_config_load(const char *path, lcp_config_t *cfg, lcp_ecu_file_opts_t *op
     buf[n] = '\0';
     return lcp_config_parse(path, buf, cfg, opts, msg, msg_len);
 }
+
+int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts)
+{
+    for (size_t i = 0; i < sizeof k_keys / sizeof k_keys[0]; ++i) {
+        const key_t_ *k = &k_keys[i];
+        int r;
+        if (k->kind == K_UNSIGNED) {
+            r = fprintf(out, "%s = %u\n", k->name, *(const unsigned *)(const void *)((const char *)cfg + k->offset));
+        } else {
+            const char *base = k->kind == K_ECU_DOUBLE ? (const char *)opts : (const char *)cfg;
+            r = fprintf(out, "%s = %.17g\n", k->name, *(const double *)(const void *)(base + k->offset));
+        }
+        if (r < 0) {
+            return -1;
+        }
+    }
+    return 0;
+}

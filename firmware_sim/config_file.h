@@ -12,6 +12,7 @@
 #define LCP_CONFIG_FILE_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "lcp/lcp.h"
@@ -28,6 +29,10 @@ typedef struct {
  */
 int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg,
                      size_t msg_len);
+
+/** Write every key as a `key = value` line (a file lcp_config_parse() reads back to the
+ *  same values). @return 0, or -1 on a write error. */
+int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts);
 
 /** Read the file at path and lcp_config_parse() it. */
 int lcp_config_load(const char *path, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg, size_t msg_len);

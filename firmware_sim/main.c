@@ -35,6 +35,7 @@ typedef struct {
     const char *clock; /* realtime | bus | trace */
     unsigned period_ms;
     int period_given;
+    int print_config;
 } options_t;
 
 /* Trace clock: ticks run for one forward jump of the trace timestamps at most (1 s of
@@ -60,7 +61,8 @@ static void usage(FILE *f)
             "                  (default); trace (stream only): tick every period on the trace timestamps\n"
             "  --period-ms N   tick period, 5..100 ms (default 20)\n"
             "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h)\n"
-            "  --log FILE      event log (segment changes, faults)\n");
+            "  --log FILE      event log (segment changes, faults)\n"
+            "  --print-config  print the planner config in effect (defaults + --config) as a config file\n");
 }
 
 static uint64_t mono_us(void)
@@ -510,6 +512,7 @@ int main(int argc, char **argv)
         {"out", required_argument, NULL, 'o'},   {"clock", required_argument, NULL, 'c'},
         {"period-ms", required_argument, NULL, 'p'}, {"config", required_argument, NULL, 'f'},
         {"log", required_argument, NULL, 'l'},   {"help", no_argument, NULL, 'h'},
+        {"print-config", no_argument, NULL, 'P'},
         {NULL, 0, NULL, 0},
     };
     int ch;
@@ -533,8 +536,13 @@ int main(int argc, char **argv)
             break;
         }
         case 'h': usage(stdout); return 0;
+        case 'P': o.print_config = 1; break;
         default: usage(stderr); return EXIT_USAGE;
         }
+    }
+    if (o.print_config && o.iface == NULL && o.stream_in == NULL) {
+        o.stream_in = "-"; /* nothing runs: only the config is printed */
+        o.stream_out = "-";
     }
     if (optind < argc || (o.iface == NULL) == (o.stream_in == NULL) || (o.stream_in != NULL && o.stream_out == NULL)) {
         fprintf(stderr, "lcp-ecu: give either --iface IFACE or --stream IN --out OUT\n");
@@ -579,6 +587,10 @@ int main(int argc, char **argv)
             fprintf(stderr, "lcp-ecu: %s: %s\n", o.config != NULL ? o.config : "config", msg);
             return EXIT_CONFIG;
         }
+    }
+    if (o.print_config) {
+        cfg.tick_s = (double)o.period_ms * 1e-3;
+        return lcp_config_print(stdout, &cfg, &fopts) == 0 ? 0 : EXIT_IO;
     }
     int bus = strcmp(o.clock, "bus") == 0;
     if (lcp_ecu_init(&g_ecu, &cfg, &fopts, o.period_ms * 1000u, bus) != 0) {

@@ -1,0 +1,49 @@
+"""The documented defaults are the defaults: the table of lib/include/lcp/lcp_config.h
+against what lcp-ecu --print-config says is in effect, and a printed config reads back
+to the same config."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+
+from lcptools.paths import ROOT, ecu_binary
+
+
+def _doc_defaults() -> dict[str, float]:
+    out: dict[str, float] = {}
+    for ln in (ROOT / "lib" / "include" / "lcp" / "lcp_config.h").read_text().splitlines():
+        m = re.match(r"\s*\*\s*\|\s*([a-z_0-9, ]+?)\s*\|\s*([-0-9., ]+?)\s*\|", ln)
+        if not m:
+            continue
+        names = [n.strip() for n in m.group(1).split(",") if n.strip()]
+        vals = [v.strip() for v in m.group(2).split(",") if v.strip()]
+        if len(names) == len(vals):
+            out.update({n: float(v) for n, v in zip(names, vals)})
+    return out
+
+
+def _printed(*args: str) -> dict[str, float]:
+    r = subprocess.run([str(ecu_binary()), "--print-config", *args], capture_output=True, text=True, timeout=30)
+    assert r.returncode == 0, r.stderr
+    return {k.strip(): float(v) for k, v in (ln.split("=") for ln in r.stdout.splitlines())}
+
+
+def test_documented_defaults_are_in_effect() -> None:
+    doc = _doc_defaults()
+    got = _printed()
+    assert len(doc) >= 40, sorted(doc)  # the table was found and read
+    for name, value in doc.items():
+        assert name in got, name
+        assert got[name] == value, (name, value, got[name])
+
+
+def test_printed_config_reads_back(tmp_path) -> None:
+    f = tmp_path / "c.cfg"
+    f.write_text("v_set_mps = 27.5\nw_time = 2\nstart_confirm_ticks = 4\n")
+    first = _printed("--config", str(f))
+    assert first["v_set_mps"] == 27.5 and first["start_confirm_ticks"] == 4
+    g = tmp_path / "all.cfg"
+    g.write_text("".join(f"{k} = {v!r}\n" for k, v in first.items() if k != "full_enumeration")
+                 + f"full_enumeration = {int(first['full_enumeration'])}\n")
+    assert _printed("--config", str(g)) == first
