@@ -76,3 +76,11 @@ add_executable(law_probe unit/law_probe.c)
 target_link_libraries(law_probe PRIVATE lcp lcp_test_support lcp_flags m)
 add_executable(sim_probe unit/sim_probe.c)
 target_link_libraries(sim_probe PRIVATE lcp lcp_test_support lcp_flags m)
+
+# LD_PRELOAD shim failing one named system call (test/vcan/test_ecu_vcan.py).
+if(NOT LCP_SANITIZE STREQUAL "none" OR LCP_COVERAGE)
+  # sanitizer / coverage runtimes do not mix with a preloaded shim: dev builds only
+else()
+  add_library(lcp_fail_shim SHARED unit/fail_shim.c)
+  target_link_libraries(lcp_fail_shim PRIVATE dl)
+endif()

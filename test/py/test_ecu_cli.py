@@ -109,3 +109,11 @@ def test_event_log_records_segment_changes(tmp_path: Path) -> None:
     lines = log.read_text().splitlines()
     assert any("segment=behaviour" in ln for ln in lines) and any("segment=motion" in ln for ln in lines)
     assert all(" tick=" in ln and " reason=" in ln for ln in lines)
+
+
+def test_output_write_error_is_reported() -> None:
+    """A full output (/dev/full) is an I/O error with exit 3, not a silent loss."""
+    r = subprocess.run([str(ecu_binary()), "--stream", str(INPUT), "--out", "/dev/full"], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 3
+    assert any(s in r.stderr for s in ("write error", "fflush(output)", "closing the output")), r.stderr

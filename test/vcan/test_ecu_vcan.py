@@ -128,3 +128,21 @@ def test_missing_interface_exit_code() -> None:
     r = subprocess.run([str(ecu_binary()), "--iface", "nosuch9"], capture_output=True, text=True, timeout=20)
     assert r.returncode == 2
     assert "nosuch9" in r.stderr
+
+
+@pytest.mark.parametrize("call,code", [("signalfd", 3), ("timerfd_create", 3), ("timerfd_settime", 3),
+                                       ("epoll_create1", 3), ("epoll_ctl", 3), ("setsockopt", 2), ("bind", 2)])
+def test_a_failing_system_call_is_named(vcan0: str, call: str, code: int) -> None:
+    """Every system call of the SocketCAN path is checked: made to fail (LD_PRELOAD shim),
+    lcp-ecu exits with its code and a line that names the call."""
+    import os
+
+    from lcptools.paths import build_dir
+
+    shim = build_dir("dev") / "test" / "liblcp_fail_shim.so"
+    assert shim.exists(), f"{shim} not built"
+    env = os.environ | {"LD_PRELOAD": str(shim), "LCP_FAIL_CALL": call}
+    r = subprocess.run([str(ecu_binary()), "--iface", vcan0, "--clock", "realtime"], env=env, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == code, (call, r.returncode, r.stderr)
+    assert call in r.stderr, r.stderr
