@@ -62,8 +62,12 @@ def ecu_on_iface(iface: str, cfg: Path | str | None, preset: str, clock: str = "
         argv += ["--config", str(cfg)]
     alive = database().get_message_by_name("LCP_ALIVE")
     # Listen before starting it, so its first frame cannot be missed.
-    with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False,
-                 can_filters=[{"can_id": alive.frame_id, "can_mask": 0x7FF, "extended": False}]) as listen:
+    try:
+        listen_bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False,
+                             can_filters=[{"can_id": alive.frame_id, "can_mask": 0x7FF, "extended": False}])
+    except (OSError, can.CanError) as e:
+        raise loop.LoopError(f"cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm`)")
+    with listen_bus as listen:
         proc = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True)
         drain = StderrDrain(proc.stderr)
         deadline = time.monotonic() + ready_timeout_s
