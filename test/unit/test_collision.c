@@ -6,6 +6,7 @@
 
 #include "lcp/lcp.h"
 #include "private_api.h"
+#include "pred_helper.h"
 
 static lcp_config_t cfg;
 
@@ -18,18 +19,7 @@ static int setup(void **state)
 
 static lcp_prediction_t pred(double s0, double d, double v, double a)
 {
-    lcp_prediction_t p;
-    memset(&p, 0, sizeof p);
-    p.s0_m = s0;
-    p.v0_mps = v;
-    p.a_mps2 = a;
-    p.d_of_s.n = 1;
-    p.d_of_s.c[0] = d;
-    p.s_span_m = 1e9;
-    p.d_end_m = d;
-    p.length_m = 4.5;
-    p.width_m = 1.8;
-    return p;
+    return test_straight_prediction(s0, d, v, a);
 }
 
 /* Host at constant speed v, constant d. */

@@ -7,6 +7,7 @@
 
 #include "lcp/lcp.h"
 #include "private_api.h"
+#include "pred_helper.h"
 
 static lcp_config_t cfg;
 
@@ -140,17 +141,7 @@ static void test_names_out_of_range(void **state)
 
 static lcp_prediction_t straight(double s0, double d, double v)
 {
-    lcp_prediction_t p;
-    memset(&p, 0, sizeof p);
-    p.s0_m = s0;
-    p.v0_mps = v;
-    p.d_of_s.n = 1;
-    p.d_of_s.c[0] = d;
-    p.s_span_m = 1e9;
-    p.d_end_m = d;
-    p.length_m = 4.5;
-    p.width_m = 1.8;
-    return p;
+    return test_straight_prediction(s0, d, v, 0.0);
 }
 
 static void test_plan_errors_and_bounds(void **state)

@@ -21,6 +21,7 @@ class StderrDrain:
         self._head_max = head
         self._echo = echo
         self._cond = threading.Condition()
+        self._ended = stream is None
         self._thread: threading.Thread | None = None
         if stream is not None:
             self._thread = threading.Thread(target=self._pump, args=(stream,), daemon=True)
@@ -37,13 +38,18 @@ class StderrDrain:
                 self._cond.notify_all()
             if self._echo:
                 print(line, end="", flush=True)
+        with self._cond:
+            self._ended = True
+            self._cond.notify_all()
 
     def wait_for(self, text: str, timeout_s: float) -> bool:
         """Wait until a line containing `text` was read (or the stream ended)."""
+        def seen() -> bool:
+            return any(text in ln for ln in self.head) or any(text in ln for ln in self.tail)
+
         with self._cond:
-            return self._cond.wait_for(lambda: any(text in ln for ln in self.head + list(self.tail))
-                                       or not self.alive(), timeout=timeout_s) and any(
-                text in ln for ln in self.head + list(self.tail))
+            self._cond.wait_for(lambda: seen() or self._ended, timeout=timeout_s)
+            return seen()
 
     def alive(self) -> bool:
         return self._thread is not None and self._thread.is_alive()
