@@ -20,3 +20,18 @@ def test_protect_check_roundtrip() -> None:
     p = protect(0x180, 9, bytes(8))
     assert check(0x180, p) and p[1] & 0x0F == 9
     assert not check(0x181, p)
+
+
+def test_table_crc_equals_crccheck() -> None:
+    """The tools' table-driven CRC-8 (fast path of the encoder) against crccheck."""
+    import random
+
+    from lcptools.dbc import crc8_sae_j1850, frame_crc_reference
+
+    rng = random.Random(7)
+    for b in range(256):
+        assert crc8_sae_j1850(bytes([b])) == Crc8SaeJ1850.calc(bytes([b]))
+    for _ in range(2000):
+        did = rng.randrange(0, 0x800)
+        payload = bytes(rng.randrange(256) for _ in range(8))
+        assert frame_crc(did, payload) == frame_crc_reference(did, payload)

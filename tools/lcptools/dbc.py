@@ -91,8 +91,38 @@ def data_id(msg: cantools.database.Message) -> int | None:
     return int(attr.value)
 
 
+def _crc8_table() -> tuple[int, ...]:
+    t = []
+    for b in range(256):
+        c = b
+        for _ in range(8):
+            c = ((c << 1) ^ 0x1D) & 0xFF if c & 0x80 else (c << 1) & 0xFF
+        t.append(c)
+    return tuple(t)
+
+
+#: CRC-8 SAE J1850 (poly 0x1D), byte-wise table; test_e2e checks it equals crccheck's.
+_CRC8 = _crc8_table()
+
+
+def crc8_sae_j1850(data: bytes) -> int:
+    c = 0xFF
+    for b in data:
+        c = _CRC8[c ^ b]
+    return c ^ 0xFF
+
+
 def frame_crc(did: int, payload: bytes) -> int:
-    return Crc8SaeJ1850.calc(bytes([did & 0xFF, did >> 8]) + bytes(payload[1:8]))
+    c = _CRC8[0xFF ^ (did & 0xFF)]
+    c = _CRC8[c ^ (did >> 8)]
+    for b in payload[1:8]:
+        c = _CRC8[c ^ b]
+    return c ^ 0xFF
+
+
+def frame_crc_reference(did: int, payload: bytes) -> int:
+    """The same CRC computed by crccheck (the independent reference of the tests)."""
+    return int(Crc8SaeJ1850.calc(bytes([did & 0xFF, did >> 8]) + bytes(payload[1:8])))
 
 
 def protect(did: int, counter: int, payload: bytes) -> bytes:
@@ -104,6 +134,16 @@ def protect(did: int, counter: int, payload: bytes) -> bytes:
 
 def check(did: int, payload: bytes) -> bool:
     return frame_crc(did, payload) == payload[0]
+
+
+@lru_cache(maxsize=None)
+def _layout(name: str) -> tuple[Any, frozenset[str], bool, tuple[tuple[str, float | None, float | None], ...], int | None]:
+    """Per message, once: (message, its signal names, E2E?, the signals to give with their
+    ranges, E2E data id)."""
+    msg = database().get_message_by_name(name)
+    protected = is_e2e(msg)
+    ranges = tuple((s.name, s.minimum, s.maximum) for s in msg.signals if not (protected and s.name in E2E_SIGNALS))
+    return msg, frozenset(s.name for s in msg.signals), protected, ranges, data_id(msg)
 
 
 @dataclass
@@ -119,34 +159,30 @@ class Encoder:
 
     def encode(self, name: str, signals: dict[str, Any], *, corrupt_crc: bool = False,
                skip_counter: bool = False) -> tuple[int, bytes]:
-        db = database()
-        msg = db.get_message_by_name(name)
-        known = {s.name for s in msg.signals}
-        unknown = sorted(set(signals) - known)
-        if unknown:
-            raise EncodeError(f"{name}: no signal {', '.join(unknown)} in the DBC (signals: {', '.join(sorted(known))})")
-        protected = is_e2e(msg)
-        missing = [s.name for s in msg.signals if s.name not in signals and not (protected and s.name in E2E_SIGNALS)]
-        if missing:
-            raise EncodeError(f"{name}: signal {', '.join(missing)} not given")
+        msg, known, protected, ranges, did = _layout(name)
+        if len(signals) != len(ranges) or not known.issuperset(signals):
+            unknown = sorted(set(signals) - known)
+            if unknown:
+                raise EncodeError(f"{name}: no signal {', '.join(unknown)} in the DBC (signals: {', '.join(sorted(known))})")
+            missing = [n for n, _, _ in ranges if n not in signals]
+            if missing:
+                raise EncodeError(f"{name}: signal {', '.join(missing)} not given")
+            # Only Crc/Counter given on top: the E2E layer sets them below.
         sig: dict[str, Any] = {s: 0 for s in E2E_SIGNALS} if protected else {}
-        for s in msg.signals:
-            if s.name not in signals:
-                continue
-            v = signals[s.name]
+        for sname, lo, hi in ranges:
+            v = signals[sname]
             if isinstance(v, str):
-                sig[s.name] = v
+                sig[sname] = v
                 continue
             if not math.isfinite(float(v)):
-                raise EncodeError(f"{name}.{s.name} = {v}: not a finite number")
-            lo, hi = s.minimum, s.maximum
+                raise EncodeError(f"{name}.{sname} = {v}: not a finite number")
             if (lo is not None and v < lo) or (hi is not None and v > hi):
-                key = f"{name}.{s.name}"
+                key = f"{name}.{sname}"
                 self.saturated[key] = self.saturated.get(key, 0) + 1
                 v = min(max(v, lo if lo is not None else v), hi if hi is not None else v)
-            sig[s.name] = v
-        payload = bytes(msg.encode(sig, strict=True, scaling=True, padding=False)).ljust(8, b"\x00")
-        did = data_id(msg)
+            sig[sname] = v
+        # Every value is in its range now (checked above), so cantools' own check is not repeated.
+        payload = bytes(msg.encode(sig, strict=False, scaling=True, padding=False)).ljust(8, b"\x00")
         if did is not None:
             c = self.counters.get(msg.frame_id, -1)
             c = (c + (2 if skip_counter else 1)) & 0x0F

@@ -10,6 +10,7 @@ The same code runs over SocketCAN on vcan0 and over StreamBus (lcp-ecu on pipes)
 from __future__ import annotations
 
 import time
+from functools import lru_cache
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -44,9 +45,8 @@ class Run:
 RESEND_AFTER_S = 2.0
 
 
-def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
+def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
                   stats: dict[str, int] | None = None) -> dict[str, Any]:
-    db = database()
     got: dict[str, Any] = {"preview": {}, "pattern": {}}
     slow = tick % SLOW_EVERY == 0
     deadline = time.monotonic() + timeout_s
@@ -65,13 +65,10 @@ def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable
                     stats["resends"] = stats.get("resends", 0) + 1
             continue
         quiet_since = time.monotonic()
-        try:
-            msg = db.get_message_by_frame_id(m.arbitration_id)
-        except KeyError:
-            continue
-        if msg.senders != ["LCP_ECU"]:
-            continue  # our own frames looped back, or another sender
-        did = data_id(msg)
+        lay = _rx_layout(m.arbitration_id)
+        if lay is None:
+            continue  # not in the DBC, our own frames looped back, or another sender
+        msg, did = lay
         payload = bytes(m.data)
         if did is not None and not check(did, payload):
             raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {msg.name}")
@@ -87,6 +84,18 @@ def _wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable
         done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
         if done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
             return got
+
+
+@lru_cache(maxsize=None)
+def _rx_layout(frame_id: int) -> tuple[Any, int | None] | None:
+    """(message, E2E data id) of a frame lcp-ecu sends; None for any other frame."""
+    try:
+        msg = database().get_message_by_frame_id(frame_id)
+    except KeyError:
+        return None
+    if msg.senders != ["LCP_ECU"]:
+        return None
+    return msg, data_id(msg)
 
 
 #: A fault injector: (tick, the tick's frames, the encoder) -> the frames to send.
@@ -115,7 +124,7 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
                                      timestamp=k * world.dt, channel=transport or None))
 
         send_tick()
-        out = _wait_outputs(bus, k, timeout_s, resend=send_tick, stats=result.stats)
+        out = wait_outputs(bus, k, timeout_s, resend=send_tick, stats=result.stats)
         cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
         segment = int(st["Segment"])
         if out["pattern"]:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 from lcptools.dbc import tick_s
 from lcptools.frames import Host, Obj, Request
@@ -45,6 +46,27 @@ class HostState:
     a: float = 0.0
     steer: float = 0.0
     kappa: float = 0.0
+
+
+class HostParams(Protocol):
+    accel_lag_s: float
+    steer_lag_s: float
+    wheelbase_m: float
+
+
+def step_host(h: HostState, p: HostParams, road_curvature_1pm: float, accel_cmd: float, steer_cmd: float,
+              dt: float) -> None:
+    """One step of the host: first-order actuator lags, kinematic bicycle in the Frenet
+    frame of a reference line of constant curvature (the C sim's model, test_host_model)."""
+    h.a += (accel_cmd - h.a) * dt / p.accel_lag_s
+    h.steer += (steer_cmd - h.steer) * dt / p.steer_lag_s
+    h.kappa = math.tan(h.steer) / p.wheelbase_m
+    h.v = max(0.0, h.v + h.a * dt)
+    kr = road_curvature_1pm
+    s_dot = h.v * math.cos(h.psi) / (1.0 - kr * h.d)
+    h.s += s_dot * dt
+    h.d += h.v * math.sin(h.psi) * dt
+    h.psi += (h.v * h.kappa - kr * s_dot) * dt
 
 
 @dataclass
@@ -144,18 +166,8 @@ class World:
 
     def step(self, accel_cmd: float, steer_cmd: float) -> None:
         dt = self.dt
-        h = self.host
         sc = self.sc
-        # Host: first-order actuator lags, kinematic bicycle in the Frenet frame.
-        h.a += (accel_cmd - h.a) * dt / sc.host.accel_lag_s
-        h.steer += (steer_cmd - h.steer) * dt / sc.host.steer_lag_s
-        h.kappa = math.tan(h.steer) / sc.host.wheelbase_m
-        h.v = max(0.0, h.v + h.a * dt)
-        kr = sc.road.curvature_1pm
-        s_dot = h.v * math.cos(h.psi) / (1.0 - kr * h.d)
-        h.s += s_dot * dt
-        h.d += h.v * math.sin(h.psi) * dt
-        h.psi += (h.v * h.kappa - kr * s_dot) * dt
+        step_host(self.host, sc.host, sc.road.curvature_1pm, accel_cmd, steer_cmd, dt)
         # Neighbours.
         for n in self.nbs:
             n.a = self._neighbour_accel(n)

@@ -1,0 +1,111 @@
+"""One episode as a job: a picklable description, run in a process of its own.
+
+libsumo holds one simulation per process, so every episode runs in a fresh worker
+process (a spawned process pool with one task per child, or a Ray task with
+max_calls=1); `run_job` is the function those workers call.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import can
+
+from lcptools.paths import ROOT, ecu_binary
+
+#: netconvert's output is cached here, shared by every worker and run.
+NET_CACHE = ROOT / "build" / "sumo-cache"
+
+
+@dataclass(frozen=True)
+class Job:
+    world: str  # world file
+    seed: int
+    driver: str = "lcp"  # lcp | sumo
+    overrides: dict[str, Any] = field(default_factory=dict)
+    transport: str = "stream"
+    iface: str = "vcan0"
+    preset: str = "dev"
+    out: str | None = None  # folder for JSON and plots, or None
+    plots: bool = False
+    keep_rows: bool = True
+
+    @property
+    def key(self) -> str:
+        over = ",".join(f"{k}={v}" for k, v in sorted(self.overrides.items()))
+        return f"{Path(self.world).stem}|{over}|{self.seed}|{self.driver}"
+
+
+class _SocketcanEcu:
+    """lcp-ecu on a SocketCAN interface, behind the bus interface the bridge uses."""
+
+    def __init__(self, iface: str, cfg: Path | None, preset: str) -> None:
+        from lcptools.runcmd import ecu_on_iface
+
+        self._cm = ecu_on_iface(iface, cfg, preset)
+        self._cm.__enter__()
+        try:
+            self._bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
+        except BaseException:
+            self._cm.__exit__(None, None, None)
+            raise
+
+    def send(self, msg: can.Message, timeout: float | None = None) -> None:
+        self._bus.send(msg, timeout=timeout)
+
+    def recv(self, timeout: float | None = None) -> can.Message | None:
+        return self._bus.recv(timeout=timeout)
+
+    def shutdown(self) -> None:
+        try:
+            self._bus.shutdown()
+        finally:
+            self._cm.__exit__(None, None, None)
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Run one episode and return its metrics (plus the files written)."""
+    from lcptools.streambus import StreamBus
+    from lcptools.sumo import bridge, metrics, worldfile
+
+    world = worldfile.load(job.world, job.overrides)
+
+    def factory(cfg: Path | None) -> Any:
+        if job.transport == "socketcan":
+            return _SocketcanEcu(job.iface, cfg, job.preset)
+        return StreamBus(ecu=ecu_binary(job.preset), config=cfg)
+
+    ep = bridge.run_episode(world, job.seed, driver=job.driver, bus_factory=factory, cache=NET_CACHE,
+                            transport=job.transport, keep_rows=True)
+    m = metrics.episode_metrics(ep)
+    m["key"] = job.key
+    m["overrides"] = dict(job.overrides)
+    if job.out is not None:
+        out = Path(job.out)
+        out.mkdir(parents=True, exist_ok=True)
+        stem = f"{world.name}_s{job.seed}_{job.driver}"
+        if job.plots:
+            from lcptools.sumo.plots import plot_episode
+
+            m["plots"] = [str(p) for p in plot_episode(ep, out, stem)]
+        (out / f"{stem}.json").write_text(json.dumps(m, indent=2, default=str))
+    return m
+
+
+def job_dict(job: Job) -> dict[str, Any]:
+    return asdict(job)
+
+
+def pool(workers: int) -> ProcessPoolExecutor:
+    """Spawned workers, one episode each (libsumo: one simulation per process)."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               max_tasks_per_child=1)
+
+
+def submit(ex: ProcessPoolExecutor, job: Job) -> Future:
+    return ex.submit(run_job, job)
