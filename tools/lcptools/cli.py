@@ -30,13 +30,14 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="lcp", description="lcp lane-change planner tools")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
-    from lcptools.sumo import cli as sumo_cli
+    from lcptools.sumo import cli as sumo_cli, sweep
 
     demo.add_parser(sub)
     testrun.add_parser(sub)
     runcmd.add_parser(sub)
     traces.add_parsers(sub)
     sumo_cli.add_parser(sub)
+    sweep.add_parser(sub)
     bench.add_parser(sub)
     fuzz.add_parser(sub)
     lint.add_parser(sub)

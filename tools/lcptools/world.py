@@ -49,9 +49,12 @@ class HostState:
 
 
 class HostParams(Protocol):
-    accel_lag_s: float
-    steer_lag_s: float
-    wheelbase_m: float
+    @property
+    def accel_lag_s(self) -> float: ...
+    @property
+    def steer_lag_s(self) -> float: ...
+    @property
+    def wheelbase_m(self) -> float: ...
 
 
 def step_host(h: HostState, p: HostParams, road_curvature_1pm: float, accel_cmd: float, steer_cmd: float,

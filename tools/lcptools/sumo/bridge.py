@@ -49,6 +49,10 @@ BLINK_RIGHT, BLINK_LEFT = 1, 2
 LCM_REQUEST_ONLY = 512
 
 
+#: observer(tick, libsumo module, host truth, frames sent this tick)
+Observer = Callable[[int, Any, "HostState", list[tuple[int, bytes]]], None]
+
+
 class EpisodeError(RuntimeError):
     pass
 
@@ -140,6 +144,10 @@ def read_vehicles(ls: Any, world: SumoWorld, vs: list[int]) -> dict[str, Veh]:
                        int(r[tc.VAR_SIGNALS]), x, y, yaw)
     return out
 
+
+#: The exit is judged this far before its nose, ahead of the junction's curved internal
+#: lanes (SUMO's driver turns off there; that is not lateral motion on the road).
+EXIT_JUDGED_BEFORE_M = 10.0
 
 #: How often vehicles outside the traffic window are removed [ticks].
 CULL_EVERY = 10
@@ -236,8 +244,10 @@ class _Driver:
 
 def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory: Callable[[Path | None], Any]
                 | None = None, cache: Path, transport: str = "stream", progress: Callable[[int, int], None] | None = None,
-                timeout_s: float = 30.0, keep_rows: bool = True) -> Episode:
-    """Run one episode. bus_factory(config_file) opens the bus to lcp-ecu (driver lcp)."""
+                timeout_s: float = 30.0, keep_rows: bool = True, observer: Observer | None = None) -> Episode:
+    """Run one episode. bus_factory(config_file) opens the bus to lcp-ecu (driver lcp).
+    observer(tick, libsumo, host truth, frames sent) is called every tick before the
+    SUMO step (tests use it to compare what lcp was told with SUMO's own view)."""
     dt = tick_s()
     ep = Episode(world=world, seed=seed, driver=driver, transport=transport if driver == "lcp" else "")
     v_set = world.planner.get("v_set_mps", 30.0)
@@ -252,6 +262,8 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             if "host" not in ls.vehicle.getIDList():
                 raise EpisodeError(f"{world.name}: SUMO did not insert the host at s={world.host.start_m:g} "
                                    f"lane {world.host.lane} (blocked?)")
+            if world.slow_vehicle is not None and "slow" in ls.vehicle.getIDList():
+                ls.vehicle.setLaneChangeMode("slow", 0)  # the slow car keeps the host's lane
             vs = _subscribe(ls)
             ls.simulationStep()
             vehs = read_vehicles(ls, world, vs)
@@ -270,7 +282,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
                 ls.vehicle.setLaneChangeMode("host", LCM_REQUEST_ONLY)
             ep.rows = []
             t0 = time.monotonic()
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows)
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -282,7 +294,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool) -> None:
+          keep_rows: bool, observer: Observer | None) -> None:
     dt = tick_s()
     road = world.road
     src = FrameSource()
@@ -297,6 +309,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         st: dict[str, Any] = {}
         st2: dict[str, Any] = {}
         direction = drv.want(world, t, segment)
+        frames: list[tuple[int, bytes]] = []
         if bus is not None:
             frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction),
                                      objects(host, vehs))
@@ -306,6 +319,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                     bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
 
             send_tick()
+            if observer is not None:
+                observer(k, ls, host, frames)
             out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
@@ -377,7 +392,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 and host.s + 0.5 * hs.length_m > road.end_m:
             ep.end = "lane_end_overrun"
             break
-        if road.end_m is not None and road.end_kind == "exit" and host.s > road.end_m:
+        if road.end_m is not None and road.end_kind == "exit" and host.s > road.end_m - EXIT_JUDGED_BEFORE_M:
             ep.end = "exit_reached" if road.lane_of(host.d) == 0 else "exit_missed"
             break
         if not road.on_road(host.s, host.d):

@@ -6,6 +6,10 @@ import math
 from dataclasses import dataclass
 
 
+#: Boxes closer than this to mere touching count as touching (rounding of the axes).
+TOUCH_M = 1e-9
+
+
 @dataclass(frozen=True)
 class Box:
     """A vehicle's footprint: centre, heading [rad from +x], length along it, width across."""
@@ -31,6 +35,6 @@ def overlap(a: Box, b: Box) -> bool:
         ux, uy = math.cos(yaw), math.sin(yaw)
         pa = [x * ux + y * uy for x, y in ca]
         pb = [x * ux + y * uy for x, y in cb]
-        if max(pa) <= min(pb) or max(pb) <= min(pa):
+        if max(pa) <= min(pb) + TOUCH_M or max(pb) <= min(pa) + TOUCH_M:
             return False
     return True

@@ -222,7 +222,7 @@ def route_xml(world: SumoWorld, seed: int, driver: str, v_set_mps: float) -> str
     # its limits are wide and its lateral speed is not what bounds it.
     lines.append(f'  <vType id="host_lcp" length="{h.length_m}" width="{h.width_m}" accel="10" decel="10" '
                  f'emergencyDecel="20" maxSpeed="70" carFollowModel="Krauss" sigma="0" laneChangeModel="SL2015" '
-                 f'maxSpeedLat="10" latAlignment="center" speedDev="0" color="1,0,0"/>')
+                 f'maxSpeedLat="10" lcAccelLat="50" latAlignment="center" speedDev="0" color="1,0,0"/>')
     # SUMO's own driver as the reference: SUMO's defaults, desired speed = lcp's v_set.
     lines.append(f'  <vType id="host_sumo" length="{h.length_m}" width="{h.width_m}" maxSpeed="{v_set_mps:.3f}" '
                  f'carFollowModel="{cf}" laneChangeModel="SL2015" speedDev="0" latAlignment="center" color="1,0,0"/>')

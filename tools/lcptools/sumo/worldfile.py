@@ -12,7 +12,8 @@ the file and the field):
       length_m: 3000                 # 500..20000
       lane_width_m: 3.5              # 2.5..5.5
       speed_limit_mps: 36.1          # 5..70
-      curvature_1pm: 0.0             # constant curvature of the whole road, |k| <= 0.005, left +
+      curvature_1pm: 0.0             # constant curvature of the whole road, left +; |k| <= 0.005
+                                     # and |k| x length_m <= 3 (less than a half circle)
       end_m: 1000                    # lane_drop: where the rightmost lane ends; onramp: end of
                                      # the acceleration lane; exit: the exit point (others: none)
       ramp_length_m: 250             # onramp: length of the acceleration lane
@@ -156,6 +157,8 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     width = c.num(rd, "lane_width_m", "road", 3.5, 2.5, 5.5)
     limit = c.num(rd, "speed_limit_mps", "road", 36.1, 5.0, 70.0)
     kappa = c.num(rd, "curvature_1pm", "road", 0.0, -0.005, 0.005)
+    if abs(kappa) * length > 3.0:  # the arc must stay short of a half circle (the frame's atan2 branch)
+        c.fail("road.curvature_1pm", f"|k| <= 3 / road.length_m = {3.0 / length:.6f} (the arc turns < 172 deg)", kappa)
     end = c.opt_num(rd, "end_m", "road", None, 0.0, 20000.0)
     ramp = c.num(rd, "ramp_length_m", "road", 250.0, 50.0, 2000.0)
     pieces, end_lane = _pieces(c, family, lanes, length, end, ramp)
@@ -197,6 +200,8 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     p = road.piece_at(host.start_m)
     if not p.lo <= host.lane <= p.hi:
         c.fail("host.lane", f"a lane that exists at host.start_m={host.start_m:g} ({p.lo}..{p.hi})", host.lane)
+    if family in ("lane_drop", "onramp") and host.lane != end_lane:
+        c.fail("host.lane", f"{end_lane}, the lane that ends (family {family})", host.lane)
     if road.end_m is not None and host.start_m >= road.end_m - 50.0:
         c.fail("host.start_m", f"at least 50 m before road.end_m={road.end_m:g}", host.start_m)
 

@@ -1,0 +1,304 @@
+"""The SUMO co-simulation: world files, road frame, collisions, the bridge and the campaign engines.
+
+Independent references: SUMO's own lane coordinates (lane index, lane position, lateral
+lane position) for the road frame and the object list; netconvert's lane shapes for
+the network; a point-sampling overlap test for the box check; SUMO's collision list for
+what it does and does not see.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from lcptools.dbc import database
+from lcptools.paths import ROOT, ecu_binary
+from lcptools.streambus import StreamBus
+from lcptools.sumo import bridge, metrics, net, sweep, worldfile
+from lcptools.sumo.episode import NET_CACHE
+from lcptools.sumo.geometry import Box, overlap
+
+HIGHWAY = ROOT / "tools" / "sumo" / "highway.yaml"
+OVERTAKE = ROOT / "tools" / "sumo" / "overtake.yaml"
+
+
+def _episode(path: Path, overrides: dict, seed: int = 1, driver: str = "lcp", observer=None) -> bridge.Episode:
+    world = worldfile.load(path, overrides)
+    return bridge.run_episode(world, seed, driver=driver, cache=NET_CACHE, observer=observer,
+                              bus_factory=lambda cfg: StreamBus(ecu=ecu_binary(), config=cfg))
+
+
+# ---- world files ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("data, where", [
+    ({"family": "motorway"}, "family"),
+    ({"family": "highway", "road": {"lanes": 9}}, "road.lanes"),
+    ({"family": "highway", "roads": {}}, "roads"),
+    ({"family": "lane_drop", "road": {"lanes": 3}}, "road.end_m"),
+    ({"family": "highway", "road": {"end_m": 900}}, "road.end_m"),
+    ({"family": "highway", "traffic": {"flow_vph_per_lane": [1000, 1000]}}, "traffic.flow_vph_per_lane"),
+    ({"family": "highway", "traffic": {"car_following": "Wiedemann"}}, "traffic.car_following"),
+    ({"family": "highway", "host": {"lane": 2}, "request": {"direction": "left"}}, "request.direction"),
+    ({"family": "lane_drop", "road": {"end_m": 1000}, "request": {"direction": "right"}}, "request.direction"),
+    ({"family": "highway", "slow_vehicle": {"gap_m": 50}}, "slow_vehicle"),
+    ({"family": "onramp", "road": {"end_m": 900, "lanes": 2}, "host": {"lane": 1, "start_m": 700}}, "host.lane"),
+    ({"family": "highway", "duration_s": "long"}, "duration_s"),
+])
+def test_bad_world_file_names_the_field(tmp_path: Path, data: dict, where: str) -> None:
+    import yaml
+
+    f = tmp_path / "bad.yaml"
+    f.write_text(yaml.safe_dump(data))
+    with pytest.raises(worldfile.WorldError) as e:
+        worldfile.load(f)
+    msg = str(e.value)
+    assert str(f) in msg and where in msg and "\n" not in msg
+
+
+def test_bad_world_file_through_the_cli(tmp_path: Path) -> None:
+    f = tmp_path / "bad.yaml"
+    f.write_text("family: highway\nroad: {lane_width_m: 9}\n")
+    r = subprocess.run([str(ROOT / "tools" / "lcp"), "sumo", str(f)], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "road.lane_width_m" in r.stderr and "Traceback" not in r.stderr
+    r = subprocess.run([str(ROOT / "tools" / "lcp"), "sumo", str(HIGHWAY), "--set", "traffic.flow_vph_per_lane=lots"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "traffic.flow_vph_per_lane" in r.stderr
+
+
+def test_bad_campaign_file(tmp_path: Path) -> None:
+    f = tmp_path / "c.yaml"
+    f.write_text(f"worlds: [{HIGHWAY}]\ngrid: {{traffic.flow_vph_per_lane: [1000, 9999]}}\n")
+    with pytest.raises(worldfile.WorldError, match="flow_vph_per_lane"):
+        sweep.load_campaign(f)
+    f.write_text(f"worlds: [{HIGHWAY}]\ncriteria: {{collision: 0}}\n")
+    with pytest.raises(worldfile.WorldError, match="criteria.collision"):
+        sweep.load_campaign(f)
+
+
+# ---- road frame and network -----------------------------------------------------------
+
+
+@pytest.mark.parametrize("kappa", [0.0, 0.0009, -0.0008])
+def test_frenet_map_round_trip(kappa: float) -> None:
+    world = worldfile.parse({"family": "highway", "road": {"curvature_1pm": kappa}})
+    road = world.road
+    rng = random.Random(3)
+    for _ in range(200):
+        s, d = rng.uniform(0, 3000), rng.uniform(-5, 12)
+        x, y = road.xy(s, d)
+        s2, d2 = road.sd(x, y)
+        assert s2 == pytest.approx(s, abs=1e-6) and d2 == pytest.approx(d, abs=1e-6)
+    # Arc length along lane 0's centre: a small step in s moves the point by that much.
+    x0, y0 = road.xy(100.0, 0.0)
+    x1, y1 = road.xy(100.001, 0.0)
+    assert math.hypot(x1 - x0, y1 - y0) == pytest.approx(0.001, rel=1e-6)
+
+
+@pytest.mark.parametrize("family, extra", [
+    ("highway", {"road": {"curvature_1pm": 0.0009}}),
+    ("lane_drop", {"road": {"end_m": 1000}}),
+    ("onramp", {"road": {"end_m": 900, "lanes": 2}, "host": {"start_m": 700}}),
+])
+def test_netconvert_lanes_sit_on_the_global_lanes(family: str, extra: dict) -> None:
+    """Every SUMO lane's centre line lies at d = global lane x width (netconvert's own
+    shapes, read back with sumolib), which is the frame lcp is told about."""
+    import sumolib  # type: ignore[import-untyped]
+
+    world = worldfile.parse({"family": family, **extra})
+    road = world.road
+    netfile = net.build_net(road, NET_CACHE)
+    n = sumolib.net.readNet(str(netfile))
+    for p in road.pieces:
+        e = n.getEdge(p.edge)
+        assert e.getLaneNumber() == p.lanes
+        for lane in e.getLanes():
+            g = p.lo + lane.getIndex()
+            for x, y in lane.getShape():
+                s, d = road.sd(x, y)
+                assert d == pytest.approx(g * road.lane_width_m, abs=0.02), (p.edge, lane.getIndex(), s)
+    if family == "lane_drop":  # the ending lane has no successor
+        assert n.getEdge("e0").getLanes()[0].getOutgoing() == []
+
+
+# ---- collisions -----------------------------------------------------------------------
+
+
+def _sampled_overlap(a: Box, b: Box, n: int = 60) -> bool:
+    """Reference: does a grid of points inside a fall inside b?"""
+    ca, sa = math.cos(a.yaw), math.sin(a.yaw)
+    cb, sb = math.cos(b.yaw), math.sin(b.yaw)
+    for i in range(n):
+        for j in range(n):
+            u = (i + 0.5) / n - 0.5
+            v = (j + 0.5) / n - 0.5
+            x = a.x + ca * u * a.length - sa * v * a.width
+            y = a.y + sa * u * a.length + ca * v * a.width
+            dx, dy = x - b.x, y - b.y
+            if abs(dx * cb + dy * sb) < 0.5 * b.length and abs(-dx * sb + dy * cb) < 0.5 * b.width:
+                return True
+    return False
+
+
+def test_box_overlap_against_sampling() -> None:
+    rng = random.Random(11)
+    agree = 0
+    for _ in range(400):
+        a = Box(0.0, 0.0, rng.uniform(-0.3, 0.3), 5.0, 2.0)
+        b = Box(rng.uniform(-6, 6), rng.uniform(-3, 3), rng.uniform(-math.pi, math.pi), 4.5, 1.8)
+        ours, ref = overlap(a, b), _sampled_overlap(a, b)
+        if ref:
+            assert ours, (a, b)  # sampling found a shared point: they overlap
+        agree += ours == ref
+    assert agree >= 390  # the rest are grazing contacts finer than the sampling grid
+    assert not overlap(Box(0, 0, 0, 4, 2), Box(4, 0, 0, 4, 2))  # touching end to end
+    assert overlap(Box(0, 0, 0, 4, 2), Box(3.9, 0, 0, 4, 2))
+    assert not overlap(Box(0, 0, 0, 4, 2), Box(0, 2.0, 0, 4, 2))  # side by side, touching
+
+
+def test_box_check_sees_a_straddling_overlap_that_sumo_misses(tmp_path: Path) -> None:
+    """A host placed by moveToXY with its centre in lane 0 and its side over the lane
+    line, a car in lane 1 beside it: the boxes overlap by 0.1 m; SUMO's collision list
+    stays empty (the host is registered on lane 0 only), the bridge's check reports it."""
+    world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 0, "request.direction": "left"})
+    ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
+    try:
+        ls.simulationStep()
+        vs = bridge._subscribe(ls)
+        ls.vehicle.setSpeedMode("host", 0)
+        ls.vehicle.setLaneChangeMode("host", 0)
+        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="1", departPos="303.5",
+                       departSpeed="28")
+        ls.simulationStep()
+        ls.vehicle.setSpeedMode("car1", 0)
+        ls.vehicle.setLaneChangeMode("car1", 0)
+        sumo_saw = []
+        ours = []
+        for _ in range(40):
+            ls.vehicle.setSpeed("car1", 28.0)
+            hx, _ = ls.vehicle.getPosition("host")
+            ls.vehicle.moveToXY("host", "", -1, hx + 28.0 * 0.02, 1.7, angle=90.0, keepRoute=2)
+            ls.simulationStep()
+            sumo_saw += [(c.collider, c.victim) for c in ls.simulation.getCollisions()]
+            vehs = bridge.read_vehicles(ls, world, vs)
+            h, c = vehs["host"], vehs["car1"]
+            assert h.d == pytest.approx(1.7, abs=1e-6) and ls.vehicle.getLaneIndex("host") == 0
+            ours.append(overlap(h.box(), c.box()))
+    finally:
+        ls.close()
+    assert sumo_saw == []
+    assert all(ours[5:])
+
+
+# ---- the bridge (lcp-ecu over the DBC in SUMO traffic) --------------------------------
+
+
+def test_no_request_keeps_lane_and_follows_its_leader() -> None:
+    ep = _episode(OVERTAKE, {"request.direction": "none", "traffic.flow_vph_per_lane": 300, "duration_s": 30,
+                             "slow_vehicle": {"gap_m": 60, "speed_mps": 22}})
+    m = metrics.episode_metrics(ep)
+    assert m["crossings"] == 0 and m["collisions"] == 0
+    assert max(abs(r["host_d"] - 3.5) for r in ep.rows) < 0.2
+    last = ep.rows[-1]
+    slow = [n for n in last["neighbours"] if n[0] == "slow"][0]
+    assert abs(last["host_v"] - slow[3]) < 1.0  # it has settled behind the slow car
+    gap = slow[1] - last["host_s"] - 0.5 * (slow[5] + ep.world.host.length_m)
+    assert 10.0 < gap < 60.0
+
+
+def test_one_request_in_light_traffic_gives_one_lane_change() -> None:
+    ep = _episode(HIGHWAY, {"traffic.flow_vph_per_lane": 300, "duration_s": 25, "request.at_s": 2})
+    m = metrics.episode_metrics(ep)
+    assert m["crossings"] == 1 and m["lc_completed"] == 1 and m["collisions"] == 0
+    assert ep.rows[-1]["lane"] == 2
+    assert m["placement_err_max_m"] < 0.05  # SUMO's host sits where the model says
+
+
+def test_object_list_matches_sumo_within_the_dbc_resolution() -> None:
+    """Decode every object frame lcp-ecu was sent (cantools) and compare it with SUMO's
+    own lane coordinates of each vehicle (straight single-edge road: s = lane position
+    - half the length, d = lane x width + lateral lane position)."""
+    db = database()
+    res = {n: db.get_message_by_name("OBJ_A_00").get_signal_by_name(n).scale for n in ("RelS", "RelD", "RelVs")}
+    checked = [0]
+
+    def observe(k: int, ls, host, frames) -> None:
+        objs: dict[int, dict] = {}
+        for fid, data in frames:
+            msg = db.get_message_by_frame_id(fid)
+            if msg.name.startswith("OBJ_A_"):
+                sig = msg.decode(data)
+                objs[int(sig["Id"])] = sig
+        if not objs:
+            return
+        w = 3.5
+        want = {}
+        for vid in ls.vehicle.getIDList():
+            if vid == "host":
+                continue
+            s = ls.vehicle.getLanePosition(vid) - 0.5 * ls.vehicle.getLength(vid)
+            d = ls.vehicle.getLaneIndex(vid) * w + ls.vehicle.getLateralLanePosition(vid)
+            if abs(s - host.s) <= bridge.SENSOR_RANGE_S_M and abs(d - host.d) <= bridge.SENSOR_RANGE_D_M:
+                want[bridge.numeric_id(vid)] = (s - host.s, d - host.d, ls.vehicle.getSpeed(vid) - host.v)
+        assert set(objs) == set(want)
+        for oid, (rs, rd, rv) in want.items():
+            o = objs[oid]
+            assert abs(o["RelS"] - rs) <= 0.5 * res["RelS"] + 1e-3
+            assert abs(o["RelD"] - rd) <= 0.5 * res["RelD"] + 1e-3
+            assert abs(o["RelVs"] - rv) <= 0.5 * res["RelVs"] + 0.02  # + heading of a changing car
+        checked[0] += len(want)
+
+    _episode(HIGHWAY, {"traffic.flow_vph_per_lane": 1200, "duration_s": 6}, observer=observe)
+    assert checked[0] > 200
+
+
+def test_sumo_driver_runs_the_same_traffic() -> None:
+    """Both drivers meet the same seeded demand: the same vehicles are on the road at t = 0."""
+    a = _episode(HIGHWAY, {"traffic.flow_vph_per_lane": 800, "duration_s": 2}, driver="lcp")
+    b = _episode(HIGHWAY, {"traffic.flow_vph_per_lane": 800, "duration_s": 2}, driver="sumo")
+    ids_a = sorted(n[0] for n in a.rows[0]["neighbours"])
+    ids_b = sorted(n[0] for n in b.rows[0]["neighbours"])
+    assert ids_a == ids_b and len(ids_a) > 5
+
+
+# ---- campaign engines ------------------------------------------------------------------
+
+
+def test_ray_and_local_pool_give_the_same_rows(tmp_path: Path) -> None:
+    camp = tmp_path / "tiny.yaml"
+    camp.write_text(f"name: tiny\nworlds: [{HIGHWAY}]\nseeds: [4]\ndrivers: [lcp, sumo]\n"
+                    "grid: {duration_s: [8], traffic.flow_vph_per_lane: [900], request.at_s: [1]}\n"
+                    "criteria: {collisions: 0}\n")
+    rows = {}
+    for engine in ("local", "ray"):
+        out = tmp_path / engine
+        r = subprocess.run([sys.executable, "-m", "lcptools", "sweep", str(camp), "--engine", engine, "--out", str(out),
+                            "--no-plots", "-j", "2"], capture_output=True, text=True, timeout=900)
+        assert r.returncode == 0, r.stderr[-2000:]
+        with (out / "episodes.csv").open() as f:
+            rows[engine] = sorted(({k: v for k, v in row.items() if k not in sweep.TIMING} for row in csv.DictReader(f)),
+                                  key=lambda x: x["key"])
+    assert len(rows["local"]) == 2
+    assert rows["local"] == rows["ray"]
+
+
+def test_sweep_resumes_and_checks_criteria(tmp_path: Path) -> None:
+    camp = tmp_path / "c.yaml"
+    camp.write_text(f"name: c\nworlds: [{HIGHWAY}]\nseeds: [5]\ndrivers: [lcp]\n"
+                    "grid: {duration_s: [4], traffic.flow_vph_per_lane: [500]}\ncriteria: {success_min: 1.0}\n")
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "lcptools", "sweep", str(camp), "--out", str(out), "--no-plots", "-j", "1"]
+    r1 = subprocess.run(argv, capture_output=True, text=True, timeout=600)
+    r2 = subprocess.run(argv, capture_output=True, text=True, timeout=600)
+    assert "1 to run" in r1.stderr and "1 already in" in r2.stderr and "0 to run" in r2.stderr
+    # The request comes at 5 s, after the 4 s episode: no change, success 0, the criterion is missed: exit 1.
+    assert r1.returncode == 1 and "MISS success_min" in r1.stdout
+    with (out / "episodes.csv").open() as f:
+        assert len(list(csv.DictReader(f))) == 1
