@@ -229,7 +229,7 @@ def test_object_list_matches_sumo_within_the_dbc_resolution() -> None:
     res = {n: db.get_message_by_name("OBJ_A_00").get_signal_by_name(n).scale for n in ("RelS", "RelD", "RelVs")}
     checked = [0]
 
-    def observe(k: int, ls, host, frames) -> None:
+    def observe(k: int, ls, host, frames, ids: dict[str, int]) -> None:
         objs: dict[int, dict] = {}
         for fid, data in frames:
             msg = db.get_message_by_frame_id(fid)
@@ -246,7 +246,8 @@ def test_object_list_matches_sumo_within_the_dbc_resolution() -> None:
             s = ls.vehicle.getLanePosition(vid) - 0.5 * ls.vehicle.getLength(vid)
             d = ls.vehicle.getLaneIndex(vid) * w + ls.vehicle.getLateralLanePosition(vid)
             if abs(s - host.s) <= bridge.SENSOR_RANGE_S_M and abs(d - host.d) <= bridge.SENSOR_RANGE_D_M:
-                want[bridge.numeric_id(vid)] = (s - host.s, d - host.d, ls.vehicle.getSpeed(vid) - host.v)
+                want[ids[vid]] = (s - host.s, d - host.d, ls.vehicle.getSpeed(vid) - host.v)
+        assert len(ids) == len(set(ids.values()))  # one bus id per vehicle
         assert set(objs) == set(want)
         for oid, (rs, rd, rv) in want.items():
             o = objs[oid]
@@ -302,3 +303,15 @@ def test_sweep_resumes_and_checks_criteria(tmp_path: Path) -> None:
     assert r1.returncode == 1 and "MISS success_min" in r1.stdout
     with (out / "episodes.csv").open() as f:
         assert len(list(csv.DictReader(f))) == 1
+
+
+def test_bus_ids_are_unique_and_reused_only_after_release() -> None:
+    m = bridge.IdMap()
+    a = dict(m.assign([f"v{i}" for i in range(32)]))
+    assert sorted(a.values()) == list(range(1, 33))
+    b = m.assign(["v0", "new"])  # v1..v31 left the list: their ids stay reserved for now
+    assert b["v0"] == 1 and b["new"] == 33
+    for _ in range(bridge.IdMap.RELEASE_AFTER):
+        m.assign(["v0", "new"])
+    c = m.assign(["v0", "new", "later"])
+    assert c["later"] == 2  # v1's id, free again after RELEASE_AFTER cycles

@@ -165,6 +165,31 @@ def vcan_figures(timeout_s: float) -> dict[str, Any]:
     return d
 
 
+def cosim_speed() -> dict[str, Any]:
+    """Co-simulation speed: lcp-ecu in SUMO traffic, 3 lanes at 2000 veh/h/lane, 40 s.
+    One episode alone (its worker process and lcp-ecu's), then two in parallel (one per
+    core): x real time per episode, and simulated seconds per wall second per core."""
+    from lcptools.sumo.episode import Job, pool, run_job
+
+    world = str(ROOT / "tools" / "sumo" / "highway.yaml")
+    over = {"traffic.flow_vph_per_lane": 2000, "duration_s": 40}
+    out: dict[str, Any] = {}
+    with pool(1) as ex:
+        m = ex.submit(run_job, Job(world=world, seed=1, driver="lcp", overrides=over)).result()
+        out["lcp_alone_x"] = m["x_real_time"]
+        out["lcp_sumo_share"] = m["sumo_share"]
+        out["lcp_ecu_share"] = m["ecu_share"]
+    with pool(1) as ex:
+        out["sumo_driver_alone_x"] = ex.submit(run_job, Job(world=world, seed=1, driver="sumo", overrides=over)).result()["x_real_time"]
+    t0 = time.monotonic()
+    with pool(2) as ex:
+        ms = [f.result() for f in [ex.submit(run_job, Job(world=world, seed=s, driver="lcp", overrides=over)) for s in (2, 3)]]
+    wall = time.monotonic() - t0
+    out["lcp_parallel_x_each"] = [m["x_real_time"] for m in ms]
+    out["lcp_parallel_per_core_x"] = sum(m["sim_s"] for m in ms) / wall / 2.0
+    return out
+
+
 def fmt(x: Any, nd: int = 1) -> str:
     if x is None:
         return "-"
@@ -185,6 +210,9 @@ def main(args) -> int:
     res["m4f_size"] = code_size()
     res["bus_load"] = {"nominal": bus_load(False), "worst_case_stuffing": bus_load(True)}
     res["replay"] = replay_native()
+    if not args.no_sumo:
+        print("lcp bench: co-simulation speed in SUMO traffic (3 lanes, 2000 veh/h/lane)", file=sys.stderr)
+        res["cosim"] = cosim_speed()
     if not args.no_vcan:
         print("lcp bench: latency and closed loop over vcan0", file=sys.stderr)
         res["vcan"] = vcan_figures(args.vm_timeout)
@@ -243,6 +271,14 @@ def report(res: dict[str, Any]) -> str:
         ("trace replay, stream [x real time]", fmt(rp["trace_replay_x"], 0), ">= 200", "lcp-ecu --stream, 60 s, 32 objects"),
         ("closed loop, stream [x real time]", fmt(rp["closed_loop_x"], 0), "-", "simulator + lcp-ecu on pipes, 60 s"),
     ]
+    cs = res.get("cosim")
+    if cs:
+        rows.append(("co-simulation in SUMO, one episode [x real time]", fmt(cs["lcp_alone_x"], 1), ">= 10",
+                     f"3 lanes x 2000 veh/h, 40 s; SUMO {cs['lcp_sumo_share']:.0%} / lcp-ecu answers "
+                     f"{cs['lcp_ecu_share']:.0%} of the wall time"))
+        rows.append(("co-simulation, 2 in parallel [x real time per core]", fmt(cs["lcp_parallel_per_core_x"], 1), "-",
+                     "two episodes on the 2 cores: simulated s / wall s / 2"))
+        rows.append(("SUMO's driver alone [x real time]", fmt(cs["sumo_driver_alone_x"], 1), "-", "same traffic, no lcp-ecu"))
     v = res.get("vcan")
     if v and "error" not in v:
         mark = " (emulated VM)" if v.get("emulated") else ""
@@ -262,5 +298,6 @@ def add_parser(sub) -> None:
     p.add_argument("--ticks", type=int, default=10000, help="measured ticks per sequence (default 10000)")
     p.add_argument("--out", default=str(ROOT / "out" / "bench"))
     p.add_argument("--no-vcan", action="store_true", help="skip the vcan0 figures (no VM boot)")
+    p.add_argument("--no-sumo", action="store_true", help="skip the SUMO co-simulation speed")
     p.add_argument("--vm-timeout", type=float, default=900.0)
     p.set_defaults(func=main)

@@ -28,7 +28,7 @@ from typing import Any, Callable
 import can
 
 from lcptools import loop
-from lcptools.dbc import tick_s
+from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.sumo import net
 from lcptools.sumo.geometry import Box, overlap
@@ -49,8 +49,8 @@ BLINK_RIGHT, BLINK_LEFT = 1, 2
 LCM_REQUEST_ONLY = 512
 
 
-#: observer(tick, libsumo module, host truth, frames sent this tick)
-Observer = Callable[[int, Any, "HostState", list[tuple[int, bytes]]], None]
+#: observer(tick, libsumo module, host truth, frames sent this tick, SUMO id -> bus id)
+Observer = Callable[[int, Any, "HostState", list[tuple[int, bytes]], dict[str, int]], None]
 
 
 class EpisodeError(RuntimeError):
@@ -92,6 +92,9 @@ class Episode:
     wall_s: float = 0.0
     stats: dict[str, int] = field(default_factory=dict)
     transport: str = ""
+    #: Wall time spent in SUMO's steps and on lcp-ecu's answers (the rest is the bridge).
+    sumo_s: float = 0.0
+    ecu_s: float = 0.0
 
 
 def _sumo() -> Any:
@@ -167,28 +170,54 @@ def cull(ls: Any, world: SumoWorld, host_s: float) -> int:
     return n
 
 
-def numeric_id(vid: str) -> int:
-    """A stable small number for a SUMO id (the bus carries 0..255; the ECU tracks by it)."""
-    h = 0
-    for ch in vid.encode():
-        h = (h * 131 + ch) & 0xFFFFFFFF
-    return h % 255 + 1
+class IdMap:
+    """Bus object ids (1..255) for SUMO's vehicle ids: unique among the vehicles in the
+    object list, the lowest free id first; an id is free again after its vehicle has
+    been out of the list for RELEASE_AFTER object cycles, so lcp's tracks never see one
+    id jump from one vehicle to another within that time."""
+
+    RELEASE_AFTER = 10  # object cycles (1 s at 100 ms)
+
+    def __init__(self) -> None:
+        self.ids: dict[str, int] = {}
+        self._last_seen: dict[str, int] = {}
+        self._cycle = 0
+
+    def assign(self, vids: list[str]) -> dict[str, int]:
+        self._cycle += 1
+        for vid in vids:
+            self._last_seen[vid] = self._cycle
+        for vid in [v for v, c in self._last_seen.items() if self._cycle - c > self.RELEASE_AFTER]:
+            del self._last_seen[vid]
+            self.ids.pop(vid, None)
+        used = set(self.ids.values())
+        free = (i for i in range(1, 256) if i not in used)
+        for vid in vids:
+            if vid not in self.ids:
+                self.ids[vid] = next(free)  # <= 32 listed + a few recent: never runs out
+        return self.ids
 
 
-def objects(host: HostState, vehs: dict[str, Veh]) -> list[Obj]:
-    """The object list as the host's sensors report it: within range, nearest first."""
-    out = []
+def objects(host: HostState, vehs: dict[str, Veh], idmap: IdMap, slots: int) -> list[Obj]:
+    """The object list as the host's sensors report it: within range, the nearest
+    `slots` (the bus's object slots), nearest first, with ids from idmap."""
+    near = []
     for v in vehs.values():
         if v.id == "host":
             continue
         rel_s, rel_d = v.s - host.s, v.d - host.d
         if abs(rel_s) > SENSOR_RANGE_S_M or abs(rel_d) > SENSOR_RANGE_D_M:
             continue
+        near.append((abs(rel_s), v.id, v, rel_s, rel_d))
+    near.sort(key=lambda e: (e[0], e[1]))
+    near = near[:slots]
+    ids = idmap.assign([e[1] for e in near])
+    out = []
+    for _, vid, v, rel_s, rel_d in near:
         beh = 1 if v.signals & BLINK_LEFT else (2 if v.signals & BLINK_RIGHT else 0)
-        out.append(Obj(id=numeric_id(v.id), rel_s=rel_s, rel_d=rel_d, rel_vs=v.vs - host.v * math.cos(host.psi),
+        out.append(Obj(id=ids[vid], rel_s=rel_s, rel_d=rel_d, rel_vs=v.vs - host.v * math.cos(host.psi),
                        rel_vd=v.vd - host.v * math.sin(host.psi), accel=v.a, length=v.length, width=v.width,
                        behaviour=beh))
-    out.sort(key=lambda o: abs(o.rel_s))
     return out
 
 
@@ -298,6 +327,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     dt = tick_s()
     road = world.road
     src = FrameSource()
+    idmap = IdMap()
+    slots = object_slots()
     drv = _Driver({"none": 0, "left": 1, "right": 2}[world.direction])
     segment = 0
     touching: set[str] = set()
@@ -311,17 +342,20 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         direction = drv.want(world, t, segment)
         frames: list[tuple[int, bytes]] = []
         if bus is not None:
-            frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction),
-                                     objects(host, vehs))
+            # The object list goes out every src.slow_every ticks (its DBC cycle): built only then.
+            objs = objects(host, vehs, idmap, slots) if k % src.slow_every == 0 else []
+            frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction), objs)
 
             def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
                 for fid, data in frames:
                     bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
 
+            t_ecu = time.perf_counter()
             send_tick()
             if observer is not None:
-                observer(k, ls, host, frames)
+                observer(k, ls, host, frames, idmap.ids)
             out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
+            ep.ecu_s += time.perf_counter() - t_ecu
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
         elif direction and not requested_sumo:
@@ -352,7 +386,9 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 k_d = 1.0 - road.curvature_1pm * sumo_h.d
                 ls.vehicle.setSpeed("host", max(0.0, (host.s - sumo_h.s) / dt * k_d))
                 ls.vehicle.changeSublane("host", host.d - sumo_h.d)
+        t_sumo = time.perf_counter()
         ls.simulationStep()
+        ep.sumo_s += time.perf_counter() - t_sumo
         if "host" not in ls.vehicle.getIDList():
             ep.end = "host left SUMO"
             break

@@ -212,6 +212,8 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         "placement_err_rms_m": round(math.sqrt(sum(e * e for e in ep.placement_err_m) / len(ep.placement_err_m)), 3)
         if ep.placement_err_m else None,
         "bus": dict(ep.stats),
+        "sumo_share": round(ep.sumo_s / ep.wall_s, 3) if ep.wall_s > 0 else None,
+        "ecu_share": round(ep.ecu_s / ep.wall_s, 3) if ep.wall_s > 0 else None,
     }
 
 
