@@ -8,13 +8,15 @@ Stages (each one reported with its time, none silently skipped):
      out-of-tree consumer through find_package(lcp) and pkg-config;
   5. cortex-m4f cross build of lib/ (arm-none-eabi-gcc), sizes printed;
   6. coverage build (gcov) and its cmocka suite;
-  7. pytest natively (test/py: codec differential, DBC, stream mode, tools, faults),
-     lcp-ecu from the coverage build;
-  8. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
+  7. pytest natively (test/py: codec differential, DBC, stream mode, tools, faults,
+     the SUMO bridge and the campaign engines incl. a local Ray), lcp-ecu from the
+     coverage build;
+  8. the SUMO smoke campaign (`lcp sweep tools/campaigns/smoke.yaml`, its criteria);
+  9. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
      inside the VM of `lcp vm` (booted once for the whole step), coverage build too;
-  9. the coverage gate (lib/ lines 95 % branches 90 %, firmware_sim/ 90 % / 80 %);
- 10. libFuzzer: each target 60 s ($LCP_FUZZ_SECONDS), saved crash inputs replayed;
- 11. cppcheck + MISRA C:2012 against tools/misra_deviations.txt (`lcp lint`).
+ 10. the coverage gate (lib/ lines 95 % branches 90 %, firmware_sim/ 90 % / 80 %);
+ 11. libFuzzer: each target 60 s ($LCP_FUZZ_SECONDS), saved crash inputs replayed;
+ 12. cppcheck + MISRA C:2012 against tools/misra_deviations.txt (`lcp lint`).
 It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
 LCP_TEST_LOAD=N runs N busy processes alongside (the loaded-machine mode).
 """
@@ -229,6 +231,13 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
     tally.start("pytest (native)")
     native = ["test/py"] + (["-k", args.k] if args.k else [])
     _pytest(native, BUILD / "pytest-native.xml", tally, "pytest native")
+
+    if not args.k:
+        tally.start("SUMO co-simulation: smoke campaign (lcp sweep tools/campaigns/smoke.yaml)")
+        rc = _run([str(VENV_PYTHON), "-m", "lcptools", "sweep", str(ROOT / "tools" / "campaigns" / "smoke.yaml"),
+                   "--fresh", "--no-plots", "--out", str(BUILD / "sweep-smoke")])
+        tally.add("SUMO smoke campaign", 1 if rc == 0 else 0, 0 if rc == 0 else 1,
+                  "" if rc == 0 else f"lcp sweep exit {rc} (criteria missed or an episode failed)")
 
     tally.start("pytest on a real vcan0")
     _vcan_step(tally, args)
