@@ -169,21 +169,18 @@ def cosim_speed() -> dict[str, Any]:
     """Co-simulation speed: lcp-ecu in SUMO traffic, 3 lanes at 2000 veh/h/lane, 40 s.
     One episode alone (its worker process and lcp-ecu's), then two in parallel (one per
     core): x real time per episode, and simulated seconds per wall second per core."""
-    from lcptools.sumo.episode import Job, pool, run_job
+    from lcptools.sumo.episode import Job, run_all
 
     world = str(ROOT / "tools" / "sumo" / "highway.yaml")
     over = {"traffic.flow_vph_per_lane": 2000, "duration_s": 40}
     out: dict[str, Any] = {}
-    with pool(1) as ex:
-        m = ex.submit(run_job, Job(world=world, seed=1, driver="lcp", overrides=over)).result()
-        out["lcp_alone_x"] = m["x_real_time"]
-        out["lcp_sumo_share"] = m["sumo_share"]
-        out["lcp_ecu_share"] = m["ecu_share"]
-    with pool(1) as ex:
-        out["sumo_driver_alone_x"] = ex.submit(run_job, Job(world=world, seed=1, driver="sumo", overrides=over)).result()["x_real_time"]
+    m = next(run_all([Job(world=world, seed=1, driver="lcp", overrides=over)], 1))
+    out["lcp_alone_x"] = m["x_real_time"]
+    out["lcp_sumo_share"] = m["sumo_share"]
+    out["lcp_ecu_share"] = m["ecu_share"]
+    out["sumo_driver_alone_x"] = next(run_all([Job(world=world, seed=1, driver="sumo", overrides=over)], 1))["x_real_time"]
     t0 = time.monotonic()
-    with pool(2) as ex:
-        ms = [f.result() for f in [ex.submit(run_job, Job(world=world, seed=s, driver="lcp", overrides=over)) for s in (2, 3)]]
+    ms = list(run_all([Job(world=world, seed=s, driver="lcp", overrides=over) for s in (2, 3)], 2))
     wall = time.monotonic() - t0
     out["lcp_parallel_x_each"] = [m["x_real_time"] for m in ms]
     out["lcp_parallel_per_core_x"] = sum(m["sim_s"] for m in ms) / wall / 2.0

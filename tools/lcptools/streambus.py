@@ -31,8 +31,10 @@ class StreamBus(can.BusABC):
         argv = [exe, "--stream", "-", "--out", "-", "--clock", "bus"]
         if config is not None:
             argv += ["--config", str(config)]
+        # Block-buffered pipes: the frames of a tick go out in one write at SIM_SYNC (a
+        # line-buffered pipe costs lcp-ecu one wake-up per frame).
         self._proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                      text=True, bufsize=1)
+                                      text=True, bufsize=-1)
         assert self._proc.stdin is not None and self._proc.stdout is not None
         self._writer = can.CanutilsLogWriter(cast(TextIO, self._proc.stdin), channel=str(channel))
         self._rx: queue.Queue[can.Message | None] = queue.Queue()
@@ -50,12 +52,16 @@ class StreamBus(can.BusABC):
         self._rx.put(None)
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
-        if self._proc.poll() is not None:
+        try:
+            self._writer.on_message_received(msg)
+            if msg.arbitration_id == SIM_SYNC_ID:
+                assert self._proc.stdin is not None
+                self._proc.stdin.flush()
+        except (BrokenPipeError, ValueError):  # ValueError: stdin closed after an earlier failure
+            self._proc.wait()
+            raise can.CanOperationError(f"lcp-ecu exited with {self._proc.returncode}") from None
+        if msg.arbitration_id == SIM_SYNC_ID and self._proc.poll() is not None:
             raise can.CanOperationError(f"lcp-ecu exited with {self._proc.returncode}")
-        self._writer.on_message_received(msg)
-        if msg.arbitration_id == SIM_SYNC_ID:
-            assert self._proc.stdin is not None
-            self._proc.stdin.flush()
 
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
         try:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import sys
-from concurrent.futures import as_completed
 from pathlib import Path
 from typing import Any
 
@@ -47,11 +46,9 @@ def main(args: Any) -> int:
     bar = tqdm(total=len(jobs), desc=f"{world.name} seed {args.seed}", unit="episode", file=sys.stderr)
     try:
         # SocketCAN: one lcp-ecu on the interface at a time.
-        with episode.pool(1 if args.transport == "socketcan" else min(2, len(jobs))) as ex:
-            futs = [episode.submit(ex, j) for j in jobs]
-            for f in as_completed(futs):
-                results.append(f.result())
-                bar.update(1)
+        for m in episode.run_all(jobs, 1 if args.transport == "socketcan" else 2):
+            results.append(m)
+            bar.update(1)
     except Exception as e:  # a worker's error, with its message
         print(f"lcp sumo: {type(e).__name__}: {e}", file=sys.stderr)
         return 1

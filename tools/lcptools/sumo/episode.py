@@ -3,16 +3,17 @@
 libsumo holds one simulation per process, so every episode runs in a fresh worker
 process (a spawned process pool with one task per child, or a Ray task with
 max_calls=1); `run_job` is the function those workers call.
+(concurrent.futures' max_tasks_per_child lost results in long campaigns on Python 3.11
+here; multiprocessing.Pool's maxtasksperchild does not.)
 """
 
 from __future__ import annotations
 
 import json
 import multiprocessing
-from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import can
 
@@ -101,11 +102,12 @@ def job_dict(job: Job) -> dict[str, Any]:
     return asdict(job)
 
 
-def pool(workers: int) -> ProcessPoolExecutor:
-    """Spawned workers, one episode each (libsumo: one simulation per process)."""
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
-                               max_tasks_per_child=1)
-
-
-def submit(ex: ProcessPoolExecutor, job: Job) -> Future:
-    return ex.submit(run_job, job)
+def run_all(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
+    """Run jobs in spawned worker processes, one episode per process (libsumo holds one
+    simulation per process: multiprocessing.Pool with maxtasksperchild=1); results in
+    completion order. A worker's exception is raised here."""
+    if not jobs:
+        return
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(processes=max(1, min(workers, len(jobs))), maxtasksperchild=1) as p:
+        yield from p.imap_unordered(run_job, jobs, chunksize=1)

@@ -30,7 +30,8 @@ CAR_WIDTH_M = 1.8
 LATERAL_RESOLUTION_M = 0.8
 
 
-#: The initial fill leaves the host's lane free this far behind / ahead of it [m].
+#: The initial fill leaves the host's lane free this far behind / ahead of it [m]; the
+#: host is then inserted without SUMO's checks (a slow leader 40 m ahead is lcp's job).
 HOST_CLEAR_BACK_M = 60.0
 HOST_CLEAR_FRONT_M = 40.0
 #: Vehicles placed on the road at t = 0 are checked against their leader only: a follower
@@ -236,7 +237,7 @@ def route_xml(world: SumoWorld, seed: int, driver: str, v_set_mps: float) -> str
     pos = (h.start_m - p.s0_m) * (1.0 - world.road.curvature_1pm * h.lane * world.road.lane_width_m) + 0.5 * h.length_m
     host = (f'  <vehicle id="host" type="host_{driver}" route={quoteattr(host_route)} depart="0" '
             f'departLane="{h.lane - p.lo}" departPos="{pos:.2f}" departSpeed="{h.speed_mps:.3f}" '
-            f'departPosLat="center" insertionChecks="{FILL_CHECKS}" speedFactor="{2.0 if driver == "lcp" else v_set_mps / world.road.speed_limit_mps:.4f}"/>')
+            f'departPosLat="center" insertionChecks="none" speedFactor="{2.0 if driver == "lcp" else v_set_mps / world.road.speed_limit_mps:.4f}"/>')
     host_done = False
     for d in demand(world, seed):
         if not host_done and d.depart_s > 0.0:

@@ -315,14 +315,9 @@ def check_criteria(crit: dict[str, Any], summary: dict[str, Any]) -> list[tuple[
 
 
 def run_local(jobs: list[Job], workers: int) -> Iterator[dict[str, Any]]:
-    from concurrent.futures import as_completed
+    from lcptools.sumo.episode import run_all
 
-    from lcptools.sumo.episode import pool
-
-    with pool(workers) as ex:
-        futs = [ex.submit(run_job, j) for j in jobs]
-        for f in as_completed(futs):
-            yield f.result()
+    yield from run_all(jobs, workers)
 
 
 def run_ray(jobs: list[Job], address: str | None, workers: int) -> Iterator[dict[str, Any]]:
