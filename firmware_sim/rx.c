@@ -114,6 +114,8 @@ static void decode_request(lcp_rx_t *rx, const uint8_t *d)
     rx->request.has_end = m.has_end;
     rx->request.dist_to_end_m = lcp_dbc_lc_request_dist_to_end_decode(m.dist_to_end);
     rx->request.time_to_end_s = lcp_dbc_lc_request_time_to_end_decode(m.time_to_end);
+    rx->request.mandatory = m.mandatory;
+    rx->request.lane_ends = m.lane_ends;
 }
 
 static void object_list_fault(lcp_rx_t *rx)

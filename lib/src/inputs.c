@@ -123,7 +123,8 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     }
 
     const lcp_request_t *r = &in->request;
-    int req_ok = (unsigned)r->direction < (unsigned)LCP_SIDE_COUNT_;
+    int req_ok = (unsigned)r->direction < (unsigned)LCP_SIDE_COUNT_ && r->has_end <= 1u && r->mandatory <= 1u &&
+                 r->lane_ends <= 1u && (r->lane_ends == 0u || r->has_end != 0u); /* a lane end has a distance */
     if (req_ok && r->has_end) {
         req_ok = in_range(r->dist_to_end_m, 0.0, END_DIST_MAX_M) && in_range(r->time_to_end_s, 0.0, END_TIME_MAX_S);
     }

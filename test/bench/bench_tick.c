@@ -69,7 +69,7 @@ static void episode(sim_t *w, const char *which, int n_bg)
     if (strcmp(which, "adjust") == 0) {
         sim_add(w, 1, 0, 0.0, 25.0);
         sim_add(w, 2, 0, 20.0, 25.0);
-        w->request = (lcp_request_t){LCP_SIDE_RIGHT, 1, 300.0, 0.0};
+        w->request = (lcp_request_t){LCP_SIDE_RIGHT, 1, 300.0, 0.0, 0, 0};
     } else if (strcmp(which, "wait") == 0) {
         /* A long stream of fast cars in the target lane: segment 1 (wait) throughout. */
         for (int k = 0; k < 4; ++k) sim_add(w, (uint16_t)(1 + k), 0, -10.0 - 25.0 * k, 32.0);

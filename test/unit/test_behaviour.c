@@ -58,7 +58,7 @@ static void test_pattern_column_features(void **state)
     h.lane_count = 3;
     h.lane_index = 1;
     h.curvature_1pm = 0.02; /* beyond scale: clamps to 1 */
-    lcp_request_t rq = {LCP_SIDE_RIGHT, 1, 200.0, 0.0};
+    lcp_request_t rq = {LCP_SIDE_RIGHT, 1, 200.0, 0.0, 0, 0};
     lcp_object_t o[2];
     memset(o, 0, sizeof o);
     o[0].rel_s_m = 0.0;

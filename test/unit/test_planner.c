@@ -79,7 +79,7 @@ static void test_tight_exit_decelerates(void **state)
     sim_add(&w, 1, 0, 0.0, 25.0);
     sim_add(&w, 2, 0, 20.0, 25.0);
     double end = 300.0;
-    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, end, 0.0};
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, end, 0.0, 1, 0}; /* an exit: mandatory */
     run_result_t r;
     run_scenario(&P, &w, 30.0, exit_hook, &end, &r);
     assert_int_equal(r.first_behaviour, LCP_BEH_DECELERATE);

@@ -35,6 +35,8 @@ class Request:
     dist_to_end: float = 0.0
     time_to_end: float = 0.0
     traffic_side: int = 0
+    mandatory: int = 0
+    lane_ends: int = 0
 
 
 @dataclass
@@ -68,7 +70,8 @@ class FrameSource:
     def request_frame(self, r: Request) -> tuple[int, bytes]:
         return self.enc.encode("LC_REQUEST", {"Direction": r.direction, "HasEnd": r.has_end,
                                               "TrafficSide": r.traffic_side, "DistToEnd": r.dist_to_end,
-                                              "TimeToEnd": r.time_to_end})
+                                              "TimeToEnd": r.time_to_end, "Mandatory": r.mandatory,
+                                              "LaneEnds": r.lane_ends})
 
     #: Object lists longer than the bus has slots: how often, and how many objects were cut
     #: (the nearest are kept: the world sorts them by distance). Reported by the run summary.

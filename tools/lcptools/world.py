@@ -106,8 +106,12 @@ class World:
         end = self.sc.road.end_m
         has_end = end is not None
         dist = max(0.0, end - self.host.s) if end is not None else 0.0
+        # An exit or a lane end makes the change mandatory; a lane end is the end of the
+        # host's own lane while the host is still in the lane it started in.
+        lane_end = has_end and self.sc.road.end_kind == "lane_end" and self.lane_of(self.host.d) == self.sc.host.lane
         return Request(direction=self.request_dir, has_end=int(has_end), dist_to_end=min(dist, 5000.0),
-                       traffic_side=0 if self.sc.road.traffic_side == "right" else 1)
+                       traffic_side=0 if self.sc.road.traffic_side == "right" else 1, mandatory=int(has_end),
+                       lane_ends=int(lane_end))
 
     def objects(self) -> list[Obj]:
         out = []

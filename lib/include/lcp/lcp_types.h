@@ -143,6 +143,11 @@ typedef struct {
     uint8_t has_end;           /**< 1: the change must be done before an exit / lane end */
     double dist_to_end_m;      /**< distance left to the exit or lane end, [0, 5000] (has_end) */
     double time_to_end_s;      /**< time left, [0, 600]; 0 = use distance only (has_end) */
+    uint8_t mandatory;         /**< 1: the change must be made (lane end, on-ramp, exit): the request
+                                    stays armed after a cancel, no segment-1 time-out, gap acceptance
+                                    tightens towards the safety bounds as the end nears */
+    uint8_t lane_ends;         /**< 1: the end is the end of the host's own lane (has_end): the host
+                                    stops before it when no gap is taken */
 } lcp_request_t;
 
 /** One neighbour object, relative to the host. */

@@ -234,13 +234,16 @@ def host_frame(world: SumoWorld, h: HostState) -> Host:
 
 def request_frame(world: SumoWorld, h: HostState, direction: int) -> Request:
     road = world.road
-    has_end = 0
+    has_end = lane_ends = 0
     dist = 0.0
     if road.end_m is not None and h.s < road.end_m:
         lane = road.lane_of(h.d)
-        if (road.end_kind == "lane_end" and lane == road.end_lane) or (road.end_kind == "exit" and lane != 0):
+        if road.end_kind == "lane_end" and lane == road.end_lane:
+            has_end, lane_ends, dist = 1, 1, min(road.end_m - h.s, 5000.0)
+        elif road.end_kind == "exit" and lane != 0:
             has_end, dist = 1, min(road.end_m - h.s, 5000.0)
-    return Request(direction=direction, has_end=has_end, dist_to_end=dist, traffic_side=0)
+    return Request(direction=direction, has_end=has_end, dist_to_end=dist, traffic_side=0, mandatory=has_end,
+                   lane_ends=lane_ends)
 
 
 def _collider(host: Box, host_vd: float, other: Veh, host_v: float) -> str:
