@@ -140,7 +140,9 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
 {
     const lcp_world_t *w = &p->world;
     const lcp_host_t *h = &w->in->host;
-    double a = st->a_cmd_mps2;
+    /* The own lane ends: whatever the segment chose, stop before the end (a no-op when
+     * the lane does not end or the host has left it). */
+    double a = fmin(st->a_cmd_mps2, lcp_change_lane_end_accel(p));
     /* Input loss, in every segment: without its own motion the host cannot follow
      * anything (the comfortable deceleration exactly); without lane or objects it cannot
      * see where it goes or what is ahead (at most that deceleration). A lost request only

@@ -45,6 +45,7 @@ typedef struct {
     uint8_t armed;             /* a new request may start a change */
     unsigned confirm_count, unsafe_count;
     uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
+    uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
     lcp_commit_t plan;
     double t_behaviour_s;
     lcp_poly_t lon_plan;       /* segment-1 plan of this tick */
@@ -108,6 +109,16 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  counted (counters.plan_errors) and leave res->found = 0. */
 void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
                      double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res);
+
+/** Urgency of a mandatory change, 0 (far, or not mandatory) .. 1 (at the end): 1 -
+ *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */
+double lcp_change_urgency(const lcp_state_t *p);
+
+/** The own lane ends (request lane_ends): the one following law towards a standing
+ *  obstacle lane_end_margin_m before the end, so the host stops there comfortably when
+ *  no gap is taken; LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre
+ *  has left it in a lateral motion. Cost O(1). */
+double lcp_change_lane_end_accel(const lcp_state_t *p);
 
 /** Commit a tick-frame lateral plan (stored in the road frame) starting now. */
 void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s);

@@ -20,6 +20,9 @@
  *  (kappa limits ~ 1 / v^2 would allow any steering near standstill). */
 #define LCP_ENVELOPE_V_FLOOR_MPS 5.0
 
+/* "No limit" from a longitudinal constraint (min() with it changes nothing). */
+#define LCP_NO_LIMIT_MPS2 1e9
+
 static inline double lcp_clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);

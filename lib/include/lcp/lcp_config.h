@@ -46,6 +46,11 @@
  * | urgency_dist_m            | 1000    | m      | 10..5000     | distance where urgency starts |
  * | urgency_time_s            | 40      | s      | 1..600       | time where urgency starts |
  * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
+ * | lane_end_margin_m         | 10.0    | m      | 0..100       | own lane ends: stop this far before the end |
+ * | mandatory_urgent_m        | 250.0   | m      | 10..2000     | mandatory change: gap acceptance tightens below this distance |
+ * | follower_brake_mandatory_mps2 | 3.0 | m/s^2  | follower_brake_max..8 | new-follower braking accepted at the end of a mandatory change |
+ * | behaviour_hysteresis      | 0.05    | -      | 0..10        | score margin a segment-1 behaviour must win by to replace the current one |
+ * | behaviour_dwell_s         | 2.0     | s      | 0..10        | minimum time between two segment-1 behaviour switches |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | weights                   | see below | -      | finite       | classifier W (eq. 10), defaults in lib/src/decide/behaviour.c |
@@ -78,6 +83,8 @@ typedef struct {
     double history_dt_s, track_timeout_s;
     unsigned start_confirm_ticks, abort_confirm_ticks;
     double max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
+    double lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
+    double behaviour_hysteresis, behaviour_dwell_s;
     double preview_dt_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;

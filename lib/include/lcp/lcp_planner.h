@@ -60,6 +60,8 @@ typedef struct {
     uint32_t plan_errors;      /**< segment plans that returned an error (treated as infeasible) */
     uint32_t illegal_transitions; /**< segment changes the transition table refused */
     uint32_t lane_changes, aborts, cancels;
+    uint32_t aborts_after_crossing; /**< returns decided after the host's centre crossed the lane line */
+    uint32_t no_safe_option;   /**< ticks that found neither finishing nor returning safe (held the lane) */
     lcp_envelope_stats_t envelope;
 } lcp_counters_t;
 

@@ -39,7 +39,15 @@ static lcp_reason_t cancel_reason(const lcp_state_t *p)
     double need_m = w->v_mps * cfg->lat_t_min_s + cfg->d_min_m;
     int too_late = rq->has_end && (rq->dist_to_end_m < need_m ||
                                    (rq->time_to_end_s > 0.0 && rq->time_to_end_s < cfg->lat_t_min_s));
-    if (t_in > cfg->max_behaviour_s || too_late || !lcp_world_has_lane(w, p->fsm.side)) {
+    if (!lcp_world_has_lane(w, p->fsm.side)) {
+        return LCP_REASON_CANCEL_NO_GAP;
+    }
+    /* A mandatory change has no time-out, and an own lane that ends is never too late:
+     * the host stops before the end (control) and keeps looking for a gap. */
+    if (rq->mandatory && rq->lane_ends) {
+        return LCP_REASON_IDLE;
+    }
+    if ((t_in > cfg->max_behaviour_s && !rq->mandatory) || too_late) {
         return LCP_REASON_CANCEL_NO_GAP;
     }
     return LCP_REASON_IDLE;
@@ -49,8 +57,11 @@ static lcp_reason_t cancel_reason(const lcp_state_t *p)
 static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
 {
     const lcp_world_t *w = &p->world;
+    /* The start margin shrinks with the urgency of a mandatory change (the collision
+     * check with its footprint margins stays whole: the safety bound). */
+    double margin = p->cfg.start_margin_m * (1.0 - lcp_change_urgency(p));
     lcp_change_plan(p, w->d_m, w->vd_mps, 0.0, (double)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
-                    p->cfg.lat_t_max_s, 1, p->cfg.start_margin_m, &o->lat);
+                    p->cfg.lat_t_max_s, 1, margin, &o->lat);
     p->lc_feasible_prev = (uint8_t)(o->lat.found != 0);
     o->lat_done = 1;
 }

@@ -5,6 +5,32 @@
 
 #include "planner_state.h"
 #include "util.h"
+#include "control/control.h"
+
+double lcp_change_urgency(const lcp_state_t *p)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_request_t *rq = &w->in->request;
+    if (!w->request_ok || !rq->has_end || !rq->mandatory) {
+        return 0.0;
+    }
+    return lcp_clamp(1.0 - rq->dist_to_end_m / p->cfg.mandatory_urgent_m, 0.0, 1.0);
+}
+
+double lcp_change_lane_end_accel(const lcp_state_t *p)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_request_t *rq = &w->in->request;
+    if (!w->request_ok || !rq->has_end || !rq->lane_ends) {
+        return LCP_NO_LIMIT_MPS2;
+    }
+    if (p->fsm.segment == LCP_SEG_MOTION &&
+        fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= 0.5 * w->in->host.lane_width_m) {
+        return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
+    }
+    double gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - 0.5 * p->cfg.host_length_m;
+    return lcp_ctrl_follow_accel(&p->cfg, w->v_mps, fmax(gap, 0.0), 0.0, p->cfg.v_max_mps);
+}
 
 void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
                      double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res)
@@ -30,8 +56,11 @@ void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d
     pb.extra_margin_m = extra_margin_m;
     /* Schmitt trigger on the follower bound: a change that was not feasible on the last
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
-     * the threshold. */
-    pb.follower_brake_max_mps2 = p->cfg.follower_brake_max_mps2 * (p->lc_feasible_prev ? 1.0 : LCP_START_FOLLOWER_SHARE);
+     * the threshold. A mandatory change accepts more braking of the new follower as the
+     * end nears (never more than follower_brake_mandatory_mps2). */
+    double u = lcp_change_urgency(p);
+    double fb_max = p->cfg.follower_brake_max_mps2 + u * (p->cfg.follower_brake_mandatory_mps2 - p->cfg.follower_brake_max_mps2);
+    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? 1.0 : LCP_START_FOLLOWER_SHARE);
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;

@@ -7,14 +7,17 @@
 
 /* k_next[from]: segments `from` may change to. Every segment may fall back to IDLE
  * (a time jump resets the planner); COMPLETE and CANCELLED last one tick. MOTION may
- * re-enter MOTION (a new plan that finishes the change, reason FINISH_SAFER). */
+ * re-enter MOTION (a new plan that finishes the change, reason FINISH_SAFER). A return
+ * (ABORTING) whose path turns unsafe is decided again: finish (MOTION), another return or
+ * a hold (ABORTING); a hold that ends in the target lane is COMPLETE. */
 static const unsigned k_next[LCP_SEG_COUNT_] = {
     [LCP_SEG_IDLE] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_BEHAVIOUR),
     [LCP_SEG_BEHAVIOUR] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED) | TO(LCP_SEG_MOTION),
     [LCP_SEG_MOTION] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_MOTION) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_ABORTING),
     [LCP_SEG_COMPLETE] = TO(LCP_SEG_IDLE),
     [LCP_SEG_CANCELLED] = TO(LCP_SEG_IDLE),
-    [LCP_SEG_ABORTING] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED),
+    [LCP_SEG_ABORTING] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_MOTION) |
+                         TO(LCP_SEG_ABORTING),
 };
 
 int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us)
@@ -43,4 +46,5 @@ void lcp_fsm_end_segment(lcp_state_t *p)
     p->have_lon_plan = 0;
     p->confirm_count = 0;
     p->unsafe_count = 0;
+    p->hold_brake = 0;
 }

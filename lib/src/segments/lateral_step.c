@@ -16,8 +16,36 @@
  * planned end a plan may take to get there. */
 #define DONE_TOL_M 0.3
 #define DONE_GRACE_S 2.0
+/* A hold with no checked path stops the lateral drift within this much of its speed. */
+#define HOLD_DRIFT_S 0.5
 
-/* Decide between finishing and returning; commit the choice; the reason it gives. */
+/* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
+ * centre if there is one, else the least lateral motion (the lateral speed brought to
+ * zero where the host is); the host brakes (track()) until the segment ends. */
+static void hold_lane(lcp_state_t *p, double d_tick, double vd, double ad, double to_lane, int lane_rel,
+                      lcp_step_t *st)
+{
+    const lcp_world_t *w = &p->world;
+    lcp_lat_result_t h;
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, &h);
+    st->candidates = (uint16_t)(st->candidates + h.evaluated);
+    if (!h.found) {
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, 0.0,
+                        &h);
+    }
+    if (h.found) {
+        lcp_change_commit(p, &h.traj, h.T_s);
+    }
+    /* The segment ends where the host holds: the centre of its lane. */
+    p->plan.origin_d_road_m = w->lane_d_road_m + to_lane;
+    p->hold_brake = 1;
+}
+
+/* Decide between finishing and returning; commit the choice; the reason it gives.
+ * Once the host's centre has crossed the lane line the change finishes unless finishing
+ * is checked unsafe and returning checked safe; before it, a checked return is
+ * preferred. With neither checked safe, the host keeps to the lane its centre is in
+ * and brakes (it never moves back into space whose check failed). */
 static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
@@ -31,7 +59,10 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     double to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
     int tgt_rel = (int)lround(to_target / w->in->host.lane_width_m);
     int org_rel = (int)lround(to_origin / w->in->host.lane_width_m);
-    double progress = fabs(d - p->plan.origin_d_road_m) / fmax(fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), 0.1);
+    double host_road = w->lane_d_road_m + w->d_m;
+    double progress = fabs(host_road - p->plan.origin_d_road_m) /
+                      fmax(fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), 0.1);
+    int crossed = progress >= LCP_FINISH_PROGRESS;
 
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
@@ -41,7 +72,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
-    if (fin.found && (progress >= LCP_FINISH_PROGRESS || !ab.found)) {
+    if (fin.found && (crossed || !ab.found)) {
         lcp_change_commit(p, &fin.traj, fin.T_s);
         lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us);
         why = LCP_REASON_FINISH_SAFER;
@@ -49,20 +80,31 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
         lcp_change_commit(p, &ab.traj, ab.T_s);
         lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
         p->counters.aborts++;
+        if (crossed) {
+            p->counters.aborts_after_crossing++;
+        }
         why = abort_reason;
     } else {
-        /* Neither is clear: return unchecked (the origin lane is where we came from)
-         * and brake comfortably. */
-        lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 0, 0.0, &ab);
-        if (ab.found) {
-            lcp_change_commit(p, &ab.traj, ab.T_s);
-        }
+        hold_lane(p, d_tick, vd, ad, crossed ? to_target : to_origin, crossed ? tgt_rel : org_rel, st);
         lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
         p->counters.aborts++;
+        p->counters.no_safe_option++;
         why = LCP_REASON_NO_SAFE_OPTION;
     }
     p->unsafe_count = 0;
     return why;
+}
+
+/* The committed plan (from its time t on) against the scene: the check segment 2 runs
+ * every tick (a motion, a return or a hold). */
+static int plan_unsafe(const lcp_state_t *p)
+{
+    const lcp_world_t *w = &p->world;
+    lcp_host_traj_t h;
+    lcp_change_from(p, lcp_change_t(p), &h);
+    const lcp_check_t chk = {~(uint64_t)0, 0.0, h.lat_T_s};
+    return lcp_scene_collides(&w->scene, &h, 0.0, p->cfg.horizon_s, &chk, NULL) ||
+           lcp_collision_ics(&p->cfg, &h, h.lat_T_s, w->preds, w->n);
 }
 
 /* The reason of a motion tick that goes on: check the committed plan, finish or abort. */
@@ -70,11 +112,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
 {
     const lcp_world_t *w = &p->world;
     int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
-    lcp_host_traj_t h;
-    lcp_change_from(p, lcp_change_t(p), &h);
-    const lcp_check_t chk = {~(uint64_t)0, 0.0, h.lat_T_s};
-    int unsafe = lcp_scene_collides(&w->scene, &h, 0.0, p->cfg.horizon_s, &chk, NULL) ||
-                 lcp_collision_ics(&p->cfg, &h, h.lat_T_s, w->preds, w->n);
+    int unsafe = plan_unsafe(p);
     p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
     if (inputs_lost) {
         return finish_or_abort(p, LCP_REASON_ABORT_INPUT, st);
@@ -86,6 +124,18 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_MOTION;
+}
+
+/* The reason of a return (or hold) tick: its path is checked every tick as well; a
+ * return that turns unsafe is decided again (finish, another return, or hold). */
+static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
+{
+    int unsafe = !p->hold_brake && plan_unsafe(p);
+    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
+    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+        return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
+    }
+    return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_ABORTING;
 }
 
 /* Track the committed plan: acceleration command and the pursuit reference. */
@@ -101,7 +151,7 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
     int lane_goal = (int)lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
     st->a_cmd_mps2 = fmin(a_plan, lcp_world_follow_accel(w, 0, lane_goal, p->cfg.v_max_mps));
-    if (brake) {
+    if (brake || p->hold_brake) {
         st->a_cmd_mps2 = fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
     }
     double tp = t + PURSUIT_PREVIEW_S;
@@ -119,17 +169,20 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
     if (t >= p->plan.T_s && (fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
-        lcp_fsm_set(p, aborting ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
+        /* A hold that ends in the target lane is a completed change. */
+        int done_in_target = fabs(goal - p->plan.target_d_road_m) < 0.5 * w->in->host.lane_width_m;
+        int cancelled = aborting && !done_in_target;
+        lcp_fsm_set(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);
-        if (aborting) {
+        if (cancelled) {
             p->armed = 1; /* the request still stands: try again from the origin lane */
         }
-        st->reason = aborting ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
+        st->reason = cancelled ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
         st->a_cmd_mps2 = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
         st->d_ref_preview_m = 0.0;
         return;
     }
-    lcp_reason_t reason = aborting ? LCP_REASON_ABORTING : check_motion(p, inputs_lost, st);
+    lcp_reason_t reason = aborting ? check_return(p, st) : check_motion(p, inputs_lost, st);
     track(p, inputs_lost || reason == LCP_REASON_NO_SAFE_OPTION, st);
     st->reason = reason;
 }
