@@ -41,6 +41,7 @@ typedef struct {
     lcp_fsm_t fsm;
     /* memory of the segments */
     lcp_behaviour_t behaviour;
+    uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
     lcp_gap_t gap;
     uint8_t armed;             /* a new request may start a change */
     unsigned confirm_count, unsafe_count;

@@ -47,7 +47,7 @@
  * | urgency_time_s            | 40      | s      | 1..600       | time where urgency starts |
  * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
  * | lane_end_margin_m         | 10.0    | m      | 0..100       | own lane ends: stop this far before the end |
- * | mandatory_urgent_m        | 250.0   | m      | 10..2000     | mandatory change: gap acceptance tightens below this distance |
+ * | mandatory_urgent_m        | 500.0   | m      | 10..2000     | mandatory change: gap acceptance tightens below this distance |
  * | follower_brake_mandatory_mps2 | 3.0 | m/s^2  | follower_brake_max..8 | new-follower braking accepted at the end of a mandatory change |
  * | behaviour_hysteresis      | 0.05    | -      | 0..10        | score margin a segment-1 behaviour must win by to replace the current one |
  * | behaviour_dwell_s         | 2.0     | s      | 0..10        | minimum time between two segment-1 behaviour switches |

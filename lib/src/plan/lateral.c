@@ -133,7 +133,7 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int *follower, int *leader)
+                              int8_t target_lane_rel, double lane_line_d_m, int reacting, int *follower, int *leader)
 {
     /* Moment the host centre crosses the lane line (first sample past it), else T/2. */
     double t_cross = 0.5 * T;
@@ -166,7 +166,9 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
     double f_v[3] = {0, 0, 0};
     double l_v[3] = {0, 0, 0};
     for (unsigned i = 0; i < n; ++i) {
-        if (!((mask >> i) & 1u) || preds[i].lane_rel_end != target_lane_rel) {
+        /* In the target lane now or at the end of its prediction: nobody is counted on
+         * to leave the lane (a drift within it looks like a change to the fit). */
+        if (!((mask >> i) & 1u) || (preds[i].lane_rel_end != target_lane_rel && preds[i].lane_rel != target_lane_rel)) {
             continue;
         }
         int ahead0 = 0;
@@ -175,6 +177,17 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             double od;
             double ov;
             lcp_predict_at(&preds[i], times[m], &os, &od, &ov);
+            /* Nobody is counted on to brake for the host: a vehicle predicted to slow
+             * down is also taken at its present speed, and the closer of the two is used
+             * for a vehicle behind (the gap must hold if the follower does not brake; if
+             * it would then pass the host, the gap is not the same gap: infeasible).
+             * reacting = 1 (a committed change): followers keep their present speed, they
+             * have the host ahead of them and react to it (no extrapolated speeding up). */
+            double os_cv = preds[i].s0_m + preds[i].v0_mps * times[m];
+            if (m > 0u && !ahead0 && (os_cv > os || reacting)) {
+                os = os_cv;
+                ov = preds[i].v0_mps;
+            }
             int ahead = os > h_s[m];
             if (m == 0u) {
                 ahead0 = ahead;
@@ -293,16 +306,23 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const 
                     double *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                 0.5 * pb->d_target_m, fi, li);
+                                 0.5 * pb->d_target_m, 0, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;
     }
-    if (lcp_collision_ics(cfg, traj, T, pb->preds, pb->scene->n)) {
-        return 0;
+    return !lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, pb->mask, traj, T, pb->extra_margin_m,
+                             cfg->horizon_s);
+}
+
+int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
+                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s)
+{
+    if (lcp_collision_ics(cfg, traj, T, preds, n)) {
+        return 1;
     }
-    const lcp_check_t chk = {pb->mask, pb->extra_margin_m, T};
-    return !lcp_scene_collides(pb->scene, traj, 0.0, cfg->horizon_s, &chk, NULL);
+    const lcp_check_t chk = {mask, margin_m, T};
+    return lcp_scene_collides(scene, traj, 0.0, horizon_s, &chk, NULL);
 }
 
 lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)

@@ -81,17 +81,37 @@ typedef struct {
 lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res);
 
 /**
- * New follower and leader in the target lane (lane_rel_end == target_lane_rel, masked)
- * and the braking the new follower needs, judged at the moment the host centre crosses
- * the lane line at lane_line_d_m and at the end T (lcp_follower_brake_need, the host at
- * most at v_set after the change). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane vehicle
- * changes from ahead of the host to behind it (squeezing past diagonally), or when the
- * host itself would have to brake more than leader_brake_max behind its new leader.
- * *follower / *leader: prediction indices at T, -1 none. Cost O(n).
+ * The one conflict check of a lateral plan, shared by the start (segment 1, inside
+ * lcp_lat_plan) and the continuation (segment 2, every tick): the inevitable-collision
+ * test at the plan's end and the sampled check against the scene on [0, horizon_s] with
+ * margin_m of extra longitudinal margin. Segment 1 calls it with the start margin and
+ * the full horizon, segment 2 with no extra margin and the manoeuvre's own time (its
+ * rest + LCP_CONTINUE_LOOK_S): whatever segment 2 rejects, segment 1 rejected in the
+ * same world, so a change that starts continues unless the world changes.
+ * @return 1 on a conflict. Cost O(samples * n).
+ */
+int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
+                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s);
+
+/** How long after the end of its lateral motion segment 2 keeps checking a plan [s]:
+ *  later conflicts are the following law's (in the new lane), not a reason to abort. */
+#define LCP_CONTINUE_LOOK_S 1.0
+
+/**
+ * New follower and leader in the target lane (in it now or at the end of the
+ * prediction, masked) and the braking the new follower needs, judged at the moment the
+ * host centre crosses the lane line at lane_line_d_m and at the end T
+ * (lcp_follower_brake_need, the host at most at v_set after the change). A vehicle
+ * behind is taken at the closer of its prediction and its present speed (nobody is
+ * counted on to brake); reacting = 1 (a committed change) takes it at its present speed
+ * (it has the host ahead and reacts). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane
+ * vehicle changes from ahead of the host to behind it or back (squeezing past
+ * diagonally), or when the host itself would have to brake more than leader_brake_max
+ * behind its new leader. *follower / *leader: prediction indices at T, -1 none. Cost O(n).
  */
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int *follower, int *leader);
+                              int8_t target_lane_rel, double lane_line_d_m, int reacting, int *follower, int *leader);
 
 #ifdef __cplusplus
 }

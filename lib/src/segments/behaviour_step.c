@@ -145,6 +145,44 @@ static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const do
     return b;
 }
 
+/* Whether behaviour b has a feasible plan this tick (computing it if needed). */
+static int feasible_now(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options_t *o)
+{
+    if (b == LCP_BEH_WAIT) {
+        return 1;
+    }
+    if (b == LCP_BEH_LANE_CHANGE) {
+        if (!o->lat_done) {
+            plan_change_now(p, tgt, o);
+        }
+        return o->lat.found != 0;
+    }
+    if (!(o->lon_done & LCP_BEH_BIT(b))) {
+        plan_adjust(p, tgt, b, o);
+    }
+    return o->lon[b].found != 0;
+}
+
+/* Stable choice: the behaviour of the last tick is kept, while it is allowed and
+ * feasible, unless the new one wins by behaviour_hysteresis in score and the last
+ * switch is behaviour_dwell_s old. Starting the change (lane change feasible) is not
+ * held back: a gap is taken when it is there. */
+static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, const double scores[LCP_BEHAVIOURS],
+                                      lcp_behaviour_t b, seg1_options_t *o)
+{
+    lcp_behaviour_t prev = p->behaviour;
+    if (b == prev || b == LCP_BEH_LANE_CHANGE || (unsigned)prev >= (unsigned)LCP_BEH_NONE ||
+        prev == LCP_BEH_LANE_CHANGE || !(allowed & LCP_BEH_BIT(prev))) {
+        return b;
+    }
+    double dwell_s = (double)(p->world.now_us - p->behaviour_since_us) * 1e-6;
+    int wins = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis && dwell_s >= p->cfg.behaviour_dwell_s;
+    if (wins || !feasible_now(p, tgt, prev, o)) {
+        return b;
+    }
+    return prev;
+}
+
 /* The reason of a segment-1 tick that goes on (before the start decision). */
 static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const seg1_options_t *o)
 {
@@ -226,7 +264,14 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP
     seg1_options_t o;
     memset(&o, 0, sizeof o);
     lcp_behaviour_t first = lcp_behaviour_select(scores, allowed, 0);
-    lcp_behaviour_t b = choose(p, tgt, allowed, scores, &o);
+    lcp_behaviour_t b = hold_behaviour(p, tgt, allowed, scores, choose(p, tgt, allowed, scores, &o), &o);
+    if ((b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) && (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) &&
+        !o.lat_done) {
+        plan_change_now(p, tgt, &o); /* accelerate / decelerate end in a change: checked each tick */
+    }
+    if (b != p->behaviour) {
+        p->behaviour_since_us = p->world.now_us;
+    }
     for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
         st->candidates = (uint16_t)(st->candidates + o.lon[i].evaluated);
         st->feasible = (uint16_t)(st->feasible + o.lon[i].feasible);

@@ -96,15 +96,38 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
 }
 
 /* The committed plan (from its time t on) against the scene: the check segment 2 runs
- * every tick (a motion, a return or a hold). */
+ * every tick (a motion, a return or a hold), the start's check with less (see
+ * lcp_lat_conflict). */
 static int plan_unsafe(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     lcp_host_traj_t h;
     lcp_change_from(p, lcp_change_t(p), &h);
-    const lcp_check_t chk = {~(uint64_t)0, 0.0, h.lat_T_s};
-    return lcp_scene_collides(&w->scene, &h, 0.0, p->cfg.horizon_s, &chk, NULL) ||
-           lcp_collision_ics(&p->cfg, &h, h.lat_T_s, w->preds, w->n);
+    double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    double to_goal = goal - w->lane_d_road_m;
+    int goal_rel = (int)lround(to_goal / w->in->host.lane_width_m);
+    /* Vehicles behind the host in the lane it goes to are judged by the braking they
+     * need (they see the host ahead and react), not as if they would drive into it: the
+     * same bound segment 1 applied with room to spare (LCP_START_FOLLOWER_SHARE), here
+     * at the hard bound of a committed change. */
+    uint64_t mask = ~(uint64_t)0;
+    for (unsigned i = 0; i < w->n; ++i) {
+        const lcp_prediction_t *q = &w->preds[i];
+        if (q->s0_m < 0.0 && (q->lane_rel == goal_rel || q->lane_rel_end == goal_rel) && goal_rel != 0) {
+            mask &= ~((uint64_t)1 << i);
+        }
+    }
+    if (goal_rel != 0) {
+        int fi = -1;
+        int li = -1;
+        double fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, ~mask, (int8_t)goal_rel,
+                                           0.5 * to_goal, 1, &fi, &li);
+        if (fb > p->cfg.follower_brake_mandatory_mps2) {
+            return 1;
+        }
+    }
+    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, &h, h.lat_T_s, 0.0,
+                            fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S));
 }
 
 /* The reason of a motion tick that goes on: check the committed plan, finish or abort. */
