@@ -128,7 +128,9 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     lcp_side_t side = p->fsm.segment != LCP_SEG_IDLE ? p->fsm.side : (w->request_ok ? rq->direction : LCP_SIDE_NONE);
     out->state5 = lcp_grid_state5(out->grid8, side);
     uint8_t allowed = 0;
-    out->category = side != LCP_SIDE_NONE ? lcp_state_category(out->state5, &allowed) : LCP_CAT_NONE;
+    int passes = side != LCP_SIDE_NONE &&
+                 lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, LCP_PASS_DV_MPS);
+    out->category = side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE;
     out->allowed = allowed;
     lcp_pattern_step(&p->pattern, &p->cfg, w, side, out->pattern_now);
     lcp_behaviour_scores(&p->cfg.weights[0][0][0], &p->pattern.P[0][0], out->scores);

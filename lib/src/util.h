@@ -20,6 +20,11 @@
  *  (kappa limits ~ 1 / v^2 would allow any steering near standstill). */
 #define LCP_ENVELOPE_V_FLOOR_MPS 5.0
 
+/* A change ends at most this much faster or slower than it starts (m/s), toward the
+ * flow of the lane it goes to, judged by that lane's leader within LCP_FLOW_LOOK_M. */
+#define LCP_CHANGE_DV_MAX_MPS 3.0
+#define LCP_FLOW_LOOK_M 100.0
+
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 1e9
 

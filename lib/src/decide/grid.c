@@ -94,3 +94,21 @@ uint8_t lcp_grid_state5(uint8_t grid8, lcp_side_t side)
     s |= (grid8 & tb) ? LCP_S5_TGT_BACK : 0u;
     return (uint8_t)s;
 }
+
+int lcp_grid_back_passes(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n,
+                         lcp_side_t side, double min_dv_mps)
+{
+    uint8_t lane = side == LCP_SIDE_LEFT ? LCP_LANE_LEFT : (side == LCP_SIDE_RIGHT ? LCP_LANE_RIGHT : 0u);
+    int found = 0;
+    for (unsigned i = 0; i < n && lane != 0u; ++i) {
+        lcp_grid_place_t pl = lcp_grid_place(cfg, lane_width_m, &bodies[i]);
+        if (!(pl.lanes & lane) || !(pl.rows & LCP_ROW_BACK) || (pl.rows & LCP_ROW_CENTRE)) {
+            continue;
+        }
+        if (bodies[i].vs_rel_mps <= min_dv_mps) {
+            return 0; /* one that does not pass is enough to forbid dropping back */
+        }
+        found = 1;
+    }
+    return found;
+}

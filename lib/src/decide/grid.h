@@ -101,6 +101,25 @@ uint8_t lcp_grid_state5(uint8_t grid8, lcp_side_t side);
  */
 lcp_category_t lcp_state_category(uint8_t state5, uint8_t *allowed);
 
+/**
+ * The category and behaviours with the paper's Fig. 7 case B: when the target back cell
+ * holds only vehicles that will pass (back_passes, lcp_grid_back_passes), decelerate-
+ * then-change is allowed although that cell is occupied (slow down, let it pass, enter
+ * behind it), provided the own back cell is free; the category follows from the set
+ * with the table's rules. back_passes = 0 gives lcp_state_category(). Cost O(1).
+ */
+lcp_category_t lcp_state_category_passing(uint8_t state5, int back_passes, uint8_t *allowed);
+
+/** Speed margin (m/s) by which a target-back vehicle must be faster to count as passing. */
+#define LCP_PASS_DV_MPS 1.0
+
+/**
+ * Whether the target back cell (side lane, back row only) holds at least one body and
+ * every body there is faster than the host by more than min_dv_mps. Cost O(n).
+ */
+int lcp_grid_back_passes(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n,
+                         lcp_side_t side, double min_dv_mps);
+
 #ifdef __cplusplus
 }
 #endif

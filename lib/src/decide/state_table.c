@@ -9,7 +9,10 @@
  *   - accelerate-then-change needs room ahead in our lane (own front free) and a gap
  *     to move into ahead (target front free);
  *   - decelerate-then-change needs room behind in our lane (own back free, nobody to
- *     be braked into) and a gap to drop back into (target back free);
+ *     be braked into) and a gap to drop back into (target back free) - or, the paper's
+ *     Fig. 7 case B ("decelerate to let the vehicle in the target lane pass, then change
+ *     behind it"), a target back cell whose vehicles are all faster than the host
+ *     (lcp_state_category_passing, which adds decelerate to these rows at run time);
  *   - the category follows from the set: A = {change, wait} only; B = change plus a
  *     space-making move; C = side occupied, a space-making move exists; D = wait only.
  * The same table serves both sides: lcp_grid_state5() maps the left or right cells
@@ -68,4 +71,30 @@ lcp_category_t lcp_state_category(uint8_t state5, uint8_t *allowed)
         *allowed = e->allowed;
     }
     return e->category;
+}
+
+/* The category of a set of behaviours, by the table's rules (see the top of the file). */
+static lcp_category_t category_of(uint8_t allowed)
+{
+    int lc = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) != 0;
+    int move = (allowed & (LCP_BEH_BIT(LCP_BEH_ACCELERATE) | LCP_BEH_BIT(LCP_BEH_DECELERATE))) != 0;
+    if (lc) {
+        return move ? LCP_CAT_B : LCP_CAT_A;
+    }
+    return move ? LCP_CAT_C : LCP_CAT_D;
+}
+
+lcp_category_t lcp_state_category_passing(uint8_t state5, int back_passes, uint8_t *allowed)
+{
+    uint8_t a = 0;
+    lcp_category_t c = lcp_state_category(state5, &a);
+    /* Case B of Fig. 7: the target back vehicle passes; own back (bit 3) must be free. */
+    if (back_passes && (state5 & 0x01u) && !(state5 & 0x08u)) {
+        a = (uint8_t)(a | LCP_BEH_BIT(LCP_BEH_DECELERATE));
+        c = category_of(a);
+    }
+    if (allowed != NULL) {
+        *allowed = a;
+    }
+    return c;
 }

@@ -7,6 +7,11 @@
 #include "util.h"
 #include "control/control.h"
 
+/* The lane-end stop: the kinematic deceleration is taken this much harder (actuator lag
+ * and jerk bound), and never over less room than this. */
+#define LANE_END_BRAKE_FACTOR 1.15
+#define LANE_END_ROOM_MIN_M 0.5
+
 double lcp_change_urgency(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
@@ -29,7 +34,30 @@ double lcp_change_lane_end_accel(const lcp_state_t *p)
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
     double gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - 0.5 * p->cfg.host_length_m;
-    return lcp_ctrl_follow_accel(&p->cfg, w->v_mps, fmax(gap, 0.0), 0.0, p->cfg.v_max_mps);
+    double a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, fmax(gap, 0.0), 0.0, p->cfg.v_max_mps);
+    /* The following law alone brakes late for a standing obstacle (it saturates at the
+     * envelope and overshoots by the actuator lag): at least the constant deceleration
+     * that stops at the jam distance d_min / 2 before the point, with room for the lag. */
+    double room = fmax(gap - 0.5 * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
+    return fmin(a, -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (2.0 * room));
+}
+
+/* The speed a change ends at: toward the flow of the lane it goes to (its leader within
+ * LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS away from the present
+ * speed; the bounds of each candidate and the following law limit it further. Humans
+ * adapt to the target lane during the change instead of following the origin lane's
+ * slow leader to its speed. */
+static double change_end_speed(const lcp_state_t *p, int target_rel)
+{
+    const lcp_world_t *w = &p->world;
+    double v_flow = p->cfg.v_set_mps;
+    double gap;
+    double vl;
+    if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < LCP_FLOW_LOOK_M) {
+        v_flow = fmin(v_flow, vl);
+    }
+    double vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -LCP_CHANGE_DV_MAX_MPS, LCP_CHANGE_DV_MAX_MPS);
+    return lcp_clamp(vT, 0.0, p->cfg.v_max_mps);
 }
 
 void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
@@ -44,7 +72,7 @@ void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d
     pb.d_target_m = d_target;
     pb.v0_mps = w->v_mps;
     pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
-    pb.vT_mps = fmin(w->v_mps, p->cfg.v_max_mps);
+    pb.vT_mps = change_end_speed(p, target_rel);
     pb.kappa_road_1pm = w->in->host.curvature_1pm;
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;

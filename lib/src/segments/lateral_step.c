@@ -5,6 +5,7 @@
 
 #include "planner_state.h"
 #include "util.h"
+#include "control/control.h"
 
 /* Look-ahead of the acceleration command (actuator lag) and preview of pure pursuit. */
 #define T_LOOK_S 0.1
@@ -18,6 +19,8 @@
 #define DONE_GRACE_S 2.0
 /* A hold with no checked path stops the lateral drift within this much of its speed. */
 #define HOLD_DRIFT_S 0.5
+/* Time gap kept to the leader of the lane the host is leaving (s). */
+#define LCP_LEAVING_TIME_GAP_S 0.6
 
 /* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
  * centre if there is one, else the least lateral motion (the lateral speed brought to
@@ -173,7 +176,20 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     double a_plan = t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : 0.0;
     double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
     int lane_goal = (int)lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
-    st->a_cmd_mps2 = fmin(a_plan, lcp_world_follow_accel(w, 0, lane_goal, p->cfg.v_max_mps));
+    /* The lane it goes to: the following law toward its leader (the plan's speed is that
+     * lane's flow). The lane it leaves: only keep clear of its leader (a short time gap),
+     * not slow down to it - the host is leaving, and a change that brakes for the old
+     * leader is not the change its checks judged. */
+    st->a_cmd_mps2 = fmin(a_plan, lcp_world_follow_accel(w, lane_goal, lane_goal, p->cfg.v_max_mps));
+    if (lane_goal != 0) {
+        double gap;
+        double vl;
+        if (lcp_world_leader(w, 0, &gap, &vl) >= 0) {
+            lcp_config_t keep_clear = p->cfg;
+            keep_clear.time_gap_s = LCP_LEAVING_TIME_GAP_S;
+            st->a_cmd_mps2 = fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel(&keep_clear, w->v_mps, gap, vl, p->cfg.v_max_mps));
+        }
+    }
     if (brake || p->hold_brake) {
         st->a_cmd_mps2 = fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
     }

@@ -1,0 +1,342 @@
+/* Decisions that hold up in traffic: the lane-end stop, the urgency of a mandatory
+ * change, the stable behaviour choice, start implies continue, and the paper's Fig. 7
+ * case B (decelerate to let the target-lane vehicle pass). Values are computed here
+ * independently: the IDM stopping point, the urgency formula, the table re-derived from
+ * the written rules. */
+#include "test_util.h"
+
+#include <stdlib.h>
+
+#include "decide/grid.h"
+#include "planner_state.h"
+#include "scenario_run.h"
+
+static lcp_planner_t P;
+
+static lcp_config_t cfg_with(double v_set)
+{
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.v_set_mps = v_set;
+    return cfg;
+}
+
+/* ---- the own lane ends ------------------------------------------------------------ */
+
+typedef struct {
+    double end_m;
+    double max_front_m;   /* furthest front bumper seen */
+    unsigned cancels_seen;
+    unsigned behaviour_ticks;
+} lane_end_ctx_t;
+
+static void lane_end_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    lane_end_ctx_t *c = (lane_end_ctx_t *)ctx;
+    double front = w->s + 0.5 * 4.7;
+    if (front > c->max_front_m) c->max_front_m = front;
+    if (o->segment == LCP_SEG_CANCELLED) c->cancels_seen++;
+    if (o->segment == LCP_SEG_BEHAVIOUR) c->behaviour_ticks++;
+    w->request.dist_to_end_m = c->end_m - w->s > 0.0 ? c->end_m - w->s : 0.0;
+}
+
+/* The host's lane ends at 400 m; the lane beside it is a standing queue with no gap.
+ * The host must stop before the end, lane_end_margin_m plus IDM's jam distance s0
+ * (= d_min / 2) short of it, within the output envelope, without giving up the request. */
+static void test_lane_end_stops_before_the_end(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 0, 2);
+    for (int i = 0; i < SIM_MAX_OBJ; ++i) {
+        sim_add(&w, (uint16_t)(i + 1), 1, 180.0 + 7.0 * i, 0.0); /* bumper gaps of 2.5 m */
+    }
+    lane_end_ctx_t c = {400.0, 0.0, 0, 0};
+    w.request = (lcp_request_t){LCP_SIDE_LEFT, 1, c.end_m, 0.0, 1, 1};
+    run_result_t r;
+    run_scenario(&P, &w, 60.0, lane_end_hook, &c, &r);
+    double expect_front = c.end_m - cfg.lane_end_margin_m - 0.5 * cfg.d_min_m;
+    print_message("lane end: front bumper at most %.2f m, final %.2f m (expected %.2f), v %.3f\n", c.max_front_m,
+                  w.s + 0.5 * 4.7, expect_front, w.v);
+    assert_true(c.max_front_m <= c.end_m - cfg.lane_end_margin_m + 0.5);
+    assert_true(fabs(c.max_front_m - expect_front) < 1.0);
+    assert_true(w.v < 0.2);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_false(w.collided);
+    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+    assert_int_equal(c.cancels_seen, 0u); /* mandatory: still looking for a gap */
+    assert_true(c.behaviour_ticks > 1500u);
+}
+
+/* Without lane_ends (an exit), nothing stops the host: it passes the point. */
+static void test_exit_does_not_stop(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 2);
+    for (int i = 0; i < 20; ++i) {
+        sim_add(&w, (uint16_t)(i + 1), 0, 180.0 + 7.0 * i, 0.0);
+    }
+    lane_end_ctx_t c = {400.0, 0.0, 0, 0};
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.end_m, 0.0, 1, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 20.0, lane_end_hook, &c, &r);
+    assert_true(c.max_front_m > c.end_m);
+}
+
+/* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
+static void test_urgency_formula(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    static lcp_state_t s;
+    memset(&s, 0, sizeof s);
+    s.cfg = cfg;
+    lcp_inputs_t in;
+    memset(&in, 0, sizeof in);
+    s.world.in = &in;
+    s.world.request_ok = 1;
+    const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
+    for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
+        in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 1};
+        double want = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
+        assert_true(fabs(lcp_change_urgency(&s) - want) < 1e-12);
+        in.request.mandatory = 0;
+        assert_true(lcp_change_urgency(&s) == 0.0);
+    }
+}
+
+/* ---- stable behaviour choice ------------------------------------------------------- */
+
+/* The Fig. 12b geometry with the target-lane cars at 26 m/s (the flip-flop case): the
+ * segment-1 behaviour changes at most once in any 2 s (behaviour_dwell_s). */
+static void test_behaviour_switches_at_most_once_per_dwell(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 0, 0.0, 26.0);
+    sim_add(&w, 2, 0, -25.0, 26.0);
+    sim_add(&w, 3, 0, 25.0, 26.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    double switches[256];
+    unsigned ns = 0;
+    lcp_behaviour_t prev = LCP_BEH_NONE;
+    lcp_segment_t prev_seg = LCP_SEG_IDLE;
+    for (unsigned i = 0; i < 1000u; ++i) {
+        sim_inputs(&w, &in);
+        lcp_planner_tick(&P, 1000000u + (uint64_t)i * 20000u, &in, &out);
+        if (out.segment == LCP_SEG_BEHAVIOUR && prev_seg == LCP_SEG_BEHAVIOUR && out.behaviour != prev &&
+            out.behaviour != LCP_BEH_LANE_CHANGE && prev != LCP_BEH_LANE_CHANGE && ns < 256u) {
+            switches[ns++] = w.t;
+        }
+        prev = out.behaviour;
+        prev_seg = out.segment;
+        if (out.segment == LCP_SEG_COMPLETE) w.request.direction = LCP_SIDE_NONE;
+        sim_step(&w, &out);
+    }
+    for (unsigned i = 1; i < ns; ++i) {
+        assert_true(switches[i] - switches[i - 1] >= cfg.behaviour_dwell_s - 1e-9);
+    }
+    assert_false(w.collided);
+}
+
+/* ---- start implies continue ------------------------------------------------------- */
+
+/* Worlds where everybody keeps a constant speed and lane (nothing changes that the
+ * prediction did not see): a change that starts is never aborted. 60 random worlds. */
+static void test_start_implies_continue_in_a_steady_world(void **state)
+{
+    (void)state;
+    srand(12345);
+    unsigned starts = 0;
+    for (unsigned k = 0; k < 60u; ++k) {
+        lcp_config_t cfg = cfg_with(25.0);
+        assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+        sim_t w;
+        sim_init(&w, 25.0, 1, 3);
+        int n = 3 + rand() % 6;
+        for (int i = 0; i < n; ++i) {
+            int lane = rand() % 3;
+            double s = -80.0 + 160.0 * (double)rand() / RAND_MAX;
+            double v = 20.0 + 10.0 * (double)rand() / RAND_MAX;
+            if (lane == 1) {
+                /* Non-reactive traffic in the host's own lane: nobody faster behind it (they
+                 * would run into the host whatever it does), nobody slower ahead of it (the
+                 * host would slow down and leave its plan): the world is steady. */
+                if (fabs(s) < 15.0) s += s < 0 ? -15.0 : 15.0;
+                v = s < 0 ? fmin(v, 25.0) : fmax(v, 25.0);
+            }
+            sim_add(&w, (uint16_t)(i + 1), lane, s, v);
+        }
+        w.request.direction = (k % 2u) ? LCP_SIDE_LEFT : LCP_SIDE_RIGHT;
+        run_result_t r;
+        run_scenario(&P, &w, 15.0, NULL, NULL, &r);
+        if (r.t_motion >= 0.0) starts++;
+        const lcp_counters_t *c = lcp_planner_counters(&P);
+        if (c->aborts != 0u) {
+            print_message("world %u: %u aborts after %u starts (gap_closed %u, no_safe %u, withdrawn %u, unsafe %u)\n", k,
+                          c->aborts, c->lane_changes, r.reasons_seen[LCP_REASON_ABORT_GAP_CLOSED],
+                          r.reasons_seen[LCP_REASON_NO_SAFE_OPTION], r.reasons_seen[LCP_REASON_CANCEL_WITHDRAWN],
+                          r.reasons_seen[LCP_REASON_UNSAFE_CONFIRMING]);
+            for (int i = 0; i < w.n; ++i) {
+                print_message("  obj %d lane %d s %.1f v %.1f (host s %.1f v %.1f)\n", i, (int)lround(w.obj[i].d / 3.5),
+                              w.obj[i].s, w.obj[i].v, w.s, w.v);
+            }
+        }
+        assert_int_equal(c->aborts, 0u);
+    }
+    assert_true(starts >= 20u); /* the property was exercised */
+}
+
+/* The shared conflict check is monotone in what segment 1 adds: a longer horizon and a
+ * larger margin never find fewer conflicts (so segment 1 rejects what segment 2 would). */
+static void test_conflict_check_monotone(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    srand(777);
+    unsigned conflicts = 0;
+    for (unsigned k = 0; k < 300u; ++k) {
+        sim_t w;
+        sim_init(&w, 25.0, 1, 3);
+        int n = 2 + rand() % 6;
+        for (int i = 0; i < n; ++i) {
+            sim_add(&w, (uint16_t)(i + 1), rand() % 3, -60.0 + 120.0 * (double)rand() / RAND_MAX,
+                    18.0 + 14.0 * (double)rand() / RAND_MAX);
+        }
+        lcp_inputs_t in;
+        lcp_outputs_t out;
+        sim_inputs(&w, &in);
+        lcp_planner_tick(&P, 1000000u + (uint64_t)k * 20000u, &in, &out);
+        const lcp_state_t *s = (const lcp_state_t *)(const void *)&P;
+        lcp_host_traj_t h;
+        memset(&h, 0, sizeof h);
+        double T = 3.0 + 4.0 * (double)rand() / RAND_MAX;
+        double side = (k % 2u) ? 3.5 : -3.5;
+        assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, side, 0.0, 0.0, T, &h.lat), LCP_OK);
+        assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, T, &h.lon), LCP_OK);
+        h.lat_T_s = T;
+        h.lon_T_s = T;
+        int cont = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T, 0.0,
+                                    T + LCP_CONTINUE_LOOK_S);
+        int start = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T,
+                                     s->cfg.start_margin_m, s->cfg.horizon_s);
+        if (cont) {
+            assert_true(start);
+            conflicts++;
+        }
+    }
+    assert_true(conflicts > 10u);
+}
+
+/* ---- Fig. 7 case B ---------------------------------------------------------------- */
+
+/* The table re-derived from the rules written at the top of state_table.c. */
+static uint8_t rules_allowed(uint8_t st, int passes)
+{
+    int F = (st >> 4) & 1, B = (st >> 3) & 1, f = (st >> 2) & 1, s = (st >> 1) & 1, b = st & 1;
+    uint8_t a = LCP_BEH_BIT(LCP_BEH_WAIT);
+    if (!s) a |= LCP_BEH_BIT(LCP_BEH_LANE_CHANGE);
+    if (!F && !f) a |= LCP_BEH_BIT(LCP_BEH_ACCELERATE);
+    if (!B && (!b || passes)) a |= LCP_BEH_BIT(LCP_BEH_DECELERATE);
+    return a;
+}
+
+static lcp_category_t rules_category(uint8_t a)
+{
+    int lc = (a & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) != 0;
+    int mv = (a & (LCP_BEH_BIT(LCP_BEH_ACCELERATE) | LCP_BEH_BIT(LCP_BEH_DECELERATE))) != 0;
+    return lc ? (mv ? LCP_CAT_B : LCP_CAT_A) : (mv ? LCP_CAT_C : LCP_CAT_D);
+}
+
+static void test_case_b_table_rows(void **state)
+{
+    (void)state;
+    for (uint8_t st = 0; st < 32u; ++st) {
+        for (int passes = 0; passes < 2; ++passes) {
+            uint8_t a = 0;
+            lcp_category_t c = lcp_state_category_passing(st, passes, &a);
+            assert_int_equal(a, rules_allowed(st, passes));
+            assert_int_equal(c, rules_category(a));
+        }
+    }
+    /* The paper's example: target back occupied (....b), all else free: decelerate joins. */
+    uint8_t a = 0;
+    assert_int_equal(lcp_state_category_passing(0x01u, 1, &a), LCP_CAT_B);
+    assert_true(a & LCP_BEH_BIT(LCP_BEH_DECELERATE));
+    assert_int_equal(lcp_state_category_passing(0x01u, 0, &a), LCP_CAT_B);
+    assert_false(a & LCP_BEH_BIT(LCP_BEH_DECELERATE));
+    /* ..f.b: A without, B with a passing back vehicle; .B..b: own back occupied, never. */
+    assert_int_equal(lcp_state_category_passing(0x05u, 1, &a), LCP_CAT_B);
+    assert_int_equal(lcp_state_category_passing(0x09u, 1, &a), LCP_CAT_B);
+    assert_false(a & LCP_BEH_BIT(LCP_BEH_DECELERATE));
+}
+
+static void test_back_passes(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    /* Both in the left back cell (eq. 2 sizes it from each one's closing speed). */
+    lcp_body_t b[2] = {{-15.0, 3.5, 5.0, 4.5, 1.8}, {-10.0, 3.5, 3.0, 4.5, 1.8}};
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, LCP_PASS_DV_MPS), 1);
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_RIGHT, LCP_PASS_DV_MPS), 0); /* empty */
+    b[1].vs_rel_mps = 0.5; /* one that does not pass */
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, LCP_PASS_DV_MPS), 0);
+}
+
+/* Closed loop, Fig. 1 / Fig. 7 case B: a faster car closes in from behind in the
+ * target lane; the planner may decelerate, lets it pass and enters behind it. */
+static void test_case_b_lets_the_fast_car_pass(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 2, -12.0, 31.0);
+    w.request.direction = LCP_SIDE_LEFT;
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    int dec_allowed = 0;
+    int complete = 0;
+    for (unsigned i = 0; i < 1200u && !complete; ++i) {
+        sim_inputs(&w, &in);
+        lcp_planner_tick(&P, 1000000u + (uint64_t)i * 20000u, &in, &out);
+        if (out.segment == LCP_SEG_BEHAVIOUR && (out.grid8 & LCP_CELL_LB) && (out.allowed & LCP_BEH_BIT(LCP_BEH_DECELERATE))) {
+            dec_allowed = 1;
+        }
+        complete = out.segment == LCP_SEG_COMPLETE;
+        sim_step(&w, &out);
+    }
+    assert_true(dec_allowed);
+    assert_true(complete);
+    assert_int_equal(sim_lane(&w), 2);
+    assert_true(w.obj[0].s > w.s); /* it passed; the host is behind it */
+    assert_false(w.collided);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lane_end_stops_before_the_end),
+        cmocka_unit_test(test_exit_does_not_stop),
+        cmocka_unit_test(test_urgency_formula),
+        cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
+        cmocka_unit_test(test_start_implies_continue_in_a_steady_world),
+        cmocka_unit_test(test_conflict_check_monotone),
+        cmocka_unit_test(test_case_b_table_rows),
+        cmocka_unit_test(test_back_passes),
+        cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
