@@ -87,6 +87,26 @@ def evaluate(run: Run) -> dict[str, Any]:
     if sc.road.end_m is not None:
         end_ok = s_complete is not None and s_complete < sc.road.end_m
     collisions = rows[-1]["collisions"] if rows else []
+    # Segment-1 behaviour switches (the most in any 2 s), the front bumper's furthest s
+    # while the host is in the lane it started in,
+    # and returns to the origin lane after the host's centre had crossed into the target.
+    switches = [b["t"] for a, b in zip(rows, rows[1:])
+                if a["segment"] == 1 and b["segment"] == 1 and a["behaviour"] != b["behaviour"]]
+    max_sw = 0
+    j = 0
+    for i in range(len(switches)):
+        while switches[i] - switches[j] > 2.0:
+            j += 1
+        max_sw = max(max_sw, i - j + 1)
+    max_front = max((r["host_s"] for r in rows if r["lane"] == sc.host.lane), default=0.0) + 0.5 * hl
+    origin = sc.host.lane
+    crossed = False
+    returns = 0
+    for a, b in zip(rows, rows[1:]):
+        if a["lane"] == origin and b["lane"] != origin:
+            crossed = True
+        elif crossed and a["lane"] != origin and b["lane"] == origin:
+            returns += 1
     m = {
         "scenario": sc.name, "transport": run.transport, "ticks": len(rows),
         "collision": bool(collisions), "collided_with": collisions,
@@ -101,6 +121,7 @@ def evaluate(run: Run) -> dict[str, Any]:
         "peak_lat_jerk_mps3": max((abs(x) for x in lat_j), default=0.0), "p95_lat_jerk_mps3": _p95([abs(x) for x in lat_j]),
         "neighbours": {str(k): v for k, v in per.items()},
         "follower_brake_mps2": follower_brake,
+        "max_switches_per_2s": max_sw, "max_front_m": max_front, "returns_after_crossing": returns,
         "timeline": timeline,
         "sim_s_per_wall_s": (len(rows) * dt / run.wall_s) if run.wall_s > 0 else None,
         # What the bus could not carry as asked (saturated to the DBC range, objects beyond
@@ -141,6 +162,15 @@ def criteria(run: Run, m: dict[str, Any]) -> list[dict[str, Any]]:
     if e.max_abs_jerk_mps3 is not None:
         add("max_abs_jerk", m["peak_lon_jerk_mps3"] <= e.max_abs_jerk_mps3 + 1e-6,
             f"peak {m['peak_lon_jerk_mps3']:.2f} <= {e.max_abs_jerk_mps3}")
+    if e.never_past_m is not None:
+        add("never_past_m", m["max_front_m"] <= e.never_past_m, f"front bumper at most {m['max_front_m']:.1f} m, "
+            f"limit {e.never_past_m}")
+    if e.max_switches_per_2s is not None:
+        add("max_switches_per_2s", m["max_switches_per_2s"] <= e.max_switches_per_2s,
+            f"{m['max_switches_per_2s']} switches in 2 s, limit {e.max_switches_per_2s}")
+    if e.no_return_after_crossing is not None:
+        add("no_return_after_crossing", (m["returns_after_crossing"] == 0) == e.no_return_after_crossing,
+            f"{m['returns_after_crossing']} returns after the crossing")
     if e.before_end is not None:
         add("before_end", bool(m["end_constraint_met"]) == e.before_end,
             f"completed at s={m['complete_distance_m']}, end at {run.scenario.road.end_m}")

@@ -45,6 +45,9 @@ Schema (every key is checked; unknown keys are errors):
       max_abs_accel_mps2: 3.5         # comfort limits on the host
       max_abs_jerk_mps3: 10
       before_end: true                # in the target lane before road.end_m
+      never_past_m: 390               # the host's front bumper never passes this s in its start lane
+      max_switches_per_2s: 1          # segment-1 behaviour switches in any 2 s window
+      no_return_after_crossing: true  # once its centre crossed the lane line, the host does not go back
 """
 
 from __future__ import annotations
@@ -117,6 +120,9 @@ class Expect:
     max_abs_accel_mps2: float | None = None
     max_abs_jerk_mps3: float | None = None
     before_end: bool | None = None
+    never_past_m: float | None = None
+    max_switches_per_2s: int | None = None
+    no_return_after_crossing: bool | None = None
 
 
 @dataclass
@@ -279,7 +285,8 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
             behaviour=_behaviour(c, n.get("behaviour"), f"{w}.behaviour", road.lanes)))
     e = c.mapping(top.get("expect"), "expect", {"behaviours", "final_lane", "complete_before_s", "no_collision",
                                                 "aborted", "cancelled", "categories", "max_abs_accel_mps2",
-                                                "max_abs_jerk_mps3", "before_end"})
+                                                "max_abs_jerk_mps3", "before_end", "never_past_m",
+                                                "max_switches_per_2s", "no_return_after_crossing"})
     beh = e.get("behaviours")
     if beh is not None and (not isinstance(beh, list) or not all(b in BEHAVIOURS for b in beh)):
         c.fail("expect.behaviours", "a list of " + ", ".join(BEHAVIOURS), beh)
@@ -293,7 +300,10 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
                     categories=cats,
                     max_abs_accel_mps2=c.opt_num(e, "max_abs_accel_mps2", "expect", None, 0, 20),
                     max_abs_jerk_mps3=c.opt_num(e, "max_abs_jerk_mps3", "expect", None, 0, 1000),
-                    before_end=c.flag(e, "before_end", "expect", None))
+                    before_end=c.flag(e, "before_end", "expect", None),
+                    never_past_m=c.opt_num(e, "never_past_m", "expect", None, 0, 5000),
+                    max_switches_per_2s=c.opt_integer(e, "max_switches_per_2s", "expect", None, 0, 100),
+                    no_return_after_crossing=c.flag(e, "no_return_after_crossing", "expect", None))
     name = top.get("name") or Path(path).stem
     if not isinstance(name, str):
         c.fail("name", "a string", name)

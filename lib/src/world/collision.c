@@ -194,6 +194,10 @@ double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_f
     if (kin >= LCP_BRAKE_INFEASIBLE_MPS2) {
         return kin;
     }
-    double law = -lcp_ctrl_follow_accel(cfg, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
+    /* The follower is judged by the following law with the time gap drivers accept
+     * behind a car that merges in (follower_time_gap_s), not the host's own cruise gap. */
+    lcp_config_t follower = *cfg;
+    follower.time_gap_s = cfg->follower_time_gap_s;
+    double law = -lcp_ctrl_follow_accel(&follower, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
     return fmax(kin, fmax(0.0, law));
 }

@@ -1,0 +1,19 @@
+name: dense_target_26
+description: >
+  The Fig. 12b geometry with the target-lane cars at 26 m/s, just faster than the host
+  (issue: lcp flipped between accelerate and wait, waited 25 s and cancelled though a
+  ~20 m bumper-to-bumper gap was there). The choice is now stable. The 20 m gap is
+  still not taken: entering it leaves the 26 m/s follower ~8 m (0.3 s) behind the host,
+  below the 0.5 s the campaigns require of a new follower; decelerating to let both
+  cars pass (allowed, Fig. 7 case B) loses to waiting in the classifier's hand-set W.
+duration_s: 30
+road: {lanes: 3, lane_width_m: 3.5}
+host: {lane: 1, speed_mps: 25}
+request: {direction: right, at_s: 0.0, release: complete}
+planner: {v_set_mps: 25}
+neighbours:
+  - {id: 1, lane: 0, gap_m: 0, speed_mps: 26}
+  - {id: 2, lane: 0, gap_m: -25, speed_mps: 26}
+expect:
+  no_collision: true
+  max_switches_per_2s: 1
