@@ -160,7 +160,12 @@ static void test_follower_brake(void **state)
     ASSERT_NEAR(lcp_follower_brake(20.0, 27.0, 20.0, 6.0), 1.75, 1e-12);
     double need = lcp_follower_brake_need(&cfg, 20.0, 27.0, 20.0);
     assert_true(need > 2.0);
-    ASSERT_NEAR(need, -lcp_ctrl_follow_accel(&cfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
+    /* ... the law with the follower's time gap (follower_time_gap_s), not the host's. */
+    lcp_config_t fcfg = cfg;
+    fcfg.time_gap_s = cfg.follower_time_gap_s;
+    ASSERT_NEAR(need, -lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
+    fcfg.time_gap_s = cfg.time_gap_s;
+    assert_true(-lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, cfg.v_max_mps) > need); /* a 1.5 s gap asks more */
     /* Far behind and slower: nothing needed. */
     ASSERT_NEAR(lcp_follower_brake_need(&cfg, 80.0, 20.0, 25.0), 0.0, 1e-12);
 }
