@@ -3,15 +3,19 @@
 The same simulator code runs over SocketCAN (`can.Bus(interface="socketcan")`) and
 over this adapter: frames sent are written to the ECU's stdin as candump -l lines
 (python-can's CanutilsLogWriter), frames received are read from its stdout
-(CanutilsLogReader). Writes are flushed after each SIM_SYNC, which is when the ECU
-ticks, so lockstep works over plain pipes and runs as fast as both sides allow.
+(CanutilsLogReader, in the caller's thread). Writes are flushed after each SIM_SYNC,
+which is when the ECU ticks, so lockstep works over plain pipes and runs as fast as
+both sides allow.
 """
 
 from __future__ import annotations
 
+import collections
+import io
+import os
+import select
 import subprocess
-import threading
-import queue
+import time
 from pathlib import Path
 from typing import Any, TextIO, cast
 
@@ -37,19 +41,21 @@ class StreamBus(can.BusABC):
                                       text=True, bufsize=-1)
         assert self._proc.stdin is not None and self._proc.stdout is not None
         self._writer = can.CanutilsLogWriter(cast(TextIO, self._proc.stdin), channel=str(channel))
-        self._rx: queue.Queue[can.Message | None] = queue.Queue()
-        self._reader = threading.Thread(target=self._pump, daemon=True)
-        self._reader.start()
+        # Received frames are read in the caller's thread: select() on the pipe, complete
+        # lines parsed by python-can's CanutilsLogReader (no reader thread, so no thread
+        # hand-over per frame; lockstep waits on the answer of each tick).
+        self._fd = self._proc.stdout.fileno()
+        self._buf = b""
+        self._pending: collections.deque[can.Message] = collections.deque()
+        self._eof = False
         self._stderr = StderrDrain(self._proc.stderr)  # drained all along: a flood never blocks lcp-ecu
         self.channel_info = f"lcp-ecu stream ({exe})"
         self.stderr_text = ""
         super().__init__(channel=channel, **kwargs)
 
-    def _pump(self) -> None:
-        assert self._proc.stdout is not None
-        for msg in can.CanutilsLogReader(cast(TextIO, self._proc.stdout)):
-            self._rx.put(msg)
-        self._rx.put(None)
+    def _parse(self, lines: bytes) -> None:
+        for msg in can.CanutilsLogReader(io.StringIO(lines.decode("ascii", "replace") + "\n")):
+            self._pending.append(msg)
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         try:
@@ -64,14 +70,26 @@ class StreamBus(can.BusABC):
             raise can.CanOperationError(f"lcp-ecu exited with {self._proc.returncode}")
 
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
-        try:
-            m = self._rx.get(timeout=timeout)
-        except queue.Empty:
-            return None, False
-        if m is None:
-            self._rx.put(None)  # stay at end of stream
-            return None, False
-        return m, False
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not self._pending:
+            if self._eof:
+                return None, False
+            left = None if deadline is None else max(0.0, deadline - time.monotonic())
+            ready, _, _ = select.select([self._fd], [], [], left)
+            if not ready:
+                return None, False
+            chunk = os.read(self._fd, 1 << 16)
+            if not chunk:
+                self._eof = True  # lcp-ecu closed its output: stay at end of stream
+                if self._buf.strip():
+                    self._parse(self._buf)
+                self._buf = b""
+                continue
+            self._buf += chunk
+            head, sep, self._buf = self._buf.rpartition(b"\n")
+            if sep:
+                self._parse(head)
+        return self._pending.popleft(), False
 
     def shutdown(self) -> None:
         if self._proc.stdin and not self._proc.stdin.closed:
@@ -86,5 +104,5 @@ class StreamBus(can.BusABC):
             self._proc.wait()
         self._stderr.join()
         self.stderr_text = self._stderr.text()
-        self._reader.join(timeout=5)
+        self._proc.stdout.close() if self._proc.stdout else None
         super().shutdown()

@@ -23,8 +23,8 @@ Campaign file (YAML, every key checked):
 
 Results: one CSV row per episode in OUT/episodes.csv (appended as episodes finish, so a
 campaign that stops resumes where it stopped: episodes already there are skipped),
-OUT/summary.json and the summary table (median / worst per group and driver), and
-plots. The grid is run by a process pool of spawned workers (one episode per worker
+OUT/summary.json, OUT/summary.md (the table in Markdown, with the criteria) and the
+summary table (median / worst per group and driver), and plots. The grid is run by a process pool of spawned workers (one episode per worker
 process: libsumo holds one simulation per process) or, with --engine ray, by Ray
 tasks (max_calls=1 for the same reason) on a local Ray or the cluster at --address.
 Rows are the same for both engines, except the timing columns (wall_s, x_real_time).
@@ -274,6 +274,27 @@ def summary_table(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+MD_COLUMNS = [("episodes", "n"), ("success", "success"), ("collisions", "collisions"),
+              ("collisions_by_host", "by host"), ("overruns", "overruns"), ("stopped_before_end", "stopped"),
+              ("abort_share", "aborts/starts"), ("aborts_after_crossing", "aborts after crossing"),
+              ("lateral_duration_s", "lateral s (median)"), ("follower_time_gap_s_min", "follower gap s (min)"),
+              ("follower_brake_mps2_max", "follower brake (max)"), ("max_switches_per_2s", "switches/2 s (max)")]
+
+
+def markdown(summary: dict[str, Any], name: str) -> str:
+    """The summary as a Markdown table: per group, lcp and SUMO's driver on rows."""
+    lines = [f"Campaign `{name}`:", "", "| group | driver | " + " | ".join(h for _, h in MD_COLUMNS) + " |",
+             "|---|---|" + "---|" * len(MD_COLUMNS)]
+    for g, by in list(summary["groups"].items()) + [("**total**", summary["total"])]:
+        for d, st in by.items():
+            cells = []
+            for k, _ in MD_COLUMNS:
+                v = st.get(k)
+                cells.append("-" if v is None else (f"{v:.2f}" if isinstance(v, float) else str(v)))
+            lines.append(f"| {g} | {d} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def check_criteria(crit: dict[str, Any], summary: dict[str, Any]) -> list[tuple[str, bool, str]]:
     lcp = summary["total"].get("lcp")
     sumo = summary["total"].get("sumo")
@@ -420,6 +441,8 @@ def main(args: Any) -> int:
     results = check_criteria(camp.criteria, summary)
     summary["criteria"] = [{"criterion": n, "ok": ok, "detail": d} for n, ok, d in results]
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.md").write_text(markdown(summary, camp.name) + "".join(
+        f"\n- {'met' if ok else 'MISSED'}: {n}: {d}" for n, ok, d in results) + "\n")
     print(summary_table(summary))
     if not args.no_plots and rows:
         plot_summary(rows, out, camp.name)
