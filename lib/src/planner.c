@@ -100,6 +100,13 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
 {
     const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
+    /* A request held through a CANCEL_NO_GAP is tried again after retry_after_cancel_s
+     * (0: never; the driver releases and asks again). */
+    if (p->retry_pending && p->cfg.retry_after_cancel_s > 0.0 &&
+        (double)(w->now_us - p->cancel_us) * 1e-6 >= p->cfg.retry_after_cancel_s) {
+        p->armed = 1;
+        p->retry_pending = 0;
+    }
     if (w->request_ok && rq->direction != LCP_SIDE_NONE && p->armed) {
         if (!lcp_world_has_lane(w, rq->direction)) {
             return LCP_REASON_NO_TARGET_LANE;
@@ -124,6 +131,7 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     out->grid8 = lcp_grid_occupancy(&p->cfg, w->in->host.lane_width_m, w->now, w->n);
     if (!w->request_ok || rq->direction == LCP_SIDE_NONE) {
         p->armed = 1;
+        p->retry_pending = 0;
     }
     lcp_side_t side = p->fsm.segment != LCP_SEG_IDLE ? p->fsm.side : (w->request_ok ? rq->direction : LCP_SIDE_NONE);
     out->state5 = lcp_grid_state5(out->grid8, side);

@@ -42,6 +42,10 @@ typedef struct {
     /* memory of the segments */
     lcp_behaviour_t behaviour;
     uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
+    lcp_behaviour_t pending_behaviour; /* a better behaviour waiting for its confirmation */
+    unsigned pending_count;
+    uint64_t cancel_us;        /* when segment 1 last ended in CANCEL_NO_GAP (retry of a held request) */
+    uint8_t retry_pending;     /* a held request may start again once retry_after_cancel_s has passed */
     lcp_gap_t gap;
     uint8_t armed;             /* a new request may start a change */
     unsigned confirm_count, unsafe_count;
@@ -49,8 +53,9 @@ typedef struct {
     uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
     lcp_commit_t plan;
     double t_behaviour_s;
-    lcp_poly_t lon_plan;       /* segment-1 plan of this tick */
+    lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
     double lon_T_s;
+    uint64_t lon_t0_us;
     uint8_t have_lon_plan;
     double follower_brake_mps2;
     uint16_t gap_leader_id, gap_follower_id;

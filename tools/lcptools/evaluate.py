@@ -95,7 +95,7 @@ def evaluate(run: Run) -> dict[str, Any]:
     max_sw = 0
     j = 0
     for i in range(len(switches)):
-        while switches[i] - switches[j] > 2.0:
+        while switches[i] - switches[j] >= 2.0:
             j += 1
         max_sw = max(max_sw, i - j + 1)
     max_front = max((r["host_s"] for r in rows if r["lane"] == sc.host.lane), default=0.0) + 0.5 * hl

@@ -11,6 +11,10 @@
 
 /* Look-ahead of the acceleration command (actuator lag). */
 #define T_LOOK_S 0.1
+/* Ticks a voluntary behaviour switch must be chosen in a row before it is made. */
+#define LCP_BEHAVIOUR_CONFIRM_TICKS 10u
+/* A kept segment-1 plan needs at least this much of it left (s). */
+#define LCP_KEEP_PLAN_MIN_S 0.5
 
 /* Plans of one tick, computed lazily: a behaviour's plan only when the choice reaches it. */
 typedef struct {
@@ -21,6 +25,7 @@ typedef struct {
     const lcp_prediction_t *gl[LCP_BEHAVIOURS];
     const lcp_prediction_t *gf[LCP_BEHAVIOURS];
     lcp_gap_t gaps[LCP_BEHAVIOURS];
+    int keep_plan;                          /* follow the last accelerate / decelerate plan */
 } seg1_options_t;
 
 /* Why segment 1 must end now (a CANCEL_* reason), or IDLE when it goes on. */
@@ -176,11 +181,36 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
         return b;
     }
     double dwell_s = (double)(p->world.now_us - p->behaviour_since_us) * 1e-6;
-    int wins = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis && dwell_s >= p->cfg.behaviour_dwell_s;
-    if (wins || !feasible_now(p, tgt, prev, o)) {
-        return b;
+    if (!feasible_now(p, tgt, prev, o)) {
+        p->pending_count = 0;
+        /* An accelerate / decelerate just entered goes on along the plan it committed to
+         * (the own-lane leader still caps it) until the dwell is over, rather than
+         * being left the tick after: a behaviour lasts long enough to act. */
+        double rest_s = p->lon_T_s - (double)(p->world.now_us - p->lon_t0_us) * 1e-6;
+        if ((prev == LCP_BEH_ACCELERATE || prev == LCP_BEH_DECELERATE) && p->have_lon_plan &&
+            dwell_s < p->cfg.behaviour_dwell_s && rest_s > LCP_KEEP_PLAN_MIN_S) {
+            o->keep_plan = 1;
+            return prev;
+        }
+        return b; /* forced: the last behaviour has no feasible plan any more */
     }
-    return prev;
+    int wins = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis && dwell_s >= p->cfg.behaviour_dwell_s;
+    if (!wins) {
+        p->pending_count = 0;
+        return prev;
+    }
+    /* A voluntary switch must be the choice (allowed, feasible, better) for
+     * LCP_BEHAVIOUR_CONFIRM_TICKS in a row: a plan that is feasible for one tick only would
+     * otherwise be entered and left again at once. */
+    if (p->pending_behaviour != b) {
+        p->pending_behaviour = b;
+        p->pending_count = 0;
+    }
+    if (++p->pending_count < LCP_BEHAVIOUR_CONFIRM_TICKS) {
+        return prev;
+    }
+    p->pending_count = 0;
+    return b;
 }
 
 /* The reason of a segment-1 tick that goes on (before the start decision). */
@@ -206,9 +236,19 @@ static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_opt
         p->gap = o->gaps[b];
         L = o->gl[b];
         F = o->gf[b];
-        p->lon_plan = o->lon[b].s;
-        p->lon_T_s = o->lon[b].T_s;
-        p->t_behaviour_s = o->lon[b].T_s;
+        if (o->keep_plan) {
+            double el = (double)(w->now_us - p->lon_t0_us) * 1e-6;
+            lcp_poly_t shifted;
+            lcp_poly_shift(&p->lon_plan, el, &shifted);
+            shifted.c[0] = 0.0;
+            p->lon_plan = shifted;
+            p->lon_T_s -= el;
+        } else {
+            p->lon_plan = o->lon[b].s;
+            p->lon_T_s = o->lon[b].T_s;
+        }
+        p->lon_t0_us = w->now_us;
+        p->t_behaviour_s = p->lon_T_s;
         p->have_lon_plan = 1;
         lcp_poly_t a;
         lcp_poly_deriv(&p->lon_plan, &a);
@@ -256,6 +296,9 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP
         lcp_fsm_end_segment(p);
         if (cancel == LCP_REASON_CANCEL_INPUT) {
             p->armed = 1; /* retry when the inputs are back */
+        } else if (cancel == LCP_REASON_CANCEL_NO_GAP) {
+            p->cancel_us = p->world.now_us; /* a request still held is tried again later */
+            p->retry_pending = 1;
         }
         st->reason = cancel;
         return;

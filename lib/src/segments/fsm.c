@@ -47,4 +47,5 @@ void lcp_fsm_end_segment(lcp_state_t *p)
     p->confirm_count = 0;
     p->unsafe_count = 0;
     p->hold_brake = 0;
+    p->pending_count = 0;
 }

@@ -161,7 +161,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
     max_sw_2s = 0
     j = 0
     for i in range(len(switches)):
-        while switches[i] - switches[j] > 2.0:
+        while switches[i] - switches[j] >= 2.0:
             j += 1
         max_sw_2s = max(max_sw_2s, i - j + 1)
 
