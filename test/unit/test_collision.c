@@ -134,17 +134,18 @@ static void test_inevitable_collision_state(void **state)
      * still: braking at 4 m/s^2 needs 78 m -> ICS. 120 m behind it: not ICS. */
     lcp_prediction_t p = pred(15.0, 0.0, 0.0, 0.0);
     lcp_host_traj_t h = cruise(25.0, 0.0);
-    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 1);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, ~(uint64_t)0), 1);
     p = pred(120.0, 0.0, 0.0, 0.0);
-    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, ~(uint64_t)0), 0);
     /* Boundary: stopping distance 78.125 m + half lengths 4.6 + margin 1.0 = 83.7 m. */
     p = pred(84.5, 0.0, 0.0, 0.0);
-    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, ~(uint64_t)0), 0);
     p = pred(82.5, 0.0, 0.0, 0.0);
-    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 1);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, ~(uint64_t)0), 1);
     /* A car behind the host is not an ICS reason (bound by the follower braking). */
     p = pred(-6.0, 0.0, 30.0, 0.0);
-    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1), 0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, ~(uint64_t)0), 0);
+    assert_int_equal(lcp_collision_ics(&cfg, &h, 0.0, &p, 1, 0u), 0); /* masked out: not judged */
 }
 
 static void test_follower_brake(void **state)

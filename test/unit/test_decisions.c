@@ -228,9 +228,9 @@ static void test_conflict_check_monotone(void **state)
         h.lat_T_s = T;
         h.lon_T_s = T;
         int cont = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T, 0.0,
-                                    T + LCP_CONTINUE_LOOK_S);
+                                    T + LCP_CONTINUE_LOOK_S, LCP_CONTINUE_ICS_FACTOR * s->cfg.ics_brake_mps2);
         int start = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T,
-                                     s->cfg.start_margin_m, s->cfg.horizon_s);
+                                     s->cfg.start_margin_m, s->cfg.horizon_s, s->cfg.ics_brake_mps2);
         if (cont) {
             assert_true(start);
             conflicts++;

@@ -312,13 +312,16 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const 
         return 0;
     }
     return !lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, pb->mask, traj, T, pb->extra_margin_m,
-                             cfg->horizon_s);
+                             cfg->horizon_s, cfg->ics_brake_mps2);
 }
 
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
-                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s)
+                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s,
+                     double ics_brake_mps2)
 {
-    if (lcp_collision_ics(cfg, traj, T, preds, n)) {
+    lcp_config_t ics = *cfg;
+    ics.ics_brake_mps2 = ics_brake_mps2;
+    if (lcp_collision_ics(&ics, traj, T, preds, n, mask)) {
         return 1;
     }
     const lcp_check_t chk = {mask, margin_m, T};

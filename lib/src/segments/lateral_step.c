@@ -19,6 +19,8 @@
 #define DONE_GRACE_S 2.0
 /* A hold with no checked path stops the lateral drift within this much of its speed. */
 #define HOLD_DRIFT_S 0.5
+/* The hardest braking the continuation's ICS test assumes (m/s^2). */
+#define LCP_ICS_BRAKE_HARDEST_MPS2 -8.0
 /* Time gap kept to the leader of the lane the host is leaving (s). */
 #define LCP_LEAVING_TIME_GAP_S 0.6
 
@@ -130,7 +132,8 @@ static int plan_unsafe(const lcp_state_t *p)
         }
     }
     return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, &h, h.lat_T_s, 0.0,
-                            fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S));
+                            fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S),
+                            fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
 }
 
 /* The reason of a motion tick that goes on: check the committed plan, finish or abort. */

@@ -52,7 +52,7 @@ static unsigned sample_count(const lcp_config_t *cfg, double t0, double t1)
 }
 
 int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
-                      const lcp_prediction_t *preds, unsigned n)
+                      const lcp_prediction_t *preds, unsigned n, uint64_t mask)
 {
     double s0;
     double d0;
@@ -70,6 +70,9 @@ int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double 
         double os;
         double od;
         double ov;
+        if (!((mask >> i) & 1u)) {
+            continue; /* judged otherwise (a committed change's followers: their braking) */
+        }
         lcp_predict_at(p, t_end, &os, &od, &ov);
         if (os < s0) {
             continue; /* behind at t_end: the follower's braking bound covers it */

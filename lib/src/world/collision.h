@@ -49,11 +49,12 @@ int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const l
  * state at t_end, brake at cfg->ics_brake_mps2 keeping d until stopped (at least
  * cfg->ics_horizon_s) and
  * check against the neighbours that are not behind the host (those behind are bound
- * by lcp_follower_brake()). @return 1 when that braking manoeuvre still collides.
+ * by lcp_follower_brake()), among those whose bit is set in mask. @return 1 when that
+ * braking manoeuvre still collides.
  * Cost: O(samples * n).
  */
 int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
-                      const lcp_prediction_t *preds, unsigned n);
+                      const lcp_prediction_t *preds, unsigned n, uint64_t mask);
 
 /**
  * Braking (m/s^2, >= 0) a follower at distance gap_m (bumper to bumper, >= 0) behind the
