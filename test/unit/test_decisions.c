@@ -40,20 +40,29 @@ static void lane_end_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
     w->request.dist_to_end_m = c->end_m - w->s > 0.0 ? c->end_m - w->s : 0.0;
 }
 
-/* The host's lane ends at 400 m; the lane beside it is a standing queue with no gap.
+/* A standing queue of trucks (14 m, 2 m apart) beside the host from 20 m behind it to
+ * past the lane end: LCP_MAX_OBJECTS of them at most (8 in the objects8 build). */
+static void add_truck_queue(sim_t *w, int lane)
+{
+    int n = LCP_MAX_OBJECTS < 8 ? LCP_MAX_OBJECTS : 8;
+    for (int i = 0; i < n; ++i) {
+        sim_obj_t *o = sim_add(w, (uint16_t)(i + 1), lane, -20.0 + 16.0 * i, 0.0);
+        o->length = 14.0;
+    }
+}
+
+/* The host's lane ends at 100 m; the lane beside it is a standing queue with no gap.
  * The host must stop before the end, lane_end_margin_m plus IDM's jam distance s0
  * (= d_min / 2) short of it, within the output envelope, without giving up the request. */
 static void test_lane_end_stops_before_the_end(void **state)
 {
     (void)state;
-    lcp_config_t cfg = cfg_with(25.0);
+    lcp_config_t cfg = cfg_with(15.0);
     assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_t w;
-    sim_init(&w, 25.0, 0, 2);
-    for (int i = 0; i < SIM_MAX_OBJ; ++i) {
-        sim_add(&w, (uint16_t)(i + 1), 1, 180.0 + 7.0 * i, 0.0); /* bumper gaps of 2.5 m */
-    }
-    lane_end_ctx_t c = {400.0, 0.0, 0, 0};
+    sim_init(&w, 15.0, 0, 2);
+    add_truck_queue(&w, 1);
+    lane_end_ctx_t c = {100.0, 0.0, 0, 0};
     w.request = (lcp_request_t){LCP_SIDE_LEFT, 1, c.end_m, 0.0, 1, 1};
     run_result_t r;
     run_scenario(&P, &w, 60.0, lane_end_hook, &c, &r);
@@ -67,21 +76,19 @@ static void test_lane_end_stops_before_the_end(void **state)
     assert_false(w.collided);
     assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
     assert_int_equal(c.cancels_seen, 0u); /* mandatory: still looking for a gap */
-    assert_true(c.behaviour_ticks > 1500u);
+    assert_true(c.behaviour_ticks > 2000u);
 }
 
 /* Without lane_ends (an exit), nothing stops the host: it passes the point. */
 static void test_exit_does_not_stop(void **state)
 {
     (void)state;
-    lcp_config_t cfg = cfg_with(25.0);
+    lcp_config_t cfg = cfg_with(15.0);
     assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_t w;
-    sim_init(&w, 25.0, 1, 2);
-    for (int i = 0; i < 20; ++i) {
-        sim_add(&w, (uint16_t)(i + 1), 0, 180.0 + 7.0 * i, 0.0);
-    }
-    lane_end_ctx_t c = {400.0, 0.0, 0, 0};
+    sim_init(&w, 15.0, 1, 2);
+    add_truck_queue(&w, 0);
+    lane_end_ctx_t c = {100.0, 0.0, 0, 0};
     w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.end_m, 0.0, 1, 0};
     run_result_t r;
     run_scenario(&P, &w, 20.0, lane_end_hook, &c, &r);
