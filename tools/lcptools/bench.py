@@ -174,13 +174,13 @@ def cosim_speed() -> dict[str, Any]:
     world = str(ROOT / "tools" / "sumo" / "highway.yaml")
     over = {"traffic.flow_vph_per_lane": 2000, "duration_s": 40}
     out: dict[str, Any] = {}
-    m = next(run_all([Job(world=world, seed=1, driver="lcp", overrides=over)], 1))
+    m = next(run_all([Job(world=world, seed=1, driver="lcp", overrides=over, preset="release")], 1))
     out["lcp_alone_x"] = m["x_real_time"]
     out["lcp_sumo_share"] = m["sumo_share"]
     out["lcp_ecu_share"] = m["ecu_share"]
     out["sumo_driver_alone_x"] = next(run_all([Job(world=world, seed=1, driver="sumo", overrides=over)], 1))["x_real_time"]
     t0 = time.monotonic()
-    ms = list(run_all([Job(world=world, seed=s, driver="lcp", overrides=over) for s in (2, 3)], 2))
+    ms = list(run_all([Job(world=world, seed=s, driver="lcp", overrides=over, preset="release") for s in (2, 3)], 2))
     wall = time.monotonic() - t0
     out["lcp_parallel_x_each"] = [m["x_real_time"] for m in ms]
     out["lcp_parallel_per_core_x"] = sum(m["sim_s"] for m in ms) / wall / 2.0
