@@ -28,10 +28,94 @@ static const key_t_ k_keys[] = {
     U(abort_confirm_ticks), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(invalid_decel_mps2),
     D(preview_dt_s), U(full_enumeration), D(lane_end_margin_m), D(mandatory_urgent_m),
     D(follower_brake_mandatory_mps2), D(behaviour_hysteresis), D(behaviour_dwell_s), D(follower_time_gap_s), D(retry_after_cancel_s),
+    U(pattern_future),
     {"gate_steer_rate_max_radps", offsetof(lcp_ecu_file_opts_t, gate_steer_rate_max_radps), K_ECU_DOUBLE},
 };
 #undef D
 #undef U
+
+/* Classifier weights (see config_file.h): the factored form, applied when any of its keys
+ * appears, then the full rows on top. Kept outside lcp_config_t until the file is read. */
+typedef struct {
+    double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
+    double cols[LCP_PATTERN_COLS];
+    uint8_t factored_set;
+    double full[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+    uint8_t full_set[LCP_BEHAVIOURS][LCP_PATTERN_ROWS];
+} weights_in_t;
+
+static const char *const k_beh_keys[LCP_BEHAVIOURS] = {"lc", "wait", "acc", "dec"};
+
+/* Exactly n finite numbers separated by blanks or commas into out; -1 with msg otherwise. */
+static int parse_list(const char *name, unsigned lineno, const char *key, char *val, double *out, unsigned n,
+                      char *msg, size_t msg_len)
+{
+    unsigned got = 0;
+    char *p = val;
+    for (;;) {
+        while (isspace((unsigned char)*p) || *p == ',') {
+            ++p;
+        }
+        if (*p == '\0') {
+            break;
+        }
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno != 0 || !isfinite(v) || (*end != '\0' && *end != ',' && !isspace((unsigned char)*end))) {
+            snprintf(msg, msg_len, "%s:%u: key '%s': value %u is not a finite number", name, lineno, key, got + 1u);
+            return -1;
+        }
+        if (got < n) {
+            out[got] = v;
+        }
+        ++got;
+        p = end;
+    }
+    if (got != n) {
+        snprintf(msg, msg_len, "%s:%u: key '%s': expected %u numbers, got %u", name, lineno, key, n, got);
+        return -1;
+    }
+    return 0;
+}
+
+/* A `weights...` key: 1 handled, 0 not a weights key, -1 error (msg set). */
+static int parse_weights_key(const char *name, unsigned lineno, const char *key, char *val, weights_in_t *w,
+                             char *msg, size_t msg_len)
+{
+    static const char prefix[] = "weights.";
+    if (strncmp(key, prefix, sizeof prefix - 1u) != 0) {
+        return 0;
+    }
+    const char *rest = key + sizeof prefix - 1u;
+    if (strcmp(rest, "columns") == 0) {
+        w->factored_set = 1;
+        return parse_list(name, lineno, key, val, w->cols, LCP_PATTERN_COLS, msg, msg_len) == 0 ? 1 : -1;
+    }
+    for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+        const char *rn = lcp_pattern_row_name(r);
+        size_t len = strlen(rn);
+        if (strncmp(rest, rn, len) != 0) {
+            continue;
+        }
+        if (rest[len] == '\0') {
+            w->factored_set = 1;
+            return parse_list(name, lineno, key, val, w->rows[r], LCP_BEHAVIOURS, msg, msg_len) == 0 ? 1 : -1;
+        }
+        if (rest[len] != '.') {
+            continue;
+        }
+        for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+            if (strcmp(rest + len + 1u, k_beh_keys[b]) == 0) {
+                w->full_set[b][r] = 1;
+                return parse_list(name, lineno, key, val, w->full[b][r], LCP_PATTERN_COLS, msg, msg_len) == 0 ? 1 : -1;
+            }
+        }
+    }
+    snprintf(msg, msg_len, "%s:%u: unknown key '%s' (weights.columns, weights.<row>, weights.<row>.<lc|wait|acc|dec>)",
+             name, lineno, key);
+    return -1;
+}
 
 static char *trim(char *s)
 {
@@ -48,8 +132,11 @@ static char *trim(char *s)
 int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_ecu_file_opts_t *opts, char *msg,
                      size_t msg_len)
 {
-    char line[512];
+    char line[1024];
     unsigned lineno = 0;
+    static weights_in_t w; /* 13 KiB: static, lcp-ecu parses one file at a time */
+    memset(&w, 0, sizeof w);
+    lcp_config_weight_factors_default(w.rows, w.cols);
     const char *p = text;
     while (*p != '\0') {
         const char *nl = strchr(p, '\n');
@@ -78,6 +165,13 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
         *eq = '\0';
         char *key = trim(s);
         char *val = trim(eq + 1);
+        int wk = parse_weights_key(name, lineno, key, val, &w, msg, msg_len);
+        if (wk < 0) {
+            return -1;
+        }
+        if (wk > 0) {
+            continue;
+        }
         const key_t_ *k = NULL;
         for (size_t i = 0; i < sizeof k_keys / sizeof k_keys[0]; ++i) {
             if (strcmp(k_keys[i].name, key) == 0) {
@@ -108,6 +202,16 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
         }
         if (strcmp(key, "tick_s") == 0) {
             opts->tick_s_set = 1;
+        }
+    }
+    if (w.factored_set) {
+        lcp_config_set_weight_factors(cfg, (const double(*)[LCP_BEHAVIOURS])w.rows, w.cols);
+    }
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+            if (w.full_set[b][r]) {
+                memcpy(cfg->weights[b][r], w.full[b][r], sizeof cfg->weights[b][r]);
+            }
         }
     }
     const char *bad = NULL;
@@ -154,6 +258,22 @@ int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts
         }
         if (r < 0) {
             return -1;
+        }
+    }
+    /* W in the full form: one line per behaviour and row, LCP_PATTERN_COLS numbers. */
+    for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+        for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+            if (fprintf(out, "weights.%s.%s =", lcp_pattern_row_name(r), k_beh_keys[b]) < 0) {
+                return -1;
+            }
+            for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
+                if (fprintf(out, " %.17g", cfg->weights[b][r][c]) < 0) {
+                    return -1;
+                }
+            }
+            if (fputc('\n', out) == EOF) {
+                return -1;
+            }
         }
     }
     return 0;

@@ -7,6 +7,16 @@
  * `gate_steer_rate_max_radps`; values are decimal numbers. An unknown key, a value that
  * is not a number, or a config that lcp_config_validate() rejects is an error that
  * names the file, the line and the key.
+ *
+ * The classifier W (eq. 10; rows named by lcp_pattern_row_name(), behaviours lc, wait,
+ * acc, dec) has two text forms:
+ *  - factored, W[b][r][c] = row[r][b] * column[c]: `weights.<row> = lc wait acc dec`
+ *    (4 numbers) and `weights.columns = c0 .. c13` (LCP_PATTERN_COLS numbers); rows and
+ *    columns not given keep their defaults (lcp_config_weight_factors_default()); when
+ *    any factored key appears, W is rebuilt from the factors;
+ *  - full, `weights.<row>.<behaviour> = c0 .. c13`: one row of W, applied after the
+ *    factored form (lcp_config_print() writes this form).
+ * A wrong count or a non-finite number is a one-line error naming the key.
  */
 #ifndef LCP_CONFIG_FILE_H
 #define LCP_CONFIG_FILE_H

@@ -155,6 +155,7 @@ unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint
         m.row3 = lcp_dbc_lcp_pattern_row3_encode(C(LCP_PATTERN, ROW3, r[3]));
         m.row4 = lcp_dbc_lcp_pattern_row4_encode(C(LCP_PATTERN, ROW4, r[4]));
         m.row5 = lcp_dbc_lcp_pattern_row5_encode(C(LCP_PATTERN, ROW5, r[5]));
+        m.row6 = lcp_dbc_lcp_pattern_row6_encode(C(LCP_PATTERN, ROW6, r[6]));
         out[n].id = LCP_DBC_LCP_PATTERN_FRAME_ID;
         lcp_dbc_lcp_pattern_pack(out[n].data, &m, 8);
         ++n;

@@ -64,6 +64,7 @@ void lcp_config_default(lcp_config_t *cfg)
     cfg->start_confirm_ticks = 3;
     cfg->abort_confirm_ticks = 3;
     cfg->full_enumeration = 0;
+    cfg->pattern_future = 1;
     lcp_behaviour_default_weights(cfg->weights);
 }
 
@@ -119,6 +120,9 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     if (cfg->full_enumeration > 1u) {
         return bad(bad_field, "full_enumeration");
     }
+    if (cfg->pattern_future > 1u) {
+        return bad(bad_field, "pattern_future");
+    }
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
         for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
             for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
@@ -129,4 +133,21 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
         }
     }
     return LCP_OK;
+}
+
+void lcp_config_weight_factors_default(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS])
+{
+    lcp_behaviour_default_factors(rows, cols);
+}
+
+void lcp_config_set_weight_factors(lcp_config_t *cfg, const double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS],
+                                   const double cols[LCP_PATTERN_COLS])
+{
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+            for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
+                cfg->weights[b][r][c] = rows[r][b] * cols[c];
+            }
+        }
+    }
 }

@@ -1,5 +1,6 @@
 /* Static names of the planner's enums, from the X-macro lists of lcp_types.h. */
 #include "lcp/lcp_planner.h"
+#include "lcp/lcp_config.h"
 
 #define LCP_NAME_(name, value, text) [value] = text,
 
@@ -17,3 +18,20 @@ LCP_NAME_FN_(lcp_category_name, lcp_category_t, LCP_CATEGORY_LIST, LCP_CAT_COUNT
 LCP_NAME_FN_(lcp_side_name, lcp_side_t, LCP_SIDE_LIST, LCP_SIDE_COUNT_)
 LCP_NAME_FN_(lcp_gap_name, lcp_gap_t, LCP_GAP_LIST, LCP_GAP_COUNT_)
 LCP_NAME_FN_(lcp_obj_behaviour_name, lcp_obj_behaviour_t, LCP_OBJ_BEHAVIOUR_LIST, LCP_OBJ_COUNT_)
+
+const char *lcp_pattern_row_name(unsigned r)
+{
+    /* Rows LCP_PR_* of lcp_types.h; the config file's weight keys use these names. */
+    static const char *const n[LCP_PATTERN_ROWS] = {
+        "bias",
+        "own_front.occ", "own_front.dist", "own_front.speed",
+        "own_back.occ", "own_back.dist", "own_back.speed",
+        "tgt_front.occ", "tgt_front.dist", "tgt_front.speed",
+        "tgt_side.occ", "tgt_side.dist", "tgt_side.speed",
+        "tgt_back.occ", "tgt_back.dist", "tgt_back.speed",
+        "curvature", "host_speed", "host_accel", "host_lat_speed", "host_lat_accel",
+        "urgency_dist", "urgency_time",
+        "own_front.lat", "own_back.lat", "tgt_front.lat", "tgt_side.lat", "tgt_back.lat",
+    };
+    return r < LCP_PATTERN_ROWS ? n[r] : "?";
+}

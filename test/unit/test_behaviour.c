@@ -93,6 +93,12 @@ static void test_pattern_column_features(void **state)
     ASSERT_NEAR(col[LCP_PR_URGENCY_DIST], -(2.0 * 200.0 / 1000.0 - 1.0), 1e-12); /* 200 of 1000 m: 0.6 */
     /* time urgency from distance / speed = 11.1 s of 40 s */
     ASSERT_NEAR(col[LCP_PR_URGENCY_TIME], -(2.0 * (200.0 / 18.0) / 40.0 - 1.0), 1e-12);
+    /* eq. (9) lateral rows: towards the target (right) +, / (2 lane widths); free cells
+     * at their nominal place (own 0, target +0.5) */
+    ASSERT_NEAR(col[LCP_PR_LAT(LCP_PC_TGT_SIDE)], (3.5 - h.lat_offset_m) / (2.0 * h.lane_width_m), 1e-12);
+    ASSERT_NEAR(col[LCP_PR_LAT(LCP_PC_OWN_FRONT)], -h.lat_offset_m / (2.0 * h.lane_width_m), 1e-12);
+    ASSERT_NEAR(col[LCP_PR_LAT(LCP_PC_TGT_BACK)], 0.5, 0);
+    ASSERT_NEAR(col[LCP_PR_LAT(LCP_PC_OWN_BACK)], 0.0, 0);
 }
 
 static void test_pattern_history(void **state)

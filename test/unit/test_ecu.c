@@ -281,6 +281,54 @@ static void test_config_parse(void **state)
     assert_int_equal(lcp_config_parse("t.cfg", "novalue\n", &cfg, &o, msg, sizeof msg), -1);
 }
 
+/* W through the config file: the factored form is row x column kernel, computed here
+ * from the default factors; the full form sets one row; print -> parse is the identity. */
+static void test_config_weights(void **state)
+{
+    (void)state;
+    static lcp_config_t cfg, back;
+    double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], cols[LCP_PATTERN_COLS];
+    lcp_config_weight_factors_default(rows, cols);
+    double ksum = 0.0;
+    for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) ksum += cols[c];
+    ASSERT_NEAR(ksum, 1.0, 1e-12); /* history 1/2 + future 1/2 */
+    lcp_config_default(&cfg);
+    lcp_ecu_file_opts_t o = {.gate_steer_rate_max_radps = 0.5, .tick_s_set = 0};
+    char msg[256];
+    assert_int_equal(lcp_config_parse("w.cfg", "weights.tgt_side.lat = 0.5, -1, 0, 2\n", &cfg, &o, msg, sizeof msg), 0);
+    const double want[4] = {0.5, -1.0, 0.0, 2.0};
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
+            ASSERT_NEAR(cfg.weights[b][LCP_PR_LAT(LCP_PC_TGT_SIDE)][c], want[b] * cols[c], 1e-15);
+            /* untouched rows keep their defaults */
+            ASSERT_NEAR(cfg.weights[b][LCP_PR_OCC(LCP_PC_TGT_SIDE)][c], rows[LCP_PR_OCC(LCP_PC_TGT_SIDE)][b] * cols[c], 1e-15);
+        }
+    }
+    assert_int_equal(lcp_config_parse("w.cfg",
+                                      "weights.columns = 0 0 0 0 0 0 0 0 0 0 1 0 0 0\n"
+                                      "weights.host_speed.acc = 1 2 3 4 5 6 7 8 9 10 11 12 13 14\n"
+                                      "pattern_future = 0\n",
+                                      &cfg, &o, msg, sizeof msg), 0);
+    assert_int_equal(cfg.pattern_future, 0);
+    ASSERT_NEAR(cfg.weights[LCP_BEH_WAIT][LCP_PR_BIAS][10], rows[LCP_PR_BIAS][LCP_BEH_WAIT], 0);
+    ASSERT_NEAR(cfg.weights[LCP_BEH_WAIT][LCP_PR_BIAS][9], 0.0, 0);
+    ASSERT_NEAR(cfg.weights[LCP_BEH_ACCELERATE][LCP_PR_HOST_SPEED][13], 14.0, 0);
+    ASSERT_NEAR(cfg.weights[LCP_BEH_DECELERATE][LCP_PR_HOST_SPEED][10], rows[LCP_PR_HOST_SPEED][LCP_BEH_DECELERATE], 0);
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(lcp_config_print(f, &cfg, &o), 0);
+    long len = ftell(f);
+    assert_true(len > 0);
+    static char text[65536];
+    rewind(f);
+    size_t n = fread(text, 1, sizeof text - 1u, f);
+    fclose(f);
+    text[n] = '\0';
+    lcp_config_default(&back);
+    assert_int_equal(lcp_config_parse("printed", text, &back, &o, msg, sizeof msg), 0);
+    assert_memory_equal(&back, &cfg, sizeof cfg);
+}
+
 static void test_candump_lines(void **state)
 {
     (void)state;
@@ -353,7 +401,7 @@ int main(void)
         cmocka_unit_test(test_dbc_names_are_the_planner_names), cmocka_unit_test(test_input_ranges_are_the_dbc_ranges),
         cmocka_unit_test(test_crc_vectors),      cmocka_unit_test(test_counter_logic),
         cmocka_unit_test(test_rx_timeout_and_bucket), cmocka_unit_test(test_clamp_before_encode),
-        cmocka_unit_test(test_gate),             cmocka_unit_test(test_gate_on_the_bus_grid),             cmocka_unit_test(test_config_parse),
+        cmocka_unit_test(test_gate),             cmocka_unit_test(test_gate_on_the_bus_grid),             cmocka_unit_test(test_config_parse), cmocka_unit_test(test_config_weights),
         cmocka_unit_test(test_candump_lines),    cmocka_unit_test(test_full_tx_queue_drops),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -81,6 +81,14 @@ static void test_config_errors(void **state)
         {"start_confirm_ticks = -1\n", "not a whole number"},
         {"v_set_mps = 99\n", "out of its range"},
         {"gate_steer_rate_max_radps = 9\n", "gate_steer_rate_max_radps"},
+        {"weights.bias = 1 2 3\n", "'weights.bias': expected 4 numbers, got 3"},
+        {"weights.bias = 1 2 3 4 5\n", "expected 4 numbers, got 5"},
+        {"weights.tgt_side.speed = 1 nan 3 4\n", "'weights.tgt_side.speed': value 2 is not a finite number"},
+        {"weights.columns = 1 2\n", "'weights.columns': expected 14 numbers"},
+        {"weights.host_speed.wait = 1x 2\n", "value 1 is not a finite number"},
+        {"weights.host_speed.brake = 1\n", "unknown key 'weights.host_speed.brake'"},
+        {"weights.nope = 1 2 3 4\n", "unknown key 'weights.nope'"},
+        {"pattern_future = 2\n", "'pattern_future' is out of its range"},
     };
     for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         lcp_config_t cfg;
@@ -92,7 +100,7 @@ static void test_config_errors(void **state)
             fail_msg("'%s' -> '%s', expected '%s'", cases[i].text, msg, cases[i].want);
         }
     }
-    char longline[600];
+    char longline[1200];
     memset(longline, 'x', sizeof longline - 1);
     longline[sizeof longline - 1] = '\0';
     lcp_config_t cfg;

@@ -18,7 +18,8 @@ from lcptools.loop import Run  # noqa: E402
 PATTERN_ROWS = (["bias"] + [f"{c} {f}" for c in ("own front", "own back", "tgt front", "tgt side", "tgt back")
                             for f in ("occ", "dist", "speed")]
                 + ["curvature", "host speed", "host accel", "host lat speed", "host lat accel", "urgency dist",
-                   "urgency time"])
+                   "urgency time"]
+                + [f"{c} lat" for c in ("own front", "own back", "tgt front", "tgt side", "tgt back")])
 GRID_CELLS = ["LF", "F", "RF", "L", "R", "LB", "B", "RB"]
 
 

@@ -55,6 +55,7 @@
  * | retry_after_cancel_s      | 3.0     | s      | 0..60        | a request still held after CANCEL_NO_GAP is tried again after this (0 = never) |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
+ * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
  * | weights                   | see below | -      | finite       | classifier W (eq. 10), defaults in lib/src/decide/behaviour.c |
  */
 #ifndef LCP_CONFIG_H
@@ -90,6 +91,8 @@ typedef struct {
     double preview_dt_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;
+    /** 1: the pattern has the predicted columns (eq. 9); 0: history and now only (eq. 10). */
+    unsigned pattern_future;
     /** Classifier weights W[behaviour][row][column] of eq. (10), y_b = sum W * P. */
     double weights[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
 } lcp_config_t;
@@ -108,6 +111,25 @@ void lcp_config_default(lcp_config_t *cfg);
  * Cost: O(size of weights). Memory: none.
  */
 lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field);
+
+/**
+ * @brief The default classifier in factored form: W[b][r][c] = rows[r][b] * cols[c]
+ *        (rows: per-feature weights for LC, WAIT, ACC, DEC; cols: the column kernel,
+ *        a ramp over the history towards "now" summing to 1/2 and 1/6 per future column).
+ * Cost: O(ROWS * BEHAVIOURS + COLS). Memory: none.
+ */
+void lcp_config_weight_factors_default(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS]);
+
+/**
+ * @brief Set cfg->weights from factors: W[b][r][c] = rows[r][b] * cols[c]. Values are not
+ *        checked here (lcp_config_validate() does). Cost: O(size of weights). Memory: none.
+ */
+void lcp_config_set_weight_factors(lcp_config_t *cfg, const double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS],
+                                   const double cols[LCP_PATTERN_COLS]);
+
+/** @brief Static name of pattern row r ("bias", "tgt_side.speed", "host_speed", ... as in
+ *  lcp_types.h, LCP_PR_*), "?" out of range. Cost O(1). */
+const char *lcp_pattern_row_name(unsigned r);
 
 /** Sampled segment-1 operation times for cfg (floor((max-min)/step)+1). */
 unsigned lcp_config_lon_t_count(const lcp_config_t *cfg);

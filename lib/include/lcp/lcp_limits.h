@@ -42,7 +42,7 @@
 #endif
 
 /** Driving-scene pattern: feature rows and time columns (history + future). */
-#define LCP_PATTERN_ROWS 23
+#define LCP_PATTERN_ROWS 28
 #define LCP_PATTERN_HIST_COLS 11   /* -5 s .. 0 s every 0.5 s */
 #define LCP_PATTERN_FUT_COLS 3     /* +1, +2, +3 s from the prediction */
 #define LCP_PATTERN_COLS (LCP_PATTERN_HIST_COLS + LCP_PATTERN_FUT_COLS)

@@ -205,6 +205,10 @@ typedef struct {
  *   20           host lateral acceleration (yaw rate * speed) / 3 m/s^2
  *   21           distance urgency: -1 no constraint or >= urgency_dist .. +1 at the end
  *   22           time urgency: -1 no constraint or >= urgency_time .. +1 at the end
+ *   23 + k       lateral distance of cell k's nearest body (eq. (9) "distances (lateral and
+ *                longitudinal)"): its centre from the host lane centre, towards the target
+ *                side + (left + without a side), / (2 lane widths); free: own cells 0,
+ *                target cells +0.5 (a body at the target lane centre)
  */
 #define LCP_PR_BIAS 0
 #define LCP_PR_CELL0 1 /* + 3 * cell + {0 occ, 1 dist, 2 speed} */
@@ -220,7 +224,9 @@ enum { LCP_PC_OWN_FRONT = 0, LCP_PC_OWN_BACK, LCP_PC_TGT_FRONT, LCP_PC_TGT_SIDE,
 #define LCP_PR_OCC(cell) (LCP_PR_CELL0 + 3 * (cell))
 #define LCP_PR_DIST(cell) (LCP_PR_CELL0 + 3 * (cell) + 1)
 #define LCP_PR_SPEED(cell) (LCP_PR_CELL0 + 3 * (cell) + 2)
-#if LCP_PR_URGENCY_TIME + 1 != LCP_PATTERN_ROWS
+#define LCP_PR_LAT0 23
+#define LCP_PR_LAT(cell) (LCP_PR_LAT0 + (cell))
+#if LCP_PR_URGENCY_TIME + 1 != LCP_PR_LAT0 || LCP_PR_LAT0 + 5 /* LCP_PC_COUNT */ != LCP_PATTERN_ROWS
 #error "pattern rows and LCP_PATTERN_ROWS disagree"
 #endif
 

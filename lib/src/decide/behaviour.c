@@ -38,25 +38,36 @@ static const row_weight_t k_row_weights[] = {
     {LCP_PR_URGENCY_TIME, {0.20, -0.50, -0.50, 1.00}},
 };
 
-void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS])
+void lcp_behaviour_default_factors(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS])
 {
-    double k_col[LCP_PATTERN_COLS];
     /* History ramp 1..11 normalised to 1/2, future columns 1/6 each. */
     double ramp_sum = 0.0;
     for (unsigned c = 0; c < LCP_PATTERN_HIST_COLS; ++c) {
         ramp_sum += (double)(c + 1u);
     }
     for (unsigned c = 0; c < LCP_PATTERN_HIST_COLS; ++c) {
-        k_col[c] = 0.5 * (double)(c + 1u) / ramp_sum;
+        cols[c] = 0.5 * (double)(c + 1u) / ramp_sum;
     }
     for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
-        k_col[LCP_PATTERN_HIST_COLS + f] = 0.5 / (double)LCP_PATTERN_FUT_COLS;
+        cols[LCP_PATTERN_HIST_COLS + f] = 0.5 / (double)LCP_PATTERN_FUT_COLS;
     }
-    memset(W, 0, sizeof(double) * LCP_BEHAVIOURS * LCP_PATTERN_ROWS * LCP_PATTERN_COLS);
+    memset(rows, 0, sizeof(double) * LCP_PATTERN_ROWS * LCP_BEHAVIOURS);
     for (unsigned i = 0; i < sizeof k_row_weights / sizeof k_row_weights[0]; ++i) {
         for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+            rows[k_row_weights[i].row][b] = k_row_weights[i].w[b];
+        }
+    }
+}
+
+void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS])
+{
+    double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
+    double cols[LCP_PATTERN_COLS];
+    lcp_behaviour_default_factors(rows, cols);
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
             for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
-                W[b][k_row_weights[i].row][c] = k_row_weights[i].w[b] * k_col[c];
+                W[b][r][c] = rows[r][b] * cols[c];
             }
         }
     }

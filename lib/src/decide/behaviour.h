@@ -24,6 +24,10 @@
 extern "C" {
 #endif
 
+/** The default W in factored form, W[b][r][c] = rows[r][b] * cols[c] (see above).
+ *  Cost O(4 * ROWS + COLS). */
+void lcp_behaviour_default_factors(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS]);
+
 /** Write the documented default weights into W. Cost O(4 * ROWS * COLS). */
 void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS]);
 

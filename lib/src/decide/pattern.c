@@ -44,11 +44,16 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
     /* Nearest body distance per pattern cell; +inf = free. */
     double best[LCP_PC_COUNT];
     double speed[LCP_PC_COUNT];
+    double lat[LCP_PC_COUNT];
     for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
         best[k] = INFINITY;
         speed[k] = 0.0;
+        lat[k] = 0.0;
     }
     int tgt = side == LCP_SIDE_LEFT ? 1 : (side == LCP_SIDE_RIGHT ? -1 : 0);
+    /* Lateral rows: towards the target side +, left + without a side. */
+    double lat_sign = tgt < 0 ? -1.0 : 1.0;
+    double lat_scale = 2.0 * host->lane_width_m;
     for (unsigned i = 0; i < n; ++i) {
         const lcp_body_t *o = &bodies[i];
         lcp_grid_place_t pl = lcp_grid_place(cfg, host->lane_width_m, o);
@@ -65,6 +70,7 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
             best[k] = gap;
             double rel = o->vs_rel_mps;
             speed[k] = (k == LCP_PC_OWN_BACK || k == LCP_PC_TGT_BACK) ? -rel : rel;
+            lat[k] = lat_sign * o->d_m;
         }
     }
     col[LCP_PR_BIAS] = 1.0;
@@ -73,6 +79,8 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
         col[LCP_PR_OCC(k)] = occ ? 1.0 : -1.0;
         col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], PAT_DIST_SCALE_M) : 1.0;
         col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], PAT_SPEED_SCALE_MPS) : 0.0;
+        int target_cell = k == LCP_PC_TGT_FRONT || k == LCP_PC_TGT_SIDE || k == LCP_PC_TGT_BACK;
+        col[LCP_PR_LAT(k)] = occ ? lcp_norm_sym(lat[k], lat_scale) : (target_cell ? 0.5 : 0.0);
     }
     col[LCP_PR_CURVATURE] = lcp_norm_sym(host->curvature_1pm, PAT_CURV_SCALE_1PM);
     col[LCP_PR_HOST_SPEED] = lcp_norm01(host->speed_mps, cfg->v_max_mps);
@@ -135,6 +143,12 @@ void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w,
     double fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
     const lcp_host_t *h = &w->in->host;
     lcp_pattern_column(cfg, h, &w->in->request, w->now, w->n, side, now_col);
+    if (cfg->pattern_future == 0u) {
+        /* Eq. (10)'s reading, P over [-t_p, 0]: the future columns stay 0. */
+        memset(fut, 0, sizeof fut);
+        lcp_pattern_update(p, w->now_us, now_col, &fut[0][0]);
+        return;
+    }
     for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
         double tau = (double)(f + 1u);
         lcp_request_t rq = w->in->request;

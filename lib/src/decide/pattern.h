@@ -4,7 +4,8 @@
  * Rows are the features LCP_PR_* of lcp_types.h, normalised to [-1, 1]; columns are
  * times: 11 history columns (-5 s .. 0 s every 0.5 s, the last one is "now") and 3
  * future columns (+1, +2, +3 s) from the neighbour predictions with the host at
- * constant speed. Until 5 s of history exist, missing history columns repeat the
+ * constant speed (eq. (9), P over [-t_p, +t_f]; cfg->pattern_future = 0 leaves them 0:
+ * eq. (10), P over [-t_p, 0]). Until 5 s of history exist, missing history columns repeat the
  * oldest one present.
  *
  * A body's pattern cell comes from the grid's membership rule (decide/grid.h): in the
