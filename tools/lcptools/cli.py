@@ -31,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
+    from lcptools.human import cli as human_cli
 
     demo.add_parser(sub)
     testrun.add_parser(sub)
@@ -38,6 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     traces.add_parsers(sub)
     sumo_cli.add_parser(sub)
     sweep.add_parser(sub)
+    human_cli.add_parser(sub)
     bench.add_parser(sub)
     fuzz.add_parser(sub)
     lint.add_parser(sub)

@@ -1,0 +1,139 @@
+"""`lcp human EVENTS_DIR` and `lcp fit EVENTS_DIR`: lcp against real human lane changes."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from lcptools.paths import ROOT, ecu_binary
+
+DEFAULT_DATA = ROOT.parent / "shared" / "data" / "ngsim-us101-lc"
+
+
+def ensure_ecu(preset: str) -> Path | None:
+    """Build the preset's lcp-ecu when it is missing or stale (cmake is a no-op when current)."""
+    for argv in (["cmake", "--preset", preset, "-Wno-dev"], ["cmake", "--build", "--preset", preset]):
+        r = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"lcp: {' '.join(argv)} failed:\n{r.stdout[-2000:]}{r.stderr[-2000:]}", file=sys.stderr)
+            return None
+    return ecu_binary(preset)
+
+
+def _fmt(x: Any, nd: int = 2) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float):
+        return f"{x:.{nd}f}"
+    return str(x)
+
+
+def print_tables(summary: dict[str, Any]) -> None:
+    ev = summary["events"]
+    print(f"{'event':28s} {'dir':5s} {'human':11s} {'lcp':11s} {'T_h':>5s} {'T_lcp':>5s} {'dur_h':>5s} "
+          f"{'dur_l':>5s} {'a_h':>5s} {'a_lcp':>5s} {'rmse':>5s} {'gapF_h':>6s} {'gapF_l':>6s}")
+    for f in ev:
+        label = f["human_label"] or ("(before)" if f["decided_before_window"] else "-")
+        print(f"{f['event_id'][:28]:28s} {f['direction']:5s} {label:11s} {_fmt(f['lcp_choice']):11s} "
+              f"{_fmt(f['human_quintic_T_s']):>5s} {_fmt(f['lcp_T_s']):>5s} {_fmt(f['human_lat_duration_s']):>5s} "
+              f"{_fmt(f['lcp_lat_duration_s']):>5s} {_fmt(f['human_peak_alat_mps2']):>5s} "
+              f"{_fmt(f['lcp_peak_alat_mps2']):>5s} {_fmt(f['lcp_path_rmse_m']):>5s} "
+              f"{_fmt(f['human_gap_foll_m'], 1):>6s} {_fmt(f['lcp_gap_foll_m'], 1):>6s}")
+    tot = summary["totals"]
+    print(f"\n{tot['events']} events, {tot['complete']} complete, {tot['decided_before_window']} decided before "
+          f"their window (no behaviour label); lcp started a change in {tot['lcp_started_in_scene']} scenes")
+    print(f"\n{'figure (complete events)':26s} {'human median [p10-p90]':>26s} {'lcp median [p10-p90]':>26s}")
+    for name in tot["human"]:
+        h, lc = tot["human"][name], tot["lcp"][name]
+
+        def cell(s: dict[str, Any]) -> str:
+            if not s["n"]:
+                return "-"
+            return f"{s['median']:.2f} [{s['p10']:.2f}-{s['p90']:.2f}] n={s['n']}"
+        print(f"{name:26s} {cell(h):>26s} {cell(lc):>26s}")
+    r = tot["lcp"]["path_rmse_m"]
+    if r["n"]:
+        print(f"{'lcp path RMSE vs human [m]':26s} {'':>26s} {r['median']:.2f} [{r['p10']:.2f}-{r['p90']:.2f}] n={r['n']}")
+    b = tot["behaviour"]
+    print(f"\nbehaviour before the lateral motion ({b['labelled']} labelled events): lcp agrees with the human in "
+          f"{b['agree']}/{b['labelled']}" + (f" = {b['agreement']:.2f}, 95 % CI [{b['agreement_95ci'][0]:.2f}-"
+                                             f"{b['agreement_95ci'][1]:.2f}]" if b["labelled"] else ""))
+    cols = ["lane_change", "wait", "accelerate", "decelerate", "none"]
+    corner = "human/lcp"
+    print(f"{corner:12s} " + " ".join(f"{c[:10]:>10s}" for c in cols))
+    for h, row in b["confusion"].items():
+        print(f"{h:12s} " + " ".join(f"{row[c]:>10d}" for c in cols))
+
+
+def main_human(args: Any) -> int:
+    from lcptools.human import plots, run
+    from lcptools.human.events import HumanDataError, load_events
+
+    if args.config is not None and not Path(args.config).is_file():
+        print(f"lcp human: {args.config}: no such config file", file=sys.stderr)
+        return 2
+    try:
+        events = load_events(args.events_dir, set(args.event) if args.event else None)
+    except HumanDataError as e:
+        print(f"lcp human: {e}", file=sys.stderr)
+        return 2
+    ecu = ensure_ecu(args.preset)
+    if ecu is None:
+        return 1
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    bar = tqdm(total=len(events), desc="lcp human", unit="event", file=sys.stderr)
+    try:
+        results = run.run_events(events, ecu, args.config, out, progress=bar.update)
+    except Exception as e:  # lcp-ecu refused the config, or died: its own message
+        bar.close()
+        print(f"lcp human: {e}", file=sys.stderr)
+        return 1
+    bar.close()
+    pf = _pattern_future(args.config)
+    summary = run.summary(results, str(args.events_dir), args.config, pf)
+    print_tables(summary)
+    run.write_json(out / "human.json", summary)
+    if not args.no_plots:
+        items = [(r.figures.event_id, r.human_path, r.lcp_path, r.figures.human_t_lat_start_s)
+                 for r in results if r.figures.complete]
+        p1 = plots.overlays(items, out / "overlay.png")
+        p2 = plots.histograms([r.figures for r in results], out / "histograms.png")
+        print(f"\nwrote {out / 'human.json'}, {p1}, {p2}")
+    return 0
+
+
+def _pattern_future(config: str | None) -> int:
+    if config is None:
+        return 1
+    for ln in Path(config).read_text().splitlines():
+        k, _, v = ln.partition("#")[0].partition("=")
+        if k.strip() == "pattern_future":
+            return int(float(v))
+    return 1
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "human", help="replay real human lane changes (NGSIM) through lcp-ecu and compare lcp with the humans",
+        description="Each event of EVENTS_DIR (the layout of ../shared/data/ngsim-us101-lc/README.md) becomes "
+        "lcp inputs (host = the lane changer as recorded, objects = its recorded neighbours, the request raised "
+        "1 s after the window's first sample) and is replayed through lcp-ecu over the stream transport in "
+        "observe mode (lcp plans and reports; the recorded host moves as recorded). Prints per event and in total "
+        "the human's behaviour before the lateral motion vs lcp's choice (confusion matrix, agreement with a 95 %% "
+        "interval), lateral duration, quintic T, peak lateral acceleration / jerk, the RMSE of lcp's planned "
+        "path against the human's, and the target-lane gaps. --out gets human.json, overlay.png, histograms.png. "
+        "Exit 0 when it ran, 1 on a runtime error, 2 on bad data or options.")
+    p.add_argument("events_dir", help="events folder, e.g. ../shared/data/ngsim-us101-lc")
+    p.add_argument("--config", help="lcp-ecu config file (default: lcp's defaults), e.g. the output of lcp fit")
+    p.add_argument("--event", action="append", metavar="EVENT_ID", help="only this event (repeatable)")
+    p.add_argument("--preset", default="release", help="which build's lcp-ecu (default release; built if needed)")
+    p.add_argument("--out", default=str(ROOT / "out" / "human"), help="results folder (default out/human)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.set_defaults(func=main_human)
