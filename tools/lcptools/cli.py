@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     sumo_cli.add_parser(sub)
     sweep.add_parser(sub)
     human_cli.add_parser(sub)
+    human_cli.add_fit_parser(sub)
     bench.add_parser(sub)
     fuzz.add_parser(sub)
     lint.add_parser(sub)

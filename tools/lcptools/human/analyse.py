@@ -1,12 +1,14 @@
 """Figures of one event, human vs lcp, and the totals over events (what `lcp human` reports).
 
-Human figures come from the recorded ego (smoothed as label.py says) and, for the
-filtered peaks, from events.csv (peak lateral acceleration / jerk with the 2.5 s
-Savitzky-Golay filter the README recommends). lcp's figures come from its lateral plan in
-the motion pass (replay.py): T from LCP_STATUS2.TLateral, the planned path from the
-8-point preview; a rest-to-rest quintic of displacement D over T has peak lateral
-acceleration 10 sqrt(3)/3 D/T^2 and peak jerk 60 D/T^3, and its speed stays above the
-0.1 m/s threshold for T (1 - 2 u) where 30 u^2 (1 - u)^2 D/T = 0.1.
+Both sides are measured the same way (`profile`): a lateral path sampled at 10 Hz, its
+lateral duration = the time its speed (Savitzky-Golay cubic, 1.5 s) stays above 0.1 m/s
+around the crossing, its peak lateral acceleration and jerk from the 2.5 s filter (the
+README's recommendation; the 1.5 s one is noise-dominated). The human path is the
+recorded ego's lateral offset from the origin lane centre; lcp's is its plan in the
+motion pass (replay.py): the rest-to-rest quintic of its chosen T (LCP_STATUS2.TLateral)
+over the displacement to the target lane centre, sampled like the human's. (Unfiltered,
+such a quintic peaks at 10 sqrt(3)/3 D/T^2 and 60 D/T^3; the path RMSE uses lcp's own
+8-point preview.)
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from lcptools.human.convert import lateral_from_origin
+from lcptools.human.convert import lateral_from_origin, raw_lateral
 from lcptools.human.events import Event
 from lcptools.human.label import BEHAVIOURS, LAT_SPEED_MPS, DIRECT_S, HumanSide
 from lcptools.human.replay import SEG, Pass
@@ -39,6 +41,35 @@ def quintic_duration_s(D: float, T: float, v_thr: float = LAT_SPEED_MPS) -> floa
         return 0.0
     u = 0.5 - math.sqrt(0.25 - math.sqrt(k))
     return T * (1.0 - 2.0 * u)
+
+
+PROFILE_DT_S = 0.1
+DURATION_FILTER_S = 1.5
+PEAK_FILTER_S = 2.5
+
+
+def profile(t: np.ndarray, y: np.ndarray) -> tuple[float | None, float, float]:
+    """(lateral duration [s] or None when the motion is not inside the samples, peak |lateral
+    accel| [m/s^2], peak |jerk| [m/s^3]) of a lateral path y(t) towards the target, by the
+    rule above. t: uniform samples."""
+    from lcptools.human.events import sg_smooth
+
+    _, vy = sg_smooth(t, y, DURATION_FILTER_S)
+    i0 = int(np.argmax(vy))
+    slow = vy <= LAT_SPEED_MPS
+    before = np.nonzero(slow[:i0])[0]
+    after = np.nonzero(slow[i0:])[0]
+    dur = float(t[i0 + after[0]] - t[before[-1]]) if len(before) and len(after) else None
+    _, v2 = sg_smooth(t, y, PEAK_FILTER_S)
+    _, a2 = sg_smooth(t, v2, PEAK_FILTER_S)
+    _, j2 = sg_smooth(t, a2, PEAK_FILTER_S)
+    return dur, float(np.max(np.abs(a2))), float(np.max(np.abs(j2)))
+
+
+def quintic_path(D: float, T: float, pad_s: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
+    """A rest-to-rest quintic of D over T, sampled at PROFILE_DT_S with pad_s of rest each side."""
+    t = np.arange(-pad_s, T + pad_s + 1e-9, PROFILE_DT_S)
+    return t, D * quintic_shape(t / T)
 
 
 def fit_quintic(t: np.ndarray, y: np.ndarray) -> tuple[float, float, float, float]:
@@ -140,8 +171,11 @@ def figures(ev: Event, hs: HumanSide, scene: Pass, motion: Pass | None) -> Event
         T, _t0, A, rmse = fit_quintic(ts, ys)
         if rmse < 0.25 and A > 0.6 * float(m["lane_spacing_m"]):
             h_T = T
-    peak_a = float(m["peak_alat_sg25_mps2"]) if complete and not math.isnan(m["peak_alat_sg25_mps2"]) else None
-    peak_j = float(m["peak_jlat_sg25_mps3"]) if complete and not math.isnan(m["peak_jlat_sg25_mps3"]) else None
+    peak_a = peak_j = None
+    if complete:
+        ts = np.arange(hs.t_first, hs.t_last + 1e-9, PROFILE_DT_S)
+        yr = np.array([raw_lateral(ev, t) for t in ts])
+        _d, peak_a, peak_j = profile(ts, yr)
     lane_w = float(m["lane_spacing_m"])
     # lcp's motion (motion pass).
     l_T = l_dur = l_a = l_j = rmse_path = None
@@ -151,9 +185,7 @@ def figures(ev: Event, hs: HumanSide, scene: Pass, motion: Pass | None) -> Event
         if fm is not None and fm["t_lateral"] > 0:
             l_T = fm["t_lateral"]
             D = lane_w - fm["lat_m"]
-            l_a = PEAK_ACC_K * abs(D) / l_T ** 2
-            l_j = PEAK_JERK_K * abs(D) / l_T ** 3
-            l_dur = quintic_duration_s(D, l_T)
+            l_dur, l_a, l_j = profile(*quintic_path(D, l_T))
         if fm is not None and fp is not None and hs.t_lat_end is not None:
             # Plan from the human's start state: the preview's lateral offsets (relative to
             # the host at the preview tick), aligned so the plan starts at the human's start.

@@ -59,6 +59,13 @@ def lateral_from_origin(ev: Event, t: float) -> tuple[float, float]:
     return ev.sign * (d - c), ev.sign * (vd - slope * v)
 
 
+def raw_lateral(ev: Event, t: float) -> float:
+    """The ego's raw (unsmoothed) lateral offset from the origin lane centre towards the target [m]."""
+    e = ev.ego
+    s = e.at(t, e.s)
+    return ev.sign * (e.at(t, e.d) - ev.lanes.centre_at(ev.from_lane, s))
+
+
 def _host(ev: Event, t: float, dt: float) -> tuple[Host, int]:
     e = ev.ego
     s = e.at(t, e.s)
