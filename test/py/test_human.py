@@ -84,6 +84,20 @@ def test_lateral_motion_matches_the_dataset(events: list[Event]) -> None:
         assert abs(hs.t_lat_end - ev.meta["t_cross_to_end_s"]) < 0.1
 
 
+def test_profile_reproduces_the_datasets_figures(events: list[Event]) -> None:
+    """Our measurement of a lateral path (analyse.profile on the raw offset) against the
+    figures the dataset's export script published in events.csv for the same events:
+    duration within 0.05 s, peak lateral acceleration (2.5 s filter) within 5 %."""
+    from lcptools.human.convert import raw_lateral
+
+    for ev in events:
+        hs = human_side(ev)
+        ts = np.arange(hs.t_first, hs.t_last + 1e-9, 0.1)
+        dur, acc, _ = analyse.profile(ts, np.array([raw_lateral(ev, t) for t in ts]), 0.0)
+        assert dur is not None and abs(dur - ev.meta["lat_duration_s"]) < 0.05
+        assert abs(acc / ev.meta["peak_alat_sg25_mps2"] - 1.0) < 0.05
+
+
 def _synthetic_event(v_of_t, t0: float, T: float = 4.0, t1: float = 6.0) -> Event:
     """A left change crossing the lane line at t = 0 (a quintic over T, so it starts moving
     at -T/2), recorded from t0."""
@@ -131,7 +145,7 @@ def test_decision_before_the_window_is_not_labelled() -> None:
 def test_profile_of_a_quintic_and_the_quintic_fit() -> None:
     """analyse.profile on a sampled quintic: the duration above 0.1 m/s within 0.3 s of the
     closed form T (1 - 2u), 30 u^2 (1-u)^2 D/T = 0.1; the filtered peak accel below the
-    unfiltered 10 sqrt(3)/3 D/T^2 and within 15 % of it; fit_quintic recovers T and D."""
+    unfiltered 10 sqrt(3)/3 D/T^2 and close to it for long T; fit_quintic recovers T and D."""
     for T in (3.5, 5.0, 6.5):
         dur, acc, _ = analyse.profile(*analyse.quintic_path(3.6, T))
         k = 0.1 * T / 3.6 / 30.0
@@ -139,7 +153,8 @@ def test_profile_of_a_quintic_and_the_quintic_fit() -> None:
         # the 1.5 s speed filter widens the profile a little: within 0.3 s
         assert dur is not None and abs(dur - T * (1 - 2 * u)) <= 0.3
         peak = 10 * math.sqrt(3) / 3 * 3.6 / T ** 2
-        assert 0.85 * peak < acc <= peak
+        # the 2.5 s filter attenuates short profiles more: 30 % at T 3.5 s, < 10 % at 6.5 s
+        assert (0.65 if T < 4 else 0.88) * peak < acc <= peak
         t, y = analyse.quintic_path(3.6, T)
         Tf, t0, A, rmse = analyse.fit_quintic(t, y)
         assert abs(Tf - T) < 0.051 and abs(A - 3.6) < 0.01 and rmse < 0.01

@@ -48,22 +48,30 @@ DURATION_FILTER_S = 1.5
 PEAK_FILTER_S = 2.5
 
 
-def profile(t: np.ndarray, y: np.ndarray) -> tuple[float | None, float, float]:
+def profile(t: np.ndarray, y: np.ndarray, t_centre: float | None = None) -> tuple[float | None, float, float]:
     """(lateral duration [s] or None when the motion is not inside the samples, peak |lateral
     accel| [m/s^2], peak |jerk| [m/s^3]) of a lateral path y(t) towards the target, by the
-    rule above. t: uniform samples."""
-    from lcptools.human.events import sg_smooth
+    rule above around t_centre (default: the peak lateral speed; the human's: the crossing,
+    t = 0), the peaks taken inside the lateral motion (the whole path when its start or
+    end is not inside the samples). t: uniform samples."""
+    from lcptools.human.events import sg_derivatives, sg_smooth
 
     _, vy = sg_smooth(t, y, DURATION_FILTER_S)
-    i0 = int(np.argmax(vy))
+    i0 = int(np.argmax(vy)) if t_centre is None else int(np.argmin(np.abs(t - t_centre)))
     slow = vy <= LAT_SPEED_MPS
     before = np.nonzero(slow[:i0])[0]
     after = np.nonzero(slow[i0:])[0]
-    dur = float(t[i0 + after[0]] - t[before[-1]]) if len(before) and len(after) else None
-    _, v2 = sg_smooth(t, y, PEAK_FILTER_S)
-    _, a2 = sg_smooth(t, v2, PEAK_FILTER_S)
-    _, j2 = sg_smooth(t, a2, PEAK_FILTER_S)
-    return dur, float(np.max(np.abs(a2))), float(np.max(np.abs(j2)))
+    dur = None
+    if len(before) and len(after):
+        # threshold crossings interpolated between the samples
+        b, a = int(before[-1]), i0 + int(after[0])
+        tb = t[b] + (LAT_SPEED_MPS - vy[b]) / (vy[b + 1] - vy[b]) * (t[b + 1] - t[b])
+        ta = t[a - 1] + (vy[a - 1] - LAT_SPEED_MPS) / (vy[a - 1] - vy[a]) * (t[a] - t[a - 1])
+        dur = float(ta - tb)
+    lo = int(before[-1]) if len(before) else 0
+    hi = i0 + int(after[0]) + 1 if len(after) else len(t)
+    _, _, a2, j2 = sg_derivatives(t, y, PEAK_FILTER_S, 3, 3)
+    return dur, float(np.max(np.abs(a2[lo:hi]))), float(np.max(np.abs(j2[lo:hi])))
 
 
 def quintic_path(D: float, T: float, pad_s: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
@@ -129,7 +137,8 @@ class EventFigures:
 def target_gaps(row: dict[str, Any], sign: float, lane_w: float, ego_len: float) -> tuple[float | None, float | None]:
     """Bumper-to-bumper gaps to the nearest vehicle ahead / behind in the target lane in a
     replay row (objects with their centre 0.5..1.5 lane widths towards the target)."""
-    lead = foll = None
+    lead: float | None = None
+    foll: float | None = None
     for rel_s, rel_d, _vs, length in row["objects"]:
         if not 0.5 * lane_w <= sign * rel_d <= 1.5 * lane_w:
             continue
@@ -151,18 +160,17 @@ def lcp_choice(scene: Pass, t_req: float) -> str | None:
     for r in scene.rows:
         if t_req - 1e-9 <= r["t"] <= t_req + DIRECT_S and r["segment"] == SEG["motion"]:
             return "lane_change"
-    r = _row_at(scene, t_req + DIRECT_S)
-    if r is None or r["segment"] != SEG["behaviour"]:
+    at = _row_at(scene, t_req + DIRECT_S)
+    if at is None or at["segment"] != SEG["behaviour"]:
         return None
-    return BEH.get(r["behaviour"])
+    return BEH.get(at["behaviour"])
 
 
 def figures(ev: Event, hs: HumanSide, scene: Pass, motion: Pass | None) -> EventFigures:
     m = ev.meta
     e = ev.ego
     complete = bool(m["complete"]) and hs.t_lat_start is not None and hs.t_lat_end is not None
-    h_dur = (hs.t_lat_end - hs.t_lat_start) if complete and hs.t_lat_start is not None and hs.t_lat_end is not None \
-        else None
+    h_dur = None
     # Human quintic T: own fit over the window (complete events only).
     h_T = None
     if complete:
@@ -175,7 +183,7 @@ def figures(ev: Event, hs: HumanSide, scene: Pass, motion: Pass | None) -> Event
     if complete:
         ts = np.arange(hs.t_first, hs.t_last + 1e-9, PROFILE_DT_S)
         yr = np.array([raw_lateral(ev, t) for t in ts])
-        _d, peak_a, peak_j = profile(ts, yr)
+        h_dur, peak_a, peak_j = profile(ts, yr, 0.0)
     lane_w = float(m["lane_spacing_m"])
     # lcp's motion (motion pass).
     l_T = l_dur = l_a = l_j = rmse_path = None
@@ -232,7 +240,7 @@ PAIRS = {
 }
 
 
-def stats(vals: list[float]) -> dict[str, float | int | None]:
+def stats(vals: list[float | None]) -> dict[str, float | int | None]:
     v = np.array([x for x in vals if x is not None and not math.isnan(x)], dtype=float)
     if len(v) == 0:
         return {"n": 0, "median": None, "p10": None, "p90": None}

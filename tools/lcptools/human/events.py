@@ -31,13 +31,26 @@ def sg_smooth(t: np.ndarray, x: np.ndarray, window_s: float = SG_WINDOW_S, order
               ) -> tuple[np.ndarray, np.ndarray]:
     """(value, first derivative) of x(t) from a local least-squares polynomial of `order`
     over +-window_s/2 around each sample (fewer samples at the ends; at least order + 1)."""
+    d = sg_derivatives(t, x, window_s, order, 1)
+    return d[0], d[1]
+
+
+def sg_derivatives(t: np.ndarray, x: np.ndarray, window_s: float = SG_WINDOW_S, order: int = SG_ORDER,
+                   nder: int = 1) -> list[np.ndarray]:
+    """Value and derivatives 1..nder (nder <= order) of the local polynomial fit of sg_smooth."""
+    out = _sg(t, x, window_s, order)
+    return [out[k] * math.factorial(k) for k in range(nder + 1)]
+
+
+def _sg(t: np.ndarray, x: np.ndarray, window_s: float, order: int) -> list[np.ndarray]:
+    """Coefficients c_k (k = 0..order, x ~ sum c_k (t - t_i)^k) of the local fit at each sample."""
     n = len(t)
-    val = np.array(x, dtype=float)
-    der = np.zeros(n)
+    coef = [np.zeros(n) for _ in range(order + 1)]
+    coef[0] = np.array(x, dtype=float)
     if n < order + 1:
         if n >= 2:
-            der[:] = (x[-1] - x[0]) / (t[-1] - t[0])
-        return val, der
+            coef[1][:] = (x[-1] - x[0]) / (t[-1] - t[0])
+        return coef
     half = 0.5 * window_s + 1e-9
     dts = np.diff(t)
     interior = range(0)
@@ -48,8 +61,8 @@ def sg_smooth(t: np.ndarray, x: np.ndarray, window_s: float = SG_WINDOW_S, order
         if n >= 2 * k + 1 and 2 * k + 1 >= order + 1:
             tt = dts[0] * np.arange(-k, k + 1)
             pinv = np.linalg.pinv(np.vander(tt, order + 1))  # rows: coefficients, highest power first
-            val[k:n - k] = np.correlate(x, pinv[-1], mode="valid")
-            der[k:n - k] = np.correlate(x, pinv[-2], mode="valid")
+            for p in range(order + 1):
+                coef[p][k:n - k] = np.correlate(x, pinv[order - p], mode="valid")
             interior = range(k, n - k)
     for i in range(n):
         if i in interior:
@@ -59,11 +72,10 @@ def sg_smooth(t: np.ndarray, x: np.ndarray, window_s: float = SG_WINDOW_S, order
         while hi - lo < order + 1:
             lo = max(0, lo - 1)
             hi = min(n, hi + 1)
-        tt = t[lo:hi] - t[i]
-        c = np.polyfit(tt, x[lo:hi], order)
-        val[i] = c[-1]
-        der[i] = c[-2]
-    return val, der
+        c = np.polyfit(t[lo:hi] - t[i], x[lo:hi], order)
+        for p in range(order + 1):
+            coef[p][i] = c[order - p]
+    return coef
 
 
 @dataclass

@@ -79,7 +79,7 @@ def motion_samples(events: list[Event], ecu: str | Path, base_config: str | None
             continue
         ts = np.arange(hs.t_first, hs.t_last + 1e-9, analyse.PROFILE_DT_S)
         from lcptools.human.convert import raw_lateral
-        dur_h, acc_h, _ = analyse.profile(ts, np.array([raw_lateral(ev, t) for t in ts]))
+        dur_h, acc_h, _ = analyse.profile(ts, np.array([raw_lateral(ev, t) for t in ts]), 0.0)
         if dur_h is None:
             continue
         lcp: dict[float, tuple[float, float, float]] = {}
