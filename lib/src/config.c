@@ -34,7 +34,7 @@ static const range_t k_ranges[] = {
     R(lon_t_min_s, 1.0, 0.5, 20.0), R(lon_t_max_s, 8.0, 0.5, 20.0), R(lon_t_step_s, 1.0, 0.1, 5.0),
     R(lon_dv_step_mps, 1.0, 0.1, 10.0), R(w_dist, 1.0, 0.0, 1e6), R(w_acc, 4.0, 0.0, 1e6),
     R(lat_t_min_s, 3.0, 1.0, 15.0), R(lat_t_max_s, 7.0, 1.0, 15.0), R(lat_t_step_s, 0.5, 0.1, 5.0),
-    R(lat_end_offset_m, 0.2, 0.0, 1.0), R(w_jerk, 1.0, 0.0, 1e6), R(w_time, 0.5, 0.0, 1e6),
+    R(lat_end_offset_m, 0.2, 0.0, 1.0), R(w_jerk, 1.0, 0.0, 1e6), R(w_time, 5.0, 0.0, 1e6),
     R(w_error, 10.0, 0.0, 1e6), R(w_heading, 100.0, 0.0, 1e6), R(w_smooth, 10.0, 0.0, 1e6),
     R(horizon_s, 8.0, 2.0, 12.0), R(collision_dt_s, 0.2, 0.05, 1.0), R(margin_long_m, 1.0, 0.0, 10.0),
     R(margin_lat_m, 0.3, 0.0, 2.0), R(start_margin_m, 3.0, 0.0, 20.0), R(ics_brake_mps2, -4.0, -10.0, -1.0),

@@ -153,8 +153,8 @@ def test_profile_of_a_quintic_and_the_quintic_fit() -> None:
         # the 1.5 s speed filter widens the profile a little: within 0.3 s
         assert dur is not None and abs(dur - T * (1 - 2 * u)) <= 0.3
         peak = 10 * math.sqrt(3) / 3 * 3.6 / T ** 2
-        # the 2.5 s filter attenuates short profiles more: 30 % at T 3.5 s, < 10 % at 6.5 s
-        assert (0.65 if T < 4 else 0.88) * peak < acc <= peak
+        # the 2.5 s filter attenuates short profiles more: 30 % at T 3.5 s, 16 % at 5 s, < 12 % at 6.5 s
+        assert (0.65 if T < 4 else 0.8 if T < 6 else 0.88) * peak < acc <= peak
         t, y = analyse.quintic_path(3.6, T)
         Tf, t0, A, rmse = analyse.fit_quintic(t, y)
         assert abs(Tf - T) < 0.051 and abs(A - 3.6) < 0.01 and rmse < 0.01

@@ -28,7 +28,7 @@
  * | lat_t_min_s, lat_t_max_s  | 3, 7    | s      | 1..15        | segment-2 durations sampled |
  * | lat_t_step_s              | 0.5     | s      | 0.1..5       | |
  * | lat_end_offset_m          | 0.2     | m      | 0..1         | terminal offsets sampled: -x, 0, +x |
- * | w_jerk,w_time,w_error     | 1,0.5,10| -      | >= 0         | eq. (7) weights |
+ * | w_jerk,w_time,w_error     | 1,5,10  | -      | >= 0         | eq. (7) weights; w_time fitted to NGSIM lane changes (lcp fit) |
  * | w_heading, w_smooth       | 100, 10 | -      | >= 0         | eq. (7) weights |
  * | horizon_s                 | 8.0     | s      | 2..12        | prediction / collision horizon |
  * | collision_dt_s            | 0.2     | s      | 0.05..1      | collision sampling step |
