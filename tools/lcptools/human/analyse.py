@@ -134,6 +134,14 @@ class EventFigures:
         return asdict(self)
 
 
+def preview_path(preview: list[tuple[float, float, float, float]], sign: float) -> tuple[np.ndarray, np.ndarray]:
+    """(t from the preview's tick, lateral displacement towards the target from its first
+    point) of lcp's 8-point preview (LCP_PREVIEW: T, S, D from the host's lane centre, V)."""
+    tau = np.array([p[0] for p in preview])
+    d = np.array([sign * p[2] for p in preview])
+    return tau, d - d[0]
+
+
 def target_gaps(row: dict[str, Any], sign: float, lane_w: float, ego_len: float) -> tuple[float | None, float | None]:
     """Bumper-to-bumper gaps to the nearest vehicle ahead / behind in the target lane in a
     replay row (objects with their centre 0.5..1.5 lane widths towards the target)."""
@@ -195,11 +203,9 @@ def figures(ev: Event, hs: HumanSide, scene: Pass, motion: Pass | None) -> Event
             D = lane_w - fm["lat_m"]
             l_dur, l_a, l_j = profile(*quintic_path(D, l_T))
         if fm is not None and fp is not None and hs.t_lat_end is not None:
-            # Plan from the human's start state: the preview's lateral offsets (relative to
-            # the host at the preview tick), aligned so the plan starts at the human's start.
-            lag = fp["t"] - fm["t"]
-            tau = np.array([0.0] + [p[0] + lag for p in fp["preview"]])
-            dd = np.array([0.0] + [ev.sign * p[2] for p in fp["preview"]])
+            # Plan from the human's start state: the preview (t from its tick, d from the
+            # host's lane centre) shifted so it starts where and when the human started.
+            tau, dd = preview_path(fp["preview"], ev.sign)
             lat0 = lateral_from_origin(ev, hs.t_lat_start)[0]
             t_h = np.arange(hs.t_lat_start, min(hs.t_lat_end, hs.t_last) + 1e-9, 0.1)
             y_h = np.array([lateral_from_origin(ev, t)[0] for t in t_h])

@@ -40,10 +40,9 @@ def run_event(ev: Event, ecu: str | Path, config: Path) -> EventResult:
     if motion is not None and hs.t_lat_start is not None:
         fm, fp = motion.first_motion(), motion.first_motion_preview()
         if fm is not None and fp is not None:
-            lag = fp["t"] - fm["t"]
-            tau = np.array([0.0] + [p[0] + lag for p in fp["preview"]])
+            tau, dd = analyse.preview_path(fp["preview"], ev.sign)
             lat0 = lateral_from_origin(ev, hs.t_lat_start)[0]
-            lcp_path = (hs.t_lat_start + tau, lat0 + np.array([0.0] + [ev.sign * p[2] for p in fp["preview"]]))
+            lcp_path = (hs.t_lat_start + tau, lat0 + dd)
     # The pattern lcp reported at the decision moment (fit.py's features): the first slow
     # frame at or after the request plus the confirmation second.
     pat = None
