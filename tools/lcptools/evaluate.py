@@ -15,6 +15,18 @@ CAT_NAMES = {v: ("-" if n == "none" else n.upper()) for v, n in choice_names("LC
 REASONS = choice_names("LCP_STATUS", "Reason")
 
 
+
+def max_in_window(times: list[float], window_s: float) -> int:
+    """The most events of the sorted `times` in any half-open window [t, t + window_s)
+    (the behaviour-switch criterion of lcp run and lcp sumo)."""
+    best = 0
+    j = 0
+    for i in range(len(times)):
+        while times[i] - times[j] >= window_s:
+            j += 1
+        best = max(best, i - j + 1)
+    return best
+
 def _p95(xs: list[float]) -> float:
     if not xs:
         return 0.0
@@ -92,12 +104,7 @@ def evaluate(run: Run) -> dict[str, Any]:
     # and returns to the origin lane after the host's centre had crossed into the target.
     switches = [b["t"] for a, b in zip(rows, rows[1:])
                 if a["segment"] == 1 and b["segment"] == 1 and a["behaviour"] != b["behaviour"]]
-    max_sw = 0
-    j = 0
-    for i in range(len(switches)):
-        while switches[i] - switches[j] >= 2.0:
-            j += 1
-        max_sw = max(max_sw, i - j + 1)
+    max_sw = max_in_window(switches, 2.0)
     max_front = max((r["host_s"] for r in rows if r["lane"] == sc.host.lane), default=0.0) + 0.5 * hl
     origin = sc.host.lane
     crossed = False

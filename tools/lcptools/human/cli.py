@@ -15,7 +15,12 @@ DEFAULT_DATA = ROOT.parent / "shared" / "data" / "ngsim-us101-lc"
 
 
 def ensure_ecu(preset: str) -> Path | None:
-    """Build the preset's lcp-ecu when it is missing or stale (cmake is a no-op when current)."""
+    """Build the preset's lcp-ecu when it is missing or stale (cmake is a no-op when current).
+    $LCP_ECU_PRESET stands in for dev (as for every tool: lcp test runs on the coverage build)."""
+    import os
+
+    if preset == "dev":
+        preset = os.environ.get("LCP_ECU_PRESET") or "dev"
     for argv in (["cmake", "--preset", preset, "-Wno-dev"], ["cmake", "--build", "--preset", preset]):
         r = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True)
         if r.returncode != 0:

@@ -21,7 +21,7 @@ import math
 from typing import Any
 
 from lcptools.dbc import tick_s
-from lcptools.evaluate import BEH_NAMES, REASONS, SEG_NAMES
+from lcptools.evaluate import BEH_NAMES, REASONS, SEG_NAMES, max_in_window
 from lcptools.sumo.bridge import Episode
 
 SEG_MOTION, SEG_COMPLETE, SEG_CANCELLED, SEG_ABORTING = 2, 3, 4, 5
@@ -158,12 +158,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         if seg == SEG_ADJUST and prev_seg == SEG_ADJUST and beh != prev_beh:
             switches.append(r["t"])
         prev_seg, prev_beh = seg, beh
-    max_sw_2s = 0
-    j = 0
-    for i in range(len(switches)):
-        while switches[i] - switches[j] >= 2.0:
-            j += 1
-        max_sw_2s = max(max_sw_2s, i - j + 1)
+    max_sw_2s = max_in_window(switches, 2.0)
 
     collisions = [dict(c, segment=SEG_NAMES.get(c["segment"], "-"), behaviour=BEH_NAMES.get(c["behaviour"], "-"),
                        reason=_fmt_reason(c["reason"]) if c["reason"] >= 0 else "-") for c in ep.collisions]
