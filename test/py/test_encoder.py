@@ -89,3 +89,50 @@ def test_a_flood_of_warnings_never_blocks_lcp_ecu() -> None:
     drain.join()
     assert " 182#" in out  # the tick after the flood was answered
     assert drain.lines >= 20000 and "lines not kept" in drain.text()
+
+
+def test_packed_frames_equal_cantools_encoding() -> None:
+    """The Encoder packs integer-coded little-endian signals itself (speed); every message
+    of the DBC, with random in-range values (and values on the range limits), gives the
+    bytes cantools' own encoder gives for the same values (E2E bytes applied to both)."""
+    import random
+
+    from lcptools.dbc import protect
+
+    rng = random.Random(5)
+    db = database()
+    for msg in db.messages:
+        e2e = is_e2e(msg)
+        sigs = [s for s in msg.signals if not (e2e and s.name in ("Crc", "Counter"))]
+        for trial in range(60):
+            vals = {}
+            for s in sigs:
+                lo, hi = float(s.minimum), float(s.maximum)
+                v = lo if trial == 0 else hi if trial == 1 else rng.uniform(lo, hi)
+                if s.scale == 1 and s.offset == 0:
+                    v = float(round(v))
+                vals[s.name] = v
+            enc = Encoder()
+            _, got = enc.encode(msg.name, vals)
+            ref_sig = dict(vals, **({"Crc": 0, "Counter": 0} if e2e else {}))
+            ref = bytes(msg.encode(ref_sig, strict=False, scaling=True, padding=False)).ljust(8, b"\x00")
+            if e2e:
+                ref = protect(data_id(msg), 0, ref)
+            assert got == ref, (msg.name, vals, got.hex(), ref.hex())
+
+
+def test_unpacked_frames_equal_cantools_decoding() -> None:
+    """decode_signals' own unpacking against cantools' decoder on random payloads of every
+    message (any bit pattern: raw values beyond the DBC range included)."""
+    import random
+
+    from lcptools.dbc import decode_signals
+
+    rng = random.Random(9)
+    for msg in database().messages:
+        for _ in range(200):
+            payload = bytes(rng.getrandbits(8) for _ in range(msg.length))
+            got = decode_signals(msg, payload)
+            ref = msg.decode(payload, decode_choices=False, scaling=True)
+            assert got == ref, (msg.name, payload.hex())
+            assert [type(v) for v in got.values()] == [type(v) for v in ref.values()]

@@ -25,9 +25,31 @@ def database() -> cantools.database.can.Database:
 
 def decode_signals(msg: cantools.database.can.Message, payload: bytes, *, choices: bool = False,
                    truncated: bool = False) -> dict[str, Any]:
-    """Decoded physical signal values of one payload (cantools, scaled)."""
-    return cast(dict[str, Any], msg.decode(payload, decode_choices=choices, scaling=True,
-                                           allow_truncated=truncated))
+    """Decoded physical signal values of one payload (scaled, cantools' conversions; a
+    full-length frame of integer-coded little-endian signals is unpacked here with a
+    shift and a mask, anything else by cantools - test_encoder checks both agree)."""
+    unpack = _unpacker(msg.frame_id) if not choices and len(payload) == msg.length else None
+    if unpack is None:
+        return cast(dict[str, Any], msg.decode(payload, decode_choices=choices, scaling=True,
+                                               allow_truncated=truncated))
+    word = int.from_bytes(payload, "little")
+    out: dict[str, Any] = {}
+    for name, start, mask, sign_bit, conv in unpack:
+        raw = (word >> start) & mask
+        if raw & sign_bit:
+            raw -= mask + 1
+        out[name] = conv.raw_to_scaled(raw, False)
+    return out
+
+
+@lru_cache(maxsize=None)
+def _unpacker(frame_id: int) -> tuple[tuple[str, int, int, int, Any], ...] | None:
+    msg = database().get_message_by_frame_id(frame_id)
+    if msg.is_multiplexed() or not all(s.byte_order == "little_endian" and not s.conversion.is_float
+                                       for s in msg.signals):
+        return None
+    return tuple((s.name, s.start, (1 << s.length) - 1, (1 << (s.length - 1)) if s.is_signed else 0, s.conversion)
+                 for s in msg.signals)
 
 
 def choice_names(message: str, signal: str) -> dict[int, str]:
@@ -136,14 +158,31 @@ def check(did: int, payload: bytes) -> bool:
     return frame_crc(did, payload) == payload[0]
 
 
+@dataclass(frozen=True)
+class _Field:
+    """One signal as cantools lays it out in the frame: its conversion (cantools' own
+    object, so raw values are cantools' to the last bit) and little-endian bit place."""
+    name: str
+    lo: float | None
+    hi: float | None
+    conversion: Any
+    start: int
+    mask: int
+    signed: bool
+
+
 @lru_cache(maxsize=None)
-def _layout(name: str) -> tuple[Any, frozenset[str], bool, tuple[tuple[str, float | None, float | None], ...], int | None]:
-    """Per message, once: (message, its signal names, E2E?, the signals to give with their
-    ranges, E2E data id)."""
+def _layout(name: str) -> tuple[Any, frozenset[str], bool, tuple[_Field, ...], int | None, bool]:
+    """Per message, once: (message, its signal names, E2E?, the signals to give, E2E data
+    id, packable here: every signal little-endian integer-coded, so packing is a shift and
+    a mask; test_encoder checks the result against cantools' own encoder)."""
     msg = database().get_message_by_name(name)
     protected = is_e2e(msg)
-    ranges = tuple((s.name, s.minimum, s.maximum) for s in msg.signals if not (protected and s.name in E2E_SIGNALS))
-    return msg, frozenset(s.name for s in msg.signals), protected, ranges, data_id(msg)
+    fields = tuple(_Field(s.name, s.minimum, s.maximum, s.conversion, s.start, (1 << s.length) - 1, s.is_signed)
+                   for s in msg.signals if not (protected and s.name in E2E_SIGNALS))
+    packable = all(s.byte_order == "little_endian" and not s.conversion.is_float and s.multiplexer_ids is None
+                   and not s.is_multiplexer for s in msg.signals) and not msg.is_multiplexed()
+    return msg, frozenset(s.name for s in msg.signals), protected, fields, data_id(msg), packable
 
 
 @dataclass
@@ -159,30 +198,37 @@ class Encoder:
 
     def encode(self, name: str, signals: dict[str, Any], *, corrupt_crc: bool = False,
                skip_counter: bool = False) -> tuple[int, bytes]:
-        msg, known, protected, ranges, did = _layout(name)
-        if len(signals) != len(ranges) or not known.issuperset(signals):
+        msg, known, protected, fields, did, packable = _layout(name)
+        if len(signals) != len(fields) or not known.issuperset(signals):
             unknown = sorted(set(signals) - known)
             if unknown:
                 raise EncodeError(f"{name}: no signal {', '.join(unknown)} in the DBC (signals: {', '.join(sorted(known))})")
-            missing = [n for n, _, _ in ranges if n not in signals]
+            missing = [f.name for f in fields if f.name not in signals]
             if missing:
                 raise EncodeError(f"{name}: signal {', '.join(missing)} not given")
             # Only Crc/Counter given on top: the E2E layer sets them below.
         sig: dict[str, Any] = {s: 0 for s in E2E_SIGNALS} if protected else {}
-        for sname, lo, hi in ranges:
-            v = signals[sname]
+        word = 0
+        for f in fields:
+            v = signals[f.name]
             if isinstance(v, str):
-                sig[sname] = v
+                packable = False  # a choice name: cantools maps it
+                sig[f.name] = v
                 continue
             if not math.isfinite(float(v)):
-                raise EncodeError(f"{name}.{sname} = {v}: not a finite number")
+                raise EncodeError(f"{name}.{f.name} = {v}: not a finite number")
+            lo, hi = f.lo, f.hi
             if (lo is not None and v < lo) or (hi is not None and v > hi):
-                key = f"{name}.{sname}"
+                key = f"{name}.{f.name}"
                 self.saturated[key] = self.saturated.get(key, 0) + 1
                 v = min(max(v, lo if lo is not None else v), hi if hi is not None else v)
-            sig[sname] = v
+            sig[f.name] = v
+            word |= (int(f.conversion.numeric_scaled_to_raw(v)) & f.mask) << f.start
         # Every value is in its range now (checked above), so cantools' own check is not repeated.
-        payload = bytes(msg.encode(sig, strict=False, scaling=True, padding=False)).ljust(8, b"\x00")
+        if packable:
+            payload = word.to_bytes(msg.length, "little").ljust(8, b"\x00")
+        else:
+            payload = bytes(msg.encode(sig, strict=False, scaling=True, padding=False)).ljust(8, b"\x00")
         if did is not None:
             c = self.counters.get(msg.frame_id, -1)
             c = (c + (2 if skip_counter else 1)) & 0x0F

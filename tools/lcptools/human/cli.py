@@ -131,7 +131,7 @@ def add_parser(sub: Any) -> None:
         "lcp inputs (host = the lane changer as recorded, objects = its recorded neighbours, the request raised "
         "1 s after the window's first sample) and is replayed through lcp-ecu over the stream transport in "
         "observe mode (lcp plans and reports; the recorded host moves as recorded). Prints per event and in total "
-        "the human's behaviour before the lateral motion vs lcp's choice (confusion matrix, agreement with a 95 %% "
+        "the human's behaviour before the lateral motion vs lcp's choice (confusion matrix, agreement with a 95 % "
         "interval), lateral duration, quintic T, peak lateral acceleration / jerk, the RMSE of lcp's planned "
         "path against the human's, and the target-lane gaps. --out gets human.json, overlay.png, histograms.png. "
         "Exit 0 when it ran, 1 on a runtime error, 2 on bad data or options.")
