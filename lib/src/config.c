@@ -45,7 +45,7 @@ static const range_t k_ranges[] = {
     R(lane_end_margin_m, 10.0, 0.0, 100.0), R(mandatory_urgent_m, 500.0, 10.0, 2000.0),
     R(follower_brake_mandatory_mps2, 3.0, 0.1, 8.0), R(behaviour_hysteresis, 0.05, 0.0, 10.0),
     R(behaviour_dwell_s, 2.0, 0.0, 10.0), R(follower_time_gap_s, 1.0, 0.3, 4.0),
-    R(retry_after_cancel_s, 3.0, 0.0, 60.0),
+    R(retry_after_cancel_s, 3.0, 0.0, 60.0), R(follower_min_gap_s, 0.6, 0.0, 3.0),
 };
 #undef R
 

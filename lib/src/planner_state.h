@@ -111,10 +111,12 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 
 /** Plan a lateral move from (d0, vd0, ad0) to d_target (tick frame) into lane target_rel,
- *  durations t_min..t_max; checked = 0 skips every collision check. Plan errors are
- *  counted (counters.plan_errors) and leave res->found = 0. */
+ *  durations t_min..t_max; checked = 0 skips every collision check; a start passes
+ *  cfg.follower_min_gap_s (the new follower's time gap at the crossing), finishes, returns
+ *  and holds 0. Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
 void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
-                     double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res);
+                     double t_min, double t_max, int checked, double extra_margin_m, double follower_min_gap_s,
+                     lcp_lat_result_t *res);
 
 /** Urgency of a mandatory change, 0 (far, or not mandatory) .. 1 (at the end): 1 -
  *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */

@@ -9,6 +9,8 @@
 
 #include "decide/grid.h"
 #include "planner_state.h"
+#include "pred_helper.h"
+#include "util.h"
 #include "scenario_run.h"
 
 static lcp_planner_t P;
@@ -332,6 +334,39 @@ static void test_case_b_lets_the_fast_car_pass(void **state)
     assert_false(w.collided);
 }
 
+/* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
+ * a line 1.7 m over at the Simpson sample t = 2 s (s = 50 m); a follower at 20 m/s, constant speed, is then
+ * gap = 50 - (s0 + 40) - 4.6 m behind. It needs no braking (slower than the host), so
+ * only the time gap decides: gap / 20 m/s against follower_min_gap_s = 0.6 s. */
+static void test_follower_min_gap_at_the_crossing(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = h.lon_T_s = 4.0;
+    const double gaps[] = {8.0, 11.9, 12.1, 16.0}; /* time gaps 0.40, 0.595, 0.605, 0.80 s */
+    for (unsigned k = 0; k < 4; ++k) {
+        lcp_prediction_t f = test_straight_prediction(50.0 - 40.0 - 4.6 - gaps[k], 3.5, 20.0, 0.0);
+        f.lane_rel = f.lane_rel_end = 1;
+        int fi = -2;
+        int li = -2;
+        double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 0, cfg.follower_min_gap_s, &fi, &li);
+        if (gaps[k] / 20.0 < cfg.follower_min_gap_s) {
+            assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+        } else {
+            assert_true(b < cfg.follower_brake_max_mps2);
+            assert_int_equal(fi, 0);
+        }
+        /* a committed change (min gap 0) is judged by the braking alone */
+        double b0 = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 1, 0.0, &fi, &li);
+        assert_true(b0 < cfg.follower_brake_max_mps2);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_case_b_table_rows),
         cmocka_unit_test(test_back_passes),
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
+        cmocka_unit_test(test_follower_min_gap_at_the_crossing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -52,6 +52,7 @@
  * | behaviour_hysteresis      | 0.05    | -      | 0..10        | score margin a segment-1 behaviour must win by to replace the current one |
  * | behaviour_dwell_s         | 2.0     | s      | 0..10        | minimum time between two segment-1 behaviour switches |
  * | follower_time_gap_s       | 1.0     | s      | 0.3..4       | time gap the new follower is judged to keep (its following law in gap acceptance) |
+ * | follower_min_gap_s        | 0.6     | s      | 0..3         | a change starts only with at least this time gap of the new follower at the crossing |
  * | retry_after_cancel_s      | 3.0     | s      | 0..60        | a request still held after CANCEL_NO_GAP is tried again after this (0 = never) |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
@@ -87,7 +88,7 @@ typedef struct {
     unsigned start_confirm_ticks, abort_confirm_ticks;
     double max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
     double lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
-    double behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s;
+    double behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
     double preview_dt_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;

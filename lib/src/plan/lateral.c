@@ -133,7 +133,8 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int reacting, int *follower, int *leader)
+                              int8_t target_lane_rel, double lane_line_d_m, int reacting, double min_gap_s,
+                              int *follower, int *leader)
 {
     /* Moment the host centre crosses the lane line (first sample past it), else T/2. */
     double t_cross = 0.5 * T;
@@ -236,6 +237,15 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
                 hv_eff = fmin(hv_eff, cfg->v_set_mps);
             }
             double gap = hs_eff - f_s[m] - 0.5 * (cfg->host_length_m + preds[fi[m]].length_m);
+            /* A start also needs the new follower's time gap at the crossing (min_gap_s):
+             * a follower much slower than the host need not brake, yet a 0.3 s gap is not
+             * one a driver leaves (a committed change is judged by the braking alone, so
+             * what starts continues). */
+            if (m == 1u && f_v[m] > 1.0 && gap < min_gap_s * f_v[m]) {
+                *follower = fi[2];
+                *leader = li[2];
+                return LCP_BRAKE_INFEASIBLE_MPS2;
+            }
             worst = fmax(worst, lcp_follower_brake_need(cfg, gap, f_v[m], hv_eff));
         }
     }
@@ -306,7 +316,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const 
                     double *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                 0.5 * pb->d_target_m, 0, fi, li);
+                                 0.5 * pb->d_target_m, 0, pb->follower_min_gap_s, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;

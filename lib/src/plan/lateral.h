@@ -57,6 +57,7 @@ typedef struct {
     int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */
     double extra_margin_m;           /**< longitudinal margin added for a start (0 to continue) */
     double follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
+    double follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
 } lcp_lat_problem_t;
 
 typedef struct {
@@ -113,12 +114,14 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
  * counted on to brake); reacting = 1 (a committed change) takes it at its present speed
  * (it has the host ahead and reacts). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane
  * vehicle changes from ahead of the host to behind it or back (squeezing past
- * diagonally), or when the host itself would have to brake more than leader_brake_max
- * behind its new leader. *follower / *leader: prediction indices at T, -1 none. Cost O(n).
+ * diagonally), when the host itself would have to brake more than leader_brake_max
+ * behind its new leader, or when the new follower's time gap at the crossing is below
+ * min_gap_s (a start passes cfg->follower_min_gap_s, everything else 0). *follower / *leader: prediction indices at T, -1 none. Cost O(n).
  */
 double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int reacting, int *follower, int *leader);
+                              int8_t target_lane_rel, double lane_line_d_m, int reacting, double min_gap_s,
+                              int *follower, int *leader);
 
 #ifdef __cplusplus
 }

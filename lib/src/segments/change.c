@@ -61,7 +61,8 @@ static double change_end_speed(const lcp_state_t *p, int target_rel)
 }
 
 void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
-                     double t_min, double t_max, int checked, double extra_margin_m, lcp_lat_result_t *res)
+                     double t_min, double t_max, int checked, double extra_margin_m, double follower_min_gap_s,
+                     lcp_lat_result_t *res)
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_problem_t pb;
@@ -82,6 +83,7 @@ void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d
     pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
     pb.extra_margin_m = extra_margin_m;
+    pb.follower_min_gap_s = follower_min_gap_s;
     /* Schmitt trigger on the follower bound: a change that was not feasible on the last
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the

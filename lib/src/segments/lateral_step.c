@@ -32,10 +32,10 @@ static void hold_lane(lcp_state_t *p, double d_tick, double vd, double ad, doubl
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, &h);
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, 0.0, &h);
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
-        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, 0.0,
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, 0.0, 0.0,
                         &h);
     }
     if (h.found) {
@@ -72,8 +72,8 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
     double rest = fmax(1.0, p->plan.T_s - t);
-    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, 0.0, &fin);
-    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, &ab);
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, 0.0, 0.0, &fin);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, 0.0, &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -126,7 +126,7 @@ static int plan_unsafe(const lcp_state_t *p)
         int fi = -1;
         int li = -1;
         double fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, ~mask, (int8_t)goal_rel,
-                                           0.5 * to_goal, 1, &fi, &li);
+                                           0.5 * to_goal, 1, 0.0, &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
         }
