@@ -11,6 +11,7 @@ from lcptools.loop import Run
 # Enum names from the DBC's VAL_ tables of LCP_STATUS (the planner's X-macro lists).
 BEH_NAMES = choice_names("LCP_STATUS", "Behaviour")
 SEG_NAMES = choice_names("LCP_STATUS", "Segment")
+BEH_LANE_CHANGE = {v: k for k, v in BEH_NAMES.items()}["lane_change"]
 CAT_NAMES = {v: ("-" if n == "none" else n.upper()) for v, n in choice_names("LCP_STATUS", "Category").items()}
 REASONS = choice_names("LCP_STATUS", "Reason")
 
@@ -102,8 +103,11 @@ def evaluate(run: Run) -> dict[str, Any]:
     # Segment-1 behaviour switches (the most in any 2 s), the front bumper's furthest s
     # while the host is in the lane it started in,
     # and returns to the origin lane after the host's centre had crossed into the target.
+    # Taking the gap (a switch to lane_change: the start of the change, which segment 1
+    # exists to reach) is not a behaviour switch; leaving lane_change again is.
     switches = [b["t"] for a, b in zip(rows, rows[1:])
-                if a["segment"] == 1 and b["segment"] == 1 and a["behaviour"] != b["behaviour"]]
+                if a["segment"] == 1 and b["segment"] == 1 and a["behaviour"] != b["behaviour"]
+                and b["behaviour"] != BEH_LANE_CHANGE]
     max_sw = max_in_window(switches, 2.0)
     max_front = max((r["host_s"] for r in rows if r["lane"] == sc.host.lane), default=0.0) + 0.5 * hl
     origin = sc.host.lane

@@ -113,7 +113,7 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
                 first_err = first_err == LCP_OK ? err : first_err;
                 continue;
             }
-            if (vT < 0.0 || vT > cfg->v_max_mps) {
+            if (vT < 0.0 || vT > cfg->v_max_mps || T < pb->t_min_s - 1e-9) {
                 continue;
             }
             res->evaluated++;

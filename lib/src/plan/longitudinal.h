@@ -52,6 +52,7 @@ typedef struct {
     const lcp_scene_t *scene;    /**< predictions sampled for the collision check */
     uint64_t own_lane_mask;      /**< scene objects in the host lane */
     double lat_d_m;              /**< host lateral position held during segment 1 */
+    double t_min_s;              /**< shortest operation time taken (0: every sampled one) */
 } lcp_lon_problem_t;
 
 /** The cheapest feasible segment-1 candidate. */

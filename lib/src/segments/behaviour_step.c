@@ -95,6 +95,12 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     pb.scene = &w->scene;
     pb.own_lane_mask = lcp_world_lane_mask(w, 0, 0);
     pb.lat_d_m = w->d_m;
+    /* A behaviour entered must be able to last its dwell: a new accelerate / decelerate
+     * takes only plans that outlast behaviour_dwell_s (plus the rest it keeps them for),
+     * so it is not left again after a 1 s plan ends; a running one takes any. */
+    if (b != p->behaviour) {
+        pb.t_min_s = cfg->behaviour_dwell_s + LCP_KEEP_PLAN_MIN_S;
+    }
     if (lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, &o->lon[b]) != LCP_OK) {
         p->counters.plan_errors++;
         o->lon[b].found = 0;

@@ -12,7 +12,10 @@ Definitions (documented in the README's `lcp sumo` section):
   new follower braking: its most negative acceleration within 3 s after the crossing;
   min TTC: over vehicles overlapping the host laterally, bumper gap / closing speed;
   accel and jerk: longitudinal from the host's acceleration, lateral from the second
-      derivative of d; both over a 0.1 s moving average, jerk by differences.
+      derivative of d; both over a 0.1 s moving average, jerk by differences;
+  behaviour switch: segment 1's behaviour changes from one tick to the next, except to
+      lane_change (taking the gap, the start of the change segment 1 works towards);
+      max switches per 2 s: the most in any half-open 2 s window.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import math
 from typing import Any
 
 from lcptools.dbc import tick_s
-from lcptools.evaluate import BEH_NAMES, REASONS, SEG_NAMES, max_in_window
+from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, SEG_NAMES, max_in_window
 from lcptools.sumo.bridge import Episode
 
 SEG_MOTION, SEG_COMPLETE, SEG_CANCELLED, SEG_ABORTING = 2, 3, 4, 5
@@ -155,7 +158,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
             aborts[k] = aborts.get(k, 0) + 1
             if r["lane"] != origin:
                 aborts_after_crossing += 1
-        if seg == SEG_ADJUST and prev_seg == SEG_ADJUST and beh != prev_beh:
+        if seg == SEG_ADJUST and prev_seg == SEG_ADJUST and beh != prev_beh and beh != BEH_LANE_CHANGE:
             switches.append(r["t"])
         prev_seg, prev_beh = seg, beh
     max_sw_2s = max_in_window(switches, 2.0)
