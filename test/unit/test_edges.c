@@ -186,6 +186,16 @@ static void test_plan_errors_and_bounds(void **state)
     pb.dv_sign = -1;
     assert_int_equal(lcp_lon_plan(&c0, &pb, 1, &lon), LCP_ERR_SINGULAR);
     assert_true(lon.found);
+    /* t_min_s (a behaviour being entered must outlast its dwell): every candidate
+     * evaluated has T >= t_min_s, so 7 speeds x 6 of the 8 sampled times (3..8 s) */
+    assert_int_equal(lcp_lon_plan(&cfg, &pb, 1, &lon), LCP_OK);
+    unsigned all = lon.evaluated;
+    assert_true(lon.found && all == 8u * 7u);
+    pb.t_min_s = 2.5;
+    assert_int_equal(lcp_lon_plan(&cfg, &pb, 1, &lon), LCP_OK);
+    assert_true(lon.found && lon.T_s >= 2.5);
+    assert_int_equal(lon.evaluated, 6u * 7u);
+    pb.t_min_s = 0.0;
     /* segment 2 */
     lcp_lat_problem_t lp;
     memset(&lp, 0, sizeof lp);
