@@ -167,8 +167,11 @@ def vcan_figures(timeout_s: float) -> dict[str, Any]:
 
 def cosim_speed() -> dict[str, Any]:
     """Co-simulation speed: lcp-ecu in SUMO traffic, 3 lanes at 2000 veh/h/lane, 40 s.
-    One episode alone (its worker process and lcp-ecu's), then two in parallel (one per
-    core): x real time per episode, and simulated seconds per wall second per core."""
+    One episode alone (its worker process and lcp-ecu's), then six in parallel on the two
+    cores (one episode per core at a time, seeds 2-7): x real time of each episode (its
+    simulated time over the wall time of its loop; median and worst reported, this shared
+    host's speed varies), and simulated seconds per wall second per core over the whole
+    batch (process start, SUMO start and network included)."""
     from lcptools.sumo.episode import Job, run_all
 
     world = str(ROOT / "tools" / "sumo" / "highway.yaml")
@@ -180,9 +183,13 @@ def cosim_speed() -> dict[str, Any]:
     out["lcp_ecu_share"] = m["ecu_share"]
     out["sumo_driver_alone_x"] = next(run_all([Job(world=world, seed=1, driver="sumo", overrides=over)], 1))["x_real_time"]
     t0 = time.monotonic()
-    ms = list(run_all([Job(world=world, seed=s, driver="lcp", overrides=over, preset="release") for s in (2, 3)], 2))
+    ms = list(run_all([Job(world=world, seed=s, driver="lcp", overrides=over, preset="release")
+                       for s in range(2, 8)], 2))
     wall = time.monotonic() - t0
-    out["lcp_parallel_x_each"] = [m["x_real_time"] for m in ms]
+    each = sorted(m["x_real_time"] for m in ms)
+    out["lcp_parallel_x_each"] = each
+    out["lcp_per_episode_x_median"] = each[len(each) // 2]
+    out["lcp_per_episode_x_min"] = each[0]
     out["lcp_parallel_per_core_x"] = sum(m["sim_s"] for m in ms) / wall / 2.0
     return out
 
@@ -270,11 +277,13 @@ def report(res: dict[str, Any]) -> str:
     ]
     cs = res.get("cosim")
     if cs:
-        rows.append(("co-simulation in SUMO, one episode [x real time]", fmt(cs["lcp_alone_x"], 1), ">= 10",
-                     f"3 lanes x 2000 veh/h, 40 s; SUMO {cs['lcp_sumo_share']:.0%} / lcp-ecu answers "
-                     f"{cs['lcp_ecu_share']:.0%} of the wall time"))
-        rows.append(("co-simulation, 2 in parallel [x real time per core]", fmt(cs["lcp_parallel_per_core_x"], 1), "-",
-                     "two episodes on the 2 cores: simulated s / wall s / 2"))
+        rows.append(("co-simulation in SUMO, per episode per core [x real time]",
+                     f"{cs['lcp_per_episode_x_median']:.1f} (worst {cs['lcp_per_episode_x_min']:.1f})", ">= 10",
+                     "3 lanes x 2000 veh/h, 40 s; 6 episodes, one per core at a time: median (worst)"))
+        rows.append(("co-simulation, one episode alone [x real time]", fmt(cs["lcp_alone_x"], 1), "-",
+                     f"SUMO {cs['lcp_sumo_share']:.0%} / lcp-ecu answers {cs['lcp_ecu_share']:.0%} of the wall time"))
+        rows.append(("co-simulation, batch throughput [x real time per core]", fmt(cs["lcp_parallel_per_core_x"], 1),
+                     "-", "the 6 episodes: simulated s / wall s / 2, process and SUMO start included"))
         rows.append(("SUMO's driver alone [x real time]", fmt(cs["sumo_driver_alone_x"], 1), "-", "same traffic, no lcp-ecu"))
     v = res.get("vcan")
     if v and "error" not in v:
