@@ -25,22 +25,11 @@ from lcptools.human.label import BEHAVIOURS, LAT_SPEED_MPS, DIRECT_S, HumanSide
 from lcptools.human.replay import SEG, Pass
 
 BEH = {0: "lane_change", 1: "wait", 2: "accelerate", 3: "decelerate"}
-PEAK_ACC_K = 10.0 * math.sqrt(3.0) / 3.0
-PEAK_JERK_K = 60.0
 
 
 def quintic_shape(u: np.ndarray) -> np.ndarray:
     u = np.clip(u, 0.0, 1.0)
     return u ** 3 * (10.0 - 15.0 * u + 6.0 * u * u)
-
-
-def quintic_duration_s(D: float, T: float, v_thr: float = LAT_SPEED_MPS) -> float:
-    """Time a rest-to-rest quintic (D over T) spends above v_thr lateral speed."""
-    k = v_thr * T / max(abs(D), 1e-9) / 30.0  # u^2 (1-u)^2 = k
-    if k >= 1.0 / 16.0:
-        return 0.0
-    u = 0.5 - math.sqrt(0.25 - math.sqrt(k))
-    return T * (1.0 - 2.0 * u)
 
 
 PROFILE_DT_S = 0.1

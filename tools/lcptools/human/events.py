@@ -14,7 +14,7 @@ import gzip
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 
@@ -189,17 +189,16 @@ TRACK_COLUMNS = ("event_id", "t_s", "vehicle_id", "is_ego", "s_m", "d_m", "v_mps
 LANE_COLUMNS = ("event_id", "lane", "s_m", "d_centre_m", "width_m")
 
 
-def _reader(path: Path) -> tuple[Any, Any]:
+def _rows(path: Path, cols: Any) -> Iterator[tuple[int, dict[str, str]]]:
+    """(line number, row) of a CSV file (gzip by suffix) that must have the columns cols."""
     if not path.exists():
         raise HumanDataError(f"{path}: missing (see ../shared/data/ngsim-us101-lc/README.md)")
-    f = gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")
-    return f, csv.DictReader(f)
-
-
-def _need(path: Path, reader: Any, cols: Any) -> None:
-    missing = [c for c in cols if c not in (reader.fieldnames or [])]
-    if missing:
-        raise HumanDataError(f"{path}: missing column(s) {', '.join(missing)}")
+    with (gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")) as f:
+        rd = csv.DictReader(f)
+        missing = [c for c in cols if c not in (rd.fieldnames or [])]
+        if missing:
+            raise HumanDataError(f"{path}: missing column(s) {', '.join(missing)}")
+        yield from enumerate(rd, start=2)
 
 
 def load_events(root: str | Path, only: set[str] | None = None) -> list[Event]:
@@ -209,48 +208,39 @@ def load_events(root: str | Path, only: set[str] | None = None) -> list[Event]:
         raise HumanDataError(f"{root}: not a directory")
     metas: dict[str, dict[str, Any]] = {}
     path = root / "events.csv"
-    f, rd = _reader(path)
-    with f:
-        _need(path, rd, EVENT_COLUMNS)
-        for i, row in enumerate(rd, start=2):
-            if only is not None and row["event_id"] not in only:
-                continue
-            try:
-                metas[row["event_id"]] = {k: conv(row[k]) for k, conv in EVENT_COLUMNS.items()}
-            except ValueError as e:
-                raise HumanDataError(f"{path}:{i}: {e}") from None
-            if metas[row["event_id"]]["direction"] not in ("left", "right"):
-                raise HumanDataError(f"{path}:{i}: direction must be left or right")
+    for i, row in _rows(path, EVENT_COLUMNS):
+        if only is not None and row["event_id"] not in only:
+            continue
+        try:
+            metas[row["event_id"]] = {k: conv(row[k]) for k, conv in EVENT_COLUMNS.items()}
+        except ValueError as e:
+            raise HumanDataError(f"{path}:{i}: {e}") from None
+        if metas[row["event_id"]]["direction"] not in ("left", "right"):
+            raise HumanDataError(f"{path}:{i}: direction must be left or right")
     raw: dict[str, dict[int, dict[str, list[float]]]] = {k: {} for k in metas}
     path = root / "tracks.csv.gz"
-    f, rd = _reader(path)
-    with f:
-        _need(path, rd, TRACK_COLUMNS)
-        for i, row in enumerate(rd, start=2):
-            ev = raw.get(row["event_id"])
-            if ev is None:
-                continue
-            try:
-                vid = int(row["vehicle_id"])
-                rec = ev.setdefault(vid, {k: [] for k in TRACK_COLUMNS[1:]})
-                for k in TRACK_COLUMNS[1:]:
-                    rec[k].append(float(row[k]))
-            except ValueError as e:
-                raise HumanDataError(f"{path}:{i}: {e}") from None
+    for i, row in _rows(path, TRACK_COLUMNS):
+        ev = raw.get(row["event_id"])
+        if ev is None:
+            continue
+        try:
+            vid = int(row["vehicle_id"])
+            rec = ev.setdefault(vid, {k: [] for k in TRACK_COLUMNS[1:]})
+            for k in TRACK_COLUMNS[1:]:
+                rec[k].append(float(row[k]))
+        except ValueError as e:
+            raise HumanDataError(f"{path}:{i}: {e}") from None
     lanes_raw: dict[str, dict[int, list[tuple[float, float, float]]]] = {k: {} for k in metas}
     path = root / "lanes.csv.gz"
-    f, rd = _reader(path)
-    with f:
-        _need(path, rd, LANE_COLUMNS)
-        for i, row in enumerate(rd, start=2):
-            ev2 = lanes_raw.get(row["event_id"])
-            if ev2 is None:
-                continue
-            try:
-                ev2.setdefault(int(row["lane"]), []).append(
-                    (float(row["s_m"]), float(row["d_centre_m"]), float(row["width_m"])))
-            except ValueError as e:
-                raise HumanDataError(f"{path}:{i}: {e}") from None
+    for i, row in _rows(path, LANE_COLUMNS):
+        ev2 = lanes_raw.get(row["event_id"])
+        if ev2 is None:
+            continue
+        try:
+            ev2.setdefault(int(row["lane"]), []).append(
+                (float(row["s_m"]), float(row["d_centre_m"]), float(row["width_m"])))
+        except ValueError as e:
+            raise HumanDataError(f"{path}:{i}: {e}") from None
     out = []
     for eid, meta in metas.items():
         tracks: dict[int, Track] = {}

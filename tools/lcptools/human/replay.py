@@ -18,7 +18,6 @@ the whole lateral plan (8 s).
 
 from __future__ import annotations
 
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -102,6 +101,3 @@ def run_pass(ev: Event, t_request: float, *, with_objects: bool, ecu: str | Path
         bus.shutdown()
     return out
 
-
-def tmp_dir() -> Path:
-    return Path(tempfile.mkdtemp(prefix="lcp-human-"))
