@@ -303,6 +303,11 @@ def test_sweep_resumes_and_checks_criteria(tmp_path: Path) -> None:
     assert r1.returncode == 1 and "MISS success_min" in r1.stdout
     with (out / "episodes.csv").open() as f:
         assert len(list(csv.DictReader(f))) == 1
+    # Results of another build (fingerprint differs) are set aside, not resumed.
+    (out / "fingerprint.txt").write_text("another build\n")
+    r3 = subprocess.run(argv, capture_output=True, text=True, timeout=600)
+    assert "episodes.csv.stale" in r3.stderr and "1 to run" in r3.stderr, r3.stderr
+    assert (out / "episodes.csv.stale").exists()
 
 
 def test_bus_ids_are_unique_and_reused_only_after_release() -> None:

@@ -22,7 +22,9 @@ Campaign file (YAML, every key checked):
       max_aborts_after_crossing: 0
 
 Results: one CSV row per episode in OUT/episodes.csv (appended as episodes finish, so a
-campaign that stops resumes where it stopped: episodes already there are skipped),
+campaign that stops resumes where it stopped: episodes already there are skipped; only
+results of the same campaign, co-simulation code and lcp-ecu build are resumed, see
+fingerprint()),
 OUT/summary.json, OUT/summary.md (the table in Markdown, with the criteria) and the
 summary table (median / worst per group and driver), and plots. The grid is run by a process pool of spawned workers (one episode per worker
 process: libsumo holds one simulation per process) or, with --engine ray, by Ray
@@ -396,6 +398,20 @@ def plot_summary(rows: list[dict[str, str]], out: Path, name: str) -> list[Path]
     return files
 
 
+def fingerprint(camp: Campaign, ecu: Path | None) -> str:
+    """What the results of a campaign folder depend on: the campaign and world files, the
+    co-simulation code (tools/lcptools/sumo) and the lcp-ecu binary (None: not driven)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    files = [Path(camp.path), *[Path(w) for w in camp.worlds], *sorted(Path(__file__).parent.glob("*.py"))]
+    if ecu is not None:
+        files.append(ecu)
+    for p in files:
+        h.update(p.name.encode() + b"\0" + p.read_bytes())
+    return h.hexdigest()
+
+
 def main(args: Any) -> int:
     from lcptools.paths import ecu_binary
 
@@ -412,6 +428,15 @@ def main(args: Any) -> int:
     csv_path = out / "episodes.csv"
     if args.fresh and csv_path.exists():
         csv_path.unlink()
+    # A rerun resumes only results of the same campaign, code and lcp-ecu build; older ones
+    # are set aside (episodes.csv.stale), not mixed with new ones.
+    fp = fingerprint(camp, ecu_binary(args.preset) if "lcp" in camp.drivers else None)
+    fp_path = out / "fingerprint.txt"
+    if csv_path.exists() and (not fp_path.exists() or fp_path.read_text().strip() != fp):
+        csv_path.replace(out / "episodes.csv.stale")
+        print(f"lcp sweep: {csv_path} came from another lcp-ecu build, campaign or co-simulation code: "
+              f"set aside as episodes.csv.stale, running the campaign afresh", file=sys.stderr)
+    fp_path.write_text(fp + "\n")
     jobs = camp.jobs(preset=args.preset, keep_rows=True)
     have = {r["key"] for r in read_rows(csv_path)}
     todo = [j for j in jobs if j.key not in have]
