@@ -2,7 +2,7 @@
 # stops configuration with a message that names it.
 
 set(LCP_KNOWN_OPTIONS LCP_LIB_ONLY LCP_BUILD_TESTS LCP_SANITIZE LCP_COVERAGE LCP_PYTHON
-    LCP_EIGEN_RUNTIME_CHECK LCP_MAX_OBJECTS LCP_FUZZ)
+    LCP_EIGEN_RUNTIME_CHECK LCP_MAX_OBJECTS LCP_FUZZ LCP_REAL)
 
 option(LCP_LIB_ONLY "Build only lib/ (cross builds)" OFF)
 option(LCP_BUILD_TESTS "Build the cmocka unit tests" ON)
@@ -25,6 +25,11 @@ endif()
 set(LCP_MAX_OBJECTS 32 CACHE STRING "Neighbour objects per tick (1..64); part of the library ABI")
 if(NOT LCP_MAX_OBJECTS MATCHES "^[0-9]+$" OR LCP_MAX_OBJECTS LESS 1 OR LCP_MAX_OBJECTS GREATER 64)
   message(FATAL_ERROR "LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS}: expected a whole number in 1..64")
+endif()
+set(LCP_REAL "double" CACHE STRING "The core's real type (lcp_real_t): double or float; part of the library ABI")
+set_property(CACHE LCP_REAL PROPERTY STRINGS double float)
+if(NOT LCP_REAL MATCHES "^(double|float)$")
+  message(FATAL_ERROR "LCP_REAL=${LCP_REAL}: expected double or float")
 endif()
 if(LCP_FUZZ AND NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "LCP_FUZZ needs clang (libFuzzer): use the fuzz preset")

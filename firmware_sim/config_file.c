@@ -37,17 +37,26 @@ static const key_t_ k_keys[] = {
 /* Classifier weights (see config_file.h): the factored form, applied when any of its keys
  * appears, then the full rows on top. Kept outside lcp_config_t until the file is read. */
 typedef struct {
-    double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
-    double cols[LCP_PATTERN_COLS];
+    lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
+    lcp_real_t cols[LCP_PATTERN_COLS];
     uint8_t factored_set;
-    double full[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+    lcp_real_t full[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
     uint8_t full_set[LCP_BEHAVIOURS][LCP_PATTERN_ROWS];
 } weights_in_t;
 
 static const char *const k_beh_keys[LCP_BEHAVIOURS] = {"lc", "wait", "acc", "dec"};
 
 /* Exactly n finite numbers separated by blanks or commas into out; -1 with msg otherwise. */
-static int parse_list(const char *name, unsigned lineno, const char *key, char *val, double *out, unsigned n,
+/* A finite number that the core's real type holds (float: |v| <= FLT_MAX). */
+static int real_fits(double v)
+{
+    return isfinite(v) && fabs(v) <= (double)LCP_REAL_MAX;
+}
+
+/* Digits that print an lcp_real_t so that it reads back identically. */
+#define REAL_DIGITS (LCP_REAL_FLOAT ? 9 : 17)
+
+static int parse_list(const char *name, unsigned lineno, const char *key, char *val, lcp_real_t *out, unsigned n,
                       char *msg, size_t msg_len)
 {
     unsigned got = 0;
@@ -62,12 +71,12 @@ static int parse_list(const char *name, unsigned lineno, const char *key, char *
         char *end = NULL;
         errno = 0;
         double v = strtod(p, &end);
-        if (end == p || errno != 0 || !isfinite(v) || (*end != '\0' && *end != ',' && !isspace((unsigned char)*end))) {
+        if (end == p || errno != 0 || !real_fits(v) || (*end != '\0' && *end != ',' && !isspace((unsigned char)*end))) {
             snprintf(msg, msg_len, "%s:%u: key '%s': value %u is not a finite number", name, lineno, key, got + 1u);
             return -1;
         }
         if (got < n) {
-            out[got] = v;
+            out[got] = (lcp_real_t)v;
         }
         ++got;
         p = end;
@@ -185,8 +194,9 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
         char *end = NULL;
         errno = 0;
         double v = strtod(val, &end);
-        if (*val == '\0' || end == NULL || *end != '\0' || errno != 0 || !isfinite(v)) {
-            snprintf(msg, msg_len, "%s:%u: key '%s': '%s' is not a finite number", name, lineno, key, val);
+        if (*val == '\0' || end == NULL || *end != '\0' || errno != 0 || !real_fits(v)) {
+            snprintf(msg, msg_len, "%s:%u: key '%s': '%s' is not a finite number (%s)", name, lineno, key, val,
+                     LCP_REAL_NAME);
             return -1;
         }
         if (k->kind == K_UNSIGNED) {
@@ -198,14 +208,14 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
         } else if (k->kind == K_ECU_DOUBLE) {
             *(double *)(void *)((char *)opts + k->offset) = v;
         } else {
-            *(double *)(void *)((char *)cfg + k->offset) = v;
+            *(lcp_real_t *)(void *)((char *)cfg + k->offset) = (lcp_real_t)v;
         }
         if (strcmp(key, "tick_s") == 0) {
             opts->tick_s_set = 1;
         }
     }
     if (w.factored_set) {
-        lcp_config_set_weight_factors(cfg, (const double(*)[LCP_BEHAVIOURS])w.rows, w.cols);
+        lcp_config_set_weight_factors(cfg, (const lcp_real_t(*)[LCP_BEHAVIOURS])w.rows, w.cols);
     }
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
         for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
@@ -252,9 +262,11 @@ int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts
         int r;
         if (k->kind == K_UNSIGNED) {
             r = fprintf(out, "%s = %u\n", k->name, *(const unsigned *)(const void *)((const char *)cfg + k->offset));
+        } else if (k->kind == K_ECU_DOUBLE) {
+            r = fprintf(out, "%s = %.17g\n", k->name, *(const double *)(const void *)((const char *)opts + k->offset));
         } else {
-            const char *base = k->kind == K_ECU_DOUBLE ? (const char *)opts : (const char *)cfg;
-            r = fprintf(out, "%s = %.17g\n", k->name, *(const double *)(const void *)(base + k->offset));
+            r = fprintf(out, "%s = %.*g\n", k->name, REAL_DIGITS,
+                        (double)*(const lcp_real_t *)(const void *)((const char *)cfg + k->offset));
         }
         if (r < 0) {
             return -1;
@@ -267,7 +279,7 @@ int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts
                 return -1;
             }
             for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
-                if (fprintf(out, " %.17g", cfg->weights[b][r][c]) < 0) {
+                if (fprintf(out, " %.*g", REAL_DIGITS, (double)cfg->weights[b][r][c]) < 0) {
                     return -1;
                 }
             }

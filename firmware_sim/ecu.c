@@ -32,7 +32,7 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
 {
     memset(e, 0, sizeof *e);
     lcp_config_t c = *cfg;
-    c.tick_s = (double)period_us * 1e-6;
+    c.tick_s = (lcp_real_t)((double)period_us * 1e-6);
     if (lcp_planner_init(&e->planner, &c) != LCP_OK) {
         return -1;
     }
@@ -67,8 +67,13 @@ unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame
     lcp_inputs_t in;
     uint8_t faults = lcp_rx_fill_inputs(&e->rx, now_us, e->bus_clock, &in);
     lcp_planner_tick(&e->planner, now_us, &in, &e->out);
-    lcp_gate_apply(&e->gate, &e->gate_cfg, in.host.speed_mps, (double)e->period_us * 1e-6, &e->out.accel_mps2,
-                   &e->out.curvature_1pm, &e->out.steer_angle_rad);
+    /* The gate works in double whatever the core's real type: convert at the edge. */
+    double a_mps2 = e->out.accel_mps2, kappa_1pm = e->out.curvature_1pm, steer_rad = e->out.steer_angle_rad;
+    lcp_gate_apply(&e->gate, &e->gate_cfg, in.host.speed_mps, (double)e->period_us * 1e-6, &a_mps2, &kappa_1pm,
+                   &steer_rad);
+    e->out.accel_mps2 = (lcp_real_t)a_mps2;
+    e->out.curvature_1pm = (lcp_real_t)kappa_1pm;
+    e->out.steer_angle_rad = (lcp_real_t)steer_rad;
     e->last_faults = faults;
     e->ticks++;
     lcp_tx_diag_t d;

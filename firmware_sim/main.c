@@ -589,7 +589,7 @@ int main(int argc, char **argv)
         }
     }
     if (o.print_config) {
-        cfg.tick_s = (double)o.period_ms * 1e-3;
+        cfg.tick_s = (lcp_real_t)((double)o.period_ms * 1e-3);
         return lcp_config_print(stdout, &cfg, &fopts) == 0 ? 0 : EXIT_IO;
     }
     int bus = strcmp(o.clock, "bus") == 0;

@@ -88,20 +88,20 @@ static void decode_motion(lcp_rx_t *rx, const uint8_t *d)
 {
     struct lcp_dbc_host_motion_t m;
     lcp_dbc_host_motion_unpack(&m, d, 8);
-    rx->host.speed_mps = lcp_dbc_host_motion_speed_decode(m.speed);
-    rx->host.accel_mps2 = lcp_dbc_host_motion_accel_decode(m.accel);
-    rx->host.yaw_rate_radps = lcp_dbc_host_motion_yaw_rate_decode(m.yaw_rate);
-    rx->host.steer_angle_rad = lcp_dbc_host_motion_steer_angle_decode(m.steer_angle);
+    rx->host.speed_mps = (lcp_real_t)lcp_dbc_host_motion_speed_decode(m.speed);
+    rx->host.accel_mps2 = (lcp_real_t)lcp_dbc_host_motion_accel_decode(m.accel);
+    rx->host.yaw_rate_radps = (lcp_real_t)lcp_dbc_host_motion_yaw_rate_decode(m.yaw_rate);
+    rx->host.steer_angle_rad = (lcp_real_t)lcp_dbc_host_motion_steer_angle_decode(m.steer_angle);
 }
 
 static void decode_lane(lcp_rx_t *rx, const uint8_t *d)
 {
     struct lcp_dbc_host_lane_t m;
     lcp_dbc_host_lane_unpack(&m, d, 8);
-    rx->host.lat_offset_m = lcp_dbc_host_lane_lat_offset_decode(m.lat_offset);
-    rx->host.heading_err_rad = lcp_dbc_host_lane_heading_err_decode(m.heading_err);
-    rx->host.curvature_1pm = lcp_dbc_host_lane_curvature_decode(m.curvature);
-    rx->host.lane_width_m = lcp_dbc_host_lane_lane_width_decode(m.lane_width);
+    rx->host.lat_offset_m = (lcp_real_t)lcp_dbc_host_lane_lat_offset_decode(m.lat_offset);
+    rx->host.heading_err_rad = (lcp_real_t)lcp_dbc_host_lane_heading_err_decode(m.heading_err);
+    rx->host.curvature_1pm = (lcp_real_t)lcp_dbc_host_lane_curvature_decode(m.curvature);
+    rx->host.lane_width_m = (lcp_real_t)lcp_dbc_host_lane_lane_width_decode(m.lane_width);
     rx->host.lane_index = m.lane_index;
     rx->host.lane_count = m.lane_count;
 }
@@ -112,8 +112,8 @@ static void decode_request(lcp_rx_t *rx, const uint8_t *d)
     lcp_dbc_lc_request_unpack(&m, d, 8);
     rx->request.direction = m.direction < (unsigned)LCP_SIDE_COUNT_ ? (lcp_side_t)m.direction : LCP_SIDE_NONE;
     rx->request.has_end = m.has_end;
-    rx->request.dist_to_end_m = lcp_dbc_lc_request_dist_to_end_decode(m.dist_to_end);
-    rx->request.time_to_end_s = lcp_dbc_lc_request_time_to_end_decode(m.time_to_end);
+    rx->request.dist_to_end_m = (lcp_real_t)lcp_dbc_lc_request_dist_to_end_decode(m.dist_to_end);
+    rx->request.time_to_end_s = (lcp_real_t)lcp_dbc_lc_request_time_to_end_decode(m.time_to_end);
     rx->request.mandatory = m.mandatory;
     rx->request.lane_ends = m.lane_ends;
 }
@@ -228,19 +228,19 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
             lcp_dbc_obj_a_00_unpack(&m, d, 8);
             s->id_a = m.id;
             s->obj.id = m.id;
-            s->obj.rel_s_m = lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
-            s->obj.rel_d_m = lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
-            s->obj.rel_vs_mps = lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
+            s->obj.rel_s_m = (lcp_real_t)lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
+            s->obj.rel_d_m = (lcp_real_t)lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
+            s->obj.rel_vs_mps = (lcp_real_t)lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
             s->obj.behaviour = m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
             s->have_a = 1;
         } else {
             struct lcp_dbc_obj_b_00_t m;
             lcp_dbc_obj_b_00_unpack(&m, d, 8);
             s->id_b = m.id;
-            s->obj.rel_vd_mps = lcp_dbc_obj_b_00_rel_vd_decode(m.rel_vd);
-            s->obj.accel_mps2 = lcp_dbc_obj_b_00_accel_decode(m.accel);
-            s->obj.length_m = lcp_dbc_obj_b_00_length_decode(m.length);
-            s->obj.width_m = lcp_dbc_obj_b_00_width_decode(m.width);
+            s->obj.rel_vd_mps = (lcp_real_t)lcp_dbc_obj_b_00_rel_vd_decode(m.rel_vd);
+            s->obj.accel_mps2 = (lcp_real_t)lcp_dbc_obj_b_00_accel_decode(m.accel);
+            s->obj.length_m = (lcp_real_t)lcp_dbc_obj_b_00_length_decode(m.length);
+            s->obj.width_m = (lcp_real_t)lcp_dbc_obj_b_00_width_decode(m.width);
             s->have_b = 1;
         }
     }

@@ -34,6 +34,14 @@ target_include_directories(lcp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(lcp PRIVATE $<BUILD_INTERFACE:lcp_flags>)
 # Capacities are part of the ABI (struct sizes): every user of the library sees them.
 target_compile_definitions(lcp PUBLIC LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS})
+# The real type too (lcp/lcp_real.h): float for the Cortex-M4F, double on hosts.
+if(LCP_REAL STREQUAL "float")
+  target_compile_definitions(lcp PUBLIC LCP_REAL_FLOAT=1)
+else()
+  target_compile_definitions(lcp PUBLIC LCP_REAL_FLOAT=0)
+endif()
+# No expression in the core is computed in double behind the real type's back.
+target_compile_options(lcp PRIVATE -Wdouble-promotion -Wfloat-conversion)
 
 # Eigen: header-only, fixed-size only, never allocating, no exceptions/RTTI, no asserts
 # (the core never prints or aborts), no vectorisation (same arithmetic on every target).

@@ -1,7 +1,7 @@
 /* Input validation: everything the planner reads is checked before use. */
 #include "planner_state.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -10,31 +10,31 @@
  * the first error is reported. */
 #define HOST(field, lo, hi) {offsetof(lcp_host_t, field), #field, (lo), (hi)}
 static const lcp_input_range_t k_motion[] = {
-    HOST(speed_mps, 0.0, 70.0), HOST(accel_mps2, -15.0, 15.0), HOST(yaw_rate_radps, -2.0, 2.0),
-    HOST(steer_angle_rad, -1.0, 1.0),
+    HOST(speed_mps, LCP_R(0.0), LCP_R(70.0)), HOST(accel_mps2, -LCP_R(15.0), LCP_R(15.0)), HOST(yaw_rate_radps, -LCP_R(2.0), LCP_R(2.0)),
+    HOST(steer_angle_rad, -LCP_R(1.0), LCP_R(1.0)),
 };
 /* lat_offset_m is checked against the lane width after these. */
 static const lcp_input_range_t k_lane[] = {
-    HOST(lane_width_m, 2.5, 5.5), HOST(heading_err_rad, -0.5, 0.5), HOST(curvature_1pm, -0.02, 0.02),
+    HOST(lane_width_m, LCP_R(2.5), LCP_R(5.5)), HOST(heading_err_rad, -LCP_R(0.5), LCP_R(0.5)), HOST(curvature_1pm, -LCP_R(0.02), LCP_R(0.02)),
 };
 #undef HOST
 #define OBJ(field, lo, hi) {offsetof(lcp_object_t, field), #field, (lo), (hi)}
 static const lcp_input_range_t k_object[] = {
-    OBJ(rel_s_m, -250.0, 250.0), OBJ(rel_d_m, -20.0, 20.0), OBJ(rel_vs_mps, -70.0, 70.0),
-    OBJ(rel_vd_mps, -10.0, 10.0), OBJ(accel_mps2, -15.0, 15.0), OBJ(length_m, 0.5, 30.0),
-    OBJ(width_m, 0.3, 4.0),
+    OBJ(rel_s_m, -LCP_R(250.0), LCP_R(250.0)), OBJ(rel_d_m, -LCP_R(20.0), LCP_R(20.0)), OBJ(rel_vs_mps, -LCP_R(70.0), LCP_R(70.0)),
+    OBJ(rel_vd_mps, -LCP_R(10.0), LCP_R(10.0)), OBJ(accel_mps2, -LCP_R(15.0), LCP_R(15.0)), OBJ(length_m, LCP_R(0.5), LCP_R(30.0)),
+    OBJ(width_m, LCP_R(0.3), LCP_R(4.0)),
 };
 #undef OBJ
 #define LANE_COUNT_MAX 8u
-#define END_DIST_MAX_M 5000.0
-#define END_TIME_MAX_S 600.0
+#define END_DIST_MAX_M LCP_R(5000.0)
+#define END_TIME_MAX_S LCP_R(600.0)
 
-static int in_range(double x, double lo, double hi)
+static int in_range(lcp_real_t x, lcp_real_t lo, lcp_real_t hi)
 {
     return isfinite(x) && x >= lo && x <= hi;
 }
 
-static lcp_err_t value_error(double x)
+static lcp_err_t value_error(lcp_real_t x)
 {
     return isfinite(x) ? LCP_ERR_RANGE : LCP_ERR_NOT_FINITE;
 }
@@ -43,7 +43,7 @@ static lcp_err_t value_error(double x)
 static lcp_err_t check_rows(const void *rec, const lcp_input_range_t *t, unsigned n)
 {
     for (unsigned k = 0; k < n; ++k) {
-        double v = *(const double *)(const void *)((const char *)rec + t[k].offset);
+        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)rec + t[k].offset);
         if (!in_range(v, t[k].lo, t[k].hi)) {
             return value_error(v);
         }
@@ -99,10 +99,10 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     if (e != LCP_OK) {
         note(&first, e);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_HOST);
-        out->host.speed_mps = 0.0;
-        out->host.accel_mps2 = 0.0;
-        out->host.yaw_rate_radps = 0.0;
-        out->host.steer_angle_rad = 0.0;
+        out->host.speed_mps = LCP_R(0.0);
+        out->host.accel_mps2 = LCP_R(0.0);
+        out->host.yaw_rate_radps = LCP_R(0.0);
+        out->host.steer_angle_rad = LCP_R(0.0);
     }
     e = check_rows(h, k_lane, ROWS(k_lane));
     if (e == LCP_OK && !in_range(h->lat_offset_m, -h->lane_width_m, h->lane_width_m)) {
@@ -114,10 +114,10 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     if (e != LCP_OK) {
         note(&first, e);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_LANE);
-        out->host.lat_offset_m = 0.0;
-        out->host.heading_err_rad = 0.0;
-        out->host.lane_width_m = 3.5;
-        out->host.curvature_1pm = 0.0;
+        out->host.lat_offset_m = LCP_R(0.0);
+        out->host.heading_err_rad = LCP_R(0.0);
+        out->host.lane_width_m = LCP_R(3.5);
+        out->host.curvature_1pm = LCP_R(0.0);
         out->host.lane_index = 0;
         out->host.lane_count = 1;
     }
@@ -126,7 +126,7 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     int req_ok = (unsigned)r->direction < (unsigned)LCP_SIDE_COUNT_ && r->has_end <= 1u && r->mandatory <= 1u &&
                  r->lane_ends <= 1u && (r->lane_ends == 0u || r->has_end != 0u); /* a lane end has a distance */
     if (req_ok && r->has_end) {
-        req_ok = in_range(r->dist_to_end_m, 0.0, END_DIST_MAX_M) && in_range(r->time_to_end_s, 0.0, END_TIME_MAX_S);
+        req_ok = in_range(r->dist_to_end_m, LCP_R(0.0), END_DIST_MAX_M) && in_range(r->time_to_end_s, LCP_R(0.0), END_TIME_MAX_S);
     }
     if (!req_ok) {
         note(&first, LCP_ERR_RANGE);

@@ -20,15 +20,15 @@ void lcp_outputs_preview(const lcp_state_t *p, lcp_outputs_t *out)
             h.lon.c[1] = p->world.v_mps;
         }
         h.lat.n = 1;
-        h.lat.c[0] = 0.0;
+        h.lat.c[0] = LCP_R(0.0);
     }
     out->preview_count = LCP_PREVIEW_POINTS;
     for (unsigned i = 0; i < LCP_PREVIEW_POINTS; ++i) {
-        double t = p->cfg.preview_dt_s * (double)i;
-        double s;
-        double d;
-        double v;
-        double vd;
+        lcp_real_t t = p->cfg.preview_dt_s * (lcp_real_t)i;
+        lcp_real_t s;
+        lcp_real_t d;
+        lcp_real_t v;
+        lcp_real_t vd;
         lcp_host_traj_at(&h, t, &s, &d, &v, &vd);
         out->preview[i].t_s = t;
         out->preview[i].s_m = s;
@@ -49,7 +49,7 @@ void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out)
     out->gap = idle ? LCP_GAP_NONE : p->gap;
     out->gap_leader_id = idle ? LCP_NO_ID : p->gap_leader_id;
     out->gap_follower_id = idle ? LCP_NO_ID : p->gap_follower_id;
-    out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : 0.0;
-    out->t_lateral_s = lateral ? p->plan.T_s : 0.0;
-    out->follower_brake_mps2 = idle ? 0.0 : p->follower_brake_mps2;
+    out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : LCP_R(0.0);
+    out->t_lateral_s = lateral ? p->plan.T_s : LCP_R(0.0);
+    out->follower_brake_mps2 = idle ? LCP_R(0.0) : p->follower_brake_mps2;
 }

@@ -1,6 +1,6 @@
 /* The planner tick, one pass: sanitise -> world -> grid/state/pattern -> segment step
  * (state machine) -> guards -> control and envelope -> outputs. */
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -12,7 +12,7 @@
 #include "util.h"
 
 /* Preview time of pure pursuit (the segments give the reference at this time). */
-#define PURSUIT_PREVIEW_S 1.0
+#define PURSUIT_PREVIEW_S LCP_R(1.0)
 
 _Static_assert(sizeof(lcp_state_t) <= sizeof(lcp_planner_t), "LCP_PLANNER_STORAGE_BYTES is too small");
 _Static_assert(_Alignof(lcp_state_t) <= _Alignof(lcp_planner_t), "lcp_planner_t is not aligned enough");
@@ -61,7 +61,7 @@ static void reset_state(lcp_state_t *p)
 }
 
 /* Sanitise the inputs and check the clock; the error of this tick and its dt. */
-static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t *inputs, double *dt_s)
+static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t *inputs, lcp_real_t *dt_s)
 {
     lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped);
     *dt_s = p->cfg.tick_s;
@@ -82,7 +82,7 @@ static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t
             p->work_inputs.valid = (uint8_t)(p->work_inputs.valid & ~LCP_VALID_OBJECTS);
             p->work_inputs.object_count = 0;
         } else {
-            *dt_s = (double)(now_us - p->last_us) * 1e-6;
+            *dt_s = (lcp_real_t)(now_us - p->last_us) * LCP_R(1e-6);
         }
     }
     p->last_us = now_us;
@@ -102,8 +102,8 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
     const lcp_request_t *rq = &w->in->request;
     /* A request held through a CANCEL_NO_GAP is tried again after retry_after_cancel_s
      * (0: never; the driver releases and asks again). */
-    if (p->retry_pending && p->cfg.retry_after_cancel_s > 0.0 &&
-        (double)(w->now_us - p->cancel_us) * 1e-6 >= p->cfg.retry_after_cancel_s) {
+    if (p->retry_pending && p->cfg.retry_after_cancel_s > LCP_R(0.0) &&
+        (lcp_real_t)(w->now_us - p->cancel_us) * LCP_R(1e-6) >= p->cfg.retry_after_cancel_s) {
         p->armed = 1;
         p->retry_pending = 0;
     }
@@ -152,7 +152,7 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     const lcp_host_t *h = &w->in->host;
     /* The own lane ends: whatever the segment chose, stop before the end (a no-op when
      * the lane does not end or the host has left it). */
-    double a = fmin(st->a_cmd_mps2, lcp_change_lane_end_accel(p));
+    lcp_real_t a = lcp_fmin(st->a_cmd_mps2, lcp_change_lane_end_accel(p));
     /* Input loss, in every segment: without its own motion the host cannot follow
      * anything (the comfortable deceleration exactly); without lane or objects it cannot
      * see where it goes or what is ahead (at most that deceleration). A lost request only
@@ -160,9 +160,9 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     if (!w->host_ok) {
         a = p->cfg.invalid_decel_mps2;
     } else if (!w->lane_ok || !w->objects_ok) {
-        a = fmin(a, p->cfg.invalid_decel_mps2);
+        a = lcp_fmin(a, p->cfg.invalid_decel_mps2);
     }
-    double kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : 0.0, st->d_ref_preview_m,
+    lcp_real_t kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
                                     PURSUIT_PREVIEW_S, h->curvature_1pm);
     if (!w->lane_ok) {
         kappa = p->prev_curv_1pm; /* no lane: hold the wheel */
@@ -191,7 +191,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
         out->input_error = LCP_ERR_NOT_INIT;
         return LCP_ERR_NOT_INIT;
     }
-    double dt_s;
+    lcp_real_t dt_s;
     lcp_err_t ierr = take_inputs(p, now_us, inputs, &dt_s);
     out->input_error = ierr;
     out->tick = p->counters.ticks;

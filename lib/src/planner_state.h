@@ -2,6 +2,8 @@
 #ifndef LCP_PLANNER_STATE_H
 #define LCP_PLANNER_STATE_H
 
+#include "lcp/lcp_real.h"
+
 #include <stddef.h>
 #include <stdint.h>
 
@@ -26,8 +28,8 @@ typedef struct {
 typedef struct {
     lcp_host_traj_t traj;
     uint64_t t0_us;            /* plan time 0 */
-    double T_s;                /* lateral duration chosen */
-    double target_d_road_m, origin_d_road_m;
+    lcp_real_t T_s;                /* lateral duration chosen */
+    lcp_real_t target_d_road_m, origin_d_road_m;
 } lcp_commit_t;
 
 /** Everything the planner keeps across ticks. */
@@ -52,22 +54,22 @@ typedef struct {
     uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
     uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
     lcp_commit_t plan;
-    double t_behaviour_s;
+    lcp_real_t t_behaviour_s;
     lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
-    double lon_T_s;
+    lcp_real_t lon_T_s;
     uint64_t lon_t0_us;
     uint8_t have_lon_plan;
-    double follower_brake_mps2;
+    lcp_real_t follower_brake_mps2;
     uint16_t gap_leader_id, gap_follower_id;
-    double prev_accel_mps2, prev_curv_1pm;
+    lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
 } lcp_state_t;
 
 /** What a segment step decides in one tick (planner.c applies it). */
 typedef struct {
-    double a_cmd_mps2;         /* longitudinal command before guards and envelope */
-    double d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
+    lcp_real_t a_cmd_mps2;         /* longitudinal command before guards and envelope */
+    lcp_real_t d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
     lcp_reason_t reason;       /* the reason of this tick, decided once */
     uint16_t candidates, feasible;
 } lcp_step_t;
@@ -78,7 +80,7 @@ typedef struct {
 typedef struct {
     size_t offset;             /* in lcp_host_t (motion, lane) or lcp_object_t (objects) */
     const char *name;          /* the field name */
-    double lo, hi;
+    lcp_real_t lo, hi;
 } lcp_input_range_t;
 
 typedef enum { LCP_INPUT_MOTION, LCP_INPUT_LANE, LCP_INPUT_OBJECT } lcp_input_group_t;
@@ -103,7 +105,7 @@ void lcp_fsm_end_segment(lcp_state_t *p);
 /* ---- segments/behaviour_step.c, segments/lateral_step.c ------------------------ */
 
 /** Segment 1 (behaviour): cancel, choose, command, maybe start the motion. */
-void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP_BEHAVIOURS], lcp_step_t *st);
+void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st);
 
 /** Segment 2 and abort: check, finish or return, track the committed plan. */
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
@@ -114,31 +116,31 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  durations t_min..t_max; checked = 0 skips every collision check; a start passes
  *  cfg.follower_min_gap_s (the new follower's time gap at the crossing), finishes, returns
  *  and holds 0. Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
-void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
-                     double t_min, double t_max, int checked, double extra_margin_m, double follower_min_gap_s,
+void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
+                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
                      lcp_lat_result_t *res);
 
 /** Urgency of a mandatory change, 0 (far, or not mandatory) .. 1 (at the end): 1 -
  *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */
-double lcp_change_urgency(const lcp_state_t *p);
+lcp_real_t lcp_change_urgency(const lcp_state_t *p);
 
 /** The own lane ends (request lane_ends): the one following law towards a standing
  *  obstacle lane_end_margin_m before the end, so the host stops there comfortably when
  *  no gap is taken; LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre
  *  has left it in a lateral motion. Cost O(1). */
-double lcp_change_lane_end_accel(const lcp_state_t *p);
+lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p);
 
 /** Commit a tick-frame lateral plan (stored in the road frame) starting now. */
-void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s);
+void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s);
 
 /** Seconds since the committed plan began. */
-double lcp_change_t(const lcp_state_t *p);
+lcp_real_t lcp_change_t(const lcp_state_t *p);
 
 /** Tick-frame view of the committed plan from its time t onwards. */
-void lcp_change_from(const lcp_state_t *p, double t, lcp_host_traj_t *h);
+void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h);
 
 /** Lateral state (road frame) of the committed plan at its time t. */
-void lcp_change_lat_state(const lcp_state_t *p, double t, double *d, double *vd, double *ad);
+void lcp_change_lat_state(const lcp_state_t *p, lcp_real_t t, lcp_real_t *d, lcp_real_t *vd, lcp_real_t *ad);
 
 /* ---- outputs.c ----------------------------------------------------------------- */
 

@@ -2,53 +2,53 @@
 #ifndef LCP_UTIL_H
 #define LCP_UTIL_H
 
-#include <math.h>
+#include "math/real.h"
 
 /* ---- named constants (sentinels and fixed model numbers) ------------------------- */
 
 /** Braking (m/s^2) that stands for "infeasible": a gap that needs it is never taken.
  *  Far above any real deceleration, so bounds compare against it without a special case. */
-#define LCP_BRAKE_INFEASIBLE_MPS2 1e3
+#define LCP_BRAKE_INFEASIBLE_MPS2 LCP_R(1e3)
 /** A distance (m) standing for "nobody there" (beyond any sensor range). */
-#define LCP_FAR_M 1e9
+#define LCP_FAR_M LCP_R(1e9)
 /** Schmitt trigger of the follower bound: a change that was infeasible on the last tick
  *  becomes feasible only when the new follower needs at most this share of the bound. */
-#define LCP_START_FOLLOWER_SHARE 0.8
+#define LCP_START_FOLLOWER_SHARE LCP_R(0.8)
 /** Share of the lateral move after which an unsafe change finishes rather than returns. */
-#define LCP_FINISH_PROGRESS 0.5
+#define LCP_FINISH_PROGRESS LCP_R(0.5)
 /** Speed (m/s) below which the curvature bounds of the envelope are taken at this speed
  *  (kappa limits ~ 1 / v^2 would allow any steering near standstill). */
-#define LCP_ENVELOPE_V_FLOOR_MPS 5.0
+#define LCP_ENVELOPE_V_FLOOR_MPS LCP_R(5.0)
 
 /* A change ends at most this much faster or slower than it starts (m/s), toward the
  * flow of the lane it goes to, judged by that lane's leader within LCP_FLOW_LOOK_M. */
-#define LCP_CHANGE_DV_MAX_MPS 3.0
-#define LCP_FLOW_LOOK_M 100.0
+#define LCP_CHANGE_DV_MAX_MPS LCP_R(3.0)
+#define LCP_FLOW_LOOK_M LCP_R(100.0)
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
-#define LCP_NO_LIMIT_MPS2 1e9
+#define LCP_NO_LIMIT_MPS2 LCP_R(1e9)
 
-static inline double lcp_clamp(double x, double lo, double hi)
+static inline lcp_real_t lcp_clamp(lcp_real_t x, lcp_real_t lo, lcp_real_t hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
 /* isfinite() without relying on the -ffinite-math assumptions of any caller. */
-static inline int lcp_finite(double x)
+static inline int lcp_finite(lcp_real_t x)
 {
     return isfinite(x) ? 1 : 0;
 }
 
 /* Map x in [0, scale] (clamped) to [-1, 1]. */
-static inline double lcp_norm01(double x, double scale)
+static inline lcp_real_t lcp_norm01(lcp_real_t x, lcp_real_t scale)
 {
-    return 2.0 * lcp_clamp(x / scale, 0.0, 1.0) - 1.0;
+    return LCP_R(2.0) * lcp_clamp(x / scale, LCP_R(0.0), LCP_R(1.0)) - LCP_R(1.0);
 }
 
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */
-static inline double lcp_norm_sym(double x, double scale)
+static inline lcp_real_t lcp_norm_sym(lcp_real_t x, lcp_real_t scale)
 {
-    return lcp_clamp(x / scale, -1.0, 1.0);
+    return lcp_clamp(x / scale, -LCP_R(1.0), LCP_R(1.0));
 }
 
 /* A sampled candidate kept compact: two grid indices and its cost. Segment 1 uses
@@ -56,7 +56,7 @@ static inline double lcp_norm_sym(double x, double scale)
 typedef struct {
     unsigned char i0;
     signed char i1;
-    double cost;
+    lcp_real_t cost;
 } lcp_cand_t;
 
 /* Index of the cheapest candidate not yet done (and mark it done); n if none is left.

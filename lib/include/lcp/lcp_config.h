@@ -64,6 +64,7 @@
 
 #include "lcp/lcp_error.h"
 #include "lcp/lcp_limits.h"
+#include "lcp/lcp_real.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -71,31 +72,31 @@ extern "C" {
 
 /** All planner parameters (see the table above). Plain data; copy freely. */
 typedef struct {
-    double tick_s;
-    double host_length_m, host_width_m, wheelbase_m;
-    double d_min_m, alpha_s, beta, back_factor;
-    double v_max_mps, v_set_mps;
-    double a_max_mps2, a_min_mps2, jerk_max_mps3, a_lat_max_mps2, j_lat_max_mps3;
-    double time_gap_s;
-    double lon_t_min_s, lon_t_max_s, lon_t_step_s, lon_dv_step_mps;
+    lcp_real_t tick_s;
+    lcp_real_t host_length_m, host_width_m, wheelbase_m;
+    lcp_real_t d_min_m, alpha_s, beta, back_factor;
+    lcp_real_t v_max_mps, v_set_mps;
+    lcp_real_t a_max_mps2, a_min_mps2, jerk_max_mps3, a_lat_max_mps2, j_lat_max_mps3;
+    lcp_real_t time_gap_s;
+    lcp_real_t lon_t_min_s, lon_t_max_s, lon_t_step_s, lon_dv_step_mps;
     unsigned lon_dv_count;
-    double w_dist, w_acc;
-    double lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
-    double w_jerk, w_time, w_error, w_heading, w_smooth;
-    double horizon_s, collision_dt_s, margin_long_m, margin_lat_m, start_margin_m;
-    double ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
-    double history_dt_s, track_timeout_s;
+    lcp_real_t w_dist, w_acc;
+    lcp_real_t lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
+    lcp_real_t w_jerk, w_time, w_error, w_heading, w_smooth;
+    lcp_real_t horizon_s, collision_dt_s, margin_long_m, margin_lat_m, start_margin_m;
+    lcp_real_t ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
+    lcp_real_t history_dt_s, track_timeout_s;
     unsigned start_confirm_ticks, abort_confirm_ticks;
-    double max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
-    double lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
-    double behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
-    double preview_dt_s;
+    lcp_real_t max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
+    lcp_real_t lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
+    lcp_real_t behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
+    lcp_real_t preview_dt_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;
     /** 1: the pattern has the predicted columns (eq. 9); 0: history and now only (eq. 10). */
     unsigned pattern_future;
     /** Classifier weights W[behaviour][row][column] of eq. (10), y_b = sum W * P. */
-    double weights[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+    lcp_real_t weights[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
 } lcp_config_t;
 
 /**
@@ -119,14 +120,14 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field);
  *        a ramp over the history towards "now" summing to 1/2 and 1/6 per future column).
  * Cost: O(ROWS * BEHAVIOURS + COLS). Memory: none.
  */
-void lcp_config_weight_factors_default(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS]);
+void lcp_config_weight_factors_default(lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], lcp_real_t cols[LCP_PATTERN_COLS]);
 
 /**
  * @brief Set cfg->weights from factors: W[b][r][c] = rows[r][b] * cols[c]. Values are not
  *        checked here (lcp_config_validate() does). Cost: O(size of weights). Memory: none.
  */
-void lcp_config_set_weight_factors(lcp_config_t *cfg, const double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS],
-                                   const double cols[LCP_PATTERN_COLS]);
+void lcp_config_set_weight_factors(lcp_config_t *cfg, const lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS],
+                                   const lcp_real_t cols[LCP_PATTERN_COLS]);
 
 /** @brief Static name of pattern row r ("bias", "tgt_side.speed", "host_speed", ... as in
  *  lcp_types.h, LCP_PR_*), "?" out of range. Cost O(1). */

@@ -82,7 +82,7 @@ typedef struct {
  */
 typedef union {
     unsigned char opaque_[LCP_PLANNER_STORAGE_BYTES];
-    double align_double_;
+    lcp_real_t align_double_;
     uint64_t align_u64_;
     void *align_ptr_;
 } lcp_planner_t;

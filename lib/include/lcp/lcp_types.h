@@ -14,6 +14,7 @@
 
 #include "lcp/lcp_error.h"
 #include "lcp/lcp_limits.h"
+#include "lcp/lcp_real.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -125,14 +126,14 @@ typedef enum { LCP_REASON_LIST(LCP_ENUM_REASON_) LCP_REASON_COUNT_ } lcp_reason_
 
 /** Host vehicle state. */
 typedef struct {
-    double speed_mps;          /**< longitudinal speed, [0, 70] */
-    double accel_mps2;         /**< longitudinal acceleration, [-15, 15] */
-    double yaw_rate_radps;     /**< yaw rate, left +, [-2, 2] */
-    double steer_angle_rad;    /**< road-wheel steering angle, left +, [-1, 1] */
-    double lat_offset_m;       /**< host centre from own lane centre, left +, |x| <= lane width */
-    double heading_err_rad;    /**< host heading minus lane heading, left +, [-0.5, 0.5] */
-    double lane_width_m;       /**< width of the host lane, [2.5, 5.5] */
-    double curvature_1pm;      /**< road curvature at the host, left turn +, [-0.02, 0.02] */
+    lcp_real_t speed_mps;          /**< longitudinal speed, [0, 70] */
+    lcp_real_t accel_mps2;         /**< longitudinal acceleration, [-15, 15] */
+    lcp_real_t yaw_rate_radps;     /**< yaw rate, left +, [-2, 2] */
+    lcp_real_t steer_angle_rad;    /**< road-wheel steering angle, left +, [-1, 1] */
+    lcp_real_t lat_offset_m;       /**< host centre from own lane centre, left +, |x| <= lane width */
+    lcp_real_t heading_err_rad;    /**< host heading minus lane heading, left +, [-0.5, 0.5] */
+    lcp_real_t lane_width_m;       /**< width of the host lane, [2.5, 5.5] */
+    lcp_real_t curvature_1pm;      /**< road curvature at the host, left turn +, [-0.02, 0.02] */
     uint8_t lane_index;        /**< host lane, 0 = rightmost */
     uint8_t lane_count;        /**< lanes in the host's direction, [1, 8] */
 } lcp_host_t;
@@ -141,8 +142,8 @@ typedef struct {
 typedef struct {
     lcp_side_t direction;      /**< NONE withdraws a request */
     uint8_t has_end;           /**< 1: the change must be done before an exit / lane end */
-    double dist_to_end_m;      /**< distance left to the exit or lane end, [0, 5000] (has_end) */
-    double time_to_end_s;      /**< time left, [0, 600]; 0 = use distance only (has_end) */
+    lcp_real_t dist_to_end_m;      /**< distance left to the exit or lane end, [0, 5000] (has_end) */
+    lcp_real_t time_to_end_s;      /**< time left, [0, 600]; 0 = use distance only (has_end) */
     uint8_t mandatory;         /**< 1: the change must be made (lane end, on-ramp, exit): the request
                                     stays armed after a cancel, no segment-1 time-out, gap acceptance
                                     tightens towards the safety bounds as the end nears */
@@ -153,13 +154,13 @@ typedef struct {
 /** One neighbour object, relative to the host. */
 typedef struct {
     uint16_t id;               /**< track id, unique per list */
-    double rel_s_m;            /**< centre-to-centre distance along the lane, front +, [-250, 250] */
-    double rel_d_m;            /**< lateral distance, left +, [-20, 20] */
-    double rel_vs_mps;         /**< speed along the lane minus host speed, [-70, 70] */
-    double rel_vd_mps;         /**< lateral speed minus host lateral speed, [-10, 10] */
-    double accel_mps2;         /**< its longitudinal acceleration, [-15, 15] */
-    double length_m;           /**< [0.5, 30] */
-    double width_m;            /**< [0.3, 4] */
+    lcp_real_t rel_s_m;            /**< centre-to-centre distance along the lane, front +, [-250, 250] */
+    lcp_real_t rel_d_m;            /**< lateral distance, left +, [-20, 20] */
+    lcp_real_t rel_vs_mps;         /**< speed along the lane minus host speed, [-70, 70] */
+    lcp_real_t rel_vd_mps;         /**< lateral speed minus host lateral speed, [-10, 10] */
+    lcp_real_t accel_mps2;         /**< its longitudinal acceleration, [-15, 15] */
+    lcp_real_t length_m;           /**< [0.5, 30] */
+    lcp_real_t width_m;            /**< [0.3, 4] */
     lcp_obj_behaviour_t behaviour;
 } lcp_object_t;
 
@@ -232,14 +233,14 @@ enum { LCP_PC_OWN_FRONT = 0, LCP_PC_OWN_BACK, LCP_PC_TGT_FRONT, LCP_PC_TGT_SIDE,
 
 /** One point of the planned host trajectory, relative to the host now. */
 typedef struct {
-    double t_s, s_m, d_m, v_mps;
+    lcp_real_t t_s, s_m, d_m, v_mps;
 } lcp_preview_point_t;
 
 /** Everything the planner decides in one tick. Always finite. */
 typedef struct {
-    double accel_mps2;         /**< target longitudinal acceleration (inside the envelope) */
-    double curvature_1pm;      /**< target path curvature, left + */
-    double steer_angle_rad;    /**< target road-wheel angle = atan(wheelbase * curvature) */
+    lcp_real_t accel_mps2;         /**< target longitudinal acceleration (inside the envelope) */
+    lcp_real_t curvature_1pm;      /**< target path curvature, left + */
+    lcp_real_t steer_angle_rad;    /**< target road-wheel angle = atan(wheelbase * curvature) */
     uint8_t active;            /**< 1 while a lane change is being executed (segments 1, 2, abort) */
     lcp_behaviour_t behaviour;
     lcp_segment_t segment;
@@ -251,11 +252,11 @@ typedef struct {
     lcp_gap_t gap;             /**< gap aimed for */
     uint16_t gap_leader_id;    /**< 0xFFFF = none */
     uint16_t gap_follower_id;  /**< 0xFFFF = none */
-    double t_behaviour_s;      /**< chosen operation time of segment 1 (0 when none) */
-    double t_lateral_s;        /**< chosen lateral duration of segment 2 (0 when none) */
-    double follower_brake_mps2; /**< braking the new follower would need (>= 0) */
-    double scores[LCP_BEHAVIOURS]; /**< classifier scores y = W.P per behaviour */
-    double pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
+    lcp_real_t t_behaviour_s;      /**< chosen operation time of segment 1 (0 when none) */
+    lcp_real_t t_lateral_s;        /**< chosen lateral duration of segment 2 (0 when none) */
+    lcp_real_t follower_brake_mps2; /**< braking the new follower would need (>= 0) */
+    lcp_real_t scores[LCP_BEHAVIOURS]; /**< classifier scores y = W.P per behaviour */
+    lcp_real_t pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
     lcp_reason_t reason;
     lcp_err_t input_error;     /**< why inputs were rejected this tick, LCP_OK if not */
     uint32_t tick;             /**< ticks since init */

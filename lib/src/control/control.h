@@ -7,6 +7,8 @@
 #ifndef LCP_CONTROL_H
 #define LCP_CONTROL_H
 
+#include "lcp/lcp_real.h"
+
 #include "lcp/lcp_config.h"
 #include "lcp/lcp_planner.h"
 
@@ -16,11 +18,11 @@ extern "C" {
 
 /** Parameters of the Intelligent Driver Model (Treiber, Hennecke, Helbing 2000). */
 typedef struct {
-    double a_max_mps2;  /**< maximum acceleration a */
-    double b_comf_mps2; /**< comfortable deceleration b */
-    double time_gap_s;  /**< desired time gap T */
-    double s0_m;        /**< jam distance s0 (also the floor of the desired gap) */
-    double delta;       /**< free-road exponent */
+    lcp_real_t a_max_mps2;  /**< maximum acceleration a */
+    lcp_real_t b_comf_mps2; /**< comfortable deceleration b */
+    lcp_real_t time_gap_s;  /**< desired time gap T */
+    lcp_real_t s0_m;        /**< jam distance s0 (also the floor of the desired gap) */
+    lcp_real_t delta;       /**< free-road exponent */
 } lcp_idm_t;
 
 /**
@@ -30,7 +32,7 @@ typedef struct {
  *   a  = a_max (1 - (v / v_desired)^delta - (s* / max(gap, 0.1))^2).
  * Unclamped. Cost O(1).
  */
-double lcp_idm_accel(const lcp_idm_t *m, double v_mps, double gap_m, double v_lead_mps, double v_desired_mps);
+lcp_real_t lcp_idm_accel(const lcp_idm_t *m, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps, lcp_real_t v_desired_mps);
 
 /** The planner's IDM: a = a_max_mps2, b = 1.5 m/s^2, T = time_gap_s, s0 = d_min_m / 2, delta 4. */
 void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m);
@@ -43,16 +45,16 @@ void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m);
  * keeping; v_max while a segment-1 plan deliberately changes speed, so only the leader
  * limits it). gap_m < 0 means no leader. Returns an unclamped acceleration. Cost O(1).
  */
-double lcp_ctrl_follow_accel(const lcp_config_t *cfg, double v_mps, double gap_m, double v_lead_mps,
-                             double v_desired_mps);
+lcp_real_t lcp_ctrl_follow_accel(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps,
+                             lcp_real_t v_desired_mps);
 
 /**
  * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time
  * preview_s ahead (tick frame), from the host at lateral d_m with heading error
  * heading_rad, plus the road curvature. Cost O(1).
  */
-double lcp_ctrl_pursuit(double v_mps, double d_m, double heading_rad, double d_ref_m, double preview_s,
-                        double kappa_road_1pm);
+lcp_real_t lcp_ctrl_pursuit(lcp_real_t v_mps, lcp_real_t d_m, lcp_real_t heading_rad, lcp_real_t d_ref_m, lcp_real_t preview_s,
+                        lcp_real_t kappa_road_1pm);
 
 /**
  * Put (a, kappa) inside the envelope: a in [a_min, a_max], |a - a_prev| <= jerk_max dt,
@@ -60,11 +62,11 @@ double lcp_ctrl_pursuit(double v_mps, double d_m, double heading_rad, double d_r
  * LCP_ENVELOPE_V_FLOOR_MPS for these bounds), non-finite values replaced by the previous
  * ones; every intervention is counted in *stats. Cost O(1).
  */
-void lcp_ctrl_envelope(const lcp_config_t *cfg, double v_mps, double dt_s, double a_prev, double k_prev, double *a,
-                       double *kappa, lcp_envelope_stats_t *stats);
+void lcp_ctrl_envelope(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t dt_s, lcp_real_t a_prev, lcp_real_t k_prev, lcp_real_t *a,
+                       lcp_real_t *kappa, lcp_envelope_stats_t *stats);
 
 /** Road-wheel angle atan(wheelbase * kappa). Cost O(1). */
-double lcp_ctrl_steer(const lcp_config_t *cfg, double kappa_1pm);
+lcp_real_t lcp_ctrl_steer(const lcp_config_t *cfg, lcp_real_t kappa_1pm);
 
 #ifdef __cplusplus
 }

@@ -17,41 +17,41 @@
  *    that will pass (side speed +), when the own back is free. */
 typedef struct {
     int row;
-    double w[LCP_BEHAVIOURS]; /* LC, WAIT, ACC, DEC */
+    lcp_real_t w[LCP_BEHAVIOURS]; /* LC, WAIT, ACC, DEC */
 } row_weight_t;
 
 static const row_weight_t k_row_weights[] = {
-    {LCP_PR_BIAS, {0.40, 0.30, 0.00, -0.30}},
-    {LCP_PR_OCC(LCP_PC_TGT_SIDE), {-2.00, 0.40, 0.20, 0.20}},
-    {LCP_PR_OCC(LCP_PC_TGT_FRONT), {-0.30, 0.10, -0.30, 0.10}},
-    {LCP_PR_OCC(LCP_PC_TGT_BACK), {-0.30, 0.10, 0.10, -0.30}},
-    {LCP_PR_DIST(LCP_PC_TGT_FRONT), {0.30, 0.00, 0.00, 0.00}},
-    {LCP_PR_DIST(LCP_PC_TGT_BACK), {0.30, 0.00, 0.00, 0.00}},
-    {LCP_PR_SPEED(LCP_PC_TGT_FRONT), {0.30, 0.00, -0.30, 0.30}},
-    {LCP_PR_SPEED(LCP_PC_TGT_SIDE), {0.00, 1.50, -1.50, 0.50}},
-    {LCP_PR_SPEED(LCP_PC_TGT_BACK), {0.40, -1.50, 1.20, -0.50}},
-    {LCP_PR_OCC(LCP_PC_OWN_FRONT), {0.10, 0.10, -0.40, 0.10}},
-    {LCP_PR_DIST(LCP_PC_OWN_FRONT), {0.00, 0.00, 0.30, 0.00}},
-    {LCP_PR_OCC(LCP_PC_OWN_BACK), {0.00, 0.00, 0.10, -0.60}},
-    {LCP_PR_HOST_SPEED, {0.00, 0.00, -0.40, 0.20}},
-    {LCP_PR_URGENCY_DIST, {0.30, -1.00, -1.00, 2.00}},
-    {LCP_PR_URGENCY_TIME, {0.20, -0.50, -0.50, 1.00}},
+    {LCP_PR_BIAS, {LCP_R(0.40), LCP_R(0.30), LCP_R(0.00), -LCP_R(0.30)}},
+    {LCP_PR_OCC(LCP_PC_TGT_SIDE), {-LCP_R(2.00), LCP_R(0.40), LCP_R(0.20), LCP_R(0.20)}},
+    {LCP_PR_OCC(LCP_PC_TGT_FRONT), {-LCP_R(0.30), LCP_R(0.10), -LCP_R(0.30), LCP_R(0.10)}},
+    {LCP_PR_OCC(LCP_PC_TGT_BACK), {-LCP_R(0.30), LCP_R(0.10), LCP_R(0.10), -LCP_R(0.30)}},
+    {LCP_PR_DIST(LCP_PC_TGT_FRONT), {LCP_R(0.30), LCP_R(0.00), LCP_R(0.00), LCP_R(0.00)}},
+    {LCP_PR_DIST(LCP_PC_TGT_BACK), {LCP_R(0.30), LCP_R(0.00), LCP_R(0.00), LCP_R(0.00)}},
+    {LCP_PR_SPEED(LCP_PC_TGT_FRONT), {LCP_R(0.30), LCP_R(0.00), -LCP_R(0.30), LCP_R(0.30)}},
+    {LCP_PR_SPEED(LCP_PC_TGT_SIDE), {LCP_R(0.00), LCP_R(1.50), -LCP_R(1.50), LCP_R(0.50)}},
+    {LCP_PR_SPEED(LCP_PC_TGT_BACK), {LCP_R(0.40), -LCP_R(1.50), LCP_R(1.20), -LCP_R(0.50)}},
+    {LCP_PR_OCC(LCP_PC_OWN_FRONT), {LCP_R(0.10), LCP_R(0.10), -LCP_R(0.40), LCP_R(0.10)}},
+    {LCP_PR_DIST(LCP_PC_OWN_FRONT), {LCP_R(0.00), LCP_R(0.00), LCP_R(0.30), LCP_R(0.00)}},
+    {LCP_PR_OCC(LCP_PC_OWN_BACK), {LCP_R(0.00), LCP_R(0.00), LCP_R(0.10), -LCP_R(0.60)}},
+    {LCP_PR_HOST_SPEED, {LCP_R(0.00), LCP_R(0.00), -LCP_R(0.40), LCP_R(0.20)}},
+    {LCP_PR_URGENCY_DIST, {LCP_R(0.30), -LCP_R(1.00), -LCP_R(1.00), LCP_R(2.00)}},
+    {LCP_PR_URGENCY_TIME, {LCP_R(0.20), -LCP_R(0.50), -LCP_R(0.50), LCP_R(1.00)}},
 };
 
-void lcp_behaviour_default_factors(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS])
+void lcp_behaviour_default_factors(lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], lcp_real_t cols[LCP_PATTERN_COLS])
 {
     /* History ramp 1..11 normalised to 1/2, future columns 1/6 each. */
-    double ramp_sum = 0.0;
+    lcp_real_t ramp_sum = LCP_R(0.0);
     for (unsigned c = 0; c < LCP_PATTERN_HIST_COLS; ++c) {
-        ramp_sum += (double)(c + 1u);
+        ramp_sum += (lcp_real_t)(c + 1u);
     }
     for (unsigned c = 0; c < LCP_PATTERN_HIST_COLS; ++c) {
-        cols[c] = 0.5 * (double)(c + 1u) / ramp_sum;
+        cols[c] = LCP_R(0.5) * (lcp_real_t)(c + 1u) / ramp_sum;
     }
     for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
-        cols[LCP_PATTERN_HIST_COLS + f] = 0.5 / (double)LCP_PATTERN_FUT_COLS;
+        cols[LCP_PATTERN_HIST_COLS + f] = LCP_R(0.5) / (lcp_real_t)LCP_PATTERN_FUT_COLS;
     }
-    memset(rows, 0, sizeof(double) * LCP_PATTERN_ROWS * LCP_BEHAVIOURS);
+    memset(rows, 0, sizeof(lcp_real_t) * LCP_PATTERN_ROWS * LCP_BEHAVIOURS);
     for (unsigned i = 0; i < sizeof k_row_weights / sizeof k_row_weights[0]; ++i) {
         for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
             rows[k_row_weights[i].row][b] = k_row_weights[i].w[b];
@@ -59,10 +59,10 @@ void lcp_behaviour_default_factors(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS]
     }
 }
 
-void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS])
+void lcp_behaviour_default_weights(lcp_real_t W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS])
 {
-    double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
-    double cols[LCP_PATTERN_COLS];
+    lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS];
+    lcp_real_t cols[LCP_PATTERN_COLS];
     lcp_behaviour_default_factors(rows, cols);
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
         for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
@@ -73,11 +73,11 @@ void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LC
     }
 }
 
-void lcp_behaviour_scores(const double *W, const double *P, double y[LCP_BEHAVIOURS])
+void lcp_behaviour_scores(const lcp_real_t *W, const lcp_real_t *P, lcp_real_t y[LCP_BEHAVIOURS])
 {
     const unsigned n = LCP_PATTERN_ROWS * LCP_PATTERN_COLS;
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
-        double acc = 0.0;
+        lcp_real_t acc = LCP_R(0.0);
         for (unsigned i = 0; i < n; ++i) {
             acc += W[b * n + i] * P[i];
         }
@@ -85,7 +85,7 @@ void lcp_behaviour_scores(const double *W, const double *P, double y[LCP_BEHAVIO
     }
 }
 
-lcp_behaviour_t lcp_behaviour_select(const double y[LCP_BEHAVIOURS], uint8_t allowed, uint8_t excluded)
+lcp_behaviour_t lcp_behaviour_select(const lcp_real_t y[LCP_BEHAVIOURS], uint8_t allowed, uint8_t excluded)
 {
     int best = -1;
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {

@@ -15,6 +15,8 @@
 #ifndef LCP_BEHAVIOUR_H
 #define LCP_BEHAVIOUR_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "lcp/lcp_limits.h"
@@ -26,23 +28,23 @@ extern "C" {
 
 /** The default W in factored form, W[b][r][c] = rows[r][b] * cols[c] (see above).
  *  Cost O(4 * ROWS + COLS). */
-void lcp_behaviour_default_factors(double rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], double cols[LCP_PATTERN_COLS]);
+void lcp_behaviour_default_factors(lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], lcp_real_t cols[LCP_PATTERN_COLS]);
 
 /** Write the documented default weights into W. Cost O(4 * ROWS * COLS). */
-void lcp_behaviour_default_weights(double W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS]);
+void lcp_behaviour_default_weights(lcp_real_t W[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS]);
 
 /**
  * y_b = sum_rc W[b][r][c] * P[r][c] for every behaviour. W and P are passed flat
  * (row-major, W as [LCP_BEHAVIOURS][ROWS][COLS], P as [ROWS][COLS]) so that const
  * arrays can be passed in ISO C. Cost O(4 * ROWS * COLS).
  */
-void lcp_behaviour_scores(const double *W, const double *P, double y[LCP_BEHAVIOURS]);
+void lcp_behaviour_scores(const lcp_real_t *W, const lcp_real_t *P, lcp_real_t y[LCP_BEHAVIOURS]);
 
 /**
  * The highest-scoring behaviour in `allowed` and not in `excluded` (LCP_BEH_BIT masks);
  * ties go to the lower number. LCP_BEH_NONE when the set is empty.
  */
-lcp_behaviour_t lcp_behaviour_select(const double y[LCP_BEHAVIOURS], uint8_t allowed, uint8_t excluded);
+lcp_behaviour_t lcp_behaviour_select(const lcp_real_t y[LCP_BEHAVIOURS], uint8_t allowed, uint8_t excluded);
 
 #ifdef __cplusplus
 }

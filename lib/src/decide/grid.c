@@ -1,29 +1,29 @@
 /* Adaptive 9-cell grid (eq. 2), the one cell-membership rule, the 5-cell state (Fig. 6). */
 #include "decide/grid.h"
 
-#include <math.h>
+#include "math/real.h"
 
-void lcp_grid_cells(const lcp_config_t *cfg, double rel_speed_mps, lcp_grid_cells_t *cells)
+void lcp_grid_cells(const lcp_config_t *cfg, lcp_real_t rel_speed_mps, lcp_grid_cells_t *cells)
 {
-    double half = 0.5 * cfg->beta * cfg->host_length_m;
+    lcp_real_t half = LCP_R(0.5) * cfg->beta * cfg->host_length_m;
     /* A front neighbour closes in when the host is faster (rel_speed < 0), a back one
      * when it is faster (rel_speed > 0): only the closing part enlarges the cell. */
-    double closing_front = rel_speed_mps < 0.0 ? -rel_speed_mps : 0.0;
-    double closing_back = rel_speed_mps > 0.0 ? rel_speed_mps : 0.0;
+    lcp_real_t closing_front = rel_speed_mps < LCP_R(0.0) ? -rel_speed_mps : LCP_R(0.0);
+    lcp_real_t closing_back = rel_speed_mps > LCP_R(0.0) ? rel_speed_mps : LCP_R(0.0);
     cells->centre_half_m = half;
     cells->front_end_m = half + cfg->d_min_m + cfg->alpha_s * closing_front;
     cells->back_end_m = -half - cfg->back_factor * (cfg->d_min_m + cfg->alpha_s * closing_back);
 }
 
-uint8_t lcp_grid_lanes(double lane_width_m, double d_m, double width_m)
+uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m)
 {
-    double lo = d_m - 0.5 * width_m;
-    double hi = d_m + 0.5 * width_m;
+    lcp_real_t lo = d_m - LCP_R(0.5) * width_m;
+    lcp_real_t hi = d_m + LCP_R(0.5) * width_m;
     uint8_t mask = 0;
     for (int k = -1; k <= 1; ++k) {
-        double lane_lo = ((double)k - 0.5) * lane_width_m;
-        double lane_hi = ((double)k + 0.5) * lane_width_m;
-        double overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
+        lcp_real_t lane_lo = ((lcp_real_t)k - LCP_R(0.5)) * lane_width_m;
+        lcp_real_t lane_hi = ((lcp_real_t)k + LCP_R(0.5)) * lane_width_m;
+        lcp_real_t overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
         if (overlap > LCP_GRID_LANE_OVERLAP_M) {
             mask = (uint8_t)(mask | (1u << (unsigned)(k + 1)));
         }
@@ -31,12 +31,12 @@ uint8_t lcp_grid_lanes(double lane_width_m, double d_m, double width_m)
     return mask;
 }
 
-lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *body)
+lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *body)
 {
     lcp_grid_cells_t c;
     lcp_grid_cells(cfg, body->vs_rel_mps, &c);
-    double lo = body->s_m - 0.5 * body->length_m;
-    double hi = body->s_m + 0.5 * body->length_m;
+    lcp_real_t lo = body->s_m - LCP_R(0.5) * body->length_m;
+    lcp_real_t hi = body->s_m + LCP_R(0.5) * body->length_m;
     unsigned rows = 0;
     if (hi > c.centre_half_m && lo <= c.front_end_m) {
         rows |= LCP_ROW_FRONT;
@@ -53,7 +53,7 @@ lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, double lane_width_m, co
     return p;
 }
 
-uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n)
+uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *bodies, unsigned n)
 {
     /* cell bit for [lane right, own, left][row front, centre, back]; the host's cell is 0. */
     static const uint8_t bit[3][3] = {
@@ -95,8 +95,8 @@ uint8_t lcp_grid_state5(uint8_t grid8, lcp_side_t side)
     return (uint8_t)s;
 }
 
-int lcp_grid_back_passes(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n,
-                         lcp_side_t side, double min_dv_mps)
+int lcp_grid_back_passes(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *bodies, unsigned n,
+                         lcp_side_t side, lcp_real_t min_dv_mps)
 {
     uint8_t lane = side == LCP_SIDE_LEFT ? LCP_LANE_LEFT : (side == LCP_SIDE_RIGHT ? LCP_LANE_RIGHT : 0u);
     int found = 0;

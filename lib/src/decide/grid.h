@@ -19,6 +19,8 @@
 #ifndef LCP_DECIDE_GRID_H
 #define LCP_DECIDE_GRID_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "lcp/lcp_config.h"
@@ -29,7 +31,7 @@ extern "C" {
 #endif
 
 /** Lateral overlap (m) of a body with a lane needed to count as in that lane. */
-#define LCP_GRID_LANE_OVERLAP_M 0.3
+#define LCP_GRID_LANE_OVERLAP_M LCP_R(0.3)
 
 /** Row bits of lcp_grid_place_t.rows. */
 #define LCP_ROW_FRONT 0x1u
@@ -42,17 +44,17 @@ extern "C" {
 
 /** A neighbour's body at one instant, relative to the host (see world/world.h). */
 typedef struct {
-    double s_m;        /**< centre, from the host centre, forward + */
-    double d_m;        /**< centre, from the centre of the host's lane, left + */
-    double vs_rel_mps; /**< its speed along the lane minus the host's */
-    double length_m, width_m;
+    lcp_real_t s_m;        /**< centre, from the host centre, forward + */
+    lcp_real_t d_m;        /**< centre, from the centre of the host's lane, left + */
+    lcp_real_t vs_rel_mps; /**< its speed along the lane minus the host's */
+    lcp_real_t length_m, width_m;
 } lcp_body_t;
 
 /** Cell boundaries for one neighbour, relative to the host centre (m). */
 typedef struct {
-    double centre_half_m; /**< centre cell spans [-centre_half_m, +centre_half_m] */
-    double front_end_m;   /**< front cell spans (centre_half_m, front_end_m] */
-    double back_end_m;    /**< back cell spans [back_end_m, -centre_half_m), back_end_m < 0 */
+    lcp_real_t centre_half_m; /**< centre cell spans [-centre_half_m, +centre_half_m] */
+    lcp_real_t front_end_m;   /**< front cell spans (centre_half_m, front_end_m] */
+    lcp_real_t back_end_m;    /**< back cell spans [back_end_m, -centre_half_m), back_end_m < 0 */
 } lcp_grid_cells_t;
 
 /** Where a body is: the lanes and rows it occupies (bits above). */
@@ -65,22 +67,22 @@ typedef struct {
  * Cell sizes for a neighbour whose speed is v_obj - v_host = rel_speed_mps (eq. 2).
  * Cost O(1).
  */
-void lcp_grid_cells(const lcp_config_t *cfg, double rel_speed_mps, lcp_grid_cells_t *cells);
+void lcp_grid_cells(const lcp_config_t *cfg, lcp_real_t rel_speed_mps, lcp_grid_cells_t *cells);
 
 /**
  * Lanes (-1 right, 0 own, +1 left) a body centred at d_m (from the host lane centre)
  * overlaps, as LCP_LANE_* bits. Cost O(1).
  */
-uint8_t lcp_grid_lanes(double lane_width_m, double d_m, double width_m);
+uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m);
 
 /** The cell-membership rule above for one body. Cost O(1). */
-lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *body);
+lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *body);
 
 /**
  * The 8-cell occupancy (LCP_CELL_* bits) of n bodies. Bodies beyond the outer lanes are
  * ignored. Cost O(n). Memory: none.
  */
-uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n);
+uint8_t lcp_grid_occupancy(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *bodies, unsigned n);
 
 /** Project the 8-cell grid onto the 5-cell state for a change to `side` (Fig. 6). */
 uint8_t lcp_grid_state5(uint8_t grid8, lcp_side_t side);
@@ -111,14 +113,14 @@ lcp_category_t lcp_state_category(uint8_t state5, uint8_t *allowed);
 lcp_category_t lcp_state_category_passing(uint8_t state5, int back_passes, uint8_t *allowed);
 
 /** Speed margin (m/s) by which a target-back vehicle must be faster to count as passing. */
-#define LCP_PASS_DV_MPS 1.0
+#define LCP_PASS_DV_MPS LCP_R(1.0)
 
 /**
  * Whether the target back cell (side lane, back row only) holds at least one body and
  * every body there is faster than the host by more than min_dv_mps. Cost O(n).
  */
-int lcp_grid_back_passes(const lcp_config_t *cfg, double lane_width_m, const lcp_body_t *bodies, unsigned n,
-                         lcp_side_t side, double min_dv_mps);
+int lcp_grid_back_passes(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *bodies, unsigned n,
+                         lcp_side_t side, lcp_real_t min_dv_mps);
 
 #ifdef __cplusplus
 }

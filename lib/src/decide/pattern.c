@@ -1,18 +1,18 @@
 /* The driving-scene pattern (sec. IV, Fig. 11). */
 #include "decide/pattern.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
 #include "util.h"
 #include "decide/grid.h"
 
-#define PAT_DIST_SCALE_M 100.0
-#define PAT_SPEED_SCALE_MPS 20.0
-#define PAT_CURV_SCALE_1PM 0.01
-#define PAT_ACCEL_SCALE_MPS2 3.0
-#define PAT_LAT_SPEED_SCALE_MPS 2.0
+#define PAT_DIST_SCALE_M LCP_R(100.0)
+#define PAT_SPEED_SCALE_MPS LCP_R(20.0)
+#define PAT_CURV_SCALE_1PM LCP_R(0.01)
+#define PAT_ACCEL_SCALE_MPS2 LCP_R(3.0)
+#define PAT_LAT_SPEED_SCALE_MPS LCP_R(2.0)
 #define PAT_HIST_STEP_US 500000u
 
 void lcp_pattern_reset(lcp_pattern_t *p)
@@ -39,26 +39,26 @@ static int pattern_cell(lcp_grid_place_t p, unsigned lane_bit, int target)
 }
 
 void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const lcp_request_t *req,
-                        const lcp_body_t *bodies, unsigned n, lcp_side_t side, double col[LCP_PATTERN_ROWS])
+                        const lcp_body_t *bodies, unsigned n, lcp_side_t side, lcp_real_t col[LCP_PATTERN_ROWS])
 {
     /* Nearest body distance per pattern cell; +inf = free. */
-    double best[LCP_PC_COUNT];
-    double speed[LCP_PC_COUNT];
-    double lat[LCP_PC_COUNT];
+    lcp_real_t best[LCP_PC_COUNT];
+    lcp_real_t speed[LCP_PC_COUNT];
+    lcp_real_t lat[LCP_PC_COUNT];
     for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
-        best[k] = INFINITY;
-        speed[k] = 0.0;
-        lat[k] = 0.0;
+        best[k] = LCP_REAL_INF;
+        speed[k] = LCP_R(0.0);
+        lat[k] = LCP_R(0.0);
     }
     int tgt = side == LCP_SIDE_LEFT ? 1 : (side == LCP_SIDE_RIGHT ? -1 : 0);
     /* Lateral rows: towards the target side +, left + without a side. */
-    double lat_sign = tgt < 0 ? -1.0 : 1.0;
-    double lat_scale = 2.0 * host->lane_width_m;
+    lcp_real_t lat_sign = tgt < 0 ? -LCP_R(1.0) : LCP_R(1.0);
+    lcp_real_t lat_scale = LCP_R(2.0) * host->lane_width_m;
     for (unsigned i = 0; i < n; ++i) {
         const lcp_body_t *o = &bodies[i];
         lcp_grid_place_t pl = lcp_grid_place(cfg, host->lane_width_m, o);
-        double half = 0.5 * (o->length_m + cfg->host_length_m);
-        double gap = fmax(0.0, fabs(o->s_m) - half);
+        lcp_real_t half = LCP_R(0.5) * (o->length_m + cfg->host_length_m);
+        lcp_real_t gap = lcp_fmax(LCP_R(0.0), lcp_fabs(o->s_m) - half);
         int cells[2];
         cells[0] = pattern_cell(pl, LCP_LANE_OWN, 0);
         cells[1] = tgt != 0 ? pattern_cell(pl, 1u << (unsigned)(tgt + 1), 1) : -1;
@@ -68,33 +68,33 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
                 continue;
             }
             best[k] = gap;
-            double rel = o->vs_rel_mps;
+            lcp_real_t rel = o->vs_rel_mps;
             speed[k] = (k == LCP_PC_OWN_BACK || k == LCP_PC_TGT_BACK) ? -rel : rel;
             lat[k] = lat_sign * o->d_m;
         }
     }
-    col[LCP_PR_BIAS] = 1.0;
+    col[LCP_PR_BIAS] = LCP_R(1.0);
     for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
-        int occ = best[k] < INFINITY;
-        col[LCP_PR_OCC(k)] = occ ? 1.0 : -1.0;
-        col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], PAT_DIST_SCALE_M) : 1.0;
-        col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], PAT_SPEED_SCALE_MPS) : 0.0;
+        int occ = best[k] < LCP_REAL_INF;
+        col[LCP_PR_OCC(k)] = occ ? LCP_R(1.0) : -LCP_R(1.0);
+        col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], PAT_DIST_SCALE_M) : LCP_R(1.0);
+        col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], PAT_SPEED_SCALE_MPS) : LCP_R(0.0);
         int target_cell = k == LCP_PC_TGT_FRONT || k == LCP_PC_TGT_SIDE || k == LCP_PC_TGT_BACK;
-        col[LCP_PR_LAT(k)] = occ ? lcp_norm_sym(lat[k], lat_scale) : (target_cell ? 0.5 : 0.0);
+        col[LCP_PR_LAT(k)] = occ ? lcp_norm_sym(lat[k], lat_scale) : (target_cell ? LCP_R(0.5) : LCP_R(0.0));
     }
     col[LCP_PR_CURVATURE] = lcp_norm_sym(host->curvature_1pm, PAT_CURV_SCALE_1PM);
     col[LCP_PR_HOST_SPEED] = lcp_norm01(host->speed_mps, cfg->v_max_mps);
     col[LCP_PR_HOST_ACCEL] = lcp_norm_sym(host->accel_mps2, PAT_ACCEL_SCALE_MPS2);
-    col[LCP_PR_HOST_LAT_SPEED] = lcp_norm_sym(host->speed_mps * sin(host->heading_err_rad), PAT_LAT_SPEED_SCALE_MPS);
+    col[LCP_PR_HOST_LAT_SPEED] = lcp_norm_sym(host->speed_mps * lcp_sin(host->heading_err_rad), PAT_LAT_SPEED_SCALE_MPS);
     col[LCP_PR_HOST_LAT_ACCEL] = lcp_norm_sym(host->yaw_rate_radps * host->speed_mps, PAT_ACCEL_SCALE_MPS2);
     /* Urgency rises from -1 (no constraint / far) to +1 (at the end). */
-    double ud = -1.0;
-    double ut = -1.0;
+    lcp_real_t ud = -LCP_R(1.0);
+    lcp_real_t ut = -LCP_R(1.0);
     if (req != NULL && req->has_end) {
         ud = -lcp_norm01(req->dist_to_end_m, cfg->urgency_dist_m);
-        if (req->time_to_end_s > 0.0) {
+        if (req->time_to_end_s > LCP_R(0.0)) {
             ut = -lcp_norm01(req->time_to_end_s, cfg->urgency_time_s);
-        } else if (host->speed_mps > 0.5) {
+        } else if (host->speed_mps > LCP_R(0.5)) {
             ut = -lcp_norm01(req->dist_to_end_m / host->speed_mps, cfg->urgency_time_s);
         }
     }
@@ -102,14 +102,14 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
     col[LCP_PR_URGENCY_TIME] = ut;
 }
 
-void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[LCP_PATTERN_ROWS],
-                        const double *fut)
+void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const lcp_real_t now_col[LCP_PATTERN_ROWS],
+                        const lcp_real_t *fut)
 {
     const unsigned nh = LCP_PATTERN_HIST_COLS - 1u; /* past columns */
     for (unsigned c = 0; c < nh; ++c) {
         /* Column c is (nh - c) * 0.5 s ago; ring index back from head. */
         unsigned age = nh - c; /* 1 = newest stored */
-        const double *src;
+        const lcp_real_t *src;
         if (p->count == 0u) {
             src = now_col;
         } else {
@@ -138,9 +138,9 @@ void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[
 }
 
 void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w, lcp_side_t side,
-                      double now_col[LCP_PATTERN_ROWS])
+                      lcp_real_t now_col[LCP_PATTERN_ROWS])
 {
-    double fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
+    lcp_real_t fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
     const lcp_host_t *h = &w->in->host;
     lcp_pattern_column(cfg, h, &w->in->request, w->now, w->n, side, now_col);
     if (cfg->pattern_future == 0u) {
@@ -150,10 +150,10 @@ void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w,
         return;
     }
     for (unsigned f = 0; f < LCP_PATTERN_FUT_COLS; ++f) {
-        double tau = (double)(f + 1u);
+        lcp_real_t tau = (lcp_real_t)(f + 1u);
         lcp_request_t rq = w->in->request;
-        rq.dist_to_end_m = fmax(0.0, rq.dist_to_end_m - w->v_mps * tau);
-        rq.time_to_end_s = rq.time_to_end_s > 0.0 ? fmax(1e-3, rq.time_to_end_s - tau) : 0.0;
+        rq.dist_to_end_m = lcp_fmax(LCP_R(0.0), rq.dist_to_end_m - w->v_mps * tau);
+        rq.time_to_end_s = rq.time_to_end_s > LCP_R(0.0) ? lcp_fmax(LCP_R(1e-3), rq.time_to_end_s - tau) : LCP_R(0.0);
         lcp_pattern_column(cfg, h, &rq, lcp_world_bodies_at(w, tau), w->n, side, fut[f]);
     }
     lcp_pattern_update(p, w->now_us, now_col, &fut[0][0]);

@@ -17,6 +17,8 @@
 #ifndef LCP_DECIDE_PATTERN_H
 #define LCP_DECIDE_PATTERN_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "decide/grid.h"
@@ -30,11 +32,11 @@ extern "C" {
 
 /** Pattern history and the assembled matrix. */
 typedef struct {
-    double hist[LCP_PATTERN_HIST_COLS - 1][LCP_PATTERN_ROWS]; /**< ring of past columns */
+    lcp_real_t hist[LCP_PATTERN_HIST_COLS - 1][LCP_PATTERN_ROWS]; /**< ring of past columns */
     unsigned count;          /**< columns in the ring */
     unsigned head;           /**< newest */
     uint64_t last_push_us;
-    double P[LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+    lcp_real_t P[LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
 } lcp_pattern_t;
 
 /** Empty history. */
@@ -45,15 +47,15 @@ void lcp_pattern_reset(lcp_pattern_t *p);
  * req may be NULL (no end constraint). Cost O(n). Memory: none.
  */
 void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const lcp_request_t *req,
-                        const lcp_body_t *bodies, unsigned n, lcp_side_t side, double col[LCP_PATTERN_ROWS]);
+                        const lcp_body_t *bodies, unsigned n, lcp_side_t side, lcp_real_t col[LCP_PATTERN_ROWS]);
 
 /**
  * Assemble P from the history, the column now and the future columns, then store
  * `now_col` into the history when 0.5 s have passed since the last stored column.
  * Cost O(ROWS * COLS).
  */
-void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[LCP_PATTERN_ROWS],
-                        const double *fut /* [LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS] flat */);
+void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const lcp_real_t now_col[LCP_PATTERN_ROWS],
+                        const lcp_real_t *fut /* [LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS] flat */);
 
 /**
  * This tick's pattern from the world: the column now (measured bodies), the future
@@ -61,7 +63,7 @@ void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const double now_col[
  * lcp_pattern_update(). Writes the column now to now_col. Cost O((1 + FUT_COLS) * n).
  */
 void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w, lcp_side_t side,
-                      double now_col[LCP_PATTERN_ROWS]);
+                      lcp_real_t now_col[LCP_PATTERN_ROWS]);
 
 #ifdef __cplusplus
 }

@@ -2,6 +2,8 @@
 #ifndef LCP_MATH_LSQ_H
 #define LCP_MATH_LSQ_H
 
+#include "lcp/lcp_real.h"
+
 #include "lcp/lcp_error.h"
 #include "lcp/lcp_limits.h"
 
@@ -18,8 +20,8 @@ extern "C" {
  * Cost: O(LCP_PRED_ROWS * (degree+1)^2) rotations. Memory: ~ (LCP_PRED_ROWS * 5 + 16)
  * doubles of stack.
  */
-lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const double *w, unsigned n, unsigned degree,
-                           double *coef);
+lcp_err_t lcp_lsq_poly_fit(const lcp_real_t *x, const lcp_real_t *y, const lcp_real_t *w, unsigned n, unsigned degree,
+                           lcp_real_t *coef);
 
 #ifdef __cplusplus
 }

@@ -8,10 +8,19 @@
 #include "math/lsq.h"
 
 #include <Eigen/Dense>
-#include <cmath>
 
-extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const double *w, unsigned n,
-                                      unsigned degree, double *coef)
+#include "math/real.h"
+
+// Relative pivot below which a column counts as rank-deficient: ~1e4 ulps of the
+// real type (double keeps its historical 1e-12).
+#if LCP_REAL_FLOAT
+static constexpr lcp_real_t kRankTol = 1e-5f;
+#else
+static constexpr lcp_real_t kRankTol = 1e-12;
+#endif
+
+extern "C" lcp_err_t lcp_lsq_poly_fit(const lcp_real_t *x, const lcp_real_t *y, const lcp_real_t *w, unsigned n,
+                                      unsigned degree, lcp_real_t *coef)
 {
     if (x == nullptr || y == nullptr || w == nullptr || coef == nullptr) {
         return LCP_ERR_NULL;
@@ -30,14 +39,14 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
     constexpr int kCols = LCP_PRED_DEGREE + 1;
     // Unused rows and columns stay zero: zero rows do not change the solution, and
     // columns beyond `degree` get a zero pivot, hence a zero coefficient.
-    Eigen::Matrix<double, kRows, kCols> A = Eigen::Matrix<double, kRows, kCols>::Zero();
-    Eigen::Matrix<double, kRows, 1> b = Eigen::Matrix<double, kRows, 1>::Zero();
+    Eigen::Matrix<lcp_real_t, kRows, kCols> A = Eigen::Matrix<lcp_real_t, kRows, kCols>::Zero();
+    Eigen::Matrix<lcp_real_t, kRows, 1> b = Eigen::Matrix<lcp_real_t, kRows, 1>::Zero();
     for (unsigned i = 0; i < n; ++i) {
-        if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(w[i]) || w[i] < 0.0) {
+        if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || !std::isfinite(w[i]) || w[i] < LCP_R(0.0)) {
             return LCP_ERR_NOT_FINITE;
         }
-        const double sw = std::sqrt(w[i]);
-        double xp = 1.0;
+        const lcp_real_t sw = lcp_sqrt(w[i]);
+        lcp_real_t xp = LCP_R(1.0);
         for (unsigned k = 0; k <= degree; ++k) {
             A(static_cast<int>(i), static_cast<int>(k)) = sw * xp;
             xp *= x[i];
@@ -47,10 +56,10 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
     // Q^T A = R by Givens rotations, bottom-up in each column; the same rotations on b.
     for (int j = 0; j < kCols; ++j) {
         for (int i = kRows - 1; i > j; --i) {
-            if (A(i, j) == 0.0) {
+            if (A(i, j) == LCP_R(0.0)) {
                 continue;
             }
-            Eigen::JacobiRotation<double> G;
+            Eigen::JacobiRotation<lcp_real_t> G;
             G.makeGivens(A(i - 1, j), A(i, j));
             A.applyOnTheLeft(i - 1, i, G.adjoint());
             b.applyOnTheLeft(i - 1, i, G.adjoint());
@@ -58,21 +67,21 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const double *x, const double *y, const do
     }
     // Back substitution on R; a (numerically) zero pivot means the column is not
     // determined by the data (too few distinct abscissae): its coefficient is 0.
-    double rmax = 0.0;
+    lcp_real_t rmax = LCP_R(0.0);
     for (int k = 0; k < kCols; ++k) {
-        rmax = std::fmax(rmax, std::fabs(A(k, k)));
+        rmax = lcp_fmax(rmax, lcp_fabs(A(k, k)));
     }
-    const double tol = 1e-12 * (rmax > 0.0 ? rmax : 1.0);
-    Eigen::Matrix<double, kCols, 1> sol = Eigen::Matrix<double, kCols, 1>::Zero();
+    const lcp_real_t tol = kRankTol * (rmax > LCP_R(0.0) ? rmax : LCP_R(1.0));
+    Eigen::Matrix<lcp_real_t, kCols, 1> sol = Eigen::Matrix<lcp_real_t, kCols, 1>::Zero();
     for (int k = kCols - 1; k >= 0; --k) {
-        double acc = b(k);
+        lcp_real_t acc = b(k);
         for (int m = k + 1; m < kCols; ++m) {
             acc -= A(k, m) * sol(m);
         }
-        sol(k) = std::fabs(A(k, k)) > tol ? acc / A(k, k) : 0.0;
+        sol(k) = lcp_fabs(A(k, k)) > tol ? acc / A(k, k) : LCP_R(0.0);
     }
     for (unsigned k = 0; k <= LCP_PRED_DEGREE; ++k) {
-        const double v = k <= degree ? sol(static_cast<int>(k)) : 0.0;
+        const lcp_real_t v = k <= degree ? sol(static_cast<int>(k)) : LCP_R(0.0);
         if (!std::isfinite(v)) {
             return LCP_ERR_NOT_FINITE;
         }

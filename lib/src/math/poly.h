@@ -9,6 +9,8 @@
 #ifndef LCP_POLY_H
 #define LCP_POLY_H
 
+#include "lcp/lcp_real.h"
+
 #include "lcp/lcp_error.h"
 
 #ifdef __cplusplus
@@ -19,45 +21,45 @@ extern "C" {
 #define LCP_POLY_MAX_COEF 11
 
 typedef struct {
-    double c[LCP_POLY_MAX_COEF];
+    lcp_real_t c[LCP_POLY_MAX_COEF];
     unsigned n; /**< number of coefficients in use, 1..LCP_POLY_MAX_COEF */
 } lcp_poly_t;
 
 /** p(t) by Horner's rule. */
-double lcp_poly_eval(const lcp_poly_t *p, double t);
+lcp_real_t lcp_poly_eval(const lcp_poly_t *p, lcp_real_t t);
 /** p(t) and, in *dp_dt, p'(t), in one Horner pass. */
-double lcp_poly_eval_d(const lcp_poly_t *p, double t, double *dp_dt);
+lcp_real_t lcp_poly_eval_d(const lcp_poly_t *p, lcp_real_t t, lcp_real_t *dp_dt);
 /** out = dp/dt (out may alias p). */
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out);
 /** out = a * b. @return LCP_ERR_RANGE if the product needs more than LCP_POLY_MAX_COEF. */
 lcp_err_t lcp_poly_mul(const lcp_poly_t *a, const lcp_poly_t *b, lcp_poly_t *out);
 /** out = a + k * b. */
-void lcp_poly_axpy(const lcp_poly_t *a, double k, const lcp_poly_t *b, lcp_poly_t *out);
+void lcp_poly_axpy(const lcp_poly_t *a, lcp_real_t k, const lcp_poly_t *b, lcp_poly_t *out);
 /** out(tau) = p(t0 + tau) (Taylor shift, exact up to rounding; out may alias p). */
-void lcp_poly_shift(const lcp_poly_t *p, double t0, lcp_poly_t *out);
+void lcp_poly_shift(const lcp_poly_t *p, lcp_real_t t0, lcp_poly_t *out);
 /** Exact integral of p over [t0, t1]. */
-double lcp_poly_integral(const lcp_poly_t *p, double t0, double t1);
+lcp_real_t lcp_poly_integral(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1);
 /** Exact integral of p(t)^2 over [0, T] (closed form through the squared polynomial). */
-double lcp_poly_integral_sq(const lcp_poly_t *p, double T);
+lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T);
 /**
  * Exact minimum and maximum of p on [t0, t1] for degree <= 3 (stationary points from
  * the quadratic derivative). @return LCP_ERR_RANGE for higher degrees.
  */
-lcp_err_t lcp_poly_range(const lcp_poly_t *p, double t0, double t1, double *min, double *max);
+lcp_err_t lcp_poly_range(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1, lcp_real_t *min, lcp_real_t *max);
 
 /**
  * Quartic longitudinal profile s(t) (eq. (3), Werling et al. [16]): s(0)=0, s'(0)=v0,
  * s''(0)=a0, s'(T)=vT, s''(T)=aT. Position at T is free, as in velocity keeping.
  * @return LCP_ERR_SINGULAR when T <= 0.
  */
-lcp_err_t lcp_quartic_lon(double v0, double a0, double vT, double aT, double T, lcp_poly_t *s);
+lcp_err_t lcp_quartic_lon(lcp_real_t v0, lcp_real_t a0, lcp_real_t vT, lcp_real_t aT, lcp_real_t T, lcp_poly_t *s);
 
 /**
  * Quintic lateral profile d(t) ([14]): d, d', d'' given at 0 and at T.
  * @return LCP_ERR_SINGULAR when T <= 0.
  */
-lcp_err_t lcp_quintic(double d0, double v0, double a0, double dT, double vT, double aT,
-                      double T, lcp_poly_t *d);
+lcp_err_t lcp_quintic(lcp_real_t d0, lcp_real_t v0, lcp_real_t a0, lcp_real_t dT, lcp_real_t vT, lcp_real_t aT,
+                      lcp_real_t T, lcp_poly_t *d);
 
 #ifdef __cplusplus
 }

@@ -1,7 +1,7 @@
 /* Segment 2: quintic lateral profiles, cost eq. (7), slip bound eq. (8). */
 #include "plan/lateral.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -10,7 +10,7 @@
 #include "control/control.h"
 
 typedef struct {
-    double x1, x2, x3, y1, y2, y3;
+    lcp_real_t x1, x2, x3, y1, y2, y3;
 } derivs_t;
 
 /* First three derivatives of s(t) and d(t), computed once per candidate. */
@@ -28,7 +28,7 @@ static void deriv_polys(const lcp_poly_t *s, const lcp_poly_t *d, deriv_polys_t 
     lcp_poly_deriv(&o->d2, &o->d3);
 }
 
-static void derivs_at(const deriv_polys_t *p, double t, derivs_t *o)
+static void derivs_at(const deriv_polys_t *p, lcp_real_t t, derivs_t *o)
 {
     o->x1 = lcp_poly_eval(&p->s1, t);
     o->x2 = lcp_poly_eval(&p->s2, t);
@@ -39,26 +39,26 @@ static void derivs_at(const deriv_polys_t *p, double t, derivs_t *o)
 }
 
 /* Speeds below this are treated as this for curvature (no division by ~0). */
-#define LAT_V_FLOOR 0.5
+#define LAT_V_FLOOR LCP_R(0.5)
 
-static double curvature_of(const derivs_t *q)
+static lcp_real_t curvature_of(const derivs_t *q)
 {
-    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
-    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * sqrt(v2));
+    lcp_real_t v2 = lcp_fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * lcp_sqrt(v2));
 }
 
 /* d kappa / dt, analytic. */
-static double curvature_rate(const derivs_t *q)
+static lcp_real_t curvature_rate(const derivs_t *q)
 {
-    double v2 = fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
-    double v3 = v2 * sqrt(v2);
-    double num = q->x1 * q->y2 - q->y1 * q->x2;
-    double dnum = q->x1 * q->y3 - q->y1 * q->x3;
-    double dv2 = 2.0 * (q->x1 * q->x2 + q->y1 * q->y2);
-    return dnum / v3 - 1.5 * num * dv2 / (v2 * v3);
+    lcp_real_t v2 = lcp_fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    lcp_real_t v3 = v2 * lcp_sqrt(v2);
+    lcp_real_t num = q->x1 * q->y2 - q->y1 * q->x2;
+    lcp_real_t dnum = q->x1 * q->y3 - q->y1 * q->x3;
+    lcp_real_t dv2 = LCP_R(2.0) * (q->x1 * q->x2 + q->y1 * q->y2);
+    return dnum / v3 - LCP_R(1.5) * num * dv2 / (v2 * v3);
 }
 
-double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t)
+lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t t)
 {
     deriv_polys_t p;
     derivs_t q;
@@ -71,88 +71,88 @@ double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t)
  * eq. (7) in one pass over the Simpson samples. Returns 1 when within the bounds.
  * stop_early = 1 (the planner's hot path) returns 0 at the first violation without a
  * cost; 0 computes the cost whatever the bounds say. */
-static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, double T,
-                    double d_target_m, double kappa_road_1pm, int stop_early, double *cost_out)
+static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, lcp_real_t T,
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lcp_real_t *cost_out)
 {
-    double mn;
-    double mx;
+    lcp_real_t mn;
+    lcp_real_t mx;
     int within = 1;
-    if (lcp_poly_range(&dp->d2, 0.0, T, &mn, &mx) != LCP_OK || mn < -cfg->a_lat_max_mps2 ||
+    if (lcp_poly_range(&dp->d2, LCP_R(0.0), T, &mn, &mx) != LCP_OK || mn < -cfg->a_lat_max_mps2 ||
         mx > cfg->a_lat_max_mps2) {
         within = 0;
         if (stop_early) {
             return 0;
         }
     }
-    double h = T / (double)LCP_LAT_SIMPSON_N;
-    double acc = 0.0;
+    lcp_real_t h = T / (lcp_real_t)LCP_LAT_SIMPSON_N;
+    lcp_real_t acc = LCP_R(0.0);
     derivs_t q;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        derivs_at(dp, h * (double)k, &q);
-        double v2 = q.x1 * q.x1 + q.y1 * q.y1;
-        double kappa = kappa_road_1pm + curvature_of(&q);
-        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
+        derivs_at(dp, h * (lcp_real_t)k, &q);
+        lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
+        lcp_real_t kappa = kappa_road_1pm + curvature_of(&q);
+        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && lcp_fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
             within = 0;
             if (stop_early) {
                 return 0;
             }
         }
-        double kr = curvature_rate(&q);
-        double sp = fmax(sqrt(v2), LAT_V_FLOOR);
-        double wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? 1.0 : ((k % 2u) ? 4.0 : 2.0);
+        lcp_real_t kr = curvature_rate(&q);
+        lcp_real_t sp = lcp_fmax(lcp_sqrt(v2), LAT_V_FLOOR);
+        lcp_real_t wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? LCP_R(1.0) : ((k % 2u) ? LCP_R(4.0) : LCP_R(2.0));
         acc += wgt * kr * kr / sp;
     }
-    double cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
+    lcp_real_t cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
     cost += cfg->w_time * T;
-    double e = lcp_poly_eval(d, T) - d_target_m;
+    lcp_real_t e = lcp_poly_eval(d, T) - d_target_m;
     cost += cfg->w_error * e * e;
-    double ke = curvature_of(&q); /* the last sample is t = T: kappa(T) - kappa_road */
+    lcp_real_t ke = curvature_of(&q); /* the last sample is t = T: kappa(T) - kappa_road */
     cost += cfg->w_heading * ke * ke;
-    *cost_out = cost + cfg->w_smooth * acc * h / 3.0;
+    *cost_out = cost + cfg->w_smooth * acc * h / LCP_R(3.0);
     return within;
 }
 
-double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                    double d_target_m, double kappa_road_1pm)
+lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm)
 {
     deriv_polys_t dp;
-    double cost = 0.0;
+    lcp_real_t cost = LCP_R(0.0);
     deriv_polys(s, d, &dp);
     (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &cost);
     return cost;
 }
 
-int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                          double kappa_road_1pm)
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                          lcp_real_t kappa_road_1pm)
 {
     deriv_polys_t dp;
-    double cost = 0.0;
+    lcp_real_t cost = LCP_R(0.0);
     deriv_polys(s, d, &dp);
-    return lat_eval(cfg, &dp, d, T, 0.0, kappa_road_1pm, 1, &cost);
+    return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &cost);
 }
 
-double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
+lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int reacting, double min_gap_s,
+                              int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
                               int *follower, int *leader)
 {
     /* Moment the host centre crosses the lane line (first sample past it), else T/2. */
-    double t_cross = 0.5 * T;
-    double hs;
-    double hd;
-    double hv;
-    double hvd;
+    lcp_real_t t_cross = LCP_R(0.5) * T;
+    lcp_real_t hs;
+    lcp_real_t hd;
+    lcp_real_t hv;
+    lcp_real_t hvd;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        double t = T * (double)k / (double)LCP_LAT_SIMPSON_N;
+        lcp_real_t t = T * (lcp_real_t)k / (lcp_real_t)LCP_LAT_SIMPSON_N;
         lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
         if ((target_lane_rel > 0 && hd >= lane_line_d_m) || (target_lane_rel < 0 && hd <= lane_line_d_m)) {
             t_cross = t;
             break;
         }
     }
-    const double times[3] = {0.0, t_cross, T};
-    double h_s[3];
-    double h_v[3];
+    const lcp_real_t times[3] = {LCP_R(0.0), t_cross, T};
+    lcp_real_t h_s[3];
+    lcp_real_t h_v[3];
     for (unsigned m = 0; m < 3; ++m) {
         lcp_host_traj_at(traj, times[m], &h_s[m], &hd, &h_v[m], &hvd);
     }
@@ -162,10 +162,10 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
      * the new follower / leader at the lane crossing and at the end. */
     int fi[3] = {-1, -1, -1};
     int li[3] = {-1, -1, -1};
-    double f_s[3] = {-LCP_FAR_M, -LCP_FAR_M, -LCP_FAR_M};
-    double l_s[3] = {LCP_FAR_M, LCP_FAR_M, LCP_FAR_M};
-    double f_v[3] = {0, 0, 0};
-    double l_v[3] = {0, 0, 0};
+    lcp_real_t f_s[3] = {-LCP_FAR_M, -LCP_FAR_M, -LCP_FAR_M};
+    lcp_real_t l_s[3] = {LCP_FAR_M, LCP_FAR_M, LCP_FAR_M};
+    lcp_real_t f_v[3] = {0, 0, 0};
+    lcp_real_t l_v[3] = {0, 0, 0};
     for (unsigned i = 0; i < n; ++i) {
         /* In the target lane now or at the end of its prediction: nobody is counted on
          * to leave the lane (a drift within it looks like a change to the fit). */
@@ -174,9 +174,9 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
         }
         int ahead0 = 0;
         for (unsigned m = 0; m < 3; ++m) {
-            double os;
-            double od;
-            double ov;
+            lcp_real_t os;
+            lcp_real_t od;
+            lcp_real_t ov;
             lcp_predict_at(&preds[i], times[m], &os, &od, &ov);
             /* Nobody is counted on to brake for the host: a vehicle predicted to slow
              * down is also taken at its present speed, and the closer of the two is used
@@ -184,7 +184,7 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
              * it would then pass the host, the gap is not the same gap: infeasible).
              * reacting = 1 (a committed change): followers keep their present speed, they
              * have the host ahead of them and react to it (no extrapolated speeding up). */
-            double os_cv = preds[i].s0_m + preds[i].v0_mps * times[m];
+            lcp_real_t os_cv = preds[i].s0_m + preds[i].v0_mps * times[m];
             if (m > 0u && !ahead0 && (os_cv > os || reacting)) {
                 os = os_cv;
                 ov = preds[i].v0_mps;
@@ -209,17 +209,17 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             }
         }
     }
-    double worst = 0.0;
+    lcp_real_t worst = LCP_R(0.0);
     for (unsigned m = 1; m < 3; ++m) {
-        double t = times[m];
+        lcp_real_t t = times[m];
         /* The host behind its new leader first: the braking the following law (the one
          * that will drive it there) asks for must stay small, so that plan and execution
          * agree; the follower is then judged against a host that brakes that much. */
-        double b_lead = 0.0;
+        lcp_real_t b_lead = LCP_R(0.0);
         if (li[m] >= 0) {
-            double gap = l_s[m] - h_s[m] - 0.5 * (cfg->host_length_m + preds[li[m]].length_m);
-            b_lead = gap < 0.5 * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
-                                              : fmax(0.0, -lcp_ctrl_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
+            lcp_real_t gap = l_s[m] - h_s[m] - LCP_R(0.5) * (cfg->host_length_m + preds[li[m]].length_m);
+            b_lead = gap < LCP_R(0.5) * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
+                                              : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
             if (b_lead > cfg->leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];
@@ -227,26 +227,26 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
             }
         }
         if (fi[m] >= 0) {
-            double t_stop = b_lead > 0.0 ? h_v[m] / b_lead : t;
-            double tb = fmin(t, t_stop);
-            double hs_eff = h_s[m] - 0.5 * b_lead * tb * tb;
-            double hv_eff = fmax(0.0, h_v[m] - b_lead * t);
+            lcp_real_t t_stop = b_lead > LCP_R(0.0) ? h_v[m] / b_lead : t;
+            lcp_real_t tb = lcp_fmin(t, t_stop);
+            lcp_real_t hs_eff = h_s[m] - LCP_R(0.5) * b_lead * tb * tb;
+            lcp_real_t hv_eff = lcp_fmax(LCP_R(0.0), h_v[m] - b_lead * t);
             if (m == 2u) {
                 /* After the change the host goes back to its set speed: a follower that is
                  * faster than that must be able to live with it, not just with vT. */
-                hv_eff = fmin(hv_eff, cfg->v_set_mps);
+                hv_eff = lcp_fmin(hv_eff, cfg->v_set_mps);
             }
-            double gap = hs_eff - f_s[m] - 0.5 * (cfg->host_length_m + preds[fi[m]].length_m);
+            lcp_real_t gap = hs_eff - f_s[m] - LCP_R(0.5) * (cfg->host_length_m + preds[fi[m]].length_m);
             /* A start also needs the new follower's time gap at the crossing (min_gap_s):
              * a follower much slower than the host need not brake, yet a 0.3 s gap is not
              * one a driver leaves (a committed change is judged by the braking alone, so
              * what starts continues). */
-            if (m == 1u && f_v[m] > 1.0 && gap < min_gap_s * f_v[m]) {
+            if (m == 1u && f_v[m] > LCP_R(1.0) && gap < min_gap_s * f_v[m]) {
                 *follower = fi[2];
                 *leader = li[2];
                 return LCP_BRAKE_INFEASIBLE_MPS2;
             }
-            worst = fmax(worst, lcp_follower_brake_need(cfg, gap, f_v[m], hv_eff));
+            worst = lcp_fmax(worst, lcp_follower_brake_need(cfg, gap, f_v[m], hv_eff));
         }
     }
     *follower = fi[2];
@@ -257,14 +257,14 @@ double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *tr
 /* Candidates are kept compact (lcp_cand_t: time index, end-offset index, cost) and
  * rebuilt when checked, so the search needs only 16 bytes of stack per candidate. */
 
-static lcp_err_t build(const lcp_lat_problem_t *pb, const double *offsets, double step, unsigned it, unsigned io,
-                       lcp_host_traj_t *traj, double *T)
+static lcp_err_t build(const lcp_lat_problem_t *pb, const lcp_real_t *offsets, lcp_real_t step, unsigned it, unsigned io,
+                       lcp_host_traj_t *traj, lcp_real_t *T)
 {
-    *T = pb->t_min_s + step * (double)it;
-    lcp_err_t err = lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, pb->d_target_m + offsets[io], 0.0, 0.0, *T,
+    *T = pb->t_min_s + step * (lcp_real_t)it;
+    lcp_err_t err = lcp_quintic(pb->d0_m, pb->vd0_mps, pb->ad0_mps2, pb->d_target_m + offsets[io], LCP_R(0.0), LCP_R(0.0), *T,
                                 &traj->lat);
     if (err == LCP_OK) {
-        err = lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, 0.0, *T, &traj->lon);
+        err = lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, pb->vT_mps, LCP_R(0.0), *T, &traj->lon);
     }
     traj->lat_T_s = *T;
     traj->lon_T_s = *T;
@@ -272,18 +272,18 @@ static lcp_err_t build(const lcp_lat_problem_t *pb, const double *offsets, doubl
 }
 
 /* Sample every (duration, end offset), keep those within the bounds with their cost. */
-static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const double *offsets,
+static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_real_t *offsets,
                          lcp_cand_t *c, unsigned *nc, lcp_lat_result_t *res)
 {
     lcp_err_t first_err = LCP_OK;
     unsigned n_off = pb->sample_offsets ? LCP_MAX_LAT_END : 1u;
     for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
-        if (pb->t_min_s + cfg->lat_t_step_s * (double)it > pb->t_max_s + 1e-9) {
+        if (pb->t_min_s + cfg->lat_t_step_s * (lcp_real_t)it > pb->t_max_s + LCP_R(1e-9)) {
             break;
         }
         for (unsigned io = 0; io < n_off; ++io) {
             lcp_host_traj_t traj;
-            double T;
+            lcp_real_t T;
             lcp_err_t err = build(pb, offsets, cfg->lat_t_step_s, it, io, &traj, &T);
             if (err != LCP_OK) {
                 first_err = first_err == LCP_OK ? err : first_err;
@@ -295,7 +295,7 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
             }
             deriv_polys_t dp;
             deriv_polys(&traj.lon, &traj.lat, &dp);
-            double cost;
+            lcp_real_t cost;
             if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &cost)) {
                 continue;
             }
@@ -312,11 +312,11 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
  * all three, so the order does not change the answer): the gap and its follower/leader
  * bounds, then the inevitable-collision test, then the sampled collision check over the
  * whole horizon (the host keeps its end speed after T in the new lane). */
-static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, double T,
-                    double *fb, int *fi, int *li, lcp_lat_result_t *res)
+static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, lcp_real_t T,
+                    lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                 0.5 * pb->d_target_m, 0, pb->follower_min_gap_s, fi, li);
+                                 LCP_R(0.5) * pb->d_target_m, 0, pb->follower_min_gap_s, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;
@@ -326,8 +326,8 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const 
 }
 
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
-                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s,
-                     double ics_brake_mps2)
+                     uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
+                     lcp_real_t ics_brake_mps2)
 {
     lcp_config_t ics = *cfg;
     ics.ics_brake_mps2 = ics_brake_mps2;
@@ -335,7 +335,7 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
         return 1;
     }
     const lcp_check_t chk = {mask, margin_m, T};
-    return lcp_scene_collides(scene, traj, 0.0, horizon_s, &chk, NULL);
+    return lcp_scene_collides(scene, traj, LCP_R(0.0), horizon_s, &chk, NULL);
 }
 
 lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
@@ -348,17 +348,17 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
     memset(res, 0, sizeof *res);
     res->follower_index = -1;
     res->leader_index = -1;
-    const double offsets[LCP_MAX_LAT_END] = {0.0, -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
+    const lcp_real_t offsets[LCP_MAX_LAT_END] = {LCP_R(0.0), -cfg->lat_end_offset_m, cfg->lat_end_offset_m};
     lcp_err_t err = collect(cfg, pb, offsets, c, &nc, res);
     unsigned char done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     memset(done, 0, sizeof done);
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
-        double T;
+        lcp_real_t T;
         (void)build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T); /* built once above */
         int fi = -1;
         int li = -1;
-        double fb = 0.0;
+        lcp_real_t fb = LCP_R(0.0);
         if (pb->scene != NULL && !feasible(cfg, pb, &traj, T, &fb, &fi, &li, res)) {
             continue;
         }

@@ -14,6 +14,8 @@
 #ifndef LCP_PLAN_LATERAL_H
 #define LCP_PLAN_LATERAL_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "world/collision.h"
@@ -28,43 +30,43 @@ extern "C" {
 #define LCP_LAT_SIMPSON_N 16
 
 /** kappa(t) - kappa_road of the host path (s, d) at t. */
-double lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, double t);
+lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t t);
 
 /** Cost eq. (7) of (s, d) on [0, T] towards d_target, whatever the bounds say (the same
  *  evaluation lcp_lat_plan uses, lateral.c lat_eval). Cost O(LCP_LAT_SIMPSON_N). */
-double lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                    double d_target_m, double kappa_road_1pm);
+lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm);
 
 /**
  * 1 when |d''| <= a_lat_max on [0, T] (exact) and the slip bound
  * |kappa_road + kappa(t)| <= a_lat_max / v(t)^2 holds on LCP_LAT_SIMPSON_N + 1 samples
  * (the same evaluation lcp_lat_plan uses). Cost O(LCP_LAT_SIMPSON_N).
  */
-int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, double T,
-                          double kappa_road_1pm);
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                          lcp_real_t kappa_road_1pm);
 
 /** One segment-2 problem. */
 typedef struct {
-    double d0_m, vd0_mps, ad0_mps2;  /**< host lateral state in the tick frame */
-    double d_target_m;               /**< target lane centre (tick frame) */
-    double v0_mps, a0_mps2, vT_mps;  /**< longitudinal: quartic to vT over each T */
-    double kappa_road_1pm;
-    double t_min_s, t_max_s;         /**< durations to sample (cfg step) */
+    lcp_real_t d0_m, vd0_mps, ad0_mps2;  /**< host lateral state in the tick frame */
+    lcp_real_t d_target_m;               /**< target lane centre (tick frame) */
+    lcp_real_t v0_mps, a0_mps2, vT_mps;  /**< longitudinal: quartic to vT over each T */
+    lcp_real_t kappa_road_1pm;
+    lcp_real_t t_min_s, t_max_s;         /**< durations to sample (cfg step) */
     int sample_offsets;              /**< 1: also d_target +- lat_end_offset */
     const lcp_scene_t *scene;        /**< NULL: no collision / ICS / follower checks at all */
     const lcp_prediction_t *preds;   /**< the predictions of the scene (ICS, follower) */
     uint64_t mask;                   /**< scene objects to check */
     int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */
-    double extra_margin_m;           /**< longitudinal margin added for a start (0 to continue) */
-    double follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
-    double follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
+    lcp_real_t extra_margin_m;           /**< longitudinal margin added for a start (0 to continue) */
+    lcp_real_t follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
+    lcp_real_t follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
 } lcp_lat_problem_t;
 
 typedef struct {
     int found;
     lcp_host_traj_t traj;
-    double T_s, cost;
-    double follower_brake_mps2;  /**< braking the new follower needs on the chosen one */
+    lcp_real_t T_s, cost;
+    lcp_real_t follower_brake_mps2;  /**< braking the new follower needs on the chosen one */
     int follower_index;          /**< prediction index of the new follower, -1 none */
     int leader_index;            /**< prediction index of the new leader, -1 none */
     int rejected_follower;       /**< some candidate failed only on the follower bound */
@@ -93,17 +95,17 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * @return 1 on a conflict. Cost O(samples * n).
  */
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
-                     uint64_t mask, const lcp_host_traj_t *traj, double T, double margin_m, double horizon_s,
-                     double ics_brake_mps2);
+                     uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
+                     lcp_real_t ics_brake_mps2);
 
 /** The inevitable-collision test of a committed change brakes this much harder than the
  *  start's (cfg->ics_brake_mps2): the start must leave room to spare (a Schmitt trigger,
  *  as for the follower bound), an emergency stop is still a way out once moving. */
-#define LCP_CONTINUE_ICS_FACTOR 1.5
+#define LCP_CONTINUE_ICS_FACTOR LCP_R(1.5)
 
 /** How long after the end of its lateral motion segment 2 keeps checking a plan [s]:
  *  later conflicts are the following law's (in the new lane), not a reason to abort. */
-#define LCP_CONTINUE_LOOK_S 1.0
+#define LCP_CONTINUE_LOOK_S LCP_R(1.0)
 
 /**
  * New follower and leader in the target lane (in it now or at the end of the
@@ -118,9 +120,9 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
  * behind its new leader, or when the new follower's time gap at the crossing is below
  * min_gap_s (a start passes cfg->follower_min_gap_s, everything else 0). *follower / *leader: prediction indices at T, -1 none. Cost O(n).
  */
-double lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, double T,
+lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
-                              int8_t target_lane_rel, double lane_line_d_m, int reacting, double min_gap_s,
+                              int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
                               int *follower, int *leader);
 
 #ifdef __cplusplus

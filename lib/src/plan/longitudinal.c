@@ -1,78 +1,78 @@
 /* Segment 1: quartic longitudinal profiles, cost eq. (5), reserve eq. (4). */
 #include "plan/longitudinal.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
 #include "util.h"
 
-double lcp_lon_reserve(const lcp_config_t *cfg, double v_ref_T_mps)
+lcp_real_t lcp_lon_reserve(const lcp_config_t *cfg, lcp_real_t v_ref_T_mps)
 {
-    return cfg->d_min_m + cfg->alpha_s * fmax(0.0, v_ref_T_mps);
+    return cfg->d_min_m + cfg->alpha_s * lcp_fmax(LCP_R(0.0), v_ref_T_mps);
 }
 
-double lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, double T, const lcp_lon_ref_t *ref)
+lcp_real_t lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T, const lcp_lon_ref_t *ref)
 {
     lcp_poly_t a;
     lcp_poly_deriv(s, &a);
     lcp_poly_deriv(&a, &a);
-    double j = cfg->w_acc * lcp_poly_integral_sq(&a, T);
+    lcp_real_t j = cfg->w_acc * lcp_poly_integral_sq(&a, T);
     if (ref->kind != 0) {
-        double r = lcp_lon_reserve(cfg, ref->v0_mps + ref->a_mps2 * T);
-        double off = (double)ref->kind * -(r + ref->half_lengths_m);
+        lcp_real_t r = lcp_lon_reserve(cfg, ref->v0_mps + ref->a_mps2 * T);
+        lcp_real_t off = (lcp_real_t)ref->kind * -(r + ref->half_lengths_m);
         lcp_poly_t target;
         memset(&target, 0, sizeof target);
         target.n = 3;
         target.c[0] = ref->s0_m + off;
         target.c[1] = ref->v0_mps;
-        target.c[2] = 0.5 * ref->a_mps2;
+        target.c[2] = LCP_R(0.5) * ref->a_mps2;
         lcp_poly_t dd;
-        lcp_poly_axpy(&target, -1.0, s, &dd);
+        lcp_poly_axpy(&target, -LCP_R(1.0), s, &dd);
         j += cfg->w_dist * lcp_poly_integral_sq(&dd, T);
     }
     return j;
 }
 
-int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, double T)
+int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T)
 {
     lcp_poly_t v;
     lcp_poly_t a;
-    double mn;
-    double mx;
+    lcp_real_t mn;
+    lcp_real_t mx;
     lcp_poly_deriv(s, &v);
     lcp_poly_deriv(&v, &a);
-    if (lcp_poly_range(&a, 0.0, T, &mn, &mx) != LCP_OK) {
+    if (lcp_poly_range(&a, LCP_R(0.0), T, &mn, &mx) != LCP_OK) {
         return 0;
     }
     /* Tolerance so a profile starting exactly at a bound is not rejected by rounding. */
-    if (mn < cfg->a_min_mps2 - 1e-9 || mx > cfg->a_max_mps2 + 1e-9) {
+    if (mn < cfg->a_min_mps2 - LCP_R(1e-9) || mx > cfg->a_max_mps2 + LCP_R(1e-9)) {
         return 0;
     }
-    if (lcp_poly_range(&v, 0.0, T, &mn, &mx) != LCP_OK) {
+    if (lcp_poly_range(&v, LCP_R(0.0), T, &mn, &mx) != LCP_OK) {
         return 0;
     }
-    return mn >= -1e-9 && mx <= cfg->v_max_mps + 1e-9;
+    return mn >= -LCP_R(1e-9) && mx <= cfg->v_max_mps + LCP_R(1e-9);
 }
 
 /* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
-static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, double sT, double vT, double T)
+static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, lcp_real_t sT, lcp_real_t vT, lcp_real_t T)
 {
-    double os;
-    double od;
-    double ov;
+    lcp_real_t os;
+    lcp_real_t od;
+    lcp_real_t ov;
     if (pb->gap_leader != NULL) {
         lcp_predict_at(pb->gap_leader, T, &os, &od, &ov);
-        double gap = os - sT - 0.5 * (cfg->host_length_m + pb->gap_leader->length_m);
+        lcp_real_t gap = os - sT - LCP_R(0.5) * (cfg->host_length_m + pb->gap_leader->length_m);
         if (gap < cfg->d_min_m) {
             return 0;
         }
     }
     if (pb->gap_follower != NULL) {
         lcp_predict_at(pb->gap_follower, T, &os, &od, &ov);
-        double gap = sT - os - 0.5 * (cfg->host_length_m + pb->gap_follower->length_m);
+        lcp_real_t gap = sT - os - LCP_R(0.5) * (cfg->host_length_m + pb->gap_follower->length_m);
         /* Judged at the set speed the host returns to after the change (see lateral.c). */
-        double v_after = vT < cfg->v_set_mps ? vT : cfg->v_set_mps;
+        lcp_real_t v_after = vT < cfg->v_set_mps ? vT : cfg->v_set_mps;
         if (gap < cfg->d_min_m || lcp_follower_brake_need(cfg, gap, ov, v_after) > cfg->follower_brake_max_mps2) {
             return 0;
         }
@@ -83,11 +83,11 @@ static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, dou
 /* Candidates are compact (lcp_cand_t: time index, speed step, cost); the profile is
  * rebuilt when checked. */
 static lcp_err_t build(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, unsigned it, int k, lcp_poly_t *s,
-                       double *T, double *vT)
+                       lcp_real_t *T, lcp_real_t *vT)
 {
-    *T = cfg->lon_t_min_s + cfg->lon_t_step_s * (double)it;
-    *vT = pb->v0_mps + cfg->lon_dv_step_mps * (double)k;
-    return lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, *vT, 0.0, *T, s);
+    *T = cfg->lon_t_min_s + cfg->lon_t_step_s * (lcp_real_t)it;
+    *vT = pb->v0_mps + cfg->lon_dv_step_mps * (lcp_real_t)k;
+    return lcp_quartic_lon(pb->v0_mps, pb->a0_mps2, *vT, LCP_R(0.0), *T, s);
 }
 
 lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int exhaustive, lcp_lon_result_t *res)
@@ -106,14 +106,14 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
         int khi = pb->dv_sign > 0 ? kmax : (pb->dv_sign < 0 ? -1 : 0);
         for (int k = klo; k <= khi && nc < LCP_MAX_LON_T * LCP_MAX_LON_V; ++k) {
             lcp_poly_t s;
-            double T;
-            double vT;
+            lcp_real_t T;
+            lcp_real_t vT;
             lcp_err_t err = build(cfg, pb, it, k, &s, &T, &vT);
             if (err != LCP_OK) {
                 first_err = first_err == LCP_OK ? err : first_err;
                 continue;
             }
-            if (vT < 0.0 || vT > cfg->v_max_mps || T < pb->t_min_s - 1e-9) {
+            if (vT < LCP_R(0.0) || vT > cfg->v_max_mps || T < pb->t_min_s - LCP_R(1e-9)) {
                 continue;
             }
             res->evaluated++;
@@ -132,22 +132,22 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
     memset(done, 0, sizeof done);
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t h;
-        double T;
-        double vT;
+        lcp_real_t T;
+        lcp_real_t vT;
         (void)build(cfg, pb, c[best].i0, c[best].i1, &h.lon, &T, &vT); /* built once above */
         h.lon_T_s = T;
         memset(&h.lat, 0, sizeof h.lat);
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
-        h.lat_T_s = 0.0;
+        h.lat_T_s = LCP_R(0.0);
         /* Cheap end-of-profile gap test first, then the sampled check. In its own lane the
          * host leaves its followers' job to them (the state table already forbids
          * decelerating with the own back cell occupied). */
         if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {
             continue;
         }
-        const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, 0.0};
-        if (lcp_scene_collides(pb->scene, &h, 0.0, T, &chk, NULL)) {
+        const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, LCP_R(0.0)};
+        if (lcp_scene_collides(pb->scene, &h, LCP_R(0.0), T, &chk, NULL)) {
             continue;
         }
         res->feasible++;

@@ -15,6 +15,8 @@
 #ifndef LCP_PLAN_LONGITUDINAL_H
 #define LCP_PLAN_LONGITUDINAL_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "world/collision.h"
@@ -29,37 +31,37 @@ extern "C" {
 /** Reference vehicle of the cost: constant-acceleration motion in the tick frame. */
 typedef struct {
     int kind;          /**< 0 none (cost is acceleration only), +1 leader, -1 follower */
-    double s0_m, v0_mps, a_mps2;
-    double half_lengths_m; /**< (host length + its length) / 2 */
+    lcp_real_t s0_m, v0_mps, a_mps2;
+    lcp_real_t half_lengths_m; /**< (host length + its length) / 2 */
 } lcp_lon_ref_t;
 
 /** Safety reserve r = d_min + alpha * v_ref(T) (eq. 4). */
-double lcp_lon_reserve(const lcp_config_t *cfg, double v_ref_T_mps);
+lcp_real_t lcp_lon_reserve(const lcp_config_t *cfg, lcp_real_t v_ref_T_mps);
 
 /** Cost eq. (5) of profile s on [0, T] against ref, exactly. */
-double lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, double T, const lcp_lon_ref_t *ref);
+lcp_real_t lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T, const lcp_lon_ref_t *ref);
 
 /** 1 when s keeps a in [a_min, a_max] and v in [0, v_max] on [0, T] (exact ranges). */
-int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, double T);
+int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T);
 
 /** One segment-1 problem. */
 typedef struct {
-    double v0_mps, a0_mps2;
+    lcp_real_t v0_mps, a0_mps2;
     int dv_sign;                 /**< +1 only faster final speeds, -1 only slower, 0 keep speed */
     lcp_lon_ref_t ref;
     const lcp_prediction_t *gap_leader;   /**< NULL when the gap has none */
     const lcp_prediction_t *gap_follower; /**< NULL when the gap has none */
     const lcp_scene_t *scene;    /**< predictions sampled for the collision check */
     uint64_t own_lane_mask;      /**< scene objects in the host lane */
-    double lat_d_m;              /**< host lateral position held during segment 1 */
-    double t_min_s;              /**< shortest operation time taken (0: every sampled one) */
+    lcp_real_t lat_d_m;              /**< host lateral position held during segment 1 */
+    lcp_real_t t_min_s;              /**< shortest operation time taken (0: every sampled one) */
 } lcp_lon_problem_t;
 
 /** The cheapest feasible segment-1 candidate. */
 typedef struct {
     int found;
     lcp_poly_t s;
-    double T_s, vT_mps, cost;
+    lcp_real_t T_s, vT_mps, cost;
     uint16_t evaluated, feasible;
 } lcp_lon_result_t;
 

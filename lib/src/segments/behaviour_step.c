@@ -1,6 +1,6 @@
 /* Segment 1, the behaviour segment: wait, accelerate or decelerate for a gap, then start
  * the lateral motion when the change is feasible (paper sec. III). */
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -10,11 +10,11 @@
 #include "util.h"
 
 /* Look-ahead of the acceleration command (actuator lag). */
-#define T_LOOK_S 0.1
+#define T_LOOK_S LCP_R(0.1)
 /* Ticks a voluntary behaviour switch must be chosen in a row before it is made. */
 #define LCP_BEHAVIOUR_CONFIRM_TICKS 10u
 /* A kept segment-1 plan needs at least this much of it left (s). */
-#define LCP_KEEP_PLAN_MIN_S 0.5
+#define LCP_KEEP_PLAN_MIN_S LCP_R(0.5)
 
 /* Plans of one tick, computed lazily: a behaviour's plan only when the choice reaches it. */
 typedef struct {
@@ -40,10 +40,10 @@ static lcp_reason_t cancel_reason(const lcp_state_t *p)
     if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
         return LCP_REASON_CANCEL_INPUT;
     }
-    double t_in = (double)(w->now_us - p->fsm.seg_start_us) * 1e-6;
-    double need_m = w->v_mps * cfg->lat_t_min_s + cfg->d_min_m;
+    lcp_real_t t_in = (lcp_real_t)(w->now_us - p->fsm.seg_start_us) * LCP_R(1e-6);
+    lcp_real_t need_m = w->v_mps * cfg->lat_t_min_s + cfg->d_min_m;
     int too_late = rq->has_end && (rq->dist_to_end_m < need_m ||
-                                   (rq->time_to_end_s > 0.0 && rq->time_to_end_s < cfg->lat_t_min_s));
+                                   (rq->time_to_end_s > LCP_R(0.0) && rq->time_to_end_s < cfg->lat_t_min_s));
     if (!lcp_world_has_lane(w, p->fsm.side)) {
         return LCP_REASON_CANCEL_NO_GAP;
     }
@@ -64,8 +64,8 @@ static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
     const lcp_world_t *w = &p->world;
     /* The start margin shrinks with the urgency of a mandatory change (the collision
      * check with its footprint margins stays whole: the safety bound). */
-    double margin = p->cfg.start_margin_m * (1.0 - lcp_change_urgency(p));
-    lcp_change_plan(p, w->d_m, w->vd_mps, 0.0, (double)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
+    lcp_real_t margin = p->cfg.start_margin_m * (LCP_R(1.0) - lcp_change_urgency(p));
+    lcp_change_plan(p, w->d_m, w->vd_mps, LCP_R(0.0), (lcp_real_t)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
                     p->cfg.lat_t_max_s, 1, margin, p->cfg.follower_min_gap_s, &o->lat);
     p->lc_feasible_prev = (uint8_t)(o->lat.found != 0);
     o->lat_done = 1;
@@ -88,7 +88,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
         pb.ref.s0_m = ref->s0_m;
         pb.ref.v0_mps = ref->v0_mps;
         pb.ref.a_mps2 = ref->a_mps2;
-        pb.ref.half_lengths_m = 0.5 * (cfg->host_length_m + ref->length_m);
+        pb.ref.half_lengths_m = LCP_R(0.5) * (cfg->host_length_m + ref->length_m);
     }
     pb.gap_leader = o->gl[b];
     pb.gap_follower = o->gf[b];
@@ -112,7 +112,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
  * feasibility only when reached: the first feasible one is chosen; wait is always
  * feasible. With full_enumeration every plan is computed (the benchmark baseline); the
  * choice is the same. */
-static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const double scores[LCP_BEHAVIOURS],
+static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS],
                               seg1_options_t *o)
 {
     if (p->cfg.full_enumeration != 0u) {
@@ -178,7 +178,7 @@ static int feasible_now(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
  * feasible, unless the new one wins by behaviour_hysteresis in score and the last
  * switch is behaviour_dwell_s old. Starting the change (lane change feasible) is not
  * held back: a gap is taken when it is there. */
-static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, const double scores[LCP_BEHAVIOURS],
+static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS],
                                       lcp_behaviour_t b, seg1_options_t *o)
 {
     lcp_behaviour_t prev = p->behaviour;
@@ -186,13 +186,13 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
         prev == LCP_BEH_LANE_CHANGE || !(allowed & LCP_BEH_BIT(prev))) {
         return b;
     }
-    double dwell_s = (double)(p->world.now_us - p->behaviour_since_us) * 1e-6;
+    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
     if (!feasible_now(p, tgt, prev, o)) {
         p->pending_count = 0;
         /* An accelerate / decelerate just entered goes on along the plan it committed to
          * (the own-lane leader still caps it) until the dwell is over, rather than
          * being left the tick after: a behaviour lasts long enough to act. */
-        double rest_s = p->lon_T_s - (double)(p->world.now_us - p->lon_t0_us) * 1e-6;
+        lcp_real_t rest_s = p->lon_T_s - (lcp_real_t)(p->world.now_us - p->lon_t0_us) * LCP_R(1e-6);
         if ((prev == LCP_BEH_ACCELERATE || prev == LCP_BEH_DECELERATE) && p->have_lon_plan &&
             dwell_s < p->cfg.behaviour_dwell_s && rest_s > LCP_KEEP_PLAN_MIN_S) {
             o->keep_plan = 1;
@@ -232,21 +232,21 @@ static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, cons
 }
 
 /* Gap report and the longitudinal command of segment 1. */
-static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
+static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
 {
     const lcp_world_t *w = &p->world;
     const lcp_prediction_t *L = NULL;
     const lcp_prediction_t *F = NULL;
-    double a_cmd;
+    lcp_real_t a_cmd;
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
         p->gap = o->gaps[b];
         L = o->gl[b];
         F = o->gf[b];
         if (o->keep_plan) {
-            double el = (double)(w->now_us - p->lon_t0_us) * 1e-6;
+            lcp_real_t el = (lcp_real_t)(w->now_us - p->lon_t0_us) * LCP_R(1e-6);
             lcp_poly_t shifted;
             lcp_poly_shift(&p->lon_plan, el, &shifted);
-            shifted.c[0] = 0.0;
+            shifted.c[0] = LCP_R(0.0);
             p->lon_plan = shifted;
             p->lon_T_s -= el;
         } else {
@@ -260,16 +260,16 @@ static double command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_opt
         lcp_poly_deriv(&p->lon_plan, &a);
         lcp_poly_deriv(&a, &a);
         /* The plan may leave v_set on purpose; only the own-lane leader limits it. */
-        a_cmd = fmin(lcp_poly_eval(&a, fmin(T_LOOK_S, p->lon_T_s)), lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
+        a_cmd = lcp_fmin(lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s)), lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
     } else {
         p->gap = lcp_world_gap(w, tgt, b, &L, &F);
         p->have_lon_plan = 0;
-        p->t_behaviour_s = 0.0;
+        p->t_behaviour_s = LCP_R(0.0);
         a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
     }
     p->gap_leader_id = L != NULL ? L->id : LCP_NO_ID;
     p->gap_follower_id = F != NULL ? F->id : LCP_NO_ID;
-    p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : 0.0;
+    p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
     return a_cmd;
 }
 
@@ -286,14 +286,14 @@ static void start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
     }
     lcp_change_commit(p, &lat->traj, lat->T_s);
     p->plan.origin_d_road_m = w->lane_d_road_m;
-    p->plan.target_d_road_m = w->lane_d_road_m + (double)tgt * w->in->host.lane_width_m;
+    p->plan.target_d_road_m = w->lane_d_road_m + (lcp_real_t)tgt * w->in->host.lane_width_m;
     if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
         p->unsafe_count = 0;
         p->counters.lane_changes++;
     }
 }
 
-void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP_BEHAVIOURS], lcp_step_t *st)
+void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st)
 {
     lcp_reason_t cancel = cancel_reason(p);
     if (cancel != LCP_REASON_IDLE) {
@@ -330,7 +330,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const double scores[LCP
     p->behaviour = b;
     lcp_reason_t reason = choice_reason(first, b, &o);
     st->a_cmd_mps2 = command(p, tgt, b, &o);
-    st->d_ref_preview_m = 0.0;
+    st->d_ref_preview_m = LCP_R(0.0);
 
     /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */
     int start = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) && o.lat.found && b != LCP_BEH_WAIT;

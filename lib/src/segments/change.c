@@ -1,5 +1,5 @@
 /* The lateral plan of a change (start, continue, finish or return) and its commitment. */
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -9,20 +9,20 @@
 
 /* The lane-end stop: the kinematic deceleration is taken this much harder (actuator lag
  * and jerk bound), and never over less room than this. */
-#define LANE_END_BRAKE_FACTOR 1.15
-#define LANE_END_ROOM_MIN_M 0.5
+#define LANE_END_BRAKE_FACTOR LCP_R(1.15)
+#define LANE_END_ROOM_MIN_M LCP_R(0.5)
 
-double lcp_change_urgency(const lcp_state_t *p)
+lcp_real_t lcp_change_urgency(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
     if (!w->request_ok || !rq->has_end || !rq->mandatory) {
-        return 0.0;
+        return LCP_R(0.0);
     }
-    return lcp_clamp(1.0 - rq->dist_to_end_m / p->cfg.mandatory_urgent_m, 0.0, 1.0);
+    return lcp_clamp(LCP_R(1.0) - rq->dist_to_end_m / p->cfg.mandatory_urgent_m, LCP_R(0.0), LCP_R(1.0));
 }
 
-double lcp_change_lane_end_accel(const lcp_state_t *p)
+lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
@@ -30,16 +30,16 @@ double lcp_change_lane_end_accel(const lcp_state_t *p)
         return LCP_NO_LIMIT_MPS2;
     }
     if (p->fsm.segment == LCP_SEG_MOTION &&
-        fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= 0.5 * w->in->host.lane_width_m) {
+        lcp_fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
-    double gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - 0.5 * p->cfg.host_length_m;
-    double a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, fmax(gap, 0.0), 0.0, p->cfg.v_max_mps);
+    lcp_real_t gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - LCP_R(0.5) * p->cfg.host_length_m;
+    lcp_real_t a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, lcp_fmax(gap, LCP_R(0.0)), LCP_R(0.0), p->cfg.v_max_mps);
     /* The following law alone brakes late for a standing obstacle (it saturates at the
      * envelope and overshoots by the actuator lag): at least the constant deceleration
      * that stops at the jam distance d_min / 2 before the point, with room for the lag. */
-    double room = fmax(gap - 0.5 * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
-    return fmin(a, -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (2.0 * room));
+    lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
+    return lcp_fmin(a, -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (LCP_R(2.0) * room));
 }
 
 /* The speed a change ends at: toward the flow of the lane it goes to (its leader within
@@ -47,21 +47,21 @@ double lcp_change_lane_end_accel(const lcp_state_t *p)
  * speed; the bounds of each candidate and the following law limit it further. Humans
  * adapt to the target lane during the change instead of following the origin lane's
  * slow leader to its speed. */
-static double change_end_speed(const lcp_state_t *p, int target_rel)
+static lcp_real_t change_end_speed(const lcp_state_t *p, int target_rel)
 {
     const lcp_world_t *w = &p->world;
-    double v_flow = p->cfg.v_set_mps;
-    double gap;
-    double vl;
+    lcp_real_t v_flow = p->cfg.v_set_mps;
+    lcp_real_t gap;
+    lcp_real_t vl;
     if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < LCP_FLOW_LOOK_M) {
-        v_flow = fmin(v_flow, vl);
+        v_flow = lcp_fmin(v_flow, vl);
     }
-    double vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -LCP_CHANGE_DV_MAX_MPS, LCP_CHANGE_DV_MAX_MPS);
-    return lcp_clamp(vT, 0.0, p->cfg.v_max_mps);
+    lcp_real_t vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -LCP_CHANGE_DV_MAX_MPS, LCP_CHANGE_DV_MAX_MPS);
+    return lcp_clamp(vT, LCP_R(0.0), p->cfg.v_max_mps);
 }
 
-void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d_target, int target_rel,
-                     double t_min, double t_max, int checked, double extra_margin_m, double follower_min_gap_s,
+void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
+                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
                      lcp_lat_result_t *res)
 {
     const lcp_world_t *w = &p->world;
@@ -88,16 +88,16 @@ void lcp_change_plan(lcp_state_t *p, double d0, double vd0, double ad0, double d
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the
      * end nears (never more than follower_brake_mandatory_mps2). */
-    double u = lcp_change_urgency(p);
-    double fb_max = p->cfg.follower_brake_max_mps2 + u * (p->cfg.follower_brake_mandatory_mps2 - p->cfg.follower_brake_max_mps2);
-    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? 1.0 : LCP_START_FOLLOWER_SHARE);
+    lcp_real_t u = lcp_change_urgency(p);
+    lcp_real_t fb_max = p->cfg.follower_brake_max_mps2 + u * (p->cfg.follower_brake_mandatory_mps2 - p->cfg.follower_brake_max_mps2);
+    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : LCP_START_FOLLOWER_SHARE);
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;
     }
 }
 
-void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s)
+void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s)
 {
     p->plan.traj = *traj;
     p->plan.traj.lat.c[0] += p->world.lane_d_road_m;
@@ -105,25 +105,25 @@ void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, double T_s)
     p->plan.T_s = T_s;
 }
 
-double lcp_change_t(const lcp_state_t *p)
+lcp_real_t lcp_change_t(const lcp_state_t *p)
 {
-    return (double)(p->world.now_us - p->plan.t0_us) * 1e-6;
+    return (lcp_real_t)(p->world.now_us - p->plan.t0_us) * LCP_R(1e-6);
 }
 
-void lcp_change_from(const lcp_state_t *p, double t, lcp_host_traj_t *h)
+void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h)
 {
     const lcp_host_traj_t *pl = &p->plan.traj;
     memset(h, 0, sizeof *h);
     if (t < pl->lon_T_s) {
         lcp_poly_shift(&pl->lon, t, &h->lon);
-        h->lon.c[0] = 0.0;
+        h->lon.c[0] = LCP_R(0.0);
         h->lon_T_s = pl->lon_T_s - t;
     } else {
         lcp_poly_t dv;
         lcp_poly_deriv(&pl->lon, &dv);
         h->lon.n = 2;
         h->lon.c[1] = lcp_poly_eval(&dv, pl->lon_T_s);
-        h->lon_T_s = 0.0;
+        h->lon_T_s = LCP_R(0.0);
     }
     if (t < pl->lat_T_s) {
         lcp_poly_shift(&pl->lat, t, &h->lat);
@@ -131,20 +131,20 @@ void lcp_change_from(const lcp_state_t *p, double t, lcp_host_traj_t *h)
     } else {
         h->lat.n = 1;
         h->lat.c[0] = lcp_poly_eval(&pl->lat, pl->lat_T_s);
-        h->lat_T_s = 0.0;
+        h->lat_T_s = LCP_R(0.0);
     }
     h->lat.c[0] -= p->world.lane_d_road_m;
 }
 
-void lcp_change_lat_state(const lcp_state_t *p, double t, double *d, double *vd, double *ad)
+void lcp_change_lat_state(const lcp_state_t *p, lcp_real_t t, lcp_real_t *d, lcp_real_t *vd, lcp_real_t *ad)
 {
     const lcp_host_traj_t *pl = &p->plan.traj;
     lcp_poly_t d1;
     lcp_poly_t d2;
-    double tc = fmin(t, pl->lat_T_s);
+    lcp_real_t tc = lcp_fmin(t, pl->lat_T_s);
     lcp_poly_deriv(&pl->lat, &d1);
     lcp_poly_deriv(&d1, &d2);
     *d = lcp_poly_eval(&pl->lat, tc);
-    *vd = t < pl->lat_T_s ? lcp_poly_eval(&d1, tc) : 0.0;
-    *ad = t < pl->lat_T_s ? lcp_poly_eval(&d2, tc) : 0.0;
+    *vd = t < pl->lat_T_s ? lcp_poly_eval(&d1, tc) : LCP_R(0.0);
+    *ad = t < pl->lat_T_s ? lcp_poly_eval(&d2, tc) : LCP_R(0.0);
 }

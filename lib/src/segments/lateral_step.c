@@ -1,5 +1,5 @@
 /* Segment 2 (the lateral motion) and the abort back to the origin lane. */
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -8,34 +8,34 @@
 #include "control/control.h"
 
 /* Look-ahead of the acceleration command (actuator lag) and preview of pure pursuit. */
-#define T_LOOK_S 0.1
-#define PURSUIT_PREVIEW_S 1.0
+#define T_LOOK_S LCP_R(0.1)
+#define PURSUIT_PREVIEW_S LCP_R(1.0)
 /* Durations of a return to the origin lane. */
-#define ABORT_T_MIN_S 2.0
-#define ABORT_T_MAX_S 4.0
+#define ABORT_T_MIN_S LCP_R(2.0)
+#define ABORT_T_MAX_S LCP_R(4.0)
 /* Lateral error at which a change (or return) counts as done, and how long past its
  * planned end a plan may take to get there. */
-#define DONE_TOL_M 0.3
-#define DONE_GRACE_S 2.0
+#define DONE_TOL_M LCP_R(0.3)
+#define DONE_GRACE_S LCP_R(2.0)
 /* A hold with no checked path stops the lateral drift within this much of its speed. */
-#define HOLD_DRIFT_S 0.5
+#define HOLD_DRIFT_S LCP_R(0.5)
 /* The hardest braking the continuation's ICS test assumes (m/s^2). */
-#define LCP_ICS_BRAKE_HARDEST_MPS2 -8.0
+#define LCP_ICS_BRAKE_HARDEST_MPS2 -LCP_R(8.0)
 /* Time gap kept to the leader of the lane the host is leaving (s). */
-#define LCP_LEAVING_TIME_GAP_S 0.6
+#define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
 
 /* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
  * centre if there is one, else the least lateral motion (the lateral speed brought to
  * zero where the host is); the host brakes (track()) until the segment ends. */
-static void hold_lane(lcp_state_t *p, double d_tick, double vd, double ad, double to_lane, int lane_rel,
+static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real_t ad, lcp_real_t to_lane, int lane_rel,
                       lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, 0.0, &h);
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &h);
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
-        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, 0.0, 0.0,
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, LCP_R(0.0), LCP_R(0.0),
                         &h);
     }
     if (h.found) {
@@ -54,26 +54,26 @@ static void hold_lane(lcp_state_t *p, double d_tick, double vd, double ad, doubl
 static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
-    double t = lcp_change_t(p);
-    double d;
-    double vd;
-    double ad;
+    lcp_real_t t = lcp_change_t(p);
+    lcp_real_t d;
+    lcp_real_t vd;
+    lcp_real_t ad;
     lcp_change_lat_state(p, t, &d, &vd, &ad);
-    double d_tick = d - w->lane_d_road_m;
-    double to_target = p->plan.target_d_road_m - w->lane_d_road_m;
-    double to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
-    int tgt_rel = (int)lround(to_target / w->in->host.lane_width_m);
-    int org_rel = (int)lround(to_origin / w->in->host.lane_width_m);
-    double host_road = w->lane_d_road_m + w->d_m;
-    double progress = fabs(host_road - p->plan.origin_d_road_m) /
-                      fmax(fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), 0.1);
+    lcp_real_t d_tick = d - w->lane_d_road_m;
+    lcp_real_t to_target = p->plan.target_d_road_m - w->lane_d_road_m;
+    lcp_real_t to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
+    int tgt_rel = (int)lcp_lround(to_target / w->in->host.lane_width_m);
+    int org_rel = (int)lcp_lround(to_origin / w->in->host.lane_width_m);
+    lcp_real_t host_road = w->lane_d_road_m + w->d_m;
+    lcp_real_t progress = lcp_fabs(host_road - p->plan.origin_d_road_m) /
+                      lcp_fmax(lcp_fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), LCP_R(0.1));
     int crossed = progress >= LCP_FINISH_PROGRESS;
 
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
-    double rest = fmax(1.0, p->plan.T_s - t);
-    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, fmax(1.0, rest - 1.0), rest + 1.0, 1, 0.0, 0.0, &fin);
-    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, 0.0, 0.0, &ab);
+    lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 1, LCP_R(0.0), LCP_R(0.0), &fin);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -108,9 +108,9 @@ static int plan_unsafe(const lcp_state_t *p)
     const lcp_world_t *w = &p->world;
     lcp_host_traj_t h;
     lcp_change_from(p, lcp_change_t(p), &h);
-    double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
-    double to_goal = goal - w->lane_d_road_m;
-    int goal_rel = (int)lround(to_goal / w->in->host.lane_width_m);
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t to_goal = goal - w->lane_d_road_m;
+    int goal_rel = (int)lcp_lround(to_goal / w->in->host.lane_width_m);
     /* Vehicles behind the host in the lane it goes to are judged by the braking they
      * need (they see the host ahead and react), not as if they would drive into it: the
      * same bound segment 1 applied with room to spare (LCP_START_FOLLOWER_SHARE), here
@@ -118,22 +118,22 @@ static int plan_unsafe(const lcp_state_t *p)
     uint64_t mask = ~(uint64_t)0;
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *q = &w->preds[i];
-        if (q->s0_m < 0.0 && (q->lane_rel == goal_rel || q->lane_rel_end == goal_rel) && goal_rel != 0) {
+        if (q->s0_m < LCP_R(0.0) && (q->lane_rel == goal_rel || q->lane_rel_end == goal_rel) && goal_rel != 0) {
             mask &= ~((uint64_t)1 << i);
         }
     }
     if (goal_rel != 0) {
         int fi = -1;
         int li = -1;
-        double fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, ~mask, (int8_t)goal_rel,
-                                           0.5 * to_goal, 1, 0.0, &fi, &li);
+        lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, ~mask, (int8_t)goal_rel,
+                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
         }
     }
-    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, &h, h.lat_T_s, 0.0,
-                            fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S),
-                            fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, &h, h.lat_T_s, LCP_R(0.0),
+                            lcp_fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S),
+                            lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
 }
 
 /* The reason of a motion tick that goes on: check the committed plan, finish or abort. */
@@ -172,32 +172,32 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     const lcp_host_traj_t *pl = &p->plan.traj;
-    double t = lcp_change_t(p);
+    lcp_real_t t = lcp_change_t(p);
     lcp_poly_t a;
     lcp_poly_deriv(&pl->lon, &a);
     lcp_poly_deriv(&a, &a);
-    double a_plan = t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : 0.0;
-    double goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
-    int lane_goal = (int)lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
+    lcp_real_t a_plan = t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : LCP_R(0.0);
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    int lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
     /* The lane it goes to: the following law toward its leader (the plan's speed is that
      * lane's flow). The lane it leaves: only keep clear of its leader (a short time gap),
      * not slow down to it - the host is leaving, and a change that brakes for the old
      * leader is not the change its checks judged. */
-    st->a_cmd_mps2 = fmin(a_plan, lcp_world_follow_accel(w, lane_goal, lane_goal, p->cfg.v_max_mps));
+    st->a_cmd_mps2 = lcp_fmin(a_plan, lcp_world_follow_accel(w, lane_goal, lane_goal, p->cfg.v_max_mps));
     if (lane_goal != 0) {
-        double gap;
-        double vl;
+        lcp_real_t gap;
+        lcp_real_t vl;
         if (lcp_world_leader(w, 0, &gap, &vl) >= 0) {
             lcp_config_t keep_clear = p->cfg;
             keep_clear.time_gap_s = LCP_LEAVING_TIME_GAP_S;
-            st->a_cmd_mps2 = fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel(&keep_clear, w->v_mps, gap, vl, p->cfg.v_max_mps));
+            st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel(&keep_clear, w->v_mps, gap, vl, p->cfg.v_max_mps));
         }
     }
     if (brake || p->hold_brake) {
-        st->a_cmd_mps2 = fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
+        st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
     }
-    double tp = t + PURSUIT_PREVIEW_S;
-    double d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
+    lcp_real_t tp = t + PURSUIT_PREVIEW_S;
+    lcp_real_t d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
 }
 
@@ -205,14 +205,14 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     int aborting = p->fsm.segment == LCP_SEG_ABORTING;
-    double t = lcp_change_t(p);
-    double goal = aborting ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
-    double d_host_road = w->lane_d_road_m + w->d_m;
+    lcp_real_t t = lcp_change_t(p);
+    lcp_real_t goal = aborting ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t d_host_road = w->lane_d_road_m + w->d_m;
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
-    if (t >= p->plan.T_s && (fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
+    if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
         /* A hold that ends in the target lane is a completed change. */
-        int done_in_target = fabs(goal - p->plan.target_d_road_m) < 0.5 * w->in->host.lane_width_m;
+        int done_in_target = lcp_fabs(goal - p->plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
         int cancelled = aborting && !done_in_target;
         lcp_fsm_set(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);
@@ -221,7 +221,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
         }
         st->reason = cancelled ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
         st->a_cmd_mps2 = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
-        st->d_ref_preview_m = 0.0;
+        st->d_ref_preview_m = LCP_R(0.0);
         return;
     }
     lcp_reason_t reason = aborting ? check_return(p, st) : check_motion(p, inputs_lost, st);

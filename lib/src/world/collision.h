@@ -9,6 +9,8 @@
 #ifndef LCP_WORLD_COLLISION_H
 #define LCP_WORLD_COLLISION_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "lcp/lcp_config.h"
@@ -25,24 +27,24 @@ extern "C" {
  */
 typedef struct {
     lcp_poly_t lon;
-    double lon_T_s;
+    lcp_real_t lon_T_s;
     lcp_poly_t lat;
-    double lat_T_s;
+    lcp_real_t lat_T_s;
 } lcp_host_traj_t;
 
 /** Position and speeds of the host trajectory at t >= 0. Cost O(degree). */
-void lcp_host_traj_at(const lcp_host_traj_t *h, double t, double *s_m, double *d_m,
-                      double *v_mps, double *vd_mps);
+void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
+                      lcp_real_t *v_mps, lcp_real_t *vd_mps);
 
 /** The first collision found, if any. */
 typedef struct {
-    double t_s;     /**< time of the first overlapping sample */
+    lcp_real_t t_s;     /**< time of the first overlapping sample */
     int index;      /**< index into the prediction array, -1 if none */
 } lcp_hit_t;
 
 /** Do a host footprint at (s,d) and the prediction p at time t overlap (with margins)? */
-int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const lcp_prediction_t *p,
-                          double t);
+int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd, const lcp_prediction_t *p,
+                          lcp_real_t t);
 
 /**
  * Inevitable collision state test at the end t_end of a candidate: from the host's
@@ -53,7 +55,7 @@ int lcp_collision_overlap(const lcp_config_t *cfg, double hs, double hd, const l
  * braking manoeuvre still collides.
  * Cost: O(samples * n).
  */
-int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double t_end,
+int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
                       const lcp_prediction_t *preds, unsigned n, uint64_t mask);
 
 /**
@@ -63,7 +65,7 @@ int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, double 
  * the gap is below d_min and it closes in, or below d_min/2 at all; 0 when it does not
  * close in. Cost O(1).
  */
-double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps, double d_min_m);
+lcp_real_t lcp_follower_brake(lcp_real_t gap_m, lcp_real_t v_follower_mps, lcp_real_t v_host_mps, lcp_real_t d_min_m);
 
 /**
  * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, computed once
@@ -73,7 +75,7 @@ double lcp_follower_brake(double gap_m, double v_follower_mps, double v_host_mps
 typedef struct {
     unsigned n;            /**< predictions sampled */
     unsigned samples;      /**< samples per prediction, <= LCP_MAX_COLLISION_SAMPLES */
-    double dt_s;
+    lcp_real_t dt_s;
     float s_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float d_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float half_len_m[LCP_MAX_OBJECTS];   /**< half footprint length incl. host and margin */
@@ -89,9 +91,9 @@ void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, uns
 /** What a scene check looks at. */
 typedef struct {
     uint64_t mask;         /**< scene objects to check (bit i = prediction i; ~0 for all) */
-    double extra_long_m;   /**< added longitudinal margin: manoeuvres start only with room to
+    lcp_real_t extra_long_m;   /**< added longitudinal margin: manoeuvres start only with room to
                                 spare and continue with the nominal margin (no chatter) */
-    double behind_until_s; /**< objects behind the host at this time (its followers then) are
+    lcp_real_t behind_until_s; /**< objects behind the host at this time (its followers then) are
                                 checked only up to it: after the host has moved over, keeping
                                 the distance is the follower's job (lcp_follower_brake) */
 } lcp_check_t;
@@ -101,7 +103,7 @@ typedef struct {
  * horizon) as `chk` says. @return 1 and *hit (may be NULL) at the first overlap, else 0.
  * Cost O(samples * popcount(mask)).
  */
-int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, double t0, double t1,
+int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t t0, lcp_real_t t1,
                        const lcp_check_t *chk, lcp_hit_t *hit);
 
 /**
@@ -111,7 +113,7 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, doubl
  * second is MOBIL's safety criterion (Kesting et al.) with that model: drivers keep a
  * time gap, they do not just avoid contact. Cost O(1).
  */
-double lcp_follower_brake_need(const lcp_config_t *cfg, double gap_m, double v_follower_mps, double v_host_mps);
+lcp_real_t lcp_follower_brake_need(const lcp_config_t *cfg, lcp_real_t gap_m, lcp_real_t v_follower_mps, lcp_real_t v_host_mps);
 
 #ifdef __cplusplus
 }

@@ -1,7 +1,7 @@
 /* Frenet-frame polynomial prediction of neighbours (sec. II-E). */
 #include "world/predict.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -9,44 +9,44 @@
 #include "math/lsq.h"
 
 /* Fit abscissae are scaled so the cubic's columns are of similar size. */
-#define PRED_X_SCALE_M 50.0
-#define W_NOW 10.0
-#define W_HIST 1.0
-#define W_ANCHOR 3.0
+#define PRED_X_SCALE_M LCP_R(50.0)
+#define W_NOW LCP_R(10.0)
+#define W_HIST LCP_R(1.0)
+#define W_ANCHOR LCP_R(3.0)
 
-lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, double host_speed_mps,
-                          double host_s_road_m, double host_lane_d_m, double host_offset_m,
-                          double lane_width_m, lcp_prediction_t *out)
+lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
+                          lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
+                          lcp_real_t lane_width_m, lcp_prediction_t *out)
 {
-    double x[LCP_PRED_ROWS];
-    double y[LCP_PRED_ROWS];
-    double w[LCP_PRED_ROWS];
+    lcp_real_t x[LCP_PRED_ROWS];
+    lcp_real_t y[LCP_PRED_ROWS];
+    lcp_real_t w[LCP_PRED_ROWS];
     unsigned n = 0;
 
     memset(out, 0, sizeof *out);
     out->id = obj->id;
     out->s0_m = obj->rel_s_m;
     out->s_poly0_m = obj->rel_s_m;
-    out->v0_mps = fmax(0.0, host_speed_mps + obj->rel_vs_mps);
+    out->v0_mps = lcp_fmax(LCP_R(0.0), host_speed_mps + obj->rel_vs_mps);
     out->a_mps2 = obj->accel_mps2;
     out->length_m = obj->length_m;
     out->width_m = obj->width_m;
 
     /* Object d in the tick frame (from the host lane centre). */
-    double d0 = obj->rel_d_m + host_offset_m;
-    int lane_rel = (int)lround(d0 / lane_width_m);
+    lcp_real_t d0 = obj->rel_d_m + host_offset_m;
+    int lane_rel = (int)lcp_lround(d0 / lane_width_m);
     int lane_end = lane_rel;
     if (obj->behaviour == LCP_OBJ_CHANGE_LEFT) {
         lane_end = lane_rel + 1;
     } else if (obj->behaviour == LCP_OBJ_CHANGE_RIGHT) {
         lane_end = lane_rel - 1;
     }
-    out->lane_rel = (int8_t)lcp_clamp((double)lane_rel, -8.0, 8.0);
-    out->lane_rel_end = (int8_t)lcp_clamp((double)lane_end, -8.0, 8.0);
-    out->d_end_m = (double)lane_end * lane_width_m;
+    out->lane_rel = (int8_t)lcp_clamp((lcp_real_t)lane_rel, -LCP_R(8.0), LCP_R(8.0));
+    out->lane_rel_end = (int8_t)lcp_clamp((lcp_real_t)lane_end, -LCP_R(8.0), LCP_R(8.0));
+    out->d_end_m = (lcp_real_t)lane_end * lane_width_m;
 
     /* Current position. */
-    x[n] = 0.0;
+    x[n] = LCP_R(0.0);
     y[n] = d0;
     w[n] = W_NOW;
     ++n;
@@ -54,7 +54,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
     if (track != NULL) {
         for (unsigned k = 0; k < track->count && n < 1u + LCP_HISTORY_LEN; ++k) {
             unsigned idx = (track->head + LCP_HISTORY_LEN - k) % LCP_HISTORY_LEN;
-            double s_rel = track->hist[idx].s_m - host_s_road_m;
+            lcp_real_t s_rel = track->hist[idx].s_m - host_s_road_m;
             x[n] = (s_rel - out->s0_m) / PRED_X_SCALE_M;
             y[n] = track->hist[idx].d_m - host_lane_d_m;
             w[n] = W_HIST;
@@ -62,16 +62,16 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
         }
     }
     /* Lane-centre anchors ahead: 2, 3, 4 s of travel, at least 10, 15, 20 m. */
-    double v = out->v0_mps;
+    lcp_real_t v = out->v0_mps;
     for (unsigned k = 0; k < LCP_PRED_ANCHORS; ++k) {
-        double ds = fmax(10.0 + 5.0 * (double)k, v * (2.0 + (double)k));
+        lcp_real_t ds = lcp_fmax(LCP_R(10.0) + LCP_R(5.0) * (lcp_real_t)k, v * (LCP_R(2.0) + (lcp_real_t)k));
         x[n] = ds / PRED_X_SCALE_M;
         y[n] = out->d_end_m;
         w[n] = W_ANCHOR;
         ++n;
         out->s_span_m = ds;
     }
-    double coef[LCP_PRED_DEGREE + 1];
+    lcp_real_t coef[LCP_PRED_DEGREE + 1];
     lcp_err_t err = lcp_lsq_poly_fit(x, y, w, n, LCP_PRED_DEGREE, coef);
     out->d_of_s.n = LCP_PRED_DEGREE + 1;
     if (err != LCP_OK) {
@@ -83,7 +83,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
         return err;
     }
     /* Undo the abscissa scaling: c_k / scale^k. */
-    double sc = 1.0;
+    lcp_real_t sc = LCP_R(1.0);
     for (unsigned k = 0; k <= LCP_PRED_DEGREE; ++k) {
         out->d_of_s.c[k] = coef[k] / sc;
         sc *= PRED_X_SCALE_M;
@@ -91,24 +91,24 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, dou
     return LCP_OK;
 }
 
-void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_m, double *v_mps)
+void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m, lcp_real_t *v_mps)
 {
-    double ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S; /* not fmin(): a libm call on the hot path */
-    double a = p->a_mps2;
-    double ds;
-    double v;
+    lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S; /* not fmin(): a libm call on the hot path */
+    lcp_real_t a = p->a_mps2;
+    lcp_real_t ds;
+    lcp_real_t v;
     /* Never reverse: with a < 0 the object stops at v0 / -a. */
-    if (a < 0.0 && p->v0_mps + a * ta < 0.0) {
-        double t_stop = p->v0_mps / -a;
-        ds = 0.5 * p->v0_mps * t_stop;
-        v = 0.0;
+    if (a < LCP_R(0.0) && p->v0_mps + a * ta < LCP_R(0.0)) {
+        lcp_real_t t_stop = p->v0_mps / -a;
+        ds = LCP_R(0.5) * p->v0_mps * t_stop;
+        v = LCP_R(0.0);
     } else {
-        double v1 = p->v0_mps + a * ta;
-        ds = p->v0_mps * ta + 0.5 * a * ta * ta + v1 * (t - ta);
+        lcp_real_t v1 = p->v0_mps + a * ta;
+        ds = p->v0_mps * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta);
         v = v1;
     }
-    double x = p->s0_m + ds - p->s_poly0_m;
-    double d = x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
+    lcp_real_t x = p->s0_m + ds - p->s_poly0_m;
+    lcp_real_t d = x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
     *s_m = p->s0_m + ds;
     *d_m = d;
     *v_mps = v;

@@ -15,6 +15,8 @@
 #ifndef LCP_WORLD_PREDICT_H
 #define LCP_WORLD_PREDICT_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "lcp/lcp_config.h"
@@ -29,11 +31,11 @@ extern "C" {
 #define LCP_TRACK_PHASES 5u
 
 /** How long a neighbour's measured acceleration is assumed to last (s). */
-#define LCP_PRED_ACCEL_S 2.0
+#define LCP_PRED_ACCEL_S LCP_R(2.0)
 
 /** One history sample in the road frame (s by host odometry, d from lane 0 centre). */
 typedef struct {
-    double s_m, d_m;
+    lcp_real_t s_m, d_m;
 } lcp_hist_sample_t;
 
 /** A neighbour track: identity and history ring. */
@@ -52,18 +54,18 @@ typedef struct {
     uint8_t has_fit;
     uint8_t fit_behaviour;
     lcp_poly_t fit_d;              /* d_road(x), x = s_road - fit_s_road_m */
-    double fit_s_road_m, fit_span_m, fit_d_end_road_m;
+    lcp_real_t fit_s_road_m, fit_span_m, fit_d_end_road_m;
 } lcp_track_t;
 
 /** A neighbour's predicted motion in the tick frame. */
 typedef struct {
     uint16_t id;
-    double s0_m, v0_mps, a_mps2;   /**< longitudinal start, speed, acceleration */
+    lcp_real_t s0_m, v0_mps, a_mps2;   /**< longitudinal start, speed, acceleration */
     lcp_poly_t d_of_s;             /**< d(x) with x = s - s_poly0_m, valid for x <= s_span_m */
-    double s_poly0_m;              /**< origin of d_of_s (tick frame; = s0_m when just fitted) */
-    double s_span_m;
-    double d_end_m;                /**< lane centre followed beyond s_span_m */
-    double length_m, width_m;
+    lcp_real_t s_poly0_m;              /**< origin of d_of_s (tick frame; = s0_m when just fitted) */
+    lcp_real_t s_span_m;
+    lcp_real_t d_end_m;                /**< lane centre followed beyond s_span_m */
+    lcp_real_t length_m, width_m;
     int8_t lane_rel;               /**< lane now relative to the host's (-1 right, 0 own, +1 left) */
     int8_t lane_rel_end;           /**< lane it is predicted to end in */
 } lcp_prediction_t;
@@ -74,12 +76,12 @@ typedef struct {
  *        in the road frame; @param lane_width_m lane width.
  * Cost: one lcp_lsq_poly_fit. Memory: none beyond *out.
  */
-lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, double host_speed_mps,
-                          double host_s_road_m, double host_lane_d_m, double host_offset_m,
-                          double lane_width_m, lcp_prediction_t *out);
+lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
+                          lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
+                          lcp_real_t lane_width_m, lcp_prediction_t *out);
 
 /** Predicted position (tick frame) and speed of p at time t >= 0. Cost O(1). */
-void lcp_predict_at(const lcp_prediction_t *p, double t, double *s_m, double *d_m, double *v_mps);
+void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m, lcp_real_t *v_mps);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,5 @@
 /* Neighbour tracks of the world model: history by id, and their predictions this tick. */
-#include <math.h>
+#include "math/real.h"
 #include <string.h>
 
 #include "world/world.h"
@@ -30,9 +30,9 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
 {
     const lcp_inputs_t *in = w->in;
     const lcp_host_t *h = &in->host;
-    const uint64_t hist_us = (uint64_t)llround(w->cfg->history_dt_s * 1e6);
-    const uint64_t timeout_us = (uint64_t)llround(w->cfg->track_timeout_s * 1e6);
-    double lane_d = w->lane_d_road_m;
+    const uint64_t hist_us = (uint64_t)llround(w->cfg->history_dt_s * LCP_R(1e6));
+    const uint64_t timeout_us = (uint64_t)llround(w->cfg->track_timeout_s * LCP_R(1e6));
+    lcp_real_t lane_d = w->lane_d_road_m;
 
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         w->tracks[i].seen = 0;
@@ -57,7 +57,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
                 }
                 /* Sampling phase by slot: after its first sample a track's next samples
                  * (and so its refits) fall on its own ticks, spreading the fits. */
-                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(w->cfg->tick_s * 1e6) : 0u;
+                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(w->cfg->tick_s * LCP_R(1e6)) : 0u;
                 t->last_sample_us = now_us - phase_us;
             }
         }
@@ -84,7 +84,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
         memset(pr, 0, sizeof *pr);
         pr->id = o->id;
         pr->s0_m = o->rel_s_m;
-        pr->v0_mps = fmax(0.0, h->speed_mps + o->rel_vs_mps);
+        pr->v0_mps = lcp_fmax(LCP_R(0.0), h->speed_mps + o->rel_vs_mps);
         pr->a_mps2 = o->accel_mps2;
         pr->length_m = o->length_m;
         pr->width_m = o->width_m;
@@ -93,8 +93,8 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
         pr->s_poly0_m = t->fit_s_road_m - w->host_s_road_m;
         pr->s_span_m = t->fit_span_m;
         pr->d_end_m = t->fit_d_end_road_m - lane_d;
-        pr->lane_rel = (int8_t)lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
-        pr->lane_rel_end = (int8_t)lround(pr->d_end_m / h->lane_width_m);
+        pr->lane_rel = (int8_t)lcp_lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
+        pr->lane_rel_end = (int8_t)lcp_lround(pr->d_end_m / h->lane_width_m);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         lcp_track_t *t = &w->tracks[i];

@@ -1,7 +1,7 @@
 /* The world model: built once per tick, then lane and gap queries on it. */
 #include "world/world.h"
 
-#include <math.h>
+#include "math/real.h"
 #include <stddef.h>
 #include <string.h>
 
@@ -13,7 +13,7 @@ void lcp_world_forget(lcp_world_t *w)
     memset(w->tracks, 0, sizeof w->tracks);
 }
 
-lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, double dt_s,
+lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, lcp_real_t dt_s,
                           const lcp_inputs_t *in, uint32_t *fallbacks)
 {
     if (w == NULL || cfg == NULL || in == NULL || fallbacks == NULL) {
@@ -29,9 +29,9 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
     w->objects_ok = (in->valid & LCP_VALID_OBJECTS) != 0u;
     w->request_ok = (in->valid & LCP_VALID_REQUEST) != 0u;
     w->v_mps = h->speed_mps;
-    w->lane_d_road_m = (double)h->lane_index * h->lane_width_m;
+    w->lane_d_road_m = (lcp_real_t)h->lane_index * h->lane_width_m;
     w->d_m = h->lat_offset_m;
-    w->vd_mps = h->speed_mps * sin(h->heading_err_rad);
+    w->vd_mps = h->speed_mps * lcp_sin(h->heading_err_rad);
     w->host_s_road_m += w->v_mps * dt_s;
     lcp_world_tracks_update(w, now_us, fallbacks);
     for (unsigned i = 0; i < w->n; ++i) {
@@ -47,15 +47,15 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
     return LCP_OK;
 }
 
-const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, double tau_s)
+const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s)
 {
-    if (!(tau_s > 0.0)) {
+    if (!(tau_s > LCP_R(0.0))) {
         return w->now;
     }
     for (unsigned i = 0; i < w->n; ++i) {
-        double s;
-        double d;
-        double v;
+        lcp_real_t s;
+        lcp_real_t d;
+        lcp_real_t v;
         lcp_predict_at(&w->preds[i], tau_s, &s, &d, &v);
         lcp_body_t *b = &w->scratch[i];
         b->s_m = s - w->v_mps * tau_s;
@@ -99,34 +99,34 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b)
     return m;
 }
 
-int lcp_world_leader(const lcp_world_t *w, int lane, double *gap_m, double *v_mps)
+int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
 {
     int best = -1;
-    double best_s = LCP_FAR_M;
+    lcp_real_t best_s = LCP_FAR_M;
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
-        if (in_lane(pr, lane) && pr->s0_m > 0.0 && pr->s0_m < best_s) {
+        if (in_lane(pr, lane) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
             best_s = pr->s0_m;
             best = (int)i;
         }
     }
     if (best >= 0) {
-        *gap_m = fmax(0.0, best_s - 0.5 * (w->cfg->host_length_m + w->preds[best].length_m));
+        *gap_m = lcp_fmax(LCP_R(0.0), best_s - LCP_R(0.5) * (w->cfg->host_length_m + w->preds[best].length_m));
         *v_mps = w->preds[best].v0_mps;
     }
     return best;
 }
 
-double lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, double v_desired_mps)
+lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps)
 {
-    double gap;
-    double vl;
-    double a = lcp_ctrl_follow_accel(w->cfg, w->v_mps, -1.0, 0.0, v_desired_mps);
+    lcp_real_t gap;
+    lcp_real_t vl;
+    lcp_real_t a = lcp_ctrl_follow_accel(w->cfg, w->v_mps, -LCP_R(1.0), LCP_R(0.0), v_desired_mps);
     if (lcp_world_leader(w, lane_a, &gap, &vl) >= 0) {
-        a = fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+        a = lcp_fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
     }
     if (lane_b != lane_a && lcp_world_leader(w, lane_b, &gap, &vl) >= 0) {
-        a = fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+        a = lcp_fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
     }
     return a;
 }
@@ -147,12 +147,12 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
             idx[j] = i;
         }
     }
-    const double hl = 0.5 * w->cfg->host_length_m;
-    const double need = w->cfg->host_length_m + 2.0 * w->cfg->d_min_m;
+    const lcp_real_t hl = LCP_R(0.5) * w->cfg->host_length_m;
+    const lcp_real_t need = w->cfg->host_length_m + LCP_R(2.0) * w->cfg->d_min_m;
     /* gap j: follower = vehicle j-1, leader = vehicle j; j = 0 .. m */
     unsigned beside = m;
     for (unsigned j = 0; j < m; ++j) {
-        if (pr[idx[j]].s0_m >= 0.0) {
+        if (pr[idx[j]].s0_m >= LCP_R(0.0)) {
             beside = j;
             break;
         }
@@ -165,9 +165,9 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
             unsigned j = up ? n : m - n;
             const lcp_prediction_t *F = j > 0u ? &pr[idx[j - 1u]] : NULL;
             const lcp_prediction_t *L = j < m ? &pr[idx[j]] : NULL;
-            int placed = up ? (F != NULL && F->s0_m + 0.5 * F->length_m + hl > 0.0)
-                            : (L != NULL && L->s0_m - 0.5 * L->length_m - hl < 0.0);
-            double size = (F != NULL && L != NULL) ? L->s0_m - F->s0_m - 0.5 * (L->length_m + F->length_m) : LCP_FAR_M;
+            int placed = up ? (F != NULL && F->s0_m + LCP_R(0.5) * F->length_m + hl > LCP_R(0.0))
+                            : (L != NULL && L->s0_m - LCP_R(0.5) * L->length_m - hl < LCP_R(0.0));
+            lcp_real_t size = (F != NULL && L != NULL) ? L->s0_m - F->s0_m - LCP_R(0.5) * (L->length_m + F->length_m) : LCP_FAR_M;
             if (placed && size >= need) {
                 pick = j;
                 kind = up ? LCP_GAP_AHEAD : LCP_GAP_BEHIND;

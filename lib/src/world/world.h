@@ -15,6 +15,8 @@
 #ifndef LCP_WORLD_H
 #define LCP_WORLD_H
 
+#include "lcp/lcp_real.h"
+
 #include <stdint.h>
 
 #include "decide/grid.h"
@@ -30,15 +32,15 @@ extern "C" {
 typedef struct {
     /* kept across ticks */
     lcp_track_t tracks[LCP_MAX_OBJECTS];
-    double host_s_road_m;               /**< host odometry along the lane */
+    lcp_real_t host_s_road_m;               /**< host odometry along the lane */
     /* this tick (valid after lcp_world_build) */
     const lcp_config_t *cfg;
     const lcp_inputs_t *in;             /**< the sanitised inputs */
     uint64_t now_us;                    /**< time of this tick */
-    double dt_s;                        /**< time since the last tick */
-    double v_mps;                       /**< host speed */
-    double lane_d_road_m;               /**< host lane centre, road frame */
-    double d_m, vd_mps;                 /**< host lateral position / speed, tick frame */
+    lcp_real_t dt_s;                        /**< time since the last tick */
+    lcp_real_t v_mps;                       /**< host speed */
+    lcp_real_t lane_d_road_m;               /**< host lane centre, road frame */
+    lcp_real_t d_m, vd_mps;                 /**< host lateral position / speed, tick frame */
     uint8_t host_ok, lane_ok, objects_ok, request_ok; /**< LCP_VALID_* groups valid */
     unsigned n;                         /**< objects = predictions = bodies */
     lcp_prediction_t preds[LCP_MAX_OBJECTS];
@@ -58,7 +60,7 @@ void lcp_world_forget(lcp_world_t *w);
  * @return LCP_OK or LCP_ERR_NULL. Cost: one fit per track that has a new history
  * sample + the scene, O(LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES). Memory: *w only.
  */
-lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, double dt_s,
+lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, lcp_real_t dt_s,
                           const lcp_inputs_t *in, uint32_t *fallbacks);
 
 /**
@@ -70,7 +72,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
 
 /** Bodies of the objects at tau >= 0 s with the host at constant speed: w->now for 0,
  *  the predictions otherwise (written to w->scratch). @return the array. Cost O(n). */
-const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, double tau_s);
+const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s);
 
 /** +1 left, -1 right, 0 none. */
 int lcp_side_sign(lcp_side_t s);
@@ -84,11 +86,11 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
 
 /** Nearest object ahead in relative lane `lane` (now or predicted): index into w->preds,
  *  or -1; *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
-int lcp_world_leader(const lcp_world_t *w, int lane, double *gap_m, double *v_mps);
+int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
 /** The following law (control/control.h) behind the leaders of lanes a and b (the lower
  *  of the two), free-road speed v_desired_mps. Cost O(n). */
-double lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, double v_desired_mps);
+lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
 /**
  * The gap in target lane `tgt` (relative) a behaviour aims for: its leader and follower
