@@ -11,6 +11,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE NO_CMAKE_FIND_ROOT_PATH)
 
 add_subdirectory(lib)
 
+# The tick bench for the emulated Cortex-M4F: the bare-metal image in cross builds, its
+# host twin and the QEMU instruction-counting plugin in host builds.
+if(NOT LCP_FUZZ AND (CMAKE_CROSSCOMPILING OR NOT LCP_LIB_ONLY))
+  add_subdirectory(test/bench/m4)
+endif()
+
 if(NOT LCP_LIB_ONLY)
   # lcp-ecu carries every object slot of the DBC into the planner, so it needs
   # LCP_MAX_OBJECTS >= the slots (firmware_sim/rx.h has the #error); a smaller planner

@@ -3,7 +3,7 @@
  *   bench_tick [--objects N] [--ticks N] [--baseline] [--seq idle|wait|adjust|motion|abort|all] [--stack]
  *              [--repeat R]
  *
- * Sequences: idle, wait, adjust, motion, abort (see k_seqs). Each is a closed-loop episode (test/unit/sim_helper.c world) repeated until
+ * Sequences: idle, wait, adjust, motion, abort (bench_seq.c, shared with the M4 bench). Each is a closed-loop episode (test/unit/sim_helper.c world) repeated until
  * --ticks ticks of the wanted segment were measured; N background objects (other lanes,
  * 60..190 m away) are added so prediction and collision checks see them. Prints one
  * JSON object per sequence: median/p99/max wall time per tick (CLOCK_MONOTONIC), mean
@@ -22,22 +22,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "sim_helper.h"
+#include "bench_seq.h"
 
 static lcp_planner_t g_planner;
-
-typedef struct {
-    const char *name;
-    lcp_segment_t want; /* segment whose ticks are measured; LCP_SEG_IDLE for idle */
-} seq_t;
-
-static const seq_t k_seqs[] = {
-    {"idle", LCP_SEG_IDLE},             /* lane keeping, no request */
-    {"wait", LCP_SEG_BEHAVIOUR},        /* segment 1, fast target traffic: wait */
-    {"adjust", LCP_SEG_BEHAVIOUR},      /* segment 1 with full sampling: decelerate for an exit */
-    {"motion", LCP_SEG_MOTION},         /* segment 2 */
-    {"abort", LCP_SEG_ABORTING},        /* return after a cut-in */
-};
 
 static int cmp_u64(const void *a, const void *b)
 {
@@ -50,45 +37,6 @@ static uint64_t now_ns(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
-static void add_background(sim_t *w, int n)
-{
-    for (int i = 0; i < n; ++i) {
-        int lane = i % 3;
-        double s = (i % 2 ? 1.0 : -1.0) * (60.0 + 10.0 * (double)(i / 2));
-        sim_obj_t *o = sim_add(w, (uint16_t)(100 + i), lane, s, 25.0 + (double)(i % 5) - 2.0);
-        (void)o;
-    }
-}
-
-/* Set up one episode of sequence `which`. */
-static void episode(sim_t *w, const char *which, int n_bg)
-{
-    sim_init(w, 25.0, 1, 3);
-    if (strcmp(which, "adjust") == 0) {
-        sim_add(w, 1, 0, 0.0, 25.0);
-        sim_add(w, 2, 0, 20.0, 25.0);
-        w->request = (lcp_request_t){LCP_SIDE_RIGHT, 1, 300.0, 0.0, 0, 0};
-    } else if (strcmp(which, "wait") == 0) {
-        /* A long stream of fast cars in the target lane: segment 1 (wait) throughout. */
-        for (int k = 0; k < 4; ++k) sim_add(w, (uint16_t)(1 + k), 0, -10.0 - 25.0 * k, 32.0);
-        w->request.direction = LCP_SIDE_RIGHT;
-    } else if (strcmp(which, "motion") == 0) {
-        w->request.direction = LCP_SIDE_RIGHT;
-    } else if (strcmp(which, "abort") == 0) {
-        sim_init(w, 25.0, 2, 3);
-        sim_obj_t *o = sim_add(w, 7, 0, 2.0, 25.0);
-        o->change_at_s = 1.0;
-        o->change_T = 2.5;
-        o->d_start = 0.0;
-        o->change_to_d = 3.5;
-        w->request.direction = LCP_SIDE_RIGHT;
-    }
-    add_background(w, n_bg - w->n > 0 ? n_bg - w->n : 0);
-    while (w->n > n_bg && n_bg >= 0 && strcmp(which, "idle") == 0) {
-        w->n--; /* idle: exactly n_bg objects */
-    }
 }
 
 typedef struct {
@@ -114,21 +62,16 @@ static void run_job(job_t *j)
     lcp_config_default(&cfg);
     cfg.v_set_mps = 25.0;
     cfg.full_enumeration = j->baseline ? 1u : 0u;
-    lcp_segment_t want = LCP_SEG_IDLE;
-    for (unsigned i = 0; i < sizeof k_seqs / sizeof k_seqs[0]; ++i) {
-        if (strcmp(k_seqs[i].name, j->which) == 0) want = k_seqs[i].want;
-    }
+    const lcp_segment_t want = bench_seq_find(j->which)->want;
     uint64_t t_us = 1000000u;
     j->n_samples = 0;
     j->cand_sum = 0.0;
     j->total_ticks = 0;
     while (j->n_samples < j->want_ticks && j->total_ticks < 50u * j->want_ticks) {
         lcp_planner_init(&g_planner, &cfg);
-        episode(&w, j->which, j->n_obj);
-        for (unsigned k = 0; k < 800u && j->n_samples < j->want_ticks; ++k) {
-            if (w.request.has_end) {
-                w.request.dist_to_end_m = w.s < 300.0 ? 300.0 - w.s : 0.0;
-            }
+        bench_episode(&w, j->which, j->n_obj);
+        for (unsigned k = 0; k < BENCH_EPISODE_TICKS && j->n_samples < j->want_ticks; ++k) {
+            bench_before_tick(&w);
             sim_inputs(&w, &in);
             uint64_t t0 = now_ns();
             lcp_planner_tick(&g_planner, t_us, &in, &out);
@@ -139,8 +82,7 @@ static void run_job(job_t *j)
                 j->samples[j->n_samples++] = dt;
                 j->cand_sum += out.candidates;
             }
-            if (out.segment == LCP_SEG_COMPLETE) w.request.direction = LCP_SIDE_NONE;
-            sim_step(&w, &out);
+            bench_after_tick(&w, &out);
         }
     }
 }
@@ -182,9 +124,9 @@ int main(int argc, char **argv)
     uint64_t *samples = malloc(sizeof(uint64_t) * ticks); /* the bench allocates, lib/ never does */
     uint64_t *mins = malloc(sizeof(uint64_t) * ticks);
     if (samples == NULL || mins == NULL) return 1;
-    for (unsigned i = 0; i < sizeof k_seqs / sizeof k_seqs[0]; ++i) {
-        if (strcmp(seq, "all") != 0 && strcmp(seq, k_seqs[i].name) != 0) continue;
-        job_t j = {k_seqs[i].name, n_obj, baseline, ticks, samples, 0, 0.0, 0};
+    for (unsigned i = 0; i < BENCH_SEQ_COUNT; ++i) {
+        if (strcmp(seq, "all") != 0 && strcmp(seq, k_bench_seqs[i].name) != 0) continue;
+        job_t j = {k_bench_seqs[i].name, n_obj, baseline, ticks, samples, 0, 0.0, 0};
         size_t hw = 0;
         if (stack) {
             memset(g_stack, 0xA5, sizeof g_stack);

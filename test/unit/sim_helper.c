@@ -9,7 +9,7 @@
 #define HOST_W 1.85
 
 /* Traffic drivers (the same parameters as tools/lcptools/world.py's IDM neighbours). */
-static const lcp_idm_t k_traffic_idm = {1.5, 2.0, 1.2, 2.0, 4.0};
+static const lcp_idm_t k_traffic_idm = {LCP_R(1.5), LCP_R(2.0), LCP_R(1.2), LCP_R(2.0), LCP_R(4.0)};
 
 void sim_init(sim_t *w, double v0, uint8_t lane, uint8_t lane_count)
 {
@@ -52,14 +52,14 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
     if (lane >= w->lane_count) {
         lane = w->lane_count - 1;
     }
-    in->host.speed_mps = w->v;
-    in->host.accel_mps2 = w->a;
-    in->host.yaw_rate_radps = w->kappa * w->v;
-    in->host.steer_angle_rad = w->steer;
-    in->host.lat_offset_m = w->d - lane * w->lane_width;
-    in->host.heading_err_rad = w->psi;
-    in->host.lane_width_m = w->lane_width;
-    in->host.curvature_1pm = w->curvature;
+    in->host.speed_mps = (lcp_real_t)w->v;
+    in->host.accel_mps2 = (lcp_real_t)w->a;
+    in->host.yaw_rate_radps = (lcp_real_t)(w->kappa * w->v);
+    in->host.steer_angle_rad = (lcp_real_t)w->steer;
+    in->host.lat_offset_m = (lcp_real_t)(w->d - lane * w->lane_width);
+    in->host.heading_err_rad = (lcp_real_t)w->psi;
+    in->host.lane_width_m = (lcp_real_t)w->lane_width;
+    in->host.curvature_1pm = (lcp_real_t)w->curvature;
     in->host.lane_index = (uint8_t)lane;
     in->host.lane_count = w->lane_count;
     in->request = w->request;
@@ -71,12 +71,12 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
         }
         lcp_object_t *x = &in->objects[in->object_count++];
         x->id = o->id;
-        x->rel_s_m = o->s - w->s;
-        x->rel_d_m = o->d - w->d;
-        x->rel_vs_mps = o->v - w->v;
-        x->accel_mps2 = o->a;
-        x->length_m = o->length;
-        x->width_m = o->width;
+        x->rel_s_m = (lcp_real_t)(o->s - w->s);
+        x->rel_d_m = (lcp_real_t)(o->d - w->d);
+        x->rel_vs_mps = (lcp_real_t)(o->v - w->v);
+        x->accel_mps2 = (lcp_real_t)o->a;
+        x->length_m = (lcp_real_t)o->length;
+        x->width_m = (lcp_real_t)o->width;
         double t = w->t;
         if (o->change_at_s >= 0.0 && t >= o->change_at_s && t < o->change_at_s + o->change_T) {
             x->behaviour = o->change_to_d > o->d_start ? LCP_OBJ_CHANGE_LEFT : LCP_OBJ_CHANGE_RIGHT;
@@ -124,7 +124,8 @@ void sim_step(sim_t *w, const lcp_outputs_t *out)
                     vl = q->v;
                 }
             }
-            double acc = lcp_idm_accel(&k_traffic_idm, o->v, have_leader ? fmax(gap, 0.0) : -1.0, vl, o->v_desired);
+            double acc = lcp_idm_accel(&k_traffic_idm, (lcp_real_t)o->v, (lcp_real_t)(have_leader ? fmax(gap, 0.0) : -1.0),
+                                       (lcp_real_t)vl, (lcp_real_t)o->v_desired);
             o->a = fmax(-8.0, fmin(1.5, acc));
         }
         o->v = fmax(0.0, o->v + o->a * dt);

@@ -53,8 +53,15 @@ void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m)
 lcp_real_t lcp_ctrl_follow_accel(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps,
                              lcp_real_t v_desired_mps)
 {
+    return lcp_ctrl_follow_accel_tg(cfg, cfg->time_gap_s, v_mps, gap_m, v_lead_mps, v_desired_mps);
+}
+
+lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap_s, lcp_real_t v_mps, lcp_real_t gap_m,
+                                    lcp_real_t v_lead_mps, lcp_real_t v_desired_mps)
+{
     lcp_idm_t m;
     lcp_idm_of_config(cfg, &m);
+    m.time_gap_s = time_gap_s;
     lcp_real_t a_idm = lcp_idm_accel(&m, v_mps, gap_m, v_lead_mps, v_desired_mps);
     if (gap_m < LCP_R(0.0)) {
         return a_idm;

@@ -48,6 +48,11 @@ void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m);
 lcp_real_t lcp_ctrl_follow_accel(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps,
                              lcp_real_t v_desired_mps);
 
+/** lcp_ctrl_follow_accel() with the time gap time_gap_s instead of cfg->time_gap_s (a
+ * follower's or a leaving host's gap) without copying the configuration. Cost O(1). */
+lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap_s, lcp_real_t v_mps, lcp_real_t gap_m,
+                                    lcp_real_t v_lead_mps, lcp_real_t v_desired_mps);
+
 /**
  * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time
  * preview_s ahead (tick frame), from the host at lateral d_m with heading error

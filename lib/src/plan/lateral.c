@@ -329,9 +329,7 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
                      lcp_real_t ics_brake_mps2)
 {
-    lcp_config_t ics = *cfg;
-    ics.ics_brake_mps2 = ics_brake_mps2;
-    if (lcp_collision_ics(&ics, traj, T, preds, n, mask)) {
+    if (lcp_collision_ics_at(cfg, ics_brake_mps2, traj, T, preds, n, mask)) {
         return 1;
     }
     const lcp_check_t chk = {mask, margin_m, T};

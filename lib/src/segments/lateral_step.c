@@ -188,9 +188,8 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
         lcp_real_t gap;
         lcp_real_t vl;
         if (lcp_world_leader(w, 0, &gap, &vl) >= 0) {
-            lcp_config_t keep_clear = p->cfg;
-            keep_clear.time_gap_s = LCP_LEAVING_TIME_GAP_S;
-            st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel(&keep_clear, w->v_mps, gap, vl, p->cfg.v_max_mps));
+            st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel_tg(&p->cfg, LCP_LEAVING_TIME_GAP_S, w->v_mps,
+                                                                               gap, vl, p->cfg.v_max_mps));
         }
     }
     if (brake || p->hold_brake) {

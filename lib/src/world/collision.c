@@ -54,12 +54,18 @@ static unsigned sample_count(const lcp_config_t *cfg, lcp_real_t t0, lcp_real_t 
 int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
                       const lcp_prediction_t *preds, unsigned n, uint64_t mask)
 {
+    return lcp_collision_ics_at(cfg, cfg->ics_brake_mps2, h, t_end, preds, n, mask);
+}
+
+int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, const lcp_host_traj_t *h,
+                         lcp_real_t t_end, const lcp_prediction_t *preds, unsigned n, uint64_t mask)
+{
     lcp_real_t s0;
     lcp_real_t d0;
     lcp_real_t v0;
     lcp_real_t vd0;
     lcp_host_traj_at(h, t_end, &s0, &d0, &v0, &vd0);
-    lcp_real_t b = -cfg->ics_brake_mps2; /* > 0 */
+    lcp_real_t b = -ics_brake_mps2; /* > 0 */
     /* Look until the host has stopped, and at least ics_horizon_s. */
     lcp_real_t horizon = lcp_fmax(cfg->ics_horizon_s, v0 / b);
     unsigned ns = sample_count(cfg, LCP_R(0.0), horizon);
@@ -199,8 +205,7 @@ lcp_real_t lcp_follower_brake_need(const lcp_config_t *cfg, lcp_real_t gap_m, lc
     }
     /* The follower is judged by the following law with the time gap drivers accept
      * behind a car that merges in (follower_time_gap_s), not the host's own cruise gap. */
-    lcp_config_t follower = *cfg;
-    follower.time_gap_s = cfg->follower_time_gap_s;
-    lcp_real_t law = -lcp_ctrl_follow_accel(&follower, v_follower_mps, gap_m, v_host_mps, cfg->v_max_mps);
+    lcp_real_t law = -lcp_ctrl_follow_accel_tg(cfg, cfg->follower_time_gap_s, v_follower_mps, gap_m, v_host_mps,
+                                               cfg->v_max_mps);
     return lcp_fmax(kin, lcp_fmax(LCP_R(0.0), law));
 }

@@ -58,6 +58,11 @@ int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd,
 int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
                       const lcp_prediction_t *preds, unsigned n, uint64_t mask);
 
+/** lcp_collision_ics() braking at ics_brake_mps2 (< 0) instead of cfg->ics_brake_mps2:
+ * no copy of the configuration (6-12 KiB) on the stack. Cost as lcp_collision_ics(). */
+int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, const lcp_host_traj_t *h,
+                         lcp_real_t t_end, const lcp_prediction_t *preds, unsigned n, uint64_t mask);
+
 /**
  * Braking (m/s^2, >= 0) a follower at distance gap_m (bumper to bumper, >= 0) behind the
  * host needs to keep d_min_m when it closes at v_follower - v_host > 0 with constant
