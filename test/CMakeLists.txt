@@ -37,22 +37,36 @@ get_target_property(_lcp_srcs lcp SOURCES)
 foreach(s ${_lcp_srcs})
   list(APPEND LCP_CORE_SOURCES_FOR_O0 ${PROJECT_SOURCE_DIR}/lib/${s})
 endforeach()
-foreach(opt O0 O2)
-  add_executable(det_run_${opt} unit/det_run.c unit/sim_helper.c ${LCP_CORE_SOURCES_FOR_O0})
-  target_include_directories(det_run_${opt} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
-                             ${PROJECT_SOURCE_DIR}/lib/src unit)
-  target_include_directories(det_run_${opt} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
-  # Eigen asserts on, EIGEN_RUNTIME_NO_MALLOC (instead of EIGEN_NO_MALLOC, which Eigen
-  # gives precedence): an allocation inside the fit would abort this run.
-  # LCP_FSM_TRAP: an illegal segment transition stops the run.
-  target_compile_definitions(det_run_${opt} PRIVATE EIGEN_RUNTIME_NO_MALLOC EIGEN_DONT_VECTORIZE
-                             EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO LCP_FSM_TRAP
-                             LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS})
-  target_compile_options(det_run_${opt} PRIVATE -${opt} $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
-  target_link_libraries(det_run_${opt} PRIVATE lcp_flags m)
+# Both real types: lcp_real_t = double (det_run_O0/O2) and float (det_run_float_O0/O2).
+foreach(real double float)
+  foreach(opt O0 O2)
+    if(real STREQUAL "double")
+      set(_det det_run_${opt})
+      set(_float 0)
+    else()
+      set(_det det_run_float_${opt})
+      set(_float 1)
+    endif()
+    add_executable(${_det} unit/det_run.c unit/sim_helper.c ${LCP_CORE_SOURCES_FOR_O0})
+    target_include_directories(${_det} PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
+                               ${PROJECT_SOURCE_DIR}/lib/src unit)
+    target_include_directories(${_det} SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+    # Eigen asserts on, EIGEN_RUNTIME_NO_MALLOC (instead of EIGEN_NO_MALLOC, which Eigen
+    # gives precedence): an allocation inside the fit would abort this run.
+    # LCP_FSM_TRAP: an illegal segment transition stops the run.
+    target_compile_definitions(${_det} PRIVATE EIGEN_RUNTIME_NO_MALLOC EIGEN_DONT_VECTORIZE
+                               EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_IO LCP_FSM_TRAP
+                               LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS} LCP_REAL_FLOAT=${_float})
+    target_compile_options(${_det} PRIVATE -${opt}
+                           $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+    target_link_libraries(${_det} PRIVATE lcp_flags m)
+  endforeach()
 endforeach()
 add_test(NAME determinism_O0_vs_O2
          COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:det_run_O0> -DB=$<TARGET_FILE:det_run_O2>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_outputs.cmake)
+add_test(NAME determinism_float_O0_vs_O2
+         COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:det_run_float_O0> -DB=$<TARGET_FILE:det_run_float_O2>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_outputs.cmake)
 
 # lib/ must not reference an allocator, stdio, a clock or exit.
@@ -69,7 +83,7 @@ if(LCP_WITH_ECU)
 endif()
 
 # Benchmarks (figures, not tests): tools/lcp bench runs them.
-add_executable(bench_tick bench/bench_tick.c)
+add_executable(bench_tick bench/bench_tick.c bench/bench_seq.c)
 target_link_libraries(bench_tick PRIVATE lcp lcp_test_support lcp_flags m pthread)
 
 # Probe of the shared following law (test/py/test_idm.py compares the Python twin).

@@ -19,7 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from lcptools import bus, vm
+from lcptools import bus, m4, vm
 from lcptools.dbc import bus_load
 from lcptools.paths import BUILD, ROOT, VENV_PYTHON
 
@@ -34,8 +34,9 @@ def _run(argv: list[str], **kw) -> subprocess.CompletedProcess[str]:
     return subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, **kw)
 
 
-def _build() -> None:
-    for preset in ("release", "cortex-m4f"):
+def _build(target: str) -> None:
+    presets = ["release", "cortex-m4f"] + (["float", "cortex-m4f-double"] if target in ("m4", "all") else [])
+    for preset in presets:
         if _run(["cmake", "--preset", preset, "-Wno-dev"]).returncode or \
                 _run(["cmake", "--build", "--preset", preset]).returncode:
             raise SystemExit(f"lcp bench: the {preset} build failed (cmake --build --preset {preset})")
@@ -200,11 +201,38 @@ def fmt(x: Any, nd: int = 1) -> str:
     return f"{x:.{nd}f}" if isinstance(x, float) else str(x)
 
 
+def m4_figures(ticks: int, double_ticks: int) -> dict[str, Any]:
+    """Instructions per tick on the emulated Cortex-M4F, float and double, with the
+    counting method's check against callgrind and the library's size per real type."""
+    from tqdm import tqdm
+
+    res: dict[str, Any] = {"ticks": {"float": ticks, "double": double_ticks}, "cpi": m4.CPI,
+                           "clock_mhz": m4.CLOCK_MHZ, "rows": {}}
+    for real in ("float", "double"):
+        with tqdm(total=len(m4.SEQS), desc=f"M4F {real}", unit="sequence", file=sys.stderr) as bar:
+            res["rows"][real] = m4.measure(real, ticks=res["ticks"][real], progress=lambda k, n: bar.update(1))
+        res[f"summary_{real}"] = m4.summary(res["rows"][real])
+        res[f"size_{real}"] = m4.lib_size(real)
+    res["counting_check"] = m4.counting_check()
+    return res
+
+
 def main(args) -> int:
     t_start = time.monotonic()
-    print("lcp bench: building release and cortex-m4f", file=sys.stderr)
-    _build()
+    target = args.target
+    print("lcp bench: building " + ("release, float, cortex-m4f, cortex-m4f-double" if target != "host"
+                                    else "release and cortex-m4f"), file=sys.stderr)
+    _build(target)
     res: dict[str, Any] = {"host": os.uname().nodename, "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    if target in ("m4", "all"):
+        print("lcp bench: instructions per tick on the emulated Cortex-M4F (QEMU mps2-an386 + counting plugin)",
+              file=sys.stderr)
+        try:
+            res["m4"] = m4_figures(args.m4_ticks, args.m4_double_ticks)
+        except m4.M4Error as e:
+            res["m4"] = {"error": str(e)}
+        if target == "m4":
+            return _finish(args, res, t_start)
     print("lcp bench: tick times (bench_tick)", file=sys.stderr)
     res["tick"] = tick_times(args.ticks)
     print("lcp bench: instructions per tick (callgrind)", file=sys.stderr)
@@ -220,6 +248,10 @@ def main(args) -> int:
     if not args.no_vcan:
         print("lcp bench: latency and closed loop over vcan0", file=sys.stderr)
         res["vcan"] = vcan_figures(args.vm_timeout)
+    return _finish(args, res, t_start)
+
+
+def _finish(args, res: dict[str, Any], t_start: float) -> int:
     res["wall_s"] = time.monotonic() - t_start
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -229,8 +261,43 @@ def main(args) -> int:
     return 0
 
 
+def report_m4(m: dict[str, Any]) -> str:
+    if "error" in m:
+        return f"Emulated Cortex-M4F: not measured: {m['error']}"
+    L = [f"Instructions per planner tick on the emulated Cortex-M4F (QEMU mps2-an386, -Os, our TCG plugin counting "
+         f"every guest instruction between markers around lcp_planner_tick; the first {m['ticks']['float']} (float) / "
+         f"{m['ticks']['double']} (double) ticks of each sequence's segment; ms = max instructions x {m['cpi']} cycles/instruction (assumed) / {m['clock_mhz']:.0f} MHz)"]
+    L.append(m4.table(m["rows"]))
+    cc = m["counting_check"]
+    L.append(f"counting check: plugin under qemu-x86_64 vs callgrind on the host twin ({cc['seq']}, {cc['objects']} objects, "
+             f"{cc['ticks']} ticks): {cc['plugin']} vs {cc['callgrind']} instructions ({cc['rel_diff']:+.4%})")
+    sf, sd = m["summary_float"], m["summary_double"]
+    zf, zd = m["size_float"], m["size_double"]
+
+    def ok(good: bool) -> str:
+        return "met" if good else "MISSED"
+
+    L.append(f"{'figure (32 objects)':<40} {'float':>12} {'double':>12} {'budget (float)':>15}")
+    L.append(f"{'worst tick [instructions]':<40} {sf['worst_insns']:>12} {sd['worst_insns']:>12} "
+             f"{'<= 1.34 M':>15}  {ok(sf['worst_insns'] <= m4.BUDGET_WORST_INSNS)} ({sf['worst_seq']})")
+    L.append(f"{'idle median [instructions]':<40} {sf['idle_median_insns']:>12} {sd['idle_median_insns']:>12} "
+             f"{'<= 0.27 M':>15}  {ok(sf['idle_median_insns'] <= m4.BUDGET_IDLE_MEDIAN_INSNS)}")
+    L.append(f"{'stack per tick, all counts [B]':<40} {sf['stack_bytes']:>12} {sd['stack_bytes']:>12} "
+             f"{'<= 8192':>15}  {ok(sf['stack_bytes'] <= m4.BUDGET_STACK_BYTES)}")
+    L.append(f"{'lib/ .text [B]':<40} {zf['text']:>12} {zd['text']:>12} {'<= 98304':>15}  "
+             f"{ok(zf['text'] <= m4.BUDGET_TEXT_BYTES)}")
+    L.append(f"{'lib/ .data + .bss [B]':<40} {zf['data'] + zf['bss']:>12} {zd['data'] + zd['bss']:>12} {'0':>15}  "
+             f"{ok(zf['data'] + zf['bss'] == 0)}")
+    return "\n".join(L)
+
+
 def report(res: dict[str, Any]) -> str:
     L = []
+    if "m4" in res:
+        L.append(report_m4(res["m4"]))
+        L.append("")
+    if "tick" not in res:
+        return "\n".join(L)
     t = res["tick"]
     L.append("Tick time of lcp_planner_tick (release, this host, CLOCK_MONOTONIC around each call;")
     L.append(f"sequences: closed-loop episodes repeated until the given segment has its ticks)")
@@ -301,7 +368,13 @@ def report(res: dict[str, Any]) -> str:
 def add_parser(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks: tick time, instructions, heap, stack, size, bus load, replay speed",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--ticks", type=int, default=10000, help="measured ticks per sequence (default 10000)")
+    p.add_argument("--target", choices=("host", "m4", "all"), default="all",
+                   help="host figures, the emulated Cortex-M4F (QEMU mps2-an386), or both (default)")
+    p.add_argument("--ticks", type=int, default=10000, help="measured ticks per sequence on the host (default 10000)")
+    p.add_argument("--m4-ticks", type=int, default=1000,
+                   help="measured ticks per sequence and object count on the emulated M4F, float (default 1000)")
+    p.add_argument("--m4-double-ticks", type=int, default=250,
+                   help="the same for the double build, ~16x the instructions (default 250)")
     p.add_argument("--out", default=str(ROOT / "out" / "bench"))
     p.add_argument("--no-vcan", action="store_true", help="skip the vcan0 figures (no VM boot)")
     p.add_argument("--no-sumo", action="store_true", help="skip the SUMO co-simulation speed")

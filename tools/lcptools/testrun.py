@@ -207,14 +207,17 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
                    str(ROOT / "test" / "cmake" / "consumer_test.cmake")])
         tally.add("lib package consumer", 2 if rc == 0 else 0, 0 if rc == 0 else 1)
 
-        tally.start("cortex-m4f cross build of lib/")
-        if _build("cortex-m4f"):
-            lib = BUILD / "cortex-m4f" / "lib" / "liblcp.a"
-            r = subprocess.run(["arm-none-eabi-size", "-t", str(lib)], capture_output=True, text=True)
-            print(r.stdout.strip().splitlines()[-1] if r.stdout else r.stderr)
-            tally.add("cortex-m4f build", 1, 0)
+    # Not skipped by --quick: test/py/test_real_types.py needs these builds.
+    tally.start("real types: float host build, Cortex-M4F images (float and double) for QEMU mps2-an386")
+    for preset in ("float", "cortex-m4f", "cortex-m4f-double"):
+        if _build(preset):
+            if preset.startswith("cortex"):
+                lib = BUILD / preset / "lib" / "liblcp.a"
+                r = subprocess.run(["arm-none-eabi-size", "-t", str(lib)], capture_output=True, text=True)
+                print(f"{preset}: " + (r.stdout.strip().splitlines()[-1] if r.stdout else r.stderr))
+            tally.add(f"{preset} build", 1, 0)
         else:
-            tally.add("cortex-m4f build", 0, 1, "cross build failed")
+            tally.add(f"{preset} build", 0, 1, "build failed")
 
     covered = False
     if not args.quick:
@@ -288,6 +291,6 @@ def add_parser(sub) -> None:
         description=__doc__, formatter_class=__import__("argparse").RawDescriptionHelpFormatter,
     )
     p.add_argument("-k", default=None, help="only pytest tests matching this expression (cmocka always run)")
-    p.add_argument("--quick", action="store_true", help="skip the asan, objects8, package and cortex-m4f stages")
+    p.add_argument("--quick", action="store_true", help="skip the asan, objects8, package, coverage, fuzz and lint stages")
     p.add_argument("--vm-timeout", type=float, default=900.0, help="hard limit for the VM step in seconds")
     p.set_defaults(func=run)
