@@ -47,17 +47,6 @@ static lcp_real_t curvature_of(const derivs_t *q)
     return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * lcp_sqrt(v2));
 }
 
-/* d kappa / dt, analytic. */
-static lcp_real_t curvature_rate(const derivs_t *q)
-{
-    lcp_real_t v2 = lcp_fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
-    lcp_real_t v3 = v2 * lcp_sqrt(v2);
-    lcp_real_t num = q->x1 * q->y2 - q->y1 * q->x2;
-    lcp_real_t dnum = q->x1 * q->y3 - q->y1 * q->x3;
-    lcp_real_t dv2 = LCP_R(2.0) * (q->x1 * q->x2 + q->y1 * q->y2);
-    return dnum / v3 - LCP_R(1.5) * num * dv2 / (v2 * v3);
-}
-
 lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t t)
 {
     deriv_polys_t p;
@@ -87,20 +76,31 @@ static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_
     lcp_real_t h = T / (lcp_real_t)LCP_LAT_SIMPSON_N;
     lcp_real_t acc = LCP_R(0.0);
     derivs_t q;
+    /* Per sample one square root and one divide (the FPU's 14-cycle operations): the
+     * speed v (floored), 1/v^2, and from them kappa = num / v^3 and its rate
+     * its rate kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
+     * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
         derivs_at(dp, h * (lcp_real_t)k, &q);
         lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
-        lcp_real_t kappa = kappa_road_1pm + curvature_of(&q);
-        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && lcp_fabs(kappa) > cfg->a_lat_max_mps2 / v2) {
+        lcp_real_t v2f = v2 > LAT_V_FLOOR * LAT_V_FLOOR ? v2 : LAT_V_FLOOR * LAT_V_FLOOR;
+        lcp_real_t vf = lcp_sqrt(v2f); /* = max(|v|, LAT_V_FLOOR) */
+        lcp_real_t inv_v2 = LCP_R(1.0) / v2f;
+        lcp_real_t inv_v = vf * inv_v2;
+        lcp_real_t inv_v3 = inv_v2 * inv_v;
+        lcp_real_t num = q.x1 * q.y2 - q.y1 * q.x2;
+        lcp_real_t kappa = kappa_road_1pm + num * inv_v3;
+        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && lcp_fabs(kappa) * v2 > cfg->a_lat_max_mps2) {
             within = 0;
             if (stop_early) {
                 return 0;
             }
         }
-        lcp_real_t kr = curvature_rate(&q);
-        lcp_real_t sp = lcp_fmax(lcp_sqrt(v2), LAT_V_FLOOR);
+        lcp_real_t dnum = q.x1 * q.y3 - q.y1 * q.x3;
+        lcp_real_t dv2 = LCP_R(2.0) * (q.x1 * q.x2 + q.y1 * q.y2);
+        lcp_real_t kr = inv_v3 * (dnum - LCP_R(1.5) * num * dv2 * inv_v2);
         lcp_real_t wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? LCP_R(1.0) : ((k % 2u) ? LCP_R(4.0) : LCP_R(2.0));
-        acc += wgt * kr * kr / sp;
+        acc += wgt * kr * kr * inv_v;
     }
     lcp_real_t cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
     cost += cfg->w_time * T;
@@ -142,8 +142,10 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
     lcp_real_t hd;
     lcp_real_t hv;
     lcp_real_t hvd;
+    /* 1/N is exact (N a power of two), so t is the same as T k / N without a divide. */
+    const lcp_real_t inv_n = LCP_R(1.0) / (lcp_real_t)LCP_LAT_SIMPSON_N;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        lcp_real_t t = T * (lcp_real_t)k / (lcp_real_t)LCP_LAT_SIMPSON_N;
+        lcp_real_t t = T * (lcp_real_t)k * inv_n;
         lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
         if ((target_lane_rel > 0 && hd >= lane_line_d_m) || (target_lane_rel < 0 && hd <= lane_line_d_m)) {
             t_cross = t;

@@ -28,6 +28,9 @@ extern "C" {
 
 /** Simpson intervals of the smoothness integral (even). */
 #define LCP_LAT_SIMPSON_N 16
+#if (LCP_LAT_SIMPSON_N & (LCP_LAT_SIMPSON_N - 1)) != 0 || LCP_LAT_SIMPSON_N < 2
+#error "LCP_LAT_SIMPSON_N must be an even power of two (Simpson pairs; 1/N exact)"
+#endif
 
 /** kappa(t) - kappa_road of the host path (s, d) at t. */
 lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t t);

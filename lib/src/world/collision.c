@@ -67,10 +67,10 @@ int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, con
     lcp_host_traj_at(h, t_end, &s0, &d0, &v0, &vd0);
     lcp_real_t b = -ics_brake_mps2; /* > 0 */
     /* Look until the host has stopped, and at least ics_horizon_s. */
-    lcp_real_t horizon = lcp_fmax(cfg->ics_horizon_s, v0 / b);
+    lcp_real_t t_stop = v0 / b;
+    lcp_real_t horizon = lcp_fmax(cfg->ics_horizon_s, t_stop);
     unsigned ns = sample_count(cfg, LCP_R(0.0), horizon);
     lcp_real_t dt = ns > 1u ? horizon / (lcp_real_t)(ns - 1u) : LCP_R(0.0);
-    lcp_real_t t_stop = v0 / b;
     for (unsigned i = 0; i < n; ++i) {
         const lcp_prediction_t *p = &preds[i];
         lcp_real_t os;
