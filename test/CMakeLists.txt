@@ -65,6 +65,16 @@ endforeach()
 add_test(NAME determinism_O0_vs_O2
          COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:det_run_O0> -DB=$<TARGET_FILE:det_run_O2>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_outputs.cmake)
+# The float core's prediction fit (conditioning in single precision): built from the
+# core's sources with LCP_REAL_FLOAT=1, like det_run_float_*.
+add_executable(test_float_fit unit/test_float_fit.c ${LCP_CORE_SOURCES_FOR_O0})
+target_include_directories(test_float_fit PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src unit)
+target_include_directories(test_float_fit SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+target_compile_definitions(test_float_fit PRIVATE EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0
+                           EIGEN_NO_IO LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS} LCP_REAL_FLOAT=1)
+target_compile_options(test_float_fit PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+target_link_libraries(test_float_fit PRIVATE lcp_flags PkgConfig::CMOCKA m)
+add_test(NAME test_float_fit COMMAND test_float_fit)
 add_test(NAME determinism_float_O0_vs_O2
          COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:det_run_float_O0> -DB=$<TARGET_FILE:det_run_float_O2>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_outputs.cmake)
