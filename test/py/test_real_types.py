@@ -9,7 +9,7 @@ library in closed loop over the stream transport:
 The emulated M4F must give the commands of the host build of the same real type (the
 same arithmetic; libm's sinf/atanf/... may differ in the last bit) within the same
 bounds, and the instruction counter is checked against callgrind and against itself.
-These builds are made by `lcp test` (float, cortex-m4f, cortex-m4f-double presets).
+These builds are made by `lcp test` (dev, float, cortex-m4f, cortex-m4f-double presets).
 """
 
 from __future__ import annotations
@@ -114,13 +114,15 @@ def test_float_core_is_float() -> None:
 def test_emulated_m4_gives_the_host_commands(real: str) -> None:
     n = 300
     target = m4.trace(real, "abort", n, emulated=True)
-    host = m4.trace(real, "abort", n, emulated=False)
+    # The host twins lcp test builds: float, and dev for double (-O0: the same results,
+    # ctest determinism_O0_vs_O2).
+    host = m4.trace(real, "abort", n, emulated=False, host_preset="float" if real == "float" else "dev")
     assert {1, 2, 5} <= {t[0] for t in target}  # segment 1, the lateral motion and the abort are in it
     assert compare(host, target) == []
 
 
 def test_counting_plugin_agrees_with_callgrind() -> None:
-    cc = m4.counting_check(seq="motion", objects=8, ticks=60)
+    cc = m4.counting_check(seq="motion", objects=8, ticks=60, real="float", preset="float")
     assert cc["callgrind"] > 1_000_000
     assert abs(cc["rel_diff"]) < 0.01, cc
 
@@ -139,4 +141,4 @@ def test_m4_bench_rejects_bad_arguments() -> None:
     with pytest.raises(m4.M4Error, match="exited with 2"):
         m4.run(m4.image("float"), ["--seq", "nosuch"], count=False)
     with pytest.raises(m4.M4Error, match="exited with 2"):
-        m4.run(m4.host_twin("float"), ["--objects", "99"], emulated=False, count=False)
+        m4.run(m4.host_twin("float", "float"), ["--objects", "99"], emulated=False, count=False)

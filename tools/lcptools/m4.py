@@ -64,8 +64,9 @@ def image(real: str) -> Path:
     return BUILD / TARGET_PRESET[real] / "test" / "bench" / "m4" / "lcp_m4_bench.elf"
 
 
-def host_twin(real: str) -> Path:
-    return BUILD / HOST_PRESET[real] / "test" / "bench" / "m4" / "lcp_m4_bench"
+def host_twin(real: str, preset: str | None = None) -> Path:
+    """The host build of the image: `preset`, or the optimised host preset of the real type."""
+    return BUILD / (preset or HOST_PRESET[real]) / "test" / "bench" / "m4" / "lcp_m4_bench"
 
 
 def plugin() -> Path:
@@ -169,10 +170,11 @@ def measure(real: str, objects: tuple[int, ...] = (0, 8, 16, 32), ticks: int = 1
     return rows
 
 
-def counting_check(seq: str = "adjust", objects: int = 32, ticks: int = 100, real: str = "double") -> dict[str, Any]:
+def counting_check(seq: str = "adjust", objects: int = 32, ticks: int = 100, real: str = "double",
+                   preset: str | None = None) -> dict[str, Any]:
     """The plugin's count of every planner tick (host twin under qemu-x86_64) against
     callgrind's instructions inside lcp_planner_tick on the same binary and arguments."""
-    exe = host_twin(real)
+    exe = host_twin(real, preset)
     args = ["--seq", seq, "--objects", str(objects), "--ticks", str(ticks)]
     s = run(exe, args, emulated=False)
     plugin_total = sum(x.total_insns for x in s)
@@ -194,9 +196,11 @@ def counting_check(seq: str = "adjust", objects: int = 32, ticks: int = 100, rea
             "rel_diff": (plugin_total - cg) / cg}
 
 
-def trace(real: str, seq: str, n: int, emulated: bool, objects: int = 32) -> list[tuple[int, int, int, float, float, float]]:
-    """(segment, behaviour, reason, accel, curvature, steer) of the first n ticks."""
-    exe = image(real) if emulated else host_twin(real)
+def trace(real: str, seq: str, n: int, emulated: bool, objects: int = 32,
+          host_preset: str | None = None) -> list[tuple[int, int, int, float, float, float]]:
+    """(segment, behaviour, reason, accel, curvature, steer) of the first n ticks, on the
+    emulated M4F or on the host twin (of host_preset, default the real type's)."""
+    exe = image(real) if emulated else host_twin(real, host_preset)
     if not exe.exists():
         raise M4Error(f"{exe} is not built")
     argv = _argv(exe, ["--seq", seq, "--objects", str(objects), "--trace", str(n)], emulated, None)
