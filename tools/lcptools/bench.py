@@ -2,7 +2,9 @@
 
 Prints one table and writes it as JSON (out/bench/bench.json). Wall times are
 measurements on this (shared, noisy) host, not assertions; instruction counts
-(callgrind), sizes and allocation counts are repeatable.
+(callgrind), sizes and allocation counts are repeatable. --target m4 (or all, the
+default) adds instructions per tick of the float and double builds on an emulated
+Cortex-M4F (QEMU mps2-an386 with our counting plugin; tools/lcptools/m4.py).
 """
 
 from __future__ import annotations
