@@ -367,6 +367,66 @@ static void test_follower_min_gap_at_the_crossing(void **state)
     }
 }
 
+/* lcp_lat_reacting_mask: in the goal lane, behind the host (followers) and entirely ahead
+ * of it (rear bumper ahead of the host's front: s0 > (L_obj + L_host) / 2) are judged by
+ * braking; alongside, other lanes and the host's own lane (goal 0) are not. */
+static void test_reacting_mask(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    const double half = 0.5 * (4.5 + cfg.host_length_m);
+    lcp_prediction_t p[5];
+    p[0] = test_straight_prediction(-20.0, 3.5, 25.0, 0.0);        /* follower */
+    p[1] = test_straight_prediction(half + 0.1, 3.5, 25.0, 0.0);   /* just ahead */
+    p[2] = test_straight_prediction(half - 0.1, 3.5, 25.0, 0.0);   /* alongside */
+    p[3] = test_straight_prediction(30.0, 7.0, 25.0, 0.0);         /* another lane */
+    p[4] = test_straight_prediction(40.0, 0.0, 25.0, 0.0);         /* another lane, ending in the goal lane */
+    for (unsigned i = 0; i < 5; ++i) p[i].lane_rel = p[i].lane_rel_end = 1;
+    p[3].lane_rel = p[3].lane_rel_end = 2;
+    p[4].lane_rel = 0;
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_FOLLOWERS), 0x01u);
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_LEADERS), 0x12u);
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_BOTH), 0x13u);
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 0, LCP_REACT_BOTH), 0u);
+}
+
+/* Finishing a committed change is judged as segment 2 judges its plan: a target-lane
+ * leader 15 m ahead whose acceleration reads -3 m/s^2 makes the constant-speed plan
+ * collide on paper (its prediction brakes for 2 s), so a start is refused; a committed
+ * change finishes behind it (the host follows it). A car alongside at the host's speed
+ * (not entirely ahead: still an obstacle of the scene check) is refused either way. */
+static void test_committed_finish_follows_the_leader(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    for (int alongside = 0; alongside < 2; ++alongside) {
+        lcp_prediction_t lead = test_straight_prediction(alongside ? 3.0 : 15.0, 3.5, 25.0, alongside ? 0.0 : -3.0);
+        lead.lane_rel = lead.lane_rel_end = 1;
+        lcp_scene_t sc;
+        lcp_scene_build(&cfg, &lead, 1, &sc);
+        for (int committed = 0; committed < 2; ++committed) {
+            lcp_lat_problem_t pb;
+            memset(&pb, 0, sizeof pb);
+            pb.d_target_m = 3.5;
+            pb.v0_mps = 25.0;
+            pb.vT_mps = 25.0;
+            pb.t_min_s = 3.0;
+            pb.t_max_s = 6.0;
+            pb.scene = &sc;
+            pb.preds = &lead;
+            pb.mask = ~(uint64_t)0;
+            pb.target_lane_rel = 1;
+            pb.follower_brake_max_mps2 = cfg.follower_brake_mandatory_mps2;
+            pb.committed = committed;
+            lcp_lat_result_t res;
+            assert_int_equal(lcp_lat_plan(&cfg, &pb, 0, &res), LCP_OK);
+            assert_int_equal(res.found, committed && !alongside);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -380,6 +440,8 @@ int main(void)
         cmocka_unit_test(test_back_passes),
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
         cmocka_unit_test(test_follower_min_gap_at_the_crossing),
+        cmocka_unit_test(test_reacting_mask),
+        cmocka_unit_test(test_committed_finish_follows_the_leader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -212,6 +212,12 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
         }
     }
     lcp_real_t worst = LCP_R(0.0);
+    /* A start keeps the braking behind the new leader comfortable (leader_brake_max); a
+     * committed change (reacting) continues as long as that braking stays within the
+     * hard bound a committed change allows the new follower as well: a leader that
+     * slows a little is the host's to follow, not a reason to steer back. */
+    const lcp_real_t lead_max = reacting ? lcp_fmax(cfg->leader_brake_max_mps2, cfg->follower_brake_mandatory_mps2)
+                                         : cfg->leader_brake_max_mps2;
     for (unsigned m = 1; m < 3; ++m) {
         lcp_real_t t = times[m];
         /* The host behind its new leader first: the braking the following law (the one
@@ -221,8 +227,9 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
         if (li[m] >= 0) {
             lcp_real_t gap = l_s[m] - h_s[m] - LCP_R(0.5) * (cfg->host_length_m + preds[li[m]].length_m);
             b_lead = gap < LCP_R(0.5) * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
-                                              : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel(cfg, h_v[m], gap, l_v[m], cfg->v_max_mps));
-            if (b_lead > cfg->leader_brake_max_mps2) {
+                                              : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m],
+                                                                                          gap, l_v[m], cfg->v_max_mps));
+            if (b_lead > lead_max) {
                 *follower = fi[2];
                 *leader = li[2];
                 return LCP_BRAKE_INFEASIBLE_MPS2;
@@ -317,14 +324,43 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
 static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, lcp_real_t T,
                     lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
-    *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, pb->mask, pb->target_lane_rel,
-                                 LCP_R(0.5) * pb->d_target_m, 0, pb->follower_min_gap_s, fi, li);
+    uint64_t mask = pb->mask;
+    uint64_t judged = pb->mask;
+    if (pb->committed) {
+        /* Segment 2's own check (lateral_step.c plan_unsafe): the followers by their
+         * braking, the leaders followed, neither as obstacles. */
+        mask &= ~lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH);
+        judged &= lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS);
+    }
+    *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
+                                 LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;
     }
-    return !lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, pb->mask, traj, T, pb->extra_margin_m,
+    return !lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
                              cfg->horizon_s, cfg->ics_brake_mps2);
+}
+
+uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
+                               unsigned which)
+{
+    uint64_t m = 0;
+    if (goal_rel == 0) {
+        return 0;
+    }
+    for (unsigned i = 0; i < n; ++i) {
+        const lcp_prediction_t *q = &preds[i];
+        if (q->lane_rel != goal_rel && q->lane_rel_end != goal_rel) {
+            continue;
+        }
+        int behind = q->s0_m < LCP_R(0.0);
+        int ahead = q->s0_m - LCP_R(0.5) * (q->length_m + cfg->host_length_m) > LCP_R(0.0);
+        if ((behind && (which & LCP_REACT_FOLLOWERS)) || (ahead && (which & LCP_REACT_LEADERS))) {
+            m |= (uint64_t)1 << i;
+        }
+    }
+    return m;
 }
 
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,

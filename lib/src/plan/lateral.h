@@ -63,6 +63,10 @@ typedef struct {
     lcp_real_t extra_margin_m;           /**< longitudinal margin added for a start (0 to continue) */
     lcp_real_t follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
     lcp_real_t follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
+    int committed;                   /**< 1: a committed change going on (finishing): vehicles of the target
+                                          lane behind the host and entirely ahead of it are judged by the
+                                          braking they / the host need (reacting followers), not as obstacles
+                                          of the scene check - the rules of segment 2's own check */
 } lcp_lat_problem_t;
 
 typedef struct {
@@ -97,6 +101,21 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * rejected in the same world, so a change that starts continues unless the world changes.
  * @return 1 on a conflict. Cost O(samples * n).
  */
+/** lcp_lat_reacting_mask(): which vehicles. */
+#define LCP_REACT_FOLLOWERS 1u
+#define LCP_REACT_LEADERS 2u
+#define LCP_REACT_BOTH 3u
+
+/**
+ * The vehicles of lane goal_rel (now or at the end of their prediction) that a committed
+ * change judges by braking rather than by the scene check: those behind the host
+ * (s0 < 0: followers, they react to it; LCP_REACT_FOLLOWERS) and those entirely ahead of
+ * it (leaders: the host follows them; LCP_REACT_LEADERS). Bit i = prediction i; 0 when
+ * goal_rel is the host lane. Cost O(n).
+ */
+uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
+                               unsigned which);
+
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
                      lcp_real_t ics_brake_mps2);

@@ -79,6 +79,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.t_max_s = t_max;
     pb.sample_offsets = 1;
     pb.scene = checked ? &w->scene : NULL;
+    pb.committed = checked == 2;
     pb.preds = w->preds;
     pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
@@ -91,6 +92,9 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     lcp_real_t u = lcp_change_urgency(p);
     lcp_real_t fb_max = p->cfg.follower_brake_max_mps2 + u * (p->cfg.follower_brake_mandatory_mps2 - p->cfg.follower_brake_max_mps2);
     pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : LCP_START_FOLLOWER_SHARE);
+    if (pb.committed) {
+        pb.follower_brake_max_mps2 = p->cfg.follower_brake_mandatory_mps2; /* plan_unsafe's hard bound */
+    }
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;

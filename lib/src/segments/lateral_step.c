@@ -72,7 +72,8 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
     lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
-    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 1, LCP_R(0.0), LCP_R(0.0), &fin);
+    /* Finishing is judged as segment 2 judges the committed plan (checked = 2). */
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 2, LCP_R(0.0), LCP_R(0.0), &fin);
     lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
@@ -114,18 +115,16 @@ static int plan_unsafe(const lcp_state_t *p)
     /* Vehicles behind the host in the lane it goes to are judged by the braking they
      * need (they see the host ahead and react), not as if they would drive into it: the
      * same bound segment 1 applied with room to spare (LCP_START_FOLLOWER_SHARE), here
-     * at the hard bound of a committed change. */
-    uint64_t mask = ~(uint64_t)0;
-    for (unsigned i = 0; i < w->n; ++i) {
-        const lcp_prediction_t *q = &w->preds[i];
-        if (q->s0_m < LCP_R(0.0) && (q->lane_rel == goal_rel || q->lane_rel_end == goal_rel) && goal_rel != 0) {
-            mask &= ~((uint64_t)1 << i);
-        }
-    }
+     * at the hard bound of a committed change. Vehicles entirely ahead of it there are
+     * the ones the host follows (track()): a leader that slows - or only reads a dip in
+     * its acceleration - is braked for, not a collision of the committed speed profile.
+     * finish_or_abort's finishing candidates are judged by the same rules. */
+    const uint64_t followers = lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_FOLLOWERS);
+    uint64_t mask = ~lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_BOTH);
     if (goal_rel != 0) {
         int fi = -1;
         int li = -1;
-        lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, ~mask, (int8_t)goal_rel,
+        lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
                                            LCP_R(0.5) * to_goal, 1, LCP_R(0.0), &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
@@ -183,7 +182,10 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
      * lane's flow). The lane it leaves: only keep clear of its leader (a short time gap),
      * not slow down to it - the host is leaving, and a change that brakes for the old
      * leader is not the change its checks judged. */
-    st->a_cmd_mps2 = lcp_fmin(a_plan, lcp_world_follow_accel(w, lane_goal, lane_goal, p->cfg.v_max_mps));
+    /* Toward the target lane the host keeps the gap its check judged (leader_time_gap_s);
+     * after the change the lane-keeping law re-opens it to time_gap_s gently (ACC model). */
+    lcp_real_t tg = lane_goal != 0 ? p->cfg.leader_time_gap_s : p->cfg.time_gap_s;
+    st->a_cmd_mps2 = lcp_fmin(a_plan, lcp_world_follow_accel_tg(w, lane_goal, lane_goal, p->cfg.v_max_mps, tg));
     if (lane_goal != 0) {
         lcp_real_t gap;
         lcp_real_t vl;

@@ -119,14 +119,20 @@ int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real
 
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps)
 {
+    return lcp_world_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->cfg->time_gap_s);
+}
+
+lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
+                                     lcp_real_t time_gap_s)
+{
     lcp_real_t gap;
     lcp_real_t vl;
-    lcp_real_t a = lcp_ctrl_follow_accel(w->cfg, w->v_mps, -LCP_R(1.0), LCP_R(0.0), v_desired_mps);
+    lcp_real_t a = lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, -LCP_R(1.0), LCP_R(0.0), v_desired_mps);
     if (lcp_world_leader(w, lane_a, &gap, &vl) >= 0) {
-        a = lcp_fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, v_desired_mps));
     }
     if (lane_b != lane_a && lcp_world_leader(w, lane_b, &gap, &vl) >= 0) {
-        a = lcp_fmin(a, lcp_ctrl_follow_accel(w->cfg, w->v_mps, gap, vl, v_desired_mps));
+        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, v_desired_mps));
     }
     return a;
 }

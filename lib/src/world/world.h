@@ -92,6 +92,11 @@ int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real
  *  of the two), free-road speed v_desired_mps. Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
+/** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
+ * its new leader during a change: cfg->leader_time_gap_s). Cost as lcp_world_follow_accel(). */
+lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
+                                     lcp_real_t time_gap_s);
+
 /**
  * The gap in target lane `tgt` (relative) a behaviour aims for: its leader and follower
  * predictions (NULL at an open end). Gaps are the spaces between consecutive target-lane
