@@ -324,14 +324,15 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
 static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, lcp_real_t T,
                     lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
-    uint64_t mask = pb->mask;
-    uint64_t judged = pb->mask;
-    if (pb->committed) {
-        /* Segment 2's own check (lateral_step.c plan_unsafe): the followers by their
-         * braking, the leaders followed, neither as obstacles. */
-        mask &= ~lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH);
-        judged &= lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS);
-    }
+    /* Committed: segment 2's own check (lateral_step.c plan_unsafe) - the followers by
+     * their braking, the leaders followed, neither as obstacles of the scene check. */
+    const uint64_t reacting =
+        pb->committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH) : 0u;
+    const uint64_t followers = pb->committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel,
+                                                                     LCP_REACT_FOLLOWERS)
+                                             : ~(uint64_t)0;
+    const uint64_t mask = pb->mask & ~reacting;
+    const uint64_t judged = pb->mask & followers;
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
                                  LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
