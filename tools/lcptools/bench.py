@@ -115,12 +115,6 @@ def heap_after_start() -> dict[str, Any]:
             "lib_allocator_symbols": alloc_syms}
 
 
-def code_size() -> dict[str, int]:
-    r = _run(["arm-none-eabi-size", "-t", str(BUILD / "cortex-m4f" / "lib" / "liblcp.a")])
-    last = r.stdout.strip().splitlines()[-1].split()
-    return {"text": int(last[0]), "data": int(last[1]), "bss": int(last[2])}
-
-
 def replay_native() -> dict[str, Any]:
     """Simulated seconds per wall second over the stream transport, 60 s: a trace with 32
     objects replayed by lcp-ecu alone, and the closed-loop simulator driving lcp-ecu."""
@@ -241,7 +235,7 @@ def main(args) -> int:
     res["instructions_per_tick"] = {s: callgrind(s) for s in ("idle", "adjust", "motion")}
     print("lcp bench: heap (valgrind memcheck), size, bus load, replay speed", file=sys.stderr)
     res["heap"] = heap_after_start()
-    res["m4f_size"] = code_size()
+    res["m4f_size"] = m4.lib_size("float")
     res["bus_load"] = {"nominal": bus_load(False), "worst_case_stuffing": bus_load(True)}
     res["replay"] = replay_native()
     if not args.no_sumo:

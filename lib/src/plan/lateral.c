@@ -78,8 +78,7 @@ static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_
     derivs_t q;
     /* Per sample one square root and one divide (the FPU's 14-cycle operations): the
      * speed v (floored), 1/v^2, and from them kappa = num / v^3 and its rate
-     * its rate kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
-     * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
+     * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
         derivs_at(dp, h * (lcp_real_t)k, &q);
         lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
@@ -212,12 +211,6 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
         }
     }
     lcp_real_t worst = LCP_R(0.0);
-    /* A start keeps the braking behind the new leader comfortable (leader_brake_max); a
-     * committed change (reacting) continues as long as that braking stays within the
-     * hard bound a committed change allows the new follower as well: a leader that
-     * slows a little is the host's to follow, not a reason to steer back. */
-    const lcp_real_t lead_max = reacting ? lcp_fmax(cfg->leader_brake_max_mps2, cfg->follower_brake_mandatory_mps2)
-                                         : cfg->leader_brake_max_mps2;
     for (unsigned m = 1; m < 3; ++m) {
         lcp_real_t t = times[m];
         /* The host behind its new leader first: the braking the following law (the one
@@ -229,7 +222,7 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             b_lead = gap < LCP_R(0.5) * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
                                               : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m],
                                                                                           gap, l_v[m], cfg->v_max_mps));
-            if (b_lead > lead_max) {
+            if (b_lead > cfg->leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];
                 return LCP_BRAKE_INFEASIBLE_MPS2;
@@ -320,19 +313,11 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
 /* The checks of one candidate against the scene, cheapest first (a candidate must pass
  * all three, so the order does not change the answer): the gap and its follower/leader
  * bounds, then the inevitable-collision test, then the sampled collision check over the
- * whole horizon (the host keeps its end speed after T in the new lane). */
-static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const lcp_host_traj_t *traj, lcp_real_t T,
-                    lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
+ * whole horizon (the host keeps its end speed after T in the new lane). mask: the scene
+ * objects checked as obstacles; judged: those the follower/leader bounds judge. */
+static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, uint64_t judged,
+                    const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
-    /* Committed: segment 2's own check (lateral_step.c plan_unsafe) - the followers by
-     * their braking, the leaders followed, neither as obstacles of the scene check. */
-    const uint64_t reacting =
-        pb->committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH) : 0u;
-    const uint64_t followers = pb->committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel,
-                                                                     LCP_REACT_FOLLOWERS)
-                                             : ~(uint64_t)0;
-    const uint64_t mask = pb->mask & ~reacting;
-    const uint64_t judged = pb->mask & followers;
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
                                  LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
@@ -389,6 +374,17 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
     lcp_err_t err = collect(cfg, pb, offsets, c, &nc, res);
     unsigned char done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     memset(done, 0, sizeof done);
+    /* Committed: segment 2's own check (lateral_step.c plan_unsafe) - the followers by
+     * their braking, the leaders followed, neither as obstacles of the scene check. Once
+     * per plan, not per candidate. */
+    const int committed = pb->scene != NULL && pb->committed;
+    const uint64_t reacting =
+        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH) : 0u;
+    const uint64_t followers =
+        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS)
+                  : ~(uint64_t)0;
+    const uint64_t mask = pb->mask & ~reacting;
+    const uint64_t judged = pb->mask & followers;
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
         lcp_real_t T;
@@ -396,7 +392,7 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         int fi = -1;
         int li = -1;
         lcp_real_t fb = LCP_R(0.0);
-        if (pb->scene != NULL && !feasible(cfg, pb, &traj, T, &fb, &fi, &li, res)) {
+        if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fi, &li, res)) {
             continue;
         }
         res->feasible++;
