@@ -124,7 +124,7 @@ def test_emulated_m4_gives_the_host_commands(real: str) -> None:
 def test_counting_plugin_agrees_with_callgrind() -> None:
     cc = m4.counting_check(seq="motion", objects=8, ticks=60, real="float", preset="float")
     assert cc["callgrind"] > 1_000_000
-    assert abs(cc["rel_diff"]) < 0.01, cc
+    assert abs(cc["rel_diff"]) < 0.001, cc
 
 
 def test_counting_per_block_equals_per_instruction() -> None:

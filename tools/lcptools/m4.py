@@ -173,10 +173,13 @@ def measure(real: str, objects: tuple[int, ...] = (0, 8, 16, 32), ticks: int = 1
 def counting_check(seq: str = "adjust", objects: int = 32, ticks: int = 100, real: str = "double",
                    preset: str | None = None) -> dict[str, Any]:
     """The plugin's count of every planner tick (host twin under qemu-x86_64) against
-    callgrind's instructions inside lcp_planner_tick on the same binary and arguments."""
+    callgrind's instructions inside lcp_planner_tick on the same binary and arguments.
+    Per instruction: on x86 under qemu-user a translation block can be left before its
+    end, so the per-block count runs ~0.5 % high there; on the emulated M4F the two
+    modes agree exactly (test_counting_per_block_equals_per_instruction)."""
     exe = host_twin(real, preset)
     args = ["--seq", seq, "--objects", str(objects), "--ticks", str(ticks)]
-    s = run(exe, args, emulated=False)
+    s = run(exe, args, emulated=False, mode="insn")
     plugin_total = sum(x.total_insns for x in s)
     vg = _need("valgrind")
     with tempfile.TemporaryDirectory() as tmp:
