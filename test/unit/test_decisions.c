@@ -427,6 +427,33 @@ static void test_committed_finish_follows_the_leader(void **state)
     }
 }
 
+/* leader_time_gap_s is the gap the start check keeps behind the new leader: a leader at
+ * the host's speed 0.8 s ahead (bumper to bumper, 20 m at 25 m/s) through the whole
+ * change needs no braking worth the name at 0.7 s, but more than leader_brake_max at
+ * the 1.5 s cruise gap (the IDM's desired gap s0 + 1.5 s x 25 m/s = 40.5 m is twice it). */
+static void test_leader_time_gap_decides_the_leader_bound(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    assert_true(fabs(cfg.leader_time_gap_s - 0.7) < 1e-12);
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = h.lon_T_s = 4.0;
+    lcp_prediction_t l = test_straight_prediction(20.0 + 0.5 * (4.5 + cfg.host_length_m), 3.5, 25.0, 0.0);
+    l.lane_rel = l.lane_rel_end = 1;
+    int fi = -2;
+    int li = -2;
+    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, &fi, &li);
+    assert_true(b < cfg.follower_brake_max_mps2);
+    assert_int_equal(li, 0);
+    cfg.leader_time_gap_s = cfg.time_gap_s;
+    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, &fi, &li);
+    assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -441,6 +468,7 @@ int main(void)
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
         cmocka_unit_test(test_follower_min_gap_at_the_crossing),
         cmocka_unit_test(test_reacting_mask),
+        cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
