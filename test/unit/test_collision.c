@@ -164,11 +164,44 @@ static void test_follower_brake(void **state)
     /* ... the law with the follower's time gap (follower_time_gap_s), not the host's. */
     lcp_config_t fcfg = cfg;
     fcfg.time_gap_s = cfg.follower_time_gap_s;
-    ASSERT_NEAR(need, -lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, cfg.v_max_mps), 1e-12);
+    ASSERT_NEAR(need, -lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, 0.0, cfg.v_max_mps), 1e-12);
     fcfg.time_gap_s = cfg.time_gap_s;
-    assert_true(-lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, cfg.v_max_mps) > need); /* a 1.5 s gap asks more */
+    assert_true(-lcp_ctrl_follow_accel(&fcfg, 27.0, 20.0, 20.0, 0.0, cfg.v_max_mps) > need); /* a 1.5 s gap asks more */
     /* Far behind and slower: nothing needed. */
     ASSERT_NEAR(lcp_follower_brake_need(&cfg, 80.0, 20.0, 25.0), 0.0, 1e-12);
+}
+
+/* The ACC law (Kesting, Treiber, Helbing 2010, eqs. for IDM, CAH and the blend) written
+ * out here from the paper with the planner's parameters (a = a_max, b = 1.5, T, s0 =
+ * d_min / 2, delta 4, coolness 0.99): the law must use the leader's braking. The case is
+ * the one a SUMO lane-drop queue produced: host 20.7 m/s, 37.8 m behind a leader at
+ * 15.1 m/s braking at 3 m/s^2. */
+static double ref_acc(double v, double s, double vl, double al)
+{
+    const double a = cfg.a_max_mps2, b = 1.5, T = cfg.time_gap_s, s0 = 0.5 * cfg.d_min_m, c = 0.99;
+    double s_star = s0 + v * T + v * (v - vl) / (2.0 * sqrt(a * b));
+    double a_idm = a * (1.0 - pow(v / cfg.v_max_mps, 4.0) - (s_star / s) * (s_star / s));
+    double at = fmin(al, 0.0); /* the leader's acceleration, never assumed to speed up */
+    double a_cah = vl * (v - vl) <= -2.0 * s * at ? v * v * at / (vl * vl - 2.0 * s * at)
+                                                  : at - (v > vl ? (v - vl) * (v - vl) / (2.0 * s) : 0.0);
+    return a_idm >= a_cah ? a_idm : (1.0 - c) * a_idm + c * (a_cah + b * tanh((a_idm - a_cah) / b));
+}
+
+static void test_acc_law_uses_leader_braking(void **state)
+{
+    (void)state;
+    double braking = lcp_ctrl_follow_accel(&cfg, 20.7, 37.8, 15.1, -3.0, cfg.v_max_mps);
+    double steady = lcp_ctrl_follow_accel(&cfg, 20.7, 37.8, 15.1, 0.0, cfg.v_max_mps);
+    ASSERT_NEAR(braking, ref_acc(20.7, 37.8, 15.1, -3.0), 1e-9);
+    ASSERT_NEAR(steady, ref_acc(20.7, 37.8, 15.1, 0.0), 1e-9);
+    /* The CAH alone with the leader braking: 20.7^2 * -3 / (15.1^2 + 2 * 37.8 * 3) = -2.823. */
+    assert_true(braking < -2.823 && braking > -4.5); /* beyond the braking leader's CAH, below plain IDM's -4.3 */
+    assert_true(steady > -2.0);                      /* a leader assumed steady: the blend eases to ~-1.9 */
+    /* A leader that speeds up is not counted on: same as a steady one. */
+    ASSERT_NEAR(lcp_ctrl_follow_accel(&cfg, 20.7, 37.8, 15.1, 1.0, cfg.v_max_mps), steady, 1e-12);
+    /* No leader: the free-road term only. */
+    ASSERT_NEAR(lcp_ctrl_follow_accel(&cfg, 20.0, -1.0, 0.0, -3.0, cfg.v_max_mps),
+                cfg.a_max_mps2 * (1.0 - pow(20.0 / cfg.v_max_mps, 4.0)), 1e-12);
 }
 
 int main(void)
@@ -178,6 +211,7 @@ int main(void)
         cmocka_unit_test_setup(test_scene_matches_double_reference, setup),
         cmocka_unit_test_setup(test_inevitable_collision_state, setup),
         cmocka_unit_test_setup(test_follower_brake, setup),
+        cmocka_unit_test_setup(test_acc_law_uses_leader_braking, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

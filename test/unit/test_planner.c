@@ -250,6 +250,30 @@ static void test_idle_follows_leader_and_keeps_lane(void **state)
     assert_true(r.max_abs_jerk <= 2.5 + 1e-6);
 }
 
+/* Lane keeping behind a leader that brakes into a queue (the SUMO lane-drop case): host
+ * 21 m/s, leader 55 m ahead (bumper to bumper) at 14 m/s braking at 3 m/s^2 to a stop.
+ * Kinematics: the leader stops 32.7 m further on, so the room is 87.7 m; the host needs
+ * 63 m at the comfort limit 3.5 m/s^2, ~15 m for its 1.4 s jerk ramp and ~4 m for its
+ * 0.2 s actuator lag, i.e. ~82 m: it stops in time only if it brakes from the start. A law
+ * that assumes the leader keeps its speed eases into the braking and hits it (checked:
+ * with the leader's acceleration replaced by 0 this case collides). */
+static void test_idle_brakes_for_a_leader_braking_into_a_queue(void **state)
+{
+    (void)state;
+    init_planner(30.0);
+    sim_t w;
+    sim_init(&w, 21.0, 0, 2);
+    sim_obj_t *o = sim_add(&w, 3, 0, 55.0 + 4.6, 14.0);
+    o->a = -3.0;
+    run_result_t r;
+    run_scenario(&P, &w, 15.0, NULL, NULL, &r);
+    assert_false(w.collided);
+    ASSERT_NEAR(w.obj[0].v, 0.0, 1e-12); /* the leader stood */
+    assert_true(w.v < 0.05);             /* and the host stopped behind it */
+    assert_true(w.min_gap > 0.5);
+    assert_true(r.max_abs_accel <= 3.5 + 1e-9);
+}
+
 /* Records the first segment-1 outputs and the follower braking when motion starts. */
 typedef struct {
     int have_first;
@@ -377,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_cut_in_during_motion_aborts),
         cmocka_unit_test(test_withdrawn_request_cancels),
         cmocka_unit_test(test_idle_follows_leader_and_keeps_lane),
+        cmocka_unit_test(test_idle_brakes_for_a_leader_braking_into_a_queue),
         cmocka_unit_test(test_no_target_lane),
         cmocka_unit_test(test_follower_braking_bound),
         cmocka_unit_test(test_gap_and_hysteresis),

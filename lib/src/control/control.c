@@ -51,13 +51,13 @@ void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m)
 }
 
 lcp_real_t lcp_ctrl_follow_accel(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps,
-                             lcp_real_t v_desired_mps)
+                             lcp_real_t a_lead_mps2, lcp_real_t v_desired_mps)
 {
-    return lcp_ctrl_follow_accel_tg(cfg, cfg->time_gap_s, v_mps, gap_m, v_lead_mps, v_desired_mps);
+    return lcp_ctrl_follow_accel_tg(cfg, cfg->time_gap_s, v_mps, gap_m, v_lead_mps, a_lead_mps2, v_desired_mps);
 }
 
 lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap_s, lcp_real_t v_mps, lcp_real_t gap_m,
-                                    lcp_real_t v_lead_mps, lcp_real_t v_desired_mps)
+                                    lcp_real_t v_lead_mps, lcp_real_t a_lead_mps2, lcp_real_t v_desired_mps)
 {
     lcp_idm_t m;
     lcp_idm_of_config(cfg, &m);
@@ -69,7 +69,7 @@ lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap
     /* ACC model (Kesting, Treiber, Helbing 2010): where plain IDM overreacts to a short gap
      * behind a leader that is not closing in (typical right after a lane change), blend
      * toward the CAH so the host re-opens the gap comfortably instead of braking hard. */
-    lcp_real_t a_cah = cah_accel(v_mps, gap_m, v_lead_mps, LCP_R(0.0));
+    lcp_real_t a_cah = cah_accel(v_mps, gap_m, v_lead_mps, a_lead_mps2);
     if (a_idm >= a_cah) {
         return a_idm;
     }

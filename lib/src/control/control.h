@@ -43,15 +43,19 @@ void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m);
  * heuristic (coolness 0.99) so a short gap behind a leader that is not closing in is
  * re-opened gently. Free-road term toward v_desired_mps (cfg->v_set_mps in lane
  * keeping; v_max while a segment-1 plan deliberately changes speed, so only the leader
- * limits it). gap_m < 0 means no leader. Returns an unclamped acceleration. Cost O(1).
+ * limits it). gap_m < 0 means no leader. a_lead_mps2 is the leader's acceleration (its
+ * object frame's Accel; 0 for a standing point or an assumed steady leader): the CAH
+ * assumes the leader keeps braking that hard (min(a_lead, 0)), so the blend does not cap
+ * the host's braking near the CAH's "leader keeps its speed" value while the leader brakes
+ * into a queue. Returns an unclamped acceleration. Cost O(1).
  */
 lcp_real_t lcp_ctrl_follow_accel(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps,
-                             lcp_real_t v_desired_mps);
+                                 lcp_real_t a_lead_mps2, lcp_real_t v_desired_mps);
 
 /** lcp_ctrl_follow_accel() with the time gap time_gap_s instead of cfg->time_gap_s (a
  * follower's or a leaving host's gap) without copying the configuration. Cost O(1). */
 lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap_s, lcp_real_t v_mps, lcp_real_t gap_m,
-                                    lcp_real_t v_lead_mps, lcp_real_t v_desired_mps);
+                                    lcp_real_t v_lead_mps, lcp_real_t a_lead_mps2, lcp_real_t v_desired_mps);
 
 /**
  * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time

@@ -221,7 +221,7 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             lcp_real_t gap = l_s[m] - h_s[m] - LCP_R(0.5) * (cfg->host_length_m + preds[li[m]].length_m);
             b_lead = gap < LCP_R(0.5) * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
                                               : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m],
-                                                                                          gap, l_v[m], cfg->v_max_mps));
+                                                                                          gap, l_v[m], LCP_R(0.0), cfg->v_max_mps));
             if (b_lead > cfg->leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];

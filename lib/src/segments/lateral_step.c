@@ -189,9 +189,11 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     if (lane_goal != 0) {
         lcp_real_t gap;
         lcp_real_t vl;
-        if (lcp_world_leader(w, 0, &gap, &vl) >= 0) {
+        int li = lcp_world_leader(w, 0, &gap, &vl);
+        if (li >= 0) {
             st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel_tg(&p->cfg, LCP_LEAVING_TIME_GAP_S, w->v_mps,
-                                                                               gap, vl, p->cfg.v_max_mps));
+                                                                               gap, vl, w->preds[li].a_mps2,
+                                                                               p->cfg.v_max_mps));
         }
     }
     if (brake || p->hold_brake) {

@@ -206,6 +206,6 @@ lcp_real_t lcp_follower_brake_need(const lcp_config_t *cfg, lcp_real_t gap_m, lc
     /* The follower is judged by the following law with the time gap drivers accept
      * behind a car that merges in (follower_time_gap_s), not the host's own cruise gap. */
     lcp_real_t law = -lcp_ctrl_follow_accel_tg(cfg, cfg->follower_time_gap_s, v_follower_mps, gap_m, v_host_mps,
-                                               cfg->v_max_mps);
+                                               LCP_R(0.0), cfg->v_max_mps);
     return lcp_fmax(kin, lcp_fmax(LCP_R(0.0), law));
 }

@@ -127,12 +127,17 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
 {
     lcp_real_t gap;
     lcp_real_t vl;
-    lcp_real_t a = lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, -LCP_R(1.0), LCP_R(0.0), v_desired_mps);
-    if (lcp_world_leader(w, lane_a, &gap, &vl) >= 0) {
-        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, v_desired_mps));
+    lcp_real_t a = lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, -LCP_R(1.0), LCP_R(0.0), LCP_R(0.0),
+                                            v_desired_mps);
+    int li = lcp_world_leader(w, lane_a, &gap, &vl);
+    if (li >= 0) {
+        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[li].a_mps2,
+                                                 v_desired_mps));
     }
-    if (lane_b != lane_a && lcp_world_leader(w, lane_b, &gap, &vl) >= 0) {
-        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, v_desired_mps));
+    li = lane_b != lane_a ? lcp_world_leader(w, lane_b, &gap, &vl) : -1;
+    if (li >= 0) {
+        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[li].a_mps2,
+                                                 v_desired_mps));
     }
     return a;
 }
