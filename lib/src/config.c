@@ -30,7 +30,7 @@ static const range_t k_ranges[] = {
     R(wheelbase_m, LCP_R(2.8), LCP_R(1.5), LCP_R(8.0)), R(d_min_m, LCP_R(6.0), LCP_R(1.0), LCP_R(50.0)), R(alpha_s, LCP_R(0.8), LCP_R(0.0), LCP_R(3.0)), R(beta, LCP_R(1.2), LCP_R(1.01), LCP_R(3.0)),
     R(back_factor, LCP_R(1.5), LCP_R(1.0), LCP_R(3.0)), R(v_max_mps, LCP_R(36.0), LCP_R(5.0), LCP_R(70.0)), R(v_set_mps, LCP_R(30.0), LCP_R(0.0), LCP_R(70.0)),
     R(a_max_mps2, LCP_R(2.0), LCP_R(0.1), LCP_R(4.0)), R(a_min_mps2, -LCP_R(3.5), -LCP_R(8.0), -LCP_R(0.1)), R(jerk_max_mps3, LCP_R(2.5), LCP_R(0.1), LCP_R(20.0)),
-    R(a_lat_max_mps2, LCP_R(2.0), LCP_R(0.1), LCP_R(6.0)), R(j_lat_max_mps3, LCP_R(2.0), LCP_R(0.1), LCP_R(20.0)), R(time_gap_s, LCP_R(1.5), LCP_R(0.5), LCP_R(4.0)),
+    R(a_lat_max_mps2, LCP_R(2.0), LCP_R(0.1), LCP_R(6.0)), R(j_lat_max_mps3, LCP_R(5.0), LCP_R(0.1), LCP_R(20.0)), R(time_gap_s, LCP_R(1.5), LCP_R(0.5), LCP_R(4.0)),
     R(lon_t_min_s, LCP_R(1.0), LCP_R(0.5), LCP_R(20.0)), R(lon_t_max_s, LCP_R(8.0), LCP_R(0.5), LCP_R(20.0)), R(lon_t_step_s, LCP_R(1.0), LCP_R(0.1), LCP_R(5.0)),
     R(lon_dv_step_mps, LCP_R(1.0), LCP_R(0.1), LCP_R(10.0)), R(w_dist, LCP_R(1.0), LCP_R(0.0), LCP_R(1e6)), R(w_acc, LCP_R(4.0), LCP_R(0.0), LCP_R(1e6)),
     R(lat_t_min_s, LCP_R(3.0), LCP_R(1.0), LCP_R(15.0)), R(lat_t_max_s, LCP_R(7.0), LCP_R(1.0), LCP_R(15.0)), R(lat_t_step_s, LCP_R(0.5), LCP_R(0.1), LCP_R(5.0)),

@@ -24,6 +24,14 @@
  * flow of the lane it goes to, judged by that lane's leader within LCP_FLOW_LOOK_M. */
 #define LCP_CHANGE_DV_MAX_MPS LCP_R(3.0)
 #define LCP_FLOW_LOOK_M LCP_R(100.0)
+/* Waiting for a gap of a mandatory change in a slower target lane, the host drifts to
+ * that lane's flow: gain (1/s) on the speed difference, at most this deceleration. */
+#define LCP_FLOW_MATCH_GAIN_PER_S LCP_R(0.5)
+#define LCP_FLOW_MATCH_DECEL_MPS2 LCP_R(1.0)
+
+/* Lateral clearance (m) beyond the two half widths within which a body ahead counts as
+ * the host's leader whatever lane its centre is in. */
+#define LCP_CORRIDOR_MARGIN_M LCP_R(0.3)
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)

@@ -310,6 +310,21 @@ def test_sweep_resumes_and_checks_criteria(tmp_path: Path) -> None:
     assert (out / "episodes.csv.stale").exists()
 
 
+def test_off_road_is_a_criterion_of_its_own() -> None:
+    """An episode that ends with the host off the road is counted and can be bounded
+    (an abort that overshot across the road edge was once neither a collision nor an overrun)."""
+    from lcptools.sumo.sweep import CSV_COLUMNS, _stats, check_criteria
+
+    row = {k: "" for k in CSV_COLUMNS} | {k: "0" for k in ("collisions", "collisions_by_host", "starts", "aborts",
+                                                          "aborts_after_crossing", "cancels")}
+    rows = [dict(row, success="False", overrun="False", off_road="True", stopped_before_end="False"),
+            dict(row, success="True", overrun="False", off_road="False", stopped_before_end="False")]
+    st = _stats(rows)
+    assert st["off_road"] == 1 and st["overruns"] == 0
+    res = check_criteria({"off_road": 0, "overruns": 0}, {"total": {"lcp": st}})
+    assert [(n, ok) for n, ok, _ in res] == [("overruns", True), ("off_road", False)]
+
+
 def test_bus_ids_are_unique_and_reused_only_after_release() -> None:
     m = bridge.IdMap()
     a = dict(m.assign([f"v{i}" for i in range(32)]))

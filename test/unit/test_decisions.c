@@ -97,6 +97,44 @@ static void test_exit_does_not_stop(void **state)
     assert_true(c.max_front_m > c.end_m);
 }
 
+/* Waiting for a gap of a mandatory change (an exit 2 km on) beside a dense target lane
+ * that is 7 m/s slower (a platoon 18 m apart: no gap a 4.7 m host fits in with its
+ * margins): the host slows to that lane's flow - LCP_FLOW_MATCH_GAIN_PER_S on the speed
+ * difference, at most LCP_FLOW_MATCH_DECEL_MPS2 - so gaps stop passing by at 7 m/s. Closed
+ * form of v' = max(-1, 0.5 (23 - v)) from 30 m/s: -1 m/s^2 down to 25 m/s (5 s), then
+ * 23 + 2 e^{-t/2}: 23.08 m/s at 11.5 s after the request. A discretionary request keeps
+ * the paper's wait (keep speed). */
+static double flow_case(int mandatory, double *max_decel)
+{
+    lcp_config_t cfg = cfg_with(30.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 30.0, 1, 2);
+    int n = LCP_MAX_OBJECTS < 8 ? LCP_MAX_OBJECTS : 8;
+    for (int i = 0; i < n; ++i) {
+        (void)sim_add(&w, (uint16_t)(i + 1), 0, -40.0 + 18.0 * i, 23.0);
+    }
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, (uint8_t)mandatory, 2000.0, 0.0, (uint8_t)mandatory, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 11.5, NULL, NULL, &r);
+    *max_decel = r.max_abs_accel;
+    assert_false(w.collided);
+    assert_int_equal(r.segments_seen[LCP_SEG_MOTION], 0); /* no gap was taken */
+    return w.v;
+}
+
+static void test_mandatory_wait_slows_to_the_target_flow(void **state)
+{
+    (void)state;
+    double dec = 0.0;
+    double v = flow_case(1, &dec);
+    print_message("mandatory: %.2f m/s after 11.5 s (closed form 23.08), peak |a| %.2f\n", v, dec);
+    assert_true(fabs(v - 23.08) < 0.3); /* the actuator lag and the jerk ramp shift it a little */
+    assert_true(dec <= LCP_FLOW_MATCH_DECEL_MPS2 + 0.05);
+    v = flow_case(0, &dec);
+    assert_true(v > 29.0); /* discretionary: keeps its speed */
+}
+
 /* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
 static void test_urgency_formula(void **state)
 {
@@ -460,6 +498,7 @@ int main(void)
         cmocka_unit_test(test_lane_end_stops_before_the_end),
         cmocka_unit_test(test_exit_does_not_stop),
         cmocka_unit_test(test_urgency_formula),
+        cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
         cmocka_unit_test(test_start_implies_continue_in_a_steady_world),
         cmocka_unit_test(test_conflict_check_monotone),

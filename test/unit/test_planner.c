@@ -125,6 +125,98 @@ static void test_cut_in_during_motion_aborts(void **state)
     assert_true(lcp_planner_counters(&P)->aborts >= 1);
 }
 
+/* Lateral extremes of the host over a run. */
+typedef struct {
+    double d_min, d_max;
+} lat_extremes_t;
+
+static void lat_extremes_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    lat_extremes_t *e = ctx;
+    if (w->d < e->d_min) e->d_min = w->d;
+    if (w->d > e->d_max) e->d_max = w->d;
+    release_on_abort_done(w, o, NULL);
+}
+
+/* The return of an abort follows its checked plan: the output envelope's lateral jerk
+ * bound (j_lat_max_mps3) must not be tighter than the plans' own jerk, or the host lags
+ * its return path, goes further out and swings past the origin lane's centre (with
+ * 2 m/s^3 this run went out to 5.07 m and swung 0.76 m past 7.0; on the SUMO on-ramp such
+ * a swing left the road). The cut-in of the test above, 0.5 s later (the host is then
+ * moving out at its peak lateral acceleration); measured with 5 m/s^3: [5.41, 7.08]. */
+static void test_abort_return_tracks_its_plan(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 2, 3);
+    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
+    o->change_at_s = 1.5;
+    o->change_T = 2.5;
+    o->d_start = 0.0;
+    o->change_to_d = 3.5;
+    w.request.direction = LCP_SIDE_RIGHT;
+    lat_extremes_t e = {1e9, -1e9};
+    run_result_t r;
+    run_scenario(&P, &w, 12.0, lat_extremes_hook, &e, &r);
+    print_message("abort: d in [%.3f, %.3f] (origin lane centre 7.0)\n", e.d_min, e.d_max);
+    assert_true(r.reasons_seen[LCP_REASON_ABORT_GAP_CLOSED] > 0);
+    assert_true(e.d_max < 7.0 + 0.2);   /* no swing past the origin lane's centre */
+    assert_true(e.d_min > 7.0 - 1.8);   /* nor far out along a lagging path */
+    ASSERT_NEAR(w.d, 7.0, 0.1);
+    assert_false(w.collided);
+}
+
+/* Once aborting, the host's lateral actuation is stuck with its centre in the target
+ * lane (the hook pins d there; the cut-in car is moved away). The return cannot reach the
+ * origin; when its time runs out the segment ends where the host is: in the target lane,
+ * i.e. a completed change - not "back in the origin lane" with the request re-armed for
+ * another change from a lane the host is not in. */
+typedef struct {
+    int pinned;
+    unsigned abort_done, complete;
+} stuck_ctx_t;
+
+static void stuck_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    stuck_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_ABORTING && !c->pinned) {
+        c->pinned = 1;
+        w->obj[0].s = w->s - 500.0;
+        w->obj[0].change_at_s = -1.0;
+    }
+    if (c->pinned) {
+        w->d = 3.6;
+        w->psi = 0.0;
+    }
+    if (o->reason == LCP_REASON_ABORT_DONE) c->abort_done++;
+    if (o->reason == LCP_REASON_COMPLETE) {
+        c->complete++;
+        w->request.direction = LCP_SIDE_NONE;
+    }
+}
+
+static void test_return_that_ends_in_the_target_lane_completes(void **state)
+{
+    (void)state;
+    init_planner(25.0);
+    sim_t w;
+    sim_init(&w, 25.0, 2, 3);
+    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
+    o->change_at_s = 1.0;
+    o->change_T = 2.5;
+    o->d_start = 0.0;
+    o->change_to_d = 3.5;
+    w.request.direction = LCP_SIDE_RIGHT;
+    stuck_ctx_t c = {0, 0, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 12.0, stuck_hook, &c, &r);
+    assert_true(c.pinned);
+    assert_int_equal(c.abort_done, 0u);
+    assert_int_equal(c.complete, 1u);
+    assert_int_equal(r.segments_seen[LCP_SEG_CANCELLED], 0);
+}
+
 /* F6: a gap in time (lost syncs) during the lateral motion is a fault of that tick: no
  * silent reset to IDLE; the change finishes or returns (reason ABORT_INPUT or
  * FINISH_SAFER on that tick), the host slows, and the change ends in a lane. */
@@ -274,6 +366,26 @@ static void test_idle_brakes_for_a_leader_braking_into_a_queue(void **state)
     assert_true(r.max_abs_accel <= 3.5 + 1e-9);
 }
 
+/* A vehicle standing across the lane line ahead (a SUMO sublane merge into a queue did
+ * this): its centre is 1.9 m left of the host's lane centre, i.e. counted in the next
+ * lane, but its 1.8 m wide body reaches 1.0 m from the host's centre line, inside the
+ * host's 1.85 m corridor. The host must stop behind it, not drive into its side. */
+static void test_idle_stops_for_a_body_across_the_lane_line(void **state)
+{
+    (void)state;
+    init_planner(30.0);
+    sim_t w;
+    sim_init(&w, 10.0, 0, 2);
+    sim_obj_t *o = sim_add(&w, 4, 0, 40.0, 0.0);
+    o->d = 1.9;
+    o->width = 1.8;
+    run_result_t r;
+    run_scenario(&P, &w, 20.0, NULL, NULL, &r);
+    assert_false(w.collided);
+    assert_true(w.v < 0.05);
+    assert_true(w.s < 40.0 - 0.5 * (4.6 + o->length) + 4.6); /* behind its tail */
+}
+
 /* Records the first segment-1 outputs and the follower braking when motion starts. */
 typedef struct {
     int have_first;
@@ -399,9 +511,12 @@ int main(void)
         cmocka_unit_test(test_fig12b_slow_target_traffic_accelerates),
         cmocka_unit_test(test_tight_exit_decelerates),
         cmocka_unit_test(test_cut_in_during_motion_aborts),
+        cmocka_unit_test(test_abort_return_tracks_its_plan),
+        cmocka_unit_test(test_return_that_ends_in_the_target_lane_completes),
         cmocka_unit_test(test_withdrawn_request_cancels),
         cmocka_unit_test(test_idle_follows_leader_and_keeps_lane),
         cmocka_unit_test(test_idle_brakes_for_a_leader_braking_into_a_queue),
+        cmocka_unit_test(test_idle_stops_for_a_body_across_the_lane_line),
         cmocka_unit_test(test_no_target_lane),
         cmocka_unit_test(test_follower_braking_bound),
         cmocka_unit_test(test_gap_and_hysteresis),

@@ -10,6 +10,7 @@ grid:
   request.direction: [left, right]
 criteria:
   collisions_by_host: 0
+  off_road: 0
   max_aborts_after_crossing: 0
   success_min: 0.95
   success_vs_sumo: true

@@ -10,3 +10,4 @@ grid:
 criteria:
   collisions: 0
   overruns: 0
+  off_road: 0

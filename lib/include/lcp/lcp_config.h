@@ -18,7 +18,7 @@
  * | a_min_mps2                | -3.5    | m/s^2  | -8..-0.1     | deceleration bound (output envelope) |
  * | jerk_max_mps3             | 2.5     | m/s^3  | 0.1..20      | longitudinal jerk bound |
  * | a_lat_max_mps2            | 2.0     | m/s^2  | 0.1..6       | eq. (8) lateral acceleration bound |
- * | j_lat_max_mps3            | 2.0     | m/s^3  | 0.1..20      | lateral jerk bound (output) |
+ * | j_lat_max_mps3            | 5.0     | m/s^3  | 0.1..20      | lateral jerk bound (output; UN R79's limit for lane-change systems) |
  * | time_gap_s                | 1.5     | s      | 0.5..4       | following time gap in lane keeping |
  * | lon_t_min_s, lon_t_max_s  | 1, 8    | s      | 0.5..20      | segment-1 operation times sampled |
  * | lon_t_step_s              | 1.0     | s      | 0.1..5       | |

@@ -231,6 +231,24 @@ static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, cons
     return b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
 }
 
+/* Waiting in a mandatory change: a host faster than the target lane's flow (its leader
+ * within LCP_FLOW_LOOK_M) passes every gap at the speed difference and then needs to
+ * brake behind the new leader that the start check bounds; a driver who must merge
+ * slows to the flow first. Returns the gentle deceleration toward that speed, or no
+ * limit (discretionary changes keep the paper's wait: keep speed). */
+static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_request_t *rq = &w->in->request;
+    lcp_real_t gap;
+    lcp_real_t vl;
+    if (!w->request_ok || !rq->mandatory || !rq->has_end || lcp_world_leader(w, tgt, &gap, &vl) < 0 ||
+        gap > LCP_FLOW_LOOK_M || vl >= w->v_mps) {
+        return LCP_NO_LIMIT_MPS2;
+    }
+    return lcp_fmax(-LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
+}
+
 /* Gap report and the longitudinal command of segment 1. */
 static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
 {
@@ -266,6 +284,7 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
         p->have_lon_plan = 0;
         p->t_behaviour_s = LCP_R(0.0);
         a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+        a_cmd = lcp_fmin(a_cmd, flow_match_accel(p, tgt));
     }
     p->gap_leader_id = L != NULL ? L->id : LCP_NO_ID;
     p->gap_follower_id = F != NULL ? F->id : LCP_NO_ID;

@@ -99,13 +99,22 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b)
     return m;
 }
 
+/* Whether body i overlaps the host's corridor laterally now (with LCP_CORRIDOR_MARGIN_M):
+ * a vehicle straddling the lane line ahead (a sublane merge, a change half done) blocks
+ * the host whatever lane its centre is counted in. */
+static int in_corridor(const lcp_world_t *w, unsigned i)
+{
+    return lcp_fabs(w->now[i].d_m - w->d_m) <
+           LCP_R(0.5) * (w->now[i].width_m + w->cfg->host_width_m) + LCP_CORRIDOR_MARGIN_M;
+}
+
 int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
 {
     int best = -1;
     lcp_real_t best_s = LCP_FAR_M;
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
-        if (in_lane(pr, lane) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
+        if ((in_lane(pr, lane) || (lane == 0 && in_corridor(w, i))) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
             best_s = pr->s0_m;
             best = (int)i;
         }

@@ -84,8 +84,10 @@ int lcp_world_has_lane(const lcp_world_t *w, lcp_side_t side);
  *  (relative to the host lane), as a bit mask over w->preds. Cost O(n). */
 uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
 
-/** Nearest object ahead in relative lane `lane` (now or predicted): index into w->preds,
- *  or -1; *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
+/** Nearest object ahead in relative lane `lane` (now or predicted) - for the own lane
+ *  (lane 0) also any body whose width overlaps the host's corridor now (within
+ *  LCP_CORRIDOR_MARGIN_M), whatever lane its centre is in: index into w->preds, or -1;
+ *  *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
 int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
 /** The following law (control/control.h) behind the leaders of lanes a and b (the lower

@@ -377,7 +377,9 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 "cmd_curvature": cmd.get("TargetCurvature", math.nan),
                 "segment": segment if bus is not None else -1,
                 "behaviour": int(st.get("Behaviour", -1)), "reason": int(st.get("Reason", -1)),
-                "side": int(st.get("Side", 0)), "t_lateral": st2.get("TLateral", math.nan),
+                "side": int(st.get("Side", 0)), "state5": int(st.get("State5", -1)),
+                "category": int(st.get("Category", -1)), "gap": int(st.get("Gap", -1)),
+                "follower_brake": st2.get("FollowerBrake", math.nan), "t_lateral": st2.get("TLateral", math.nan),
                 "neighbours": [(v.id, v.s, v.d, v.v, v.a, v.length, v.width) for v in vehs.values()
                                if v.id != "host" and abs(v.s - host.s) <= SENSOR_RANGE_S_M],
             })

@@ -14,6 +14,7 @@ Campaign file (YAML, every key checked):
       collisions: 0                      # at most this many collisions in total
       collisions_by_host: 0              # ... with the host as the collider
       overruns: 0                        # lane-end overruns / missed exits
+      off_road: 0                        # episodes that ended with the host off the road
       success_min: 0.95                  # share of successful episodes
       success_vs_sumo: true              # lcp's success share >= SUMO driver's
       min_follower_time_gap_s: 0.5       # new follower's time gap at every crossing
@@ -51,7 +52,7 @@ from lcptools.scenario import ScenarioError, _Ctx
 from lcptools.sumo.episode import Job, run_job
 from lcptools.sumo.worldfile import WorldError, load
 
-CRITERIA = {"collisions", "collisions_by_host", "overruns", "success_min", "success_vs_sumo",
+CRITERIA = {"collisions", "collisions_by_host", "overruns", "off_road", "success_min", "success_vs_sumo",
             "min_follower_time_gap_s", "max_switches_per_2s", "max_abort_share", "max_aborts_after_crossing"}
 #: Columns that depend on the machine, not on the episode: left out when rows are compared.
 TIMING = ("wall_s", "x_real_time")
@@ -208,6 +209,7 @@ def _stats(rows: list[dict[str, str]]) -> dict[str, Any]:
         "collisions": sum(int(_num(r["collisions"]) or 0) for r in rows),
         "collisions_by_host": sum(int(_num(r["collisions_by_host"]) or 0) for r in rows),
         "overruns": sum(_bool(r["overrun"]) for r in rows),
+        "off_road": sum(_bool(r["off_road"]) for r in rows),
         "stopped_before_end": sum(_bool(r["stopped_before_end"]) for r in rows),
         "aborts": aborts, "starts": starts, "abort_share": round(aborts / starts, 3) if starts else 0.0,
         "aborts_after_crossing": sum(int(_num(r["aborts_after_crossing"]) or 0) for r in rows),
@@ -248,7 +250,8 @@ def summarise(rows: list[dict[str, str]]) -> dict[str, Any]:
 
 
 SUMMARY_COLUMNS = [("episodes", "n", 3), ("success", "succ", 5), ("collisions", "coll", 4),
-                   ("collisions_by_host", "host", 4), ("overruns", "ovr", 3), ("abort_share", "abrt", 5),
+                   ("collisions_by_host", "host", 4), ("overruns", "ovr", 3), ("off_road", "off", 3),
+                   ("abort_share", "abrt", 5),
                    ("aborts_after_crossing", "aXc", 3), ("request_to_lateral_s", "t_req", 5),
                    ("lateral_duration_s", "t_lat", 5), ("follower_time_gap_s_min", "tgFmin", 6),
                    ("follower_brake_mps2_max", "brkMax", 6), ("min_ttc_s", "ttcMin", 6),
@@ -277,7 +280,8 @@ def summary_table(summary: dict[str, Any]) -> str:
 
 
 MD_COLUMNS = [("episodes", "n"), ("success", "success"), ("collisions", "collisions"),
-              ("collisions_by_host", "by host"), ("overruns", "overruns"), ("stopped_before_end", "stopped"),
+              ("collisions_by_host", "by host"), ("overruns", "overruns"), ("off_road", "off road"),
+              ("stopped_before_end", "stopped"),
               ("abort_share", "aborts/starts"), ("aborts_after_crossing", "aborts after crossing"),
               ("lateral_duration_s", "lateral s (median)"), ("follower_time_gap_s_min", "follower gap s (min)"),
               ("follower_brake_mps2_max", "follower brake (max)"), ("max_switches_per_2s", "switches/2 s (max)")]
@@ -307,7 +311,7 @@ def check_criteria(crit: dict[str, Any], summary: dict[str, Any]) -> list[tuple[
     def add(name: str, ok: bool, detail: str) -> None:
         out.append((name, ok, detail))
 
-    for key in ("collisions", "collisions_by_host", "overruns"):
+    for key in ("collisions", "collisions_by_host", "overruns", "off_road"):
         if key in crit:
             add(key, lcp[key] <= crit[key], f"{lcp[key]} (limit {crit[key]})")
     if "max_aborts_after_crossing" in crit:
