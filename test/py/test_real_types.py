@@ -102,12 +102,12 @@ def test_float_core_within_the_differential_bounds(name: str, library_runs) -> N
     assert compare(ref, single) == []
 
 
-def test_float_core_is_float() -> None:
+def test_float_core_is_float(library_runs) -> None:
     """The float lcp-ecu really runs a float core: the library's runs are not bit-identical
-    everywhere (if they were, the float build would not be float)."""
-    path = str(ROOT / "tools" / "scenarios" / "onramp_merge.yaml")
-    double, single = (_run((path, str(_need(ecu_binary(p))))) for p in ("dev", "float"))
-    assert double != single
+    everywhere on the bus (if they were, the float build would not be float). Most
+    scenarios agree to the DBC's resolution; some do not."""
+    differ = [name for name, (ref, single) in library_runs.items() if ref != single]
+    assert differ, "every scenario bit-identical in float and double"
 
 
 @pytest.mark.parametrize("real", ["float", "double"])

@@ -325,6 +325,18 @@ def test_off_road_is_a_criterion_of_its_own() -> None:
     assert [(n, ok) for n, ok, _ in res] == [("overruns", True), ("off_road", False)]
 
 
+def test_switch_window_on_the_tick_grid() -> None:
+    """Switches exactly one dwell (2 s) apart are one per half-open 2 s window, also when
+    the instants are tick counts times 0.02 s in floating point."""
+    from lcptools.evaluate import max_in_window
+
+    t1, t2 = 109 * 0.02, 209 * 0.02  # 2.18 and 4.18: 4.18 - 2.18 = 1.9999999999999996
+    assert t2 - t1 < 2.0
+    assert max_in_window([t1, t2], 2.0) == 1
+    assert max_in_window([t1, t2 - 0.02], 2.0) == 2
+    assert max_in_window([0.0, 0.5, 1.0, 2.4, 2.6], 2.0) == 3
+
+
 def test_bus_ids_are_unique_and_reused_only_after_release() -> None:
     m = bridge.IdMap()
     a = dict(m.assign([f"v{i}" for i in range(32)]))

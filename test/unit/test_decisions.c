@@ -196,6 +196,64 @@ static void test_behaviour_switches_at_most_once_per_dwell(void **state)
     assert_false(w.collided);
 }
 
+/* A gap that flickers: the new follower's position alternates each tick between one
+ * that passes the start check and one that does not (20 m / 12 m behind, same speed),
+ * so a change-now is feasible for two ticks and then not. Counted as lcp sumo / lcp run
+ * count (every change of the segment-1 behaviour except to lane_change), the behaviour
+ * switches at most once per behaviour_dwell_s and never out of lane_change: confirming a
+ * change-now keeps the behaviour in effect until the change starts (it used to report
+ * lane_change and back on every flicker, ~20 switches a second). */
+static unsigned flicker_switches(unsigned period, double *min_dt_s, unsigned *from_lc, int *started)
+{
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_obj_t *f = sim_add(&w, 1, 0, -20.0, 25.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    unsigned ns = 0;
+    double last = -1e9;
+    lcp_behaviour_t prev = LCP_BEH_NONE;
+    lcp_segment_t prev_seg = LCP_SEG_IDLE;
+    *started = 0;
+    *from_lc = 0;
+    *min_dt_s = 1e9;
+    for (unsigned i = 0; i < 500u && !*started; ++i) {
+        f->s = w.s + ((i % period) == period - 1u ? -12.0 : -20.0);
+        sim_inputs(&w, &in);
+        lcp_planner_tick(&P, 1000000u + (uint64_t)i * 20000u, &in, &out);
+        if (out.segment == LCP_SEG_BEHAVIOUR && prev_seg == LCP_SEG_BEHAVIOUR && out.behaviour != prev &&
+            out.behaviour != LCP_BEH_LANE_CHANGE) {
+            ns++;
+            *from_lc += prev == LCP_BEH_LANE_CHANGE;
+            *min_dt_s = fmin(*min_dt_s, w.t - last);
+            last = w.t;
+        }
+        *started = out.segment == LCP_SEG_MOTION;
+        prev = out.behaviour;
+        prev_seg = out.segment;
+        sim_step(&w, &out);
+    }
+    return ns;
+}
+
+static void test_flickering_gap_is_no_behaviour_switch(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    int started = 0;
+    unsigned from_lc = 0;
+    double min_dt = 0.0;
+    unsigned ns = flicker_switches(3u, &min_dt, &from_lc, &started);
+    print_message("flickering gap: %u switches, closest %.2f s apart, %u out of lane_change\n", ns, min_dt, from_lc);
+    assert_int_equal(from_lc, 0u);
+    assert_true(min_dt >= cfg.behaviour_dwell_s - 1e-9);
+    (void)flicker_switches(100000u, &min_dt, &from_lc, &started); /* steady at 20 m: the change starts */
+    assert_true(started);
+}
+
 /* ---- start implies continue ------------------------------------------------------- */
 
 /* Worlds where everybody keeps a constant speed and lane (nothing changes that the
@@ -387,8 +445,22 @@ static void test_follower_min_gap_at_the_crossing(void **state)
     assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
     h.lat_T_s = h.lon_T_s = 4.0;
     const double gaps[] = {8.0, 11.9, 12.1, 16.0}; /* time gaps 0.40, 0.595, 0.605, 0.80 s */
+    /* The crossing of the line at 1.7 m: the root of 3.5 (10 u^3 - 15 u^4 + 6 u^5) = 1.7,
+     * u = t / 4, by bisection (just before T/2 = 2 s, where d = 1.75). */
+    double lo = 0.0, hi = 4.0;
+    for (int it = 0; it < 60; ++it) {
+        double t = 0.5 * (lo + hi), u = t / 4.0;
+        if (3.5 * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u) < 1.7) {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    const double t_c = 0.5 * (lo + hi);
+    assert_true(t_c > 1.96 && t_c < 2.0);
     for (unsigned k = 0; k < 4; ++k) {
-        lcp_prediction_t f = test_straight_prediction(50.0 - 40.0 - 4.6 - gaps[k], 3.5, 20.0, 0.0);
+        /* host 25 m/s, follower 20 m/s: bumper gap gaps[k] at t_c */
+        lcp_prediction_t f = test_straight_prediction(25.0 * t_c - 20.0 * t_c - 4.6 - gaps[k], 3.5, 20.0, 0.0);
         f.lane_rel = f.lane_rel_end = 1;
         int fi = -2;
         int li = -2;
@@ -500,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
+        cmocka_unit_test(test_flickering_gap_is_no_behaviour_switch),
         cmocka_unit_test(test_start_implies_continue_in_a_steady_world),
         cmocka_unit_test(test_conflict_check_monotone),
         cmocka_unit_test(test_case_b_table_rows),

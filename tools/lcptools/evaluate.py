@@ -19,11 +19,13 @@ REASONS = choice_names("LCP_STATUS", "Reason")
 
 def max_in_window(times: list[float], window_s: float) -> int:
     """The most events of the sorted `times` in any half-open window [t, t + window_s)
-    (the behaviour-switch criterion of lcp run and lcp sumo)."""
+    (the behaviour-switch criterion of lcp run and lcp sumo). The times are tick instants
+    k * dt in floating point: two events exactly window_s apart (a behaviour kept for its
+    2 s dwell) differ by 1.9999999999999996 s, so the comparison allows 1 ns."""
     best = 0
     j = 0
     for i in range(len(times)):
-        while times[i] - times[j] >= window_s:
+        while times[i] - times[j] >= window_s - 1e-9:
             j += 1
         best = max(best, i - j + 1)
     return best

@@ -135,21 +135,30 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
                               int *follower, int *leader)
 {
-    /* Moment the host centre crosses the lane line (first sample past it), else T/2. */
+    /* Moment the host centre crosses the lane line: between the first sample past it and
+     * the one before, linearly interpolated (else T/2). Not the first sample itself: a
+     * symmetric change crosses exactly at T/2, a sample, where rounding decided which
+     * sample counted - and the follower was judged 1/N of T apart in float and double. */
     lcp_real_t t_cross = LCP_R(0.5) * T;
     lcp_real_t hs;
     lcp_real_t hd;
     lcp_real_t hv;
     lcp_real_t hvd;
+    lcp_real_t t_prev = LCP_R(0.0);
+    lcp_real_t past_prev = LCP_R(0.0);
+    const lcp_real_t side = target_lane_rel > 0 ? LCP_R(1.0) : -LCP_R(1.0);
     /* 1/N is exact (N a power of two), so t is the same as T k / N without a divide. */
     const lcp_real_t inv_n = LCP_R(1.0) / (lcp_real_t)LCP_LAT_SIMPSON_N;
-    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N && target_lane_rel != 0; ++k) {
         lcp_real_t t = T * (lcp_real_t)k * inv_n;
         lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
-        if ((target_lane_rel > 0 && hd >= lane_line_d_m) || (target_lane_rel < 0 && hd <= lane_line_d_m)) {
-            t_cross = t;
+        lcp_real_t past = side * (hd - lane_line_d_m); /* >= 0: at or past the line */
+        if (past >= LCP_R(0.0)) {
+            t_cross = k == 0u ? t : t_prev + (t - t_prev) * (-past_prev / (past - past_prev));
             break;
         }
+        t_prev = t;
+        past_prev = past;
     }
     const lcp_real_t times[3] = {LCP_R(0.0), t_cross, T};
     lcp_real_t h_s[3];

@@ -100,6 +100,11 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
      * so it is not left again after a 1 s plan ends; a running one takes any. */
     if (b != p->behaviour) {
         pb.t_min_s = cfg->behaviour_dwell_s + LCP_KEEP_PLAN_MIN_S;
+    } else {
+        /* A running one within its dwell: plans that last to the dwell's end (a stopping
+         * plan at a crawl would otherwise end, and the behaviour with it, within it). */
+        lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->behaviour_since_us) * LCP_R(1e-6);
+        pb.t_min_s = left_s > LCP_R(0.0) ? left_s + LCP_KEEP_PLAN_MIN_S : LCP_R(0.0);
     }
     if (lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, &o->lon[b]) != LCP_OK) {
         p->counters.plan_errors++;
@@ -174,6 +179,17 @@ static int feasible_now(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     return o->lon[b].found != 0;
 }
 
+/* An accelerate / decelerate just entered goes on along the plan it committed to (the
+ * own-lane leader still caps it) until the dwell is over, rather than being left the
+ * tick after its plan turns infeasible: a behaviour lasts long enough to act. */
+static int keeps_plan(const lcp_state_t *p)
+{
+    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
+    lcp_real_t rest_s = p->lon_T_s - (lcp_real_t)(p->world.now_us - p->lon_t0_us) * LCP_R(1e-6);
+    return (p->behaviour == LCP_BEH_ACCELERATE || p->behaviour == LCP_BEH_DECELERATE) && p->have_lon_plan &&
+           dwell_s < p->cfg.behaviour_dwell_s && rest_s > LCP_KEEP_PLAN_MIN_S;
+}
+
 /* Stable choice: the behaviour of the last tick is kept, while it is allowed and
  * feasible, unless the new one wins by behaviour_hysteresis in score and the last
  * switch is behaviour_dwell_s old. Starting the change (lane change feasible) is not
@@ -183,18 +199,24 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
 {
     lcp_behaviour_t prev = p->behaviour;
     if (b == prev || b == LCP_BEH_LANE_CHANGE || (unsigned)prev >= (unsigned)LCP_BEH_NONE ||
-        prev == LCP_BEH_LANE_CHANGE || !(allowed & LCP_BEH_BIT(prev))) {
+        prev == LCP_BEH_LANE_CHANGE) {
+        return b;
+    }
+    if (!(allowed & LCP_BEH_BIT(prev))) {
+        /* The state's cells changed under it (a car crossing a cell edge): the table's
+         * rule is a decision, not a safety bound - the committed longitudinal plan in the
+         * own lane (capped by its leader) goes on for the dwell. */
+        if (keeps_plan(p)) {
+            o->keep_plan = 1;
+            o->gaps[prev] = lcp_world_gap(&p->world, tgt, prev, &o->gl[prev], &o->gf[prev]); /* for the report */
+            return prev;
+        }
         return b;
     }
     lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
     if (!feasible_now(p, tgt, prev, o)) {
         p->pending_count = 0;
-        /* An accelerate / decelerate just entered goes on along the plan it committed to
-         * (the own-lane leader still caps it) until the dwell is over, rather than
-         * being left the tick after: a behaviour lasts long enough to act. */
-        lcp_real_t rest_s = p->lon_T_s - (lcp_real_t)(p->world.now_us - p->lon_t0_us) * LCP_R(1e-6);
-        if ((prev == LCP_BEH_ACCELERATE || prev == LCP_BEH_DECELERATE) && p->have_lon_plan &&
-            dwell_s < p->cfg.behaviour_dwell_s && rest_s > LCP_KEEP_PLAN_MIN_S) {
+        if (keeps_plan(p)) {
             o->keep_plan = 1;
             return prev;
         }
@@ -337,7 +359,23 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
         !o.lat_done) {
         plan_change_now(p, tgt, &o); /* accelerate / decelerate end in a change: checked each tick */
     }
-    if (b != p->behaviour) {
+    /* While a change-now is being confirmed (start_confirm_ticks), the host goes on with
+     * the behaviour in effect: the change becomes the behaviour when it starts. A gap that
+     * is feasible for a tick or two and then not is no behaviour switch (it was one, to
+     * lane_change and back, every time a gap flickered). */
+    lcp_behaviour_t act = b;
+    if (b == LCP_BEH_LANE_CHANGE && o.lat.found && p->behaviour != LCP_BEH_LANE_CHANGE &&
+        p->confirm_count + 1u < p->cfg.start_confirm_ticks) {
+        if (p->behaviour == LCP_BEH_NONE || p->behaviour == LCP_BEH_WAIT) {
+            act = LCP_BEH_WAIT; /* entering segment 1: the paper's default until a change starts */
+        } else if (feasible_now(p, tgt, p->behaviour, &o)) {
+            act = p->behaviour;
+        } else if (keeps_plan(p)) {
+            act = p->behaviour;
+            o.keep_plan = 1;
+        }
+    }
+    if (act != p->behaviour) {
         p->behaviour_since_us = p->world.now_us;
     }
     for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
@@ -346,9 +384,9 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     }
     st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
     st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
-    p->behaviour = b;
+    p->behaviour = act;
     lcp_reason_t reason = choice_reason(first, b, &o);
-    st->a_cmd_mps2 = command(p, tgt, b, &o);
+    st->a_cmd_mps2 = command(p, tgt, act, &o);
     st->d_ref_preview_m = LCP_R(0.0);
 
     /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */
@@ -358,6 +396,10 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     } else if (++p->confirm_count < p->cfg.start_confirm_ticks) {
         reason = LCP_REASON_GAP_CONFIRMING;
     } else {
+        if (p->behaviour != b) {
+            p->behaviour = b; /* the behaviour that starts the change (lane change, or the move that made room) */
+            p->behaviour_since_us = p->world.now_us;
+        }
         start_motion(p, tgt, &o.lat);
         reason = LCP_REASON_MOTION_STARTED;
     }
