@@ -98,18 +98,25 @@ static void release_on_abort_done(sim_t *w, const lcp_outputs_t *o, void *ctx)
     if (o->reason == LCP_REASON_ABORT_DONE) w->request.direction = LCP_SIDE_NONE;
 }
 
+/* The host in the leftmost lane (d = 7) changing right into lane 1; a car from lane 0
+ * changes into lane 1 beside it from at_s on (2.5 s). */
+static void cut_in_world(sim_t *w, double at_s)
+{
+    sim_init(w, 25.0, 2, 3);
+    sim_obj_t *o = sim_add(w, 7, 0, 2.0, 25.0);
+    o->change_at_s = at_s;
+    o->change_T = 2.5;
+    o->d_start = 0.0;
+    o->change_to_d = 3.5;
+    w->request.direction = LCP_SIDE_RIGHT;
+}
+
 static void test_cut_in_during_motion_aborts(void **state)
 {
     (void)state;
     init_planner(25.0);
     sim_t w;
-    sim_init(&w, 25.0, 2, 3); /* leftmost lane, changing right into lane 1 */
-    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
-    o->change_at_s = 1.0;   /* from lane 0 into lane 1, beside the host */
-    o->change_T = 2.5;
-    o->d_start = 0.0;
-    o->change_to_d = 3.5;
-    w.request.direction = LCP_SIDE_RIGHT;
+    cut_in_world(&w, 1.0);
     run_result_t r;
     run_scenario(&P, &w, 12.0, release_on_abort_done, NULL, &r);
     assert_true(r.t_motion >= 0.0 && r.t_motion < 1.0);         /* the change had started */
@@ -149,13 +156,7 @@ static void test_abort_return_tracks_its_plan(void **state)
     (void)state;
     init_planner(25.0);
     sim_t w;
-    sim_init(&w, 25.0, 2, 3);
-    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
-    o->change_at_s = 1.5;
-    o->change_T = 2.5;
-    o->d_start = 0.0;
-    o->change_to_d = 3.5;
-    w.request.direction = LCP_SIDE_RIGHT;
+    cut_in_world(&w, 1.5);
     lat_extremes_t e = {1e9, -1e9};
     run_result_t r;
     run_scenario(&P, &w, 12.0, lat_extremes_hook, &e, &r);
@@ -201,13 +202,7 @@ static void test_return_that_ends_in_the_target_lane_completes(void **state)
     (void)state;
     init_planner(25.0);
     sim_t w;
-    sim_init(&w, 25.0, 2, 3);
-    sim_obj_t *o = sim_add(&w, 7, 0, 2.0, 25.0);
-    o->change_at_s = 1.0;
-    o->change_T = 2.5;
-    o->d_start = 0.0;
-    o->change_to_d = 3.5;
-    w.request.direction = LCP_SIDE_RIGHT;
+    cut_in_world(&w, 1.0);
     stuck_ctx_t c = {0, 0, 0};
     run_result_t r;
     run_scenario(&P, &w, 12.0, stuck_hook, &c, &r);
