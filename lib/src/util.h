@@ -28,6 +28,17 @@
  * that lane's flow: gain (1/s) on the speed difference, at most this deceleration. */
 #define LCP_FLOW_MATCH_GAIN_PER_S LCP_R(0.5)
 #define LCP_FLOW_MATCH_DECEL_MPS2 LCP_R(1.0)
+/* Waiting beside a gap that moves at about the host's speed (within
+ * LCP_GAP_POS_DV_MAX_MPS), the host moves to the place in it that splits the room as the
+ * start check needs it (follower_min_gap_s : leader_time_gap_s): gains on the position
+ * error (1/s^2) and on the speed difference to the gap (1/s; together damping 0.8),
+ * at most LCP_GAP_POS_ACCEL_MPS2 either way, for gaps with room for both time gaps and at
+ * most LCP_GAP_POS_ROOM_M. */
+#define LCP_GAP_POS_DV_MAX_MPS LCP_R(2.0)
+#define LCP_GAP_POS_K_POS LCP_R(0.1)
+#define LCP_GAP_POS_K_VEL LCP_R(0.5)
+#define LCP_GAP_POS_ACCEL_MPS2 LCP_R(0.5)
+#define LCP_GAP_POS_ROOM_M LCP_R(80.0)
 
 /* Lateral clearance (m) beyond the two half widths within which a body ahead counts as
  * the host's leader whatever lane its centre is in. */

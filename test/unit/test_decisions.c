@@ -98,8 +98,9 @@ static void test_exit_does_not_stop(void **state)
 }
 
 /* Waiting for a gap of a mandatory change (an exit 2 km on) beside a dense target lane
- * that is 7 m/s slower (a platoon 18 m apart: no gap a 4.7 m host fits in with its
- * margins): the host slows to that lane's flow - LCP_FLOW_MATCH_GAIN_PER_S on the speed
+ * that is 7 m/s slower (a platoon 9 m apart: no room for the 4.7 m host at all, so no
+ * place in a gap to move to either; the host drifts ~27 m back along it): the host
+ * slows to that lane's flow - LCP_FLOW_MATCH_GAIN_PER_S on the speed
  * difference, at most LCP_FLOW_MATCH_DECEL_MPS2 - so gaps stop passing by at 7 m/s. Closed
  * form of v' = max(-1, 0.5 (23 - v)) from 30 m/s: -1 m/s^2 down to 25 m/s (5 s), then
  * 23 + 2 e^{-t/2}: 23.08 m/s at 11.5 s after the request. A discretionary request keeps
@@ -112,14 +113,18 @@ static double flow_case(int mandatory, double *max_decel)
     sim_init(&w, 30.0, 1, 2);
     int n = LCP_MAX_OBJECTS < 8 ? LCP_MAX_OBJECTS : 8;
     for (int i = 0; i < n; ++i) {
-        (void)sim_add(&w, (uint16_t)(i + 1), 0, -40.0 + 18.0 * i, 23.0);
+        (void)sim_add(&w, (uint16_t)(i + 1), 0, -12.0 + 9.0 * i, 23.0);
     }
     w.request = (lcp_request_t){LCP_SIDE_RIGHT, (uint8_t)mandatory, 2000.0, 0.0, (uint8_t)mandatory, 0};
     run_result_t r;
     run_scenario(&P, &w, 11.5, NULL, NULL, &r);
     *max_decel = r.max_abs_accel;
     assert_false(w.collided);
-    assert_int_equal(r.segments_seen[LCP_SEG_MOTION], 0); /* no gap was taken */
+    if (mandatory) {
+        assert_int_equal(r.segments_seen[LCP_SEG_MOTION], 0); /* no gap was taken */
+    } else {
+        assert_int_equal(r.segments_seen[LCP_SEG_BEHAVIOUR] > 0, 1);
+    }
     return w.v;
 }
 
@@ -132,7 +137,59 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
     assert_true(fabs(v - 23.08) < 0.3); /* the actuator lag and the jerk ramp shift it a little */
     assert_true(dec <= LCP_FLOW_MATCH_DECEL_MPS2 + 0.05);
     v = flow_case(0, &dec);
-    assert_true(v > 29.0); /* discretionary: keeps its speed */
+    assert_true(v > 29.0); /* discretionary: keeps its speed (it passes the platoon and changes behind it) */
+}
+
+/* Waiting beside a gap that moves with the host (all at 25 m/s): the follower 5.4 m
+ * behind the host's rear (0.21 s: the start check rejects it), the leader 35.4 m ahead
+ * of its front. The room (40.7 m) holds the 0.6 s the follower needs at the crossing
+ * and the ~0.7 s behind the leader only if the host moves ~13 m forward in it (to
+ * follower : leader = 0.6 : 0.7 of the room); the paper's wait (keep speed) would keep it
+ * where it is until the request times out. The host moves to its place, at most
+ * LCP_GAP_POS_ACCEL_MPS2 either way, and changes into the gap. */
+typedef struct {
+    double t_start, follower_gap_at_start_m, max_abs_accel_seg1;
+} gap_pos_ctx_t;
+
+static void gap_pos_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    gap_pos_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR && fabs(o->accel_mps2) > c->max_abs_accel_seg1) {
+        c->max_abs_accel_seg1 = fabs(o->accel_mps2);
+    }
+    if (o->reason == LCP_REASON_MOTION_STARTED && c->t_start < 0.0) {
+        c->t_start = w->t;
+        c->follower_gap_at_start_m = w->s - w->obj[0].s - 0.5 * (4.7 + w->obj[0].length);
+        w->obj[0].idm = 1; /* from now on the follower reacts (to the host once it is ahead in its lane) */
+        w->obj[0].v_desired = 25.0;
+    }
+    if (o->segment == LCP_SEG_COMPLETE) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void test_wait_moves_to_its_place_in_the_gap(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    (void)sim_add(&w, 1, 0, -10.0, 25.0);
+    (void)sim_add(&w, 2, 0, 40.0, 25.0);
+    w.request.direction = LCP_SIDE_RIGHT;
+    gap_pos_ctx_t c = {-1.0, 0.0, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 25.0, gap_pos_hook, &c, &r);
+    print_message("gap place: change started at %.2f s with the follower %.1f m behind, segment 1 |a| <= %.2f\n",
+                  c.t_start, c.follower_gap_at_start_m, c.max_abs_accel_seg1);
+    assert_true(c.t_start > 0.0 && c.t_start < 15.0);
+    /* it moved forward in the gap (from 5.4 m; the 0.6 s = 15 m are judged at the crossing,
+     * which comes ~2 s later while the host is still ~1 m/s faster) */
+    assert_true(c.follower_gap_at_start_m > 12.0);
+    assert_true(c.max_abs_accel_seg1 <= LCP_GAP_POS_ACCEL_MPS2 + 1e-9);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s < w.s && w.obj[1].s > w.s); /* in the gap */
+    assert_false(w.collided);
 }
 
 /* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
@@ -571,6 +628,7 @@ int main(void)
         cmocka_unit_test(test_exit_does_not_stop),
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
+        cmocka_unit_test(test_wait_moves_to_its_place_in_the_gap),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
         cmocka_unit_test(test_flickering_gap_is_no_behaviour_switch),
         cmocka_unit_test(test_start_implies_continue_in_a_steady_world),

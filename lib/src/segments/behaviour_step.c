@@ -271,6 +271,38 @@ static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
     return lcp_fmax(-LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
 }
 
+/* Waiting beside a gap that moves at about the host's speed: nothing brings the gap to
+ * the host (the paper's wait keeps speed), and the place it keeps in it is where it
+ * happened to be - often too close to the follower while the leader is far. The host
+ * moves (gently) to the place that splits the room as the start check needs it. Returns
+ * 0 when it does not apply (no gap beside, a gap much faster or slower, one too small for
+ * the two time gaps, a wide one). */
+static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
+                              lcp_real_t *a_mps2)
+{
+    if (L == NULL || F == NULL) {
+        return 0;
+    }
+    const lcp_config_t *cfg = &p->cfg;
+    lcp_real_t v = p->world.v_mps;
+    lcp_real_t v_gap = LCP_R(0.5) * (L->v0_mps + F->v0_mps);
+    lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
+    lcp_real_t g_f = -F->s0_m - LCP_R(0.5) * F->length_m - hl; /* follower's front to the host's rear */
+    lcp_real_t g_l = L->s0_m - LCP_R(0.5) * L->length_m - hl;  /* host's front to the leader's rear */
+    lcp_real_t room = g_f + g_l;
+    /* Only a gap that is acceptable once the host is in its place (the follower's and the
+     * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
+    lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
+    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS || room < need || room > LCP_GAP_POS_ROOM_M) {
+        return 0;
+    }
+    lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
+    lcp_real_t e = share * room - g_f; /* > 0: the host should be further forward */
+    *a_mps2 = lcp_clamp(LCP_GAP_POS_K_POS * e + LCP_GAP_POS_K_VEL * (v_gap - v), -LCP_GAP_POS_ACCEL_MPS2,
+                        LCP_GAP_POS_ACCEL_MPS2);
+    return 1;
+}
+
 /* Gap report and the longitudinal command of segment 1. */
 static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
 {
@@ -306,6 +338,11 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
         p->have_lon_plan = 0;
         p->t_behaviour_s = LCP_R(0.0);
         a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+        lcp_real_t a_pos;
+        if (b == LCP_BEH_WAIT && gap_position_accel(p, L, F, &a_pos)) {
+            /* the own lane's leader still caps it; v_max, not v_set: the place decides */
+            a_cmd = lcp_fmin(a_pos, lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
+        }
         a_cmd = lcp_fmin(a_cmd, flow_match_accel(p, tgt));
     }
     p->gap_leader_id = L != NULL ? L->id : LCP_NO_ID;
