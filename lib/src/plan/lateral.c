@@ -78,7 +78,8 @@ static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_
     derivs_t q;
     /* Per sample one square root and one divide (the FPU's 14-cycle operations): the
      * speed v (floored), 1/v^2, and from them kappa = num / v^3 and its rate
-     * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
+     * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
+     * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
         derivs_at(dp, h * (lcp_real_t)k, &q);
         lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
@@ -228,9 +229,10 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
         lcp_real_t b_lead = LCP_R(0.0);
         if (li[m] >= 0) {
             lcp_real_t gap = l_s[m] - h_s[m] - LCP_R(0.5) * (cfg->host_length_m + preds[li[m]].length_m);
-            b_lead = gap < LCP_R(0.5) * cfg->d_min_m ? LCP_BRAKE_INFEASIBLE_MPS2
-                                              : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m],
-                                                                                          gap, l_v[m], LCP_R(0.0), cfg->v_max_mps));
+            b_lead = gap < LCP_R(0.5) * cfg->d_min_m
+                         ? LCP_BRAKE_INFEASIBLE_MPS2
+                         : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m], gap, l_v[m],
+                                                                          LCP_R(0.0), cfg->v_max_mps));
             if (b_lead > cfg->leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];

@@ -34,7 +34,8 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
     lcp_real_t gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - LCP_R(0.5) * p->cfg.host_length_m;
-    lcp_real_t a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, lcp_fmax(gap, LCP_R(0.0)), LCP_R(0.0), LCP_R(0.0), p->cfg.v_max_mps);
+    lcp_real_t a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, lcp_fmax(gap, LCP_R(0.0)), LCP_R(0.0), LCP_R(0.0),
+                                         p->cfg.v_max_mps);
     /* The following law alone brakes late for a standing obstacle (it saturates at the
      * envelope and overshoots by the actuator lag): at least the constant deceleration
      * that stops at the jam distance d_min / 2 before the point, with room for the lag. */
