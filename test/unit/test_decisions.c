@@ -192,6 +192,84 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     assert_false(w.collided);
 }
 
+/* A wait that leads nowhere: the target-lane car 14 m behind (centre) keeps the host's
+ * 25 m/s, as does the one 20 m ahead, so the gap beside never grows (9.3 m behind + 15.3 m
+ * ahead = 24.6 m, less than the 0.6 s + 0.7 s = 32.5 m both time gaps need, so no place in
+ * it either); an own-lane leader 80 m ahead at 25 m/s. The classifier is set to rank lane
+ * change > wait > decelerate > accelerate whatever the scene (bias weights only), so the
+ * rule is seen apart from the hand-set weights. With wait_patience_s = 0 (the classifier
+ * alone) the host waits until the test ends (24 s); with the default 3 s the wait gives
+ * way to decelerate - not before 3 s - which drops back behind the car and changes there. */
+typedef struct {
+    double t_seg1, t_first_move, t_motion;
+    lcp_behaviour_t first_move;
+    double wait_score_minus_move;
+} patience_ctx_t;
+
+static void patience_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    patience_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR && c->t_seg1 < 0.0) {
+        c->t_seg1 = w->t;
+    }
+    if (o->segment == LCP_SEG_BEHAVIOUR && c->t_first_move < 0.0 &&
+        (o->behaviour == LCP_BEH_ACCELERATE || o->behaviour == LCP_BEH_DECELERATE)) {
+        c->t_first_move = w->t;
+        c->first_move = o->behaviour;
+        c->wait_score_minus_move = o->scores[LCP_BEH_WAIT] - o->scores[o->behaviour];
+    }
+    if (o->segment == LCP_SEG_MOTION && c->t_motion < 0.0) {
+        c->t_motion = w->t;
+    }
+    if (o->segment == LCP_SEG_COMPLETE) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void patience_case(double patience_s, patience_ctx_t *c, sim_t *w, run_result_t *r)
+{
+    lcp_config_t cfg = cfg_with(25.0);
+    cfg.wait_patience_s = patience_s;
+    static const double bias[LCP_BEHAVIOURS] = {2.0, 1.0, 0.0, 0.5}; /* LC, WAIT, ACC, DEC */
+    memset(cfg.weights, 0, sizeof cfg.weights);
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned col = 0; col < LCP_PATTERN_COLS; ++col) {
+            cfg.weights[b][LCP_PR_BIAS][col] = (lcp_real_t)bias[b];
+        }
+    }
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, 25.0, 1, 3);
+    (void)sim_add(w, 1, 0, -14.0, 25.0);
+    (void)sim_add(w, 2, 0, 20.0, 25.0);
+    (void)sim_add(w, 3, 1, 80.0, 25.0);
+    w->request.direction = LCP_SIDE_RIGHT;
+    *c = (patience_ctx_t){-1.0, -1.0, -1.0, LCP_BEH_NONE, 0.0};
+    run_scenario(&P, w, 24.0, patience_hook, c, r);
+}
+
+static void test_wait_gives_way_after_its_patience(void **state)
+{
+    (void)state;
+    patience_ctx_t c;
+    sim_t w;
+    run_result_t r;
+    patience_case(0.0, &c, &w, &r);
+    assert_true(c.t_seg1 >= 0.0);
+    assert_true(c.t_first_move < 0.0); /* the classifier alone: wait throughout */
+    assert_true(c.t_motion < 0.0);
+    assert_int_equal(sim_lane(&w), 1);
+    patience_case(3.0, &c, &w, &r);
+    print_message("patience: segment 1 at %.2f s, %s at %.2f s (wait scored %.2f above it), motion at %.2f s, peak |a| %.2f\n",
+                  c.t_seg1, c.first_move == LCP_BEH_DECELERATE ? "decelerate" : "accelerate", c.t_first_move,
+                  c.wait_score_minus_move, c.t_motion, r.max_abs_accel);
+    assert_int_equal(c.first_move, LCP_BEH_DECELERATE);
+    assert_true(c.wait_score_minus_move > 0.0);             /* not the classifier's choice */
+    assert_true(c.t_first_move - c.t_seg1 >= 3.0 - 1e-9);    /* not before the patience is over */
+    assert_true(c.t_motion > c.t_first_move);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s > w.s); /* behind the car that kept pace */
+    assert_false(w.collided);
+}
+
 /* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
 static void test_urgency_formula(void **state)
 {
@@ -488,20 +566,22 @@ static void test_case_b_lets_the_fast_car_pass(void **state)
 }
 
 /* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
- * a line 1.7 m over at the Simpson sample t = 2 s (s = 50 m); a follower at 20 m/s, constant speed, is then
- * gap = 50 - (s0 + 40) - 4.6 m behind. It needs no braking (slower than the host), so
- * only the time gap decides: gap / 20 m/s against follower_min_gap_s = 0.6 s. */
+ * a line 1.7 m over at t_c (just before 2 s); a follower at 20 m/s, constant speed, is then
+ * gap = 25 t_c - (s0 + 20 t_c) - 4.6 m behind. It needs no braking (slower than the host), so
+ * only the time gap decides: gap / 20 m/s against follower_min_gap_s (1.0 s here, so
+ * that every follower is also at least d_min = 6 m behind at t = 0: 5 t_c ~ 9.9 m closer). */
 static void test_follower_min_gap_at_the_crossing(void **state)
 {
     (void)state;
     lcp_config_t cfg;
     lcp_config_default(&cfg);
+    cfg.follower_min_gap_s = 1.0;
     lcp_host_traj_t h;
     memset(&h, 0, sizeof h);
     assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
     assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
     h.lat_T_s = h.lon_T_s = 4.0;
-    const double gaps[] = {8.0, 11.9, 12.1, 16.0}; /* time gaps 0.40, 0.595, 0.605, 0.80 s */
+    const double gaps[] = {16.0, 19.9, 20.1, 24.0}; /* time gaps 0.80, 0.995, 1.005, 1.20 s */
     /* The crossing of the line at 1.7 m: the root of 3.5 (10 u^3 - 15 u^4 + 6 u^5) = 1.7,
      * u = t / 4, by bisection (just before T/2 = 2 s, where d = 1.75). */
     double lo = 0.0, hi = 4.0;
@@ -529,6 +609,40 @@ static void test_follower_min_gap_at_the_crossing(void **state)
             assert_int_equal(fi, 0);
         }
         /* a committed change (min gap 0) is judged by the braking alone */
+        double b0 = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 1, 0.0, &fi, &li);
+        assert_true(b0 < cfg.follower_brake_max_mps2);
+    }
+}
+
+/* ... and the follower at d_min (6 m) already at the start: the same host (25 m/s, the line
+ * crossed at t_c ~ 1.98 s) and a follower at 20 m/s, g0 = 5.9 / 6.1 m behind now. Both are
+ * g0 + 5 t_c ~ 15.8 / 16.0 m = 0.79 / 0.80 s behind at the crossing (enough for 0.6 s) and
+ * need no braking, so only the gap now decides: 5.9 m < d_min is no start, 6.1 m is. A
+ * committed change (min gap 0) is judged by the braking alone and goes on with 5.9 m. */
+static void test_follower_at_the_minimum_distance_now(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    assert_true(fabs(cfg.d_min_m - 6.0) < 1e-12);
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = h.lon_T_s = 4.0;
+    const double g0[] = {5.9, 6.1};
+    for (unsigned k = 0; k < 2; ++k) {
+        lcp_prediction_t f = test_straight_prediction(-4.6 - g0[k], 3.5, 20.0, 0.0);
+        f.lane_rel = f.lane_rel_end = 1;
+        int fi = -2;
+        int li = -2;
+        double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 0, cfg.follower_min_gap_s, &fi, &li);
+        if (g0[k] < cfg.d_min_m) {
+            assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+        } else {
+            assert_true(b < cfg.follower_brake_max_mps2);
+            assert_int_equal(fi, 0);
+        }
         double b0 = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 1, 0.0, &fi, &li);
         assert_true(b0 < cfg.follower_brake_max_mps2);
     }
@@ -629,6 +743,7 @@ int main(void)
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
         cmocka_unit_test(test_wait_moves_to_its_place_in_the_gap),
+        cmocka_unit_test(test_wait_gives_way_after_its_patience),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
         cmocka_unit_test(test_flickering_gap_is_no_behaviour_switch),
         cmocka_unit_test(test_start_implies_continue_in_a_steady_world),
@@ -637,6 +752,7 @@ int main(void)
         cmocka_unit_test(test_back_passes),
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
         cmocka_unit_test(test_follower_min_gap_at_the_crossing),
+        cmocka_unit_test(test_follower_at_the_minimum_distance_now),
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_committed_finish_follows_the_leader),

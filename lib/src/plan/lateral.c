@@ -220,6 +220,16 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             }
         }
     }
+    /* A start also needs the follower at the minimum safe distance (d_min, eq. 4) now: a
+     * gap that only the host's own acceleration is to open before it crosses rests on the
+     * follower not keeping pace - and one that will not pass on the right, or follows the
+     * flow, does (its prediction from the history cannot know). */
+    if (min_gap_s > LCP_R(0.0) && fi[0] >= 0 &&
+        h_s[0] - f_s[0] - LCP_R(0.5) * (cfg->host_length_m + preds[fi[0]].length_m) < cfg->d_min_m) {
+        *follower = fi[2];
+        *leader = li[2];
+        return LCP_BRAKE_INFEASIBLE_MPS2;
+    }
     lcp_real_t worst = LCP_R(0.0);
     for (unsigned m = 1; m < 3; ++m) {
         lcp_real_t t = times[m];

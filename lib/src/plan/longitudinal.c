@@ -55,6 +55,22 @@ int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real
     return mn >= -LCP_R(1e-9) && mx <= cfg->v_max_mps + LCP_R(1e-9);
 }
 
+/* 1 when the profile's deceleration stays within floor_mps2 on [0, T] (floor 0: no floor
+ * beyond the envelope, which lcp_lon_within_bounds checks). */
+static int above_floor(const lcp_poly_t *s, lcp_real_t T, lcp_real_t floor_mps2)
+{
+    if (floor_mps2 >= LCP_R(0.0)) {
+        return 1;
+    }
+    lcp_poly_t v;
+    lcp_poly_t a;
+    lcp_real_t mn;
+    lcp_real_t mx;
+    lcp_poly_deriv(s, &v);
+    lcp_poly_deriv(&v, &a);
+    return lcp_poly_range(&a, LCP_R(0.0), T, &mn, &mx) == LCP_OK && mn >= floor_mps2 - LCP_R(1e-9);
+}
+
 /* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
 static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, lcp_real_t sT, lcp_real_t vT, lcp_real_t T)
 {
@@ -117,7 +133,7 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
                 continue;
             }
             res->evaluated++;
-            if (!lcp_lon_within_bounds(cfg, &s, T)) {
+            if (!lcp_lon_within_bounds(cfg, &s, T) || !above_floor(&s, T, pb->a_floor_mps2)) {
                 continue;
             }
             c[nc].i0 = (unsigned char)it;

@@ -106,6 +106,9 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
         lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->behaviour_since_us) * LCP_R(1e-6);
         pb.t_min_s = left_s > LCP_R(0.0) ? left_s + LCP_KEEP_PLAN_MIN_S : LCP_R(0.0);
     }
+    if (!w->in->request.mandatory) {
+        pb.a_floor_mps2 = -cfg->a_max_mps2;
+    }
     if (lcp_lon_plan(cfg, &pb, (int)cfg->full_enumeration, &o->lon[b]) != LCP_OK) {
         p->counters.plan_errors++;
         o->lon[b].found = 0;
@@ -113,10 +116,24 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     o->lon_done |= LCP_BEH_BIT(b);
 }
 
+/* The wait in effect has lasted wait_patience_s and the change has not started. The
+ * paper's wait keeps speed until a gap comes by; beside a target-lane car that keeps
+ * pace with the host (one that will not pass on the right, say, or follows its own
+ * leader at the host's speed) none ever does, however long the classifier prefers it.
+ * A driver who has waited that long makes room instead: accelerate or decelerate, if
+ * one is allowed and feasible. */
+static int wait_expired(const lcp_state_t *p)
+{
+    if (p->cfg.wait_patience_s <= LCP_R(0.0) || p->behaviour != LCP_BEH_WAIT) {
+        return 0;
+    }
+    return (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6) >= p->cfg.wait_patience_s;
+}
+
 /* The classifier's order (restricted to the category), each behaviour checked for
  * feasibility only when reached: the first feasible one is chosen; wait is always
- * feasible. With full_enumeration every plan is computed (the benchmark baseline); the
- * choice is the same. */
+ * feasible, and once it has expired (wait_expired) it comes last. With full_enumeration
+ * every plan is computed (the benchmark baseline); the choice is the same. */
 static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS],
                               seg1_options_t *o)
 {
@@ -128,8 +145,13 @@ static lcp_behaviour_t choose(lcp_state_t *p, int tgt, uint8_t allowed, const lc
     }
     uint8_t excluded = 0;
     lcp_behaviour_t b = LCP_BEH_WAIT;
+    const int patience_over = wait_expired(p);
     for (unsigned round = 0; round < LCP_BEHAVIOURS; ++round) {
         lcp_behaviour_t cand = lcp_behaviour_select(scores, allowed, excluded);
+        if (cand == LCP_BEH_WAIT && patience_over) {
+            excluded |= LCP_BEH_BIT(cand); /* the fallback, after the moves */
+            continue;
+        }
         if (cand == LCP_BEH_NONE || cand == LCP_BEH_WAIT) {
             break;
         }
@@ -191,9 +213,9 @@ static int keeps_plan(const lcp_state_t *p)
 }
 
 /* Stable choice: the behaviour of the last tick is kept, while it is allowed and
- * feasible, unless the new one wins by behaviour_hysteresis in score and the last
- * switch is behaviour_dwell_s old. Starting the change (lane change feasible) is not
- * held back: a gap is taken when it is there. */
+ * feasible, unless the new one wins by behaviour_hysteresis in score (or replaces a wait
+ * that has expired) and the last switch is behaviour_dwell_s old. Starting the change
+ * (lane change feasible) is not held back: a gap is taken when it is there. */
 static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS],
                                       lcp_behaviour_t b, seg1_options_t *o)
 {
@@ -222,7 +244,8 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
         }
         return b; /* forced: the last behaviour has no feasible plan any more */
     }
-    int wins = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis && dwell_s >= p->cfg.behaviour_dwell_s;
+    int better = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis || (b != LCP_BEH_WAIT && wait_expired(p));
+    int wins = better && dwell_s >= p->cfg.behaviour_dwell_s;
     if (!wins) {
         p->pending_count = 0;
         return prev;
