@@ -121,6 +121,58 @@ static void test_lon_plan_picks_cheapest_feasible(void **state)
     assert_true(30.0 + 20.0 * fast.T_s - sT - 4.6 >= cfg.d_min_m);
 }
 
+/* Strongest deceleration of profile s on [0, T], sampled densely (not lcp_poly_range). */
+static double min_accel_sampled(const lcp_poly_t *s, double T)
+{
+    double mn = 1e9;
+    for (int k = 0; k <= 2000; ++k) {
+        double t = T * k / 2000.0, h = 1e-3;
+        double a = (lcp_poly_eval(s, t + h) - 2.0 * lcp_poly_eval(s, t) + lcp_poly_eval(s, t - h)) / (h * h);
+        mn = a < mn ? a : mn;
+    }
+    return mn;
+}
+
+/* a_floor_mps2: a discretionary decelerate takes no profile that brakes harder than the
+ * floor. Dropping back behind a car beside the host at its 25 m/s, in plans of 3 s or
+ * more: the cheapest profile brakes harder than 2 m/s^2 (2.6 at T = 4 s); with the floor
+ * at -2 the chosen one does not (a longer, dearer one). */
+static void test_lon_plan_keeps_its_floor(void **state)
+{
+    (void)state;
+    lcp_prediction_t leader;
+    memset(&leader, 0, sizeof leader);
+    leader.s0_m = 0.0;
+    leader.v0_mps = 25.0;
+    leader.length_m = 4.5;
+    leader.width_m = 1.8;
+    leader.d_of_s.n = 1;
+    leader.d_of_s.c[0] = -3.5;
+    leader.d_end_m = -3.5;
+    leader.s_span_m = 1e9;
+    lcp_scene_t sc;
+    lcp_scene_build(&cfg, &leader, 1, &sc);
+    lcp_lon_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.v0_mps = 25.0;
+    pb.dv_sign = -1;
+    pb.ref = (lcp_lon_ref_t){1, 0.0, 25.0, 0.0, 4.6};
+    pb.gap_leader = &leader;
+    pb.scene = &sc;
+    pb.t_min_s = 3.0;
+    lcp_lon_result_t free_, floored;
+    lcp_lon_plan(&cfg, &pb, 1, &free_);
+    pb.a_floor_mps2 = -2.0;
+    lcp_lon_plan(&cfg, &pb, 1, &floored);
+    assert_true(free_.found && floored.found);
+    print_message("floor: cheapest brakes at %.2f m/s^2 (T %.0f s), with the floor %.2f m/s^2 (T %.0f s)\n",
+                  min_accel_sampled(&free_.s, free_.T_s), free_.T_s, min_accel_sampled(&floored.s, floored.T_s),
+                  floored.T_s);
+    assert_true(min_accel_sampled(&free_.s, free_.T_s) < -2.0);
+    assert_true(min_accel_sampled(&floored.s, floored.T_s) >= -2.0 - 1e-6);
+    assert_true(floored.cost >= free_.cost);
+}
+
 static void test_lat_curvature_and_slip(void **state)
 {
     (void)state;
@@ -185,6 +237,7 @@ int main(void)
         cmocka_unit_test_setup(test_lon_cost_closed_form, setup),
         cmocka_unit_test_setup(test_lon_bounds, setup),
         cmocka_unit_test_setup(test_lon_plan_picks_cheapest_feasible, setup),
+        cmocka_unit_test_setup(test_lon_plan_keeps_its_floor, setup),
         cmocka_unit_test_setup(test_lat_curvature_and_slip, setup),
         cmocka_unit_test_setup(test_lat_cost_terms, setup),
     };

@@ -106,6 +106,9 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
         lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->behaviour_since_us) * LCP_R(1e-6);
         pb.t_min_s = left_s > LCP_R(0.0) ? left_s + LCP_KEEP_PLAN_MIN_S : LCP_R(0.0);
     }
+    /* A discretionary move is a comfort manoeuvre: it brakes at most as hard as the
+     * envelope lets it accelerate (the cheapest profile of eq. 5 that drops back behind a
+     * car beside took -3.5 m/s^2 in traffic); a mandatory one may use the envelope. */
     if (!w->in->request.mandatory) {
         pb.a_floor_mps2 = -cfg->a_max_mps2;
     }
