@@ -565,6 +565,17 @@ static void test_case_b_lets_the_fast_car_pass(void **state)
     assert_false(w.collided);
 }
 
+/* A change of 3.5 m in 4 s at a constant 25 m/s (the host of the crossing tests). */
+static lcp_host_traj_t change_at_25(void)
+{
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = h.lon_T_s = 4.0;
+    return h;
+}
+
 /* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
  * a line 1.7 m over at t_c (just before 2 s); a follower at 20 m/s, constant speed, is then
  * gap = 25 t_c - (s0 + 20 t_c) - 4.6 m behind. It needs no braking (slower than the host), so
@@ -576,11 +587,7 @@ static void test_follower_min_gap_at_the_crossing(void **state)
     lcp_config_t cfg;
     lcp_config_default(&cfg);
     cfg.follower_min_gap_s = 1.0;
-    lcp_host_traj_t h;
-    memset(&h, 0, sizeof h);
-    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
-    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
-    h.lat_T_s = h.lon_T_s = 4.0;
+    lcp_host_traj_t h = change_at_25();
     const double gaps[] = {16.0, 19.9, 20.1, 24.0}; /* time gaps 0.80, 0.995, 1.005, 1.20 s */
     /* The crossing of the line at 1.7 m: the root of 3.5 (10 u^3 - 15 u^4 + 6 u^5) = 1.7,
      * u = t / 4, by bisection (just before T/2 = 2 s, where d = 1.75). */
@@ -625,11 +632,7 @@ static void test_follower_at_the_minimum_distance_now(void **state)
     lcp_config_t cfg;
     lcp_config_default(&cfg);
     assert_true(fabs(cfg.d_min_m - 6.0) < 1e-12);
-    lcp_host_traj_t h;
-    memset(&h, 0, sizeof h);
-    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
-    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
-    h.lat_T_s = h.lon_T_s = 4.0;
+    lcp_host_traj_t h = change_at_25();
     const double g0[] = {5.9, 6.1};
     for (unsigned k = 0; k < 2; ++k) {
         lcp_prediction_t f = test_straight_prediction(-4.6 - g0[k], 3.5, 20.0, 0.0);
@@ -718,11 +721,7 @@ static void test_leader_time_gap_decides_the_leader_bound(void **state)
     lcp_config_t cfg;
     lcp_config_default(&cfg);
     assert_true(fabs(cfg.leader_time_gap_s - 0.7) < 1e-12);
-    lcp_host_traj_t h;
-    memset(&h, 0, sizeof h);
-    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
-    assert_int_equal(lcp_quartic_lon(25.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
-    h.lat_T_s = h.lon_T_s = 4.0;
+    lcp_host_traj_t h = change_at_25();
     lcp_prediction_t l = test_straight_prediction(20.0 + 0.5 * (4.5 + cfg.host_length_m), 3.5, 25.0, 0.0);
     l.lane_rel = l.lane_rel_end = 1;
     int fi = -2;

@@ -82,31 +82,46 @@ static void test_lon_bounds(void **state)
     assert_false(lcp_lon_within_bounds(&cfg, &s, 4.0));
 }
 
+/* A car in the lane to the right (d = -3.5 m) at constant speed, s0 ahead of the host. */
+static lcp_prediction_t right_lane_car(double s0_m, double v_mps)
+{
+    lcp_prediction_t c;
+    memset(&c, 0, sizeof c);
+    c.s0_m = s0_m;
+    c.v0_mps = v_mps;
+    c.length_m = 4.5;
+    c.width_m = 1.8;
+    c.d_of_s.n = 1;
+    c.d_of_s.c[0] = -3.5;
+    c.d_end_m = -3.5;
+    c.s_span_m = 1e9;
+    return c;
+}
+
+/* Segment 1 of a host at 25 m/s that decelerates into the gap behind `leader` (the only
+ * object: sc is built from it; the own lane holds nobody). */
+static lcp_lon_problem_t drop_behind(const lcp_prediction_t *leader, lcp_scene_t *sc)
+{
+    lcp_scene_build(&cfg, leader, 1, sc);
+    lcp_lon_problem_t pb;
+    memset(&pb, 0, sizeof pb);
+    pb.v0_mps = 25.0;
+    pb.dv_sign = -1;
+    pb.ref = (lcp_lon_ref_t){1, leader->s0_m, leader->v0_mps, 0.0, 4.6};
+    pb.gap_leader = leader;
+    pb.scene = sc;
+    pb.own_lane_mask = 0;
+    return pb;
+}
+
 static void test_lon_plan_picks_cheapest_feasible(void **state)
 {
     (void)state;
     /* Empty scene, decelerate behind a leader 30 m ahead at 20 m/s (host 25 m/s). The
      * pruned search (cost order, first feasible) must equal the exhaustive one. */
-    lcp_prediction_t leader;
-    memset(&leader, 0, sizeof leader);
-    leader.s0_m = 30.0;
-    leader.v0_mps = 20.0;
-    leader.length_m = 4.5;
-    leader.width_m = 1.8;
-    leader.d_of_s.n = 1;
-    leader.d_of_s.c[0] = -3.5;
-    leader.d_end_m = -3.5;
-    leader.s_span_m = 1e9;
+    lcp_prediction_t leader = right_lane_car(30.0, 20.0);
     lcp_scene_t sc;
-    lcp_scene_build(&cfg, &leader, 1, &sc);
-    lcp_lon_problem_t pb;
-    memset(&pb, 0, sizeof pb);
-    pb.v0_mps = 25.0;
-    pb.dv_sign = -1;
-    pb.ref = (lcp_lon_ref_t){1, 30.0, 20.0, 0.0, 4.6};
-    pb.gap_leader = &leader;
-    pb.scene = &sc;
-    pb.own_lane_mask = 0;
+    lcp_lon_problem_t pb = drop_behind(&leader, &sc);
     lcp_lon_result_t fast, full;
     lcp_lon_plan(&cfg, &pb, 0, &fast);
     lcp_lon_plan(&cfg, &pb, 1, &full);
@@ -140,25 +155,9 @@ static double min_accel_sampled(const lcp_poly_t *s, double T)
 static void test_lon_plan_keeps_its_floor(void **state)
 {
     (void)state;
-    lcp_prediction_t leader;
-    memset(&leader, 0, sizeof leader);
-    leader.s0_m = 0.0;
-    leader.v0_mps = 25.0;
-    leader.length_m = 4.5;
-    leader.width_m = 1.8;
-    leader.d_of_s.n = 1;
-    leader.d_of_s.c[0] = -3.5;
-    leader.d_end_m = -3.5;
-    leader.s_span_m = 1e9;
+    lcp_prediction_t leader = right_lane_car(0.0, 25.0);
     lcp_scene_t sc;
-    lcp_scene_build(&cfg, &leader, 1, &sc);
-    lcp_lon_problem_t pb;
-    memset(&pb, 0, sizeof pb);
-    pb.v0_mps = 25.0;
-    pb.dv_sign = -1;
-    pb.ref = (lcp_lon_ref_t){1, 0.0, 25.0, 0.0, 4.6};
-    pb.gap_leader = &leader;
-    pb.scene = &sc;
+    lcp_lon_problem_t pb = drop_behind(&leader, &sc);
     pb.t_min_s = 3.0;
     lcp_lon_result_t free_, floored;
     lcp_lon_plan(&cfg, &pb, 1, &free_);

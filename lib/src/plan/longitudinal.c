@@ -34,7 +34,8 @@ lcp_real_t lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t
     return j;
 }
 
-int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T)
+/* 1 when s keeps a in [a_lo, a_max] and v in [0, v_max] on [0, T] (exact ranges). */
+static int within(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T, lcp_real_t a_lo_mps2)
 {
     lcp_poly_t v;
     lcp_poly_t a;
@@ -46,7 +47,7 @@ int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real
         return 0;
     }
     /* Tolerance so a profile starting exactly at a bound is not rejected by rounding. */
-    if (mn < cfg->a_min_mps2 - LCP_R(1e-9) || mx > cfg->a_max_mps2 + LCP_R(1e-9)) {
+    if (mn < a_lo_mps2 - LCP_R(1e-9) || mx > cfg->a_max_mps2 + LCP_R(1e-9)) {
         return 0;
     }
     if (lcp_poly_range(&v, LCP_R(0.0), T, &mn, &mx) != LCP_OK) {
@@ -55,20 +56,9 @@ int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real
     return mn >= -LCP_R(1e-9) && mx <= cfg->v_max_mps + LCP_R(1e-9);
 }
 
-/* 1 when the profile's deceleration stays within floor_mps2 on [0, T] (floor 0: no floor
- * beyond the envelope, which lcp_lon_within_bounds checks). */
-static int above_floor(const lcp_poly_t *s, lcp_real_t T, lcp_real_t floor_mps2)
+int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T)
 {
-    if (floor_mps2 >= LCP_R(0.0)) {
-        return 1;
-    }
-    lcp_poly_t v;
-    lcp_poly_t a;
-    lcp_real_t mn;
-    lcp_real_t mx;
-    lcp_poly_deriv(s, &v);
-    lcp_poly_deriv(&v, &a);
-    return lcp_poly_range(&a, LCP_R(0.0), T, &mn, &mx) == LCP_OK && mn >= floor_mps2 - LCP_R(1e-9);
+    return within(cfg, s, T, cfg->a_min_mps2);
 }
 
 /* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
@@ -133,7 +123,12 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
                 continue;
             }
             res->evaluated++;
-            if (!lcp_lon_within_bounds(cfg, &s, T) || !above_floor(&s, T, pb->a_floor_mps2)) {
+            /* the envelope, or the problem's own floor when it is set (and stricter) */
+            lcp_real_t a_lo = cfg->a_min_mps2;
+            if (pb->a_floor_mps2 < LCP_R(0.0)) {
+                a_lo = lcp_fmax(pb->a_floor_mps2, cfg->a_min_mps2);
+            }
+            if (!within(cfg, &s, T, a_lo)) {
                 continue;
             }
             c[nc].i0 = (unsigned char)it;
