@@ -576,6 +576,35 @@ static lcp_host_traj_t change_at_25(void)
     return h;
 }
 
+/* When change_at_25() crosses a line 1.7 m over: the root of 3.5 (10 u^3 - 15 u^4 + 6 u^5)
+ * = 1.7, u = t / 4, by bisection (just before T/2 = 2 s, where d = 1.75). */
+static double crossing_of_1p7(void)
+{
+    double lo = 0.0, hi = 4.0;
+    for (int it = 0; it < 60; ++it) {
+        double t = 0.5 * (lo + hi), u = t / 4.0;
+        if (3.5 * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u) < 1.7) {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* lcp_lat_follower_brake for change_at_25() and one target-lane follower f: a start
+ * (min gap cfg->follower_min_gap_s, the host held to host_brake_mps2) or, committed = 1, a
+ * committed change (min gap 0, no braking held). *fi: the follower's index at T. */
+static double judge_follower(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_prediction_t f, int committed,
+                             double host_brake_mps2, int *fi)
+{
+    f.lane_rel = f.lane_rel_end = 1;
+    int li = -2;
+    *fi = -2;
+    return lcp_lat_follower_brake(cfg, h, 4.0, &f, 1, 1u, 1, 1.7, committed, committed ? 0.0 : cfg->follower_min_gap_s,
+                                  committed ? 0.0 : host_brake_mps2, fi, &li);
+}
+
 /* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
  * a line 1.7 m over at t_c (just before 2 s); a follower at 20 m/s, constant speed, is then
  * gap = 25 t_c - (s0 + 20 t_c) - 4.6 m behind. It needs no braking (slower than the host), so
@@ -589,26 +618,13 @@ static void test_follower_min_gap_at_the_crossing(void **state)
     cfg.follower_min_gap_s = 1.0;
     lcp_host_traj_t h = change_at_25();
     const double gaps[] = {16.0, 19.9, 20.1, 24.0}; /* time gaps 0.80, 0.995, 1.005, 1.20 s */
-    /* The crossing of the line at 1.7 m: the root of 3.5 (10 u^3 - 15 u^4 + 6 u^5) = 1.7,
-     * u = t / 4, by bisection (just before T/2 = 2 s, where d = 1.75). */
-    double lo = 0.0, hi = 4.0;
-    for (int it = 0; it < 60; ++it) {
-        double t = 0.5 * (lo + hi), u = t / 4.0;
-        if (3.5 * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u) < 1.7) {
-            lo = t;
-        } else {
-            hi = t;
-        }
-    }
-    const double t_c = 0.5 * (lo + hi);
+    const double t_c = crossing_of_1p7();
     assert_true(t_c > 1.96 && t_c < 2.0);
     for (unsigned k = 0; k < 4; ++k) {
         /* host 25 m/s, follower 20 m/s: bumper gap gaps[k] at t_c */
         lcp_prediction_t f = test_straight_prediction(25.0 * t_c - 20.0 * t_c - 4.6 - gaps[k], 3.5, 20.0, 0.0);
-        f.lane_rel = f.lane_rel_end = 1;
-        int fi = -2;
-        int li = -2;
-        double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 0, cfg.follower_min_gap_s, &fi, &li);
+        int fi;
+        double b = judge_follower(&cfg, &h, f, 0, 0.0, &fi);
         if (gaps[k] / 20.0 < cfg.follower_min_gap_s) {
             assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
         } else {
@@ -616,7 +632,7 @@ static void test_follower_min_gap_at_the_crossing(void **state)
             assert_int_equal(fi, 0);
         }
         /* a committed change (min gap 0) is judged by the braking alone */
-        double b0 = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 1, 0.0, &fi, &li);
+        double b0 = judge_follower(&cfg, &h, f, 1, 0.0, &fi);
         assert_true(b0 < cfg.follower_brake_max_mps2);
     }
 }
@@ -636,19 +652,44 @@ static void test_follower_at_the_minimum_distance_now(void **state)
     const double g0[] = {5.9, 6.1};
     for (unsigned k = 0; k < 2; ++k) {
         lcp_prediction_t f = test_straight_prediction(-4.6 - g0[k], 3.5, 20.0, 0.0);
-        f.lane_rel = f.lane_rel_end = 1;
-        int fi = -2;
-        int li = -2;
-        double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 0, cfg.follower_min_gap_s, &fi, &li);
+        int fi;
+        double b = judge_follower(&cfg, &h, f, 0, 0.0, &fi);
         if (g0[k] < cfg.d_min_m) {
             assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
         } else {
             assert_true(b < cfg.follower_brake_max_mps2);
             assert_int_equal(fi, 0);
         }
-        double b0 = lcp_lat_follower_brake(&cfg, &h, 4.0, &f, 1, 1u, 1, 1.7, 1, 0.0, &fi, &li);
+        double b0 = judge_follower(&cfg, &h, f, 1, 0.0, &fi);
         assert_true(b0 < cfg.follower_brake_max_mps2);
     }
+}
+
+/* ... and against a host that brakes as its lane end's stop asks (host_brake_mps2) until
+ * it crosses: the same host and a follower at 20 m/s 22 m (1.1 s) behind at the crossing,
+ * 12.1 m behind now. Held to 1.5 m/s^2 until t_c the host is 0.5 * 1.5 * t_c^2 = 2.94 m
+ * further back there: 19.06 m = 0.953 s, below a 1.0 s minimum gap - no start; without
+ * the braking, 1.1 s - a start. */
+static void test_follower_judged_against_the_lane_end_braking(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.follower_min_gap_s = 1.0;
+    lcp_host_traj_t h = change_at_25();
+    const double t_c = crossing_of_1p7();
+    lcp_prediction_t f = test_straight_prediction(25.0 * t_c - 20.0 * t_c - 4.6 - 22.0, 3.5, 20.0, 0.0);
+    int fi;
+    assert_true(22.0 - 5.0 * t_c >= cfg.d_min_m); /* not the d_min rule that decides */
+    double b0 = judge_follower(&cfg, &h, f, 0, 0.0, &fi);
+    assert_true(b0 < cfg.follower_brake_max_mps2);
+    assert_true((22.0 - 0.5 * 1.5 * t_c * t_c) / 20.0 < cfg.follower_min_gap_s);
+    double b1 = judge_follower(&cfg, &h, f, 0, 1.5, &fi);
+    assert_true(b1 >= LCP_BRAKE_INFEASIBLE_MPS2);
+    /* a little braking that still leaves 1.0 s: a start */
+    assert_true((22.0 - 0.5 * 0.5 * t_c * t_c) / 20.0 > cfg.follower_min_gap_s);
+    double b2 = judge_follower(&cfg, &h, f, 0, 0.5, &fi);
+    assert_true(b2 < cfg.follower_brake_max_mps2);
 }
 
 /* lcp_lat_reacting_mask: in the goal lane, behind the host (followers) and entirely ahead
@@ -726,11 +767,11 @@ static void test_leader_time_gap_decides_the_leader_bound(void **state)
     l.lane_rel = l.lane_rel_end = 1;
     int fi = -2;
     int li = -2;
-    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, &fi, &li);
+    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, &fi, &li);
     assert_true(b < cfg.follower_brake_max_mps2);
     assert_int_equal(li, 0);
     cfg.leader_time_gap_s = cfg.time_gap_s;
-    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, &fi, &li);
+    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, &fi, &li);
     assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
 }
 
@@ -752,6 +793,7 @@ int main(void)
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
         cmocka_unit_test(test_follower_min_gap_at_the_crossing),
         cmocka_unit_test(test_follower_at_the_minimum_distance_now),
+        cmocka_unit_test(test_follower_judged_against_the_lane_end_braking),
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_committed_finish_follows_the_leader),

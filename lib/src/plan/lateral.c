@@ -134,7 +134,7 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
-                              int *follower, int *leader)
+                              lcp_real_t host_brake_mps2, int *follower, int *leader)
 {
     /* Moment the host centre crosses the lane line: between the first sample past it and
      * the one before, linearly interpolated (else T/2). Not the first sample itself: a
@@ -254,6 +254,15 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             lcp_real_t tb = lcp_fmin(t, t_stop);
             lcp_real_t hs_eff = h_s[m] - LCP_R(0.5) * b_lead * tb * tb;
             lcp_real_t hv_eff = lcp_fmax(LCP_R(0.0), h_v[m] - b_lead * t);
+            if (host_brake_mps2 > LCP_R(0.0)) {
+                /* braking on [0, t_cross] only (the lane it ends in is left there), at most
+                 * to a stop; the larger of the two losses counts (the command is the
+                 * minimum of the two laws, not their sum) */
+                lcp_real_t th = lcp_fmin(lcp_fmin(t, t_cross), h_v[0] / host_brake_mps2);
+                lcp_real_t ds = LCP_R(0.5) * host_brake_mps2 * th * th + host_brake_mps2 * th * (t - th);
+                hs_eff = lcp_fmin(hs_eff, h_s[m] - ds);
+                hv_eff = lcp_fmin(hv_eff, lcp_fmax(LCP_R(0.0), h_v[m] - host_brake_mps2 * th));
+            }
             if (m == 2u) {
                 /* After the change the host goes back to its set speed: a follower that is
                  * faster than that must be able to live with it, not just with vT. */
@@ -340,7 +349,8 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
                     const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
-                                 LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s, fi, li);
+                                 LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s,
+                                 pb->host_brake_mps2, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;

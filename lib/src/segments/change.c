@@ -86,6 +86,14 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.target_lane_rel = (int8_t)target_rel;
     pb.extra_margin_m = extra_margin_m;
     pb.follower_min_gap_s = follower_min_gap_s;
+    /* A start from a lane that ends: the stop law stays on until the host's centre has left
+     * the lane (control), whatever the plan's speed profile says - the follower is judged
+     * against a host that brakes as that law asks now (a start that ignored it left the
+     * new follower 0.22 s behind at the crossing in SUMO's on-ramp traffic). */
+    if (follower_min_gap_s > LCP_R(0.0)) {
+        lcp_real_t a_end = lcp_change_lane_end_accel(p);
+        pb.host_brake_mps2 = a_end < LCP_R(0.0) ? -a_end : LCP_R(0.0);
+    }
     /* Schmitt trigger on the follower bound: a change that was not feasible on the last
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the

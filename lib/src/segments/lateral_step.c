@@ -125,7 +125,7 @@ static int plan_unsafe(const lcp_state_t *p)
         int fi = -1;
         int li = -1;
         lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
-                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), &fi, &li);
+                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0), &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
         }
