@@ -107,6 +107,11 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
     unsigned nt = lcp_config_lon_t_count(cfg);
     int kmax = (int)cfg->lon_dv_count;
     memset(res, 0, sizeof *res);
+    /* the envelope, or the problem's own floor when it is set (and stricter) */
+    lcp_real_t a_lo = cfg->a_min_mps2;
+    if (pb->a_floor_mps2 < LCP_R(0.0)) {
+        a_lo = lcp_fmax(pb->a_floor_mps2, cfg->a_min_mps2);
+    }
     for (unsigned it = 0; it < nt; ++it) {
         int klo = pb->dv_sign > 0 ? 1 : (pb->dv_sign < 0 ? -kmax : 0);
         int khi = pb->dv_sign > 0 ? kmax : (pb->dv_sign < 0 ? -1 : 0);
@@ -123,11 +128,6 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
                 continue;
             }
             res->evaluated++;
-            /* the envelope, or the problem's own floor when it is set (and stricter) */
-            lcp_real_t a_lo = cfg->a_min_mps2;
-            if (pb->a_floor_mps2 < LCP_R(0.0)) {
-                a_lo = lcp_fmax(pb->a_floor_mps2, cfg->a_min_mps2);
-            }
             if (!within(cfg, &s, T, a_lo)) {
                 continue;
             }
