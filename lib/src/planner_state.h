@@ -120,6 +120,11 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
                      lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
                      lcp_lat_result_t *res);
 
+/** The speed a change into lane target_rel ends at: that lane's flow (its leader within
+ *  LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS from the present speed,
+ *  within [0, v_max]. Cost O(objects). */
+lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
+
 /** Urgency of a mandatory change, 0 (far, or not mandatory) .. 1 (at the end): 1 -
  *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */
 lcp_real_t lcp_change_urgency(const lcp_state_t *p);

@@ -32,8 +32,9 @@
  * LCP_GAP_POS_DV_MAX_MPS), the host moves to the place in it that splits the room as the
  * start check needs it (follower_min_gap_s : leader_time_gap_s): gains on the position
  * error (1/s^2) and on the speed difference to the gap (1/s; together damping 0.8),
- * at most LCP_GAP_POS_ACCEL_MPS2 either way, for gaps with room for both time gaps and at
- * most LCP_GAP_POS_ROOM_M. */
+ * at most LCP_GAP_POS_ACCEL_MPS2 either way, for gaps with room for both time gaps (in a
+ * wide one, the follower's time gap plus d_min behind the host; a mandatory change only
+ * in gaps with a leader and at most LCP_GAP_POS_ROOM_M). */
 #define LCP_GAP_POS_DV_MAX_MPS LCP_R(2.0)
 #define LCP_GAP_POS_K_POS LCP_R(0.1)
 #define LCP_GAP_POS_K_VEL LCP_R(0.5)

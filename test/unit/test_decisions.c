@@ -149,6 +149,7 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
  * LCP_GAP_POS_ACCEL_MPS2 either way, and changes into the gap. */
 typedef struct {
     double t_start, follower_gap_at_start_m, max_abs_accel_seg1;
+    double t_cross, follower_gap_s_at_cross; /* the host's centre over the line to lane 0 */
 } gap_pos_ctx_t;
 
 static void gap_pos_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
@@ -163,6 +164,10 @@ static void gap_pos_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
         w->obj[0].idm = 1; /* from now on the follower reacts (to the host once it is ahead in its lane) */
         w->obj[0].v_desired = 25.0;
     }
+    if (c->t_start >= 0.0 && c->t_cross <= 0.0 && w->d < 0.5 * w->lane_width) {
+        c->t_cross = w->t;
+        c->follower_gap_s_at_cross = (w->s - w->obj[0].s - 0.5 * (4.7 + w->obj[0].length)) / w->obj[0].v;
+    }
     if (o->segment == LCP_SEG_COMPLETE) w->request.direction = LCP_SIDE_NONE;
 }
 
@@ -176,7 +181,7 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     (void)sim_add(&w, 1, 0, -10.0, 25.0);
     (void)sim_add(&w, 2, 0, 40.0, 25.0);
     w.request.direction = LCP_SIDE_RIGHT;
-    gap_pos_ctx_t c = {-1.0, 0.0, 0.0};
+    gap_pos_ctx_t c = {-1.0, 0.0, 0.0, 0.0, 0.0};
     run_result_t r;
     run_scenario(&P, &w, 25.0, gap_pos_hook, &c, &r);
     print_message("gap place: change started at %.2f s with the follower %.1f m behind, segment 1 |a| <= %.2f\n",
@@ -189,6 +194,125 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s < w.s && w.obj[1].s > w.s); /* in the gap */
+    assert_false(w.collided);
+}
+
+/* Classifier weights that rank lane change > wait > decelerate > accelerate whatever the
+ * scene (bias only), so a rule of segment 1 is seen apart from the hand-set weights. */
+static void rank_by_bias(lcp_config_t *cfg)
+{
+    static const double bias[LCP_BEHAVIOURS] = {2.0, 1.0, 0.0, 0.5}; /* LC, WAIT, ACC, DEC */
+    memset(cfg->weights, 0, sizeof cfg->weights);
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned col = 0; col < LCP_PATTERN_COLS; ++col) {
+            cfg->weights[b][LCP_PR_BIAS][col] = (lcp_real_t)bias[b];
+        }
+    }
+}
+
+/* A wide gap beside, with a car 3 m behind the host's rear at the host's 25 m/s and no
+ * target-lane leader in range; the own-lane leader 45 m ahead (bumper to bumper, 1.8 s)
+ * at 25 m/s. The host waits (bias-only classifier, no patience: only the wait's own
+ * positioning can help). It moves forward to the follower's share - its 0.6 s at the
+ * crossing plus d_min, 21 m, not the middle of an endless gap - closing on its own leader
+ * to no less than the change's leader time gap (the cruise gap of 1.5 s would hold it
+ * where it is), and changes in front of the car. A mandatory change in the same scene
+ * does not chase the car (it drops back behind one that keeps pace: see
+ * gap_position_accel). */
+static void wide_gap_case(int mandatory, gap_pos_ctx_t *c, sim_t *w, run_result_t *r)
+{
+    lcp_config_t cfg = cfg_with(25.0);
+    cfg.wait_patience_s = 0.0;
+    rank_by_bias(&cfg);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, 25.0, 1, 3);
+    (void)sim_add(w, 1, 0, -(3.0 + 4.7), 25.0); /* obj[0]: the follower; equal lengths 4.7 m */
+    (void)sim_add(w, 2, 1, 45.0 + 4.7, 25.0);
+    w->request.direction = LCP_SIDE_RIGHT;
+    if (mandatory) {
+        w->request.mandatory = 1;
+        w->request.has_end = 1;
+        w->request.dist_to_end_m = 3000.0; /* an exit far ahead */
+    }
+    *c = (gap_pos_ctx_t){-1.0, 0.0, 0.0, 0.0, 0.0};
+    run_scenario(&P, w, mandatory ? 10.0 : 24.0, gap_pos_hook, c, r);
+}
+
+static void test_wait_moves_forward_in_a_wide_gap(void **state)
+{
+    (void)state;
+    gap_pos_ctx_t c;
+    sim_t w;
+    run_result_t r;
+    wide_gap_case(0, &c, &w, &r);
+    print_message("wide gap: change started at %.2f s with the follower %.1f m behind, %.2f s at the crossing, "
+                  "segment 1 |a| <= %.2f\n",
+                  c.t_start, c.follower_gap_at_start_m, c.follower_gap_s_at_cross, c.max_abs_accel_seg1);
+    assert_true(c.t_start > 0.0 && c.t_start < 20.0);
+    /* It started on its way to about 0.6 s * 25 m/s + 6 m = 21 m (the start check takes
+     * the gap once it is >= 0.6 s at the crossing, with the host still faster): not at
+     * the 3 m it had, not past its place. */
+    assert_true(c.follower_gap_at_start_m > 6.0 && c.follower_gap_at_start_m < 21.0);
+    assert_true(c.follower_gap_s_at_cross >= 0.6 - 0.05);
+    assert_true(c.max_abs_accel_seg1 <= LCP_GAP_POS_ACCEL_MPS2 + 1e-9);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s < w.s); /* ahead of the car */
+    assert_false(w.collided);
+    wide_gap_case(1, &c, &w, &r);
+    print_message("wide gap, mandatory: start %.2f s, segment 1 |a| <= %.2f, host %.2f m/s after 10 s\n", c.t_start,
+                  c.max_abs_accel_seg1, w.v);
+    assert_true(c.t_start < 0.0);      /* no place taken in front of the car */
+    assert_true(w.v <= 25.0 + 0.05);   /* and no chase */
+}
+
+/* The place in front of the car beside is out of reach: the host (26.8 m/s) is held by
+ * its own leader 25 m ahead (bumper to bumper, 0.93 s) at 26.8 m/s, the target-lane car
+ * is 1 m behind the host's rear at 27.8 m/s, the next one 70 m ahead at 27.8 m/s. To
+ * take the gap in front of the car the host would have to close on its leader to less
+ * than leader_time_gap_s; it does not try, keeps its lane's law, lets the faster car
+ * pass and changes behind it (bias-only classifier, no patience: the wait alone). */
+typedef struct {
+    gap_pos_ctx_t g;
+    double max_own_time_gap_s; /* to the own-lane leader (obj[2]) in segment 1 */
+} reach_ctx_t;
+
+static void reach_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    reach_ctx_t *c = ctx;
+    gap_pos_hook(w, o, &c->g);
+    if (o->segment == LCP_SEG_BEHAVIOUR) {
+        double tg = (w->obj[2].s - w->s - 4.7) / w->v;
+        c->max_own_time_gap_s = fmax(c->max_own_time_gap_s, tg);
+    }
+}
+
+static void test_wait_lets_the_car_pass_when_its_place_is_out_of_reach(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(30.0);
+    cfg.wait_patience_s = 0.0;
+    rank_by_bias(&cfg);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 26.8, 1, 3);
+    (void)sim_add(&w, 1, 0, -(1.0 + 4.7), 27.8);
+    (void)sim_add(&w, 2, 0, 70.0, 27.8);
+    (void)sim_add(&w, 3, 1, 25.0 + 4.7, 26.8);
+    w.request.direction = LCP_SIDE_RIGHT;
+    reach_ctx_t c = {{-1.0, 0.0, 0.0, 0.0, 0.0}, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 30.0, reach_hook, &c, &r);
+    print_message("out of reach: change started at %.2f s, completed at %.2f s; own leader up to %.2f s in segment 1\n",
+                  c.g.t_start, r.t_complete, c.max_own_time_gap_s);
+    /* It kept its lane's law and fell back to the cruise gap (1.5 s: up to 1.55 s), so the
+     * car passed and the change started at 7.2 s; pursuing the place it kept closer
+     * (up to 1.22 s) and started at 8.5 s, checked with the rule disabled. */
+    assert_true(c.max_own_time_gap_s > 1.4);
+    assert_true(c.g.t_start > 0.0 && c.g.t_start < 8.0);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s > w.s); /* behind the car that passed */
     assert_false(w.collided);
 }
 
@@ -228,13 +352,7 @@ static void patience_case(double patience_s, patience_ctx_t *c, sim_t *w, run_re
 {
     lcp_config_t cfg = cfg_with(25.0);
     cfg.wait_patience_s = patience_s;
-    static const double bias[LCP_BEHAVIOURS] = {2.0, 1.0, 0.0, 0.5}; /* LC, WAIT, ACC, DEC */
-    memset(cfg.weights, 0, sizeof cfg.weights);
-    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
-        for (unsigned col = 0; col < LCP_PATTERN_COLS; ++col) {
-            cfg.weights[b][LCP_PR_BIAS][col] = (lcp_real_t)bias[b];
-        }
-    }
+    rank_by_bias(&cfg);
     assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_init(w, 25.0, 1, 3);
     (void)sim_add(w, 1, 0, -14.0, 25.0);
@@ -267,6 +385,68 @@ static void test_wait_gives_way_after_its_patience(void **state)
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s > w.s); /* behind the car that kept pace */
+    assert_false(w.collided);
+}
+
+/* The target lane speeds up while the host changes into it: its leader, 35 m ahead at the
+ * host's 25 m/s when the change starts, accelerates at 1.5 m/s^2 to 29 m/s, and the new
+ * follower 35 m behind (IDM, desired 30 m/s) follows it. The start fixed the plan's end
+ * speed to the flow as it was (25 m/s); in motion the speed profile is planned again as
+ * the flow moves away from it (more than 1 m/s), so the host enters at the lane's speed
+ * instead of holding the old one while the follower closes in (an abort in SUMO's
+ * highway traffic, 1000 veh/h/lane). Checked independently: the host's speed when the
+ * change completes against the leader's, the envelope, no abort. */
+typedef struct {
+    double v_complete, v_leader_complete, v_at_start;
+    int started;
+} refresh_ctx_t;
+
+static void refresh_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    refresh_ctx_t *c = ctx;
+    sim_obj_t *lead = &w->obj[0];
+    if (o->reason == LCP_REASON_MOTION_STARTED && !c->started) {
+        c->started = 1;
+        c->v_at_start = w->v;
+    }
+    lead->a = c->started && lead->v < 29.0 ? 1.5 : 0.0;
+    if (o->segment == LCP_SEG_COMPLETE && c->v_complete <= 0.0) {
+        c->v_complete = w->v;
+        c->v_leader_complete = lead->v;
+        w->request.direction = LCP_SIDE_NONE;
+    }
+}
+
+static void test_change_adapts_its_speed_to_the_target_lane(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(30.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    (void)sim_add(&w, 1, 0, 35.0, 25.0);                 /* obj[0]: the new leader */
+    sim_obj_t *fol = sim_add(&w, 2, 0, -35.0, 25.0);     /* the new follower */
+    fol->idm = 1;
+    fol->v_desired = 30.0;
+    (void)sim_add(&w, 3, 1, 60.0, 25.0);                 /* holds the host at 25 m/s before */
+    w.request.direction = LCP_SIDE_RIGHT;
+    refresh_ctx_t c = {0.0, 0.0, 0.0, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 15.0, refresh_hook, &c, &r);
+    const lcp_counters_t *k = lcp_planner_counters(&P);
+    print_message("speed refresh: start at %.2f m/s, complete at %.2f m/s with the leader at %.2f m/s, %u aborts, "
+                  "peak |a| %.2f\n",
+                  c.v_at_start, c.v_complete, c.v_leader_complete, k->aborts, r.max_abs_accel);
+    assert_true(c.started);
+    assert_true(fabs(c.v_at_start - 25.0) < 0.3);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(k->aborts, 0u);
+    assert_int_equal(sim_lane(&w), 0);
+    /* Moved with the lane: 27.1 m/s at the end of the lateral motion (the profile follows
+     * the flow a step behind it, each step planned over the time left); the start's plan
+     * alone ended at 25.0 m/s, checked with the refresh disabled. */
+    assert_true(c.v_complete > c.v_at_start + 1.5);
+    assert_true(r.max_abs_accel <= cfg.a_max_mps2 + 1e-6);
     assert_false(w.collided);
 }
 
@@ -783,6 +963,8 @@ int main(void)
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
         cmocka_unit_test(test_wait_moves_to_its_place_in_the_gap),
+        cmocka_unit_test(test_wait_moves_forward_in_a_wide_gap),
+        cmocka_unit_test(test_wait_lets_the_car_pass_when_its_place_is_out_of_reach),
         cmocka_unit_test(test_wait_gives_way_after_its_patience),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
         cmocka_unit_test(test_flickering_gap_is_no_behaviour_switch),
@@ -797,6 +979,7 @@ int main(void)
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
+        cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

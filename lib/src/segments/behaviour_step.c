@@ -297,33 +297,66 @@ static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
     return lcp_fmax(-LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
 }
 
+/* The time gap segment 1 keeps to the own lane's leader while it moves the host for a
+ * gap (an accelerate, or the wait's place in the gap). A discretionary change closes up
+ * to the gap the change itself keeps behind a leader (leader_time_gap_s): at the cruise
+ * gap the host was held beside a car just behind its rear, the gap in front of that car
+ * out of reach. A mandatory one keeps the cruise gap (time_gap_s): it slows to the
+ * target lane's flow and drops back instead (closing up missed an exit in SUMO's
+ * traffic). */
+static lcp_real_t own_leader_time_gap_s(const lcp_state_t *p)
+{
+    return p->world.in->request.mandatory ? p->cfg.time_gap_s : p->cfg.leader_time_gap_s;
+}
+
 /* Waiting beside a gap that moves at about the host's speed: nothing brings the gap to
  * the host (the paper's wait keeps speed), and the place it keeps in it is where it
  * happened to be - often too close to the follower while the leader is far. The host
- * moves (gently) to the place that splits the room as the start check needs it. Returns
- * 0 when it does not apply (no gap beside, a gap much faster or slower, one too small for
- * the two time gaps, a wide one). */
+ * moves (gently) to the place that splits the room as the start check needs it; in a
+ * wide gap, or one with no leader in range, to the follower's share alone (its time gap
+ * at the crossing plus d_min), not the middle: a car a few metres behind the host's
+ * rear that keeps its speed never drops back by itself. A mandatory change keeps to
+ * gaps with a leader and at most LCP_GAP_POS_ROOM_M: it slows to the target lane's flow
+ * (flow_match_accel) and drops back behind a car that mirrors it rather than chase it
+ * (chasing one missed an exit in SUMO's traffic). Returns 0 when it does not apply (no
+ * follower beside, a gap much faster or slower, one too small for the two time gaps). */
 static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
                               lcp_real_t *a_mps2)
 {
-    if (L == NULL || F == NULL) {
+    if (F == NULL) {
         return 0;
     }
     const lcp_config_t *cfg = &p->cfg;
     lcp_real_t v = p->world.v_mps;
-    lcp_real_t v_gap = LCP_R(0.5) * (L->v0_mps + F->v0_mps);
+    lcp_real_t v_gap = L != NULL ? LCP_R(0.5) * (L->v0_mps + F->v0_mps) : F->v0_mps;
     lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
     lcp_real_t g_f = -F->s0_m - LCP_R(0.5) * F->length_m - hl; /* follower's front to the host's rear */
-    lcp_real_t g_l = L->s0_m - LCP_R(0.5) * L->length_m - hl;  /* host's front to the leader's rear */
+    lcp_real_t g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M; /* host's front to the leader's rear */
     lcp_real_t room = g_f + g_l;
     /* Only a gap that is acceptable once the host is in its place (the follower's and the
      * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
     lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
-    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS || room < need || room > LCP_GAP_POS_ROOM_M) {
+    int mandatory = p->world.in->request.mandatory != 0;
+    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS || room < need ||
+        (mandatory && (L == NULL || room > LCP_GAP_POS_ROOM_M))) {
         return 0;
     }
     lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
-    lcp_real_t e = share * room - g_f; /* > 0: the host should be further forward */
+    lcp_real_t place = share * room;
+    if (!mandatory) {
+        place = lcp_fmin(place, cfg->follower_min_gap_s * v_gap + cfg->d_min_m);
+    }
+    lcp_real_t e = place - g_f; /* > 0: the host should be further forward */
+    /* A place ahead that the own lane's leader keeps out of reach (it would have to close
+     * up beyond own_leader_time_gap_s): no place; the host keeps its lane's law, and a
+     * target lane faster than its own brings the gap (waiting just ahead of a car that
+     * is a little faster, held by its own leader, the host blocked both). */
+    lcp_real_t g_own;
+    lcp_real_t v_own;
+    if (e > LCP_R(0.0) && lcp_world_leader(&p->world, 0, &g_own, &v_own) >= 0 &&
+        e > g_own - LCP_R(0.5) * cfg->d_min_m - own_leader_time_gap_s(p) * v_own) {
+        return 0;
+    }
     *a_mps2 = lcp_clamp(LCP_GAP_POS_K_POS * e + LCP_GAP_POS_K_VEL * (v_gap - v), -LCP_GAP_POS_ACCEL_MPS2,
                         LCP_GAP_POS_ACCEL_MPS2);
     return 1;
@@ -357,8 +390,11 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
         lcp_poly_t a;
         lcp_poly_deriv(&p->lon_plan, &a);
         lcp_poly_deriv(&a, &a);
-        /* The plan may leave v_set on purpose; only the own-lane leader limits it. */
-        a_cmd = lcp_fmin(lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s)), lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
+        /* The plan may leave v_set on purpose; only the own-lane leader limits it, for a
+         * discretionary change at the time gap the change keeps behind a leader (see
+         * own_leader_time_gap_s). */
+        a_cmd = lcp_fmin(lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s)),
+                         lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
     } else {
         p->gap = lcp_world_gap(w, tgt, b, &L, &F);
         p->have_lon_plan = 0;
@@ -366,8 +402,9 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
         a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
         lcp_real_t a_pos;
         if (b == LCP_BEH_WAIT && gap_position_accel(p, L, F, &a_pos)) {
-            /* the own lane's leader still caps it; v_max, not v_set: the place decides */
-            a_cmd = lcp_fmin(a_pos, lcp_world_follow_accel(w, 0, 0, p->cfg.v_max_mps));
+            /* the own lane's leader still caps it (own_leader_time_gap_s); v_max, not
+             * v_set: the place decides */
+            a_cmd = lcp_fmin(a_pos, lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
         }
         a_cmd = lcp_fmin(a_cmd, flow_match_accel(p, tgt));
     }

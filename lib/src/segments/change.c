@@ -48,7 +48,7 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
  * speed; the bounds of each candidate and the following law limit it further. Humans
  * adapt to the target lane during the change instead of following the origin lane's
  * slow leader to its speed. */
-static lcp_real_t change_end_speed(const lcp_state_t *p, int target_rel)
+lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel)
 {
     const lcp_world_t *w = &p->world;
     lcp_real_t v_flow = p->cfg.v_set_mps;
@@ -74,7 +74,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.d_target_m = d_target;
     pb.v0_mps = w->v_mps;
     pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
-    pb.vT_mps = change_end_speed(p, target_rel);
+    pb.vT_mps = lcp_change_end_speed(p, target_rel);
     pb.kappa_road_1pm = w->in->host.curvature_1pm;
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;

@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "plan/longitudinal.h"
 #include "planner_state.h"
 #include "util.h"
 #include "control/control.h"
@@ -21,6 +22,10 @@
 #define HOLD_DRIFT_S LCP_R(0.5)
 /* The hardest braking the continuation's ICS test assumes (m/s^2). */
 #define LCP_ICS_BRAKE_HARDEST_MPS2 -LCP_R(8.0)
+/* A change in motion plans its speed again when the target lane's flow has moved this
+ * far from the plan's end speed (m/s), over at least this long (s); see refresh_speed(). */
+#define LCP_REFRESH_DV_MPS LCP_R(1.0)
+#define LCP_REFRESH_T_MIN_S LCP_R(1.0)
 /* Time gap kept to the leader of the lane the host is leaving (s). */
 #define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
 
@@ -101,14 +106,12 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     return why;
 }
 
-/* The committed plan (from its time t on) against the scene: the check segment 2 runs
- * every tick (a motion, a return or a hold), the start's check with less (see
- * lcp_lat_conflict). */
-static int plan_unsafe(const lcp_state_t *p)
+/* A tick-frame plan h (from now) against the scene: the check segment 2 runs every tick
+ * on the committed plan (a motion, a return or a hold), the start's check with less
+ * (see lcp_lat_conflict). */
+static int traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
 {
     const lcp_world_t *w = &p->world;
-    lcp_host_traj_t h;
-    lcp_change_from(p, lcp_change_t(p), &h);
     lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
     lcp_real_t to_goal = goal - w->lane_d_road_m;
     int goal_rel = (int)lcp_lround(to_goal / w->in->host.lane_width_m);
@@ -124,15 +127,71 @@ static int plan_unsafe(const lcp_state_t *p)
     if (goal_rel != 0) {
         int fi = -1;
         int li = -1;
-        lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, &h, h.lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
+        lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, h, h->lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
                                            LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0), &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
         }
     }
-    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, &h, h.lat_T_s, LCP_R(0.0),
-                            lcp_fmin(p->cfg.horizon_s, h.lat_T_s + LCP_CONTINUE_LOOK_S),
+    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
+                            lcp_fmin(p->cfg.horizon_s, h->lat_T_s + LCP_CONTINUE_LOOK_S),
                             lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+}
+
+/* The committed plan from its time t on, checked as traj_unsafe() does. */
+static int plan_unsafe(const lcp_state_t *p)
+{
+    lcp_host_traj_t h;
+    lcp_change_from(p, lcp_change_t(p), &h);
+    return traj_unsafe(p, &h);
+}
+
+/* A change in motion keeps adapting its speed to the lane it goes to (humans do; the
+ * start fixed the end speed to that lane's flow as it was then): when the flow now
+ * differs from the plan's end speed by more than LCP_REFRESH_DV_MPS, the speed profile
+ * from here is planned again (a quartic from the present speed and acceleration to the
+ * flow, over the lateral time left, when at least LCP_REFRESH_T_MIN_S), the lateral path
+ * kept. It is committed only within the envelope and when it passes the same check as
+ * the plan it replaces (a target lane that speeds up no longer closes its follower in
+ * on a host that holds the speed of the start); not from a lane that ends until the
+ * host's centre has left it. Returns 1 when committed. */
+static int refresh_speed(lcp_state_t *p)
+{
+    const lcp_world_t *w = &p->world;
+    lcp_real_t t = lcp_change_t(p);
+    lcp_real_t rest = p->plan.T_s - t;
+    /* Not while the stop law of an ending lane holds the host (control): it would not
+     * drive the new profile, and its check would judge a host that is not there. */
+    if (p->fsm.segment != LCP_SEG_MOTION || rest < LCP_REFRESH_T_MIN_S ||
+        lcp_change_lane_end_accel(p) < LCP_NO_LIMIT_MPS2) {
+        return 0;
+    }
+    const lcp_host_traj_t *pl = &p->plan.traj;
+    lcp_poly_t v;
+    lcp_poly_deriv(&pl->lon, &v);
+    lcp_real_t v_plan = lcp_poly_eval(&v, pl->lon_T_s);
+    int tgt_rel = (int)lcp_lround((p->plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
+    lcp_real_t v_flow = lcp_change_end_speed(p, tgt_rel);
+    if (lcp_fabs(v_flow - v_plan) <= LCP_REFRESH_DV_MPS) {
+        return 0;
+    }
+    lcp_host_traj_t h;
+    lcp_change_from(p, t, &h);
+    lcp_real_t T = rest;
+    lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    if (lcp_quartic_lon(w->v_mps, a0, v_flow, LCP_R(0.0), T, &h.lon) != LCP_OK ||
+        !lcp_lon_within_bounds(&p->cfg, &h.lon, T)) {
+        return 0;
+    }
+    h.lon_T_s = T;
+    if (traj_unsafe(p, &h)) {
+        return 0;
+    }
+    /* Only the speed profile is replaced, in the plan's own time base (the lateral path,
+     * its start time and its duration stay as they were committed). */
+    lcp_poly_shift(&h.lon, -t, &p->plan.traj.lon);
+    p->plan.traj.lon_T_s = t + T;
+    return 1;
 }
 
 /* The reason of a motion tick that goes on: check the committed plan, finish or abort. */
@@ -142,6 +201,9 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
     int unsafe = plan_unsafe(p);
     p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
+    if (!unsafe && !inputs_lost && !withdrawn) {
+        (void)refresh_speed(p);
+    }
     if (inputs_lost) {
         return finish_or_abort(p, LCP_REASON_ABORT_INPUT, st);
     }
