@@ -337,14 +337,19 @@ static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, c
      * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
     lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
     int mandatory = p->world.in->request.mandatory != 0;
-    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS || room < need ||
-        (mandatory && (L == NULL || room > LCP_GAP_POS_ROOM_M))) {
+    if (room < need || (mandatory && (L == NULL || room > LCP_GAP_POS_ROOM_M))) {
         return 0;
     }
     lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
     lcp_real_t place = share * room;
-    if (!mandatory) {
-        place = lcp_fmin(place, cfg->follower_min_gap_s * v_gap + cfg->d_min_m);
+    lcp_real_t fol_place = cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
+    if (!mandatory && fol_place < place) {
+        /* a wide gap: the place is the follower's share, held relative to the follower */
+        place = fol_place;
+        v_gap = F->v0_mps;
+    }
+    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS) {
+        return 0;
     }
     lcp_real_t e = place - g_f; /* > 0: the host should be further forward */
     /* A place ahead that the own lane's leader keeps out of reach (it would have to close
