@@ -83,6 +83,17 @@ def test_bad_campaign_file(tmp_path: Path) -> None:
         sweep.load_campaign(f)
 
 
+def test_shipped_campaigns_load_and_the_held_out_seeds_are_apart() -> None:
+    """Every shipped campaign file loads (worlds, grid and criteria checked); the held-out
+    highway campaign is the highway campaign on seeds it does not share."""
+    shipped = {p.stem: sweep.load_campaign(p) for p in sorted((ROOT / "tools" / "campaigns").glob("*.yaml"))}
+    assert {"smoke", "highway", "mandatory", "highway_heldout"} <= set(shipped)
+    hw, ho = shipped["highway"], shipped["highway_heldout"]
+    assert not set(hw.seeds) & set(ho.seeds)
+    assert (ho.worlds, ho.grid, ho.drivers, ho.criteria) == (hw.worlds, hw.grid, hw.drivers, hw.criteria)
+    assert len(ho.jobs()) == 240
+
+
 # ---- road frame and network -----------------------------------------------------------
 
 
