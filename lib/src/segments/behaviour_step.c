@@ -313,9 +313,9 @@ static lcp_real_t own_leader_time_gap_s(const lcp_state_t *p)
  * the host (the paper's wait keeps speed), and the place it keeps in it is where it
  * happened to be - often too close to the follower while the leader is far. The host
  * moves (gently) to the place that splits the room as the start check needs it; in a
- * wide gap, or one with no leader in range, to the follower's share alone (its time gap
- * at the crossing plus d_min), not the middle: a car a few metres behind the host's
- * rear that keeps its speed never drops back by itself. A mandatory change keeps to
+ * wide gap, or one with no leader in range, only as far as it is short of the
+ * follower's or the leader's share, not to the middle: a car a few metres behind the
+ * host's rear that keeps its speed never drops back by itself. A mandatory change keeps to
  * gaps with a leader and at most LCP_GAP_POS_ROOM_M: it slows to the target lane's flow
  * (flow_match_accel) and drops back behind a car that mirrors it rather than chase it
  * (chasing one missed an exit in SUMO's traffic). Returns 0 when it does not apply (no
@@ -342,16 +342,31 @@ static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, c
     }
     lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
     lcp_real_t place = share * room;
-    lcp_real_t fol_place = cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
-    if (!mandatory && fol_place < place) {
-        /* a wide gap: the place is the follower's share, held relative to the follower */
-        place = fol_place;
-        v_gap = F->v0_mps;
-    }
-    if (lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS) {
-        return 0;
+    /* A wide gap (discretionary): room for the follower's share (its time gap at the
+     * crossing plus d_min) and the leader's (the change's leader gap plus d_min) with
+     * room to spare. Anywhere between them is a place: the host moves only when it is
+     * short of one (relative to that car), and otherwise keeps its lane's law. */
+    lcp_real_t fol_need = cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
+    lcp_real_t lead_need = L != NULL ? cfg->leader_time_gap_s * L->v0_mps + cfg->d_min_m : LCP_R(0.0);
+    int behind_leader = 0;
+    if (!mandatory && room >= fol_need + lead_need) {
+        if (g_f < fol_need) {
+            place = fol_need;
+            v_gap = F->v0_mps;
+        } else if (L != NULL && g_l < lead_need) {
+            /* too close to the leader: drop back to its share whatever its speed (a faster
+             * one opens the gap itself, the command only stops the host following it in) */
+            place = room - lead_need;
+            v_gap = L->v0_mps;
+            behind_leader = 1;
+        } else {
+            return 0;
+        }
     }
     lcp_real_t e = place - g_f; /* > 0: the host should be further forward */
+    if (!behind_leader && lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS) {
+        return 0;
+    }
     /* A place ahead that the own lane's leader keeps out of reach (it would have to close
      * up beyond own_leader_time_gap_s): no place; the host keeps its lane's law, and a
      * target lane faster than its own brings the gap (waiting just ahead of a car that
