@@ -266,6 +266,38 @@ static void test_wait_moves_forward_in_a_wide_gap(void **state)
     assert_true(w.v <= 25.0 + 0.05);   /* and no chase */
 }
 
+/* A wide gap whose leader is beside the host: the target-lane car 2 m ahead (centre to
+ * centre) at 26 m/s, the next one behind 70 m back at 24 m/s, the host at 25 m/s wanting
+ * 30 (no own-lane leader). The place is anywhere between the follower's and the leader's
+ * share; the host is short of the leader's, so it drops back behind that car (relative to
+ * it, at most 0.5 m/s^2) instead of following its cruise law alongside it, and changes
+ * behind it (bias-only classifier, no patience: the wait alone): start at 4.5 s. With
+ * only the follower's share placed, the host changed at 8.1 s ahead of that car,
+ * checked. */
+static void test_wait_drops_behind_the_leader_of_a_wide_gap(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(30.0);
+    cfg.wait_patience_s = 0.0;
+    rank_by_bias(&cfg);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    (void)sim_add(&w, 1, 0, -70.0, 24.0); /* obj[0]: the follower */
+    (void)sim_add(&w, 2, 0, 2.0, 26.0);   /* obj[1]: the leader, beside */
+    w.request.direction = LCP_SIDE_RIGHT;
+    gap_pos_ctx_t c = {-1.0, 0.0, 0.0, 0.0, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 20.0, gap_pos_hook, &c, &r);
+    print_message("leader beside: change started at %.2f s, completed at %.2f s, segment 1 |a| <= %.2f\n", c.t_start,
+                  r.t_complete, c.max_abs_accel_seg1);
+    assert_true(c.t_start > 0.0);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[1].s > w.s && w.obj[0].s < w.s); /* in the gap, behind the car that was beside */
+    assert_false(w.collided);
+}
+
 /* The place in front of the car beside is out of reach: the host (26.8 m/s) is held by
  * its own leader 25 m ahead (bumper to bumper, 0.93 s) at 26.8 m/s, the target-lane car
  * is 1 m behind the host's rear at 27.8 m/s, the next one 70 m ahead at 27.8 m/s. To
@@ -965,6 +997,7 @@ int main(void)
         cmocka_unit_test(test_wait_moves_to_its_place_in_the_gap),
         cmocka_unit_test(test_wait_moves_forward_in_a_wide_gap),
         cmocka_unit_test(test_wait_lets_the_car_pass_when_its_place_is_out_of_reach),
+        cmocka_unit_test(test_wait_drops_behind_the_leader_of_a_wide_gap),
         cmocka_unit_test(test_wait_gives_way_after_its_patience),
         cmocka_unit_test(test_behaviour_switches_at_most_once_per_dwell),
         cmocka_unit_test(test_flickering_gap_is_no_behaviour_switch),
