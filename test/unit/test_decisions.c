@@ -210,6 +210,18 @@ static void rank_by_bias(lcp_config_t *cfg)
     }
 }
 
+/* The planner with the wait alone in segment 1 (bias-only classifier, no patience) and a
+ * host at v_host_mps in the middle of three lanes asking to change right. */
+static void init_wait_alone(double v_set_mps, double v_host_mps, sim_t *w)
+{
+    lcp_config_t cfg = cfg_with(v_set_mps);
+    cfg.wait_patience_s = 0.0;
+    rank_by_bias(&cfg);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, v_host_mps, 1, 3);
+    w->request.direction = LCP_SIDE_RIGHT;
+}
+
 /* A wide gap beside, with a car 3 m behind the host's rear at the host's 25 m/s and no
  * target-lane leader in range; the own-lane leader 45 m ahead (bumper to bumper, 1.8 s)
  * at 25 m/s. The host waits (bias-only classifier, no patience: only the wait's own
@@ -221,14 +233,9 @@ static void rank_by_bias(lcp_config_t *cfg)
  * gap_position_accel). */
 static void wide_gap_case(int mandatory, gap_pos_ctx_t *c, sim_t *w, run_result_t *r)
 {
-    lcp_config_t cfg = cfg_with(25.0);
-    cfg.wait_patience_s = 0.0;
-    rank_by_bias(&cfg);
-    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
-    sim_init(w, 25.0, 1, 3);
+    init_wait_alone(25.0, 25.0, w);
     (void)sim_add(w, 1, 0, -(3.0 + 4.7), 25.0); /* obj[0]: the follower; equal lengths 4.7 m */
     (void)sim_add(w, 2, 1, 45.0 + 4.7, 25.0);
-    w->request.direction = LCP_SIDE_RIGHT;
     if (mandatory) {
         w->request.mandatory = 1;
         w->request.has_end = 1;
@@ -277,15 +284,10 @@ static void test_wait_moves_forward_in_a_wide_gap(void **state)
 static void test_wait_drops_behind_the_leader_of_a_wide_gap(void **state)
 {
     (void)state;
-    lcp_config_t cfg = cfg_with(30.0);
-    cfg.wait_patience_s = 0.0;
-    rank_by_bias(&cfg);
-    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_t w;
-    sim_init(&w, 25.0, 1, 3);
+    init_wait_alone(30.0, 25.0, &w);
     (void)sim_add(&w, 1, 0, -70.0, 24.0); /* obj[0]: the follower */
     (void)sim_add(&w, 2, 0, 2.0, 26.0);   /* obj[1]: the leader, beside */
-    w.request.direction = LCP_SIDE_RIGHT;
     gap_pos_ctx_t c = {-1.0, 0.0, 0.0, 0.0, 0.0};
     run_result_t r;
     run_scenario(&P, &w, 20.0, gap_pos_hook, &c, &r);
@@ -322,16 +324,11 @@ static void reach_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
 static void test_wait_lets_the_car_pass_when_its_place_is_out_of_reach(void **state)
 {
     (void)state;
-    lcp_config_t cfg = cfg_with(30.0);
-    cfg.wait_patience_s = 0.0;
-    rank_by_bias(&cfg);
-    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_t w;
-    sim_init(&w, 26.8, 1, 3);
+    init_wait_alone(30.0, 26.8, &w);
     (void)sim_add(&w, 1, 0, -(1.0 + 4.7), 27.8);
     (void)sim_add(&w, 2, 0, 70.0, 27.8);
     (void)sim_add(&w, 3, 1, 25.0 + 4.7, 26.8);
-    w.request.direction = LCP_SIDE_RIGHT;
     reach_ctx_t c = {{-1.0, 0.0, 0.0, 0.0, 0.0}, 0.0};
     run_result_t r;
     run_scenario(&P, &w, 30.0, reach_hook, &c, &r);

@@ -69,8 +69,8 @@ typedef struct {
 /**
  * Sample T in [lon_t_min, lon_t_max] and v(T) = v0 + k dv (k per dv_sign), reject
  * profiles out of bounds (or braking beyond a_floor_mps2 when it is set), colliding with
- * own-lane neighbours on [0, T], or that do not end inside the gap (>= d_min to both, follower braking <= follower_brake_max);
- * return the cheapest. With `exhaustive` = 0, candidates are evaluated in cost order
+ * own-lane neighbours on [0, T], or that do not end inside the gap (>= d_min to both,
+ * follower braking <= follower_brake_max); return the cheapest. With `exhaustive` = 0, candidates are evaluated in cost order
  * and the search stops at the first feasible one (same answer, fewer collision checks).
  * Cost: O(LCP_MAX_LON_T * LCP_MAX_LON_V * samples * objects) worst case.
  * @return LCP_OK; LCP_ERR_NULL; LCP_ERR_SINGULAR when an operation time <= 0 was sampled

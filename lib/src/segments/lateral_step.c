@@ -177,20 +177,19 @@ static int refresh_speed(lcp_state_t *p)
     }
     lcp_host_traj_t h;
     lcp_change_from(p, t, &h);
-    lcp_real_t T = rest;
     lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
-    if (lcp_quartic_lon(w->v_mps, a0, v_flow, LCP_R(0.0), T, &h.lon) != LCP_OK ||
-        !lcp_lon_within_bounds(&p->cfg, &h.lon, T)) {
+    if (lcp_quartic_lon(w->v_mps, a0, v_flow, LCP_R(0.0), rest, &h.lon) != LCP_OK ||
+        !lcp_lon_within_bounds(&p->cfg, &h.lon, rest)) {
         return 0;
     }
-    h.lon_T_s = T;
+    h.lon_T_s = rest;
     if (traj_unsafe(p, &h)) {
         return 0;
     }
     /* Only the speed profile is replaced, in the plan's own time base (the lateral path,
      * its start time and its duration stay as they were committed). */
     lcp_poly_shift(&h.lon, -t, &p->plan.traj.lon);
-    p->plan.traj.lon_T_s = t + T;
+    p->plan.traj.lon_T_s = t + rest;
     return 1;
 }
 
