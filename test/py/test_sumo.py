@@ -208,6 +208,42 @@ def test_box_check_sees_a_straddling_overlap_that_sumo_misses(tmp_path: Path) ->
     assert all(ours[5:])
 
 
+def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None:
+    """Krauss keeps the gap that stops a follower behind a leader braking at the leader's
+    apparentDecel. lcp's host has wide SUMO limits (SUMO only places it), but the cars
+    behind it must judge it as a car: following it at 28 m/s they settle at Krauss' own
+    equilibrium gap for equal decelerations, tau * v + minGap = 30.5 m (bumper to bumper),
+    not at the 78 m that the host's decel of 10 m/s^2 made them keep (and brake for)."""
+    world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1, "host.speed_mps": 28.0})
+    ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
+    try:
+        ls.simulationStep()
+        ls.vehicle.setSpeedMode("host", 0)
+        ls.vehicle.setLaneChangeMode("host", 0)
+        host_s = ls.vehicle.getLanePosition("host")
+        # 100 m behind at the host's speed, free to reach 30.7 m/s (speed factor on 36.1 m/s)
+        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="1",
+                       departPos=f"{host_s - world.host.length_m - 100.0:.2f}", departSpeed="28")
+        ls.vehicle.setSpeedFactor("car1", 30.7 / world.road.speed_limit_mps)
+        gaps = []
+        for _ in range(3500):  # 70 s
+            ls.vehicle.setSpeed("host", 28.0)
+            ls.simulationStep()
+            if "car1" in ls.vehicle.getIDList():
+                ls.vehicle.setLaneChangeMode("car1", 0)
+                gaps.append(ls.vehicle.getLanePosition("host") - world.host.length_m
+                            - ls.vehicle.getLanePosition("car1"))
+        assert ls.vehicle.getApparentDecel("host") == pytest.approx(ls.vehicle.getDecel("car1"))
+        tau, min_gap = ls.vehicle.getTau("car1"), ls.vehicle.getMinGap("car1")
+    finally:
+        ls.close()
+    assert len(gaps) > 3000
+    settled = gaps[-500:]  # the last 10 s
+    expect = tau * 28.0 + min_gap
+    assert min(settled) > expect - 1.0  # it never closes in beyond Krauss' safe gap
+    assert sum(settled) / len(settled) < expect + 8.0  # and it does follow (dawdling lags it)
+
+
 # ---- the bridge (lcp-ecu over the DBC in SUMO traffic) --------------------------------
 
 

@@ -26,6 +26,9 @@ from lcptools.sumo.worldfile import SumoWorld
 #: Ordinary traffic: a passenger car; SL2015 is SUMO's sublane lane-change model.
 CAR_LENGTH_M = 4.5
 CAR_WIDTH_M = 1.8
+#: The deceleration the cars behind lcp's host assume it can brake with [m/s^2]: SUMO's
+#: default decel of a passenger car, the one every other car and SUMO's own host declare.
+HOST_APPARENT_DECEL_MPS2 = 4.5
 #: Lateral resolution of the sublane model [m] (SUMO's --lateral-resolution).
 LATERAL_RESOLUTION_M = 0.8
 
@@ -220,8 +223,12 @@ def route_xml(world: SumoWorld, seed: int, driver: str, v_set_mps: float) -> str
                  f'laneChangeModel="SL2015" speedDev="0" maxSpeedLat="1.0" latAlignment="center" '
                  f'actionStepLength="{tr.action_step_s:g}"/>')
     # lcp's host: SUMO only places it (speed mode 0, lane-change mode 0, changeSublane), so
-    # its limits are wide and its lateral speed is not what bounds it.
+    # its limits are wide and its lateral speed is not what bounds it. Its apparentDecel is
+    # the car's default (HOST_APPARENT_DECEL_MPS2): Krauss followers keep the gap that lets
+    # them stop behind a leader braking at that rate, so the wide decel would make every
+    # car behind the host brake for it (at 58 m and 2.7 m/s closing, -5.9 m/s^2).
     lines.append(f'  <vType id="host_lcp" length="{h.length_m}" width="{h.width_m}" accel="10" decel="10" '
+                 f'apparentDecel="{HOST_APPARENT_DECEL_MPS2:g}" '
                  f'emergencyDecel="20" maxSpeed="70" carFollowModel="Krauss" sigma="0" laneChangeModel="SL2015" '
                  f'maxSpeedLat="10" lcAccelLat="50" latAlignment="center" speedDev="0" color="1,0,0"/>')
     # SUMO's own driver as the reference: SUMO's defaults, desired speed = lcp's v_set.
