@@ -984,6 +984,74 @@ static void test_leader_time_gap_decides_the_leader_bound(void **state)
     assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
 }
 
+/* A start judges a vehicle behind at its pace when a dip hides it: the host of
+ * change_at_25() crosses at t_c ~ 1.98 s; a follower 13.6 m behind now at 24 m/s whose
+ * history says 25 m/s (a dawdling driver's dip) is 13.6 + 1.0 t_c ~ 15.6 m = 0.65 s behind
+ * at the crossing at 24 m/s, but 13.6 m = 0.54 s at its pace (as fast as the host): below
+ * follower_min_gap_s (0.6 s), no start. A pace below its speed now changes nothing, and a
+ * committed change keeps the speed now. */
+static void test_start_takes_the_follower_at_its_pace(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    assert_true(fabs(cfg.follower_min_gap_s - 0.6) < 1e-12);
+    lcp_host_traj_t h = change_at_25();
+    const double t_c = crossing_of_1p7();
+    assert_true(t_c > 1.96 && t_c < 2.0);
+    lcp_prediction_t f = test_straight_prediction(-13.6 - 4.6, 3.5, 24.0, 0.0);
+    int fi;
+    f.v_pace_mps = 24.0;
+    assert_true(judge_follower(&cfg, &h, f, 0, 0.0, &fi) < cfg.follower_brake_max_mps2);
+    f.v_pace_mps = 23.0; /* slower over its history than now: now counts */
+    assert_true(judge_follower(&cfg, &h, f, 0, 0.0, &fi) < cfg.follower_brake_max_mps2);
+    f.v_pace_mps = 25.0;
+    assert_true(judge_follower(&cfg, &h, f, 0, 0.0, &fi) >= LCP_BRAKE_INFEASIBLE_MPS2);
+    assert_true(judge_follower(&cfg, &h, f, 1, 0.0, &fi) < cfg.follower_brake_max_mps2);
+}
+
+/* The pace is the mean speed over the track's history: a car behind that alternates
+ * 26.2 / 28.2 m/s every 0.3 s is predicted at its speed now (v0) and at its pace, the
+ * distance between the newest and the oldest of its 12 samples over their 1.1 s. Its
+ * samples fall on every 5th tick from its first (history_dt_s = 0.1 s, track slot 0: no
+ * phase), so after 150 ticks they are those of ticks 90 and 145, and the pace is the mean
+ * of the speeds it drove with on ticks 90..144, summed here. A constant speed is its own pace. */
+static void test_track_pace_is_the_mean_speed_of_the_history(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 0, 2);
+    sim_add(&w, 1, 1, -40.0, 26.2);
+    sim_add(&w, 2, 1, 40.0, 24.0);
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    double dist = 0.0;
+    for (unsigned k = 0; k < 150u; ++k) {
+        w.obj[0].v = (k / 15u) % 2u ? 28.2 : 26.2;
+        dist += k >= 90u && k < 145u ? w.obj[0].v * 0.02 : 0.0;
+        sim_inputs(&w, &in);
+        assert_int_equal(lcp_planner_tick(&P, 1000000u + (uint64_t)k * 20000u, &in, &out), LCP_OK);
+        sim_step(&w, &out);
+    }
+    const lcp_state_t *st = (const lcp_state_t *)(const void *)&P;
+    int seen = 0;
+    for (unsigned i = 0; i < st->world.n; ++i) {
+        const lcp_prediction_t *pr = &st->world.preds[i];
+        if (pr->id == 1u) {
+            assert_true(fabs(pr->v0_mps - 28.2) < 0.05); /* the last 0.3 s were at 28.2 */
+            assert_true(fabs(pr->v_pace_mps - dist / 1.1) < 0.01);
+            assert_true(fabs(pr->v_pace_mps - pr->v0_mps) > 1.0);
+            seen |= 1;
+        } else if (pr->id == 2u) {
+            assert_true(fabs(pr->v_pace_mps - 24.0) < 0.02);
+            seen |= 2;
+        }
+    }
+    assert_int_equal(seen, 3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1008,6 +1076,8 @@ int main(void)
         cmocka_unit_test(test_follower_judged_against_the_lane_end_braking),
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
+        cmocka_unit_test(test_start_takes_the_follower_at_its_pace),
+        cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),
     };

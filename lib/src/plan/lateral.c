@@ -195,10 +195,14 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
              * it would then pass the host, the gap is not the same gap: infeasible).
              * reacting = 1 (a committed change): followers keep their present speed, they
              * have the host ahead of them and react to it (no extrapolated speeding up). */
-            lcp_real_t os_cv = preds[i].s0_m + preds[i].v0_mps * times[m];
+            /* A start takes a vehicle behind at its pace (mean speed over its history)
+             * when that is faster than its speed now: a dawdling follower's dip is not a
+             * gap (0.6 s planned on a dip of 1 m/s gave 0.495 s at the crossing). */
+            lcp_real_t v_cv = reacting ? preds[i].v0_mps : lcp_fmax(preds[i].v0_mps, preds[i].v_pace_mps);
+            lcp_real_t os_cv = preds[i].s0_m + v_cv * times[m];
             if (m > 0u && !ahead0 && (os_cv > os || reacting)) {
                 os = os_cv;
-                ov = preds[i].v0_mps;
+                ov = v_cv;
             }
             int ahead = os > h_s[m];
             if (m == 0u) {

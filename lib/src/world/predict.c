@@ -29,6 +29,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp
     out->s_poly0_m = obj->rel_s_m;
     out->v0_mps = lcp_fmax(LCP_R(0.0), host_speed_mps + obj->rel_vs_mps);
     out->a_mps2 = obj->accel_mps2;
+    out->v_pace_mps = out->v0_mps; /* the track's pace is the caller's (lcp_world_tracks_update) */
     out->length_m = obj->length_m;
     out->width_m = obj->width_m;
 

@@ -61,6 +61,7 @@ typedef struct {
 typedef struct {
     uint16_t id;
     lcp_real_t s0_m, v0_mps, a_mps2;   /**< longitudinal start, speed, acceleration */
+    lcp_real_t v_pace_mps;             /**< mean speed over its track's history (v0_mps without one) */
     lcp_poly_t d_of_s;             /**< d(x) with x = s - s_poly0_m, valid for x <= s_span_m */
     lcp_real_t s_poly0_m;              /**< origin of d_of_s (tick frame; = s0_m when just fitted) */
     lcp_real_t s_span_m;

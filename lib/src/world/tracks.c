@@ -2,6 +2,7 @@
 #include "math/real.h"
 #include <string.h>
 
+#include "util.h"
 #include "world/world.h"
 
 static lcp_track_t *find_or_alloc(lcp_world_t *w, uint16_t id, uint64_t now_us)
@@ -26,6 +27,20 @@ static lcp_track_t *find_or_alloc(lcp_world_t *w, uint16_t id, uint64_t now_us)
     return free_slot;
 }
 
+/* A track's pace: its mean speed over the history (samples period_s apart), which a
+ * driver's momentary dips (Krauss' dawdling, +-1 m/s within a second) do not hide; v0
+ * while the history spans less than PACE_MIN_SAMPLES. */
+#define PACE_MIN_SAMPLES 5u
+static lcp_real_t track_pace_mps(const lcp_track_t *t, lcp_real_t period_s, lcp_real_t v0_mps)
+{
+    if (t == NULL || t->count < PACE_MIN_SAMPLES || !(period_s > LCP_R(0.0))) {
+        return v0_mps;
+    }
+    unsigned oldest = (t->head + LCP_HISTORY_LEN - (t->count - 1u)) % LCP_HISTORY_LEN;
+    lcp_real_t v = (t->hist[t->head].s_m - t->hist[oldest].s_m) / (period_s * (lcp_real_t)(t->count - 1u));
+    return lcp_finite(v) ? lcp_fmax(v, LCP_R(0.0)) : v0_mps;
+}
+
 void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks)
 {
     const lcp_inputs_t *in = w->in;
@@ -33,6 +48,8 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
     const uint64_t hist_us = (uint64_t)llround(w->cfg->history_dt_s * LCP_R(1e6));
     const uint64_t timeout_us = (uint64_t)llround(w->cfg->track_timeout_s * LCP_R(1e6));
     lcp_real_t lane_d = w->lane_d_road_m;
+    /* samples are taken on ticks: history_dt_s rounded up to whole ticks apart */
+    const lcp_real_t period_s = lcp_ceil(w->cfg->history_dt_s / w->cfg->tick_s - LCP_R(1e-6)) * w->cfg->tick_s;
 
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         w->tracks[i].seen = 0;
@@ -78,6 +95,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
                 t->fit_span_m = pr->s_span_m;
                 t->fit_d_end_road_m = pr->d_end_m + lane_d;
             }
+            pr->v_pace_mps = track_pace_mps(t, period_s, pr->v0_mps);
             continue;
         }
         /* Reuse the fit: current longitudinal state, lateral curve moved to this frame. */
@@ -95,6 +113,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
         pr->d_end_m = t->fit_d_end_road_m - lane_d;
         pr->lane_rel = (int8_t)lcp_lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
         pr->lane_rel_end = (int8_t)lcp_lround(pr->d_end_m / h->lane_width_m);
+        pr->v_pace_mps = track_pace_mps(t, period_s, pr->v0_mps);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         lcp_track_t *t = &w->tracks[i];
