@@ -14,6 +14,7 @@ static inline lcp_prediction_t test_straight_prediction(double s0, double d, dou
     memset(&p, 0, sizeof p);
     p.s0_m = s0;
     p.v0_mps = v;
+    p.v_pace_mps = v;
     p.a_mps2 = a;
     p.d_of_s.n = 1;
     p.d_of_s.c[0] = d;

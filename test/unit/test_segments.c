@@ -89,6 +89,7 @@ static lcp_prediction_t right_lane_car(double s0_m, double v_mps)
     memset(&c, 0, sizeof c);
     c.s0_m = s0_m;
     c.v0_mps = v_mps;
+    c.v_pace_mps = v_mps;
     c.length_m = 4.5;
     c.width_m = 1.8;
     c.d_of_s.n = 1;
