@@ -1052,6 +1052,56 @@ static void test_track_pace_is_the_mean_speed_of_the_history(void **state)
     assert_int_equal(seen, 3);
 }
 
+/* Before the crossing the following law behind the new leader brakes at most as the start
+ * check bounded it, while that leader is not braking: the host (28.3 m/s, lane change
+ * first in the bias-only classifier) starts behind a target-lane car 17.6 m ahead at
+ * 27.1 m/s whose +1.1 m/s^2 the check extrapolates; once the motion runs the car stops
+ * accelerating. Without the bound the law asked -1.55 m/s^2 before the crossing (checked
+ * with it disabled) - in SUMO that braked the host in front of its new follower. When the
+ * car brakes (-3 m/s^2), the host brakes with it, bound or not. */
+typedef struct {
+    double a_leader_in_motion;
+    double min_cmd_before_cross, min_cmd_braking;
+    int started;
+} lead_bound_ctx_t;
+
+static void lead_bound_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    lead_bound_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_MOTION) {
+        c->started = 1;
+        w->obj[0].a = c->a_leader_in_motion;
+        if (w->d > 1.75) { /* the host starts in lane 1 (d = 3.5) and goes to lane 0 */
+            c->min_cmd_before_cross = fmin(c->min_cmd_before_cross, o->accel_mps2);
+        }
+    }
+}
+
+static void lead_bound_case(double a_leader_in_motion, lead_bound_ctx_t *c)
+{
+    sim_t w;
+    init_wait_alone(33.33, 28.3, &w);
+    sim_obj_t *l = sim_add(&w, 1, 0, 17.6 + 4.7, 27.1);
+    l->a = 1.1;
+    *c = (lead_bound_ctx_t){a_leader_in_motion, 0.0, 0.0, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 3.0, lead_bound_hook, c, &r);
+}
+
+static void test_motion_brakes_behind_a_steady_new_leader_as_checked(void **state)
+{
+    (void)state;
+    lead_bound_ctx_t c;
+    lead_bound_case(0.0, &c);
+    print_message("steady leader: started %d, min command before the crossing %.2f m/s^2\n", c.started,
+                  c.min_cmd_before_cross);
+    assert_true(c.started);
+    assert_true(c.min_cmd_before_cross >= -1.0 - 1e-6);
+    lead_bound_case(-3.0, &c);
+    print_message("braking leader: min command before the crossing %.2f m/s^2\n", c.min_cmd_before_cross);
+    assert_true(c.min_cmd_before_cross < -1.5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1077,6 +1127,7 @@ int main(void)
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_start_takes_the_follower_at_its_pace),
+        cmocka_unit_test(test_motion_brakes_behind_a_steady_new_leader_as_checked),
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),

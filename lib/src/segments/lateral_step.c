@@ -26,6 +26,9 @@
  * far from the plan's end speed (m/s), over at least this long (s); see refresh_speed(). */
 #define LCP_REFRESH_DV_MPS LCP_R(1.0)
 #define LCP_REFRESH_T_MIN_S LCP_R(1.0)
+/* A new leader braking less than this is "not braking" for the pre-crossing bound on the
+ * following law (a Krauss driver's dawdling reads up to ~0.5 m/s^2). */
+#define LEADER_STEADY_DECEL_MPS2 LCP_R(0.5)
 /* Time gap kept to the leader of the lane the host is leaving (s). */
 #define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
 
@@ -246,7 +249,20 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     /* Toward the target lane the host keeps the gap its check judged (leader_time_gap_s);
      * after the change the lane-keeping law re-opens it to time_gap_s gently (ACC model). */
     lcp_real_t tg = lane_goal != 0 ? p->cfg.leader_time_gap_s : p->cfg.time_gap_s;
-    st->a_cmd_mps2 = lcp_fmin(a_plan, lcp_world_follow_accel_tg(w, lane_goal, lane_goal, p->cfg.v_max_mps, tg));
+    lcp_real_t a_law = lcp_world_follow_accel_tg(w, lane_goal, lane_goal, p->cfg.v_max_mps, tg);
+    if (p->fsm.segment == LCP_SEG_MOTION && lane_goal != 0) {
+        /* Before the crossing, behind a new leader that is not braking, the host brakes at
+         * most as its start check bounded it (leader_brake_max): braking harder there
+         * slows it in front of its new follower (0.6 s planned, 0.47 s got in SUMO); the
+         * motion's own check still judges every tick. */
+        lcp_real_t gl;
+        lcp_real_t vl;
+        int ti = lcp_world_leader(w, lane_goal, &gl, &vl);
+        if (ti >= 0 && w->preds[ti].a_mps2 >= -LEADER_STEADY_DECEL_MPS2) {
+            a_law = lcp_fmax(a_law, -p->cfg.leader_brake_max_mps2);
+        }
+    }
+    st->a_cmd_mps2 = lcp_fmin(a_plan, a_law);
     if (lane_goal != 0) {
         lcp_real_t gap;
         lcp_real_t vl;
