@@ -135,9 +135,9 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
  * prediction, masked) and the braking the new follower needs, judged at the moment the
  * host centre crosses the lane line at lane_line_d_m and at the end T
  * (lcp_follower_brake_need, the host at most at v_set after the change). A vehicle
- * behind is taken at the closer of its prediction and its present speed - at a start its
- * pace (v_pace_mps) where that is faster - (nobody is counted on to brake); reacting = 1 (a committed change) takes it at its present speed
- * (it has the host ahead and reacts). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane
+ * behind is taken at the closer of its prediction and its present speed, at a start its
+ * pace (v_pace_mps) where that is faster (nobody is counted on to brake); reacting = 1
+ * (a committed change) takes it at its present speed (it has the host ahead and reacts). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane
  * vehicle changes from ahead of the host to behind it or back (squeezing past
  * diagonally), when the host itself would have to brake more than leader_brake_max
  * behind its new leader, or when the new follower's time gap at the crossing is below

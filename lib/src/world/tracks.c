@@ -41,6 +41,28 @@ static lcp_real_t track_pace_mps(const lcp_track_t *t, lcp_real_t period_s, lcp_
     return lcp_finite(v) ? lcp_fmax(v, LCP_R(0.0)) : v0_mps;
 }
 
+/* The prediction of an object whose lateral fit is kept: its longitudinal state now, the
+ * track's road-frame fit moved to this tick's frame. */
+static void reuse_fit(const lcp_world_t *w, const lcp_object_t *o, const lcp_track_t *t, lcp_prediction_t *pr)
+{
+    const lcp_host_t *h = &w->in->host;
+    lcp_real_t lane_d = w->lane_d_road_m;
+    memset(pr, 0, sizeof *pr);
+    pr->id = o->id;
+    pr->s0_m = o->rel_s_m;
+    pr->v0_mps = lcp_fmax(LCP_R(0.0), h->speed_mps + o->rel_vs_mps);
+    pr->a_mps2 = o->accel_mps2;
+    pr->length_m = o->length_m;
+    pr->width_m = o->width_m;
+    pr->d_of_s = t->fit_d;
+    pr->d_of_s.c[0] -= lane_d;
+    pr->s_poly0_m = t->fit_s_road_m - w->host_s_road_m;
+    pr->s_span_m = t->fit_span_m;
+    pr->d_end_m = t->fit_d_end_road_m - lane_d;
+    pr->lane_rel = (int8_t)lcp_lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
+    pr->lane_rel_end = (int8_t)lcp_lround(pr->d_end_m / h->lane_width_m);
+}
+
 void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks)
 {
     const lcp_inputs_t *in = w->in;
@@ -95,24 +117,10 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
                 t->fit_span_m = pr->s_span_m;
                 t->fit_d_end_road_m = pr->d_end_m + lane_d;
             }
-            pr->v_pace_mps = track_pace_mps(t, period_s, pr->v0_mps);
-            continue;
+        } else {
+            /* Reuse the fit: current longitudinal state, lateral curve moved to this frame. */
+            reuse_fit(w, o, t, pr);
         }
-        /* Reuse the fit: current longitudinal state, lateral curve moved to this frame. */
-        memset(pr, 0, sizeof *pr);
-        pr->id = o->id;
-        pr->s0_m = o->rel_s_m;
-        pr->v0_mps = lcp_fmax(LCP_R(0.0), h->speed_mps + o->rel_vs_mps);
-        pr->a_mps2 = o->accel_mps2;
-        pr->length_m = o->length_m;
-        pr->width_m = o->width_m;
-        pr->d_of_s = t->fit_d;
-        pr->d_of_s.c[0] -= lane_d;
-        pr->s_poly0_m = t->fit_s_road_m - w->host_s_road_m;
-        pr->s_span_m = t->fit_span_m;
-        pr->d_end_m = t->fit_d_end_road_m - lane_d;
-        pr->lane_rel = (int8_t)lcp_lround((o->rel_d_m + h->lat_offset_m) / h->lane_width_m);
-        pr->lane_rel_end = (int8_t)lcp_lround(pr->d_end_m / h->lane_width_m);
         pr->v_pace_mps = track_pace_mps(t, period_s, pr->v0_mps);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
