@@ -1102,6 +1102,66 @@ static void test_motion_brakes_behind_a_steady_new_leader_as_checked(void **stat
     assert_true(c.min_cmd_before_cross < -1.5);
 }
 
+/* The lane the host leaves is led by the body in it now: a car in the far lane (lane 2)
+ * 13 m ahead of the host's bumper at 26 m/s, moving over into the lane the host leaves
+ * (its prediction ends there; it is still in lane 2 while the host crosses into lane 0),
+ * is no leader of that lane - the host (28.3 m/s, free road ahead) does not brake for it
+ * before its crossing; the law behind it at the 0.6 s leaving gap asked -1.81 m/s^2
+ * (checked with the leader counted by its predicted lane). The same car in lane 1 now is
+ * that lane's leader: the host brakes for it. */
+typedef struct {
+    double min_cmd_before_cross;
+    int started;
+    int far_car_lane_at_cross; /* the car's lane when the host's centre crossed */
+} leaving_ctx_t;
+
+static void leaving_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    leaving_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_MOTION) {
+        c->started = 1;
+        if (w->d > 1.75) {
+            c->min_cmd_before_cross = fmin(c->min_cmd_before_cross, o->accel_mps2);
+            c->far_car_lane_at_cross = (int)floor(w->obj[0].d / 3.5 + 0.5);
+        }
+    }
+}
+
+static void leaving_case(double car_d_m, double drift_to_d_m, leaving_ctx_t *c)
+{
+    sim_t w;
+    init_wait_alone(33.33, 28.3, &w);
+    sim_obj_t *o = sim_add(&w, 1, 2, 13.0 + 4.7, 26.0);
+    o->d = car_d_m;
+    o->d_start = car_d_m;
+    if (drift_to_d_m != car_d_m) {
+        o->change_at_s = 0.0; /* a slow change over 12 s: in lane 2 for the first 6 s */
+        o->change_to_d = drift_to_d_m;
+        o->change_T = 12.0;
+    }
+    *c = (leaving_ctx_t){0.0, 0, -1};
+    run_result_t r;
+    run_scenario(&P, &w, 4.0, leaving_hook, c, &r);
+    assert_false(w.collided);
+}
+
+static void test_leaving_lane_is_led_by_the_car_in_it_now(void **state)
+{
+    (void)state;
+    leaving_ctx_t c;
+    leaving_case(7.0, 3.5, &c);
+    print_message("car moving over into the lane left: started %d, min command before the crossing %.2f m/s^2, "
+                  "its lane then %d\n", c.started, c.min_cmd_before_cross, c.far_car_lane_at_cross);
+    assert_true(c.started);
+    assert_int_equal(c.far_car_lane_at_cross, 2);
+    assert_true(c.min_cmd_before_cross >= -0.3);
+    leaving_case(3.5, 3.5, &c);
+    print_message("car in the lane left: started %d, min command before the crossing %.2f m/s^2\n", c.started,
+                  c.min_cmd_before_cross);
+    assert_true(c.started);
+    assert_true(c.min_cmd_before_cross < -1.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1128,6 +1188,7 @@ int main(void)
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
         cmocka_unit_test(test_start_takes_the_follower_at_its_pace),
         cmocka_unit_test(test_motion_brakes_behind_a_steady_new_leader_as_checked),
+        cmocka_unit_test(test_leaving_lane_is_led_by_the_car_in_it_now),
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),

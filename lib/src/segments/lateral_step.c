@@ -264,9 +264,14 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     }
     st->a_cmd_mps2 = lcp_fmin(a_plan, a_law);
     if (lane_goal != 0) {
+        /* The lane it leaves is led by the body in it now (or in the host's corridor): one
+         * predicted to enter it later - a neighbour moving over into the lane the host
+         * vacates - arrives after the host has gone (the motion's check judges that path),
+         * and braking for it slowed a host in SUMO at 2 m/s^2 in front of its new follower
+         * (0.50 s at the crossing) with nobody ahead in either lane. */
         lcp_real_t gap;
         lcp_real_t vl;
-        int li = lcp_world_leader(w, 0, &gap, &vl);
+        int li = lcp_world_leader_now(w, 0, &gap, &vl);
         if (li >= 0) {
             st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel_tg(&p->cfg, LCP_LEAVING_TIME_GAP_S, w->v_mps,
                                                                                gap, vl, w->preds[li].a_mps2,

@@ -108,13 +108,16 @@ static int in_corridor(const lcp_world_t *w, unsigned i)
            LCP_R(0.5) * (w->now[i].width_m + w->cfg->host_width_m) + LCP_CORRIDOR_MARGIN_M;
 }
 
-int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
+/* The nearest body ahead counted in `lane`: by its lane now or predicted (predicted != 0)
+ * or now only, and for lane 0 any body in the host's corridor. */
+static int leader_of(const lcp_world_t *w, int lane, int predicted, lcp_real_t *gap_m, lcp_real_t *v_mps)
 {
     int best = -1;
     lcp_real_t best_s = LCP_FAR_M;
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
-        if ((in_lane(pr, lane) || (lane == 0 && in_corridor(w, i))) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
+        int counted = predicted ? in_lane(pr, lane) : pr->lane_rel == lane;
+        if ((counted || (lane == 0 && in_corridor(w, i))) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
             best_s = pr->s0_m;
             best = (int)i;
         }
@@ -124,6 +127,16 @@ int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real
         *v_mps = w->preds[best].v0_mps;
     }
     return best;
+}
+
+int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
+{
+    return leader_of(w, lane, 1, gap_m, v_mps);
+}
+
+int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
+{
+    return leader_of(w, lane, 0, gap_m, v_mps);
 }
 
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps)

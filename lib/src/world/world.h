@@ -90,6 +90,11 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
  *  *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
 int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
+/** lcp_world_leader() counting a body in `lane` by where its centre is now, not where its
+ *  prediction ends (the corridor rule for lane 0 kept): the leader of a lane the host is
+ *  leaving, which a body only predicted to enter it later does not lead. Cost O(n). */
+int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
+
 /** The following law (control/control.h) behind the leaders of lanes a and b (the lower
  *  of the two), free-road speed v_desired_mps. Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
