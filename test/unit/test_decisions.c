@@ -1162,6 +1162,64 @@ static void test_leaving_lane_is_led_by_the_car_in_it_now(void **state)
     assert_true(c.min_cmd_before_cross < -1.0);
 }
 
+/* ---- waiting for a faster target lane ------------------------------------------------ */
+
+/* The host at 24 m/s in lane 1 of 3 (v_set 30), its own leader 50 m ahead (bumper to
+ * bumper) at 26 m/s, asks to change left. The target lane's only car is 60 m behind
+ * the host's rear at 31 m/s: far enough back for the start (0.6 s at 31 m/s + d_min =
+ * 24.6 m), but closing at 7 m/s, so the follower check rejects a start at 24 m/s. The
+ * wait alone runs (bias-only classifier, no patience). The wait matches that car's
+ * speed (at most LCP_FLOW_MATCH_DECEL_MPS2), the check passes once the closing speed
+ * is down, and the host changes in front of it with at least follower_min_gap_s at the
+ * crossing (1.12 s). Keeping its lane's law (24-26 m/s; checked with the rule
+ * disabled) it let the car pass and changed behind it at 12.3 s. */
+typedef struct {
+    double max_cmd_seg1, t_start, t_cross, follower_gap_s_at_cross, min_own_gap_m;
+} flow_up_ctx_t;
+
+static void flow_up_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    flow_up_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR) {
+        c->max_cmd_seg1 = fmax(c->max_cmd_seg1, o->accel_mps2);
+        c->min_own_gap_m = fmin(c->min_own_gap_m, w->obj[0].s - w->s - 0.5 * (4.7 + w->obj[0].length));
+    }
+    if (o->segment == LCP_SEG_MOTION && c->t_start < 0.0) {
+        c->t_start = w->t;
+    }
+    if (c->t_start >= 0.0 && c->t_cross < 0.0 && w->d > 1.5 * w->lane_width) {
+        c->t_cross = w->t;
+        c->follower_gap_s_at_cross = (w->s - w->obj[1].s - 0.5 * (4.7 + w->obj[1].length)) / w->obj[1].v;
+    }
+    if (o->segment == LCP_SEG_COMPLETE) w->request.direction = LCP_SIDE_NONE;
+}
+
+static void test_wait_matches_a_faster_target_lane(void **state)
+{
+    (void)state;
+    sim_t w;
+    init_wait_alone(30.0, 24.0, &w);
+    w.request.direction = LCP_SIDE_LEFT;
+    (void)sim_add(&w, 1, 1, 50.0 + 0.5 * (4.7 + 4.5), 26.0);
+    (void)sim_add(&w, 2, 2, -(60.0 + 0.5 * (4.7 + 4.5)), 31.0);
+    flow_up_ctx_t c = {-1e9, -1.0, -1.0, 0.0, 1e9};
+    run_result_t r;
+    run_scenario(&P, &w, 25.0, flow_up_hook, &c, &r);
+    lcp_config_t cfg = cfg_with(30.0);
+    print_message("faster target lane: segment 1 max command %.2f m/s^2, start %.2f s, crossing %.2f s with the "
+                  "follower %.2f s behind, own leader at least %.1f m ahead\n", c.max_cmd_seg1, c.t_start, c.t_cross,
+                  c.follower_gap_s_at_cross, c.min_own_gap_m);
+    assert_true(c.max_cmd_seg1 > 0.5);
+    assert_true(c.max_cmd_seg1 <= LCP_FLOW_MATCH_DECEL_MPS2 + 1e-9);
+    assert_true(c.t_start > 0.0);
+    assert_true(r.t_complete > 0.0);
+    assert_int_equal(sim_lane(&w), 2);
+    assert_true(w.obj[1].s < w.s); /* in front of the car it matched */
+    assert_true(c.follower_gap_s_at_cross >= cfg.follower_min_gap_s - 0.05);
+    assert_true(c.min_own_gap_m > cfg.d_min_m + cfg.leader_time_gap_s * 26.0 - 1.0);
+    assert_false(w.collided);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1192,6 +1250,7 @@ int main(void)
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),
+        cmocka_unit_test(test_wait_matches_a_faster_target_lane),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
