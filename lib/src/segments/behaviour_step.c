@@ -388,10 +388,15 @@ static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, c
  * once that car is far enough back for the start (its follower_min_gap_s plus d_min),
  * at most v_set, closing up to the own lane's leader as an accelerate would
  * (own_leader_time_gap_s). Held at its lane's cruise gap, the host sat 4 m/s below a
- * 2000 veh/h/lane target lane for 25 s and never found a gap. A car closer than that
- * is let pass instead (matching its speed would keep it beside the host). Returns 0
- * when it does not apply (mandatory, no follower, one too close or not faster). */
-static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *F, lcp_real_t *a_mps2)
+ * 2000 veh/h/lane target lane for 25 s and never found a gap. Only from inside the
+ * gap: a follower closer than that share, or a leader still beside the host (its rear
+ * not ahead of the host's front), is let pass instead - matching the follower's speed
+ * kept the gap's leader beside the host for the rest of a SUMO episode (seed 6, left,
+ * 1500 veh/h/lane), where its lane's law let it pass and the change went in behind it.
+ * Returns 0 when it does not apply (mandatory, no follower, not in the gap, not
+ * faster). */
+static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
+                         lcp_real_t *a_mps2)
 {
     const lcp_world_t *w = &p->world;
     const lcp_config_t *cfg = &p->cfg;
@@ -400,7 +405,8 @@ static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *F, lcp_re
     }
     lcp_real_t g_f = -F->s0_m - LCP_R(0.5) * (F->length_m + cfg->host_length_m); /* its front to the host's rear */
     lcp_real_t v_flow = lcp_fmin(F->v0_mps, cfg->v_set_mps);
-    if (g_f < cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m || v_flow <= w->v_mps) {
+    lcp_real_t g_l = L != NULL ? L->s0_m - LCP_R(0.5) * (L->length_m + cfg->host_length_m) : LCP_FAR_M;
+    if (g_f < cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
         return 0;
     }
     lcp_real_t a_up = lcp_fmin(LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
@@ -451,7 +457,7 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
             /* the own lane's leader still caps it (own_leader_time_gap_s); v_max, not
              * v_set: the place decides */
             a_cmd = lcp_fmin(a_pos, lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
-        } else if (b == LCP_BEH_WAIT && flow_up_accel(p, F, &a_pos)) {
+        } else if (b == LCP_BEH_WAIT && flow_up_accel(p, L, F, &a_pos)) {
             a_cmd = lcp_fmax(a_cmd, a_pos); /* the lane's own law when it asks for more */
         }
         a_cmd = lcp_fmin(a_cmd, flow_match_accel(p, tgt));
