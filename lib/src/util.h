@@ -24,10 +24,11 @@
  * flow of the lane it goes to, judged by that lane's leader within LCP_FLOW_LOOK_M. */
 #define LCP_CHANGE_DV_MAX_MPS LCP_R(3.0)
 #define LCP_FLOW_LOOK_M LCP_R(100.0)
-/* Waiting for a gap of a mandatory change in a slower target lane, the host drifts to
- * that lane's flow: gain (1/s) on the speed difference, at most this deceleration. */
+/* Waiting for a gap, the host drifts to the target lane's flow (a mandatory change
+ * down to a slower lane's, a discretionary one up to a faster lane's follower): gain
+ * (1/s) on the speed difference, at most this acceleration either way. */
 #define LCP_FLOW_MATCH_GAIN_PER_S LCP_R(0.5)
-#define LCP_FLOW_MATCH_DECEL_MPS2 LCP_R(1.0)
+#define LCP_FLOW_MATCH_ACCEL_MPS2 LCP_R(1.0)
 /* Waiting beside a gap that moves at about the host's speed (within
  * LCP_GAP_POS_DV_MAX_MPS), the host moves to the place in it that splits the room as the
  * start check needs it (follower_min_gap_s : leader_time_gap_s): gains on the position

@@ -101,7 +101,7 @@ static void test_exit_does_not_stop(void **state)
  * that is 7 m/s slower (a platoon 9 m apart: no room for the 4.7 m host at all, so no
  * place in a gap to move to either; the host drifts ~27 m back along it): the host
  * slows to that lane's flow - LCP_FLOW_MATCH_GAIN_PER_S on the speed
- * difference, at most LCP_FLOW_MATCH_DECEL_MPS2 - so gaps stop passing by at 7 m/s. Closed
+ * difference, at most LCP_FLOW_MATCH_ACCEL_MPS2 - so gaps stop passing by at 7 m/s. Closed
  * form of v' = max(-1, 0.5 (23 - v)) from 30 m/s: -1 m/s^2 down to 25 m/s (5 s), then
  * 23 + 2 e^{-t/2}: 23.08 m/s at 11.5 s after the request. A discretionary request keeps
  * the paper's wait (keep speed). */
@@ -135,7 +135,7 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
     double v = flow_case(1, &dec);
     print_message("mandatory: %.2f m/s after 11.5 s (closed form 23.08), peak |a| %.2f\n", v, dec);
     assert_true(fabs(v - 23.08) < 0.3); /* the actuator lag and the jerk ramp shift it a little */
-    assert_true(dec <= LCP_FLOW_MATCH_DECEL_MPS2 + 0.05);
+    assert_true(dec <= LCP_FLOW_MATCH_ACCEL_MPS2 + 0.05);
     v = flow_case(0, &dec);
     assert_true(v > 29.0); /* discretionary: keeps its speed (it passes the platoon and changes behind it) */
 }
@@ -1169,7 +1169,7 @@ static void test_leaving_lane_is_led_by_the_car_in_it_now(void **state)
  * the host's rear at 31 m/s: far enough back for the start (0.6 s at 31 m/s + d_min =
  * 24.6 m), but closing at 7 m/s, so the follower check rejects a start at 24 m/s. The
  * wait alone runs (bias-only classifier, no patience). The wait matches that car's
- * speed (at most LCP_FLOW_MATCH_DECEL_MPS2), the check passes once the closing speed
+ * speed (at most LCP_FLOW_MATCH_ACCEL_MPS2, 1 m/s^2), the check passes once the closing speed
  * is down, and the host changes in front of it with at least follower_min_gap_s at the
  * crossing (1.12 s). Keeping its lane's law (24-26 m/s; checked with the rule
  * disabled) it let the car pass and changed behind it at 12.3 s. */
@@ -1210,7 +1210,7 @@ static void test_wait_matches_a_faster_target_lane(void **state)
                   "follower %.2f s behind, own leader at least %.1f m ahead\n", c.max_cmd_seg1, c.t_start, c.t_cross,
                   c.follower_gap_s_at_cross, c.min_own_gap_m);
     assert_true(c.max_cmd_seg1 > 0.5);
-    assert_true(c.max_cmd_seg1 <= LCP_FLOW_MATCH_DECEL_MPS2 + 1e-9);
+    assert_true(c.max_cmd_seg1 <= LCP_FLOW_MATCH_ACCEL_MPS2 + 1e-9);
     assert_true(c.t_start > 0.0);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 2);

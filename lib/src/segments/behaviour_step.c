@@ -294,7 +294,7 @@ static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
         gap > LCP_FLOW_LOOK_M || vl >= w->v_mps) {
         return LCP_NO_LIMIT_MPS2;
     }
-    return lcp_fmax(-LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
+    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
 }
 
 /* The time gap segment 1 keeps to the own lane's leader while it moves the host for a
@@ -409,7 +409,7 @@ static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const 
     if (g_f < cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
         return 0;
     }
-    lcp_real_t a_up = lcp_fmin(LCP_FLOW_MATCH_DECEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
+    lcp_real_t a_up = lcp_fmin(LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
     *a_mps2 = lcp_fmin(a_up, lcp_world_follow_accel_tg(w, 0, 0, cfg->v_max_mps, own_leader_time_gap_s(p)));
     return 1;
 }
