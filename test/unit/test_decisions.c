@@ -1220,6 +1220,47 @@ static void test_wait_matches_a_faster_target_lane(void **state)
     assert_false(w.collided);
 }
 
+/* The same faster lane, but the gap's leader is still beside the host: a car 1 m ahead
+ * (centre to centre) at 27 m/s, the gap's follower 26 m behind the host's rear at
+ * 28 m/s (beyond its 22.8 m share; the room, 22.4 m, too small for the wait's place),
+ * the own leader 40 m ahead at 26 m/s (host 26 m/s). The host is not inside the gap
+ * (the leader's rear is not ahead of its front), so it keeps its lane's law and lets
+ * that car pass rather than match the follower: while the car overlaps it the host
+ * does not speed up. Matching the follower here (the rule without the leader
+ * condition, checked) drove +0.86 m/s^2 beside it; in SUMO that kept the leader beside
+ * the host for the rest of the episode (seed 6, left, 1500 veh/h/lane). */
+typedef struct {
+    double max_cmd_beside;
+} beside_ctx_t;
+
+static void beside_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    beside_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR && fabs(w->obj[1].s - w->s) < 0.5 * (4.7 + w->obj[1].length)) {
+        c->max_cmd_beside = fmax(c->max_cmd_beside, o->accel_mps2);
+    }
+}
+
+static void test_wait_lets_the_gap_leader_beside_pass(void **state)
+{
+    (void)state;
+    sim_t w;
+    init_wait_alone(30.0, 26.0, &w);
+    w.request.direction = LCP_SIDE_LEFT;
+    (void)sim_add(&w, 1, 1, 40.0 + 0.5 * (4.7 + 4.5), 26.0);
+    (void)sim_add(&w, 2, 2, 1.0, 27.0);
+    (void)sim_add(&w, 3, 2, -30.6, 28.0);
+    beside_ctx_t c = {-1e9};
+    run_result_t r;
+    run_scenario(&P, &w, 6.0, beside_hook, &c, &r);
+    print_message("gap leader beside: max command while it overlaps the host %.3f m/s^2, it is %.1f m ahead after 6 s\n",
+                  c.max_cmd_beside, w.obj[1].s - w.s);
+    assert_true(c.max_cmd_beside > -1e8); /* it was beside during segment 1 */
+    assert_true(c.max_cmd_beside <= 0.1);
+    assert_true(w.obj[1].s - w.s > 0.5 * (4.7 + w.obj[1].length)); /* it passed */
+    assert_false(w.collided);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1251,6 +1292,7 @@ int main(void)
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),
         cmocka_unit_test(test_wait_matches_a_faster_target_lane),
+        cmocka_unit_test(test_wait_lets_the_gap_leader_beside_pass),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
