@@ -309,6 +309,24 @@ static lcp_real_t own_leader_time_gap_s(const lcp_state_t *p)
     return p->world.in->request.mandatory ? p->cfg.time_gap_s : p->cfg.leader_time_gap_s;
 }
 
+/* The gap beside the host, as the wait's rules read it: the follower's front to the
+ * host's rear (*g_f) and the host's front to the leader's rear (*g_l, LCP_FAR_M without
+ * a leader). */
+static void gap_edges(const lcp_config_t *cfg, const lcp_prediction_t *L, const lcp_prediction_t *F, lcp_real_t *g_f,
+                      lcp_real_t *g_l)
+{
+    lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
+    *g_f = -F->s0_m - LCP_R(0.5) * F->length_m - hl;
+    *g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M;
+}
+
+/* The room the start needs behind the host for follower F: its time gap at the crossing
+ * (follower_min_gap_s) plus d_min. */
+static lcp_real_t follower_share_m(const lcp_config_t *cfg, const lcp_prediction_t *F)
+{
+    return cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
+}
+
 /* Waiting beside a gap that moves at about the host's speed: nothing brings the gap to
  * the host (the paper's wait keeps speed), and the place it keeps in it is where it
  * happened to be - often too close to the follower while the leader is far. The host
@@ -329,9 +347,9 @@ static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, c
     const lcp_config_t *cfg = &p->cfg;
     lcp_real_t v = p->world.v_mps;
     lcp_real_t v_gap = L != NULL ? LCP_R(0.5) * (L->v0_mps + F->v0_mps) : F->v0_mps;
-    lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
-    lcp_real_t g_f = -F->s0_m - LCP_R(0.5) * F->length_m - hl; /* follower's front to the host's rear */
-    lcp_real_t g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M; /* host's front to the leader's rear */
+    lcp_real_t g_f;
+    lcp_real_t g_l;
+    gap_edges(cfg, L, F, &g_f, &g_l);
     lcp_real_t room = g_f + g_l;
     /* Only a gap that is acceptable once the host is in its place (the follower's and the
      * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
@@ -346,7 +364,7 @@ static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, c
      * crossing plus d_min) and the leader's (the change's leader gap plus d_min) with
      * room to spare. Anywhere between them is a place: the host moves only when it is
      * short of one (relative to that car), and otherwise keeps its lane's law. */
-    lcp_real_t fol_need = cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
+    lcp_real_t fol_need = follower_share_m(cfg, F);
     lcp_real_t lead_need = L != NULL ? cfg->leader_time_gap_s * L->v0_mps + cfg->d_min_m : LCP_R(0.0);
     int behind_leader = 0;
     if (!mandatory && room >= fol_need + lead_need) {
@@ -403,10 +421,11 @@ static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const 
     if (w->in->request.mandatory || F == NULL) {
         return 0;
     }
-    lcp_real_t g_f = -F->s0_m - LCP_R(0.5) * (F->length_m + cfg->host_length_m); /* its front to the host's rear */
+    lcp_real_t g_f;
+    lcp_real_t g_l;
+    gap_edges(cfg, L, F, &g_f, &g_l);
     lcp_real_t v_flow = lcp_fmin(F->v0_mps, cfg->v_set_mps);
-    lcp_real_t g_l = L != NULL ? L->s0_m - LCP_R(0.5) * (L->length_m + cfg->host_length_m) : LCP_FAR_M;
-    if (g_f < cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
+    if (g_f < follower_share_m(cfg, F) || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
         return 0;
     }
     lcp_real_t a_up = lcp_fmin(LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
