@@ -84,14 +84,15 @@ def test_bad_campaign_file(tmp_path: Path) -> None:
 
 
 def test_shipped_campaigns_load_and_the_held_out_seeds_are_apart() -> None:
-    """Every shipped campaign file loads (worlds, grid and criteria checked); the held-out
-    highway campaign is the highway campaign on seeds it does not share."""
+    """Every shipped campaign file loads (worlds, grid and criteria checked); each held-out
+    campaign is its shipped campaign on seeds it does not share."""
     shipped = {p.stem: sweep.load_campaign(p) for p in sorted((ROOT / "tools" / "campaigns").glob("*.yaml"))}
-    assert {"smoke", "highway", "mandatory", "highway_heldout"} <= set(shipped)
-    hw, ho = shipped["highway"], shipped["highway_heldout"]
-    assert not set(hw.seeds) & set(ho.seeds)
-    assert (ho.worlds, ho.grid, ho.drivers, ho.criteria) == (hw.worlds, hw.grid, hw.drivers, hw.criteria)
-    assert len(ho.jobs()) == 240
+    assert {"smoke", "highway", "mandatory", "highway_heldout", "mandatory_heldout"} <= set(shipped)
+    for name, n_jobs in (("highway", 240), ("mandatory", 360)):
+        hw, ho = shipped[name], shipped[f"{name}_heldout"]
+        assert not set(hw.seeds) & set(ho.seeds)
+        assert (ho.worlds, ho.grid, ho.drivers, ho.criteria) == (hw.worlds, hw.grid, hw.drivers, hw.criteria)
+        assert len(ho.jobs()) == n_jobs
 
 
 # ---- road frame and network -----------------------------------------------------------
