@@ -1162,6 +1162,52 @@ static void test_leaving_lane_is_led_by_the_car_in_it_now(void **state)
     assert_true(c.min_cmd_before_cross < -1.0);
 }
 
+/* ---- the own lane's leaders ------------------------------------------------------------ */
+
+/* No request; the host at 15 m/s (v_set 30) behind a car 30 m ahead (centres) at 10 m/s.
+ * A faster car (21 m/s) 14 m ahead in the left lane drifts toward the host's lane, so its
+ * prediction ends there: it is the nearest body counted in the lane by prediction. The
+ * host brakes for the slow car beyond it: the command after 2 s is the following law
+ * behind that car alone (lcp_ctrl_follow_accel at the gap and speeds of that tick:
+ * -1.65 m/s^2). With the faster car followed alone the command was +0.28 m/s^2 there
+ * (the law behind the slow car by then -3.61; in SUMO, held-out exit seed 19, a
+ * rear-end collision followed). */
+typedef struct {
+    double cmd, law;
+} leaders_ctx_t;
+
+static void leaders_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    leaders_ctx_t *c = ctx;
+    lcp_config_t cfg = cfg_with(30.0);
+    double gap = w->obj[0].s - w->s - 0.5 * (cfg.host_length_m + w->obj[0].length);
+    c->cmd = o->accel_mps2;
+    c->law = lcp_ctrl_follow_accel(&cfg, w->v, gap, w->obj[0].v, 0.0, cfg.v_set_mps);
+}
+
+static void test_cut_in_does_not_hide_the_slower_leader(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(30.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 15.0, 1, 3);
+    sim_add(&w, 1, 1, 30.0, 10.0);
+    sim_obj_t *o = sim_add(&w, 2, 2, 14.0, 21.0);
+    o->change_at_s = 0.0;
+    o->change_to_d = 3.5;
+    o->change_T = 8.0;
+    leaders_ctx_t c = {0.0, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 2.0, leaders_hook, &c, &r);
+    print_message("cut-in ahead of a slower leader: command %.2f m/s^2, the law behind the slow car %.2f\n", c.cmd,
+                  c.law);
+    assert_true(c.law < -1.0);
+    assert_true(c.cmd < -1.0);
+    ASSERT_NEAR(c.cmd, c.law, 0.1);
+    assert_false(w.collided);
+}
+
 /* ---- waiting for a faster target lane ------------------------------------------------ */
 
 /* The host at 24 m/s in lane 1 of 3 (v_set 30), its own leader 50 m ahead (bumper to
@@ -1288,6 +1334,7 @@ int main(void)
         cmocka_unit_test(test_start_takes_the_follower_at_its_pace),
         cmocka_unit_test(test_motion_brakes_behind_a_steady_new_leader_as_checked),
         cmocka_unit_test(test_leaving_lane_is_led_by_the_car_in_it_now),
+        cmocka_unit_test(test_cut_in_does_not_hide_the_slower_leader),
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),

@@ -144,24 +144,37 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
     return lcp_world_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->cfg->time_gap_s);
 }
 
-lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
-                                     lcp_real_t time_gap_s)
+/* The following law behind the leaders of one lane: the nearest body counted in it by
+ * prediction and the nearest in it now, when they differ. The nearest by prediction can be
+ * a faster car predicted to cut in between the host and a slower leader; followed alone,
+ * the host sped up toward that leader of its lane (SUMO, held-out exit seed 19,
+ * 2000 veh/h/lane: +1.8 m/s^2 with a leader 13 m/s slower 28 m ahead, then a rear-end
+ * collision at the envelope's -3.5 m/s^2). */
+static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desired_mps, lcp_real_t time_gap_s,
+                              lcp_real_t a)
 {
     lcp_real_t gap;
     lcp_real_t vl;
-    lcp_real_t a = lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, -LCP_R(1.0), LCP_R(0.0), LCP_R(0.0),
-                                            v_desired_mps);
-    int li = lcp_world_leader(w, lane_a, &gap, &vl);
+    int li = lcp_world_leader(w, lane, &gap, &vl);
     if (li >= 0) {
         a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[li].a_mps2,
                                                  v_desired_mps));
     }
-    li = lane_b != lane_a ? lcp_world_leader(w, lane_b, &gap, &vl) : -1;
-    if (li >= 0) {
-        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[li].a_mps2,
+    int ln = lcp_world_leader_now(w, lane, &gap, &vl);
+    if (ln >= 0 && ln != li) {
+        a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[ln].a_mps2,
                                                  v_desired_mps));
     }
     return a;
+}
+
+lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
+                                     lcp_real_t time_gap_s)
+{
+    lcp_real_t a = lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, -LCP_R(1.0), LCP_R(0.0), LCP_R(0.0),
+                                            v_desired_mps);
+    a = follow_lane(w, lane_a, v_desired_mps, time_gap_s, a);
+    return lane_b != lane_a ? follow_lane(w, lane_b, v_desired_mps, time_gap_s, a) : a;
 }
 
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,

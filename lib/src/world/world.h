@@ -95,8 +95,11 @@ int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real
  *  leaving, which a body only predicted to enter it later does not lead. Cost O(n). */
 int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
-/** The following law (control/control.h) behind the leaders of lanes a and b (the lower
- *  of the two), free-road speed v_desired_mps. Cost O(n). */
+/** The following law (control/control.h) behind the leaders of lanes a and b (the lowest
+ *  of them), free-road speed v_desired_mps. A lane's leaders: its nearest body by
+ *  prediction (lcp_world_leader) and its nearest now (lcp_world_leader_now) when that is
+ *  another one - a faster car predicted to cut in ahead does not hide a slower leader
+ *  beyond it. Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
 /** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
