@@ -151,8 +151,9 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  * 2000 veh/h/lane: +1.8 m/s^2 with a leader 13 m/s slower 28 m ahead, then a rear-end
  * collision at the envelope's -3.5 m/s^2). */
 static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desired_mps, lcp_real_t time_gap_s,
-                              lcp_real_t a)
+                              lcp_real_t a_in)
 {
+    lcp_real_t a = a_in;
     lcp_real_t gap;
     lcp_real_t vl;
     int li = lcp_world_leader(w, lane, &gap, &vl);
