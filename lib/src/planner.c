@@ -153,6 +153,15 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     /* The own lane ends: whatever the segment chose, stop before the end (a no-op when
      * the lane does not end or the host has left it). */
     lcp_real_t a = lcp_fmin(st->a_cmd_mps2, lcp_change_lane_end_accel(p));
+    /* A slow car ahead beside the own lane: pass it at most adjacent_dv_max_mps faster.
+     * In lane keeping every lane beside; in segment 1 the lane other than the target (the
+     * behaviours set the speed against the target lane: a mandatory wait matches its flow,
+     * an exit beside a standing queue still reaches its exit point); not in the lateral
+     * motion (it keeps the speed profile its check judged). */
+    if (p->fsm.segment == LCP_SEG_IDLE || p->fsm.segment == LCP_SEG_BEHAVIOUR) {
+        int skip = p->fsm.segment == LCP_SEG_BEHAVIOUR ? lcp_side_sign(p->fsm.side) : 0;
+        a = lcp_fmin(a, lcp_world_adjacent_accel(w, skip));
+    }
     /* Input loss, in every segment: without its own motion the host cannot follow
      * anything (the comfortable deceleration exactly); without lane or objects it cannot
      * see where it goes or what is ahead (at most that deceleration). A lost request only

@@ -48,6 +48,10 @@
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)
+/* lcp_world_adjacent_accel(): below this bumper gap (m) a body counts as beside the host,
+ * and the host's excess over the bound is taken out at this rate (1/s). */
+#define LCP_ADJ_MIN_GAP_M LCP_R(1.0)
+#define LCP_ADJ_GAIN_PER_S LCP_R(1.0)
 
 static inline lcp_real_t lcp_clamp(lcp_real_t x, lcp_real_t lo, lcp_real_t hi)
 {

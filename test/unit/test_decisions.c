@@ -1307,6 +1307,65 @@ static void test_wait_lets_the_gap_leader_beside_pass(void **state)
     assert_false(w.collided);
 }
 
+/* ---- a slow car beside the own lane ---------------------------------------------------- */
+
+/* No request; the host at 30 m/s (v_set 30) in lane 1 of 2. A car stands in lane 0, its
+ * centre 150 m ahead. The host passes it at most adjacent_dv_max_mps (10 m/s) faster: it
+ * brakes at the constant deceleration that takes the closing speed from 30 to 10 m/s over
+ * the bumper gap (closed form at the start (30^2 - 10^2) / (2 * 145.4) = 2.75 m/s^2; the
+ * envelope's jerk bound delays the onset, made up later within its -3.5 m/s^2) and
+ * reaches the car's rear at about 10 m/s. SUMO, held-out
+ * lane-drop seed 23, 1000 veh/h/lane: a car standing at the end of the lane that ends
+ * squeezed in 36 m ahead of the host passing at 27 m/s, and the host rear-ended it at
+ * the envelope's -3.5 m/s^2. A car 5 m/s slower (within the bound), 40 m ahead: the host
+ * keeps its speed and passes it. */
+typedef struct {
+    double v_at_car, min_v;
+    int reached;
+} adj_ctx_t;
+
+static void adj_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    (void)o;
+    adj_ctx_t *c = ctx;
+    const sim_obj_t *car = &w->obj[0];
+    if (!c->reached && car->s - w->s - 0.5 * (4.7 + car->length) <= 0.0) {
+        c->reached = 1;
+        c->v_at_car = w->v;
+    }
+    c->min_v = fmin(c->min_v, w->v);
+}
+
+static void adj_case(double car_s, double car_v, adj_ctx_t *c, sim_t *w, run_result_t *r)
+{
+    lcp_config_t cfg = cfg_with(30.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, 30.0, 1, 2);
+    (void)sim_add(w, 1, 0, car_s, car_v);
+    *c = (adj_ctx_t){0.0, 1e9, 0};
+    run_scenario(&P, w, 20.0, adj_hook, c, r);
+}
+
+static void test_slow_car_beside_is_passed_at_the_bound(void **state)
+{
+    (void)state;
+    adj_ctx_t c;
+    sim_t w;
+    run_result_t r;
+    adj_case(150.0, 0.0, &c, &w, &r);
+    print_message("standing car beside: the host reaches it at %.2f m/s (bound 10), peak |a| %.2f m/s^2\n", c.v_at_car,
+                  r.max_abs_accel);
+    assert_true(c.reached);
+    ASSERT_NEAR(c.v_at_car, 10.0, 1.0);
+    assert_true(r.max_abs_accel <= 3.5 + 1e-9);
+    assert_int_equal(sim_lane(&w), 1);
+    assert_false(w.collided);
+    adj_case(40.0, 25.0, &c, &w, &r);
+    print_message("car 5 m/s slower beside: the host's lowest speed %.3f m/s\n", c.min_v);
+    assert_true(c.min_v > 29.9); /* within the bound: not limited */
+    assert_true(w.s > w.obj[0].s);  /* passed it */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1340,6 +1399,7 @@ int main(void)
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),
         cmocka_unit_test(test_wait_matches_a_faster_target_lane),
         cmocka_unit_test(test_wait_lets_the_gap_leader_beside_pass),
+        cmocka_unit_test(test_slow_car_beside_is_passed_at_the_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -54,6 +54,7 @@
  * | follower_time_gap_s       | 1.0     | s      | 0.3..4       | time gap the new follower is judged to keep (its following law in gap acceptance) |
  * | follower_min_gap_s        | 0.6     | s      | 0..3         | a change starts only with at least this time gap of the new follower at the crossing |
  * | leader_time_gap_s         | 0.7     | s      | 0.3..4       | time gap the host keeps behind its new leader during a change (the check and the lateral motion's following law) |
+ * | adjacent_dv_max_mps       | 10.0    | m/s    | 0..40        | lane keeping and segment 1: the host passes a car ahead in a lane beside its own at most this much faster (it brakes to that speed by the time it reaches the car; 0 = no limit) |
  * | wait_patience_s           | 3.0     | s      | 0..60        | a wait that has not started the change after this long gives way to a feasible accelerate / decelerate whatever the scores (0 = never: the classifier alone) |
  * | retry_after_cancel_s      | 3.0     | s      | 0..60        | a request still held after CANCEL_NO_GAP is tried again after this (0 = never) |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
@@ -92,7 +93,7 @@ typedef struct {
     lcp_real_t max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
     lcp_real_t lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
     lcp_real_t behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
-    lcp_real_t leader_time_gap_s, wait_patience_s;
+    lcp_real_t leader_time_gap_s, wait_patience_s, adjacent_dv_max_mps;
     lcp_real_t preview_dt_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;

@@ -169,6 +169,30 @@ static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desir
     return a;
 }
 
+lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane)
+{
+    const lcp_config_t *cfg = w->cfg;
+    lcp_real_t a = LCP_NO_LIMIT_MPS2;
+    if (!(cfg->adjacent_dv_max_mps > LCP_R(0.0))) {
+        return a;
+    }
+    for (unsigned i = 0; i < w->n; ++i) {
+        const lcp_prediction_t *pr = &w->preds[i];
+        lcp_real_t half = LCP_R(0.5) * (cfg->host_length_m + pr->length_m);
+        lcp_real_t closing = w->v_mps - pr->v0_mps;
+        if ((pr->lane_rel != 1 && pr->lane_rel != -1) || pr->lane_rel == skip_lane || pr->s0_m + half <= LCP_R(0.0) ||
+            closing <= cfg->adjacent_dv_max_mps) {
+            continue; /* not beside the own lane, passed already, or slow enough */
+        }
+        lcp_real_t gap = pr->s0_m - half;
+        lcp_real_t need = closing * closing - cfg->adjacent_dv_max_mps * cfg->adjacent_dv_max_mps;
+        lcp_real_t ai = gap > LCP_ADJ_MIN_GAP_M ? -need / (LCP_R(2.0) * gap)
+                                                 : -LCP_ADJ_GAIN_PER_S * (closing - cfg->adjacent_dv_max_mps);
+        a = lcp_fmin(a, ai);
+    }
+    return a;
+}
+
 lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
                                      lcp_real_t time_gap_s)
 {
