@@ -129,6 +129,13 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
  *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */
 lcp_real_t lcp_change_urgency(const lcp_state_t *p);
 
+/** The braking a change may ask of the host behind its new leader (the start check, the
+ *  motion's check and its following law before the crossing): leader_brake_max_mps2,
+ *  raised with the urgency of a mandatory change toward follower_brake_mandatory_mps2 as
+ *  the end nears - the bound the new follower is held to there (never lower than
+ *  leader_brake_max_mps2). Cost O(1). */
+lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p);
+
 /** The own lane ends (request lane_ends): the one following law towards a standing
  *  obstacle lane_end_margin_m before the end, so the host stops there comfortably when
  *  no gap is taken; LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre

@@ -811,7 +811,7 @@ static double judge_follower(const lcp_config_t *cfg, const lcp_host_traj_t *h, 
     int li = -2;
     *fi = -2;
     return lcp_lat_follower_brake(cfg, h, 4.0, &f, 1, 1u, 1, 1.7, committed, committed ? 0.0 : cfg->follower_min_gap_s,
-                                  committed ? 0.0 : host_brake_mps2, fi, &li);
+                                  committed ? 0.0 : host_brake_mps2, cfg->leader_brake_max_mps2, fi, &li);
 }
 
 /* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
@@ -953,6 +953,7 @@ static void test_committed_finish_follows_the_leader(void **state)
             pb.mask = ~(uint64_t)0;
             pb.target_lane_rel = 1;
             pb.follower_brake_max_mps2 = cfg.follower_brake_mandatory_mps2;
+            pb.leader_brake_max_mps2 = cfg.leader_brake_max_mps2;
             pb.committed = committed;
             lcp_lat_result_t res;
             assert_int_equal(lcp_lat_plan(&cfg, &pb, 0, &res), LCP_OK);
@@ -976,12 +977,71 @@ static void test_leader_time_gap_decides_the_leader_bound(void **state)
     l.lane_rel = l.lane_rel_end = 1;
     int fi = -2;
     int li = -2;
-    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, &fi, &li);
+    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fi, &li);
     assert_true(b < cfg.follower_brake_max_mps2);
     assert_int_equal(li, 0);
     cfg.leader_time_gap_s = cfg.time_gap_s;
-    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, &fi, &li);
+    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fi, &li);
     assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+}
+
+/* The braking a change may ask of the host behind its new leader rises with the urgency
+ * of a mandatory change: leader_brake_max_mps2 (1 m/s^2) far from the end, toward
+ * follower_brake_mandatory_mps2 (3 m/s^2) at it - the formula checked at six distances,
+ * a discretionary change keeping 1 m/s^2. Then the start check of change_at_25() behind
+ * a leader at the host's speed (its gap constant through the change): the gap is chosen
+ * where the following law at leader_time_gap_s (computed here) brakes between 1.2 and
+ * 2.5 m/s^2. Far from the end that leader rules the start out; 50 m before it (bound
+ * 2.8 m/s^2) it does not. Found on held-out exit seed 21, 1500 veh/h/lane: a gap 35.5 m
+ * long between two slower right-lane cars beside the host, its leader closing in, was
+ * never taken and the exit was missed. */
+static void test_leader_bound_rises_with_urgency(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    static lcp_state_t s;
+    memset(&s, 0, sizeof s);
+    s.cfg = cfg;
+    lcp_inputs_t in;
+    memset(&in, 0, sizeof in);
+    s.world.in = &in;
+    s.world.request_ok = 1;
+    const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
+    for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
+        in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 0};
+        double u = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
+        double want = 1.0 + u * (3.0 - 1.0);
+        assert_true(fabs(lcp_change_leader_brake_max(&s) - want) < 1e-12);
+        in.request.mandatory = 0;
+        assert_true(fabs(lcp_change_leader_brake_max(&s) - 1.0) < 1e-12);
+    }
+    lcp_host_traj_t h = change_at_25();
+    double gap = 0.0;
+    double b_ref = 0.0;
+    for (double g = 20.0; g >= 0.5 * cfg.d_min_m; g -= 0.5) {
+        b_ref = -lcp_ctrl_follow_accel_tg(&cfg, cfg.leader_time_gap_s, 25.0, g, 25.0, 0.0, cfg.v_max_mps);
+        if (b_ref > 1.2 && b_ref < 2.5) {
+            gap = g;
+            break;
+        }
+    }
+    print_message("leader at the host's speed %.1f m ahead (bumper to bumper): the law brakes %.2f m/s^2\n", gap, b_ref);
+    assert_true(gap > 0.0);
+    lcp_prediction_t l = test_straight_prediction(gap + 0.5 * (4.5 + cfg.host_length_m), 3.5, 25.0, 0.0);
+    l.lane_rel = l.lane_rel_end = 1;
+    int fi = -2;
+    int li = -2;
+    in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, 900.0, 0.0, 1, 0};
+    double far = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, lcp_change_leader_brake_max(&s),
+                                        &fi, &li);
+    in.request.dist_to_end_m = 50.0;
+    double bound_near = lcp_change_leader_brake_max(&s);
+    double near = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, bound_near, &fi, &li);
+    assert_true(fabs(bound_near - 2.8) < 1e-12);
+    assert_true(far >= LCP_BRAKE_INFEASIBLE_MPS2);
+    assert_true(near < LCP_BRAKE_INFEASIBLE_MPS2);
+    assert_int_equal(li, 0);
 }
 
 /* A start judges a vehicle behind at its pace when a dip hides it: the host of
@@ -1390,6 +1450,7 @@ int main(void)
         cmocka_unit_test(test_follower_judged_against_the_lane_end_braking),
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),
+        cmocka_unit_test(test_leader_bound_rises_with_urgency),
         cmocka_unit_test(test_start_takes_the_follower_at_its_pace),
         cmocka_unit_test(test_motion_brakes_behind_a_steady_new_leader_as_checked),
         cmocka_unit_test(test_leaving_lane_is_led_by_the_car_in_it_now),

@@ -134,7 +134,7 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
-                              lcp_real_t host_brake_mps2, int *follower, int *leader)
+                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, int *follower, int *leader)
 {
     /* Moment the host centre crosses the lane line: between the first sample past it and
      * the one before, linearly interpolated (else T/2). Not the first sample itself: a
@@ -247,7 +247,7 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                          ? LCP_BRAKE_INFEASIBLE_MPS2
                          : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m], gap, l_v[m],
                                                                           LCP_R(0.0), cfg->v_max_mps));
-            if (b_lead > cfg->leader_brake_max_mps2) {
+            if (b_lead > leader_brake_max_mps2) {
                 *follower = fi[2];
                 *leader = li[2];
                 return LCP_BRAKE_INFEASIBLE_MPS2;
@@ -354,7 +354,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
                                  LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s,
-                                 pb->host_brake_mps2, fi, li);
+                                 pb->host_brake_mps2, pb->leader_brake_max_mps2, fi, li);
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         return 0;

@@ -64,6 +64,7 @@ typedef struct {
     lcp_real_t follower_brake_max_mps2;  /**< bound on the new follower's braking for this plan */
     lcp_real_t follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
     lcp_real_t host_brake_mps2;          /**< braking the host is held to until it crosses the line (>= 0; the lane end's stop) */
+    lcp_real_t leader_brake_max_mps2;    /**< bound on the host's own braking behind its new leader for this plan (> 0) */
     int committed;                   /**< 1: a committed change going on (finishing): vehicles of the target
                                           lane behind the host and entirely ahead of it are judged by the
                                           braking they / the host need (reacting followers), not as obstacles
@@ -139,7 +140,7 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
  * pace (v_pace_mps) where that is faster (nobody is counted on to brake); reacting = 1
  * (a committed change) takes it at its present speed (it has the host ahead and reacts). LCP_BRAKE_INFEASIBLE_MPS2 when a target-lane
  * vehicle changes from ahead of the host to behind it or back (squeezing past
- * diagonally), when the host itself would have to brake more than leader_brake_max
+ * diagonally), when the host itself would have to brake more than leader_brake_max_mps2
  * behind its new leader, or when the new follower's time gap at the crossing is below
  * min_gap_s (a start passes cfg->follower_min_gap_s, everything else 0). host_brake_mps2
  * (>= 0): braking the host is held to until its centre crosses the line whatever its plan
@@ -150,7 +151,7 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
-                              lcp_real_t host_brake_mps2, int *follower, int *leader);
+                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, int *follower, int *leader);
 
 #ifdef __cplusplus
 }

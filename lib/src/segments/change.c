@@ -22,6 +22,13 @@ lcp_real_t lcp_change_urgency(const lcp_state_t *p)
     return lcp_clamp(LCP_R(1.0) - rq->dist_to_end_m / p->cfg.mandatory_urgent_m, LCP_R(0.0), LCP_R(1.0));
 }
 
+lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p)
+{
+    const lcp_config_t *cfg = &p->cfg;
+    lcp_real_t room = lcp_fmax(LCP_R(0.0), cfg->follower_brake_mandatory_mps2 - cfg->leader_brake_max_mps2);
+    return cfg->leader_brake_max_mps2 + lcp_change_urgency(p) * room;
+}
+
 lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
@@ -86,6 +93,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.target_lane_rel = (int8_t)target_rel;
     pb.extra_margin_m = extra_margin_m;
     pb.follower_min_gap_s = follower_min_gap_s;
+    pb.leader_brake_max_mps2 = lcp_change_leader_brake_max(p);
     /* A start from a lane that ends: the stop law stays on until the host's centre has left
      * the lane (control), whatever the plan's speed profile says - the follower is judged
      * against a host that brakes as that law asks now (a start that ignored it left the

@@ -131,7 +131,8 @@ static int traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
         int fi = -1;
         int li = -1;
         lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, h, h->lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
-                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0), &fi, &li);
+                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0),
+                                           lcp_change_leader_brake_max(p), &fi, &li);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
             return 1;
         }
@@ -252,14 +253,14 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     lcp_real_t a_law = lcp_world_follow_accel_tg(w, lane_goal, lane_goal, p->cfg.v_max_mps, tg);
     if (p->fsm.segment == LCP_SEG_MOTION && lane_goal != 0) {
         /* Before the crossing, behind a new leader that is not braking, the host brakes at
-         * most as its start check bounded it (leader_brake_max): braking harder there
+         * most as its start check bounded it (lcp_change_leader_brake_max): braking harder there
          * slows it in front of its new follower (0.6 s planned, 0.47 s got in SUMO); the
          * motion's own check still judges every tick. */
         lcp_real_t gl;
         lcp_real_t vl;
         int ti = lcp_world_leader(w, lane_goal, &gl, &vl);
         if (ti >= 0 && w->preds[ti].a_mps2 >= -LEADER_STEADY_DECEL_MPS2) {
-            a_law = lcp_fmax(a_law, -p->cfg.leader_brake_max_mps2);
+            a_law = lcp_fmax(a_law, -lcp_change_leader_brake_max(p));
         }
     }
     st->a_cmd_mps2 = lcp_fmin(a_plan, a_law);
