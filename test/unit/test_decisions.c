@@ -479,25 +479,33 @@ static void test_change_adapts_its_speed_to_the_target_lane(void **state)
     assert_false(w.collided);
 }
 
+/* A planner state with only what the urgency needs: the configuration and a request in
+ * *in (the caller sets in->request). One static state: the tests run one at a time. */
+static lcp_state_t *request_state(const lcp_config_t *cfg, lcp_inputs_t *in)
+{
+    static lcp_state_t s;
+    memset(&s, 0, sizeof s);
+    s.cfg = *cfg;
+    memset(in, 0, sizeof *in);
+    s.world.in = in;
+    s.world.request_ok = 1;
+    return &s;
+}
+
 /* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
 static void test_urgency_formula(void **state)
 {
     (void)state;
     lcp_config_t cfg = cfg_with(25.0);
-    static lcp_state_t s;
-    memset(&s, 0, sizeof s);
-    s.cfg = cfg;
     lcp_inputs_t in;
-    memset(&in, 0, sizeof in);
-    s.world.in = &in;
-    s.world.request_ok = 1;
+    const lcp_state_t *s = request_state(&cfg, &in);
     const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
     for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
         in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 1};
         double want = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
-        assert_true(fabs(lcp_change_urgency(&s) - want) < 1e-12);
+        assert_true(fabs(lcp_change_urgency(s) - want) < 1e-12);
         in.request.mandatory = 0;
-        assert_true(lcp_change_urgency(&s) == 0.0);
+        assert_true(lcp_change_urgency(s) == 0.0);
     }
 }
 
@@ -1000,21 +1008,16 @@ static void test_leader_bound_rises_with_urgency(void **state)
     (void)state;
     lcp_config_t cfg;
     lcp_config_default(&cfg);
-    static lcp_state_t s;
-    memset(&s, 0, sizeof s);
-    s.cfg = cfg;
     lcp_inputs_t in;
-    memset(&in, 0, sizeof in);
-    s.world.in = &in;
-    s.world.request_ok = 1;
+    const lcp_state_t *s = request_state(&cfg, &in);
     const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
     for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
         in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 0};
         double u = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
         double want = 1.0 + u * (3.0 - 1.0);
-        assert_true(fabs(lcp_change_leader_brake_max(&s) - want) < 1e-12);
+        assert_true(fabs(lcp_change_leader_brake_max(s) - want) < 1e-12);
         in.request.mandatory = 0;
-        assert_true(fabs(lcp_change_leader_brake_max(&s) - 1.0) < 1e-12);
+        assert_true(fabs(lcp_change_leader_brake_max(s) - 1.0) < 1e-12);
     }
     lcp_host_traj_t h = change_at_25();
     double gap = 0.0;
@@ -1033,10 +1036,10 @@ static void test_leader_bound_rises_with_urgency(void **state)
     int fi = -2;
     int li = -2;
     in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, 900.0, 0.0, 1, 0};
-    double far = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, lcp_change_leader_brake_max(&s),
+    double far = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, lcp_change_leader_brake_max(s),
                                         &fi, &li);
     in.request.dist_to_end_m = 50.0;
-    double bound_near = lcp_change_leader_brake_max(&s);
+    double bound_near = lcp_change_leader_brake_max(s);
     double near = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, bound_near, &fi, &li);
     assert_true(fabs(bound_near - 2.8) < 1e-12);
     assert_true(far >= LCP_BRAKE_INFEASIBLE_MPS2);
