@@ -102,18 +102,18 @@ int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_
  *  beyond it. Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
-/** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
- * its new leader during a change: cfg->leader_time_gap_s). Cost as lcp_world_follow_accel(). */
 /** The acceleration that keeps the host at most cfg->adjacent_dv_max_mps faster than each
- *  body ahead in a lane beside its own (counted by its centre now; not in lane `skip_lane`,
- *  relative, 0 = none) when it reaches it: the
- *  constant deceleration that brings the closing speed down to that bound over the bumper
- *  gap, and once beside (no gap left) a proportional pull toward the bound. A car standing
- *  or crawling beside the host's lane may cut in at any moment (a queue at a lane end,
- *  a jam in the next lane); passing it at the bound, the host can stop behind it.
+ *  body ahead in a lane beside its own (counted by its centre now; not in lane skip_lane,
+ *  relative, 0 = none) when it reaches it: the constant deceleration that brings the
+ *  closing speed down to that bound over the bumper gap, and once beside (no gap left) a
+ *  proportional pull toward the bound. A car standing or crawling beside the host's lane
+ *  may cut in at any moment (a queue at a lane end, a jam in the next lane); passing it
+ *  at the bound, the host can stop behind it.
  *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
 lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane);
 
+/** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
+ * its new leader during a change: cfg->leader_time_gap_s). Cost as lcp_world_follow_accel(). */
 lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
                                      lcp_real_t time_gap_s);
 
