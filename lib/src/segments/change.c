@@ -22,11 +22,17 @@ lcp_real_t lcp_change_urgency(const lcp_state_t *p)
     return lcp_clamp(LCP_R(1.0) - rq->dist_to_end_m / p->cfg.mandatory_urgent_m, LCP_R(0.0), LCP_R(1.0));
 }
 
+/* A braking bound of gap acceptance raised linearly with the urgency, from base_mps2
+ * toward follower_brake_mandatory_mps2 (never below base_mps2). */
+static lcp_real_t raised_with_urgency(const lcp_state_t *p, lcp_real_t base_mps2)
+{
+    lcp_real_t room = lcp_fmax(LCP_R(0.0), p->cfg.follower_brake_mandatory_mps2 - base_mps2);
+    return base_mps2 + lcp_change_urgency(p) * room;
+}
+
 lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p)
 {
-    const lcp_config_t *cfg = &p->cfg;
-    lcp_real_t room = lcp_fmax(LCP_R(0.0), cfg->follower_brake_mandatory_mps2 - cfg->leader_brake_max_mps2);
-    return cfg->leader_brake_max_mps2 + lcp_change_urgency(p) * room;
+    return raised_with_urgency(p, p->cfg.leader_brake_max_mps2);
 }
 
 lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
@@ -106,8 +112,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the
      * end nears (never more than follower_brake_mandatory_mps2). */
-    lcp_real_t u = lcp_change_urgency(p);
-    lcp_real_t fb_max = p->cfg.follower_brake_max_mps2 + u * (p->cfg.follower_brake_mandatory_mps2 - p->cfg.follower_brake_max_mps2);
+    lcp_real_t fb_max = raised_with_urgency(p, p->cfg.follower_brake_max_mps2);
     pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : LCP_START_FOLLOWER_SHARE);
     if (pb.committed) {
         pb.follower_brake_max_mps2 = p->cfg.follower_brake_mandatory_mps2; /* plan_unsafe's hard bound */
