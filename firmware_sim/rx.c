@@ -241,6 +241,7 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
             s->obj.accel_mps2 = (lcp_real_t)lcp_dbc_obj_b_00_accel_decode(m.accel);
             s->obj.length_m = (lcp_real_t)lcp_dbc_obj_b_00_length_decode(m.length);
             s->obj.width_m = (lcp_real_t)lcp_dbc_obj_b_00_width_decode(m.width);
+            s->obj.heading_rad = (lcp_real_t)lcp_dbc_obj_b_00_heading_decode(m.heading);
             s->have_b = 1;
         }
     }

@@ -22,7 +22,7 @@ static const lcp_input_range_t k_lane[] = {
 static const lcp_input_range_t k_object[] = {
     OBJ(rel_s_m, -LCP_R(250.0), LCP_R(250.0)), OBJ(rel_d_m, -LCP_R(20.0), LCP_R(20.0)), OBJ(rel_vs_mps, -LCP_R(70.0), LCP_R(70.0)),
     OBJ(rel_vd_mps, -LCP_R(10.0), LCP_R(10.0)), OBJ(accel_mps2, -LCP_R(15.0), LCP_R(15.0)), OBJ(length_m, LCP_R(0.5), LCP_R(30.0)),
-    OBJ(width_m, LCP_R(0.3), LCP_R(4.0)),
+    OBJ(width_m, LCP_R(0.3), LCP_R(4.0)), OBJ(heading_rad, -LCP_R(2.0), LCP_R(2.0)),
 };
 #undef OBJ
 #define LANE_COUNT_MAX 8u

@@ -21,7 +21,7 @@ def test_unknown_signal_is_an_error_naming_it() -> None:
 
 def test_missing_signal_is_an_error_naming_it() -> None:
     with pytest.raises(EncodeError, match="OBJ_B_00: signal Length not given"):
-        Encoder().encode("OBJ_B_00", {"Id": 1, "RelVd": 0.0, "Accel": 0.0, "Width": 1.8})
+        Encoder().encode("OBJ_B_00", {"Id": 1, "RelVd": 0.0, "Accel": 0.0, "Width": 1.8, "Heading": 0.0})
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])

@@ -176,15 +176,23 @@ static void test_follower_brake(void **state)
  * d_min / 2, delta 4, coolness 0.99): the law must use the leader's braking. The case is
  * the one a SUMO lane-drop queue produced: host 20.7 m/s, 37.8 m behind a leader at
  * 15.1 m/s braking at 3 m/s^2. */
-static double ref_acc(double v, double s, double vl, double al)
+static double ref_acc_vd(double v, double s, double vl, double al, double v_desired)
 {
     const double a = cfg.a_max_mps2, b = 1.5, T = cfg.time_gap_s, s0 = 0.5 * cfg.d_min_m, c = 0.99;
     double s_star = s0 + v * T + v * (v - vl) / (2.0 * sqrt(a * b));
-    double a_idm = a * (1.0 - pow(v / cfg.v_max_mps, 4.0) - (s_star / s) * (s_star / s));
+    double a_idm = a * (1.0 - pow(v / v_desired, 4.0) - (s_star / s) * (s_star / s));
     double at = fmin(al, 0.0); /* the leader's acceleration, never assumed to speed up */
     double a_cah = vl * (v - vl) <= -2.0 * s * at ? v * v * at / (vl * vl - 2.0 * s * at)
                                                   : at - (v > vl ? (v - vl) * (v - vl) / (2.0 * s) : 0.0);
+    if (vl == 0.0 && at == 0.0) {
+        a_cah = -v * v / (2.0 * s); /* the first branch is 0/0: its limit as at -> 0- (a stop at the leader) */
+    }
     return a_idm >= a_cah ? a_idm : (1.0 - c) * a_idm + c * (a_cah + b * tanh((a_idm - a_cah) / b));
+}
+
+static double ref_acc(double v, double s, double vl, double al)
+{
+    return ref_acc_vd(v, s, vl, al, cfg.v_max_mps);
 }
 
 static void test_acc_law_uses_leader_braking(void **state)
@@ -199,6 +207,12 @@ static void test_acc_law_uses_leader_braking(void **state)
     assert_true(steady > -2.0);                      /* a leader assumed steady: the blend eases to ~-1.9 */
     /* A leader that speeds up is not counted on: same as a steady one. */
     ASSERT_NEAR(lcp_ctrl_follow_accel(&cfg, 20.7, 37.8, 15.1, 1.0, cfg.v_max_mps), steady, 1e-12);
+    /* A standing leader (measured acceleration 0): the CAH is the stop at it, -v^2 / 2s =
+     * -225 / 110 = -2.045 m/s^2 at 15 m/s and 55 m; the blend with IDM's harder -4.3
+     * brakes beyond it, and enough to stop before it (v^2 / 2 (s - s0) = 2.2). */
+    double standing = lcp_ctrl_follow_accel(&cfg, 15.0, 55.0, 0.0, 0.0, 15.0);
+    ASSERT_NEAR(standing, ref_acc_vd(15.0, 55.0, 0.0, 0.0, 15.0), 1e-9);
+    assert_true(standing < -225.0 / (2.0 * (55.0 - 0.5 * cfg.d_min_m)));
     /* No leader: the free-road term only. */
     ASSERT_NEAR(lcp_ctrl_follow_accel(&cfg, 20.0, -1.0, 0.0, -3.0, cfg.v_max_mps),
                 cfg.a_max_mps2 * (1.0 - pow(20.0 / cfg.v_max_mps, 4.0)), 1e-12);

@@ -69,6 +69,7 @@ static void test_input_ranges_are_the_dbc_ranges(void **state)
         {"accel_mps2", LCP_DBC_OBJ_B_00_ACCEL_MIN, LCP_DBC_OBJ_B_00_ACCEL_MAX},
         {"length_m", LCP_DBC_OBJ_B_00_LENGTH_MIN, LCP_DBC_OBJ_B_00_LENGTH_MAX},
         {"width_m", LCP_DBC_OBJ_B_00_WIDTH_MIN, LCP_DBC_OBJ_B_00_WIDTH_MAX},
+        {"heading_rad", LCP_DBC_OBJ_B_00_HEADING_MIN, LCP_DBC_OBJ_B_00_HEADING_MAX},
     };
     unsigned k = 0;
     for (unsigned g = LCP_INPUT_MOTION; g <= LCP_INPUT_OBJECT; ++g) {

@@ -49,6 +49,8 @@ class Obj:
     accel: float = 0.0
     length: float = 4.5
     width: float = 1.8
+    #: heading relative to the lane direction (rad, left +): the sensor's yaw of the box
+    heading: float = 0.0
     behaviour: int = 0
 
 
@@ -89,7 +91,8 @@ class FrameSource:
             out.append(self.enc.encode(f"OBJ_A_{k:02d}", {"Id": o.id & 0xFF, "RelS": o.rel_s, "RelD": o.rel_d,
                                                           "RelVs": o.rel_vs, "Behaviour": o.behaviour}))
             out.append(self.enc.encode(f"OBJ_B_{k:02d}", {"Id": o.id & 0xFF, "RelVd": o.rel_vd, "Accel": o.accel,
-                                                          "Length": o.length, "Width": o.width}))
+                                                          "Length": o.length, "Width": o.width,
+                                                          "Heading": o.heading}))
         return out
 
     def sync_frame(self, tick: int) -> tuple[int, bytes]:

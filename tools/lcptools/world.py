@@ -125,7 +125,7 @@ class World:
                 beh = 1 if n.d_goal > n.d_start else 2
             out.append(Obj(id=n.id, rel_s=rel_s, rel_d=n.d - h.d, rel_vs=n.v - h.v,
                            rel_vd=n.vd - h.v * math.sin(h.psi), accel=n.a, length=n.length, width=n.width,
-                           behaviour=beh))
+                           heading=math.atan2(n.vd, n.v) if n.v > 1.0 else 0.0, behaviour=beh))
         out.sort(key=lambda o: abs(o.rel_s))
         return out[:32]
 

@@ -161,6 +161,10 @@ typedef struct {
     lcp_real_t accel_mps2;         /**< its longitudinal acceleration, [-15, 15] */
     lcp_real_t length_m;           /**< [0.5, 30] */
     lcp_real_t width_m;            /**< [0.3, 4] */
+    lcp_real_t heading_rad;        /**< its heading relative to the lane direction, left +, [-2, 2]; 0 when
+                                        the sensor gives none. The planner takes the box's extent along
+                                        and across the lane (lcp_object_extent): a car standing angled
+                                        across a lane line occupies both lanes */
     lcp_obj_behaviour_t behaviour;
 } lcp_object_t;
 

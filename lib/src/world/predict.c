@@ -14,6 +14,14 @@
 #define W_HIST LCP_R(1.0)
 #define W_ANCHOR LCP_R(3.0)
 
+void lcp_object_extent(const lcp_object_t *o, lcp_real_t *length_m, lcp_real_t *width_m)
+{
+    lcp_real_t c = lcp_fabs(lcp_cos(o->heading_rad));
+    lcp_real_t s = lcp_fabs(lcp_sin(o->heading_rad));
+    *length_m = o->length_m * c + o->width_m * s;
+    *width_m = o->width_m * c + o->length_m * s;
+}
+
 lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
                           lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
                           lcp_real_t lane_width_m, lcp_prediction_t *out)
@@ -30,8 +38,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp
     out->v0_mps = lcp_fmax(LCP_R(0.0), host_speed_mps + obj->rel_vs_mps);
     out->a_mps2 = obj->accel_mps2;
     out->v_pace_mps = out->v0_mps; /* the track's pace is the caller's (lcp_world_tracks_update) */
-    out->length_m = obj->length_m;
-    out->width_m = obj->width_m;
+    lcp_object_extent(obj, &out->length_m, &out->width_m);
 
     /* Object d in the tick frame (from the host lane centre). */
     lcp_real_t d0 = obj->rel_d_m + host_offset_m;

@@ -33,6 +33,15 @@ extern "C" {
 /** How long a neighbour's measured acceleration is assumed to last (s). */
 #define LCP_PRED_ACCEL_S LCP_R(2.0)
 
+/**
+ * The extent of object o's box along the lane (*length_m) and across it (*width_m): the
+ * lane-aligned rectangle around its length x width box turned by heading_rad,
+ * L |cos| + W |sin| and W |cos| + L |sin|. Every footprint of the world (grid cells,
+ * gaps, collision checks) is lane-aligned, so a car standing angled across a lane line
+ * is counted with the room it takes in both lanes. Cost O(1).
+ */
+void lcp_object_extent(const lcp_object_t *o, lcp_real_t *length_m, lcp_real_t *width_m);
+
 /** One history sample in the road frame (s by host odometry, d from lane 0 centre). */
 typedef struct {
     lcp_real_t s_m, d_m;

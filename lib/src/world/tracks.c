@@ -52,8 +52,7 @@ static void reuse_fit(const lcp_world_t *w, const lcp_object_t *o, const lcp_tra
     pr->s0_m = o->rel_s_m;
     pr->v0_mps = lcp_fmax(LCP_R(0.0), h->speed_mps + o->rel_vs_mps);
     pr->a_mps2 = o->accel_mps2;
-    pr->length_m = o->length_m;
-    pr->width_m = o->width_m;
+    lcp_object_extent(o, &pr->length_m, &pr->width_m);
     pr->d_of_s = t->fit_d;
     pr->d_of_s.c[0] -= lane_d;
     pr->s_poly0_m = t->fit_s_road_m - w->host_s_road_m;

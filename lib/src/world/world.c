@@ -40,8 +40,7 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
         b->s_m = o->rel_s_m;
         b->d_m = o->rel_d_m + h->lat_offset_m;
         b->vs_rel_mps = o->rel_vs_mps;
-        b->length_m = o->length_m;
-        b->width_m = o->width_m;
+        lcp_object_extent(o, &b->length_m, &b->width_m);
     }
     lcp_scene_build(cfg, w->preds, w->n, &w->scene);
     return LCP_OK;

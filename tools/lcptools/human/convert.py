@@ -114,7 +114,8 @@ def tick_inputs(ev: Event, t: float, dt: float = 0.02, with_objects: bool = True
                 continue
             objs.append(Obj(id=tr.vehicle_id & 0xFF, rel_s=rel_s, rel_d=rel_d, rel_vs=v - v0,
                             rel_vd=max(-9.9, min(9.9, qd - qd0)), accel=max(-14.9, min(14.9, tr.at(t, tr.a_sm))),
-                            length=min(30.0, max(0.5, tr.length_m)), width=min(4.0, max(0.3, tr.width_m))))
+                            length=min(30.0, max(0.5, tr.length_m)), width=min(4.0, max(0.3, tr.width_m)),
+                            heading=math.atan2(qd, v) if v > 1.0 else 0.0))
         objs.sort(key=lambda o: abs(o.rel_s))
     lat, _ = lateral_from_origin(ev, t)
     return TickInputs(t=t, host=host, objects=objs, host_lane=lane, lat_m=lat)

@@ -217,7 +217,7 @@ def objects(host: HostState, vehs: dict[str, Veh], idmap: IdMap, slots: int) -> 
         beh = 1 if v.signals & BLINK_LEFT else (2 if v.signals & BLINK_RIGHT else 0)
         out.append(Obj(id=ids[vid], rel_s=rel_s, rel_d=rel_d, rel_vs=v.vs - host.v * math.cos(host.psi),
                        rel_vd=v.vd - host.v * math.sin(host.psi), accel=v.a, length=v.length, width=v.width,
-                       behaviour=beh))
+                       heading=v.psi, behaviour=beh))
     return out
 
 
