@@ -37,6 +37,32 @@ sim_obj_t *sim_add(sim_t *w, uint16_t id, int lane, double s, double v)
     return o;
 }
 
+/* Half extent of a box (half length hl, half width hw, turned by a) on the unit axis
+ * (ux, uy) - the separating-axis test of two rectangles, in the (s, d) plane. */
+static double half_on_axis(double hl, double hw, double a, double ux, double uy)
+{
+    return hl * fabs(cos(a) * ux + sin(a) * uy) + hw * fabs(-sin(a) * ux + cos(a) * uy);
+}
+
+/* The host's box and o's, each turned by its heading: do they overlap? */
+static int boxes_overlap(const sim_t *w, const sim_obj_t *o)
+{
+    const double ang[2] = {w->psi, o->heading};
+    const double cs = o->s - w->s;
+    const double cd = o->d - w->d;
+    for (int k = 0; k < 4; ++k) {
+        double a = ang[k / 2] + (k % 2) * 1.57079632679489661923; /* its two edge normals */
+        double ux = cos(a);
+        double uy = sin(a);
+        double r = half_on_axis(0.5 * HOST_L, 0.5 * HOST_W, w->psi, ux, uy) +
+                   half_on_axis(0.5 * o->length, 0.5 * o->width, o->heading, ux, uy);
+        if (fabs(cs * ux + cd * uy) > r) {
+            return 0; /* a separating axis */
+        }
+    }
+    return 1;
+}
+
 int sim_lane(const sim_t *w)
 {
     return (int)lround(w->d / w->lane_width);
@@ -77,6 +103,7 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
         x->accel_mps2 = (lcp_real_t)o->a;
         x->length_m = (lcp_real_t)o->length;
         x->width_m = (lcp_real_t)o->width;
+        x->heading_rad = w->hide_heading ? (lcp_real_t)0 : (lcp_real_t)o->heading;
         double t = w->t;
         if (o->change_at_s >= 0.0 && t >= o->change_at_s && t < o->change_at_s + o->change_T) {
             x->behaviour = o->change_to_d > o->d_start ? LCP_OBJ_CHANGE_LEFT : LCP_OBJ_CHANGE_RIGHT;
@@ -140,7 +167,7 @@ void sim_step(sim_t *w, const lcp_outputs_t *out)
         }
         double ds = fabs(o->s - w->s) - 0.5 * (o->length + HOST_L);
         double dd = fabs(o->d - w->d) - 0.5 * (o->width + HOST_W);
-        if (ds < 0.0 && dd < 0.0) {
+        if (o->heading != 0.0 || w->psi != 0.0 ? boxes_overlap(w, o) : (ds < 0.0 && dd < 0.0)) {
             w->collided = 1;
         }
         if (dd < 0.0 && ds < w->min_gap) {

@@ -26,6 +26,7 @@ typedef struct {
     double d_start;
     int idm;              /* 1: reacts to its leader (incl. the host) by IDM, desired speed = v0 */
     double v_desired;
+    double heading;       /* its body's heading relative to the lane (rad, left +), fixed; 0 = along it */
 } sim_obj_t;
 
 typedef struct {
@@ -37,7 +38,8 @@ typedef struct {
     sim_obj_t obj[SIM_MAX_OBJ];
     lcp_request_t request;
     double tick_s;
-    int collided;            /* 1 once any overlap of bodies happened */
+    int collided;            /* 1 once any overlap of bodies happened (turned boxes: separating axes) */
+    int hide_heading;        /* 1: the inputs report every heading as 0 (a sensor without yaw) */
     double min_gap;          /* smallest bumper gap to any object sharing the lane */
 } sim_t;
 

@@ -1429,6 +1429,44 @@ static void test_slow_car_beside_is_passed_at_the_bound(void **state)
     assert_true(w.s > w.obj[0].s);  /* passed it */
 }
 
+/* ---- a car standing angled across a lane line (the object's heading) --------------- */
+
+/* A car standing 60 m ahead with its centre in the next lane (d = 2.8 m) and turned
+ * 45 degrees: its corner reaches 0.57 m from the host lane's centre, into the host's
+ * path (its half width is 0.93 m). Told the heading, the planner counts the box's extent
+ * across the lane ((4.5 + 1.8) / sqrt 2 = 4.45 m), so the car is in the host's corridor
+ * and the host stops behind it; with the heading hidden (a sensor without yaw) the
+ * planner sees a 1.8 m wide car beside its lane, passes it, and the sim's separating-axis
+ * check finds the contact. */
+static void angled_case(int hide_heading, sim_t *w, run_result_t *r)
+{
+    lcp_config_t cfg = cfg_with(15.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_init(w, 15.0, 0, 2);
+    w->hide_heading = hide_heading;
+    sim_obj_t *o = sim_add(w, 1, 1, 60.0, 0.0);
+    o->d = 2.8;
+    o->heading = 0.7853981633974483;
+    run_scenario(&P, w, 15.0, NULL, NULL, r);
+}
+
+static void test_angled_standing_car_is_an_obstacle(void **state)
+{
+    (void)state;
+    sim_t w;
+    run_result_t r;
+    angled_case(0, &w, &r);
+    print_message("angled car, heading told: host stops at s = %.2f m (car centre 60), %.3f m/s, collided %d\n", w.s, w.v,
+                  w.collided);
+    assert_false(w.collided);
+    assert_true(w.v < 0.5);
+    assert_true(w.s < 60.0 - 0.5 * 4.45 - 0.5 * 4.7); /* its front before the car's nearest point */
+    assert_true(r.max_abs_accel <= 3.5 + 1e-9);
+    angled_case(1, &w, &r);
+    print_message("angled car, heading hidden: host at s = %.2f m, %.2f m/s, collided %d\n", w.s, w.v, w.collided);
+    assert_true(w.collided);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1464,6 +1502,7 @@ int main(void)
         cmocka_unit_test(test_wait_matches_a_faster_target_lane),
         cmocka_unit_test(test_wait_lets_the_gap_leader_beside_pass),
         cmocka_unit_test(test_slow_car_beside_is_passed_at_the_bound),
+        cmocka_unit_test(test_angled_standing_car_is_an_obstacle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -98,12 +98,46 @@ static void test_changing_vehicle_goes_to_target_lane(void **state)
     ASSERT_NEAR(s, 30.0 + 2.5, 1e-9); /* v^2 / 2a = 25 / 10 */
 }
 
+/* The lane-aligned extent of a turned box, against hand-computed values (4.5 x 1.8 m):
+ * 0 rad the box itself, +-pi/6 L cos + W sin = 3.8971 + 0.9 and W cos + L sin =
+ * 1.5588 + 2.25, pi/2 the two swapped; and the prediction carries the extent. */
+static void test_object_extent(void **state)
+{
+    (void)state;
+    lcp_object_t o;
+    memset(&o, 0, sizeof o);
+    o.length_m = 4.5;
+    o.width_m = 1.8;
+    static const struct {
+        double heading, length, width;
+    } k[] = {
+        {0.0, 4.5, 1.8},
+        {0.5235987755982988, 4.797114317029974, 3.808845726811990},
+        {-0.5235987755982988, 4.797114317029974, 3.808845726811990},
+        {1.5707963267948966, 1.8, 4.5},
+    };
+    for (unsigned i = 0; i < sizeof k / sizeof k[0]; ++i) {
+        o.heading_rad = (lcp_real_t)k[i].heading;
+        lcp_real_t len;
+        lcp_real_t wid;
+        lcp_object_extent(&o, &len, &wid);
+        ASSERT_NEAR(len, k[i].length, 1e-5);
+        ASSERT_NEAR(wid, k[i].width, 1e-5);
+        lcp_prediction_t p;
+        o.rel_s_m = 20.0;
+        lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
+        ASSERT_NEAR(p.length_m, k[i].length, 1e-5);
+        ASSERT_NEAR(p.width_m, k[i].width, 1e-5);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fit_recovers_cubic_from_noise),
         cmocka_unit_test(test_keeping_vehicle_converges_to_its_lane),
         cmocka_unit_test(test_changing_vehicle_goes_to_target_lane),
+        cmocka_unit_test(test_object_extent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
