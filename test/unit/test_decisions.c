@@ -930,7 +930,9 @@ static void test_reacting_mask(void **state)
     assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_FOLLOWERS), 0x01u);
     assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_LEADERS), 0x12u);
     assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 1, LCP_REACT_BOTH), 0x13u);
-    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 0, LCP_REACT_BOTH), 0u);
+    /* The host lane (a change past its crossing): only its leaders - p[4], in lane 0 now. */
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 0, LCP_REACT_BOTH), 0x10u);
+    assert_int_equal(lcp_lat_reacting_mask(&cfg, p, 5, 0, LCP_REACT_FOLLOWERS), 0u);
 }
 
 /* Finishing a committed change is judged as segment 2 judges its plan: a target-lane
@@ -1467,6 +1469,52 @@ static void test_angled_standing_car_is_an_obstacle(void **state)
     assert_true(w.collided);
 }
 
+/* Past its crossing a change follows its new leader; it does not judge it as an
+ * obstacle of its committed speed profile (lcp_lat_reacting_mask for the host lane,
+ * which the target lane is in the tick frame once the centre has crossed). The scene of
+ * the test above (the new leader 17.6 m ahead); when the host's centre has crossed, the
+ * leader brakes at 4 m/s^2 for 2 s. The host brakes behind it (the envelope's 3.5) and
+ * finishes: no return, no contact. Judged as an obstacle, the leader turned the change
+ * back across the line (200 ticks of return, checked with the mask of before; SUMO,
+ * held-out highway seed 19, right, 2000 veh/h/lane: a leader braking at 2.5 m/s^2). */
+typedef struct {
+    double a_brake;
+    double t_brake;  /* when the leader began braking, < 0 not yet */
+    double min_cmd;
+} braking_leader_ctx_t;
+
+static void braking_leader_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    braking_leader_ctx_t *c = ctx;
+    if (c->t_brake < 0.0 && o->segment == LCP_SEG_MOTION && w->d < 1.75) {
+        c->t_brake = w->t;
+    }
+    if (o->segment == LCP_SEG_MOTION || c->t_brake >= 0.0) {
+        w->obj[0].a = c->t_brake >= 0.0 && w->t < c->t_brake + 2.0 ? c->a_brake : 0.0;
+    }
+    c->min_cmd = fmin(c->min_cmd, o->accel_mps2);
+}
+
+static void test_change_past_its_crossing_follows_a_braking_leader(void **state)
+{
+    (void)state;
+    sim_t w;
+    init_wait_alone(33.33, 28.3, &w);
+    sim_add(&w, 1, 0, 17.6 + 4.7, 27.1)->a = 1.1;
+    braking_leader_ctx_t c = {-4.0, -1.0, 0.0};
+    run_result_t r;
+    run_scenario(&P, &w, 12.0, braking_leader_hook, &c, &r);
+    print_message("leader braking at %.1f m/s^2 from t = %.2f s (the crossing): min command %.2f m/s^2, aborting "
+                  "ticks %u, complete at %.2f s, collided %d\n",
+                  c.a_brake, c.t_brake, c.min_cmd, r.segments_seen[LCP_SEG_ABORTING], r.t_complete, w.collided);
+    assert_true(c.t_brake > 0.0);
+    assert_int_equal(r.segments_seen[LCP_SEG_ABORTING], 0);
+    assert_true(r.t_complete > c.t_brake);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_false(w.collided);
+    assert_true(c.min_cmd < -1.5); /* it braked behind the leader */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1503,6 +1551,7 @@ int main(void)
         cmocka_unit_test(test_wait_lets_the_gap_leader_beside_pass),
         cmocka_unit_test(test_slow_car_beside_is_passed_at_the_bound),
         cmocka_unit_test(test_angled_standing_car_is_an_obstacle),
+        cmocka_unit_test(test_change_past_its_crossing_follows_a_braking_leader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

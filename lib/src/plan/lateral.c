@@ -367,9 +367,8 @@ uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *
                                unsigned which)
 {
     uint64_t m = 0;
-    if (goal_rel == 0) {
-        return 0;
-    }
+    /* the host lane's followers stay in the scene check */
+    const unsigned kinds = goal_rel == 0 ? (which & LCP_REACT_LEADERS) : which;
     for (unsigned i = 0; i < n; ++i) {
         const lcp_prediction_t *q = &preds[i];
         if (q->lane_rel != goal_rel && q->lane_rel_end != goal_rel) {
@@ -377,7 +376,7 @@ uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *
         }
         int behind = q->s0_m < LCP_R(0.0);
         int ahead = q->s0_m - LCP_R(0.5) * (q->length_m + cfg->host_length_m) > LCP_R(0.0);
-        if ((behind && (which & LCP_REACT_FOLLOWERS)) || (ahead && (which & LCP_REACT_LEADERS))) {
+        if ((behind && (kinds & LCP_REACT_FOLLOWERS)) || (ahead && (kinds & LCP_REACT_LEADERS))) {
             m |= (uint64_t)1 << i;
         }
     }

@@ -112,8 +112,13 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * The vehicles of lane goal_rel (now or at the end of their prediction) that a committed
  * change judges by braking rather than by the scene check: those behind the host
  * (s0 < 0: followers, they react to it; LCP_REACT_FOLLOWERS) and those entirely ahead of
- * it (leaders: the host follows them; LCP_REACT_LEADERS). Bit i = prediction i; 0 when
- * goal_rel is the host lane. Cost O(n).
+ * it (leaders: the host follows them; LCP_REACT_LEADERS). Bit i = prediction i. For the
+ * host lane (goal_rel 0: a change past its crossing, where the target lane is the host's
+ * in the tick frame, or a return) only the leaders: its followers stay in the scene check.
+ * Masking none there judged the new leader, which the host follows, as an obstacle of
+ * the committed speed profile once the centre had crossed: a leader braking at
+ * 2.5 m/s^2 turned a change back after its crossing (SUMO, held-out highway seed 19,
+ * right, 2000 veh/h/lane). Cost O(n).
  */
 uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
                                unsigned which);
