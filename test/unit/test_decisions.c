@@ -211,15 +211,24 @@ static void rank_by_bias(lcp_config_t *cfg)
 }
 
 /* The planner with the wait alone in segment 1 (bias-only classifier, no patience) and a
- * host at v_host_mps in the middle of three lanes asking to change right. */
-static void init_wait_alone(double v_set_mps, double v_host_mps, sim_t *w)
+ * host at v_host_mps in the middle of three lanes asking to change right; the new
+ * follower's braking bound follower_brake_max_mps2 (< 0: the default). */
+static void init_wait_alone_fb(double v_set_mps, double v_host_mps, double follower_brake_max_mps2, sim_t *w)
 {
     lcp_config_t cfg = cfg_with(v_set_mps);
+    if (follower_brake_max_mps2 >= 0.0) {
+        cfg.follower_brake_max_mps2 = follower_brake_max_mps2;
+    }
     cfg.wait_patience_s = 0.0;
     rank_by_bias(&cfg);
     assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
     sim_init(w, v_host_mps, 1, 3);
     w->request.direction = LCP_SIDE_RIGHT;
+}
+
+static void init_wait_alone(double v_set_mps, double v_host_mps, sim_t *w)
+{
+    init_wait_alone_fb(v_set_mps, v_host_mps, -1.0, w);
 }
 
 /* A wide gap beside, with a car 3 m behind the host's rear at the host's 25 m/s and no
@@ -1278,7 +1287,8 @@ static void test_cut_in_does_not_hide_the_slower_leader(void **state)
 /* The host at 24 m/s in lane 1 of 3 (v_set 30), its own leader 50 m ahead (bumper to
  * bumper) at 26 m/s, asks to change left. The target lane's only car is 60 m behind
  * the host's rear at 31 m/s: far enough back for the start (0.6 s at 31 m/s + d_min =
- * 24.6 m), but closing at 7 m/s, so the follower check rejects a start at 24 m/s. The
+ * 24.6 m), but closing at 7 m/s, so the follower check (follower_brake_max_mps2 set to
+ * 2 m/s^2 here: the default 2.5 takes that start at once) rejects a start at 24 m/s. The
  * wait alone runs (bias-only classifier, no patience). The wait matches that car's
  * speed (at most LCP_FLOW_MATCH_ACCEL_MPS2, 1 m/s^2), the check passes once the closing speed
  * is down, and the host changes in front of it with at least follower_min_gap_s at the
@@ -1309,7 +1319,7 @@ static void test_wait_matches_a_faster_target_lane(void **state)
 {
     (void)state;
     sim_t w;
-    init_wait_alone(30.0, 24.0, &w);
+    init_wait_alone_fb(30.0, 24.0, 2.0, &w);
     w.request.direction = LCP_SIDE_LEFT;
     (void)sim_add(&w, 1, 1, 50.0 + 0.5 * (4.7 + 4.5), 26.0);
     (void)sim_add(&w, 2, 2, -(60.0 + 0.5 * (4.7 + 4.5)), 31.0);

@@ -36,7 +36,7 @@
  * | start_margin_m            | 3.0     | m      | 0..20        | extra longitudinal margin to start a manoeuvre |
  * | ics_brake_mps2            | -4.0    | m/s^2  | -10..-1      | ICS test: braking manoeuvre |
  * | ics_horizon_s             | 3.0     | s      | 0.5..10      | ICS test: how long after a candidate |
- * | follower_brake_max_mps2   | 2.0     | m/s^2  | 0.1..8       | max braking imposed on new follower |
+ * | follower_brake_max_mps2   | 2.5     | m/s^2  | 0.1..8       | max braking imposed on new follower (the ACC law's comfortable 1.5 plus 1 of closing; a start takes 80 %) |
  * | leader_brake_max_mps2     | 1.0     | m/s^2  | 0.1..4       | max braking behind the new leader (a mandatory change: raised with urgency toward follower_brake_mandatory_mps2) |
  * | history_dt_s              | 0.1     | s      | tick..1      | prediction history sampling |
  * | track_timeout_s           | 0.5     | s      | 0.05..5      | forget a track not seen this long |
