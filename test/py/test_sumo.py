@@ -85,14 +85,18 @@ def test_bad_campaign_file(tmp_path: Path) -> None:
 
 def test_shipped_campaigns_load_and_the_held_out_seeds_are_apart() -> None:
     """Every shipped campaign file loads (worlds, grid and criteria checked); each held-out
-    campaign is its shipped campaign on seeds it does not share."""
+    and fresh campaign is its shipped campaign on seeds none of the others shares."""
     shipped = {p.stem: sweep.load_campaign(p) for p in sorted((ROOT / "tools" / "campaigns").glob("*.yaml"))}
-    assert {"smoke", "highway", "mandatory", "highway_heldout", "mandatory_heldout"} <= set(shipped)
-    for name, n_jobs in (("highway", 240), ("mandatory", 360)):
-        hw, ho = shipped[name], shipped[f"{name}_heldout"]
+    assert {"smoke", "highway", "mandatory", "highway_heldout", "mandatory_heldout", "highway_fresh",
+            "mandatory_fresh"} <= set(shipped)
+    for name, n_held, n_fresh in (("highway", 240, 360), ("mandatory", 360, 540)):
+        hw, ho, hf = shipped[name], shipped[f"{name}_heldout"], shipped[f"{name}_fresh"]
         assert not set(hw.seeds) & set(ho.seeds)
-        assert (ho.worlds, ho.grid, ho.drivers, ho.criteria) == (hw.worlds, hw.grid, hw.drivers, hw.criteria)
-        assert len(ho.jobs()) == n_jobs
+        assert not (set(hw.seeds) | set(ho.seeds)) & set(hf.seeds)
+        for other, n_jobs in ((ho, n_held), (hf, n_fresh)):
+            assert (other.worlds, other.grid, other.drivers, other.criteria) == (hw.worlds, hw.grid, hw.drivers,
+                                                                                 hw.criteria)
+            assert len(other.jobs()) == n_jobs
 
 
 # ---- road frame and network -----------------------------------------------------------
