@@ -501,6 +501,13 @@ static lcp_state_t *request_state(const lcp_config_t *cfg, lcp_inputs_t *in)
     return &s;
 }
 
+/* The urgency a mandatory change dist_m from its end has, written out: 1 - dist /
+ * mandatory_urgent_m, 0 beyond it. */
+static double urgency_at(const lcp_config_t *cfg, double dist_m)
+{
+    return dist_m >= cfg->mandatory_urgent_m ? 0.0 : 1.0 - dist_m / cfg->mandatory_urgent_m;
+}
+
 /* lcp_change_urgency = 1 - dist / mandatory_urgent_m, clamped, mandatory only. */
 static void test_urgency_formula(void **state)
 {
@@ -511,8 +518,7 @@ static void test_urgency_formula(void **state)
     const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
     for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
         in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 1};
-        double want = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
-        assert_true(fabs(lcp_change_urgency(s) - want) < 1e-12);
+        assert_true(fabs(lcp_change_urgency(s) - urgency_at(&cfg, dist[i])) < 1e-12);
         in.request.mandatory = 0;
         assert_true(lcp_change_urgency(s) == 0.0);
     }
@@ -1024,8 +1030,7 @@ static void test_leader_bound_rises_with_urgency(void **state)
     const double dist[] = {0.0, 125.0, 250.0, 375.0, 500.0, 900.0};
     for (unsigned i = 0; i < sizeof dist / sizeof dist[0]; ++i) {
         in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, dist[i], 0.0, 1, 0};
-        double u = dist[i] >= cfg.mandatory_urgent_m ? 0.0 : 1.0 - dist[i] / cfg.mandatory_urgent_m;
-        double want = 1.0 + u * (3.0 - 1.0);
+        double want = 1.0 + urgency_at(&cfg, dist[i]) * (3.0 - 1.0);
         assert_true(fabs(lcp_change_leader_brake_max(s) - want) < 1e-12);
         in.request.mandatory = 0;
         assert_true(fabs(lcp_change_leader_brake_max(s) - 1.0) < 1e-12);
