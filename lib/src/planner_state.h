@@ -138,7 +138,8 @@ lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p);
 
 /** The own lane ends (request lane_ends): the one following law towards a standing
  *  obstacle lane_end_margin_m before the end, so the host stops there comfortably when
- *  no gap is taken; LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre
+ *  no gap is taken - in the lateral motion towards the end itself (the margin is room
+ *  to move over in); LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre
  *  has left it in a lateral motion. Cost O(1). */
 lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p);
 

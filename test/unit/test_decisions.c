@@ -81,6 +81,104 @@ static void test_lane_end_stops_before_the_end(void **state)
     assert_true(c.behaviour_ticks > 2000u);
 }
 
+/* The scene above until the host has stopped before the end; then the queue beside
+ * drives off (it is moved out of range: an empty lane). The change starts from a
+ * standstill and must be able to finish: in the lateral motion the stop law lets the
+ * host creep on towards the end itself (to IDM's jam distance d_min / 2 before it) until
+ * its centre has left the ending lane, where before it held the host at its segment-1
+ * stop point, so a change started standing never moved (SUMO's on-ramp, seed 10 at 2000
+ * veh/h/lane: 10 s standing in segment 2). Checked: the host ends in the lane beside, its
+ * front never past end - d_min / 2, within the envelope, no contact. */
+typedef struct {
+    lane_end_ctx_t e;
+    double t_stopped, t_motion;
+    double max_front_in_lane_m; /* furthest front bumper while the centre is in the ending lane */
+} standstill_ctx_t;
+
+static void standstill_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    standstill_ctx_t *c = ctx;
+    lane_end_hook(w, o, &c->e);
+    if (c->t_stopped < 0.0 && w->v < 0.05 && w->t > 5.0) {
+        c->t_stopped = w->t;
+        for (int i = 0; i < w->n; ++i) {
+            w->obj[i].s += 1000.0; /* the queue has gone */
+        }
+    }
+    if (o->segment == LCP_SEG_MOTION && c->t_motion < 0.0) {
+        c->t_motion = w->t;
+    }
+    if (w->d < 0.5 * w->lane_width) {
+        c->max_front_in_lane_m = fmax(c->max_front_in_lane_m, w->s + 0.5 * 4.7);
+    }
+    if (o->segment == LCP_SEG_COMPLETE) {
+        w->request = (lcp_request_t){LCP_SIDE_NONE, 0, 0.0, 0.0, 0, 0}; /* on the through lane now */
+    }
+}
+
+static void test_lane_end_change_from_a_standstill(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(15.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 15.0, 0, 2);
+    add_truck_queue(&w, 1);
+    standstill_ctx_t c = {{100.0, 0.0, 0, 0}, -1.0, -1.0, 0.0};
+    w.request = (lcp_request_t){LCP_SIDE_LEFT, 1, c.e.end_m, 0.0, 1, 1};
+    run_result_t r;
+    run_scenario(&P, &w, 60.0, standstill_hook, &c, &r);
+    print_message("standstill start: stopped at %.2f s, motion at %.2f s, complete at %.2f s, front at most %.2f m in "
+                  "the ending lane (end %.0f), lane %d, %.1f m/s at the end\n",
+                  c.t_stopped, c.t_motion, r.t_complete, c.max_front_in_lane_m, c.e.end_m, sim_lane(&w), w.v);
+    assert_true(c.t_stopped > 0.0);
+    assert_true(c.t_motion > c.t_stopped);
+    assert_true(r.t_complete > c.t_motion);
+    assert_int_equal(sim_lane(&w), 1);
+    assert_true(c.max_front_in_lane_m <= c.e.end_m - 0.5 * cfg.d_min_m + 0.5);
+    assert_true(w.v > 10.0); /* on its way in the lane beside */
+    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+    assert_false(w.collided);
+}
+
+/* A lateral motion whose time runs out with the host's centre still in its own lane
+ * (held there: the hook puts it back on the lane centre every tick, as a stuck steering
+ * would) is no completed change: it ends cancelled (ABORT_DONE, the host is in the
+ * origin lane) and the request, still held, is tried again - it reported COMPLETE before
+ * (a host standing at a lane end, SUMO's on-ramp). */
+typedef struct {
+    unsigned complete, abort_done, motions_started;
+} stuck_ctx_t;
+
+static void stuck_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    stuck_ctx_t *c = ctx;
+    w->d = w->lane_width; /* the centre of lane 1 */
+    w->psi = 0.0;
+    w->kappa = 0.0;
+    c->complete += o->segment == LCP_SEG_COMPLETE;
+    c->abort_done += o->reason == LCP_REASON_ABORT_DONE;
+    c->motions_started += o->reason == LCP_REASON_MOTION_STARTED;
+}
+
+static void test_motion_that_never_moves_is_no_change(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    w.request.direction = LCP_SIDE_RIGHT;
+    stuck_ctx_t c = {0, 0, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 30.0, stuck_hook, &c, &r);
+    print_message("stuck steering: %u motions started, %u ended cancelled, %u complete\n", c.motions_started,
+                  c.abort_done, c.complete);
+    assert_int_equal(c.complete, 0u);
+    assert_true(c.abort_done >= 1u);
+    assert_true(c.motions_started >= 2u); /* tried again */
+}
+
 /* Without lane_ends (an exit), nothing stops the host: it passes the point. */
 static void test_exit_does_not_stop(void **state)
 {
@@ -1530,10 +1628,83 @@ static void test_change_past_its_crossing_follows_a_braking_leader(void **state)
     assert_true(c.min_cmd < -1.5); /* it braked behind the leader */
 }
 
+/* An exit 600 m on, to the right; the car in the target lane 10 m behind the host
+ * (centre to centre: 5.3 m bumper to bumper) keeps 31 m/s, the host's speed, and the
+ * next one there is 128 m ahead; the own lane's leader 95 m ahead at 33.3 m/s. The
+ * change needs that car further back (its 0.6 s at the crossing plus d_min: 24.6 m) and
+ * the gap beside has room for it, so accelerate aims for the gap beside - ahead of that
+ * car (LCP_GAP_BESIDE, its follower car 1) - not for the gap beyond the car 128 m on,
+ * which no plan reaches: the host waited beside the car at its own law's ~32 m/s and
+ * missed the exit in SUMO's traffic (seed 34, 1000 veh/h/lane). Checked independently:
+ * the bumper gap behind at the crossing against the car's 0.6 s there. */
+typedef struct {
+    double exit_m;
+    int acc_seen;
+    lcp_gap_t acc_gap;
+    uint16_t acc_follower;
+    double t_acc, t_motion, gap_at_crossing_s, s_complete;
+} beside_acc_ctx_t;
+
+static void beside_acc_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    beside_acc_ctx_t *c = ctx;
+    w->request.dist_to_end_m = c->exit_m - w->s > 0.0 ? c->exit_m - w->s : 0.0;
+    if (o->segment == LCP_SEG_BEHAVIOUR && o->behaviour == LCP_BEH_ACCELERATE && !c->acc_seen) {
+        c->acc_seen = 1;
+        c->acc_gap = o->gap;
+        c->acc_follower = o->gap_follower_id;
+        c->t_acc = w->t;
+    }
+    if (o->segment == LCP_SEG_MOTION && c->t_motion < 0.0) {
+        c->t_motion = w->t;
+    }
+    if (c->gap_at_crossing_s < 0.0 && w->d < 1.75) {
+        const sim_obj_t *f = &w->obj[0];
+        c->gap_at_crossing_s = (w->s - 0.5 * 4.7 - (f->s + 0.5 * f->length)) / f->v;
+    }
+    if (o->segment == LCP_SEG_COMPLETE && c->s_complete < 0.0) {
+        c->s_complete = w->s;
+        w->request.direction = LCP_SIDE_NONE;
+    }
+}
+
+static void test_accelerate_gets_ahead_of_the_car_just_behind(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(33.33);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 31.0, 1, 3);
+    (void)sim_add(&w, 1, 0, -10.0, 31.0);
+    (void)sim_add(&w, 2, 0, 128.0, 31.0);
+    (void)sim_add(&w, 3, 1, 95.0, 33.3);
+    beside_acc_ctx_t c = {600.0, 0, LCP_GAP_NONE, 0, -1.0, -1.0, -1.0, -1.0};
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 20.0, beside_acc_hook, &c, &r);
+    print_message("car just behind: accelerate at %.2f s (gap %d, follower %u), motion at %.2f s, complete at %.2f s "
+                  "(host at %.1f m, exit 600), time gap behind at the crossing %.2f s\n",
+                  c.t_acc, (int)c.acc_gap, (unsigned)c.acc_follower, c.t_motion, r.t_complete,
+                  c.s_complete, c.gap_at_crossing_s);
+    assert_true(c.acc_seen);
+    assert_int_equal(c.acc_gap, LCP_GAP_BESIDE);
+    assert_int_equal(c.acc_follower, 1);
+    assert_true(c.t_motion > c.t_acc);
+    assert_true(r.t_complete > 0.0);
+    assert_true(c.s_complete > 0.0 && c.s_complete < c.exit_m);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s < w.s); /* ahead of the car */
+    assert_true(c.gap_at_crossing_s >= cfg.follower_min_gap_s);
+    assert_true(r.max_abs_accel <= cfg.a_max_mps2 + 1e-9);
+    assert_false(w.collided);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lane_end_stops_before_the_end),
+        cmocka_unit_test(test_lane_end_change_from_a_standstill),
+        cmocka_unit_test(test_motion_that_never_moves_is_no_change),
         cmocka_unit_test(test_exit_does_not_stop),
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
@@ -1567,6 +1738,7 @@ int main(void)
         cmocka_unit_test(test_slow_car_beside_is_passed_at_the_bound),
         cmocka_unit_test(test_angled_standing_car_is_an_obstacle),
         cmocka_unit_test(test_change_past_its_crossing_follows_a_braking_leader),
+        cmocka_unit_test(test_accelerate_gets_ahead_of_the_car_just_behind),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

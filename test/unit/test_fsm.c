@@ -18,7 +18,8 @@ static int allowed(lcp_segment_t from, lcp_segment_t to)
     switch (from) {
     case LCP_SEG_IDLE: return to == LCP_SEG_BEHAVIOUR;
     case LCP_SEG_BEHAVIOUR: return to == LCP_SEG_MOTION || to == LCP_SEG_CANCELLED;
-    case LCP_SEG_MOTION: return to == LCP_SEG_COMPLETE || to == LCP_SEG_ABORTING || to == LCP_SEG_MOTION;
+    case LCP_SEG_MOTION: /* ... or CANCELLED: its time ran out outside the target lane */
+        return to == LCP_SEG_COMPLETE || to == LCP_SEG_ABORTING || to == LCP_SEG_MOTION || to == LCP_SEG_CANCELLED;
     case LCP_SEG_ABORTING: /* a return re-decided: finish, return again or hold; a hold ends COMPLETE */
         return to == LCP_SEG_CANCELLED || to == LCP_SEG_COMPLETE || to == LCP_SEG_MOTION || to == LCP_SEG_ABORTING;
     default: return 0;

@@ -28,6 +28,8 @@
  * BEHAVIOUR -> CANCELLED on withdrawal, input loss, timeout or a deadline that can no
  * longer be met; MOTION -> COMPLETE at the target lane centre; MOTION -> ABORTING (or a
  * new MOTION plan that finishes) after abort_confirm_ticks unsafe ticks or on input loss;
+ * MOTION -> CANCELLED (reason ABORT_DONE) when the plan's time has run out with the
+ * host's centre still outside the target lane (a request still held is tried again);
  * ABORTING -> CANCELLED (reason ABORT_DONE) back in the origin lane; COMPLETE and
  * CANCELLED last one tick; any -> IDLE when time jumps.
  */

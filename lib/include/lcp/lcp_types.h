@@ -65,7 +65,7 @@ typedef enum { LCP_BEHAVIOUR_LIST(LCP_ENUM_BEH_) LCP_BEH_COUNT_ } lcp_behaviour_
     X(BEHAVIOUR, 1, "behaviour") /* segment 1: adjusting speed/position for a gap */ \
     X(MOTION, 2, "motion")       /* segment 2: lateral motion into the target lane */ \
     X(COMPLETE, 3, "complete")   /* the change finished (shown for one tick) */ \
-    X(CANCELLED, 4, "cancelled") /* given up before lateral motion (shown for one tick) */ \
+    X(CANCELLED, 4, "cancelled") /* given up: before lateral motion, or ended outside the target lane (shown for one tick) */ \
     X(ABORTING, 5, "aborting")   /* returning to the origin lane */
 
 /** Category of a 5-cell state (paper sec. III-A). */

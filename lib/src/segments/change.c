@@ -11,6 +11,12 @@
  * and jerk bound), and never over less room than this. */
 #define LANE_END_BRAKE_FACTOR LCP_R(1.15)
 #define LANE_END_ROOM_MIN_M LCP_R(0.5)
+/* In the lateral motion from the ending lane the host may move on (a change started
+ * standing must), along the speed of a constant LANE_END_MOTION_DECEL_MPS2 stop at the
+ * end: toward it with LANE_END_MOTION_GAIN_PER_S on the speed error, the deceleration of
+ * that stop fed forward, so riding the curve it stops there. */
+#define LANE_END_MOTION_DECEL_MPS2 LCP_R(1.0)
+#define LANE_END_MOTION_GAIN_PER_S LCP_R(1.0)
 
 lcp_real_t lcp_change_urgency(const lcp_state_t *p)
 {
@@ -46,14 +52,26 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
         lcp_fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
-    lcp_real_t gap = rq->dist_to_end_m - p->cfg.lane_end_margin_m - LCP_R(0.5) * p->cfg.host_length_m;
+    /* In the lateral motion the obstacle is the end itself: the host may use the margin
+     * to move over (a change started standing at the segment-1 stop point was held there
+     * and never moved); it still stops d_min / 2 before the end while its centre is in. */
+    const int motion = p->fsm.segment == LCP_SEG_MOTION;
+    lcp_real_t margin_m = motion ? LCP_R(0.0) : p->cfg.lane_end_margin_m;
+    lcp_real_t gap = rq->dist_to_end_m - margin_m - LCP_R(0.5) * p->cfg.host_length_m;
     lcp_real_t a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, lcp_fmax(gap, LCP_R(0.0)), LCP_R(0.0), LCP_R(0.0),
                                          p->cfg.v_max_mps);
     /* The following law alone brakes late for a standing obstacle (it saturates at the
      * envelope and overshoots by the actuator lag): at least the constant deceleration
-     * that stops at the jam distance d_min / 2 before the point, with room for the lag. */
+     * that stops at the jam distance d_min / 2 before the point, with room for the lag.
+     * That bound is never positive, so it lets no host start: in the motion, below the
+     * speed of a LANE_END_MOTION_DECEL_MPS2 stop there, the host follows that speed. */
     lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
-    return lcp_fmin(a, -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (LCP_R(2.0) * room));
+    lcp_real_t a_end = -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (LCP_R(2.0) * room);
+    lcp_real_t v_stop = lcp_sqrt(LCP_R(2.0) * LANE_END_MOTION_DECEL_MPS2 * room);
+    if (motion && w->v_mps < v_stop) {
+        a_end = -LANE_END_MOTION_DECEL_MPS2 + LANE_END_MOTION_GAIN_PER_S * (v_stop - w->v_mps);
+    }
+    return lcp_fmin(a, a_end);
 }
 
 /* The speed a change ends at: toward the flow of the lane it goes to (its leader within

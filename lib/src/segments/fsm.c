@@ -7,13 +7,15 @@
 
 /* k_next[from]: segments `from` may change to. Every segment may fall back to IDLE
  * (a time jump resets the planner); COMPLETE and CANCELLED last one tick. MOTION may
- * re-enter MOTION (a new plan that finishes the change, reason FINISH_SAFER). A return
+ * re-enter MOTION (a new plan that finishes the change, reason FINISH_SAFER), and ends
+ * CANCELLED when its time runs out with the host outside the target lane. A return
  * (ABORTING) whose path turns unsafe is decided again: finish (MOTION), another return or
  * a hold (ABORTING); a hold that ends in the target lane is COMPLETE. */
 static const unsigned k_next[LCP_SEG_COUNT_] = {
     [LCP_SEG_IDLE] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_BEHAVIOUR),
     [LCP_SEG_BEHAVIOUR] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED) | TO(LCP_SEG_MOTION),
-    [LCP_SEG_MOTION] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_MOTION) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_ABORTING),
+    [LCP_SEG_MOTION] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_MOTION) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_ABORTING) |
+                       TO(LCP_SEG_CANCELLED),
     [LCP_SEG_COMPLETE] = TO(LCP_SEG_IDLE),
     [LCP_SEG_CANCELLED] = TO(LCP_SEG_IDLE),
     [LCP_SEG_ABORTING] = TO(LCP_SEG_IDLE) | TO(LCP_SEG_CANCELLED) | TO(LCP_SEG_COMPLETE) | TO(LCP_SEG_MOTION) |

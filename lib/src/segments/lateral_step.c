@@ -297,10 +297,12 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
     if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
-        /* A return or hold that ends with the host's centre in the target lane is a
-         * completed change (judged by where the host is, not where the plan aimed). */
+        /* Judged by where the host is, not where the plan aimed: a return or hold that
+         * ends with the host's centre in the target lane is a completed change, and a
+         * motion whose time ran out with the centre short of it is none (a host held
+         * standing at a lane end reported one it never made). */
         int done_in_target = lcp_fabs(d_host_road - p->plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
-        int cancelled = aborting && !done_in_target;
+        int cancelled = !done_in_target;
         lcp_fsm_set(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);
         if (cancelled) {

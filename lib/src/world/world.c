@@ -201,6 +201,50 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
     return lane_b != lane_a ? follow_lane(w, lane_b, v_desired_mps, time_gap_s, a) : a;
 }
 
+/* Whether the follower of the beside gap (vehicle beside - 1 of the sorted target lane)
+ * is behind the host's rear but short of the room the start needs behind the host (its
+ * time gap at the crossing, follower_min_gap_s, plus d_min), in a gap that holds that
+ * room, the host and the leader's share (leader_time_gap_s at its speed plus d_min; a
+ * smaller one is the wait's to place the host in, gap_position_accel). Accelerating ahead of that car is the paper's accelerate (Fig. 7):
+ * aiming past the next car ahead instead sent the host for a gap beyond a car 128 m up
+ * the lane, found infeasible, while the one beside it needed 12 m more (a missed exit in
+ * SUMO's traffic, seed 34 at 1000 veh/h/lane). Mandatory changes only: a discretionary
+ * wait moves the host to that place itself (gap_position_accel, wide gaps included),
+ * where a mandatory one keeps to narrow gaps with a leader (it drops back behind a car
+ * that mirrors it); as a discretionary accelerate it cost 1 of 180 highway changes and
+ * left a follower 0.45 s behind at the crossing. */
+static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *pr, const unsigned *idx, unsigned m,
+                                 unsigned beside)
+{
+    if (beside == 0u) {
+        return 0;
+    }
+    const lcp_config_t *cfg = w->cfg;
+    const lcp_prediction_t *F = &pr[idx[beside - 1u]];
+    const lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
+    lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * F->length_m + hl); /* F's front to the host's rear */
+    lcp_real_t share_m = cfg->follower_min_gap_s * lcp_fmax(F->v0_mps, LCP_R(0.0)) + cfg->d_min_m;
+    if (behind_m < LCP_R(0.0) || behind_m >= share_m) {
+        return 0;
+    }
+    if (beside >= m) {
+        return 1; /* no leader: open road ahead of it */
+    }
+    const lcp_prediction_t *L = &pr[idx[beside]];
+    lcp_real_t size_m = L->s0_m - F->s0_m - LCP_R(0.5) * (L->length_m + F->length_m);
+    lcp_real_t lead_share_m = cfg->leader_time_gap_s * lcp_fmax(L->v0_mps, LCP_R(0.0)) + cfg->d_min_m;
+    return size_m >= share_m + cfg->host_length_m + lead_share_m;
+}
+
+/* The leader and follower of gap j of the sorted target lane (NULL at an open end). */
+static lcp_gap_t beside_gap(const lcp_prediction_t *pr, const unsigned *idx, unsigned m, unsigned j,
+                            const lcp_prediction_t **leader, const lcp_prediction_t **follower)
+{
+    *follower = j > 0u ? &pr[idx[j - 1u]] : NULL;
+    *leader = j < m ? &pr[idx[j]] : NULL;
+    return LCP_GAP_BESIDE;
+}
+
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                         const lcp_prediction_t **follower)
 {
@@ -229,6 +273,9 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
     }
     unsigned pick = beside;
     lcp_gap_t kind = LCP_GAP_BESIDE;
+    if (b == LCP_BEH_ACCELERATE && w->in->request.mandatory && beside_follower_close(w, pr, idx, m, beside)) {
+        return beside_gap(pr, idx, m, beside, leader, follower); /* get ahead of the car behind */
+    }
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
         int up = b == LCP_BEH_ACCELERATE;
         for (unsigned n = 0; n <= m; ++n) {
@@ -245,7 +292,6 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
             }
         }
     }
-    *follower = pick > 0u ? &pr[idx[pick - 1u]] : NULL;
-    *leader = pick < m ? &pr[idx[pick]] : NULL;
+    (void)beside_gap(pr, idx, m, pick, leader, follower);
     return kind;
 }

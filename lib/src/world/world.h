@@ -121,9 +121,14 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  * The gap in target lane `tgt` (relative) a behaviour aims for: its leader and follower
  * predictions (NULL at an open end). Gaps are the spaces between consecutive target-lane
  * vehicles (sorted by s) plus the open ends. Lane change and wait aim for the gap beside
- * the host; accelerate for the nearest gap ahead of the vehicles beside/ahead of the host
- * that is long enough (host length + 2 d_min); decelerate for the nearest long-enough gap
- * behind. Cost O(n^2) (insertion sort of <= LCP_MAX_OBJECTS).
+ * the host. Accelerate, in a mandatory change, aims for the gap beside when its follower
+ * is behind the host's rear but closer than the start needs (follower_min_gap_s at its
+ * speed plus d_min) and the gap holds that room, the host and the leader's share
+ * (leader_time_gap_s at its speed plus d_min): LCP_GAP_BESIDE, get ahead of that car;
+ * otherwise for the nearest gap ahead of the vehicles beside/ahead of the host that is
+ * long enough (host length + 2 d_min). Decelerate aims for the nearest long-enough gap
+ * behind.
+ * Cost O(n^2) (insertion sort of <= LCP_MAX_OBJECTS).
  */
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                         const lcp_prediction_t **follower);
