@@ -129,6 +129,12 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
  *  dist_to_end / mandatory_urgent_m, clamped. Gap acceptance tightens with it. Cost O(1). */
 lcp_real_t lcp_change_urgency(const lcp_state_t *p);
 
+/** The acceleration a plan of this tick starts from: the last command within the
+ *  envelope, and not below 0 below LCP_STANDSTILL_MPS (the braking that holds a standing
+ *  host is no deceleration; a profile from it starts backwards and fails its bounds, so
+ *  a host stopped at a lane end never planned a change again). Cost O(1). */
+lcp_real_t lcp_change_plan_a0(const lcp_state_t *p);
+
 /** The braking a change may ask of the host behind its new leader (the start check, the
  *  motion's check and its following law before the crossing): leader_brake_max_mps2,
  *  raised with the urgency of a mandatory change toward follower_brake_mandatory_mps2 as

@@ -23,6 +23,8 @@
 /* A change ends at most this much faster or slower than it starts (m/s), toward the
  * flow of the lane it goes to, judged by that lane's leader within LCP_FLOW_LOOK_M. */
 #define LCP_CHANGE_DV_MAX_MPS LCP_R(3.0)
+/* Below this speed the host is standing (m/s): a plan starts from no deceleration. */
+#define LCP_STANDSTILL_MPS LCP_R(0.5)
 #define LCP_FLOW_LOOK_M LCP_R(100.0)
 /* Waiting for a gap, the host drifts to the target lane's flow (a mandatory change
  * down to a slower lane's, a discretionary one up to a faster lane's follower): gain

@@ -99,7 +99,7 @@ static void standstill_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
 {
     standstill_ctx_t *c = ctx;
     lane_end_hook(w, o, &c->e);
-    if (c->t_stopped < 0.0 && w->v < 0.05 && w->t > 5.0) {
+    if (c->t_stopped < 0.0 && w->v < 1e-3 && w->t > 5.0) {
         c->t_stopped = w->t;
         for (int i = 0; i < w->n; ++i) {
             w->obj[i].s += 1000.0; /* the queue has gone */

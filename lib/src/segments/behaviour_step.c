@@ -80,7 +80,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     lcp_lon_problem_t pb;
     memset(&pb, 0, sizeof pb);
     pb.v0_mps = w->v_mps;
-    pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, cfg->a_min_mps2, cfg->a_max_mps2);
+    pb.a0_mps2 = lcp_change_plan_a0(p);
     pb.dv_sign = b == LCP_BEH_ACCELERATE ? 1 : -1;
     const lcp_prediction_t *ref = b == LCP_BEH_ACCELERATE ? o->gf[b] : o->gl[b];
     if (ref != NULL) {

@@ -18,6 +18,12 @@
 #define LANE_END_MOTION_DECEL_MPS2 LCP_R(1.0)
 #define LANE_END_MOTION_GAIN_PER_S LCP_R(1.0)
 
+lcp_real_t lcp_change_plan_a0(const lcp_state_t *p)
+{
+    lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    return p->world.v_mps < LCP_STANDSTILL_MPS ? lcp_fmax(a0, LCP_R(0.0)) : a0;
+}
+
 lcp_real_t lcp_change_urgency(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
@@ -104,7 +110,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.ad0_mps2 = ad0;
     pb.d_target_m = d_target;
     pb.v0_mps = w->v_mps;
-    pb.a0_mps2 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    pb.a0_mps2 = lcp_change_plan_a0(p);
     pb.vT_mps = lcp_change_end_speed(p, target_rel);
     pb.kappa_road_1pm = w->in->host.curvature_1pm;
     pb.t_min_s = t_min;

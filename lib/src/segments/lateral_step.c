@@ -181,7 +181,7 @@ static int refresh_speed(lcp_state_t *p)
     }
     lcp_host_traj_t h;
     lcp_change_from(p, t, &h);
-    lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    lcp_real_t a0 = lcp_change_plan_a0(p);
     if (lcp_quartic_lon(w->v_mps, a0, v_flow, LCP_R(0.0), rest, &h.lon) != LCP_OK ||
         !lcp_lon_within_bounds(&p->cfg, &h.lon, rest)) {
         return 0;
