@@ -84,16 +84,18 @@ def test_bad_campaign_file(tmp_path: Path) -> None:
 
 
 def test_shipped_campaigns_load_and_the_held_out_seeds_are_apart() -> None:
-    """Every shipped campaign file loads (worlds, grid and criteria checked); each held-out
-    and fresh campaign is its shipped campaign on seeds none of the others shares."""
+    """Every shipped campaign file loads (worlds, grid and criteria checked); each held-out,
+    fresh and blind campaign is its shipped campaign on seeds none of the others shares."""
     shipped = {p.stem: sweep.load_campaign(p) for p in sorted((ROOT / "tools" / "campaigns").glob("*.yaml"))}
     assert {"smoke", "highway", "mandatory", "highway_heldout", "mandatory_heldout", "highway_fresh",
-            "mandatory_fresh"} <= set(shipped)
+            "mandatory_fresh", "highway_blind", "mandatory_blind"} <= set(shipped)
     for name, n_held, n_fresh in (("highway", 240, 360), ("mandatory", 360, 540)):
-        hw, ho, hf = shipped[name], shipped[f"{name}_heldout"], shipped[f"{name}_fresh"]
+        hw, ho, hf, hb = (shipped[name], shipped[f"{name}_heldout"], shipped[f"{name}_fresh"],
+                          shipped[f"{name}_blind"])
         assert not set(hw.seeds) & set(ho.seeds)
         assert not (set(hw.seeds) | set(ho.seeds)) & set(hf.seeds)
-        for other, n_jobs in ((ho, n_held), (hf, n_fresh)):
+        assert not (set(hw.seeds) | set(ho.seeds) | set(hf.seeds)) & set(hb.seeds)
+        for other, n_jobs in ((ho, n_held), (hf, n_fresh), (hb, n_fresh)):
             assert (other.worlds, other.grid, other.drivers, other.criteria) == (hw.worlds, hw.grid, hw.drivers,
                                                                                  hw.criteria)
             assert len(other.jobs()) == n_jobs
