@@ -108,6 +108,9 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
         if (o->change_at_s >= 0.0 && t >= o->change_at_s && t < o->change_at_s + o->change_T) {
             x->behaviour = o->change_to_d > o->d_start ? LCP_OBJ_CHANGE_LEFT : LCP_OBJ_CHANGE_RIGHT;
         }
+        if (o->signal != 0) {
+            x->behaviour = (lcp_obj_behaviour_t)o->signal;
+        }
     }
 }
 

@@ -27,6 +27,7 @@ typedef struct {
     int idm;              /* 1: reacts to its leader (incl. the host) by IDM, desired speed = v0 */
     double v_desired;
     double heading;       /* its body's heading relative to the lane (rad, left +), fixed; 0 = along it */
+    int signal;           /* reported behaviour (an lcp_obj_behaviour_t, a turn signal) at all times; 0 = from its change */
 } sim_obj_t;
 
 typedef struct {

@@ -1385,6 +1385,48 @@ static void test_cut_in_does_not_hide_the_slower_leader(void **state)
     assert_false(w.collided);
 }
 
+/* No request; the host at 25 m/s (v_set 25) with a car beside it in the left lane (its
+ * centre 2 m ahead, its rear behind the host's front) at 24 m/s whose turn signal says
+ * it changes right, into the host's lane, but which stays in its lane. Beside the host
+ * it cannot move in, so its prediction alone does not make it the host's leader: the
+ * host keeps its speed and passes it (it braked at the envelope's 3.5 m/s^2 behind it
+ * at a gap of 0 and was at 17.7 m/s after 3 s; SUMO, blind highway seed 89). The same
+ * car 12 m ahead (its rear 7.4 m ahead of the host's front) can move in, and the host
+ * brakes for it: below -1 m/s^2 (the following law at that gap and 1 m/s closing). */
+static double signalling_case(double s_m, double *v_end)
+{
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    sim_add(&w, 1, 2, s_m, 24.0)->signal = LCP_OBJ_CHANGE_RIGHT;
+    double min_cmd = 0.0;
+    lcp_inputs_t in;
+    lcp_outputs_t out;
+    for (unsigned i = 0; i < 150u; ++i) { /* 3 s */
+        sim_inputs(&w, &in);
+        lcp_planner_tick(&P, 1000000u + (uint64_t)i * 20000u, &in, &out);
+        min_cmd = fmin(min_cmd, out.accel_mps2);
+        sim_step(&w, &out);
+    }
+    *v_end = w.v;
+    assert_false(w.collided);
+    return min_cmd;
+}
+
+static void test_signalling_car_beside_is_no_leader(void **state)
+{
+    (void)state;
+    double v_end;
+    double beside = signalling_case(2.0, &v_end);
+    print_message("signalling car beside: min command %.2f m/s^2, host %.2f m/s after 3 s\n", beside, v_end);
+    assert_true(beside > -0.3);
+    assert_true(v_end > 24.5);
+    double ahead = signalling_case(12.0, &v_end);
+    print_message("signalling car 12 m ahead: min command %.2f m/s^2, host %.2f m/s after 3 s\n", ahead, v_end);
+    assert_true(ahead < -1.0);
+}
+
 /* ---- waiting for a faster target lane ------------------------------------------------ */
 
 /* The host at 24 m/s in lane 1 of 3 (v_set 30), its own leader 50 m ahead (bumper to
@@ -1730,6 +1772,7 @@ int main(void)
         cmocka_unit_test(test_motion_brakes_behind_a_steady_new_leader_as_checked),
         cmocka_unit_test(test_leaving_lane_is_led_by_the_car_in_it_now),
         cmocka_unit_test(test_cut_in_does_not_hide_the_slower_leader),
+        cmocka_unit_test(test_signalling_car_beside_is_no_leader),
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),

@@ -108,15 +108,21 @@ static int in_corridor(const lcp_world_t *w, unsigned i)
 }
 
 /* The nearest body ahead counted in `lane`: by its lane now or predicted (predicted != 0)
- * or now only, and for lane 0 any body in the host's corridor. */
+ * or now only, and for lane 0 any body in the host's corridor. A body counted by its
+ * prediction alone leads only once its rear is ahead of the host's front: beside the
+ * host it cannot move in (its own job is to wait), and followed at a gap of 0 a car
+ * signalling beside the host had the law brake at the envelope for 3 s in a wait (SUMO,
+ * blind highway seed 89, right, 1000 veh/h/lane). */
 static int leader_of(const lcp_world_t *w, int lane, int predicted, lcp_real_t *gap_m, lcp_real_t *v_mps)
 {
     int best = -1;
     lcp_real_t best_s = LCP_FAR_M;
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
-        int counted = predicted ? in_lane(pr, lane) : pr->lane_rel == lane;
-        if ((counted || (lane == 0 && in_corridor(w, i))) && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
+        int now = pr->lane_rel == lane || (lane == 0 && in_corridor(w, i));
+        int ahead = pr->s0_m - LCP_R(0.5) * (w->cfg->host_length_m + pr->length_m) > LCP_R(0.0);
+        int counted = now || (predicted && in_lane(pr, lane) && ahead);
+        if (counted && pr->s0_m > LCP_R(0.0) && pr->s0_m < best_s) {
             best_s = pr->s0_m;
             best = (int)i;
         }
