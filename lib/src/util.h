@@ -47,6 +47,9 @@
 /* Lateral clearance (m) beyond the two half widths within which a body ahead counts as
  * the host's leader whatever lane its centre is in. */
 #define LCP_CORRIDOR_MARGIN_M LCP_R(0.3)
+/* A car beside the host predicted to move into its lane (a turn signal, a drift) is let
+ * in: the host slows at this comfortable deceleration while it is beside (m/s^2). */
+#define LCP_YIELD_DECEL_MPS2 LCP_R(1.0)
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)

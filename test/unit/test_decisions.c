@@ -1388,11 +1388,12 @@ static void test_cut_in_does_not_hide_the_slower_leader(void **state)
 /* No request; the host at 25 m/s (v_set 25) with a car beside it in the left lane (its
  * centre 2 m ahead, its rear behind the host's front) at 24 m/s whose turn signal says
  * it changes right, into the host's lane, but which stays in its lane. Beside the host
- * it cannot move in, so its prediction alone does not make it the host's leader: the
- * host keeps its speed and passes it (it braked at the envelope's 3.5 m/s^2 behind it
- * at a gap of 0 and was at 17.7 m/s after 3 s; SUMO, blind highway seed 89). The same
- * car 12 m ahead (its rear 7.4 m ahead of the host's front) can move in, and the host
- * brakes for it: below -1 m/s^2 (the following law at that gap and 1 m/s closing). */
+ * it cannot move in, so its prediction alone does not make it the host's leader; the
+ * host lets it in, slowing at LCP_YIELD_DECEL_MPS2 (1 m/s^2) and never harder (as a
+ * leader at a gap of 0 it had the host brake at the envelope's 3.5 m/s^2: 17.7 m/s after
+ * 3 s; SUMO, blind highway seed 89). The same car 12 m ahead (its rear 7.4 m ahead of
+ * the host's front) can move in: the host follows it, braking below -1 m/s^2 (the
+ * following law at that gap and 1 m/s closing). */
 static double signalling_case(double s_m, double *v_end)
 {
     lcp_config_t cfg = cfg_with(25.0);
@@ -1420,8 +1421,8 @@ static void test_signalling_car_beside_is_no_leader(void **state)
     double v_end;
     double beside = signalling_case(2.0, &v_end);
     print_message("signalling car beside: min command %.2f m/s^2, host %.2f m/s after 3 s\n", beside, v_end);
-    assert_true(beside > -0.3);
-    assert_true(v_end > 24.5);
+    assert_true(fabs(beside + LCP_YIELD_DECEL_MPS2) < 1e-9); /* it yields, at exactly that */
+    assert_true(v_end > 25.0 - 3.0 * LCP_YIELD_DECEL_MPS2 && v_end < 24.0);
     double ahead = signalling_case(12.0, &v_end);
     print_message("signalling car 12 m ahead: min command %.2f m/s^2, host %.2f m/s after 3 s\n", ahead, v_end);
     assert_true(ahead < -1.0);

@@ -149,6 +149,26 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
     return lcp_world_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->cfg->time_gap_s);
 }
 
+/* A body beside the host (its centre ahead of the host's, its rear behind the host's
+ * front) predicted to move into the host's lane is no leader (leader_of) - it cannot move
+ * in there - but a driver lets it in: LCP_YIELD_DECEL_MPS2 while one is there, else no
+ * limit. Treated as a leader at a gap of 0 it had the host brake at the envelope for 3 s
+ * (blind highway seed 89); ignored, the host stayed beside a car that kept pace and
+ * wanted the host's lane while the host wanted its own (highway seeds 1 and 20, right,
+ * 1500 veh/h/lane: the changes timed out). */
+static lcp_real_t yield_accel(const lcp_world_t *w)
+{
+    for (unsigned i = 0; i < w->n; ++i) {
+        const lcp_prediction_t *pr = &w->preds[i];
+        lcp_real_t rear_ahead_m = pr->s0_m - LCP_R(0.5) * (w->cfg->host_length_m + pr->length_m);
+        if (pr->lane_rel != 0 && pr->lane_rel_end == 0 && !in_corridor(w, i) && pr->s0_m > LCP_R(0.0) &&
+            rear_ahead_m <= LCP_R(0.0)) {
+            return -LCP_YIELD_DECEL_MPS2;
+        }
+    }
+    return LCP_NO_LIMIT_MPS2;
+}
+
 /* The following law behind the leaders of one lane: the nearest body counted in it by
  * prediction and the nearest in it now, when they differ. The nearest by prediction can be
  * a faster car predicted to cut in between the host and a slower leader; followed alone,
@@ -158,7 +178,7 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
 static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desired_mps, lcp_real_t time_gap_s,
                               lcp_real_t a_in)
 {
-    lcp_real_t a = a_in;
+    lcp_real_t a = lane == 0 ? lcp_fmin(a_in, yield_accel(w)) : a_in;
     lcp_real_t gap;
     lcp_real_t vl;
     int li = lcp_world_leader(w, lane, &gap, &vl);
