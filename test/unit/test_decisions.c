@@ -1385,6 +1385,35 @@ static void test_cut_in_does_not_hide_the_slower_leader(void **state)
     assert_false(w.collided);
 }
 
+/* No request; the host at 10 m/s (v_set 25) in lane 1. A car stands 40 m ahead (centres)
+ * 1.2 m right of the host's line, inside the host's lane; a car 20 m ahead, 0.9 m left of
+ * that line, drives at 12 m/s and passes it (the lane is wide enough: SUMO's sublane
+ * traffic). The standing car is in the host's corridor (its half width + the host's +
+ * 0.3 m), so the host brakes for it although the nearer car leads the lane: it stops
+ * behind it, within the envelope. Following the nearest alone it ran into it (blind
+ * lane-drop seed 77, 1000 veh/h/lane). */
+static void test_standing_car_beyond_the_leader_in_the_corridor(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(25.0);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 10.0, 1, 3);
+    sim_obj_t *stand = sim_add(&w, 1, 1, 40.0, 0.0);
+    stand->d -= 1.2;
+    sim_obj_t *pass = sim_add(&w, 2, 1, 20.0, 12.0);
+    pass->d += 0.9;
+    run_result_t r;
+    run_scenario(&P, &w, 15.0, NULL, NULL, &r);
+    double gap = stand->s - w.s - 0.5 * (4.7 + stand->length);
+    print_message("standing car in the corridor: host %.2f m/s, %.2f m behind it, collided %d, peak |a| %.2f\n", w.v,
+                  gap, w.collided, r.max_abs_accel);
+    assert_false(w.collided);
+    assert_true(w.v < 0.2);
+    assert_true(gap > 0.0 && gap < 0.5 * cfg.d_min_m + 2.0); /* stopped behind it, near the jam distance */
+    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+}
+
 /* No request; the host at 25 m/s (v_set 25) with a car beside it in the left lane (its
  * centre 2 m ahead, its rear behind the host's front) at 24 m/s whose turn signal says
  * it changes right, into the host's lane, but which stays in its lane. Beside the host
@@ -1774,6 +1803,7 @@ int main(void)
         cmocka_unit_test(test_leaving_lane_is_led_by_the_car_in_it_now),
         cmocka_unit_test(test_cut_in_does_not_hide_the_slower_leader),
         cmocka_unit_test(test_signalling_car_beside_is_no_leader),
+        cmocka_unit_test(test_standing_car_beyond_the_leader_in_the_corridor),
         cmocka_unit_test(test_track_pace_is_the_mean_speed_of_the_history),
         cmocka_unit_test(test_committed_finish_follows_the_leader),
         cmocka_unit_test(test_change_adapts_its_speed_to_the_target_lane),

@@ -191,6 +191,22 @@ static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desir
         a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, gap, vl, w->preds[ln].a_mps2,
                                                  v_desired_mps));
     }
+    if (lane == 0) {
+        /* Every body ahead in the host's corridor, not only the nearest: a lane is wide
+         * enough for a car to pass one standing at its edge, and following the one that
+         * passed, the host ran into the standing one (SUMO's sublane traffic, blind
+         * lane-drop seed 77, 1000 veh/h/lane: +1.8 m/s^2 toward a car standing 40 m
+         * ahead, 1.2 m right of the host's line, behind a car passing it). */
+        for (unsigned i = 0; i < w->n; ++i) {
+            const lcp_prediction_t *pr = &w->preds[i];
+            if ((int)i == li || (int)i == ln || pr->s0_m <= LCP_R(0.0) || !in_corridor(w, i)) {
+                continue;
+            }
+            lcp_real_t g = lcp_fmax(LCP_R(0.0), pr->s0_m - LCP_R(0.5) * (w->cfg->host_length_m + pr->length_m));
+            a = lcp_fmin(a, lcp_ctrl_follow_accel_tg(w->cfg, time_gap_s, w->v_mps, g, pr->v0_mps, pr->a_mps2,
+                                                     v_desired_mps));
+        }
+    }
     return a;
 }
 

@@ -99,7 +99,10 @@ int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_
  *  of them), free-road speed v_desired_mps. A lane's leaders: its nearest body by
  *  prediction (lcp_world_leader) and its nearest now (lcp_world_leader_now) when that is
  *  another one - a faster car predicted to cut in ahead does not hide a slower leader
- *  beyond it. Cost O(n). */
+ *  beyond it - and, for lane 0, every body ahead in the host's corridor (a car passing
+ *  one that stands at the lane's edge does not hide it). For lane 0, while a body beside
+ *  the host is predicted to move into its lane, at most -LCP_YIELD_DECEL_MPS2 (it is let
+ *  in). Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
 /** The acceleration that keeps the host at most cfg->adjacent_dv_max_mps faster than each
