@@ -247,14 +247,15 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  * is behind the host's rear but short of the room the start needs behind the host (its
  * time gap at the crossing, follower_min_gap_s, plus d_min), in a gap that holds that
  * room, the host and the leader's share (leader_time_gap_s at its speed plus d_min; a
- * smaller one is the wait's to place the host in, gap_position_accel). Accelerating ahead of that car is the paper's accelerate (Fig. 7):
- * aiming past the next car ahead instead sent the host for a gap beyond a car 128 m up
- * the lane, found infeasible, while the one beside it needed 12 m more (a missed exit in
- * SUMO's traffic, seed 34 at 1000 veh/h/lane). Mandatory changes only: a discretionary
- * wait moves the host to that place itself (gap_position_accel, wide gaps included),
- * where a mandatory one keeps to narrow gaps with a leader (it drops back behind a car
- * that mirrors it); as a discretionary accelerate it cost 1 of 180 highway changes and
- * left a follower 0.45 s behind at the crossing. */
+ * smaller one is the wait's to place the host in, gap_position_accel). Accelerating
+ * ahead of that car is the paper's accelerate (Fig. 7): aiming past the next car ahead
+ * instead sent the host for a gap beyond a car 128 m up the lane, found infeasible,
+ * while the one beside it needed 12 m more (a missed exit in SUMO's traffic, seed 34 at
+ * 1000 veh/h/lane). Mandatory changes only: a discretionary wait moves the host to that
+ * place itself (gap_position_accel, wide gaps included), where a mandatory one keeps to
+ * narrow gaps with a leader (it drops back behind a car that mirrors it); as a
+ * discretionary accelerate it cost 1 of 180 highway changes and left a follower 0.45 s
+ * behind at the crossing. */
 static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *pr, const unsigned *idx, unsigned m,
                                  unsigned beside)
 {
@@ -279,7 +280,7 @@ static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *p
 }
 
 /* The leader and follower of gap j of the sorted target lane (NULL at an open end). */
-static lcp_gap_t beside_gap(const lcp_prediction_t *pr, const unsigned *idx, unsigned m, unsigned j,
+static lcp_gap_t gap_at(const lcp_prediction_t *pr, const unsigned *idx, unsigned m, unsigned j,
                             const lcp_prediction_t **leader, const lcp_prediction_t **follower)
 {
     *follower = j > 0u ? &pr[idx[j - 1u]] : NULL;
@@ -316,7 +317,7 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
     unsigned pick = beside;
     lcp_gap_t kind = LCP_GAP_BESIDE;
     if (b == LCP_BEH_ACCELERATE && w->in->request.mandatory && beside_follower_close(w, pr, idx, m, beside)) {
-        return beside_gap(pr, idx, m, beside, leader, follower); /* get ahead of the car behind */
+        return gap_at(pr, idx, m, beside, leader, follower); /* get ahead of the car behind */
     }
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
         int up = b == LCP_BEH_ACCELERATE;
@@ -334,6 +335,6 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
             }
         }
     }
-    (void)beside_gap(pr, idx, m, pick, leader, follower);
+    (void)gap_at(pr, idx, m, pick, leader, follower);
     return kind;
 }
