@@ -25,6 +25,7 @@ add_library(lcp STATIC
   src/segments/change.c
   src/segments/behaviour_step.c
   src/segments/lateral_step.c
+  src/segments/paced.c
   src/outputs.c
   src/planner.c)
 add_library(lcp::lcp ALIAS lcp)

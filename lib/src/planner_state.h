@@ -61,6 +61,10 @@ typedef struct {
     uint8_t have_lon_plan;
     lcp_real_t follower_brake_mps2;
     uint16_t gap_leader_id, gap_follower_id;
+    uint16_t pace_id;          /* the target-lane follower watched for keeping pace (segments/paced.c) */
+    uint64_t pace_since_us;    /* since when it keeps pace (pace_id LCP_NO_ID: none does) */
+    lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
+    uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
@@ -109,6 +113,18 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
 
 /** Segment 2 and abort: check, finish or return, track the committed plan. */
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
+
+/* ---- segments/paced.c: a target-lane follower that keeps pace ------------------- */
+
+/** Segment 1 of a mandatory change (call once per tick): watch the follower of the gap
+ *  beside the host in lane tgt for keeping pace just behind it (LCP_PACE_* in util.h);
+ *  once it has for LCP_PACE_TIME_S while adapting to the host, the host lets it pass -
+ *  *a_mps2, the acceleration that holds the host below the car's speed (not below
+ *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
+ *  is no gap to accelerate ahead of (world.paced_id) until the segment ends.
+ *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
+ *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
+int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
 
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 

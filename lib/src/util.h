@@ -51,6 +51,34 @@
  * in: the host slows at this comfortable deceleration while it is beside (m/s^2). */
 #define LCP_YIELD_DECEL_MPS2 LCP_R(1.0)
 
+/* A target-lane follower keeps pace just behind the host (segments/paced.c) when its
+ * front is within LCP_PACE_OVERLAP_M ahead of the host's rear up to the room the start
+ * needs behind it (follower_min_gap_s at its speed plus d_min), at the host's speed within
+ * LCP_PACE_DV_MPS, for LCP_PACE_TIME_S on end - and while the host's speed changed by
+ * LCP_PACE_HOST_DV_MPS or more, the car's changed with it (within LCP_PACE_FOLLOW_SHARE
+ * of the host's change): it adapts to the host, not the host to it (a host that slowed
+ * to a platoon's speed has cars just behind at its speed too). A car that does not pass
+ * on the right speeds up and slows down with the host, so neither the wait nor the
+ * paper's accelerate or decelerate ever opens that gap. In a mandatory change the host
+ * then lets it pass: it holds LCP_PACE_PASS_DV_MPS below the car's speed (gain
+ * LCP_PACE_GAIN_PER_S, braking at most LCP_PACE_DECEL_MPS2, speeding up at most
+ * LCP_FLOW_MATCH_ACCEL_MPS2) but not below LCP_PACE_V_MIN_MPS, until the car's rear is
+ * ahead of the host's front, for at most LCP_PACE_PASS_MAX_S. A car is watched only while
+ * the host is faster than LCP_PACE_V_WATCH_MPS: in slow traffic (up to 60 km/h, German
+ * StVO sec. 7 (2a), the rule SUMO's drivers follow) passing on the right is allowed, so
+ * equal speeds there are a queue's, and a car held behind above it passes below it. */
+#define LCP_PACE_OVERLAP_M LCP_R(1.0)
+#define LCP_PACE_DV_MPS LCP_R(1.5)
+#define LCP_PACE_TIME_S LCP_R(3.0)
+#define LCP_PACE_HOST_DV_MPS LCP_R(1.0)
+#define LCP_PACE_FOLLOW_SHARE LCP_R(0.5)
+#define LCP_PACE_PASS_DV_MPS LCP_R(2.5)
+#define LCP_PACE_GAIN_PER_S LCP_R(1.0)
+#define LCP_PACE_DECEL_MPS2 LCP_R(2.5)
+#define LCP_PACE_V_WATCH_MPS LCP_R(16.7)
+#define LCP_PACE_V_MIN_MPS LCP_R(10.0)
+#define LCP_PACE_PASS_MAX_S LCP_R(15.0)
+
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)
 /* lcp_world_adjacent_accel(): below this bumper gap (m) a body counts as beside the host,

@@ -84,7 +84,10 @@ BAD = [
     ("request: {direction: up}\n", "request.direction: expected one of none, left, right"),
     ("neighbours: [{id: 1, lane: 0, gap_m: 5}]\n", "neighbours[0].speed_mps: expected a number"),
     ("neighbours: [{id: 1, lane: 0, gap_m: 5, speed_mps: 20, behaviour: {type: warp}}]\n",
-     "neighbours[0].behaviour.type: expected constant, profile, lane_change or idm"),
+     "neighbours[0].behaviour.type: expected constant, profile, lane_change, idm or no_overtaking_right"),
+    ("neighbours: [{id: 1, lane: 0, gap_m: 5, speed_mps: 20, behaviour: {type: no_overtaking_right,"
+     " desired_speed_mps: 30, congested_mps: 99}}]\n",
+     "neighbours[0].behaviour.congested_mps: expected a number in [0, 70]"),
     ("neighbours: [{id: 1, lane: 0, gap_m: 5, speed_mps: 20}, {id: 1, lane: 1, gap_m: 9, speed_mps: 20}]\n",
      "neighbours[1].id: expected an id not used before"),
     ("expect: {behaviours: [fly]}\n", "expect.behaviours: expected a list of lane_change, wait, accelerate, decelerate"),
@@ -111,3 +114,27 @@ def test_lcp_run_reports_bad_file(tmp_path: Path) -> None:
     assert r.returncode == 2
     assert "road.lanes" in r.stderr
     assert expand([str(tmp_path)]) == [f]
+
+
+def test_no_overtaking_right_takes_the_host_speed_above_congested(tmp_path: Path) -> None:
+    """The scenario sim's no_overtaking_right car behind-right of the host follows the host's
+    speed down while the host is faster than congested_mps, then keeps its own law (its
+    speed no longer drops) and passes."""
+    from lcptools.world import World
+    f = tmp_path / "nor.yaml"
+    f.write_text("duration_s: 20\nroad: {lanes: 3}\nhost: {lane: 1, speed_mps: 25}\n"
+                 "neighbours: [{id: 1, lane: 0, gap_m: -8, speed_mps: 25,"
+                 " behaviour: {type: no_overtaking_right, desired_speed_mps: 30}}]\n")
+    w = World(scenario.load(f))
+    car = w.nbs[0]
+    gaps = []
+    while w.host.v > 12.0:
+        w.step(-2.0, 0.0)  # the host brakes; the car must not pass it above 16.7 m/s
+        if w.host.v > 17.5:
+            assert abs(car.v - w.host.v) < 1.1, (w.t, car.v, w.host.v)  # its 0.5 s speed law lags 2 m/s^2 by 1 m/s
+            gaps.append(w.host.s - car.s)
+    assert min(gaps) > 0.5 * (w.sc.host.length_m + car.length)  # it stayed behind (the lag closes ~3 m)
+    assert car.v > 16.0  # below 60 km/h it no longer followed the host down
+    for _ in range(int(10.0 / w.dt)):
+        w.step(0.0, 0.0)
+    assert car.s > w.host.s  # and it passed

@@ -1771,6 +1771,123 @@ static void test_accelerate_gets_ahead_of_the_car_just_behind(void **state)
     assert_false(w.collided);
 }
 
+
+/* ---- a target-lane car that keeps pace just behind the host ----------------------- */
+
+typedef struct {
+    double exit_m;
+    int mirror;           /* 1: car 1 does not pass on the right while the host is faster than 60 km/h */
+    unsigned paced_ticks;
+    double t_paced_first, t_paced_last;
+    double v_paced_last, v_paced_min; /* host speed on the last tick that let the car pass, lowest */
+    double a_paced_min;   /* lowest commanded accel over those ticks */
+    int paced_behaviour_ok; /* every such tick reported decelerate, gap behind, car 1 its leader */
+    double s_complete;
+} paced_ctx_t;
+
+static void paced_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    paced_ctx_t *c = ctx;
+    sim_obj_t *f = &w->obj[0];
+    w->request.dist_to_end_m = c->exit_m - w->s > 0.0 ? c->exit_m - w->s : 0.0;
+    /* SUMO's (and StVO sec. 7's) right-lane driver: behind the host, it does not pass it on
+     * the right at more than 60 km/h - it takes the host's speed. */
+    if (c->mirror && f->s < w->s && w->v > 16.67 && fabs(f->d - w->d) > 1.75) {
+        f->v = w->v;
+    }
+    if (o->reason == LCP_REASON_PACED_FOLLOWER) {
+        if (c->paced_ticks == 0u) {
+            c->t_paced_first = w->t;
+        }
+        c->paced_ticks++;
+        c->t_paced_last = w->t;
+        c->v_paced_last = w->v;
+        c->v_paced_min = fmin(c->v_paced_min, w->v);
+        c->a_paced_min = fmin(c->a_paced_min, o->accel_mps2);
+        if (o->behaviour != LCP_BEH_DECELERATE || o->gap != LCP_GAP_BEHIND || o->gap_leader_id != 1u) {
+            c->paced_behaviour_ok = 0;
+        }
+    }
+    if (o->segment == LCP_SEG_COMPLETE && c->s_complete < 0.0) {
+        c->s_complete = w->s;
+        w->request.direction = LCP_SIDE_NONE;
+    }
+}
+
+/* The host at 25 m/s in the middle lane must reach the right lane before an exit 900 m
+ * on; the only car there is 8 m behind it (3.4 m bumper to bumper, short of d_min) and,
+ * like a driver who does not pass on the right, takes the host's speed whatever it does
+ * above 60 km/h. Accelerating ahead of it (the host speeds up toward v_set) or waiting
+ * never opens the gap. After LCP_PACE_TIME_S (3 s) of it keeping pace while the host's
+ * speed changed, the host lets it pass, a decelerate for the gap behind it: it holds
+ * LCP_PACE_PASS_DV_MPS (2.5 m/s) below the car, which slows with it - braking at about
+ * LCP_PACE_DECEL_MPS2 - until the car stops keeping pace at 60 km/h and passes; the host
+ * changes in behind it before the exit. */
+static void test_car_that_keeps_pace_is_let_pass(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(33.33);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 25.0, 1, 3);
+    (void)sim_add(&w, 1, 0, -8.0, 25.0);
+    paced_ctx_t c = {900.0, 1, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0};
+    run_result_t r;
+    run_scenario(&P, &w, 40.0, paced_hook, &c, &r);
+    print_message("car keeping pace: letting it pass %.2f-%.2f s (%u ticks, down to %.2f m/s, lowest accel %.3f), "
+                  "complete at %.2f s at %.1f m (exit %.0f)\n",
+                  c.t_paced_first, c.t_paced_last, c.paced_ticks, c.v_paced_last, c.a_paced_min,
+                  r.t_complete, c.s_complete, c.exit_m);
+    assert_true(c.paced_ticks > 0u);
+    /* segment 1 starts on the first tick (t = 0); the car keeps pace from then on */
+    assert_true(c.t_paced_first >= 3.0 - 1e-9 && c.t_paced_first <= 3.0 + 2.0 * w.tick_s + 1e-9);
+    assert_true(c.paced_behaviour_ok);
+    /* It holds 2.5 m/s below the car (gain 1/s) while the car slows with it: about -2.5
+     * (the car's speed is a tick old), never below it; the car keeps 16.67 m/s once it
+     * no longer keeps pace (below 60 km/h), so the host settles at 16.67 - 2.5 = 14.17 m/s
+     * and the car passes at 2.5 m/s. */
+    assert_true(c.a_paced_min >= -2.5 - 1e-9 && c.a_paced_min < -2.3);
+    assert_true(c.v_paced_min >= 16.67 - 2.5 - 0.1);
+    assert_true(fabs(c.v_paced_last - (16.67 - 2.5)) < 0.1);
+    assert_true(r.t_complete > c.t_paced_last);
+    assert_true(c.s_complete > 0.0 && c.s_complete < c.exit_m);
+    assert_int_equal(sim_lane(&w), 0);
+    assert_true(w.obj[0].s > w.s); /* behind the car */
+    assert_false(w.collided);
+    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9); /* within the envelope */
+}
+
+/* The same car at a constant 25 m/s: it does not keep pace once the host accelerates
+ * ahead of it, nothing brakes for it, and the change goes in ahead of it. A
+ * discretionary change beside the pacing car never brakes for it either (a comfort
+ * manoeuvre does not slow to 15 m/s). */
+static void test_car_that_does_not_keep_pace_is_no_reason_to_brake(void **state)
+{
+    (void)state;
+    lcp_config_t cfg = cfg_with(33.33);
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+        sim_t w;
+        sim_init(&w, 25.0, 1, 3);
+        (void)sim_add(&w, 1, 0, -8.0, 25.0);
+        paced_ctx_t c = {900.0, k, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
+        w.request = k == 0 ? (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0}
+                           : (lcp_request_t){LCP_SIDE_RIGHT, 0, 0.0, 0.0, 0, 0};
+        run_result_t r;
+        run_scenario(&P, &w, 30.0, paced_hook, &c, &r);
+        print_message("%s: ticks letting it pass %u, complete at %.2f s\n", k == 0 ? "constant-speed car, exit" : "pacing car, discretionary",
+                      c.paced_ticks, r.t_complete);
+        assert_int_equal(c.paced_ticks, 0u);
+        assert_int_equal(r.reasons_seen[LCP_REASON_PACED_FOLLOWER], 0u);
+        if (k == 0) {
+            assert_true(r.t_complete > 0.0);
+            assert_true(w.obj[0].s < w.s); /* ahead of the car */
+        }
+        assert_false(w.collided);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1813,6 +1930,8 @@ int main(void)
         cmocka_unit_test(test_angled_standing_car_is_an_obstacle),
         cmocka_unit_test(test_change_past_its_crossing_follows_a_braking_leader),
         cmocka_unit_test(test_accelerate_gets_ahead_of_the_car_just_behind),
+        cmocka_unit_test(test_car_that_keeps_pace_is_let_pass),
+        cmocka_unit_test(test_car_that_does_not_keep_pace_is_no_reason_to_brake),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

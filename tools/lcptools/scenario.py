@@ -34,6 +34,9 @@ Schema (every key is checked; unknown keys are errors):
         # {type: profile, points: [[t_s, speed_mps], ...]}       piecewise-linear speed
         # {type: lane_change, at_s: 1.0, to_lane: 1, duration_s: 3, speed_mps: 25}
         # {type: idm, desired_speed_mps: 30, time_gap_s: 1.2}     reacts to its leader (incl. host)
+        # {type: no_overtaking_right, desired_speed_mps: 30, time_gap_s: 1.2, congested_mps: 16.7}
+        #     the idm, and it does not pass the host on the right: behind the host while the host
+        #     is in the lane to its left and faster than congested_mps, it takes the host's speed
     expect:
       behaviours: [wait]              # the first segment-1 behaviour must be one of these
       final_lane: 0                   # host lane at the end
@@ -205,7 +208,7 @@ def _behaviour(c: _Ctx, b: Any, where: str, lanes: int) -> dict[str, Any]:
     if b is None or b == "constant":
         return {"type": "constant"}
     if not isinstance(b, dict) or "type" not in b:
-        c.fail(where, "constant or a mapping with a type (profile, lane_change, idm)", b)
+        c.fail(where, "constant or a mapping with a type (profile, lane_change, idm, no_overtaking_right)", b)
     t = b["type"]
     if t == "constant":
         c.mapping(b, where, {"type"})
@@ -234,7 +237,12 @@ def _behaviour(c: _Ctx, b: Any, where: str, lanes: int) -> dict[str, Any]:
         c.mapping(b, where, {"type", "desired_speed_mps", "time_gap_s"})
         return {"type": "idm", "desired_speed_mps": c.num(b, "desired_speed_mps", where, None, 0, 70),
                 "time_gap_s": c.num(b, "time_gap_s", where, 1.2, 0.3, 4)}
-    c.fail(f"{where}.type", "constant, profile, lane_change or idm", t)
+    if t == "no_overtaking_right":
+        c.mapping(b, where, {"type", "desired_speed_mps", "time_gap_s", "congested_mps"})
+        return {"type": "no_overtaking_right", "desired_speed_mps": c.num(b, "desired_speed_mps", where, None, 0, 70),
+                "time_gap_s": c.num(b, "time_gap_s", where, 1.2, 0.3, 4),
+                "congested_mps": c.num(b, "congested_mps", where, 16.7, 0, 70)}
+    c.fail(f"{where}.type", "constant, profile, lane_change, idm or no_overtaking_right", t)
     raise AssertionError
 
 

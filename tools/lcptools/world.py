@@ -163,13 +163,25 @@ class World:
             return max(-6.0, min(3.0, (target - n.v) / 0.5))
         if b["type"] == "lane_change" and b.get("speed_mps") is not None:
             return max(-3.0, min(2.0, (b["speed_mps"] - n.v) / 1.0))
-        if b["type"] == "idm":
+        if b["type"] in ("idm", "no_overtaking_right"):
             # The shared IDM (lcptools/idm.py = lib's lcp_idm_accel), traffic parameters.
             idm = Idm(a_max_mps2=1.5, b_comf_mps2=2.0, time_gap_s=b["time_gap_s"], s0_m=2.0)
             lead = self._leader_gap(n.s, n.d, n.length, n.id)
             gap, vl = (max(lead[0], 0.0), lead[1]) if lead is not None else (None, n.v)
-            return max(-8.0, min(1.5, idm.accel(n.v, gap, vl, b["desired_speed_mps"])))
+            a = max(-8.0, min(1.5, idm.accel(n.v, gap, vl, b["desired_speed_mps"])))
+            if b["type"] == "no_overtaking_right" and self._host_ahead_on_the_left(n) \
+                    and self.host.v > b["congested_mps"]:
+                # No passing on the right above congested speed (StVO sec. 7, SUMO's LC2013 /
+                # SL2015): it takes the host's speed, at most as fast as its own law allows.
+                a = max(-8.0, min(a, (self.host.v - n.v) / 0.5))
+            return a
         return 0.0
+
+    def _host_ahead_on_the_left(self, n: Neighbour) -> bool:
+        """The host is in the lane to n's left with its rear ahead of n's front."""
+        h = self.host
+        return (self.lane_of(h.d) == self.lane_of(n.d) + 1
+                and h.s - 0.5 * self.sc.host.length_m > n.s + 0.5 * n.length)
 
     def step(self, accel_cmd: float, steer_cmd: float) -> None:
         dt = self.dt

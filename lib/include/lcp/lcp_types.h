@@ -111,7 +111,8 @@ typedef enum { LCP_GAP_LIST(LCP_ENUM_GAP_) LCP_GAP_COUNT_ } lcp_gap_t;
     X(CANCEL_NO_GAP, 18, "cancel_no_gap") /* no gap will open in time (deadline/end) */ \
     X(CANCEL_INPUT, 19, "cancel_input") /* inputs lost in segment 1 */ \
     X(FOLLOWER_BRAKE, 20, "follower_brake") /* gap rejected: new follower would brake too hard */ \
-    X(NO_SAFE_OPTION, 21, "no_safe_option") /* neither finish nor abort is clear: braking */
+    X(NO_SAFE_OPTION, 21, "no_safe_option") /* neither finish nor abort is clear: braking */ \
+    X(PACED_FOLLOWER, 22, "paced_follower") /* a target-lane car keeps pace just behind: braking to let it pass */
 
 #define LCP_ENUM_REASON_(name, value, text) LCP_ENUM_ITEM_(LCP_REASON_, name, value)
 /** See LCP_REASON_LIST. */

@@ -557,9 +557,33 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     }
     st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
     st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
+    /* A target-lane car that keeps pace just behind the host: the host lets it pass, a
+     * decelerate for the gap behind it whatever the table and the classifier say (they
+     * cannot know that it mirrors every gentler move; segments/paced.c). A change that is
+     * feasible still starts. */
+    const lcp_prediction_t *paced = NULL;
+    lcp_real_t a_pass = LCP_NO_LIMIT_MPS2;
+    int pacing = b != LCP_BEH_LANE_CHANGE && lcp_paced_step(p, tgt, &paced, &a_pass);
+    if (pacing) {
+        if (p->behaviour != LCP_BEH_DECELERATE) {
+            p->behaviour_since_us = p->world.now_us;
+        }
+        act = LCP_BEH_DECELERATE;
+    }
     p->behaviour = act;
     lcp_reason_t reason = choice_reason(first, b, &o);
-    st->a_cmd_mps2 = command(p, tgt, act, &o);
+    if (pacing) {
+        p->gap = LCP_GAP_BEHIND;
+        p->have_lon_plan = 0;
+        p->t_behaviour_s = LCP_R(0.0);
+        p->gap_leader_id = paced->id;
+        p->gap_follower_id = LCP_NO_ID;
+        p->follower_brake_mps2 = LCP_R(0.0);
+        st->a_cmd_mps2 = lcp_fmin(a_pass, lcp_world_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps));
+        reason = LCP_REASON_PACED_FOLLOWER;
+    } else {
+        st->a_cmd_mps2 = command(p, tgt, act, &o);
+    }
     st->d_ref_preview_m = LCP_R(0.0);
 
     /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */

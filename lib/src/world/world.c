@@ -255,7 +255,7 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  * place itself (gap_position_accel, wide gaps included), where a mandatory one keeps to
  * narrow gaps with a leader (it drops back behind a car that mirrors it); as a
  * discretionary accelerate it cost 1 of 180 highway changes and left a follower 0.45 s
- * behind at the crossing. */
+ * behind at the crossing. Not for a follower found keeping pace (segments/paced.c). */
 static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *pr, const unsigned *idx, unsigned m,
                                  unsigned beside)
 {
@@ -264,6 +264,9 @@ static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *p
     }
     const lcp_config_t *cfg = w->cfg;
     const lcp_prediction_t *F = &pr[idx[beside - 1u]];
+    if (w->has_paced && F->id == w->paced_id) {
+        return 0; /* it keeps pace with the host: getting ahead of it never works */
+    }
     const lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * F->length_m + hl); /* F's front to the host's rear */
     lcp_real_t share_m = cfg->follower_min_gap_s * lcp_fmax(F->v0_mps, LCP_R(0.0)) + cfg->d_min_m;

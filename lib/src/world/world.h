@@ -33,6 +33,8 @@ typedef struct {
     /* kept across ticks */
     lcp_track_t tracks[LCP_MAX_OBJECTS];
     lcp_real_t host_s_road_m;               /**< host odometry along the lane */
+    uint16_t paced_id;                      /**< a target-lane follower found keeping pace with the host */
+    uint8_t has_paced;                      /**< paced_id is set (segments/paced.c; cleared when a segment ends) */
     /* this tick (valid after lcp_world_build) */
     const lcp_config_t *cfg;
     const lcp_inputs_t *in;             /**< the sanitised inputs */

@@ -1,0 +1,87 @@
+/* A target-lane follower that keeps pace just behind the host (segment 1 of a mandatory
+ * change): found by watching it, let pass by braking (constants LCP_PACE_* in util.h).
+ *
+ * Why: a car that does not pass on the right sits a few metres behind the host's rear
+ * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
+ * and the gentle decelerate of the cheapest plan it follows too, so the gap beside never
+ * opens and the host drove past its exit (10 of the 13 exits missed on SUMO seeds 1-90
+ * were beside such a car for most of segment 1). */
+#include "math/real.h"
+#include <stddef.h>
+
+#include "planner_state.h"
+#include "util.h"
+
+/* The follower of the gap beside the host in lane tgt when it keeps pace with the host
+ * this tick (the geometry and the speed of LCP_PACE_*), else NULL. */
+static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
+{
+    const lcp_world_t *w = &p->world;
+    const lcp_config_t *cfg = &p->cfg;
+    const lcp_prediction_t *L = NULL;
+    const lcp_prediction_t *F = NULL;
+    if (!w->request_ok || !w->in->request.mandatory || w->v_mps <= LCP_PACE_V_WATCH_MPS) {
+        return NULL;
+    }
+    (void)lcp_world_gap(w, tgt, LCP_BEH_WAIT, &L, &F);
+    if (F == NULL) {
+        return NULL;
+    }
+    lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
+    lcp_real_t room_m = cfg->follower_min_gap_s * lcp_fmax(F->v0_mps, LCP_R(0.0)) + cfg->d_min_m;
+    if (behind_m <= -LCP_PACE_OVERLAP_M || behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= LCP_PACE_DV_MPS) {
+        return NULL;
+    }
+    return F;
+}
+
+/* This tick's prediction of the object with track id `id`, or NULL when it is gone. */
+static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
+{
+    for (unsigned i = 0; i < w->n; ++i) {
+        if (w->preds[i].id == id) {
+            return &w->preds[i];
+        }
+    }
+    return NULL;
+}
+
+int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2)
+{
+    lcp_world_t *w = &p->world;
+    const uint64_t now = w->now_us;
+    const lcp_prediction_t *F = pacing_now(p, tgt);
+    *follower = NULL;
+    *a_mps2 = LCP_NO_LIMIT_MPS2;
+    if (F == NULL || F->id != p->pace_id) {
+        p->pace_id = F != NULL ? F->id : LCP_NO_ID;
+        p->pace_since_us = now;
+        p->pace_v_host0_mps = w->v_mps;
+        p->pace_v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
+    }
+    if (p->pace_pass_since_us == 0u) {
+        lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
+        int adapts = F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS &&
+                     lcp_fabs((F->v0_mps - p->pace_v0_mps) - dv_host) <= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host);
+        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S) {
+            return 0;
+        }
+        p->pace_pass_since_us = now;
+        w->paced_id = F->id; /* F != NULL: adapts */
+        w->has_paced = 1u;
+    }
+    /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
+     * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over. */
+    const lcp_prediction_t *G = find(w, w->paced_id);
+    lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
+    if (G == NULL || G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0) ||
+        passing_s > LCP_PACE_PASS_MAX_S) {
+        p->pace_pass_since_us = 0u;
+        p->pace_id = LCP_NO_ID;
+        return 0;
+    }
+    lcp_real_t v_hold = lcp_fmax(G->v0_mps - LCP_PACE_PASS_DV_MPS, LCP_PACE_V_MIN_MPS);
+    *a_mps2 = lcp_clamp(LCP_PACE_GAIN_PER_S * (v_hold - w->v_mps), -LCP_PACE_DECEL_MPS2, LCP_FLOW_MATCH_ACCEL_MPS2);
+    *follower = G;
+    return 1;
+}
