@@ -1,5 +1,5 @@
 /* A target-lane follower that keeps pace just behind the host (segment 1 of a mandatory
- * change): found by watching it, let pass by braking (constants LCP_PACE_* in util.h).
+ * change): found by watching it, then let pass (constants LCP_PACE_* in util.h).
  *
  * Why: a car that does not pass on the right sits a few metres behind the host's rear
  * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
