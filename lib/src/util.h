@@ -51,9 +51,10 @@
  * in: the host slows at this comfortable deceleration while it is beside (m/s^2). */
 #define LCP_YIELD_DECEL_MPS2 LCP_R(1.0)
 
-/* A target-lane follower keeps pace just behind the host (segments/paced.c) when its
- * front is within LCP_PACE_OVERLAP_M ahead of the host's rear up to the room the start
- * needs behind it (follower_min_gap_s at its speed plus d_min), at the host's speed within
+/* A target-lane follower keeps pace with the host (segments/paced.c) when it is
+ * alongside the host or behind it (its centre behind the host's) with its front short of
+ * the room the start needs behind the host (follower_min_gap_s at its speed plus d_min),
+ * at the host's speed within
  * LCP_PACE_DV_MPS, for LCP_PACE_TIME_S on end - and while the host's speed changed by
  * LCP_PACE_HOST_DV_MPS or more, the car's changed with it (within LCP_PACE_FOLLOW_SHARE
  * of the host's change): it adapts to the host, not the host to it (a host that slowed
@@ -67,7 +68,6 @@
  * the host is faster than LCP_PACE_V_WATCH_MPS: in slow traffic (up to 60 km/h, German
  * StVO sec. 7 (2a), the rule SUMO's drivers follow) passing on the right is allowed, so
  * equal speeds there are a queue's, and a car held behind above it passes below it. */
-#define LCP_PACE_OVERLAP_M LCP_R(1.0)
 #define LCP_PACE_DV_MPS LCP_R(1.5)
 #define LCP_PACE_TIME_S LCP_R(3.0)
 #define LCP_PACE_HOST_DV_MPS LCP_R(1.0)

@@ -1815,7 +1815,8 @@ static void paced_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
 }
 
 /* The host at 25 m/s in the middle lane must reach the right lane before an exit 900 m
- * on; the only car there is 8 m behind it (3.4 m bumper to bumper, short of d_min) and,
+ * on; the only car there is 8 m behind it (3.4 m bumper to bumper, short of d_min) - or
+ * alongside it, 2 m behind (centre to centre) - and,
  * like a driver who does not pass on the right, takes the host's speed whatever it does
  * above 60 km/h. Accelerating ahead of it (the host speeds up toward v_set) or waiting
  * never opens the gap. After LCP_PACE_TIME_S (3 s) of it keeping pace while the host's
@@ -1827,35 +1828,39 @@ static void test_car_that_keeps_pace_is_let_pass(void **state)
 {
     (void)state;
     lcp_config_t cfg = cfg_with(33.33);
-    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
-    sim_t w;
-    sim_init(&w, 25.0, 1, 3);
-    (void)sim_add(&w, 1, 0, -8.0, 25.0);
-    paced_ctx_t c = {900.0, 1, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
-    w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0};
-    run_result_t r;
-    run_scenario(&P, &w, 40.0, paced_hook, &c, &r);
-    print_message("car keeping pace: letting it pass %.2f-%.2f s (%u ticks, down to %.2f m/s, lowest accel %.3f), "
-                  "complete at %.2f s at %.1f m (exit %.0f)\n",
-                  c.t_paced_first, c.t_paced_last, c.paced_ticks, c.v_paced_last, c.a_paced_min,
-                  r.t_complete, c.s_complete, c.exit_m);
-    assert_true(c.paced_ticks > 0u);
-    /* segment 1 starts on the first tick (t = 0); the car keeps pace from then on */
-    assert_true(c.t_paced_first >= 3.0 - 1e-9 && c.t_paced_first <= 3.0 + 2.0 * w.tick_s + 1e-9);
-    assert_true(c.paced_behaviour_ok);
-    /* It holds 2.5 m/s below the car (gain 1/s) while the car slows with it: about -2.5
-     * (the car's speed is a tick old), never below it; the car keeps 16.67 m/s once it
-     * no longer keeps pace (below 60 km/h), so the host settles at 16.67 - 2.5 = 14.17 m/s
-     * and the car passes at 2.5 m/s. */
-    assert_true(c.a_paced_min >= -2.5 - 1e-9 && c.a_paced_min < -2.3);
-    assert_true(c.v_paced_min >= 16.67 - 2.5 - 0.1);
-    assert_true(fabs(c.v_paced_last - (16.67 - 2.5)) < 0.1);
-    assert_true(r.t_complete > c.t_paced_last);
-    assert_true(c.s_complete > 0.0 && c.s_complete < c.exit_m);
-    assert_int_equal(sim_lane(&w), 0);
-    assert_true(w.obj[0].s > w.s); /* behind the car */
-    assert_false(w.collided);
-    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9); /* within the envelope */
+    /* 8 m behind (centre to centre), and 2 m behind: alongside the host */
+    const double start_s[2] = {-8.0, -2.0};
+    for (int k = 0; k < 2; ++k) {
+        assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+        sim_t w;
+        sim_init(&w, 25.0, 1, 3);
+        (void)sim_add(&w, 1, 0, start_s[k], 25.0);
+        paced_ctx_t c = {900.0, 1, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
+        w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0};
+        run_result_t r;
+        run_scenario(&P, &w, 40.0, paced_hook, &c, &r);
+        print_message("car keeping pace %.0f m behind: letting it pass %.2f-%.2f s (%u ticks, down to %.2f m/s, lowest "
+                      "accel %.3f), complete at %.2f s at %.1f m (exit %.0f)\n",
+                      -start_s[k], c.t_paced_first, c.t_paced_last, c.paced_ticks, c.v_paced_last, c.a_paced_min,
+                      r.t_complete, c.s_complete, c.exit_m);
+        assert_true(c.paced_ticks > 0u);
+        /* segment 1 starts on the first tick (t = 0); the car keeps pace from then on */
+        assert_true(c.t_paced_first >= 3.0 - 1e-9 && c.t_paced_first <= 3.0 + 2.0 * w.tick_s + 1e-9);
+        assert_true(c.paced_behaviour_ok);
+        /* It holds 2.5 m/s below the car (gain 1/s) while the car slows with it: about -2.5
+         * (the car's speed is a tick old), never below it; the car keeps 16.67 m/s once it
+         * no longer keeps pace (below 60 km/h), so the host settles at 16.67 - 2.5 =
+         * 14.17 m/s and the car passes at 2.5 m/s. */
+        assert_true(c.a_paced_min >= -2.5 - 1e-9 && c.a_paced_min < -2.3);
+        assert_true(c.v_paced_min >= 16.67 - 2.5 - 0.1);
+        assert_true(fabs(c.v_paced_last - (16.67 - 2.5)) < 0.1);
+        assert_true(r.t_complete > c.t_paced_last);
+        assert_true(c.s_complete > 0.0 && c.s_complete < c.exit_m);
+        assert_int_equal(sim_lane(&w), 0);
+        assert_true(w.obj[0].s > w.s); /* behind the car */
+        assert_false(w.collided);
+        assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9); /* within the envelope */
+    }
 }
 
 /* The same car at a constant 25 m/s: it does not keep pace once the host accelerates

@@ -12,8 +12,10 @@
 #include "planner_state.h"
 #include "util.h"
 
-/* The follower of the gap beside the host in lane tgt when it keeps pace with the host
- * this tick (the geometry and the speed of LCP_PACE_*), else NULL. */
+/* The follower of the gap beside the host in lane tgt (the last car there whose centre is
+ * behind the host's: alongside it or behind) when it keeps pace with the host this tick
+ * (its front short of the start's room behind the host, at its speed within
+ * LCP_PACE_DV_MPS), else NULL. */
 static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
 {
     const lcp_world_t *w = &p->world;
@@ -29,7 +31,7 @@ static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
     }
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
     lcp_real_t room_m = cfg->follower_min_gap_s * lcp_fmax(F->v0_mps, LCP_R(0.0)) + cfg->d_min_m;
-    if (behind_m <= -LCP_PACE_OVERLAP_M || behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= LCP_PACE_DV_MPS) {
+    if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= LCP_PACE_DV_MPS) {
         return NULL;
     }
     return F;
