@@ -118,7 +118,8 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
 
 /** Segment 1 of a mandatory change (call once per tick): watch the follower of the gap
  *  beside the host in lane tgt for keeping pace just behind it (LCP_PACE_* in util.h);
- *  once it has for LCP_PACE_TIME_S while adapting to the host, the host lets it pass -
+ *  once it has for LCP_PACE_TIME_S while adapting to the host (and the behaviour in effect
+ *  has lasted behaviour_dwell_s), the host lets it pass, for at least behaviour_dwell_s -
  *  *a_mps2, the acceleration that holds the host below the car's speed (not below
  *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
  *  is no gap to accelerate ahead of (world.paced_id) until the segment ends.

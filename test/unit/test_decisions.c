@@ -1783,6 +1783,9 @@ typedef struct {
     double a_paced_min;   /* lowest commanded accel over those ticks */
     int paced_behaviour_ok; /* every such tick reported decelerate, gap behind, car 1 its leader */
     double s_complete;
+    lcp_behaviour_t last_behaviour; /* segment 1's, to count its switches */
+    double t_last_switch;
+    double min_switch_gap_s;        /* shortest time between two switches (not into lane_change) */
 } paced_ctx_t;
 
 static void paced_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
@@ -1794,6 +1797,15 @@ static void paced_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
      * the right at more than 60 km/h - it takes the host's speed. */
     if (c->mirror && f->s < w->s && w->v > 16.67 && fabs(f->d - w->d) > 1.75) {
         f->v = w->v;
+    }
+    if (o->segment == LCP_SEG_BEHAVIOUR && o->behaviour != c->last_behaviour) {
+        if (c->last_behaviour != LCP_BEH_NONE && o->behaviour != LCP_BEH_LANE_CHANGE) {
+            if (c->t_last_switch >= 0.0) {
+                c->min_switch_gap_s = fmin(c->min_switch_gap_s, w->t - c->t_last_switch);
+            }
+            c->t_last_switch = w->t;
+        }
+        c->last_behaviour = o->behaviour;
     }
     if (o->reason == LCP_REASON_PACED_FOLLOWER) {
         if (c->paced_ticks == 0u) {
@@ -1835,14 +1847,14 @@ static void test_car_that_keeps_pace_is_let_pass(void **state)
         sim_t w;
         sim_init(&w, 25.0, 1, 3);
         (void)sim_add(&w, 1, 0, start_s[k], 25.0);
-        paced_ctx_t c = {900.0, 1, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
+        paced_ctx_t c = {900.0, 1, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0, LCP_BEH_NONE, -1.0, 1e9};
         w.request = (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0};
         run_result_t r;
         run_scenario(&P, &w, 40.0, paced_hook, &c, &r);
         print_message("car keeping pace %.0f m behind: letting it pass %.2f-%.2f s (%u ticks, down to %.2f m/s, lowest "
-                      "accel %.3f), complete at %.2f s at %.1f m (exit %.0f)\n",
+                      "accel %.3f), complete at %.2f s at %.1f m (exit %.0f), switches >= %.2f s apart\n",
                       -start_s[k], c.t_paced_first, c.t_paced_last, c.paced_ticks, c.v_paced_last, c.a_paced_min,
-                      r.t_complete, c.s_complete, c.exit_m);
+                      r.t_complete, c.s_complete, c.exit_m, c.min_switch_gap_s);
         assert_true(c.paced_ticks > 0u);
         /* segment 1 starts on the first tick (t = 0); the car keeps pace from then on */
         assert_true(c.t_paced_first >= 3.0 - 1e-9 && c.t_paced_first <= 3.0 + 2.0 * w.tick_s + 1e-9);
@@ -1860,6 +1872,7 @@ static void test_car_that_keeps_pace_is_let_pass(void **state)
         assert_true(w.obj[0].s > w.s); /* behind the car */
         assert_false(w.collided);
         assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9); /* within the envelope */
+        assert_true(c.min_switch_gap_s >= cfg.behaviour_dwell_s - 1e-9); /* no two switches within the dwell */
     }
 }
 
@@ -1876,7 +1889,7 @@ static void test_car_that_does_not_keep_pace_is_no_reason_to_brake(void **state)
         sim_t w;
         sim_init(&w, 25.0, 1, 3);
         (void)sim_add(&w, 1, 0, -8.0, 25.0);
-        paced_ctx_t c = {900.0, k, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0};
+        paced_ctx_t c = {900.0, k, 0u, -1.0, -1.0, -1.0, 1e9, 1e9, 1, -1.0, LCP_BEH_NONE, -1.0, 1e9};
         w.request = k == 0 ? (lcp_request_t){LCP_SIDE_RIGHT, 1, c.exit_m, 0.0, 1, 0}
                            : (lcp_request_t){LCP_SIDE_RIGHT, 0, 0.0, 0.0, 0, 0};
         run_result_t r;

@@ -28,3 +28,4 @@ expect:
   no_collision: true
   max_abs_accel_mps2: 3.5
   no_return_after_crossing: true
+  max_switches_per_2s: 1

@@ -65,7 +65,10 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
         lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
         int adapts = F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS &&
                      lcp_fabs((F->v0_mps - p->pace_v0_mps) - dv_host) <= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host);
-        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S) {
+        /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
+        lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
+        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S ||
+            (p->behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
             return 0;
         }
         p->pace_pass_since_us = now;
@@ -73,11 +76,13 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
         w->has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
-     * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over. */
+     * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over - and for at least
+     * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
+     * alongside that starts to pass at once had the host switch twice within 2 s). */
     const lcp_prediction_t *G = find(w, w->paced_id);
     lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
-    if (G == NULL || G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0) ||
-        passing_s > LCP_PACE_PASS_MAX_S) {
+    int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
+    if (G == NULL || ((by || passing_s > LCP_PACE_PASS_MAX_S) && passing_s >= p->cfg.behaviour_dwell_s)) {
         p->pace_pass_since_us = 0u;
         p->pace_id = LCP_NO_ID;
         return 0;
