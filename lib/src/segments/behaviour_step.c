@@ -548,6 +548,17 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
             o.keep_plan = 1;
         }
     }
+    /* A target-lane car that keeps pace just behind the host: the host lets it pass, a
+     * decelerate for the gap behind it whatever the table and the classifier say (they
+     * cannot know that it mirrors every gentler move; segments/paced.c). A change that is
+     * feasible still starts. Decided before the switch is stamped: the dwell it keeps is
+     * that of the behaviour in effect until now. */
+    const lcp_prediction_t *paced = NULL;
+    lcp_real_t a_pass = LCP_NO_LIMIT_MPS2;
+    int pacing = b != LCP_BEH_LANE_CHANGE && lcp_paced_step(p, tgt, &paced, &a_pass);
+    if (pacing) {
+        act = LCP_BEH_DECELERATE;
+    }
     if (act != p->behaviour) {
         p->behaviour_since_us = p->world.now_us;
     }
@@ -557,19 +568,6 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     }
     st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
     st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
-    /* A target-lane car that keeps pace just behind the host: the host lets it pass, a
-     * decelerate for the gap behind it whatever the table and the classifier say (they
-     * cannot know that it mirrors every gentler move; segments/paced.c). A change that is
-     * feasible still starts. */
-    const lcp_prediction_t *paced = NULL;
-    lcp_real_t a_pass = LCP_NO_LIMIT_MPS2;
-    int pacing = b != LCP_BEH_LANE_CHANGE && lcp_paced_step(p, tgt, &paced, &a_pass);
-    if (pacing) {
-        if (p->behaviour != LCP_BEH_DECELERATE) {
-            p->behaviour_since_us = p->world.now_us;
-        }
-        act = LCP_BEH_DECELERATE;
-    }
     p->behaviour = act;
     lcp_reason_t reason = choice_reason(first, b, &o);
     if (pacing) {
