@@ -64,6 +64,7 @@ typedef struct {
     uint16_t pace_id;          /* the target-lane follower watched for keeping pace (segments/paced.c) */
     uint64_t pace_since_us;    /* since when it keeps pace (pace_id LCP_NO_ID: none does) */
     lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
+    uint8_t pace_adapted;      /* its speed has followed the host's since the watch began */
     uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;

@@ -55,9 +55,9 @@
  * alongside the host or behind it (its centre behind the host's) with its front short of
  * the room the start needs behind the host (follower_min_gap_s at its speed plus d_min),
  * at the host's speed within
- * LCP_PACE_DV_MPS, for LCP_PACE_TIME_S on end - and while the host's speed changed by
- * LCP_PACE_HOST_DV_MPS or more, the car's changed with it (within LCP_PACE_FOLLOW_SHARE
- * of the host's change): it adapts to the host, not the host to it (a host that slowed
+ * LCP_PACE_DV_MPS, for LCP_PACE_TIME_S on end - and once the host's speed had changed
+ * by LCP_PACE_HOST_DV_MPS or more, the car's had changed the same way by at least
+ * LCP_PACE_FOLLOW_SHARE of that: it adapts to the host, not the host to it (a host that slowed
  * to a platoon's speed has cars just behind at its speed too). A car that does not pass
  * on the right speeds up and slows down with the host, so neither the wait nor the
  * paper's accelerate or decelerate ever opens that gap. In a mandatory change the host

@@ -60,11 +60,19 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
         p->pace_since_us = now;
         p->pace_v_host0_mps = w->v_mps;
         p->pace_v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
+        p->pace_adapted = 0u;
     }
     if (p->pace_pass_since_us == 0u) {
         lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
-        int adapts = F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS &&
-                     lcp_fabs((F->v0_mps - p->pace_v0_mps) - dv_host) <= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host);
+        /* It adapts when its speed moved the way the host's did, by at least
+         * LCP_PACE_FOLLOW_SHARE of it (a car that stays behind slows even more); seen once,
+         * it counts for the rest of the watch (its measured speed is noisy). */
+        lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace_v0_mps : LCP_R(0.0);
+        if (F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS && dv_car * dv_host > LCP_R(0.0) &&
+            lcp_fabs(dv_car) >= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host)) {
+            p->pace_adapted = 1u;
+        }
+        int adapts = F != NULL && p->pace_adapted;
         /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
         lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
         if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S ||
