@@ -5,6 +5,7 @@
 
 #include "lcp/lcp.h"
 #include "private_api.h"
+#include "pred_helper.h"
 
 static lcp_config_t cfg;
 
@@ -231,6 +232,50 @@ static void test_lat_cost_terms(void **state)
     assert_true(lcp_lat_cost(&c, &s, &d3, 3.0, 3.5, 0.0) > lcp_lat_cost(&c, &s, &d, 5.0, 3.5, 0.0));
 }
 
+/* The gap an accelerate / decelerate aims for (lcp_world_gap): the next one ahead /
+ * behind that holds the host and d_min on each side (4.7 + 12 = 16.7 m bumper to bumper),
+ * even when it is shorter than a start needs (4.7 + (0.6 + 0.7) * 25 = 37.2 m here): the
+ * host steps along a platoon gap by gap. Aiming for the first gap long enough to start
+ * sent it for gaps out of the plan's reach, and it waited: 14 of 164 SUMO highway
+ * episodes failed where 7 of 180 had (seeds 1-30, 2026-12-21). */
+static void test_gap_aimed_for_is_the_next_long_enough(void **state)
+{
+    (void)state;
+    static lcp_world_t w;
+    static lcp_inputs_t in;
+    memset(&w, 0, sizeof w);
+    memset(&in, 0, sizeof in);
+    /* ids 1..6 in the right lane (4.5 m cars at 25 m/s), centres s0; bumper gaps
+     * 1-2: 40 m, 2-3: 25 m, 3-4: 12 m (beside), 4-5: 12 m, 5-6: 25 m */
+    const double s0[6] = {-88.5, -44.0, -14.5, 2.0, 18.5, 48.0};
+    for (unsigned i = 0; i < 6; ++i) {
+        w.preds[i] = test_straight_prediction(s0[i], -3.5, 25.0, 0.0);
+        w.preds[i].id = (uint16_t)(i + 1u);
+        w.preds[i].lane_rel = -1;
+        w.preds[i].lane_rel_end = -1;
+    }
+    w.n = 6;
+    w.cfg = &cfg;
+    w.in = &in;
+    w.v_mps = 25.0;
+    for (int mandatory = 0; mandatory <= 1; ++mandatory) {
+        in.request.mandatory = (uint8_t)mandatory;
+        const lcp_prediction_t *L = NULL;
+        const lcp_prediction_t *F = NULL;
+        assert_int_equal(lcp_world_gap(&w, -1, LCP_BEH_ACCELERATE, &L, &F), LCP_GAP_AHEAD);
+        assert_non_null(L);
+        assert_non_null(F);
+        assert_int_equal(F->id, 5); /* past the 12 m gap between 4 and 5 */
+        assert_int_equal(L->id, 6);
+        assert_int_equal(lcp_world_gap(&w, -1, LCP_BEH_DECELERATE, &L, &F), LCP_GAP_BEHIND);
+        assert_int_equal(L->id, 3); /* past the 12 m gap beside */
+        assert_int_equal(F->id, 2);
+        assert_int_equal(lcp_world_gap(&w, -1, LCP_BEH_WAIT, &L, &F), LCP_GAP_BESIDE);
+        assert_int_equal(L->id, 4);
+        assert_int_equal(F->id, 3);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +285,7 @@ int main(void)
         cmocka_unit_test_setup(test_lon_plan_keeps_its_floor, setup),
         cmocka_unit_test_setup(test_lat_curvature_and_slip, setup),
         cmocka_unit_test_setup(test_lat_cost_terms, setup),
+        cmocka_unit_test_setup(test_gap_aimed_for_is_the_next_long_enough, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
