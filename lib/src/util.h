@@ -78,6 +78,12 @@
 #define LCP_PACE_V_WATCH_MPS LCP_R(16.7)
 #define LCP_PACE_V_MIN_MPS LCP_R(10.0)
 #define LCP_PACE_PASS_MAX_S LCP_R(15.0)
+/* A start's follower that keeps pace with the host now (closer than the start's room, at
+ * its speed within LCP_PACE_DV_MPS) is also judged as if it matched the host's speed
+ * changes: then it must still be at least this time gap behind at the crossing (s; the
+ * least a driver leaves, where follower_min_gap_s is planned on its predicted motion;
+ * plan/lateral.c). */
+#define LCP_PACE_MIN_GAP_S LCP_R(0.5)
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)

@@ -995,6 +995,53 @@ static void test_follower_at_the_minimum_distance_now(void **state)
     }
 }
 
+/* ... and a follower that keeps pace with the host now (at its speed within 1.5 m/s,
+ * closer than the start's room follower_min_gap_s * v + d_min = 18 m): it is also judged
+ * as if it matched the host's acceleration, and must then still be LCP_PACE_MIN_GAP_S
+ * (0.5 s) behind. The host goes from 20 to 25 m/s over the 4 s change (quartic, v = 20 +
+ * 5 (3 u^2 - 2 u^3), u = t / 4) and crosses the line at t_c (just before 2 s), 20 (u^3 -
+ * u^4 / 2) = 1.80 m further than at 20 m/s, at 22.44 m/s. A follower at 20 m/s 10.5 m
+ * behind is 12.30 m = 0.615 s behind at the crossing at its own speed, enough for 0.6 s;
+ * keeping pace it is still 10.5 m behind at 22.44 m/s: 0.47 s, no start. 11.5 m behind
+ * (0.67 s, and 0.51 s keeping pace) starts, as do the 10.5 m behind a follower at 18 m/s
+ * (2 m/s slower: it does not keep pace) and 18.5 m behind a pacing one (beyond the
+ * room). A committed change is judged by the braking alone. */
+static void test_follower_that_keeps_pace_gains_nothing_from_the_host_acceleration(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    assert_true(fabs(cfg.follower_min_gap_s - 0.6) < 1e-12 && fabs(cfg.d_min_m - 6.0) < 1e-12);
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.0, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(20.0, 0.0, 25.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = h.lon_T_s = 4.0;
+    const double t_c = crossing_of_1p7(), u = t_c / 4.0;
+    const double gain = 20.0 * (u * u * u - 0.5 * u * u * u * u);
+    const double v_c = 20.0 + 5.0 * (3.0 * u * u - 2.0 * u * u * u);
+    assert_true(gain > 1.75 && gain < 1.85 && v_c > 22.4 && v_c < 22.5);
+    const double v_f[] = {20.0, 20.0, 18.0, 20.0};
+    const double g0[] = {10.5, 11.5, 10.5, 18.5};
+    for (unsigned k = 0; k < 4; ++k) {
+        lcp_prediction_t f = test_straight_prediction(-4.6 - g0[k], 3.5, v_f[k], 0.0);
+        int fi;
+        double b = judge_follower(&cfg, &h, f, 0, 0.0, &fi);
+        /* its own motion: the gap of now, the speed difference and the host's gain */
+        assert_true((g0[k] + (20.0 - v_f[k]) * t_c + gain) / v_f[k] >= cfg.follower_min_gap_s);
+        if (k == 0u) {
+            assert_true(g0[k] / v_c < 0.5); /* keeping pace */
+            assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+        } else {
+            assert_true(k != 1u || g0[k] / v_c >= 0.5);
+            assert_true(b < cfg.follower_brake_max_mps2);
+            assert_int_equal(fi, 0);
+        }
+        double b0 = judge_follower(&cfg, &h, f, 1, 0.0, &fi);
+        assert_true(b0 < cfg.follower_brake_max_mps2);
+    }
+}
+
 /* ... and against a host that brakes as its lane end's stop asks (host_brake_mps2) until
  * it crosses: the same host and a follower at 20 m/s 22 m (1.1 s) behind at the crossing,
  * 12.1 m behind now. Held to 1.5 m/s^2 until t_c the host is 0.5 * 1.5 * t_c^2 = 2.94 m
@@ -1929,6 +1976,7 @@ int main(void)
         cmocka_unit_test(test_case_b_lets_the_fast_car_pass),
         cmocka_unit_test(test_follower_min_gap_at_the_crossing),
         cmocka_unit_test(test_follower_at_the_minimum_distance_now),
+        cmocka_unit_test(test_follower_that_keeps_pace_gains_nothing_from_the_host_acceleration),
         cmocka_unit_test(test_follower_judged_against_the_lane_end_braking),
         cmocka_unit_test(test_reacting_mask),
         cmocka_unit_test(test_leader_time_gap_decides_the_leader_bound),

@@ -131,6 +131,26 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
     return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &cost);
 }
 
+/* A start's follower that keeps pace with the host now - closer than the start's room
+ * behind it (min_gap_s at its speed plus d_min) at the host's speed within
+ * LCP_PACE_DV_MPS: the gap at the crossing (time t, host at v_cross_mps) if it matched
+ * the host's speed changes - the gap of now plus what the speed difference of now adds -
+ * in *gap_m, and its speed then (the host's) in *v_mps; returns 1. The host's own
+ * acceleration opens no gap in front of a car that follows it (one that does not pass
+ * on the right does). Returns 0 for any other follower. */
+static int pacing_gap(const lcp_config_t *cfg, const lcp_prediction_t *f, lcp_real_t host_s0_m, lcp_real_t host_v0_mps,
+                      lcp_real_t v_cross_mps, lcp_real_t t, lcp_real_t min_gap_s, lcp_real_t *gap_m, lcp_real_t *v_mps)
+{
+    lcp_real_t v_f = lcp_fmax(f->v0_mps, f->v_pace_mps);
+    lcp_real_t gap0 = host_s0_m - f->s0_m - LCP_R(0.5) * (cfg->host_length_m + f->length_m);
+    if (gap0 < LCP_R(0.0) || gap0 >= min_gap_s * v_f + cfg->d_min_m || lcp_fabs(v_f - host_v0_mps) >= LCP_PACE_DV_MPS) {
+        return 0;
+    }
+    *gap_m = gap0 + (host_v0_mps - v_f) * t;
+    *v_mps = lcp_fmax(v_f, v_cross_mps);
+    return 1;
+}
+
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
@@ -277,7 +297,18 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
              * a follower much slower than the host need not brake, yet a 0.3 s gap is not
              * one a driver leaves (a committed change is judged by the braking alone, so
              * what starts continues). */
-            if (m == 1u && f_v[m] > LCP_R(1.0) && gap < min_gap_s * f_v[m]) {
+            /* ... and a follower that keeps pace with the host now must leave it at least
+             * LCP_PACE_MIN_GAP_S (never more than min_gap_s) if it matched the host's
+             * acceleration: its predicted motion keeps min_gap_s, the worst case the
+             * least a driver leaves (a start that counted on the host's acceleration left
+             * 0.47-0.49 s behind three such cars in SUMO's traffic, right, 1500
+             * veh/h/lane, where 0.6 s had been planned). */
+            lcp_real_t gap_p = gap;
+            lcp_real_t v_p = f_v[m];
+            int paced = m == 1u && min_gap_s > LCP_R(0.0) &&
+                        pacing_gap(cfg, &preds[fi[m]], h_s[0], h_v[0], h_v[1], t, min_gap_s, &gap_p, &v_p);
+            if (m == 1u && f_v[m] > LCP_R(1.0) &&
+                (gap < min_gap_s * f_v[m] || (paced && gap_p < lcp_fmin(min_gap_s, LCP_PACE_MIN_GAP_S) * v_p))) {
                 *follower = fi[2];
                 *leader = li[2];
                 return LCP_BRAKE_INFEASIBLE_MPS2;
