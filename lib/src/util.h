@@ -109,6 +109,16 @@ static inline lcp_real_t lcp_norm01(lcp_real_t x, lcp_real_t scale)
     return LCP_R(2.0) * lcp_clamp(x / scale, LCP_R(0.0), LCP_R(1.0)) - LCP_R(1.0);
 }
 
+/* The room (m) a start needs behind the host for a target-lane follower at v_mps: the
+ * time gap min_gap_s at that speed (a start's is cfg.follower_min_gap_s; a negative
+ * speed counts as standing) plus d_min. One formula for the start check's pacing rule,
+ * the wait's gap share, the paper's accelerate past a close follower and the pacing
+ * watch, so all four judge the same room. */
+static inline lcp_real_t lcp_start_room_m(lcp_real_t min_gap_s, lcp_real_t v_mps, lcp_real_t d_min_m)
+{
+    return min_gap_s * lcp_fmax(v_mps, LCP_R(0.0)) + d_min_m;
+}
+
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */
 static inline lcp_real_t lcp_norm_sym(lcp_real_t x, lcp_real_t scale)
 {

@@ -320,11 +320,10 @@ static void gap_edges(const lcp_config_t *cfg, const lcp_prediction_t *L, const 
     *g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M;
 }
 
-/* The room the start needs behind the host for follower F: its time gap at the crossing
- * (follower_min_gap_s) plus d_min. */
+/* The room the start needs behind the host for follower F (lcp_start_room_m). */
 static lcp_real_t follower_share_m(const lcp_config_t *cfg, const lcp_prediction_t *F)
 {
-    return cfg->follower_min_gap_s * F->v0_mps + cfg->d_min_m;
+    return lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
 }
 
 /* Waiting beside a gap that moves at about the host's speed: nothing brings the gap to
