@@ -50,6 +50,7 @@ def _episode(path: Path, overrides: dict, seed: int = 1, driver: str = "lcp", ob
     ({"family": "highway", "slow_vehicle": {"gap_m": 50}}, "slow_vehicle"),
     ({"family": "onramp", "road": {"end_m": 900, "lanes": 2}, "host": {"lane": 1, "start_m": 700}}, "host.lane"),
     ({"family": "highway", "duration_s": "long"}, "duration_s"),
+    ({"family": "highway", "traffic": {"cooperation": 1.5}}, "traffic.cooperation"),
 ])
 def test_bad_world_file_names_the_field(tmp_path: Path, data: dict, where: str) -> None:
     import yaml
@@ -249,6 +250,30 @@ def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None
     expect = tau * 28.0 + min_gap
     assert min(settled) > expect - 1.0  # it never closes in beyond Krauss' safe gap
     assert sum(settled) / len(settled) < expect + 8.0  # and it does follow (dawdling lags it)
+
+
+@pytest.mark.parametrize("cooperation, attr", [(0.0, "0.00"), (0.3, "0.30"), (None, "1.00")])
+def test_traffic_cooperation_reaches_the_cars_lane_change_model(tmp_path: Path, cooperation: float | None,
+                                                                attr: str) -> None:
+    """traffic.cooperation sets SL2015's lcCooperative and lcCooperativeSpeed of the cars,
+    read back from SUMO itself (a car's laneChangeModel parameters); left out it is SUMO's
+    default 1 and the cars' type carries neither attribute (the default world's route
+    file is what it was)."""
+    over: dict = {"traffic.flow_vph_per_lane": 0}
+    if cooperation is not None:
+        over["traffic.cooperation"] = cooperation
+    world = worldfile.load(HIGHWAY, over)
+    car_type = [line for line in net.route_xml(world, 1, "lcp", 33.33).splitlines() if 'id="car"' in line]
+    assert len(car_type) == 1 and ("lcCooperative" in car_type[0]) == (cooperation is not None)
+    ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
+    try:
+        ls.simulationStep()
+        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="0", departPos="10", departSpeed="28")
+        ls.simulationStep()
+        assert ls.vehicle.getParameter("car1", "laneChangeModel.lcCooperative") == attr
+        assert ls.vehicle.getParameter("car1", "laneChangeModel.lcCooperativeSpeed") == attr
+    finally:
+        ls.close()
 
 
 # ---- the bridge (lcp-ecu over the DBC in SUMO traffic) --------------------------------

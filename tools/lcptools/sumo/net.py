@@ -219,8 +219,12 @@ def route_xml(world: SumoWorld, seed: int, driver: str, v_set_mps: float) -> str
     tr = world.traffic
     lines = ["<routes>"]
     cf = tr.car_following
+    # Cooperation only when asked for less than SUMO's default: the default world's .rou.xml
+    # (and its cache key) stays what it was.
+    coop = "" if tr.cooperation >= 1.0 else (f'lcCooperative="{tr.cooperation:g}" '
+                                              f'lcCooperativeSpeed="{tr.cooperation:g}" ')
     lines.append(f'  <vType id="car" length="{CAR_LENGTH_M}" width="{CAR_WIDTH_M}" carFollowModel="{cf}" '
-                 f'laneChangeModel="SL2015" speedDev="0" maxSpeedLat="1.0" latAlignment="center" '
+                 f'laneChangeModel="SL2015" {coop}speedDev="0" maxSpeedLat="1.0" latAlignment="center" '
                  f'actionStepLength="{tr.action_step_s:g}"/>')
     # lcp's host: SUMO only places it (speed mode 0, lane-change mode 0, changeSublane), so
     # its limits are wide and its lateral speed is not what bounds it. Its apparentDecel is

@@ -25,6 +25,11 @@ the file and the field):
       exit_share: 0.1                # exit: share of the traffic that takes the exit
       action_step_s: 0.1             # how often SUMO's drivers decide (SUMO's actionStepLength;
                                      # they move every 20 ms step)
+      cooperation: 1.0               # 0..1, SUMO's lcCooperative and lcCooperativeSpeed of the
+                                     # cars: how far they change lanes and adapt their speed to
+                                     # make room for a blocked changer whose own lane-change model
+                                     # wants in (SUMO's driver; lcp's host sends SUMO no intention).
+                                     # 1 = SUMO's default; 0 = none, traffic that does not make room
     host:
       lane: 1                        # global lane (0 = the rightmost lane anywhere on the road)
       start_m: 300                   # initial s (centre of the host)
@@ -68,6 +73,7 @@ class Traffic:
     car_following: str
     exit_share: float
     action_step_s: float
+    cooperation: float = 1.0  # SUMO's lcCooperative / lcCooperativeSpeed of the cars
 
 
 @dataclass(frozen=True)
@@ -168,7 +174,7 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     main = tuple(range(1, lanes + 1)) if family == "onramp" else tuple(range(lanes))
 
     tr = c.mapping(top.get("traffic"), "traffic", {"flow_vph_per_lane", "speed_factor_mean", "speed_factor_dev",
-                                                   "car_following", "exit_share", "action_step_s"})
+                                                   "car_following", "exit_share", "action_step_s", "cooperation"})
     flow_raw = tr.get("flow_vph_per_lane", 1500)
     flows: list[float] = []
     if isinstance(flow_raw, list):
@@ -183,7 +189,8 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
                       speed_factor_dev=c.num(tr, "speed_factor_dev", "traffic", 0.1, 0.0, 0.5),
                       car_following=c.choice(tr, "car_following", "traffic", "Krauss", CAR_FOLLOWING),
                       exit_share=c.num(tr, "exit_share", "traffic", 0.1, 0.0, 1.0),
-                      action_step_s=c.num(tr, "action_step_s", "traffic", 0.1, 0.02, 1.0))
+                      action_step_s=c.num(tr, "action_step_s", "traffic", 0.1, 0.02, 1.0),
+                      cooperation=c.num(tr, "cooperation", "traffic", 1.0, 0.0, 1.0))
 
     hs = c.mapping(top.get("host"), "host", {"lane", "start_m", "speed_mps", "length_m", "width_m", "wheelbase_m",
                                              "accel_lag_s", "steer_lag_s"})
