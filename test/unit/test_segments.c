@@ -276,6 +276,60 @@ static void test_gap_aimed_for_is_the_next_long_enough(void **state)
     }
 }
 
+/* A return toward a lane that ends while the host's centre is still in the lane beside:
+ * the request describes the lane the centre is in (the SUMO bridge, a map), so it says
+ * no end, and the return crept past the end of an on-ramp (SUMO, traffic that makes no
+ * room, seed 2 at 2000 veh/h/lane). The end the change left (plan.origin_end_s_road_m,
+ * on the host's odometry) holds it: the law brakes at least as hard as a constant
+ * deceleration that stops the front at the end (v^2 / (2 (dist - L/2)), closed form),
+ * exactly as when the request reports that end itself; nothing when the origin lane does
+ * not end, nor in the lateral motion out of it once the centre has left it. */
+static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
+{
+    (void)state;
+    static lcp_state_t p;
+    static lcp_inputs_t in;
+    memset(&p, 0, sizeof p);
+    memset(&in, 0, sizeof in);
+    p.cfg = cfg;
+    p.world.cfg = &p.cfg;
+    p.world.in = &in;
+    p.world.request_ok = 1;
+    in.host.lane_width_m = 3.5;
+    in.request.direction = LCP_SIDE_LEFT; /* centre in the lane beside: no end reported */
+    p.fsm.segment = LCP_SEG_ABORTING;
+    p.plan.origin_d_road_m = 0.0;
+    p.plan.target_d_road_m = 3.5;
+    p.world.lane_d_road_m = 3.5;
+    p.world.d_m = -1.5; /* centre 2.0 m from lane 0's centre, 0.25 m past the line */
+    const double speeds[3] = {2.3, 5.0, 10.0};
+    const double dists[3] = {9.7, 25.0, 60.0};
+    for (unsigned i = 0; i < 3; ++i) {
+        p.world.v_mps = speeds[i];
+        p.world.host_s_road_m = 890.0;
+        p.plan.origin_end_s_road_m = 890.0 + dists[i];
+        double a = lcp_change_lane_end_accel(&p);
+        double stop = speeds[i] * speeds[i] / (2.0 * (dists[i] - 0.5 * cfg.host_length_m));
+        assert_true(a < 0.0);
+        assert_true(-a >= stop);
+        /* the same law as for the end reported by the request */
+        in.request.has_end = 1;
+        in.request.lane_ends = 1;
+        in.request.mandatory = 1;
+        in.request.dist_to_end_m = dists[i];
+        double a_reported = lcp_change_lane_end_accel(&p);
+        in.request.has_end = 0;
+        in.request.lane_ends = 0;
+        in.request.mandatory = 0;
+        assert_true(a == a_reported);
+    }
+    p.plan.origin_end_s_road_m = LCP_FAR_M; /* the lane left does not end */
+    assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
+    p.plan.origin_end_s_road_m = 899.7;
+    p.fsm.segment = LCP_SEG_MOTION; /* on its way out, centre over the line */
+    assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -286,6 +340,7 @@ int main(void)
         cmocka_unit_test_setup(test_lat_curvature_and_slip, setup),
         cmocka_unit_test_setup(test_lat_cost_terms, setup),
         cmocka_unit_test_setup(test_gap_aimed_for_is_the_next_long_enough, setup),
+        cmocka_unit_test_setup(test_return_toward_an_ending_lane_keeps_its_end, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -51,7 +51,16 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
-    if (!w->request_ok || !rq->has_end || !rq->lane_ends) {
+    lcp_real_t dist_to_end_m;
+    if (w->request_ok && rq->has_end && rq->lane_ends) {
+        dist_to_end_m = rq->dist_to_end_m;
+    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->plan.origin_end_s_road_m < LCP_FAR_M) {
+        /* A return (or hold) toward a lane that ends, its centre still in the other lane
+         * (which the request describes): the end it goes back to is the one the change
+         * left. Without it a return at a standing start's stop point crept past the end
+         * of the on-ramp (SUMO, traffic that makes no room, seed 2 at 2000 veh/h/lane). */
+        dist_to_end_m = p->plan.origin_end_s_road_m - w->host_s_road_m;
+    } else {
         return LCP_NO_LIMIT_MPS2;
     }
     if (p->fsm.segment == LCP_SEG_MOTION &&
@@ -63,7 +72,7 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
      * and never moved); it still stops d_min / 2 before the end while its centre is in. */
     const int motion = p->fsm.segment == LCP_SEG_MOTION;
     lcp_real_t margin_m = motion ? LCP_R(0.0) : p->cfg.lane_end_margin_m;
-    lcp_real_t gap = rq->dist_to_end_m - margin_m - LCP_R(0.5) * p->cfg.host_length_m;
+    lcp_real_t gap = dist_to_end_m - margin_m - LCP_R(0.5) * p->cfg.host_length_m;
     lcp_real_t a = lcp_ctrl_follow_accel(&p->cfg, w->v_mps, lcp_fmax(gap, LCP_R(0.0)), LCP_R(0.0), LCP_R(0.0),
                                          p->cfg.v_max_mps);
     /* The following law alone brakes late for a standing obstacle (it saturates at the
