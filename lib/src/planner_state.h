@@ -30,10 +30,11 @@ typedef struct {
     uint64_t t0_us;            /* plan time 0 */
     lcp_real_t T_s;                /* lateral duration chosen */
     lcp_real_t target_d_road_m, origin_d_road_m;
-    /* Where the lane the change left ends, on the host's odometry (world.host_s_road_m);
-     * LCP_FAR_M when it does not end. The request describes the lane the host's centre is
-     * in: a return whose centre is in the other lane would not know the end is there. */
-    lcp_real_t origin_end_s_road_m;
+    /* Where the lane the change left ends, on the host's odometry (world.host_s_road_m),
+     * and that lane's centre (road frame); LCP_FAR_M when it does not end. The request
+     * describes the lane the host's centre is in: a return whose centre is in the other
+     * lane would not know the end is there. */
+    lcp_real_t origin_end_s_road_m, origin_end_d_road_m;
 } lcp_commit_t;
 
 /** Everything the planner keeps across ticks. */
@@ -169,8 +170,8 @@ lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p);
  *  no gap is taken - in the lateral motion towards the end itself (the margin is room
  *  to move over in); LCP_NO_LIMIT_MPS2 when the lane does not end or the host's centre
  *  has left it in a lateral motion. A return toward a lane that ends is held to the end
- *  the change left (plan.origin_end_s_road_m) while its centre is still in the other
- *  lane. Cost O(1). */
+ *  the change left (plan.origin_end_*) while its centre is still in the other lane (a
+ *  hold in that other lane is not). Cost O(1). */
 lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p);
 
 /** Commit a tick-frame lateral plan (stored in the road frame) starting now. */

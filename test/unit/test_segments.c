@@ -282,8 +282,9 @@ static void test_gap_aimed_for_is_the_next_long_enough(void **state)
  * room, seed 2 at 2000 veh/h/lane). The end the change left (plan.origin_end_s_road_m,
  * on the host's odometry) holds it: the law brakes at least as hard as a constant
  * deceleration that stops the front at the end (v^2 / (2 (dist - L/2)), closed form),
- * exactly as when the request reports that end itself; nothing when the origin lane does
- * not end, nor in the lateral motion out of it once the centre has left it. */
+ * exactly as when the request reports that end itself; nothing for a hold in the lane
+ * beside, when the origin lane does not end, or in the lateral motion out of it once the
+ * centre has left it. */
 static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
 {
     (void)state;
@@ -299,6 +300,7 @@ static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
     in.request.direction = LCP_SIDE_LEFT; /* centre in the lane beside: no end reported */
     p.fsm.segment = LCP_SEG_ABORTING;
     p.plan.origin_d_road_m = 0.0;
+    p.plan.origin_end_d_road_m = 0.0;
     p.plan.target_d_road_m = 3.5;
     p.world.lane_d_road_m = 3.5;
     p.world.d_m = -1.5; /* centre 2.0 m from lane 0's centre, 0.25 m past the line */
@@ -323,6 +325,9 @@ static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
         in.request.mandatory = 0;
         assert_true(a == a_reported);
     }
+    p.plan.origin_d_road_m = 3.5; /* a hold in the lane beside (its centre over the line) */
+    assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
+    p.plan.origin_d_road_m = 0.0;
     p.plan.origin_end_s_road_m = LCP_FAR_M; /* the lane left does not end */
     assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
     p.plan.origin_end_s_road_m = 899.7;

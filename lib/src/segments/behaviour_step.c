@@ -503,6 +503,7 @@ static void start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
     const lcp_request_t *rq = &w->in->request;
     p->plan.origin_end_s_road_m =
         w->request_ok && rq->has_end && rq->lane_ends ? w->host_s_road_m + rq->dist_to_end_m : LCP_FAR_M;
+    p->plan.origin_end_d_road_m = w->lane_d_road_m;
     if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
         p->unsafe_count = 0;
         p->counters.lane_changes++;

@@ -54,11 +54,13 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
     lcp_real_t dist_to_end_m;
     if (w->request_ok && rq->has_end && rq->lane_ends) {
         dist_to_end_m = rq->dist_to_end_m;
-    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->plan.origin_end_s_road_m < LCP_FAR_M) {
-        /* A return (or hold) toward a lane that ends, its centre still in the other lane
-         * (which the request describes): the end it goes back to is the one the change
-         * left. Without it a return at a standing start's stop point crept past the end
-         * of the on-ramp (SUMO, traffic that makes no room, seed 2 at 2000 veh/h/lane). */
+    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->plan.origin_end_s_road_m < LCP_FAR_M &&
+               lcp_fabs(p->plan.origin_d_road_m - p->plan.origin_end_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m) {
+        /* A return toward a lane that ends, its centre still in the other lane (which the
+         * request describes): the end it goes back to is the one the change left (a hold
+         * in the lane beside is not held to it). Without it a return at a standing start's
+         * stop point crept past the end of the on-ramp (SUMO, traffic that makes no room,
+         * seed 2 at 2000 veh/h/lane). */
         dist_to_end_m = p->plan.origin_end_s_road_m - w->host_s_road_m;
     } else {
         return LCP_NO_LIMIT_MPS2;
