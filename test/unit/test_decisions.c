@@ -238,6 +238,65 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
     assert_true(v > 29.0); /* discretionary: keeps its speed (it passes the platoon and changes behind it) */
 }
 
+/* A mandatory accelerate toward a gap whose leader is slower than the host (SUMO, exit
+ * seed 125 at 1500 veh/h/lane, 5 s after the request): host 31.8 m/s in the middle lane
+ * having just passed a right-lane car (6 m behind, 28.6 m/s), the right lane at 25 m/s
+ * ahead (47 m, 107 m). The accelerate stayed in effect for 14 s (the change rejected for
+ * the follower's braking) and held the host at 33 m/s past every gap of a lane 8 m/s
+ * slower: the exit was missed. Now the gap's leader caps it as if the host were in the
+ * target lane (the following law at leader_time_gap_s), braking at most
+ * LCP_FLOW_MATCH_ACCEL_MPS2: the host slows (it kept 33.9 m/s before), no harder than
+ * 1 m/s^2, so no slower than 31.8 - 4 = 27.8 m/s at 4 s. A discretionary accelerate is
+ * the paper's and is not held to the slower lane. */
+typedef struct {
+    unsigned acc_ticks;    /* segment-1 ticks with the accelerate in effect */
+    double min_accel;      /* hardest braking commanded in segment 1 */
+} flow_acc_ctx_t;
+
+static void flow_acc_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
+{
+    (void)w;
+    flow_acc_ctx_t *c = ctx;
+    if (o->segment == LCP_SEG_BEHAVIOUR) {
+        if (o->behaviour == LCP_BEH_ACCELERATE) c->acc_ticks++;
+        if (o->accel_mps2 < c->min_accel) c->min_accel = o->accel_mps2;
+    }
+}
+
+static double flow_acc_case(int mandatory, flow_acc_ctx_t *c)
+{
+    lcp_config_t cfg = cfg_with(33.33);
+    assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
+    sim_t w;
+    sim_init(&w, 31.8, 1, 3);
+    (void)sim_add(&w, 1, 0, -6.0, 28.6);
+    (void)sim_add(&w, 2, 0, 47.0, 25.0);
+    (void)sim_add(&w, 3, 0, 107.0, 25.0);
+    w.request = (lcp_request_t){LCP_SIDE_RIGHT, (uint8_t)mandatory, 645.0, 0.0, (uint8_t)mandatory, 0};
+    memset(c, 0, sizeof *c);
+    run_result_t r;
+    run_scenario(&P, &w, 4.0, flow_acc_hook, c, &r);
+    assert_false(w.collided);
+    assert_int_equal(r.segments_seen[LCP_SEG_MOTION], 0); /* no change started: the accelerate is judged alone */
+    return w.v;
+}
+
+static void test_mandatory_accelerate_follows_its_gaps_leader(void **state)
+{
+    (void)state;
+    flow_acc_ctx_t c;
+    double v = flow_acc_case(1, &c);
+    print_message("mandatory: %.2f m/s after 4 s (33.9 without the cap), %u accelerate ticks, hardest %.2f m/s^2\n", v,
+                  c.acc_ticks, c.min_accel);
+    assert_true(c.acc_ticks >= 190u); /* the accelerate is the behaviour in effect throughout */
+    assert_true(v < 31.0);
+    assert_true(v >= 31.8 - 4.0 * LCP_FLOW_MATCH_ACCEL_MPS2 - 0.05);
+    assert_true(c.min_accel >= -LCP_FLOW_MATCH_ACCEL_MPS2 - 1e-9);
+    v = flow_acc_case(0, &c);
+    print_message("discretionary: %.2f m/s after 4 s\n", v);
+    assert_true(v > 33.0); /* discretionary: the paper's accelerate toward its gap */
+}
+
 /* Waiting beside a gap that moves with the host (all at 25 m/s): the follower 5.4 m
  * behind the host's rear (0.21 s: the start check rejects it), the leader 35.4 m ahead
  * of its front. The room (40.7 m) holds the 0.6 s the follower needs at the crossing
@@ -1962,6 +2021,7 @@ int main(void)
         cmocka_unit_test(test_exit_does_not_stop),
         cmocka_unit_test(test_urgency_formula),
         cmocka_unit_test(test_mandatory_wait_slows_to_the_target_flow),
+        cmocka_unit_test(test_mandatory_accelerate_follows_its_gaps_leader),
         cmocka_unit_test(test_wait_moves_to_its_place_in_the_gap),
         cmocka_unit_test(test_wait_moves_forward_in_a_wide_gap),
         cmocka_unit_test(test_wait_lets_the_car_pass_when_its_place_is_out_of_reach),

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "control/control.h"
 #include "decide/behaviour.h"
 #include "plan/longitudinal.h"
 #include "planner_state.h"
@@ -432,6 +433,26 @@ static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const 
     return 1;
 }
 
+/* A mandatory accelerate toward a gap whose leader is slower than the host (a target
+ * lane slower than its own): the plan's end state sits in the gap, but the host would
+ * run into that leader's place at its own speed, and every gap of the lane after it
+ * passes at the speed difference (SUMO, exit seed 125: 33 m/s for 14 s beside a lane
+ * at 25 m/s, the exit missed). The gap's leader is followed as from the target lane
+ * (the following law at leader_time_gap_s, the gap the change keeps), braking at most
+ * LCP_FLOW_MATCH_ACCEL_MPS2; a leader far enough ahead leaves the accelerate alone (one
+ * that gets ahead of a car keeping pace beside it). No limit otherwise. */
+static lcp_real_t gap_leader_accel(const lcp_state_t *p, const lcp_prediction_t *L)
+{
+    const lcp_world_t *w = &p->world;
+    if (!w->request_ok || !w->in->request.mandatory || L == NULL || L->v0_mps >= w->v_mps) {
+        return LCP_NO_LIMIT_MPS2;
+    }
+    lcp_real_t gap_m = L->s0_m - LCP_R(0.5) * (p->cfg.host_length_m + L->length_m);
+    lcp_real_t a = lcp_ctrl_follow_accel_tg(&p->cfg, p->cfg.leader_time_gap_s, w->v_mps, gap_m, L->v0_mps,
+                                            L->a_mps2, p->cfg.v_max_mps);
+    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, a);
+}
+
 /* Gap report and the longitudinal command of segment 1. */
 static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
 {
@@ -465,6 +486,9 @@ static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1
          * own_leader_time_gap_s). */
         a_cmd = lcp_fmin(lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s)),
                          lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
+        if (b == LCP_BEH_ACCELERATE) {
+            a_cmd = lcp_fmin(a_cmd, gap_leader_accel(p, L));
+        }
     } else {
         p->gap = lcp_world_gap(w, tgt, b, &L, &F);
         p->have_lon_plan = 0;
