@@ -148,6 +148,8 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
             "collisions": sorted(world.collisions),
         })
         world.step(cmd["TargetAccel"], cmd["TargetSteer"])
+        if world.stopped:
+            break  # the scenario's stop trigger
         if realtime:
             sleep = t0 + (k + 1) * world.dt - time.monotonic()
             if sleep > 0:

@@ -17,7 +17,7 @@ from typing import Any, Iterator
 import can
 from tqdm import tqdm
 
-from lcptools import evaluate, loop, scenario
+from lcptools import evaluate, formats, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
 from lcptools.paths import ROOT, ecu_binary
@@ -92,8 +92,8 @@ def ecu_on_iface(iface: str, cfg: Path | str | None, preset: str, clock: str = "
 
 
 def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool = False,
-            progress: bool = False) -> loop.Run:
-    sc = scenario.load(path)
+            progress: bool = False, load: dict[str, Any] | None = None) -> loop.Run:
+    sc = formats.load(path, **(load or {}))
     with tempfile.TemporaryDirectory(prefix="lcp-run-") as tmp:
         cfg = config_file(sc, Path(tmp))
         bar = tqdm(total=int(round(sc.duration_s / tick_s())), desc=sc.name, unit="tick", leave=False,
@@ -120,8 +120,13 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 def _worker(args: tuple) -> dict[str, Any]:
     path, transport, iface, preset, plots = args[:5]
     realtime = bool(args[5]) if len(args) > 5 else False
-    r = run_one(Path(path), transport, iface, preset, realtime=realtime)
+    load = args[6] if len(args) > 6 else {}  # formats.load options: host, request
+    solution = args[7] if len(args) > 7 else None
+    r = run_one(Path(path), transport, iface, preset, realtime=realtime, load=load)
     m = evaluate.evaluate(r)
+    report = getattr(r.scenario.script, "report", None)
+    if report is not None:  # the format's own results (CommonRoad: goal_reached, solution)
+        m.update(report(r, solution))
     if plots:
         m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
     return m
@@ -130,8 +135,9 @@ def _worker(args: tuple) -> dict[str, Any]:
 def main(args) -> int:
     try:
         paths = expand(args.paths)
+        load = {k: v for k, v in (("host", args.host), ("request", args.request)) if v is not None}
         for p in paths:
-            scenario.load(p)  # fail early with the file's own message
+            formats.load(p, **load)  # fail early with the file's own message
     except scenario.ScenarioError as e:
         print(f"lcp run: {e}", file=sys.stderr)
         return 2
@@ -147,7 +153,11 @@ def main(args) -> int:
     if args.realtime and args.transport != "socketcan":
         print("lcp run: --realtime needs --transport socketcan", file=sys.stderr)
         return 2
-    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime) for p in paths]
+    if args.solution and len(paths) != 1:
+        print("lcp run: --solution needs exactly one CommonRoad file", file=sys.stderr)
+        return 2
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, load, args.solution)
+            for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -187,7 +197,14 @@ def add_parser(sub) -> None:
                        description="Run scenarios (YAML files or folders of them) in closed loop against lcp-ecu, "
                        "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
                        "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.")
-    p.add_argument("paths", nargs="+", help="scenario files or folders")
+    p.add_argument("paths", nargs="+", help="scenario files (lcp .yaml, OpenSCENARIO .xosc, CommonRoad .xml) "
+                   "or folders of .yaml files")
+    p.add_argument("--host", default=None, help="OpenSCENARIO: the host entity (default the one named Ego or hero); "
+                   "CommonRoad: the recorded obstacle id that the host replaces (default the planning problem)")
+    p.add_argument("--request", choices=["left", "right"], default=None,
+                   help="CommonRoad: the driver's request (default from the goal lanelet beside the start)")
+    p.add_argument("--solution", default=None, metavar="FILE",
+                   help="CommonRoad: write the host trajectory as a CommonRoad solution file")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
     p.add_argument("-j", "--jobs", type=int, default=2, help="parallel runs over the stream transport (default 2)")

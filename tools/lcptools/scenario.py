@@ -79,6 +79,22 @@ class Road:
     traffic_side: str = "right"
     end_m: float | None = None
     end_kind: str = "exit"
+    #: A road whose curvature varies (an OpenDRIVE spiral): (s_m, curvature_1pm) points of
+    #: lane 0's centre line, s from the host's start, piecewise linear, constant beyond the
+    #: ends. Empty: curvature_1pm everywhere (every YAML scenario).
+    curvature_points: tuple[tuple[float, float], ...] = ()
+
+    def curvature_at(self, s_m: float) -> float:
+        """Curvature of lane 0's centre line at s_m [1/m]; O(number of points)."""
+        pts = self.curvature_points
+        if not pts:
+            return self.curvature_1pm
+        if s_m <= pts[0][0]:
+            return pts[0][1]
+        for (s0, k0), (s1, k1) in zip(pts, pts[1:]):
+            if s_m <= s1:
+                return k0 + (k1 - k0) * (s_m - s0) / (s1 - s0) if s1 > s0 else k1
+        return pts[-1][1]
 
 
 @dataclass
@@ -140,6 +156,10 @@ class Scenario:
     neighbours: list[NeighbourSpec]
     expect: Expect
     path: Path | None = None
+    #: Actors evaluated every tick (OpenSCENARIO storyboards, CommonRoad recordings): an
+    #: object with start(world) -> a run with before_step, moves, move, request and stopped
+    #: (lcptools.formats.script). None for YAML scenarios.
+    script: Any = None
 
 
 class _Ctx:

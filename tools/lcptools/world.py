@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Any, Protocol
 
 from lcptools.dbc import tick_s
 from lcptools.frames import Host, Obj, Request
@@ -82,12 +82,20 @@ class World:
     request_dir: int = 0
     released: bool = False
     collisions: set[int] = field(default_factory=set)
+    script: Any = field(init=False, default=None)
 
     def __post_init__(self) -> None:
         w = self.sc.road.lane_width_m
         self.host = HostState(s=0.0, d=self.sc.host.lane * w, psi=0.0, v=self.sc.host.speed_mps)
         self.nbs = [Neighbour(n.id, n.gap_m, n.lane * w, n.speed_mps, 0.0, n.length_m, n.width_m, n.behaviour)
                     for n in self.sc.neighbours]
+        # Scripted actors (a storyboard, a recording): their own state, fresh per world.
+        self.script = self.sc.script.start(self) if self.sc.script is not None else None
+
+    @property
+    def stopped(self) -> bool:
+        """The script's stop trigger fired (the run ends at this tick)."""
+        return self.script is not None and bool(self.script.stopped)
 
     # ---- what the car's sensors and bus report -------------------------------------
 
@@ -99,7 +107,7 @@ class World:
         lane = self.lane_of(self.host.d)
         return Host(speed=self.host.v, accel=self.host.a, yaw_rate=self.host.kappa * self.host.v,
                     steer=self.host.steer, lat_offset=self.host.d - lane * w, heading=self.host.psi,
-                    curvature=self.sc.road.curvature_1pm, lane_width=w, lane_index=lane,
+                    curvature=self.sc.road.curvature_at(self.host.s), lane_width=w, lane_index=lane,
                     lane_count=self.sc.road.lanes)
 
     def request_frame(self) -> Request:
@@ -186,9 +194,14 @@ class World:
     def step(self, accel_cmd: float, steer_cmd: float) -> None:
         dt = self.dt
         sc = self.sc
-        step_host(self.host, sc.host, sc.road.curvature_1pm, accel_cmd, steer_cmd, dt)
+        if self.script is not None:
+            self.script.before_step(self)  # its triggers see every body at time t
+        step_host(self.host, sc.host, sc.road.curvature_at(self.host.s), accel_cmd, steer_cmd, dt)
         # Neighbours.
         for n in self.nbs:
+            if self.script is not None and self.script.moves(n.id):
+                self.script.move(self, n, dt)
+                continue
             n.a = self._neighbour_accel(n)
             n.v = max(0.0, n.v + n.a * dt)
             n.s += n.v * dt
@@ -223,6 +236,11 @@ class World:
         want = SIDES[rq.direction] if self.t >= rq.at_s else 0
         if rq.withdraw_at_s is not None and self.t >= rq.withdraw_at_s:
             want = 0
+        if self.script is not None:
+            scripted = self.script.request(self, segment)
+            if scripted is not None:
+                self.request_dir = scripted
+                return
         if rq.release == "complete" and segment == 3:  # COMPLETE
             self.released = True
         self.request_dir = 0 if self.released else want
