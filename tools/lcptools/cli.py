@@ -32,10 +32,12 @@ def build_parser() -> argparse.ArgumentParser:
     from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
+    from lcptools.formats import convert
 
     demo.add_parser(sub)
     testrun.add_parser(sub)
     runcmd.add_parser(sub)
+    convert.add_parser(sub)
     traces.add_parsers(sub)
     sumo_cli.add_parser(sub)
     sweep.add_parser(sub)
