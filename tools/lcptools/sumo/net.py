@@ -107,6 +107,8 @@ def plain_xml(road: Road) -> dict[str, str]:
 
 def build_net(road: Road, cache: Path) -> Path:
     """The road's .net.xml (built by netconvert once, then taken from the cache)."""
+    if road.opendrive is not None:
+        return _build_opendrive_net(road, cache)
     xml = plain_xml(road)
     key = hashlib.sha256("".join(xml[k] for k in ("nod", "edg", "con")).encode()).hexdigest()[:16]
     net = cache / f"{key}.net.xml"
@@ -126,6 +128,27 @@ def build_net(road: Road, cache: Path) -> Path:
         if r.returncode != 0:
             raise SumoSetupError(f"netconvert failed ({r.returncode}): {r.stderr.strip()[:500]}")
         os.replace(out, net)  # atomic: parallel workers may build the same net
+    return net
+
+
+def _build_opendrive_net(road: Road, cache: Path) -> Path:
+    """netconvert --opendrive-files of a world's own road (already in the world's frame)."""
+    assert road.opendrive is not None
+    net = cache / f"xodr-{hashlib.sha256(road.opendrive.encode()).hexdigest()[:16]}.net.xml"
+    if net.exists():
+        return net
+    cache.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="lcp-net-", dir=cache) as tmp:
+        src = Path(tmp) / "road.xodr"
+        src.write_text(road.opendrive)
+        out = Path(tmp) / "road.net.xml"
+        exe = sumo_home() / "bin" / "netconvert"
+        r = subprocess.run([str(exe), "--opendrive-files", str(src), "-o", str(out),
+                            "--offset.disable-normalization", "true", "--no-turnarounds", "true",
+                            "--no-warnings", "true"], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise SumoSetupError(f"netconvert --opendrive-files failed ({r.returncode}): {r.stderr.strip()[:500]}")
+        os.replace(out, net)
     return net
 
 

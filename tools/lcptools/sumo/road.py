@@ -16,7 +16,7 @@ R = 1/k. Both directions of the map are closed-form, so they are exact inverses.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True)
@@ -45,6 +45,9 @@ class Road:
     end_lane: int | None = None
     #: "lane_end" (the lane stops: passing it is an overrun) or "exit" (the exit is missed).
     end_kind: str | None = None
+    #: A user's OpenDRIVE road (road.opendrive), normalised to this frame (sumo/opendrive.py):
+    #: netconvert builds the net from it instead of from the pieces.
+    opendrive: str | None = field(default=None, repr=False)
 
     @property
     def n_max(self) -> int:

@@ -17,6 +17,9 @@ the file and the field):
       end_m: 1000                    # lane_drop: where the rightmost lane ends; onramp: end of
                                      # the acceleration lane; exit: the exit point (others: none)
       ramp_length_m: 250             # onramp: length of the acceleration lane
+      opendrive: road.xodr           # a user's OpenDRIVE road instead (families highway and
+                                     # overtake; path relative to this file): its lanes, width,
+                                     # length and curvature, so none of those keys (sumo/opendrive.py)
     traffic:
       flow_vph_per_lane: 1500        # vehicles per hour and lane, 0..2600 (or a list, rightmost first)
       speed_factor_mean: 1.0         # desired speed = speed limit x factor
@@ -140,6 +143,23 @@ def _pieces(c: _Ctx, family: str, lanes: int, length: float, end: float | None, 
     return [Piece("e0", 0.0, end, 0, lanes - 1), Piece("e1", end, length, 0, lanes - 1)], 0
 
 
+def _opendrive_road(c: _Ctx, rd: dict[str, Any], family: str, limit: float, path: str) -> tuple[Road, None]:
+    from lcptools.sumo import opendrive
+
+    for k in ("lanes", "length_m", "lane_width_m", "curvature_1pm", "end_m", "ramp_length_m"):
+        if k in rd:
+            c.fail(f"road.{k}", "absent with road.opendrive (the OpenDRIVE road gives it)", rd[k])
+    if family not in ("highway", "overtake"):
+        c.fail("family", "highway or overtake with road.opendrive", family)
+    f = rd["opendrive"]
+    if not isinstance(f, str) or not f:
+        c.fail("road.opendrive", "the path of an OpenDRIVE file", f)
+    p = Path(f)
+    if not p.is_absolute():
+        p = Path(path).parent / p
+    return opendrive.read(p, limit, f"{path}: road.opendrive"), None
+
+
 def parse(data: Any, path: str = "<world>") -> SumoWorld:
     c = _Ctx(path)
     try:
@@ -157,20 +177,25 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
         c.fail("(top)", "a mapping with family, road, traffic, host", data)
     family = c.choice(top, "family", "(top)", "highway", FAMILIES)
     rd = c.mapping(top.get("road"), "road", {"lanes", "length_m", "lane_width_m", "speed_limit_mps",
-                                             "curvature_1pm", "end_m", "ramp_length_m"})
-    lanes = c.integer(rd, "lanes", "road", 3, 1, 6)
-    length = c.num(rd, "length_m", "road", 3000.0, 500.0, 20000.0)
-    width = c.num(rd, "lane_width_m", "road", 3.5, 2.5, 5.5)
+                                             "curvature_1pm", "end_m", "ramp_length_m", "opendrive"})
     limit = c.num(rd, "speed_limit_mps", "road", 36.1, 5.0, 70.0)
-    kappa = c.num(rd, "curvature_1pm", "road", 0.0, -0.005, 0.005)
-    if abs(kappa) * length > 3.0:  # the arc must stay short of a half circle (the frame's atan2 branch)
-        c.fail("road.curvature_1pm", f"|k| <= 3 / road.length_m = {3.0 / length:.6f} (the arc turns < 172 deg)", kappa)
-    end = c.opt_num(rd, "end_m", "road", None, 0.0, 20000.0)
-    ramp = c.num(rd, "ramp_length_m", "road", 250.0, 50.0, 2000.0)
-    pieces, end_lane = _pieces(c, family, lanes, length, end, ramp)
-    end_kind = {"lane_drop": "lane_end", "onramp": "lane_end", "exit": "exit"}.get(family)
-    road = Road(pieces=tuple(pieces), lane_width_m=width, curvature_1pm=kappa, speed_limit_mps=limit,
-                end_m=end, end_lane=end_lane, end_kind=end_kind)
+    if "opendrive" in rd:
+        road, end_lane = _opendrive_road(c, rd, family, limit, path)
+        lanes, length = road.n_max, road.length_m
+    else:
+        lanes = c.integer(rd, "lanes", "road", 3, 1, 6)
+        length = c.num(rd, "length_m", "road", 3000.0, 500.0, 20000.0)
+        width = c.num(rd, "lane_width_m", "road", 3.5, 2.5, 5.5)
+        kappa = c.num(rd, "curvature_1pm", "road", 0.0, -0.005, 0.005)
+        if abs(kappa) * length > 3.0:  # the arc must stay short of a half circle (the frame's atan2 branch)
+            c.fail("road.curvature_1pm", f"|k| <= 3 / road.length_m = {3.0 / length:.6f} (the arc turns < 172 deg)",
+                   kappa)
+        end = c.opt_num(rd, "end_m", "road", None, 0.0, 20000.0)
+        ramp = c.num(rd, "ramp_length_m", "road", 250.0, 50.0, 2000.0)
+        pieces, end_lane = _pieces(c, family, lanes, length, end, ramp)
+        end_kind = {"lane_drop": "lane_end", "onramp": "lane_end", "exit": "exit"}.get(family)
+        road = Road(pieces=tuple(pieces), lane_width_m=width, curvature_1pm=kappa, speed_limit_mps=limit,
+                    end_m=end, end_lane=end_lane, end_kind=end_kind)
     main = tuple(range(1, lanes + 1)) if family == "onramp" else tuple(range(lanes))
 
     tr = c.mapping(top.get("traffic"), "traffic", {"flow_vph_per_lane", "speed_factor_mean", "speed_factor_dev",
