@@ -275,9 +275,9 @@ def read(path: str | Path) -> XodrRoad:
     rid = road.get("id", "?")
     where = f"{where0}/road[@id={rid}]"
     for prof, el in (("elevationProfile", "elevation"), ("lateralProfile", "superelevation")):
-        for i, e in enumerate(road.findall(f"{prof}/{el}")):
+        for i, rec in enumerate(road.findall(f"{prof}/{el}")):
             for k in ("a", "b", "c", "d") if el == "superelevation" else ("b", "c", "d"):
-                if abs(_num(e, k, f"{where}/{prof}/{el}[{i}]", 0.0)) > 1e-9:
+                if abs(_num(rec, k, f"{where}/{prof}/{el}[{i}]", 0.0)) > 1e-9:
                     raise XodrError(f"{where}/{prof}/{el}[{i}]: a slope or banking; lcp's world is flat")
     if road.find("lateralProfile/shape") is not None:
         raise XodrError(f"{where}/lateralProfile/shape: lateral shapes not supported; lcp's world is flat")

@@ -364,7 +364,7 @@ class _Reader:
         xw = f"{kw}/EntityCondition/{x.tag}"
         if x.tag not in ("RelativeDistanceCondition", "TimeHeadwayCondition"):
             raise self.unsupported(xw)
-        ref = self._entity(self.attr(x, "entityRef", xw), xw).eid
+        ref_id = self._entity(self.attr(x, "entityRef", xw), xw).eid
         if x.get("coordinateSystem") not in (None, "entity", "road", "lane"):
             raise self.unsupported(f"{xw}@coordinateSystem", f"{x.get('coordinateSystem')}")
         if x.tag == "RelativeDistanceCondition":
@@ -372,13 +372,13 @@ class _Reader:
             if dt not in ("longitudinal", "lateral", "cartesianDistance", "euclidianDistance"):
                 raise self.unsupported(f"{xw}@relativeDistanceType", dt)
             return sp.Condition(name, "distance", edge, delay, self._rule(x, xw), self.num(x, "value", xw),
-                                triggering=trig, all_entities=rule_all, entity=ref,
+                                triggering=trig, all_entities=rule_all, entity=ref_id,
                                 dist_type="cartesianDistance" if dt == "euclidianDistance" else dt,
                                 freespace=self.flag(x, "freespace", xw, False))
         if x.get("relativeDistanceType") not in (None, "longitudinal"):
             raise self.unsupported(f"{xw}@relativeDistanceType", f"{x.get('relativeDistanceType')} headway")
         return sp.Condition(name, "headway", edge, delay, self._rule(x, xw), self.num(x, "value", xw),
-                            triggering=trig, all_entities=rule_all, entity=ref,
+                            triggering=trig, all_entities=rule_all, entity=ref_id,
                             freespace=self.flag(x, "freespace", xw, False))
 
     # ---- story ---------------------------------------------------------------------
