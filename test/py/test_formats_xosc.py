@@ -125,6 +125,50 @@ def test_cutin_triggers_fire_as_the_file_says(cutin_run: loop.Run) -> None:
     assert sc.script is not None
 
 
+def test_speed_over_a_distance(cutin_run: loop.Run) -> None:
+    """The truck's SpeedAction goes linearly from 22 to 18 m/s over 80 m: 4 s."""
+    v = [(r["t"], {n[0]: n for n in r["neighbours"]}[2]) for r in cutin_run.rows]
+    t0 = next(t for t, n in v if n[3] < 22.0)
+    t1 = next(t for t, n in v if n[3] <= 18.0 + 1e-9)
+    assert t1 - t0 == pytest.approx(4.0, abs=0.03)
+    s0 = next(n[1] for t, n in v if t == t0)
+    s1 = next(n[1] for t, n in v if t == t1)
+    assert s1 - s0 == pytest.approx(80.0, abs=22.0 * 0.03)
+
+
+def test_world_position_is_the_lane_position(tmp_path: Path) -> None:
+    """The cut-in car placed by WorldPosition (x, y, h of its lane 2 at s = 180 m on the
+    curved road's map) starts where its LanePosition put it."""
+    road = xodr.read(FIX / "cutin_3lane.xodr")
+    x, y, h = road.pose(180.0, road.t0_m)
+    f = _variant(tmp_path, [('<LanePosition roadId="1" laneId="-3" s="180.0" offset="0.0"/>',
+                             f'<WorldPosition x="{x!r}" y="{y!r}" h="{h!r}"/>')])
+    a, b = load(CUTIN), load(f)
+    assert b.neighbours[0].lane == a.neighbours[0].lane == 0
+    assert b.neighbours[0].gap_m == pytest.approx(a.neighbours[0].gap_m, abs=1e-6)
+    g = _variant(tmp_path, [('<LanePosition roadId="1" laneId="-3" s="180.0" offset="0.0"/>',
+                             f'<WorldPosition x="{x!r}" y="{y!r}" h="{h + 3.0!r}"/>')])
+    with pytest.raises(scenario.ScenarioError, match="WorldPosition@h: not supported by lcp: a vehicle not along"):
+        load(g)
+
+
+def test_stop_trigger_that_is_not_a_time(tmp_path: Path) -> None:
+    """The run ends when the storyboard's stop trigger fires: here when the truck's braking
+    event has ended (its start plus 4 s)."""
+    text = CUTIN.read_text()
+    a = text.index("<StopTrigger>", text.index("</Story>"))
+    b = text.index("</StopTrigger>", a) + len("</StopTrigger>")
+    stop = ('<StopTrigger><ConditionGroup><Condition name="braked" delay="0" conditionEdge="none"><ByValueCondition>'
+            '<StoryboardElementStateCondition storyboardElementType="event" storyboardElementRef="truck_brakes" '
+            'state="completeState"/></ByValueCondition></Condition></ConditionGroup></StopTrigger>')
+    f = _variant(tmp_path, [(text[a:b], stop)])
+    sc = load(f)
+    assert sc.duration_s == 120.0
+    r = _run(sc)
+    t_brake = next(row["t"] for row in r.rows if {n[0]: n for n in row["neighbours"]}[2][3] < 22.0)
+    assert r.rows[-1]["t"] == pytest.approx(t_brake + 4.0, abs=0.1)
+
+
 def test_cutin_closed_loop_result() -> None:
     m = _worker((str(CUTIN), "stream", "vcan0", "dev", None, False, {}, None))
     assert m["collision"] is False and m["passed"]

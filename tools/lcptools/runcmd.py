@@ -194,7 +194,8 @@ def main(args) -> int:
 
 def add_parser(sub) -> None:
     p = sub.add_parser("run", help="run scenario files in closed loop against lcp-ecu and evaluate them",
-                       description="Run scenarios (YAML files or folders of them) in closed loop against lcp-ecu, "
+                       description="Run scenarios (lcp YAML files or folders of them, OpenSCENARIO .xosc, CommonRoad .xml; "
+                       "see docs/scenario-formats.md) in closed loop against lcp-ecu, "
                        "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
                        "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.")
     p.add_argument("paths", nargs="+", help="scenario files (lcp .yaml, OpenSCENARIO .xosc, CommonRoad .xml) "

@@ -19,6 +19,9 @@ def load(path: str | Path, host: str | None = None, request: str | None = None) 
     if suf == ".xosc":
         from lcptools.formats import xosc
 
+        if request is not None:
+            raise scenario.ScenarioError(f"{p}: --request is for CommonRoad files (an OpenSCENARIO host's request "
+                                         "is its LaneChangeAction)")
         return xosc.load(p, host=host)
     if suf == ".xml":
         from lcptools.formats import commonroad

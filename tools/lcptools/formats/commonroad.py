@@ -31,7 +31,7 @@ class CommonRoadError(ScenarioError):
     pass
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Polyline:
     """A centre line: vertices, cumulative arc length; straight beyond both ends."""
     xy: np.ndarray
@@ -74,7 +74,7 @@ class Polyline:
         return np.stack([self.s[k] + uc[rows, k], t, np.arctan2(dk[:, 1], dk[:, 0])], axis=1)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Track:
     """A recorded obstacle in lcp's frame: times and (s, d, v) samples."""
     lcp_id: int
@@ -85,7 +85,7 @@ class Track:
     v: np.ndarray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Recording:
     """The script of a CommonRoad run: plays the tracks, reports the CommonRoad results."""
     path: str
