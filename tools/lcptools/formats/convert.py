@@ -102,6 +102,15 @@ def to_yaml(sc: scenario.Scenario, src: Path | None = None) -> dict[str, Any]:
 
 def convert(src: Path, dst: Path, host: str | None = None) -> list[Path]:
     a, b = src.suffix.lower(), dst.suffix.lower()
+    try:
+        return _convert(src, dst, a, b, host)
+    except OSError as e:
+        raise ConvertError(f"{dst}: cannot write: {e.strerror}") from None
+
+
+def _convert(src: Path, dst: Path, a: str, b: str, host: str | None) -> list[Path]:
+    if (a, b) in ((".yaml", ".xosc"), (".yml", ".xosc"), (".xosc", ".yaml"), (".xosc", ".yml")):
+        dst.parent.mkdir(parents=True, exist_ok=True)
     if a in (".yaml", ".yml") and b == ".xosc":
         from lcptools.formats import xosc_write
 
