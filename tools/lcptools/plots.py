@@ -34,7 +34,8 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     #    which shows the gaps opening and closing as in the paper's Fig. 12.
     fig, (ax, axr) = plt.subplots(2, 1, figsize=(12, 6.4))
     w = sc.road.lane_width_m
-    s_all = [r["host_s"] for r in rows] + [n[1] for r in rows for n in r["neighbours"]]
+    # Bodies parked outside their recorded time (CommonRoad) lie far off the road.
+    s_all = [r["host_s"] for r in rows] + [n[1] for r in rows for n in r["neighbours"] if abs(n[1] - r["host_s"]) < 1e4]
     s_lo, s_hi = min(s_all), max(s_all)
     ids = [n.id for n in sc.neighbours]
     for a_ in (ax, axr):

@@ -165,7 +165,9 @@ class RecordingRun:
     def _place(self, n: Any, t: float, dt: float) -> None:
         tr = self.by_id[n.id]
         if t < tr.t[0] - 1e-9 or t > tr.t[-1] + 1e-9:
-            n.s, n.d, n.v, n.a, n.vd = PARK_S, -1000.0, 0.0, 0.0, 0.0
+            # Off the road and out of sensor range; it keeps its first / last recorded speed.
+            n.s, n.d, n.a, n.vd = PARK_S, -1000.0, 0.0, 0.0
+            n.v = float(tr.v[0] if t < tr.t[0] else tr.v[-1])
             return
         s = float(np.interp(t, tr.t, tr.s))
         d = float(np.interp(t, tr.t, tr.d))
