@@ -125,6 +125,26 @@ def test_cutin_triggers_fire_as_the_file_says(cutin_run: loop.Run) -> None:
     assert sc.script is not None
 
 
+@pytest.mark.parametrize("minor", [0, 1, 3])
+def test_other_openscenario_versions(minor: int, tmp_path: Path) -> None:
+    """The same cut-in written as OpenSCENARIO 1.0, 1.1 and 1.3 reads to the same scenario
+    and storyboard as the 1.2 file."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_cutin_xosc", FIX / "make_cutin_xosc.py")
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    (tmp_path / "cutin_3lane.xodr").write_text((FIX / "cutin_3lane.xodr").read_text())
+    f = tmp_path / f"cutin_1_{minor}.xosc"
+    mod.scenario(minor).write_xml(str(f))
+    assert f'revMinor="{minor}"' in f.read_text()
+    a, b = load(CUTIN), load(f)
+    b.path = a.path
+    b.name = a.name
+    assert b == a
+
+
 def test_speed_over_a_distance(cutin_run: loop.Run) -> None:
     """The truck's SpeedAction goes linearly from 22 to 18 m/s over 80 m: 4 s."""
     v = [(r["t"], {n[0]: n for n in r["neighbours"]}[2]) for r in cutin_run.rows]
