@@ -236,6 +236,24 @@ def test_standard_rendering_alone_plays_the_scenario(tmp_path: Path) -> None:
     assert m["first_behaviour"] == "wait" and m["final_lane"] == 0 and not m["collision"]
 
 
+@pytest.mark.parametrize("name", ["fig12a_wait", "withdrawn_cancel"])
+def test_standard_rendering_converts_back(name: str, tmp_path: Path) -> None:
+    """A file with only host lane changes at simulation times (and no lcp properties)
+    converts to the YAML request it renders, withdrawal included."""
+    a = scenario.load(ROOT / "tools" / "scenarios" / f"{name}.yaml")
+    out = tmp_path / f"{name}.xosc"
+    xosc_write.write(a, out)
+    out.write_text(re.sub(r'\s*<Property name="lcp\.[a-z]+" value="[^"]*"/>', "", out.read_text()))
+    back = tmp_path / f"{name}.yaml"
+    convert.convert(out, back)
+    b = scenario.load(back)
+    assert b.request == a.request and b.road == a.road and b.duration_s == a.duration_s
+    assert [(n.lane, n.gap_m, n.speed_mps, n.length_m, n.width_m) for n in b.neighbours] == \
+        [(n.lane, n.gap_m, n.speed_mps, n.length_m, n.width_m) for n in a.neighbours]
+    assert (b.host.lane, b.host.speed_mps, b.host.length_m, b.host.width_m) == \
+        (a.host.lane, a.host.speed_mps, a.host.length_m, a.host.width_m)
+
+
 def test_cutin_file_converts_only_what_yaml_can_say(tmp_path: Path) -> None:
     with pytest.raises(convert.ConvertError, match="spiral"):
         convert.convert(CUTIN, tmp_path / "x.yaml")
