@@ -350,6 +350,9 @@ BAD_XOSC = [
     ("expression", [('value="34.0"', 'value="${$a + 1}"')], r"@value: not supported by lcp: the expression"),
     ("dynamics", [('dynamicsShape="sinusoidal"', 'dynamicsShape="wobbly"')], r"@dynamicsShape: not supported by lcp: wobbly"),
     ("no_host", [('name="Ego"', 'name="Car0"')], r"no host: name one entity Ego or hero"),
+    ("lane_id", [('laneId="-2" s="200.0"', 'laneId="two" s="200.0"')], r"LanePosition@laneId: 'two' is not a whole number"),
+    ("lane_outside", [('laneId="-2" s="200.0"', 'laneId="-5" s="200.0"')],
+     r"LanePosition: lane -5 is not a driving lane of road 1 \(driving lanes \[-3, -2, -1\]\)"),
 ]
 
 

@@ -247,6 +247,9 @@ def load(path: str | Path, host: str | None = None, request: str | None = None) 
                                   "recorded vehicle instead)")
         pp = probs[0]
         st = pp.initial_state
+        for a in ("position", "velocity", "orientation"):
+            if getattr(st, a, None) is None:
+                raise CommonRoadError(f"{p}: planningProblem {pp.planning_problem_id}: initialState has no {a}")
         x0, v0, h0, ln0, wd0 = np.asarray(st.position, dtype=float), float(st.velocity), float(st.orientation), 4.5, 1.8
         where = f"{p}: planningProblem {pp.planning_problem_id}"
         if st.time_step != 0:
@@ -260,6 +263,8 @@ def load(path: str | Path, host: str | None = None, request: str | None = None) 
         if ob is None:
             raise CommonRoadError(f"{p}: --host {host}: no obstacle with that id")
         st = ob.initial_state
+        if type(ob.obstacle_shape).__name__ != "Rectangle" or getattr(st, "velocity", None) is None:
+            raise CommonRoadError(f"{p}: --host {host}: obstacle {host_cr} needs a rectangle and a velocity")
         x0, v0, h0 = np.asarray(st.position, dtype=float), float(st.velocity), float(st.orientation)
         ln0, wd0 = float(ob.obstacle_shape.length), float(ob.obstacle_shape.width)
         where = f"{p}: obstacle {host_cr}"
@@ -298,6 +303,8 @@ def load(path: str | Path, host: str | None = None, request: str | None = None) 
             raise CommonRoadError(f"{p}: obstacle {ob.obstacle_id}: shape {type(shape).__name__} not supported "
                                   "(lcp's world has boxes)")
         states = [ob.initial_state]
+        if not hasattr(ob.initial_state.position, "__len__"):
+            raise CommonRoadError(f"{p}: obstacle {ob.obstacle_id}: a position that is not a point")
         pred = getattr(ob, "prediction", None)
         if pred is not None:
             if type(pred).__name__ != "TrajectoryPrediction":

@@ -97,6 +97,13 @@ class _Reader:
         except ValueError:
             raise self.fail(f"{where}@{key}", f"{v!r} is not a number") from None
 
+    def whole(self, el: ET.Element, key: str, where: str) -> int:
+        v = self.attr(el, key, where)
+        try:
+            return int(v)
+        except ValueError:
+            raise self.fail(f"{where}@{key}", f"{v!r} is not a whole number") from None
+
     def flag(self, el: ET.Element, key: str, where: str, default: bool) -> bool:
         v = self.attr(el, key, where, "true" if default else "false")
         if v not in ("true", "false", "1", "0"):
@@ -211,7 +218,10 @@ class _Reader:
                 eid = sp.HOST
             else:
                 nid += 1
-                eid = int(props.get("lcp.id", nid))
+                try:
+                    eid = int(props.get("lcp.id", nid))
+                except ValueError:
+                    raise self.fail(f"{vw}/Properties", f"lcp.id {props['lcp.id']!r} is not a whole number") from None
             out[name] = _Entity(name, eid, self.num(dims, "length", f"{vw}/BoundingBox/Dimensions"),
                                 self.num(dims, "width", f"{vw}/BoundingBox/Dimensions"),
                                 self.num(cen, "x", f"{vw}/BoundingBox/Center"), props)
@@ -250,7 +260,7 @@ class _Reader:
             o = p.find("Orientation")
             if o is not None and any(abs(self.num(o, k, f"{w}/Orientation", 0.0)) > 1e-9 for k in ("h", "p", "r")):
                 raise self.unsupported(f"{w}/Orientation", "a vehicle not along its lane")
-            lane = r.lane_index(int(self.attr(p, "laneId", w)), w)
+            lane = r.lane_index(self.whole(p, "laneId", w), w)
             s = self.num(p, "s", w)
             t = r.t0_m + lane * r.lane_width_m + self.num(p, "offset", w, 0.0)
             h = 0.0
@@ -461,7 +471,7 @@ class _Reader:
             off = self.num(la, "targetLaneOffset", lw, 0.0)
             for e in actors:
                 if t.tag == "AbsoluteTargetLane":
-                    lane = self.road.lane_index(int(self.attr(t, "value", tw)), tw)
+                    lane = self.road.lane_index(self.whole(t, "value", tw), tw)
                     out.append(sp.Action(name, e.eid, "lane", shape, dim, val, lane=lane, lane_offset_m=off))
                 else:
                     out.append(sp.Action(name, e.eid, "lane", shape, dim, val,
@@ -549,7 +559,10 @@ class _Reader:
                             "m off its lane centre (lcp's host starts on a lane centre)")
         lane = int(round(host.d / r.lane_width_m))
         k_host, pts = r.curvature_profile(self._ref_s(host.s))
-        lcp = _props_yaml(host.props.get("lcp.scenario"), f"{self.path}: Ego property lcp.scenario")
+        lcp = _props_yaml(host.props.get("lcp.scenario"), f"{self.path}: {host.name} property lcp.scenario")
+        for k in ("road", "host", "request", "planner", "expect"):
+            if k in lcp and not isinstance(lcp[k], dict):
+                raise XoscError(f"{self.path}: {host.name} property lcp.scenario: {k}: expected a mapping")
         duration = DEFAULT_DURATION_S
         if stop is not None and len(stop.groups) == 1 and len(stop.groups[0]) == 1:
             c = stop.groups[0][0]
