@@ -137,3 +137,19 @@ def test_bad_commonroad_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]
         assert err.count("\n") == 1 and msg in err, err
     assert cli.main(["run", str(GOES), "--host", "99999", "--no-plots", "--out", str(tmp_path)]) == 2
     assert "--host 99999: no obstacle with that id" in capsys.readouterr().err
+
+
+def test_frame_follows_the_route_curvature() -> None:
+    """The frame's curvature from a lanelet centre line: an arc of radius 500 m digitised
+    every 5 m gives 1/500 along it; projection and pose are inverse on it."""
+    from lcptools.formats.commonroad import Polyline
+
+    th = np.arange(0.0, 0.6, 5.0 / 500.0)
+    ref = Polyline.of(np.stack([500.0 * np.sin(th), 500.0 - 500.0 * np.cos(th)], axis=1))
+    ks = [k for s, k in ref.curvature_points(0.0) if 20.0 < s < ref.s[-1] - 20.0]
+    assert ks and all(abs(k - 0.002) < 2e-5 for k in ks)
+    x, y, _ = ref.pose(102.5, 2.0)  # mid-segment (at a vertex the inner offset projects onto the neighbour)
+    s, t, _ = ref.project(np.array([[x, y]]))[0]
+    assert (s, t) == (pytest.approx(102.5, abs=1e-6), pytest.approx(2.0, abs=1e-6))
+    sc = load(GOES)
+    assert sc.road.curvature_points and max(abs(k) for _, k in sc.road.curvature_points) < 0.003

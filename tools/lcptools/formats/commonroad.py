@@ -3,7 +3,8 @@ planning problem's initial state (or in place of a recorded vehicle), every othe
 moving as recorded, and CommonRoad's answers: goal_reached, the time to the goal, a solution.
 
 lcp's world frame: the centre line of the host's starting lanelet and its successors and
-predecessors (the route along its lane, extended straight beyond the map); the lanes are the
+predecessors (the route along its lane, extended straight beyond the map, its curvature
+smoothed over 30 m as Road.curvature_points); the lanes are the
 lanelets beside it in the same direction (adjacent_left / adjacent_right), their mean width at
 the host the lane width. Every obstacle state is projected into that frame (s along it, d to
 the left of the rightmost lane's centre) and played back by linear interpolation between the
@@ -50,6 +51,21 @@ class Polyline:
         h = math.atan2(b[1] - a[1], b[0] - a[0])
         u = s - self.s[i]
         return (a[0] + u * math.cos(h) - t * math.sin(h), a[1] + u * math.sin(h) + t * math.cos(h), h)
+
+    def curvature_points(self, s_from: float, step_m: float = 5.0, window_m: float = 30.0) -> tuple[tuple[float, float], ...]:
+        """(s - s_from, curvature) every step_m: the heading's slope over window_m (a least-squares
+        line through the headings, which smooths the vertices of a digitised map)."""
+        if self.s[-1] < window_m:
+            return ()
+        ss = np.arange(0.0, self.s[-1] + 1e-9, step_m)
+        h = np.unwrap([self.pose(float(x))[2] for x in ss])
+        half = int(round(0.5 * window_m / step_m))
+        out = []
+        for i, x in enumerate(ss):
+            lo, hi = max(0, i - half), min(len(ss), i + half + 1)
+            k = float(np.polyfit(ss[lo:hi], h[lo:hi], 1)[0]) if hi - lo >= 3 else 0.0
+            out.append((float(x) - s_from, k))
+        return tuple(out)
 
     def project(self, pts: np.ndarray) -> np.ndarray:
         """(s, t, heading) of points (N x 2), t to the left; beyond the ends along the end segments."""
@@ -346,6 +362,8 @@ def load(path: str | Path, host: str | None = None, request: str | None = None) 
             "request": {"direction": direction, "at_s": 0.0},
             "planner": {"v_set_mps": max(v0, 1.0)}, "neighbours": neighbours, "expect": {"no_collision": True}}
     sc = scn.parse(data, str(p))
+    # The frame's curvature along the route: the host steers to follow it, as on the map.
+    sc.road.curvature_points = ref.curvature_points(float(s_h))
     sc.script = Recording(str(p), tuple(t for t, _, _ in tracks), ref, float(s_h), host_lane, w, float(d0),
                           float(math.remainder(h0 - hd_h, 2 * math.pi)), dt_cr, host_cr, (cr, pps, pp))
     return sc
