@@ -126,6 +126,38 @@ static int parse_weights_key(const char *name, unsigned lineno, const char *key,
     return -1;
 }
 
+/* A `secoc.*` path key: 1 handled, 0 not one, -1 error (msg set). A relative path is
+ * taken from the folder of the file `name`. */
+static int parse_path_key(const char *name, unsigned lineno, const char *key, const char *val,
+                          lcp_ecu_file_opts_t *opts, char *msg, size_t msg_len)
+{
+    char *dst;
+    if (strcmp(key, "secoc.key_file") == 0) {
+        dst = opts->secoc_key_file;
+    } else if (strcmp(key, "secoc.state_file") == 0) {
+        dst = opts->secoc_state_file;
+    } else if (strncmp(key, "secoc.", 6) == 0) {
+        snprintf(msg, msg_len, "%s:%u: unknown key '%s' (secoc.key_file, secoc.state_file)", name, lineno, key);
+        return -1;
+    } else {
+        return 0;
+    }
+    if (*val == '\0') {
+        snprintf(msg, msg_len, "%s:%u: key '%s': a path is needed", name, lineno, key);
+        return -1;
+    }
+    const char *slash = strrchr(name, '/');
+    int dir_len = val[0] != '/' && slash != NULL ? (int)(slash - name) + 1 : 0;
+    int n = snprintf(dst, LCP_CONFIG_PATH_MAX, "%.*s%s", dir_len, name, val);
+    if (n < 0 || (size_t)n >= LCP_CONFIG_PATH_MAX) {
+        dst[0] = '\0';
+        snprintf(msg, msg_len, "%s:%u: key '%s': path longer than %u characters", name, lineno, key,
+                 LCP_CONFIG_PATH_MAX - 1u);
+        return -1;
+    }
+    return 1;
+}
+
 static char *trim(char *s)
 {
     while (isspace((unsigned char)*s)) {
@@ -179,6 +211,13 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
             return -1;
         }
         if (wk > 0) {
+            continue;
+        }
+        int pk = parse_path_key(name, lineno, key, val, opts, msg, msg_len);
+        if (pk < 0) {
+            return -1;
+        }
+        if (pk > 0) {
             continue;
         }
         const key_t_ *k = NULL;
@@ -271,6 +310,12 @@ int lcp_config_print(FILE *out, const lcp_config_t *cfg, const lcp_ecu_file_opts
         if (r < 0) {
             return -1;
         }
+    }
+    if (opts->secoc_key_file[0] != '\0' && fprintf(out, "secoc.key_file = %s\n", opts->secoc_key_file) < 0) {
+        return -1;
+    }
+    if (opts->secoc_state_file[0] != '\0' && fprintf(out, "secoc.state_file = %s\n", opts->secoc_state_file) < 0) {
+        return -1;
     }
     /* W in the full form: one line per behaviour and row, LCP_PATTERN_COLS numbers. */
     for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {

@@ -4,7 +4,8 @@
  *
  * Format: one `key = value` per line; `#` starts a comment; blank lines ignored. Keys
  * are the field names of lcp_config_t (lib/include/lcp/lcp_config.h) and the ECU's own
- * `gate_steer_rate_max_radps`; values are decimal numbers. An unknown key, a value that
+ * `gate_steer_rate_max_radps`; values are decimal numbers, except the paths of
+ * `secoc.key_file` and `secoc.state_file` (see lcp_ecu_file_opts_t). An unknown key, a value that
  * is not a number, or a config that lcp_config_validate() rejects is an error that
  * names the file, the line and the key.
  *
@@ -27,10 +28,18 @@
 
 #include "lcp/lcp.h"
 
+/** Longest path a `secoc.*` key takes. */
+#define LCP_CONFIG_PATH_MAX 512u
+
 /** ECU options that live in the same file. */
 typedef struct {
     double gate_steer_rate_max_radps;
     uint8_t tick_s_set;        /**< the file set tick_s (it then sets the period, see lcp-ecu) */
+    /** `secoc.key_file = PATH`: authentication required with this key (docs/secoc.md);
+     *  `secoc.state_file = PATH`: where lcp-ecu keeps the last trip it accepted. A
+     *  relative path is taken from the config file's folder; "" = not set. */
+    char secoc_key_file[LCP_CONFIG_PATH_MAX];
+    char secoc_state_file[LCP_CONFIG_PATH_MAX];
 } lcp_ecu_file_opts_t;
 
 /**

@@ -37,6 +37,7 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
         return -1;
     }
     lcp_rx_init(&e->rx);
+    lcp_secoc_init_off(&e->secoc);
     lcp_tx_init(&e->tx);
     lcp_gate_init(&e->gate);
     e->gate_cfg.a_min_mps2 = c.a_min_mps2;
@@ -51,15 +52,50 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
     return 0;
 }
 
+int lcp_ecu_set_key(lcp_ecu_t *e, const uint8_t key[LCP_SECOC_KEY_BYTES], uint16_t min_trip)
+{
+    lcp_secoc_free(&e->secoc);
+    return lcp_secoc_init(&e->secoc, key, min_trip);
+}
+
+void lcp_ecu_free(lcp_ecu_t *e)
+{
+    lcp_secoc_free(&e->secoc);
+}
+
 lcp_rx_result_t lcp_ecu_on_frame(lcp_ecu_t *e, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us)
 {
     e->frames_in++;
-    return lcp_rx_frame(&e->rx, id, dlc, data, now_us);
+    return lcp_secoc_frame(&e->secoc, &e->rx, id, dlc, data, now_us);
 }
 
 static uint16_t sat16(uint64_t x)
 {
     return x > 65535u ? 65535u : (uint16_t)x;
+}
+
+/* With authentication, LCP_SECOC_DIAG goes out on slow ticks right after LCP_DIAG2 (before
+ * the preview and pattern frames, so a peer that waits for the last pattern group has it). */
+static unsigned add_secoc_diag(const lcp_ecu_t *e, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES], unsigned n)
+{
+    unsigned at = 0;
+    while (at < n && out[at].id != LCP_DBC_LCP_DIAG2_FRAME_ID) {
+        ++at;
+    }
+    if (at == n || n >= LCP_TX_MAX_FRAMES) {
+        return n;
+    }
+    ++at;
+    memmove(&out[at + 1u], &out[at], sizeof out[0] * (n - at));
+    const lcp_secoc_t *s = &e->secoc;
+    lcp_tx_secoc_diag_t d = {
+        .cycles_rejected = sat16(s->cycles_rejected),
+        .frames_dropped = sat16(s->frames_dropped),
+        .auth_rejected = sat16((uint64_t)s->bad_mac + s->stale + s->unexpected + s->syncs_rejected),
+        .syncs = sat16(s->syncs),
+    };
+    lcp_tx_secoc_diag(&d, &out[at]);
+    return n + 1u;
 }
 
 unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES])
@@ -85,5 +121,6 @@ unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame
     d.timeouts = sat16(e->rx.timeouts);
     d.tx_dropped = sat16(e->tx_dropped);
     d.rx_errors = sat16((uint64_t)e->rx_errors + e->rx.malformed);
-    return lcp_tx_build(&e->tx, &e->out, faults, tick, &d, (tick % LCP_ECU_SLOW_EVERY) == 0u, out);
+    unsigned n = lcp_tx_build(&e->tx, &e->out, faults, tick, &d, (tick % LCP_ECU_SLOW_EVERY) == 0u, out);
+    return e->secoc.required ? add_secoc_diag(e, out, n) : n;
 }

@@ -13,6 +13,7 @@
 #include "gate.h"
 #include "lcp/lcp.h"
 #include "rx.h"
+#include "secoc.h"
 #include "tx.h"
 #include "lcp_dbc.h"
 #include "lcp_dbc_meta.h"
@@ -30,6 +31,7 @@ _Static_assert(LCP_DBC_LCP_DIAG2_CYCLE_TIME_MS == LCP_DBC_LCP_DIAG_CYCLE_TIME_MS
 typedef struct {
     lcp_planner_t planner;
     lcp_rx_t rx;
+    lcp_secoc_t secoc;       /* off unless lcp_ecu_set_key() */
     lcp_tx_t tx;
     lcp_gate_t gate;
     lcp_gate_cfg_t gate_cfg;
@@ -58,6 +60,15 @@ int lcp_ecu_check_config(const lcp_config_t *cfg, uint32_t period_us, char *msg,
 /** Initialise with a validated planner config. @return 0, or -1 (config invalid). */
 int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_t *opts, uint32_t period_us,
                  int bus_clock);
+
+/**
+ * Require authentication of every input group with key (secoc.h); frames older than
+ * trip min_trip are rejected. Call after lcp_ecu_init(). @return 0, or -1 (mbedTLS).
+ */
+int lcp_ecu_set_key(lcp_ecu_t *e, const uint8_t key[LCP_SECOC_KEY_BYTES], uint16_t min_trip);
+
+/** Release what lcp_ecu_set_key() set up (before another lcp_ecu_init() of e). */
+void lcp_ecu_free(lcp_ecu_t *e);
 
 /** One received frame at bus time now_us. */
 lcp_rx_result_t lcp_ecu_on_frame(lcp_ecu_t *e, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us);

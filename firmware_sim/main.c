@@ -21,6 +21,8 @@
 #include <math.h>
 #include <unistd.h>
 
+#include <mbedtls/platform_util.h>
+
 #include "config_file.h"
 #include "ecu.h"
 #include "transport.h"
@@ -60,7 +62,8 @@ static void usage(FILE *f)
             "  --clock C       realtime: tick every period (timerfd); bus: one tick per SIM_SYNC frame\n"
             "                  (default); trace (stream only): tick every period on the trace timestamps\n"
             "  --period-ms N   tick period, 5..100 ms (default 20)\n"
-            "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h)\n"
+            "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h);\n"
+            "                  secoc.key_file = KEYFILE requires authenticated inputs (docs/secoc.md)\n"
             "  --log FILE      event log (segment changes, faults)\n"
             "  --print-config  print the planner config in effect (defaults + --config) as a config file\n");
 }
@@ -89,9 +92,66 @@ static void log_events(uint64_t now_us, const lcp_outputs_t *o, uint8_t faults)
     }
 }
 
+/* secoc.state_file: the last trip accepted, kept across restarts (a replay of an earlier
+ * trip is rejected after a restart too). */
+static const char *g_state_file;
+static uint16_t g_state_trip;
+
+/* Read the stored trip: a missing file is trip 0. @return 0, or -1 with msg set. */
+static int read_state(const char *path, uint16_t *trip, char *msg, size_t msg_len)
+{
+    FILE *f = fopen(path, "r");
+    *trip = 0;
+    if (f == NULL) {
+        if (errno == ENOENT) {
+            return 0;
+        }
+        snprintf(msg, msg_len, "secoc.state_file %s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    unsigned long v = 0;
+    char extra;
+    int n = fscanf(f, "%lu %c", &v, &extra);
+    fclose(f);
+    if (n != 1 || v > 0xFFFFu) {
+        snprintf(msg, msg_len, "secoc.state_file %s: must hold one trip number 0..65535", path);
+        return -1;
+    }
+    *trip = (uint16_t)v;
+    return 0;
+}
+
+/* Store a newly accepted trip (write a temporary file, then rename: never half a file). */
+static void store_trip(void)
+{
+    if (g_state_file == NULL || g_ecu.secoc.trip <= g_state_trip) {
+        return;
+    }
+    char tmp[LCP_CONFIG_PATH_MAX + 8];
+    snprintf(tmp, sizeof tmp, "%s.tmp", g_state_file);
+    FILE *f = fopen(tmp, "w");
+    int ok = f != NULL && fprintf(f, "%u\n", (unsigned)g_ecu.secoc.trip) > 0;
+    ok = f != NULL && fclose(f) == 0 && ok && rename(tmp, g_state_file) == 0;
+    if (!ok) {
+        fprintf(stderr, "lcp-ecu: secoc.state_file %s: cannot write: %s\n", g_state_file, strerror(errno));
+        g_state_file = NULL; /* reported once; authentication goes on in memory */
+        return;
+    }
+    g_state_trip = g_ecu.secoc.trip;
+}
+
 static void summary(void)
 {
     const lcp_ecu_t *e = &g_ecu;
+    if (e->secoc.required) {
+        const lcp_secoc_t *s = &e->secoc;
+        fprintf(stderr,
+                "lcp-ecu: secoc: cycles ok %" PRIu32 " rejected %" PRIu32 ", frames dropped %" PRIu32
+                ", authenticators bad mac %" PRIu32 " stale %" PRIu32 " unexpected %" PRIu32 ", syncs %" PRIu32
+                " rejected %" PRIu32 ", trip %u\n",
+                s->cycles_ok, s->cycles_rejected, s->frames_dropped, s->bad_mac, s->stale, s->unexpected, s->syncs,
+                s->syncs_rejected, (unsigned)s->trip);
+    }
     fprintf(stderr,
             "lcp-ecu: %" PRIu32 " ticks, frames in %" PRIu64 " out %" PRIu64 ", faults: crc %" PRIu32 " counter %" PRIu32
             " timeouts %" PRIu32 " objlist %" PRIu32 " malformed %" PRIu32 ", tx dropped %" PRIu32 ", rx errors %" PRIu32
@@ -287,6 +347,7 @@ static int run_stream(const options_t *o)
         /* Bus clock: frames belong to the tick of the next sync; time = tick * period. */
         uint64_t now = trace_clock ? t_us : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
         lcp_rx_result_t r = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+        store_trip();
         if (r == LCP_RX_SYNC_REPEAT && !trace_clock) {
             if (answer_again(stream_emit, &ctx) < 0 || fflush(ctx.out) != 0) {
                 return EXIT_IO;
@@ -396,8 +457,14 @@ static int open_events(int can_fd, uint64_t period_us, int *sfd, int *tfd, int *
 static int run_socketcan(const options_t *o)
 {
     char msg[256];
-    uint32_t ids[LCP_RX_MAX_IDS];
+    uint32_t ids[LCP_RX_MAX_IDS + 4u];
     unsigned n_ids = lcp_rx_input_ids(ids, LCP_RX_MAX_IDS);
+    if (g_ecu.secoc.required) { /* the authenticators and the freshness sync */
+        ids[n_ids++] = LCP_DBC_SECOC_SYNC_FRAME_ID;
+        ids[n_ids++] = LCP_DBC_SECOC_AUTH_HOST_FRAME_ID;
+        ids[n_ids++] = LCP_DBC_SECOC_AUTH_REQ_FRAME_ID;
+        ids[n_ids++] = LCP_DBC_SECOC_AUTH_OBJ_FRAME_ID;
+    }
     int fd = lcp_sc_open(o->iface, ids, n_ids, msg, sizeof msg);
     if (fd < 0) {
         fprintf(stderr, "lcp-ecu: %s\n", msg);
@@ -481,6 +548,7 @@ static int run_socketcan(const options_t *o)
                     uint64_t now = realtime ? mono_us() - t_start
                                             : (have_sync ? (uint64_t)(last_sync + 1u) * period : 0u);
                     lcp_rx_result_t rr = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+                    store_trip();
                     if (rr == LCP_RX_SYNC_REPEAT && !realtime && answer_again(sc_emit, &ctx) < 0) {
                         stop = 1;
                     }
@@ -597,6 +665,31 @@ int main(int argc, char **argv)
         fprintf(stderr, "lcp-ecu: planner config rejected (period %u ms)\n", o.period_ms);
         return EXIT_CONFIG;
     }
+    if (fopts.secoc_key_file[0] != '\0') {
+        char msg[LCP_CONFIG_PATH_MAX + 128];
+        uint8_t key[LCP_SECOC_KEY_BYTES];
+        uint16_t min_trip = 0;
+        if (fopts.secoc_state_file[0] != '\0') {
+            if (read_state(fopts.secoc_state_file, &min_trip, msg, sizeof msg) != 0) {
+                fprintf(stderr, "lcp-ecu: %s: %s\n", o.config, msg);
+                return EXIT_CONFIG;
+            }
+            g_state_file = fopts.secoc_state_file;
+            g_state_trip = min_trip;
+        }
+        if (lcp_secoc_load_key(fopts.secoc_key_file, key, msg, sizeof msg) != 0) {
+            fprintf(stderr, "lcp-ecu: %s: %s\n", o.config, msg);
+            return EXIT_CONFIG;
+        }
+        int r = lcp_ecu_set_key(&g_ecu, key, min_trip);
+        mbedtls_platform_zeroize(key, sizeof key);
+        if (r != 0) {
+            fprintf(stderr, "lcp-ecu: mbedTLS cannot set up AES-128-CMAC\n");
+            return EXIT_CONFIG;
+        }
+        fprintf(stderr, "lcp-ecu: input authentication required (key from %s, trips from %u)\n",
+                fopts.secoc_key_file, (unsigned)min_trip);
+    }
     if (o.log != NULL) {
         g_log = fopen(o.log, "w");
         if (g_log == NULL) {
@@ -613,6 +706,7 @@ int main(int argc, char **argv)
     }
     int rc = o.iface != NULL ? run_socketcan(&o) : run_stream(&o);
     summary();
+    lcp_ecu_free(&g_ecu);
     if (g_log != NULL && fclose(g_log) != 0) {
         sys_fail("closing the log");
         rc = rc == 0 ? EXIT_IO : rc;

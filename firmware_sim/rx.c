@@ -60,6 +60,7 @@ static void good(lcp_rx_state_t *s, uint64_t now_us)
 {
     s->last_ok_us = now_us;
     s->seen = 1;
+    s->auth_bad = 0;
     if (s->bucket > 0u) {
         s->bucket--;
     }
@@ -318,6 +319,15 @@ lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8
     return LCP_RX_ACCEPTED;
 }
 
+void lcp_rx_auth_fail(lcp_rx_t *rx, unsigned msg_mask)
+{
+    for (unsigned i = 0; i < LCP_RX_COUNT; ++i) {
+        if ((msg_mask >> i) & 1u) {
+            rx->st[i].auth_bad = 1;
+        }
+    }
+}
+
 void lcp_rx_rebase(lcp_rx_t *rx, uint64_t now_us)
 {
     for (unsigned i = 0; i < LCP_RX_COUNT; ++i) {
@@ -334,12 +344,12 @@ static int fresh(lcp_rx_t *rx, lcp_rx_msg_t m, uint64_t now_us)
 {
     lcp_rx_state_t *s = &rx->st[m];
     uint64_t timeout_us = (uint64_t)k_rules[m].cycle_ms * k_rules[m].timeout_cycles * 1000u;
-    int ok = s->seen && now_us - s->last_ok_us <= timeout_us && s->bucket <= LCP_RX_BUCKET_LIMIT;
-    if (!ok && s->seen && !s->timed_out) {
+    int on_time = s->seen && now_us - s->last_ok_us <= timeout_us && s->bucket <= LCP_RX_BUCKET_LIMIT;
+    if (!on_time && s->seen && !s->timed_out) {
         rx->timeouts++;
     }
-    s->timed_out = (uint8_t)!ok;
-    return ok;
+    s->timed_out = (uint8_t)!on_time;
+    return on_time && !s->auth_bad; /* a failed authentication counts in secoc.c, not here */
 }
 
 uint8_t lcp_rx_fill_inputs(lcp_rx_t *rx, uint64_t now_us, int sync_required, lcp_inputs_t *in)

@@ -66,8 +66,9 @@ typedef enum {
     LCP_RX_BAD_CRC,
     LCP_RX_BAD_COUNTER,
     LCP_RX_MALFORMED,     /**< wrong length or undecodable */
-    LCP_RX_SYNC_REPEAT    /**< the last SIM_SYNC again, byte for byte: a peer that missed our
+    LCP_RX_SYNC_REPEAT,   /**< the last SIM_SYNC again, byte for byte: a peer that missed our
                                answer asks again (lockstep recovery); answer the same tick */
+    LCP_RX_AUTH_REJECTED  /**< a SecOC authenticator or sync frame rejected (secoc.h) */
 } lcp_rx_result_t;
 
 typedef struct {
@@ -75,6 +76,7 @@ typedef struct {
     uint8_t seen;
     uint8_t bucket;
     uint8_t timed_out;       /* edge detector for the timeout counter */
+    uint8_t auth_bad;        /* its last cycle failed authentication (secoc.h): invalid until a good one */
     lcp_e2e_rx_t e2e;
 } lcp_rx_state_t;
 
@@ -127,6 +129,13 @@ unsigned lcp_rx_input_ids(uint32_t *ids, unsigned max);
 
 /** Handle one received classic frame at bus time now_us. */
 lcp_rx_result_t lcp_rx_frame(lcp_rx_t *rx, uint32_t id, uint8_t dlc, const uint8_t *data, uint64_t now_us);
+
+/**
+ * An input cycle failed authentication (secoc.h): the messages in msg_mask (bits
+ * 1 << lcp_rx_msg_t) count as invalid until a frame of theirs is accepted again, as
+ * after a failed E2E check. Cost O(LCP_RX_COUNT).
+ */
+void lcp_rx_auth_fail(lcp_rx_t *rx, unsigned msg_mask);
 
 /**
  * Treat everything received so far as received at now_us. Used once by the bus clock:

@@ -46,6 +46,17 @@ void lcp_tx_alive(lcp_tx_t *tx, unsigned state, uint32_t ticks, lcp_tx_frame_t *
     lcp_e2e_protect(LCP_DBC_LCP_ALIVE_E2E_DATA_ID, tx->alive_counter++, out->data);
 }
 
+void lcp_tx_secoc_diag(const lcp_tx_secoc_diag_t *d, lcp_tx_frame_t *out)
+{
+    struct lcp_dbc_lcp_secoc_diag_t m;
+    m.cycles_rejected = d->cycles_rejected;
+    m.frames_dropped = d->frames_dropped;
+    m.auth_rejected = d->auth_rejected;
+    m.syncs = d->syncs;
+    out->id = LCP_DBC_LCP_SECOC_DIAG_FRAME_ID;
+    lcp_dbc_lcp_secoc_diag_pack(out->data, &m, 8);
+}
+
 /* Clamp a signal to its DBC range: C(MSG, SIG, value). */
 #define C(M, S, x) lcp_tx_clamp(tx, (x), LCP_DBC_##M##_##S##_MIN, LCP_DBC_##M##_##S##_MAX)
 

@@ -12,9 +12,9 @@
 #include "lcp/lcp.h"
 #include "lcp_dbc_meta.h"
 
-/** Most frames one tick sends: command, status, status2, diag, diag2, one preview frame
- *  per point, scores, and the pattern groups. */
-#define LCP_TX_MAX_FRAMES (5u + LCP_PREVIEW_POINTS + 1u + LCP_DBC_LCP_PATTERN_GROUPS)
+/** Most frames one tick sends: command, status, status2, diag, diag2, the SecOC diag
+ *  (with authentication), one preview frame per point, scores, and the pattern groups. */
+#define LCP_TX_MAX_FRAMES (6u + LCP_PREVIEW_POINTS + 1u + LCP_DBC_LCP_PATTERN_GROUPS)
 
 typedef struct {
     uint32_t id;
@@ -42,6 +42,14 @@ double lcp_tx_clamp(lcp_tx_t *tx, double x, double lo, double hi);
  */
 unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint32_t tick, const lcp_tx_diag_t *diag,
                       int slow, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES]);
+
+/** SecOC counters (LCP_SECOC_DIAG), each saturated to 16 bits by the caller. */
+typedef struct {
+    uint16_t cycles_rejected, frames_dropped, auth_rejected, syncs;
+} lcp_tx_secoc_diag_t;
+
+/** The LCP_SECOC_DIAG frame. */
+void lcp_tx_secoc_diag(const lcp_tx_secoc_diag_t *d, lcp_tx_frame_t *out);
 
 /** LCP_ALIVE state values (the DBC's VAL_ table). */
 #define LCP_ALIVE_READY 0u

@@ -2,7 +2,8 @@
 
 Writes, from dbc/lcp.dbc:
   lcp_dbc_meta.h  physical MIN/MAX per signal (for clamp-before-encode), the E2E data
-                  id of each protected message, the object slots (count, first ids),
+                  id of each protected message, the SecOC data id of each authenticator,
+                  the object slots (count, first ids),
                   the pattern frame layout, the VAL_ choices of LCP_STATUS, and
                   compile-time checks that the planner (lcp_types.h, lcp_limits.h)
                   agrees with all of it;
@@ -103,6 +104,9 @@ def generate(dbc_path: str, out_dir: str) -> None:
         did = m.dbc.attributes.get("LcpE2EDataId") if m.dbc else None
         if did is not None and did.value:
             meta.append(f"#define LCP_DBC_{mu}_E2E_DATA_ID ({did.value}u)")
+        sid = m.dbc.attributes.get("LcpSecOCDataId") if m.dbc else None
+        if sid is not None and sid.value:
+            meta.append(f"#define LCP_DBC_{mu}_SECOC_DATA_ID ({sid.value}u)")
         for s in m.signals:
             su = c_name(s.name).upper()
             if s.minimum is None or s.maximum is None:
