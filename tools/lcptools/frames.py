@@ -3,6 +3,7 @@
 Schedule (DBC cycle times, tick = 20 ms): HOST_MOTION and HOST_LANE every tick,
 LC_REQUEST and the object list (OBJ_HEADER, then OBJ_A_kk / OBJ_B_kk per slot) every
 5th tick, and SIM_SYNC last, so the ECU ticks after it has all inputs of the tick.
+With a SecOC signer, each group's authenticator follows the group (docs/secoc.md).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from lcptools.dbc import Encoder, every_ticks, object_slots
+from lcptools.secoc import Signer
 
 SIDES = {"none": 0, "left": 1, "right": 2}
 
@@ -79,6 +81,8 @@ class FrameSource:
     #: (the nearest are kept: the world sorts them by distance). Reported by the run summary.
     overflows: int = 0
     objects_cut: int = 0
+    #: With a signer (lcptools.secoc.Signer), every cycle gets its SecOC authenticators.
+    signer: Signer | None = None
 
     def object_frames(self, objs: list[Obj]) -> list[tuple[int, bytes]]:
         if len(objs) > object_slots():
@@ -107,4 +111,4 @@ class FrameSource:
             if send_objects:
                 frames += self.object_frames(objs)
         frames.append(self.sync_frame(tick))
-        return frames
+        return self.signer.sign(tick, frames) if self.signer is not None else frames

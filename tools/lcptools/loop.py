@@ -19,6 +19,7 @@ import can
 from lcptools.dbc import check, data_id, database, decode_signals, every_ticks, pattern_layout
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
+from lcptools.secoc import Signer
 from lcptools.world import World
 
 #: Slow output frames (diag, preview, scores, pattern) come every this many ticks (DBC).
@@ -103,15 +104,20 @@ Injector = Callable[[int, list[tuple[int, bytes]], FrameSource], list[tuple[int,
 
 
 def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = False,
-        timeout_s: float = 10.0, progress=None, inject: Injector | None = None) -> Run:
+        timeout_s: float = 10.0, progress=None, inject: Injector | None = None,
+        signer: Signer | None = None) -> Run:
+    """One scenario in closed loop. With a signer, every input cycle is authenticated
+    (docs/secoc.md; lcp-ecu needs the same key in its secoc.key_file), and the ECU's last
+    LCP_SECOC_DIAG counters land in the run's stats."""
     world = World(sc)
-    src = FrameSource()
+    src = FrameSource(signer=signer)
     result = Run(scenario=sc, transport=transport)
     n_ticks = int(round(sc.duration_s / world.dt))
     t0 = time.monotonic()
     last_pattern: list[float] = [0.0] * PATTERN_ROWS
     last_scores = {}
     segment = 0
+    secoc_diag: dict[str, Any] = {}
     for k in range(n_ticks):
         world.update_request(segment)
         frames = src.tick_frames(k, world.host_frame(), world.request_frame(), world.objects())
@@ -126,6 +132,8 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
         send_tick()
         out = wait_outputs(bus, k, timeout_s, resend=send_tick, stats=result.stats)
         cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
+        if "LCP_SECOC_DIAG" in out:
+            secoc_diag = out["LCP_SECOC_DIAG"]
         segment = int(st["Segment"])
         if out["pattern"]:
             last_pattern = [out["pattern"][g][f"Row{i}"] for g in range(PATTERN_GROUPS)
@@ -155,6 +163,9 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
         if progress is not None:
             progress(k + 1, n_ticks)
     result.wall_s = time.monotonic() - t0
+    for key, n in secoc_diag.items():
+        if n:
+            result.stats[f"secoc {key}"] = int(n)
     for key, n in src.enc.saturated.items():
         result.stats[f"saturated {key}"] = n
     if src.objects_cut:

@@ -20,6 +20,7 @@ from tqdm import tqdm
 from lcptools import evaluate, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
+from lcptools.secoc import SecocError, Signer, load_key
 from lcptools.paths import ROOT, ecu_binary
 from lcptools.streambus import StreamBus
 
@@ -35,11 +36,16 @@ def expand(paths: list[str]) -> list[Path]:
     return out
 
 
-def config_file(sc: scenario.Scenario, folder: Path) -> Path | None:
-    if not sc.planner:
+def config_file(sc: scenario.Scenario, folder: Path, secoc_key: str | Path | None = None) -> Path | None:
+    """lcp-ecu's config for a scenario: its planner keys, and secoc.key_file when the
+    inputs are authenticated. None when there is nothing to set."""
+    if not sc.planner and secoc_key is None:
         return None
     f = folder / f"{sc.name}.cfg"
-    f.write_text("".join(f"{k} = {v!r}\n" for k, v in sc.planner.items()))
+    lines = [f"{k} = {v!r}\n" for k, v in sc.planner.items()]
+    if secoc_key is not None:
+        lines.append(f"secoc.key_file = {Path(secoc_key).resolve()}\n")
+    f.write_text("".join(lines))
     return f
 
 
@@ -92,10 +98,11 @@ def ecu_on_iface(iface: str, cfg: Path | str | None, preset: str, clock: str = "
 
 
 def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool = False,
-            progress: bool = False) -> loop.Run:
+            progress: bool = False, secoc_key: str | None = None) -> loop.Run:
     sc = scenario.load(path)
+    signer = Signer.from_file(secoc_key) if secoc_key is not None else None
     with tempfile.TemporaryDirectory(prefix="lcp-run-") as tmp:
-        cfg = config_file(sc, Path(tmp))
+        cfg = config_file(sc, Path(tmp), secoc_key)
         bar = tqdm(total=int(round(sc.duration_s / tick_s())), desc=sc.name, unit="tick", leave=False,
                    disable=not progress, file=sys.stderr)
 
@@ -106,13 +113,13 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
             if transport == "stream":
                 bus: can.BusABC = StreamBus(ecu=ecu_binary(preset), config=cfg)
                 try:
-                    return loop.run(sc, bus, transport="stream", progress=tick)
+                    return loop.run(sc, bus, transport="stream", progress=tick, signer=signer)
                 finally:
                     bus.shutdown()
             with ecu_on_iface(iface, cfg, preset):
                 with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as bus:
                     return loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
-                                    timeout_s=30.0)
+                                    timeout_s=30.0, signer=signer)
         finally:
             bar.close()
 
@@ -120,7 +127,8 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 def _worker(args: tuple) -> dict[str, Any]:
     path, transport, iface, preset, plots = args[:5]
     realtime = bool(args[5]) if len(args) > 5 else False
-    r = run_one(Path(path), transport, iface, preset, realtime=realtime)
+    secoc_key = args[6] if len(args) > 6 else None
+    r = run_one(Path(path), transport, iface, preset, realtime=realtime, secoc_key=secoc_key)
     m = evaluate.evaluate(r)
     if plots:
         m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
@@ -147,7 +155,13 @@ def main(args) -> int:
     if args.realtime and args.transport != "socketcan":
         print("lcp run: --realtime needs --transport socketcan", file=sys.stderr)
         return 2
-    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime) for p in paths]
+    if args.secoc_key is not None:
+        try:
+            load_key(args.secoc_key)
+        except SecocError as e:
+            print(f"lcp run: {e}", file=sys.stderr)
+            return 2
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, args.secoc_key) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -162,7 +176,7 @@ def main(args) -> int:
             for j in jobs:
                 results.append(_worker(j))
                 bar.update(1)
-    except loop.LoopError as e:
+    except (loop.LoopError, SecocError) as e:
         print(f"lcp run: {e}", file=sys.stderr)
         return 1
     finally:
@@ -195,4 +209,12 @@ def add_parser(sub) -> None:
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
     p.add_argument("--realtime", action="store_true", help="pace the ticks at wall-clock time (socketcan only)")
+    add_secoc_argument(p)
     p.set_defaults(func=main)
+
+
+def add_secoc_argument(p: argparse.ArgumentParser) -> None:
+    """--secoc-key FILE: the option every command that sends input frames takes."""
+    p.add_argument("--secoc-key", metavar="FILE", default=None,
+                   help="authenticate the input frames with this key file (32 hex digits, mode 600; "
+                   "lcp-ecu gets it as secoc.key_file and requires authentication; docs/secoc.md)")
