@@ -39,7 +39,9 @@ def test_bus_load_budget() -> None:
     worst = bus_load(True)
     print(f"\nbus load at 500 kbit/s, 32 objects: nominal {nominal:.1%}, worst-case stuffing {worst:.1%}")
     assert frame_bits(8, True) == 135 and frame_bits(8, False) == 111
-    # Independent count: 6 frames every 20 ms, 1 + 1 + 64 + 2 + 8 + 1 + 4 = 81 frames every 100 ms,
-    # and the LCP_ALIVE heartbeat once a second.
-    assert abs(worst - (6 * 50 + 81 * 10 + 1) * 135 / 500_000) < 1e-12
+    # Independent count: 6 frames every 20 ms + SECOC_AUTH_HOST, 1 + 1 + 64 + 2 + 8 + 1 + 4 = 81
+    # frames every 100 ms + SECOC_AUTH_REQ, SECOC_AUTH_OBJ and LCP_SECOC_DIAG, and the
+    # LCP_ALIVE heartbeat and SECOC_SYNC once a second (docs/secoc.md: 32.2 %).
+    assert abs(worst - ((6 + 1) * 50 + (81 + 3) * 10 + 1 + 1) * 135 / 500_000) < 1e-12
+    assert abs(worst - 0.32184) < 1e-12
     assert worst <= 0.40
