@@ -1,12 +1,12 @@
 # firmware_sim/: the ECU-sim host process lcp-ecu (thin shell around lib/).
 # mbedTLS (Debian libmbedtls-dev) gives AES-128-CMAC for SecOC (secoc.c). Its static
 # libmbedcrypto is linked, so lcp-ecu needs no mbedTLS shared library where it runs (the VM).
-find_path(LCP_MBEDTLS_INCLUDE_DIR mbedtls/cmac.h REQUIRED)
-find_library(LCP_MBEDCRYPTO_LIBRARY NAMES libmbedcrypto.a mbedcrypto REQUIRED)
+find_path(MBEDTLS_INCLUDE_DIR mbedtls/cmac.h REQUIRED)
+find_library(MBEDCRYPTO_LIBRARY NAMES libmbedcrypto.a mbedcrypto REQUIRED)
 add_library(lcp_ecu_core STATIC e2e.c rx.c secoc.c tx.c gate.c config_file.c ecu.c stream.c socketcan.c)
 target_include_directories(lcp_ecu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(lcp_ecu_core SYSTEM PUBLIC ${LCP_MBEDTLS_INCLUDE_DIR})
-target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc ${LCP_MBEDCRYPTO_LIBRARY} PRIVATE lcp_flags)
+target_include_directories(lcp_ecu_core SYSTEM PUBLIC ${MBEDTLS_INCLUDE_DIR})
+target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc ${MBEDCRYPTO_LIBRARY} PRIVATE lcp_flags)
 # Host code on Linux: POSIX/Linux APIs (SocketCAN, epoll, timerfd) need _GNU_SOURCE
 # per file; the C standard stays C11 without extensions.
 
