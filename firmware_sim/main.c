@@ -146,9 +146,9 @@ static void summary(void)
     if (e->secoc.required) {
         const lcp_secoc_t *s = &e->secoc;
         fprintf(stderr,
-                "lcp-ecu: secoc: cycles ok %" PRIu32 " rejected %" PRIu32 ", frames dropped %" PRIu32
-                ", authenticators bad mac %" PRIu32 " stale %" PRIu32 " unexpected %" PRIu32 ", syncs %" PRIu32
-                " rejected %" PRIu32 ", trip %u\n",
+                "lcp-ecu: secoc: cycles ok %" PRIu32 ", cycles rejected %" PRIu32 ", frames dropped %" PRIu32
+                ", bad mac %" PRIu32 ", stale %" PRIu32 ", unexpected %" PRIu32 ", syncs %" PRIu32
+                ", syncs rejected %" PRIu32 ", trip %u\n",
                 s->cycles_ok, s->cycles_rejected, s->frames_dropped, s->bad_mac, s->stale, s->unexpected, s->syncs,
                 s->syncs_rejected, (unsigned)s->trip);
     }
