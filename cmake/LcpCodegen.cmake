@@ -30,6 +30,10 @@ add_custom_command(
 add_library(lcp_dbc STATIC ${LCP_GEN_DIR}/ecu/lcp_dbc.c ${LCP_GEN_DIR}/lcp_dbc_meta.h)
 target_include_directories(lcp_dbc PUBLIC ${LCP_GEN_DIR}/ecu ${LCP_GEN_DIR})
 target_link_libraries(lcp_dbc PRIVATE lcp_flags PUBLIC m)
+# cantools emits the 64-bit pack helpers for the SecOC MACs the ECU only unpacks; clang
+# warns about unused static inline functions, gcc does not.
+# (a source property: it comes after the shared warning flags on the command line).
+set_source_files_properties(${LCP_GEN_DIR}/ecu/lcp_dbc.c PROPERTIES COMPILE_OPTIONS -Wno-unused-function)
 
 add_executable(lcp-codec-probe ${LCP_GEN_DIR}/full/lcp_dbc.c ${LCP_GEN_DIR}/codec_probe.c ${LCP_GEN_DIR}/lcp_dbc_meta.h)
 target_include_directories(lcp-codec-probe PRIVATE ${LCP_GEN_DIR}/full ${LCP_GEN_DIR})

@@ -1,5 +1,8 @@
 /* libFuzzer target: candump text -> stream parser -> rx (validity, E2E, object list) ->
- * planner tick on every SIM_SYNC -> tx. Outputs are checked frame by frame. */
+ * planner tick on every SIM_SYNC -> tx. Outputs are checked frame by frame. An input that
+ * starts with the line "#secoc" runs with authentication required (docs/secoc.md) under
+ * the fixed key below (corpus/stream/secoc_*.log are signed with it), so the
+ * authenticator, sync and hold/release paths are fuzzed too. */
 #include <stdint.h>
 #include <string.h>
 
@@ -9,12 +12,19 @@
 
 static lcp_ecu_t g_ecu;
 
+/* The fuzzing key: 00 01 .. 0f (tools/lcptools/secoc.py signs the seeds with it). */
+static const uint8_t k_fuzz_key[LCP_SECOC_KEY_BYTES] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     lcp_config_t cfg;
     lcp_config_default(&cfg);
     lcp_ecu_file_opts_t opts = {.gate_steer_rate_max_radps = 0.5, .tick_s_set = 0};
     if (lcp_ecu_init(&g_ecu, &cfg, &opts, 20000u, 1) != 0) {
+        abort();
+    }
+    int secoc = size >= 7u && memcmp(data, "#secoc\n", 7) == 0;
+    if (secoc && lcp_ecu_set_key(&g_ecu, k_fuzz_key, 0) != 0) {
         abort();
     }
     char line[LCP_STREAM_LINE_MAX * 2];
@@ -47,5 +57,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             fuzz_check_frames(out, k, &cfg, 0.02, &a_prev);
         }
     }
+    /* What was held back is never more than the largest cycle. */
+    for (unsigned g = 0; g < LCP_SECOC_GROUPS; ++g) {
+        FUZZ_REQUIRE(g_ecu.secoc.g[g].n_held <= LCP_SECOC_MAX_HELD, "held frames");
+    }
+    FUZZ_REQUIRE(secoc == (int)g_ecu.secoc.required, "authentication state");
+    lcp_ecu_free(&g_ecu);
     return 0;
 }

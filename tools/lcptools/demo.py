@@ -10,12 +10,16 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
+from pathlib import Path
 
 from lcptools import bus, vm
 from lcptools.paths import ROOT, VENV_PYTHON
+from lcptools.secoc import add_secoc_argument, key_ok
 
 
 def run(args) -> int:
+    if not key_ok("lcp demo", args.secoc_key):
+        return 2
     print("lcp demo: building (release)", flush=True)
     if subprocess.run(["cmake", "--preset", "release", "-Wno-dev"], cwd=ROOT, stdout=subprocess.DEVNULL).returncode:
         return 1
@@ -23,6 +27,8 @@ def run(args) -> int:
         print("lcp demo: build failed (run `cmake --build --preset release` to see why)", file=sys.stderr)
         return 1
     inner = [str(VENV_PYTHON), "-m", "lcptools.demo_inner", "--out", str(args.out), "--preset", "release"]
+    if args.secoc_key:
+        inner += ["--secoc-key", str(Path(args.secoc_key).resolve())]
     if bus.kernel_has_can():
         ok, msg = bus.bus_up("vcan0")
         print(f"lcp demo: {msg}")
@@ -42,4 +48,5 @@ def add_parser(sub) -> None:
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default=str(ROOT / "out" / "demo"), help="folder for results and plots (default out/demo)")
     p.add_argument("--timeout", type=float, default=900.0, help="hard limit of the VM run, seconds")
+    add_secoc_argument(p)
     p.set_defaults(func=run)

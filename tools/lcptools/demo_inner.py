@@ -25,11 +25,13 @@ def main() -> int:
     ap.add_argument("--out", required=True)
     ap.add_argument("--preset", default="release")
     ap.add_argument("--iface", default="vcan0")
+    ap.add_argument("--secoc-key", default=None, help="authenticate the input frames (docs/secoc.md)")
     a = ap.parse_args()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     kernel = subprocess.run(["uname", "-r"], capture_output=True, text=True).stdout.strip()
-    print(f"lcp demo: kernel {kernel}, bus {a.iface}", flush=True)
+    print(f"lcp demo: kernel {kernel}, bus {a.iface}"
+          + (", inputs authenticated (SecOC)" if a.secoc_key else ""), flush=True)
     results = []
     for i, name in enumerate(SCENARIOS):
         path = ROOT / "tools" / "scenarios" / name
@@ -39,7 +41,7 @@ def main() -> int:
             # a late candump only shows later frames).
             dump = subprocess.Popen(["candump", "-n", "24", "-t", "z", a.iface], stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
-        run = runcmd.run_one(path, "socketcan", a.iface, a.preset, progress=True)
+        run = runcmd.run_one(path, "socketcan", a.iface, a.preset, progress=True, secoc_key=a.secoc_key)
         m = evaluate.evaluate(run)
         m["plots"] = [str(p) for p in plots.plot_run(run, out)]
         (out / f"{m['scenario']}.json").write_text(json.dumps(m, indent=2, default=str))

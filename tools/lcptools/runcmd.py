@@ -20,7 +20,7 @@ from tqdm import tqdm
 from lcptools import evaluate, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
-from lcptools.secoc import SecocError, Signer, load_key
+from lcptools.secoc import SecocError, Signer, add_secoc_argument, key_ok
 from lcptools.paths import ROOT, ecu_binary
 from lcptools.streambus import StreamBus
 
@@ -155,12 +155,8 @@ def main(args) -> int:
     if args.realtime and args.transport != "socketcan":
         print("lcp run: --realtime needs --transport socketcan", file=sys.stderr)
         return 2
-    if args.secoc_key is not None:
-        try:
-            load_key(args.secoc_key)
-        except SecocError as e:
-            print(f"lcp run: {e}", file=sys.stderr)
-            return 2
+    if not key_ok("lcp run", args.secoc_key):
+        return 2
     jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, args.secoc_key) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
@@ -211,10 +207,3 @@ def add_parser(sub) -> None:
     p.add_argument("--realtime", action="store_true", help="pace the ticks at wall-clock time (socketcan only)")
     add_secoc_argument(p)
     p.set_defaults(func=main)
-
-
-def add_secoc_argument(p: argparse.ArgumentParser) -> None:
-    """--secoc-key FILE: the option every command that sends input frames takes."""
-    p.add_argument("--secoc-key", metavar="FILE", default=None,
-                   help="authenticate the input frames with this key file (32 hex digits, mode 600; "
-                   "lcp-ecu gets it as secoc.key_file and requires authentication; docs/secoc.md)")

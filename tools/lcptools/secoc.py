@@ -20,8 +20,10 @@ import fcntl
 import hashlib
 import os
 import stat
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from cryptography.hazmat.primitives.ciphers import algorithms
 from cryptography.hazmat.primitives.cmac import CMAC
@@ -157,6 +159,26 @@ def next_trip(key: bytes) -> int:
         fh.flush()
         os.fsync(fh.fileno())
     return trip
+
+
+def add_secoc_argument(p: Any) -> None:
+    """--secoc-key FILE: the option of every command that sends input frames."""
+    p.add_argument("--secoc-key", metavar="FILE", default=None,
+                   help="authenticate the input frames with this key file (32 hex digits on one line, "
+                   "mode 600); lcp-ecu gets it as secoc.key_file and then requires authentication "
+                   "(docs/secoc.md)")
+
+
+def key_ok(prog: str, path: str | None) -> bool:
+    """Check a --secoc-key before anything runs: False after a one-line message."""
+    if path is None:
+        return True
+    try:
+        load_key(path)
+    except SecocError as e:
+        print(f"{prog}: {e}", file=sys.stderr)
+        return False
+    return True
 
 
 @dataclass

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 from lcptools.dbc import data_id, database, decode_signals, protect
 from lcptools.frames import FrameSource
@@ -65,3 +66,58 @@ class Forger:
         # The freshness the receiver takes next (one past the genuine cycle's): only the MAC is wrong.
         fresh = (int.from_bytes(genuine[:2], "little") + 1) & 0xFFFF if genuine is not None else 0
         return [(auth_id, fresh.to_bytes(2, "little") + os.urandom(6))]
+
+
+class ForgingNode:
+    """A second node on a SocketCAN bus (its own socket, its own thread): for every genuine
+    LC_REQUEST it sees it sends a forged one asking for `direction`, and with mac="wrong"
+    an SECOC_AUTH_REQ with the next freshness and a random MAC. `sent` counts the forged
+    input frames. Use as a context manager around the run."""
+
+    def __init__(self, iface: str, mac: str = "none", direction: int = 1) -> None:
+        import can
+
+        self._bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
+        self._forger = Forger(mac=mac, direction=direction)
+        self._stop = False
+        self.sent = 0
+        self._thread: Any = None
+
+    def __enter__(self) -> "ForgingNode":
+        import threading
+
+        self._thread = threading.Thread(target=self._run, name="forging-node", daemon=True)
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop = True
+        if self._thread is not None:
+            self._thread.join(timeout=10)
+        self._bus.shutdown()
+
+    def _run(self) -> None:
+        import can
+
+        req = _msg("LC_REQUEST").frame_id
+        auth = _msg(AUTH_REQ).frame_id
+        last_auth: bytes | None = None
+        while not self._stop:
+            m = self._bus.recv(timeout=0.1)
+            if m is None:
+                continue
+            if m.arbitration_id == auth:
+                last_auth = bytes(m.data)
+                continue
+            if m.arbitration_id != req:
+                continue
+            out = [forge("LC_REQUEST", bytes(m.data), {"Direction": self._forger.direction})]
+            if self._forger.mac == "wrong":
+                out += self._forger._auth(auth, last_auth)
+            for fid, data in out:
+                try:
+                    self._bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
+                except can.CanError:
+                    continue
+                if fid == req:
+                    self.sent += 1

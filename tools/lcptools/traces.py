@@ -22,6 +22,7 @@ import can
 
 from lcptools.dbc import database, decode_signals
 from lcptools.paths import ecu_binary
+from lcptools.secoc import add_secoc_argument
 
 SYNC_ID = 0x100
 STATUS2_ID = 0x182
@@ -33,6 +34,9 @@ def input_ids() -> set[int]:
 
 #: lcp-ecu's frames that are not outputs of a tick: the readiness heartbeat.
 NOT_TICK_OUTPUTS = {"LCP_ALIVE"}
+#: Outputs that exist only with authentication (docs/secoc.md): not compared with a golden trace.
+SECOC_OUTPUTS = {"LCP_SECOC_DIAG"}
+SECOC_INPUTS = {"SECOC_SYNC", "SECOC_AUTH_HOST", "SECOC_AUTH_REQ", "SECOC_AUTH_OBJ"}
 
 
 def output_ids() -> set[int]:
@@ -114,6 +118,8 @@ def _ticks(msgs: list[can.Message]) -> dict[tuple[int, str], dict[str, Any]]:
         if m.arbitration_id not in output_ids():
             continue
         msg = db.get_message_by_frame_id(m.arbitration_id)
+        if msg.name in SECOC_OUTPUTS:
+            continue
         sig = decode_signals(msg, bytes(m.data))
         if msg.name == "LCP_COMMAND":
             tick += 1  # the first output frame of every tick
@@ -164,6 +170,9 @@ def replay_stream(inputs: list[can.Message], config: str | None = None) -> list[
         r = subprocess.run(argv, capture_output=True, text=True)
         if r.returncode != 0:
             raise SystemExit(f"lcp replay: lcp-ecu failed: {r.stderr.strip()}")
+        for ln in r.stderr.splitlines():
+            if "lcp-ecu: secoc:" in ln:  # what authentication took and rejected
+                print(f"lcp replay: {ln.removeprefix('lcp-ecu: ')}")
         return list(can.LogReader(str(Path(tmp) / "out.log")))
 
 
@@ -208,7 +217,37 @@ def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config:
     return got
 
 
+def sign_inputs(inputs: list[can.Message], signer: Any) -> list[can.Message]:
+    """The trace's input frames authenticated afresh: its SecOC frames dropped, each tick
+    (the frames up to and with its SIM_SYNC) signed as one cycle of a new trip."""
+    secoc = {database().get_message_by_name(n).frame_id for n in SECOC_INPUTS}
+    out: list[can.Message] = []
+    tick: list[can.Message] = []
+    k = 0
+    for m in inputs:
+        if m.arbitration_id in secoc:
+            continue
+        tick.append(m)
+        if m.arbitration_id == SYNC_ID:
+            t = m.timestamp
+            for fid, data in signer.sign(k, [(x.arbitration_id, bytes(x.data)) for x in tick]):
+                out.append(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=t))
+            tick = []
+            k += 1
+    return out
+
+
+def _secoc_config(config: str | None, key: str, folder: Path) -> str:
+    """A config: the given one's lines and secoc.key_file."""
+    text = Path(config).read_text() if config else ""
+    f = folder / "replay.cfg"
+    f.write_text(text + ("" if text.endswith("\n") or not text else "\n") + f"secoc.key_file = {Path(key).resolve()}\n")
+    return str(f)
+
+
 def cmd_replay(args) -> int:
+    from lcptools.secoc import SecocError, Signer, key_ok
+
     msgs = read(args.trace)
     ins = input_ids()
     inputs = [m for m in msgs if m.arbitration_id in ins and not m.is_extended_id]
@@ -216,10 +255,25 @@ def cmd_replay(args) -> int:
         print("lcp replay: the trace has no SIM_SYNC frames (lcp-ecu ticks on them); record it with the simulator",
               file=sys.stderr)
         return 2
-    if args.stream:
-        got = replay_stream(inputs, args.config)
-    else:
-        got = replay_socketcan(inputs, args.iface, args.timing, args.config)
+    if args.as_recorded and not args.secoc_key:
+        print("lcp replay: --as-recorded needs --secoc-key", file=sys.stderr)
+        return 2
+    if not key_ok("lcp replay", args.secoc_key):
+        return 2
+    with tempfile.TemporaryDirectory(prefix="lcp-replay-cfg-") as tmp:
+        config = args.config
+        if args.secoc_key:
+            config = _secoc_config(args.config, args.secoc_key, Path(tmp))
+            if not args.as_recorded:
+                try:
+                    inputs = sign_inputs(inputs, Signer.from_file(args.secoc_key))
+                except SecocError as e:
+                    print(f"lcp replay: {e}", file=sys.stderr)
+                    return 2
+        if args.stream:
+            got = replay_stream(inputs, config)
+        else:
+            got = replay_socketcan(inputs, args.iface, args.timing, config)
     print(f"lcp replay: {len(inputs)} input frames in, {len(got)} output frames out")
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
@@ -260,4 +314,8 @@ def add_parsers(sub) -> None:
     p.add_argument("--golden", help="trace of expected outputs")
     p.add_argument("--out", help="write the recorded outputs here (format by suffix)")
     p.add_argument("--config", help="lcp-ecu config file")
+    add_secoc_argument(p)
+    p.add_argument("--as-recorded", action="store_true",
+                   help="with --secoc-key: send the trace's frames as recorded (its own authenticators: a replay "
+                   "attack, rejected by lcp-ecu) instead of signing them afresh as a new trip")
     p.set_defaults(func=cmd_replay)

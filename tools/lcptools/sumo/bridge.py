@@ -30,6 +30,7 @@ import can
 from lcptools import loop
 from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
+from lcptools.secoc import Signer
 from lcptools.sumo import net
 from lcptools.sumo.geometry import Box, overlap
 from lcptools.sumo.worldfile import SumoWorld
@@ -276,8 +277,10 @@ class _Driver:
 
 def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory: Callable[[Path | None], Any]
                 | None = None, cache: Path, transport: str = "stream", progress: Callable[[int, int], None] | None = None,
-                timeout_s: float = 30.0, keep_rows: bool = True, observer: Observer | None = None) -> Episode:
+                timeout_s: float = 30.0, keep_rows: bool = True, observer: Observer | None = None,
+                secoc_key: str | None = None) -> Episode:
     """Run one episode. bus_factory(config_file) opens the bus to lcp-ecu (driver lcp).
+    With secoc_key (a key file) the input frames are authenticated (docs/secoc.md).
     observer(tick, libsumo, host truth, frames sent) is called every tick before the
     SUMO step (tests use it to compare what lcp was told with SUMO's own view)."""
     dt = tick_s()
@@ -305,16 +308,20 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
                 ls.vehicle.setSpeedMode("host", 0)
                 ls.vehicle.setLaneChangeMode("host", 0)
                 cfg = None
-                if world.planner:
+                if world.planner or secoc_key:
                     cfg = work / "planner.cfg"
-                    cfg.write_text("".join(f"{k} = {v!r}\n" for k, v in world.planner.items()))
+                    lines = [f"{k} = {v!r}\n" for k, v in world.planner.items()]
+                    if secoc_key:
+                        lines.append(f"secoc.key_file = {Path(secoc_key).resolve()}\n")
+                    cfg.write_text("".join(lines))
                 assert bus_factory is not None
                 bus = bus_factory(cfg)
             elif not world.mandatory:
                 ls.vehicle.setLaneChangeMode("host", LCM_REQUEST_ONLY)
             ep.rows = []
             t0 = time.monotonic()
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer)
+            signer = Signer.from_file(secoc_key) if driver == "lcp" and secoc_key else None
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, signer)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -326,10 +333,10 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool, observer: Observer | None) -> None:
+          keep_rows: bool, observer: Observer | None, signer: Signer | None = None) -> None:
     dt = tick_s()
     road = world.road
-    src = FrameSource()
+    src = FrameSource(signer=signer)
     idmap = IdMap()
     slots = object_slots()
     drv = _Driver({"none": 0, "left": 1, "right": 2}[world.direction])

@@ -11,6 +11,7 @@ import yaml
 from tqdm import tqdm
 
 from lcptools.paths import ROOT, ecu_binary
+from lcptools.secoc import add_secoc_argument, key_ok
 
 
 def parse_sets(items: list[str]) -> dict[str, Any]:
@@ -34,6 +35,8 @@ def main(args: Any) -> int:
         print(f"lcp sumo: {e}", file=sys.stderr)
         return 2
     drivers = ["lcp", "sumo"] if args.driver == "both" else [args.driver]
+    if not key_ok("lcp sumo", args.secoc_key):
+        return 2
     if "lcp" in drivers and not ecu_binary(args.preset).exists():
         print(f"lcp sumo: {ecu_binary(args.preset)} is not built (cmake --preset {args.preset} && "
               f"cmake --build --preset {args.preset})", file=sys.stderr)
@@ -41,7 +44,7 @@ def main(args: Any) -> int:
     out = Path(args.out)
     jobs = [episode.Job(world=str(args.world), seed=args.seed, driver=d, overrides=overrides,
                         transport=args.transport, iface=args.iface, preset=args.preset, out=str(out),
-                        plots=not args.no_plots) for d in drivers]
+                        plots=not args.no_plots, secoc_key=args.secoc_key) for d in drivers]
     results: list[dict[str, Any]] = []
     bar = tqdm(total=len(jobs), desc=f"{world.name} seed {args.seed}", unit="episode", file=sys.stderr)
     try:
@@ -97,4 +100,5 @@ def add_parser(sub: Any) -> None:
                    help="override a world-file key, e.g. --set traffic.flow_vph_per_lane=2000 (repeatable)")
     p.add_argument("--out", default=str(ROOT / "out" / "sumo"), help="results folder (default out/sumo)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_secoc_argument(p)
     p.set_defaults(func=main)

@@ -35,11 +35,12 @@ class Job:
     out: str | None = None  # folder for JSON and plots, or None
     plots: bool = False
     keep_rows: bool = True
+    secoc_key: str | None = None  # key file: authenticated inputs (docs/secoc.md)
 
     @property
     def key(self) -> str:
         over = ",".join(f"{k}={v}" for k, v in sorted(self.overrides.items()))
-        return f"{Path(self.world).stem}|{over}|{self.seed}|{self.driver}"
+        return f"{Path(self.world).stem}|{over}|{self.seed}|{self.driver}" + ("|secoc" if self.secoc_key else "")
 
 
 class _SocketcanEcu:
@@ -82,7 +83,7 @@ def run_job(job: Job) -> dict[str, Any]:
         return StreamBus(ecu=ecu_binary(job.preset), config=cfg)
 
     ep = bridge.run_episode(world, job.seed, driver=job.driver, bus_factory=factory, cache=NET_CACHE,
-                            transport=job.transport, keep_rows=True)
+                            transport=job.transport, keep_rows=True, secoc_key=job.secoc_key)
     m = metrics.episode_metrics(ep)
     m["key"] = job.key
     m["overrides"] = dict(job.overrides)

@@ -49,6 +49,7 @@ from tqdm import tqdm
 
 from lcptools.paths import ROOT
 from lcptools.scenario import ScenarioError, _Ctx
+from lcptools.secoc import add_secoc_argument, key_ok
 from lcptools.sumo.episode import Job, run_job
 from lcptools.sumo.worldfile import WorldError, load
 
@@ -427,6 +428,8 @@ def main(args: Any) -> int:
     if "lcp" in camp.drivers and not ecu_binary(args.preset).exists():
         print(f"lcp sweep: {ecu_binary(args.preset)} is not built", file=sys.stderr)
         return 2
+    if not key_ok("lcp sweep", args.secoc_key):
+        return 2
     out = Path(args.out) if args.out else ROOT / "out" / "sweep" / camp.name
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / "episodes.csv"
@@ -441,7 +444,8 @@ def main(args: Any) -> int:
         print(f"lcp sweep: {csv_path} came from another lcp-ecu build, campaign or co-simulation code: "
               f"set aside as episodes.csv.stale, running the campaign afresh", file=sys.stderr)
     fp_path.write_text(fp + "\n")
-    jobs = camp.jobs(preset=args.preset, keep_rows=True)
+    jobs = camp.jobs(preset=args.preset, keep_rows=True,
+                     secoc_key=str(Path(args.secoc_key).resolve()) if args.secoc_key else None)
     have = {r["key"] for r in read_rows(csv_path)}
     todo = [j for j in jobs if j.key not in have]
     print(f"lcp sweep: campaign {camp.name}: {len(jobs)} episodes, {len(jobs) - len(todo)} already in {csv_path}, "
@@ -498,4 +502,5 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--fresh", action="store_true", help="discard earlier results of this folder instead of resuming")
     p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
     p.add_argument("--no-plots", action="store_true", help="skip the summary plot")
+    add_secoc_argument(p)
     p.set_defaults(func=main)
