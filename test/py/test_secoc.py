@@ -276,3 +276,24 @@ def test_scenario_library_same_with_authentication(tmp_path: Path, key_file: Pat
             m.pop("sim_s_per_wall_s", None)
             m.pop("wall_s", None)
         assert auth == plain, p.name
+
+
+def test_verifier_agrees_with_lcp_ecu(tmp_path: Path, key_file: Path) -> None:
+    """The bus monitor of `lcp record --secoc-key` (Python) counts what lcp-ecu (C) counts:
+    a trip with forged frames (no and wrong MACs) and a replay of an earlier trip."""
+    from lcptools.secoc import Verifier
+
+    key = load_key(key_file)
+    src = FrameSource(signer=Signer(key=key, trip=2))
+    forgers = [Forger(mac="none", speed_mps=3.0), Forger(mac="wrong")]
+    ticks = [forgers[k // 30 % 2](k, src.tick_frames(k, Host(speed=20.0), Request(), []), src) if 10 <= k < 70
+             else src.tick_frames(k, Host(speed=20.0), Request(), []) for k in range(100)]
+    ticks += _trip(key, 1, 20, speed=25.0)
+    out, err = _ecu_stream(_cfg(tmp_path, key_file), _trace_lines(ticks))
+    s = _secoc_summary(err)
+    v = Verifier(key)
+    for frames in ticks:
+        for fid, data in frames:
+            v.frame(fid, data)
+    assert (v.cycles_ok, v.cycles_failed, v.syncs) == (s["cycles ok"], s["cycles rejected"], s["syncs"]), (v, s)
+    assert v.cycles_failed > 60 and v.trip == 2

@@ -238,3 +238,73 @@ class Signer:
                 out.append(self.auth_frame(g, groups[g], counter))
         self.frames_signed += len(frames)
         return out
+
+
+@dataclass
+class Verifier:
+    """The receiver's rules (firmware_sim/secoc.c) for a bus monitor: feed every frame in
+    bus order; counts cycles that verified and that failed (missing, wrong or stale
+    authenticator), and syncs. Used by `lcp record --secoc-key`."""
+
+    key: bytes
+    cycles_ok: int = 0
+    cycles_failed: int = 0
+    auth_rejected: int = 0
+    syncs: int = 0
+    trip: int = 0
+
+    def __post_init__(self) -> None:
+        db = database()
+        self._auth = {db.get_message_by_name(n).frame_id: n for n in (AUTH_HOST, AUTH_REQ, AUTH_OBJ)}
+        self._sync_id = db.get_message_by_name(SYNC).frame_id
+        self._sim_sync = db.get_message_by_name("SIM_SYNC").frame_id
+        self._header = db.get_message_by_name("OBJ_HEADER").frame_id
+        self._held: dict[str, list[tuple[int, bytes]]] = {n: [] for n in self._auth.values()}
+        self._last: dict[str, int | None] = {n: None for n in self._auth.values()}
+
+    def _fail(self, g: str) -> None:
+        if self._held[g]:
+            self.cycles_failed += 1
+        self._held[g] = []
+
+    def frame(self, fid: int, data: bytes) -> None:
+        if fid == self._sync_id and len(data) == 8:
+            trip, hi = int.from_bytes(data[0:2], "little"), int.from_bytes(data[2:4], "little")
+            fv = (trip << COUNTER_BITS) | (hi << 8)
+            if trip == 0 or trip < self.trip or cmac(self.key, mac_input(_data_id(SYNC), [], fv))[:4] != data[4:8]:
+                self.auth_rejected += 1
+                return
+            self.syncs += 1
+            self.trip = trip
+            for g, last in self._last.items():
+                if last is None or last < fv - 1:
+                    self._last[g] = fv - 1
+            return
+        if fid in self._auth and len(data) == 8:
+            g = self._auth[fid]
+            last = self._last[g]
+            if not self._held[g] or last is None:
+                self.auth_rejected += 1
+                return
+            low = int.from_bytes(data[0:2], "little")
+            fv = (last & ~0xFFFF) | low
+            fv = fv + 0x10000 if fv <= last else fv
+            if fv - last > WINDOW or cmac(self.key, mac_input(_data_id(g), self._held[g], fv))[:MAC_BYTES] != data[2:8]:
+                self.auth_rejected += 1
+                return
+            self._last[g] = fv
+            self.cycles_ok += 1
+            self._held[g] = []
+            return
+        g = group_of(fid)
+        if g is not None and len(data) == 8:
+            if any(f == fid for f, _ in self._held[g]) or (fid == self._header and self._held[g]):
+                self._fail(g)
+            self._held[g].append((fid, bytes(data)))
+        elif fid == self._sim_sync:
+            for g in self._held:
+                self._fail(g)
+
+    def summary(self) -> str:
+        return (f"secoc: {self.cycles_ok} cycles authenticated, {self.cycles_failed} failed, "
+                f"{self.auth_rejected} authenticators rejected, {self.syncs} syncs (trip {self.trip})")

@@ -78,6 +78,11 @@ def cmd_decode(args) -> int:
 
 
 def cmd_record(args) -> int:
+    from lcptools.secoc import Verifier, key_ok, load_key
+
+    if not key_ok("lcp record", args.secoc_key):
+        return 2
+    verifier = Verifier(load_key(args.secoc_key)) if args.secoc_key else None
     try:
         bus = can.Bus(interface="socketcan", channel=args.iface)
     except OSError as e:
@@ -98,14 +103,20 @@ def cmd_record(args) -> int:
             if m is not None:
                 logger.on_message_received(m)
                 n += 1
+                if verifier is not None and not m.is_extended_id and not m.is_error_frame:
+                    verifier.frame(m.arbitration_id, bytes(m.data))
         # Frames already queued on the socket when the stop came are written too.
         while (m := bus.recv(timeout=0)) is not None:
             logger.on_message_received(m)
             n += 1
+            if verifier is not None and not m.is_extended_id and not m.is_error_frame:
+                verifier.frame(m.arbitration_id, bytes(m.data))
     finally:
         logger.stop()
         bus.shutdown()
     print(f"lcp record: wrote {n} frames to {args.out}")
+    if verifier is not None:
+        print(f"lcp record: {verifier.summary()}")
     return 0
 
 
@@ -301,6 +312,9 @@ def add_parsers(sub) -> None:
     p.add_argument("out", help="output file: .log (candump), .asc, .blf, .csv, ...")
     p.add_argument("--iface", default="vcan0")
     p.add_argument("--duration", type=float, default=None, help="seconds (default: until Ctrl-C)")
+    p.add_argument("--secoc-key", metavar="FILE", default=None,
+                   help="also check the input frames' authenticators with this key file as lcp-ecu does, and "
+                   "print how many cycles verified and failed (docs/secoc.md)")
     p.set_defaults(func=cmd_record)
 
     p = sub.add_parser("replay", help="replay a trace's inputs into lcp-ecu, record and compare its outputs",
