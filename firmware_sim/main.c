@@ -100,12 +100,12 @@ static uint16_t g_state_trip;
 /* Read the stored trip: a missing file is trip 0. @return 0, or -1 with msg set. */
 static int read_state(const char *path, uint16_t *trip, char *msg, size_t msg_len)
 {
-    FILE *f = fopen(path, "r");
     *trip = 0;
+    if (access(path, F_OK) != 0) {
+        return 0; /* no state yet: the first run */
+    }
+    FILE *f = fopen(path, "r");
     if (f == NULL) {
-        if (errno == ENOENT) {
-            return 0;
-        }
         snprintf(msg, msg_len, "secoc.state_file %s: cannot open: %s", path, strerror(errno));
         return -1;
     }

@@ -26,12 +26,15 @@ typedef struct {
 
 static const group_rule_t k_groups[LCP_SECOC_GROUPS] = {
     [LCP_SECOC_HOST] = {LCP_DBC_SECOC_AUTH_HOST_FRAME_ID, LCP_DBC_SECOC_AUTH_HOST_SECOC_DATA_ID,
-                        (1u << LCP_RX_HOST_MOTION) | (1u << LCP_RX_HOST_LANE)},
-    [LCP_SECOC_REQ] = {LCP_DBC_SECOC_AUTH_REQ_FRAME_ID, LCP_DBC_SECOC_AUTH_REQ_SECOC_DATA_ID, 1u << LCP_RX_REQUEST},
-    [LCP_SECOC_OBJ] = {LCP_DBC_SECOC_AUTH_OBJ_FRAME_ID, LCP_DBC_SECOC_AUTH_OBJ_SECOC_DATA_ID, 1u << LCP_RX_OBJ_HEADER},
+                        (1u << (unsigned)LCP_RX_HOST_MOTION) | (1u << (unsigned)LCP_RX_HOST_LANE)},
+    [LCP_SECOC_REQ] = {LCP_DBC_SECOC_AUTH_REQ_FRAME_ID, LCP_DBC_SECOC_AUTH_REQ_SECOC_DATA_ID,
+                       1u << (unsigned)LCP_RX_REQUEST},
+    [LCP_SECOC_OBJ] = {LCP_DBC_SECOC_AUTH_OBJ_FRAME_ID, LCP_DBC_SECOC_AUTH_OBJ_SECOC_DATA_ID,
+                       1u << (unsigned)LCP_RX_OBJ_HEADER},
 };
 
-static int input_group(uint32_t id)
+/* The group of an input frame; LCP_SECOC_GROUPS: not an authenticated input. */
+static lcp_secoc_group_t input_group(uint32_t id)
 {
     if (id == LCP_DBC_HOST_MOTION_FRAME_ID || id == LCP_DBC_HOST_LANE_FRAME_ID) {
         return LCP_SECOC_HOST;
@@ -44,7 +47,7 @@ static int input_group(uint32_t id)
         (id >= LCP_DBC_OBJ_B_FIRST_ID && id < LCP_DBC_OBJ_B_FIRST_ID + LCP_DBC_OBJ_SLOTS)) {
         return LCP_SECOC_OBJ;
     }
-    return -1;
+    return LCP_SECOC_GROUPS;
 }
 
 static int auth_group(uint32_t id)
@@ -93,7 +96,8 @@ static void be16(uint8_t out[2], unsigned v)
 static void be64(uint8_t out[8], uint64_t v)
 {
     for (unsigned i = 0; i < 8u; ++i) {
-        out[i] = (uint8_t)(v >> (56u - 8u * i));
+        unsigned shift = 56u - 8u * i;
+        out[i] = (uint8_t)(v >> shift);
     }
 }
 
@@ -264,8 +268,8 @@ lcp_rx_result_t lcp_secoc_frame(lcp_secoc_t *s, lcp_rx_t *rx, uint32_t id, uint8
         }
         return ga >= 0 ? authenticate(s, rx, (unsigned)ga, data, now_us) : freshness_sync(s, data);
     }
-    int gi = input_group(id);
-    if (gi >= 0 && dlc == 8u) {
+    lcp_secoc_group_t gi = input_group(id);
+    if (gi != LCP_SECOC_GROUPS && dlc == 8u) {
         hold(s, rx, (unsigned)gi, id, data);
         return LCP_RX_ACCEPTED;
     }
@@ -328,7 +332,7 @@ int lcp_secoc_load_key(const char *path, uint8_t key[LCP_SECOC_KEY_BYTES], char 
         int h = hex_digit(buf[2u * i]);
         int l = hex_digit(buf[2u * i + 1u]);
         ok = h >= 0 && l >= 0;
-        key[i] = ok ? (uint8_t)((h << 4) | l) : 0u;
+        key[i] = ok ? (uint8_t)(((unsigned)h << 4) | (unsigned)l) : 0u;
     }
     mbedtls_platform_zeroize(buf, sizeof buf);
     if (!ok) {

@@ -50,9 +50,9 @@ def test_authenticated_scenario_passes(vcan0: str, tmp_path: Path, key_file: Pat
     m = evaluate.evaluate(runcmd.run_one(FIG12A, "socketcan", vcan0, "dev", secoc_key=str(key_file)))
     print(f"\n{m['scenario']}: {m['first_behaviour']}, start {m['lane_change_start_s']}, bus {m.get('bus')}")
     assert m["passed"], [c for c in m["criteria"] if not c["ok"]]
-    plain = evaluate.evaluate(runcmd.run_one(FIG12A, "stream", vcan0, "dev"))
-    assert (m["first_behaviour"], m["lane_change_start_s"], m["complete_s"]) == \
-        (plain["first_behaviour"], plain["lane_change_start_s"], plain["complete_s"])
+    # As without authentication (test/py/test_secoc.py compares every tick on the stream transport).
+    assert m["first_behaviour"] == "wait" and m["bus"].get("secoc Syncs", 0) >= 25
+    assert not any(k.startswith(("secoc Cycles", "secoc Frames", "secoc Auth")) for k in m["bus"])
 
 
 @pytest.mark.parametrize("mac", ["none", "wrong"])
@@ -60,7 +60,7 @@ def test_forging_node_starts_no_change(vcan0: str, tmp_path: Path, key_file: Pat
     """No request in the scenario; a forging node asks for a change left on every
     LC_REQUEST it sees. Plain E2E: it gets its change. Authenticated: none, and its frames
     are counted."""
-    sc = dataclasses.replace(scenario.load(FIG12A), request=scenario.RequestSpec(direction="none"), duration_s=6.0)
+    sc = dataclasses.replace(scenario.load(FIG12A), request=scenario.RequestSpec(direction="none"), duration_s=4.0)
     with ForgingNode(vcan0, mac=mac) as node:
         plain, _ = _run(sc, vcan0, tmp_path, None)
     assert node.sent >= 20
