@@ -145,7 +145,7 @@ static int same(const uint8_t *a, const uint8_t *b, unsigned n)
 static void fail_cycle(lcp_secoc_t *s, lcp_rx_t *rx, unsigned g)
 {
     lcp_secoc_group_state_t *G = &s->g[g];
-    s->frames_dropped += G->n_held + (G->overflow ? 1u : 0u);
+    s->frames_dropped += G->n_held; /* the frames past an overflow were counted as they came */
     s->cycles_rejected++;
     G->n_held = 0;
     G->tries = 0;

@@ -297,3 +297,23 @@ def test_verifier_agrees_with_lcp_ecu(tmp_path: Path, key_file: Path) -> None:
             v.frame(fid, data)
     assert (v.cycles_ok, v.cycles_failed, v.syncs) == (s["cycles ok"], s["cycles rejected"], s["syncs"]), (v, s)
     assert v.cycles_failed > 60 and v.trip == 2
+
+
+def test_cli_replay_and_run(tmp_path: Path, key_file: Path) -> None:
+    """`lcp replay --secoc-key`: the golden trace signed afresh gives the golden outputs;
+    --as-recorded (no authenticators in it) is rejected whole. `lcp run --secoc-key` with
+    a world-readable key: a one-line error, exit 2."""
+    import sys
+
+    golden = ROOT / "test" / "golden"
+    base = [sys.executable, "-m", "lcptools", "replay", str(golden / "fig12b_input.log"), "--stream",
+            "--golden", str(golden / "fig12b_output.log"), "--secoc-key", str(key_file)]
+    r = subprocess.run(base, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "outputs match the golden trace" in r.stdout and "cycles rejected 0," in r.stdout
+    r = subprocess.run(base + ["--as-recorded"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1 and "cycles ok 0," in r.stdout and "differ" in r.stdout
+    key_file.chmod(0o644)
+    r = subprocess.run([sys.executable, "-m", "lcptools", "run", str(SCENARIOS / "fig12a_wait.yaml"), "--secoc-key",
+                        str(key_file)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "chmod 600" in r.stderr
