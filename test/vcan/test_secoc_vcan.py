@@ -73,8 +73,8 @@ def test_forging_node_starts_no_change(vcan0: str, tmp_path: Path, key_file: Pat
     assert not any(int(row["active"]) for row in auth.rows)
     assert all(row["segment"] == 0 for row in auth.rows)
     assert s["frames dropped"] >= node.sent - 1 and s["cycles rejected"] >= node.sent - 1
-    if mac == "wrong":
-        assert s["bad mac"] + s["stale"] >= node.sent - 1
+    if mac == "wrong":  # every forged authenticator rejected (wrong MAC, stale, or its cycle already dropped)
+        assert s["bad mac"] + s["stale"] + s["unexpected"] >= node.sent - 1
 
 
 def _lockstep(bus: can.BusABC, frames: list[tuple[int, bytes]], tick: int) -> dict:
