@@ -296,14 +296,14 @@ class Verifier:
             self.cycles_ok += 1
             self._held[g] = []
             return
-        g = group_of(fid)
-        if g is not None and len(data) == 8:
-            if any(f == fid for f, _ in self._held[g]) or (fid == self._header and self._held[g]):
-                self._fail(g)
-            self._held[g].append((fid, bytes(data)))
+        grp = group_of(fid)
+        if grp is not None and len(data) == 8:
+            if any(f == fid for f, _ in self._held[grp]) or (fid == self._header and self._held[grp]):
+                self._fail(grp)
+            self._held[grp].append((fid, bytes(data)))
         elif fid == self._sim_sync:
-            for g in self._held:
-                self._fail(g)
+            for name in self._held:
+                self._fail(name)
 
     def summary(self) -> str:
         return (f"secoc: {self.cycles_ok} cycles authenticated, {self.cycles_failed} failed, "
