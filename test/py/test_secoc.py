@@ -5,7 +5,6 @@ frames and a flood of authenticators reach no planner and start no lane change."
 from __future__ import annotations
 
 import dataclasses
-import os
 import random
 import re
 import subprocess
@@ -16,8 +15,8 @@ import pytest
 from lcptools import evaluate, loop, runcmd, scenario
 from lcptools.dbc import database, decode
 from lcptools.frames import FrameSource, Host, Request
-from lcptools.paths import ROOT, build_dir, ecu_binary
-from lcptools.secoc import SecocError, Signer, cmac, load_key, mac_input, write_key
+from lcptools.paths import ROOT, ecu_binary
+from lcptools.secoc import SecocError, Signer, cmac, load_key, write_key
 from lcptools.secoc_attack import Forger
 from lcptools.streambus import StreamBus
 
@@ -47,7 +46,7 @@ def test_cmac_rfc4493() -> None:
 def test_cmac_python_equals_mbedtls() -> None:
     """cryptography (OpenSSL) and lcp-ecu's mbedTLS code give the same CMAC: the RFC 4493
     vectors and 300 random keys and messages of 0..700 bytes (the object cycle is 660)."""
-    probe = build_dir("dev") / "test" / "secoc_probe"
+    probe = ecu_binary().parents[1] / "test" / "secoc_probe"  # the build lcp-ecu comes from
     rng = random.Random(40)
     cases = [(RFC_KEY, RFC_MSG[:n]) for n, _ in RFC_VECTORS]
     cases += [(rng.randbytes(16), rng.randbytes(rng.randrange(0, 701))) for _ in range(300)]
