@@ -77,6 +77,7 @@ def write_key(path: str | Path, key: bytes | None = None) -> Path:
     k = key if key is not None else os.urandom(KEY_BYTES)
     if len(k) != KEY_BYTES:
         raise SecocError("a SecOC key has 16 bytes")
+    p.parent.mkdir(parents=True, exist_ok=True)
     try:
         fd = os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
     except FileExistsError:
