@@ -20,6 +20,7 @@ from tqdm import tqdm
 from lcptools import evaluate, formats, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
+from lcptools.secoc import SecocError, Signer, add_secoc_argument, key_ok
 from lcptools.paths import ROOT, ecu_binary
 from lcptools.streambus import StreamBus
 
@@ -35,11 +36,16 @@ def expand(paths: list[str]) -> list[Path]:
     return out
 
 
-def config_file(sc: scenario.Scenario, folder: Path) -> Path | None:
-    if not sc.planner:
+def config_file(sc: scenario.Scenario, folder: Path, secoc_key: str | Path | None = None) -> Path | None:
+    """lcp-ecu's config for a scenario: its planner keys, and secoc.key_file when the
+    inputs are authenticated. None when there is nothing to set."""
+    if not sc.planner and secoc_key is None:
         return None
     f = folder / f"{sc.name}.cfg"
-    f.write_text("".join(f"{k} = {v!r}\n" for k, v in sc.planner.items()))
+    lines = [f"{k} = {v!r}\n" for k, v in sc.planner.items()]
+    if secoc_key is not None:
+        lines.append(f"secoc.key_file = {Path(secoc_key).resolve()}\n")
+    f.write_text("".join(lines))
     return f
 
 
@@ -92,10 +98,12 @@ def ecu_on_iface(iface: str, cfg: Path | str | None, preset: str, clock: str = "
 
 
 def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool = False,
-            progress: bool = False, load: dict[str, Any] | None = None) -> loop.Run:
+            progress: bool = False, load: dict[str, Any] | None = None,
+            secoc_key: str | None = None) -> loop.Run:
     sc = formats.load(path, **(load or {}))
+    signer = Signer.from_file(secoc_key) if secoc_key is not None else None
     with tempfile.TemporaryDirectory(prefix="lcp-run-") as tmp:
-        cfg = config_file(sc, Path(tmp))
+        cfg = config_file(sc, Path(tmp), secoc_key)
         bar = tqdm(total=int(round(sc.duration_s / tick_s())), desc=sc.name, unit="tick", leave=False,
                    disable=not progress, file=sys.stderr)
 
@@ -106,13 +114,13 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
             if transport == "stream":
                 bus: can.BusABC = StreamBus(ecu=ecu_binary(preset), config=cfg)
                 try:
-                    return loop.run(sc, bus, transport="stream", progress=tick)
+                    return loop.run(sc, bus, transport="stream", progress=tick, signer=signer)
                 finally:
                     bus.shutdown()
             with ecu_on_iface(iface, cfg, preset):
                 with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as bus:
                     return loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
-                                    timeout_s=30.0)
+                                    timeout_s=30.0, signer=signer)
         finally:
             bar.close()
 
@@ -122,7 +130,8 @@ def _worker(args: tuple) -> dict[str, Any]:
     realtime = bool(args[5]) if len(args) > 5 else False
     load = args[6] if len(args) > 6 else {}  # formats.load options: host, request
     solution = args[7] if len(args) > 7 else None
-    r = run_one(Path(path), transport, iface, preset, realtime=realtime, load=load)
+    secoc_key = args[8] if len(args) > 8 else None
+    r = run_one(Path(path), transport, iface, preset, realtime=realtime, load=load, secoc_key=secoc_key)
     m = evaluate.evaluate(r)
     report = getattr(r.scenario.script, "report", None)
     if report is not None:  # the format's own results (CommonRoad: goal_reached, solution)
@@ -156,8 +165,10 @@ def main(args) -> int:
     if args.solution and len(paths) != 1:
         print("lcp run: --solution needs exactly one CommonRoad file", file=sys.stderr)
         return 2
-    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, load, args.solution)
-            for p in paths]
+    if not key_ok("lcp run", args.secoc_key):
+        return 2
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, load, args.solution,
+             args.secoc_key) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -172,7 +183,7 @@ def main(args) -> int:
             for j in jobs:
                 results.append(_worker(j))
                 bar.update(1)
-    except loop.LoopError as e:
+    except (loop.LoopError, SecocError) as e:
         print(f"lcp run: {e}", file=sys.stderr)
         return 1
     finally:
@@ -213,4 +224,5 @@ def add_parser(sub) -> None:
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
     p.add_argument("--realtime", action="store_true", help="pace the ticks at wall-clock time (socketcan only)")
+    add_secoc_argument(p)
     p.set_defaults(func=main)
