@@ -1,6 +1,8 @@
 # lcp: one build for the planner core (lib/), the ECU-sim (firmware_sim/) and tests.
 cmake_minimum_required(VERSION 3.25)
-project(lcp VERSION 0.1.0 LANGUAGES C CXX)
+# The one version source: VERSION (read by the tools too; `lcp --version`, `lcp-ecu --version`).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" LCP_VERSION LIMIT_COUNT 1)
+project(lcp VERSION ${LCP_VERSION} LANGUAGES C CXX)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(LcpOptions)     # LCP_* options, validated

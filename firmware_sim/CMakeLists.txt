@@ -7,3 +7,4 @@ target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc PRIVATE lcp_flags)
 
 add_executable(lcp-ecu main.c)
 target_link_libraries(lcp-ecu PRIVATE lcp_ecu_core lcp_flags)
+target_compile_definitions(lcp-ecu PRIVATE LCP_VERSION_STRING="${PROJECT_VERSION}")

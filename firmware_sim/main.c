@@ -62,7 +62,8 @@ static void usage(FILE *f)
             "  --period-ms N   tick period, 5..100 ms (default 20)\n"
             "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h)\n"
             "  --log FILE      event log (segment changes, faults)\n"
-            "  --print-config  print the planner config in effect (defaults + --config) as a config file\n");
+            "  --print-config  print the planner config in effect (defaults + --config) as a config file\n"
+            "  --version       print the version (the repository's VERSION file) and exit\n");
 }
 
 static uint64_t mono_us(void)
@@ -512,7 +513,7 @@ int main(int argc, char **argv)
         {"out", required_argument, NULL, 'o'},   {"clock", required_argument, NULL, 'c'},
         {"period-ms", required_argument, NULL, 'p'}, {"config", required_argument, NULL, 'f'},
         {"log", required_argument, NULL, 'l'},   {"help", no_argument, NULL, 'h'},
-        {"print-config", no_argument, NULL, 'P'},
+        {"print-config", no_argument, NULL, 'P'}, {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
     int ch;
@@ -536,6 +537,7 @@ int main(int argc, char **argv)
             break;
         }
         case 'h': usage(stdout); return 0;
+        case 'V': printf("lcp-ecu %s\n", LCP_VERSION_STRING); return 0;
         case 'P': o.print_config = 1; break;
         default: usage(stderr); return EXIT_USAGE;
         }

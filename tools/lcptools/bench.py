@@ -21,6 +21,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from lcptools import jsonio
 from lcptools import bus, m4, vm
 from lcptools.dbc import bus_load
 from lcptools.paths import BUILD, ROOT, VENV_PYTHON
@@ -251,7 +252,7 @@ def _finish(args, res: dict[str, Any], t_start: float) -> int:
     res["wall_s"] = time.monotonic() - t_start
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "bench.json").write_text(json.dumps(res, indent=2))
+    (out / "bench.json").write_text(jsonio.dumps(res, indent=2))
     print(report(res))
     print(f"\n(written to {out / 'bench.json'}; {res['wall_s']:.0f} s)")
     return 0

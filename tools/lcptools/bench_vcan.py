@@ -17,6 +17,7 @@ from pathlib import Path
 
 import can
 
+from lcptools import jsonio
 from lcptools import loop, scenario
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.paths import ROOT
@@ -61,8 +62,8 @@ def main() -> int:
             run = loop.run(sc, bus, transport="socketcan", timeout_s=30.0)
     res = {"latency_p50_us": statistics.median(lat), "latency_p99_us": lat[int(0.99 * (len(lat) - 1))],
            "latency_samples": len(lat), "closed_loop_x": 20.0 / run.wall_s, "closed_loop_wall_s": run.wall_s}
-    Path(a.out).write_text(json.dumps(res, indent=2))
-    print(json.dumps(res))
+    Path(a.out).write_text(jsonio.dumps(res, indent=2))
+    print(jsonio.dumps(res))
     return 0
 
 

@@ -27,9 +27,13 @@ def _add_bus(sub) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="lcp", description="lcp lane-change planner tools")
+    import lcptools
+
+    ap = argparse.ArgumentParser(prog="lcp", description="lcp lane-change planner tools (README.md; "
+                                 "`lcp COMMAND --help` for each command)")
+    ap.add_argument("--version", action="version", version=f"lcp {lcptools.__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, deps, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
 
@@ -47,7 +51,13 @@ def build_parser() -> argparse.ArgumentParser:
     mutate.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
+    deps.add_parser(sub)
     return ap
+
+
+def _command(argv: list[str] | None) -> str:
+    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    return f"lcp {words[0]}" if words else "lcp"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,6 +68,18 @@ def main(argv: list[str] | None = None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except SystemExit as e:  # raise SystemExit("one-line message"): a user error, exit 2
+        if isinstance(e.code, str):
+            print(e.code, file=sys.stderr)
+            return 2
+        raise
+    except KeyboardInterrupt:
+        print(f"{_command(argv)}: interrupted", file=sys.stderr)
+        return 130
+    except OSError as e:  # a file the user named that is missing, unreadable, a folder, ...
+        where = f": {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"{_command(argv)}{where}: {e.strerror or e}", file=sys.stderr)
+        return 2
 
 
 def _main(argv: list[str] | None) -> int:

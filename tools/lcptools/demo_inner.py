@@ -14,6 +14,7 @@ import sys
 import time
 from pathlib import Path
 
+from lcptools import jsonio
 from lcptools import evaluate, plots, runcmd
 from lcptools.paths import ROOT
 
@@ -42,7 +43,7 @@ def main() -> int:
         run = runcmd.run_one(path, "socketcan", a.iface, a.preset, progress=True)
         m = evaluate.evaluate(run)
         m["plots"] = [str(p) for p in plots.plot_run(run, out)]
-        (out / f"{m['scenario']}.json").write_text(json.dumps(m, indent=2, default=str))
+        (out / f"{m['scenario']}.json").write_text(jsonio.dumps(m, indent=2))
         results.append(m)
         print(f"lcp demo: {m['scenario']}: {len(run.rows)} ticks in lockstep over {a.iface} in "
               f"{time.monotonic() - t0:.1f} s; first behaviour: {m['first_behaviour']}", flush=True)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -17,7 +18,8 @@ from typing import Any, Iterator
 import can
 from tqdm import tqdm
 
-from lcptools import evaluate, loop, scenario
+from lcptools import jsonio
+from lcptools import build, evaluate, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
 from lcptools.paths import ROOT, ecu_binary
@@ -138,9 +140,11 @@ def main(args) -> int:
     if not paths:
         print("lcp run: no scenario files given", file=sys.stderr)
         return 2
-    if not ecu_binary(args.preset).exists():
-        print(f"lcp run: {ecu_binary(args.preset)} is not built (cmake --build --preset {args.preset})", file=sys.stderr)
-        return 2
+    try:
+        args.preset = build.resolve(args.preset, "lcp run")
+    except build.BuildError as e:
+        print(e, file=sys.stderr)
+        return 1
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     plots = None if args.no_plots else str(out)
@@ -169,7 +173,7 @@ def main(args) -> int:
         bar.close()
     results.sort(key=lambda m: m["scenario"])
     for m in results:
-        (out / f"{m['scenario']}.json").write_text(json.dumps(m, indent=2, default=str))
+        (out / f"{m['scenario']}.json").write_text(jsonio.dumps(m, indent=2))
     print(evaluate.table(results))
     for m in results:
         if m.get("bus"):
@@ -190,9 +194,10 @@ def add_parser(sub) -> None:
     p.add_argument("paths", nargs="+", help="scenario files or folders")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
-    p.add_argument("-j", "--jobs", type=int, default=2, help="parallel runs over the stream transport (default 2)")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                   help=f"parallel runs over the stream transport (default: the core count, {os.cpu_count() or 1})")
     p.add_argument("--out", default=str(ROOT / "out" / "runs"), help="results folder (default out/runs)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
-    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    build.add_preset_argument(p)
     p.add_argument("--realtime", action="store_true", help="pace the ticks at wall-clock time (socketcan only)")
     p.set_defaults(func=main)

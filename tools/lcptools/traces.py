@@ -9,6 +9,9 @@ signal, with a golden trace of outputs.
 from __future__ import annotations
 
 import argparse
+import csv
+import json
+import math
 import signal
 import threading
 import subprocess
@@ -20,6 +23,7 @@ from typing import Any, Iterable
 
 import can
 
+from lcptools import build
 from lcptools.dbc import database, decode_signals
 from lcptools.paths import ecu_binary
 
@@ -41,9 +45,14 @@ def output_ids() -> set[int]:
 
 
 def read(path: str | Path) -> list[can.Message]:
+    """A trace's frames; `-` is candump -l lines on stdin (what `lcp-ecu --stream ... --out -` writes)."""
     try:
+        if str(path) == "-":
+            return [m for m in can.CanutilsLogReader(sys.stdin) if not m.is_error_frame]
+        if not Path(path).is_file():
+            raise SystemExit(f"lcp: cannot read trace {path}: no such file")
         return [m for m in can.LogReader(str(path)) if not m.is_error_frame]
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, EOFError) as e:
         raise SystemExit(f"lcp: cannot read trace {path}: {e}") from None
 
 
@@ -65,11 +74,33 @@ def decode_rows(msgs: Iterable[can.Message], only: set[str] | None = None) -> li
     return out
 
 
+def _plain(v: Any) -> Any:
+    """A decoded value as JSON/CSV sees it: choices by name, non-finite floats as null."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, (int, str)) or v is None:
+        return v
+    return str(v)  # a cantools NamedSignalValue: its choice name
+
+
 def cmd_decode(args) -> int:
     only = set(args.only.split(",")) if args.only else None
-    for t, name, sig in decode_rows(read(args.trace), only):
-        vals = " ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in sig.items())
-        print(f"{t:14.6f} {name:<14} {vals}")
+    rows = decode_rows(read(args.trace), only)
+    if args.format == "json":  # JSON Lines: one object per frame, strict JSON
+        for t, name, sig in rows:
+            print(json.dumps({"t_s": t, "message": name, "signals": {k: _plain(v) for k, v in sig.items()}},
+                             allow_nan=False))
+    elif args.format == "csv":  # long format: one row per signal
+        w = csv.writer(sys.stdout, lineterminator="\n")
+        w.writerow(["t_s", "message", "signal", "value"])
+        for t, name, sig in rows:
+            for k, v in sig.items():
+                pv = _plain(v)
+                w.writerow([f"{t:.6f}", name, k, "" if pv is None else pv])
+    else:
+        for t, name, sig in rows:
+            vals = " ".join(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v}" for k, v in sig.items())
+            print(f"{t:14.6f} {name:<14} {vals}")
     return 0
 
 
@@ -152,13 +183,13 @@ def diff(golden: list[can.Message], got: list[can.Message], limit: int = 20) -> 
     return lines
 
 
-def replay_stream(inputs: list[can.Message], config: str | None = None) -> list[can.Message]:
+def replay_stream(inputs: list[can.Message], config: str | None = None, preset: str = "dev") -> list[can.Message]:
     with tempfile.TemporaryDirectory(prefix="lcp-replay-") as tmp:
         src = Path(tmp) / "in.log"
         with can.CanutilsLogWriter(str(src), channel="vcan0") as w:
             for m in inputs:
                 w.on_message_received(m)
-        argv = [str(ecu_binary()), "--stream", str(src), "--out", str(Path(tmp) / "out.log")]
+        argv = [str(ecu_binary(preset)), "--stream", str(src), "--out", str(Path(tmp) / "out.log")]
         if config:
             argv += ["--config", config]
         r = subprocess.run(argv, capture_output=True, text=True)
@@ -167,13 +198,14 @@ def replay_stream(inputs: list[can.Message], config: str | None = None) -> list[
         return list(can.LogReader(str(Path(tmp) / "out.log")))
 
 
-def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config: str | None = None) -> list[can.Message]:
+def replay_socketcan(inputs: list[can.Message], iface: str, timing: str, config: str | None = None,
+                     preset: str = "dev") -> list[can.Message]:
     from lcptools.loop import LoopError
     from lcptools.runcmd import ecu_on_iface
 
     got: list[can.Message] = []
     try:
-        with ecu_on_iface(iface, config, "dev"), can.Bus(interface="socketcan", channel=iface) as bus:
+        with ecu_on_iface(iface, config, preset), can.Bus(interface="socketcan", channel=iface) as bus:
             if timing == "realtime":
                 # MessageSync reproduces the trace's own timing; the ECU still ticks per SIM_SYNC.
                 for m in can.MessageSync(inputs, timestamps=True):
@@ -216,10 +248,18 @@ def cmd_replay(args) -> int:
         print("lcp replay: the trace has no SIM_SYNC frames (lcp-ecu ticks on them); record it with the simulator",
               file=sys.stderr)
         return 2
+    if args.config is not None and not Path(args.config).is_file():
+        print(f"lcp replay: {args.config}: no such config file", file=sys.stderr)
+        return 2
+    try:
+        preset = build.resolve(args.preset, "lcp replay")
+    except build.BuildError as e:
+        print(e, file=sys.stderr)
+        return 1
     if args.stream:
-        got = replay_stream(inputs, args.config)
+        got = replay_stream(inputs, args.config, preset)
     else:
-        got = replay_socketcan(inputs, args.iface, args.timing, args.config)
+        got = replay_socketcan(inputs, args.iface, args.timing, args.config, preset)
     print(f"lcp replay: {len(inputs)} input frames in, {len(got)} output frames out")
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
@@ -238,9 +278,14 @@ def cmd_replay(args) -> int:
 
 
 def add_parsers(sub) -> None:
-    p = sub.add_parser("decode", help="print any trace decoded with the DBC")
-    p.add_argument("trace", help="trace file (.log, .asc, .blf, ...)")
+    p = sub.add_parser("decode", help="print any trace decoded with the DBC",
+                       description="Decode every frame of TRACE with dbc/lcp.dbc. text: one line per frame "
+                       "(time s, message, signal=value); json: JSON Lines, one object per frame "
+                       "{t_s, message, signals}; csv: one row per signal (t_s, message, signal, value).")
+    p.add_argument("trace", help="trace file (.log, .asc, .blf, ...; format by suffix) or - for candump -l "
+                   "lines on stdin")
     p.add_argument("--only", help="comma-separated message names to show")
+    p.add_argument("--format", choices=["text", "json", "csv"], default="text", help="output format (default text)")
     p.set_defaults(func=cmd_decode)
 
     p = sub.add_parser("record", help="record a SocketCAN bus to a trace file (format by suffix)")
@@ -260,4 +305,5 @@ def add_parsers(sub) -> None:
     p.add_argument("--golden", help="trace of expected outputs")
     p.add_argument("--out", help="write the recorded outputs here (format by suffix)")
     p.add_argument("--config", help="lcp-ecu config file")
+    build.add_preset_argument(p)
     p.set_defaults(func=cmd_replay)

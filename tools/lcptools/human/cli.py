@@ -2,31 +2,28 @@
 
 from __future__ import annotations
 
-import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
+from lcptools import jsonio
+from lcptools import build as build_mod
 from lcptools.paths import ROOT, ecu_binary
 
-DEFAULT_DATA = ROOT.parent / "shared" / "data" / "ngsim-us101-lc"
+DEFAULT_DATA = ROOT / "data" / "ngsim-us101-lc"
 
 
-def ensure_ecu(preset: str) -> Path | None:
-    """Build the preset's lcp-ecu when it is missing or stale (cmake is a no-op when current).
-    $LCP_ECU_PRESET stands in for dev (as for every tool: lcp test runs on the coverage build)."""
-    import os
+def ensure_ecu(preset: str | None, tool: str = "lcp human") -> Path | None:
+    """The preset's lcp-ecu, built when missing (lcptools.build: dev if built, else release)."""
+    from lcptools import build
 
-    if preset == "dev":
-        preset = os.environ.get("LCP_ECU_PRESET") or "dev"
-    for argv in (["cmake", "--preset", preset, "-Wno-dev"], ["cmake", "--build", "--preset", preset]):
-        r = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True)
-        if r.returncode != 0:
-            print(f"lcp: {' '.join(argv)} failed:\n{r.stdout[-2000:]}{r.stderr[-2000:]}", file=sys.stderr)
-            return None
-    return ecu_binary(preset)
+    try:
+        return ecu_binary(build.resolve(preset, tool))
+    except build.BuildError as e:
+        print(e, file=sys.stderr)
+        return None
 
 
 def _fmt(x: Any, nd: int = 2) -> str:
@@ -127,7 +124,7 @@ def _pattern_future(config: str | None) -> int:
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "human", help="replay real human lane changes (NGSIM) through lcp-ecu and compare lcp with the humans",
-        description="Each event of EVENTS_DIR (the layout of ../shared/data/ngsim-us101-lc/README.md) becomes "
+        description="Each event of EVENTS_DIR (the layout of data/ngsim-us101-lc/README.md) becomes "
         "lcp inputs (host = the lane changer as recorded, objects = its recorded neighbours, the request raised "
         "1 s after the window's first sample) and is replayed through lcp-ecu over the stream transport in "
         "observe mode (lcp plans and reports; the recorded host moves as recorded). Prints per event and in total "
@@ -135,10 +132,11 @@ def add_parser(sub: Any) -> None:
         "interval), lateral duration, quintic T, peak lateral acceleration / jerk, the RMSE of lcp's planned "
         "path against the human's, and the target-lane gaps. --out gets human.json, overlay.png, histograms.png. "
         "Exit 0 when it ran, 1 on a runtime error, 2 on bad data or options.")
-    p.add_argument("events_dir", help="events folder, e.g. ../shared/data/ngsim-us101-lc")
+    p.add_argument("events_dir", nargs="?", default=str(DEFAULT_DATA),
+                   help="events folder (default data/ngsim-us101-lc, the NGSIM training split)")
     p.add_argument("--config", help="lcp-ecu config file (default: lcp's defaults), e.g. the output of lcp fit")
     p.add_argument("--event", action="append", metavar="EVENT_ID", help="only this event (repeatable)")
-    p.add_argument("--preset", default="release", help="which build's lcp-ecu (default release; built if needed)")
+    build_mod.add_preset_argument(p)
     p.add_argument("--out", default=str(ROOT / "out" / "human"), help="results folder (default out/human)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.set_defaults(func=main_human)
@@ -158,7 +156,7 @@ def main_fit(args: Any) -> int:
     except HumanDataError as e:
         print(f"lcp fit: {e}", file=sys.stderr)
         return 2
-    ecu = ensure_ecu(args.preset)
+    ecu = ensure_ecu(args.preset, "lcp fit")
     if ecu is None:
         return 1
     work = Path(args.work)
@@ -240,7 +238,7 @@ def main_fit(args: Any) -> int:
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fit.write_config(out, header, w_best, fitted_rows if not args.motion_only else {})
-    (work / "fit_report.json").write_text(json.dumps(report, indent=1) + "\n")
+    (work / "fit_report.json").write_text(jsonio.dumps(report, indent=1) + "\n")
     print(f"\nwrote {out} (lcp-ecu --config) and {work / 'fit_report.json'}")
     return 0
 
@@ -254,12 +252,13 @@ def add_fit_parser(sub: Any) -> None:
         "defaults, lambda by leave-one-out) on the events whose behaviour before the lateral motion is labelled. "
         "Writes an lcp-ecu --config file (--out) and fit_report.json (--work). Exit 0 when it ran, 1 on a "
         "runtime error, 2 on bad data.")
-    p.add_argument("events_dir", help="events folder, e.g. ../shared/data/ngsim-us101-lc")
+    p.add_argument("events_dir", nargs="?", default=str(DEFAULT_DATA),
+                   help="events folder (default data/ngsim-us101-lc, the NGSIM training split)")
     p.add_argument("--out", default=str(ROOT / "out" / "fit" / "fitted.cfg"), help="config file to write "
                    "(default out/fit/fitted.cfg)")
     p.add_argument("--work", default=str(ROOT / "out" / "fit"), help="work / report folder (default out/fit)")
     p.add_argument("--w-time-grid", type=float, nargs="+", metavar="W", help="w_time values to try "
                    "(default 0.5 .. 20)")
     p.add_argument("--motion-only", action="store_true", help="write only the motion weights (not W)")
-    p.add_argument("--preset", default="release", help="which build's lcp-ecu (default release; built if needed)")
+    build_mod.add_preset_argument(p)
     p.set_defaults(func=main_fit)

@@ -1,4 +1,4 @@
-"""NGSIM lane-change events (the layout of ../shared/data/ngsim-us101-lc/README.md), read at run time.
+"""NGSIM lane-change events (the layout of data/ngsim-us101-lc/README.md), read at run time.
 
 `load_events(dir)` reads events.csv, tracks.csv.gz and lanes.csv.gz into `Event`s: the
 event's row (typed), one `Track` per vehicle (10 Hz samples, raw as recorded plus a
@@ -192,7 +192,7 @@ LANE_COLUMNS = ("event_id", "lane", "s_m", "d_centre_m", "width_m")
 def _rows(path: Path, cols: Any) -> Iterator[tuple[int, dict[str, str]]]:
     """(line number, row) of a CSV file (gzip by suffix) that must have the columns cols."""
     if not path.exists():
-        raise HumanDataError(f"{path}: missing (see ../shared/data/ngsim-us101-lc/README.md)")
+        raise HumanDataError(f"{path}: missing (see data/ngsim-us101-lc/README.md)")
     with (gzip.open(path, "rt", newline="") if path.suffix == ".gz" else open(path, newline="")) as f:
         rd = csv.DictReader(f)
         missing = [c for c in cols if c not in (rd.fieldnames or [])]

@@ -9,6 +9,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from lcptools import jsonio
+
 from lcptools.human import analyse, replay
 from lcptools.human.convert import lateral_from_origin
 from lcptools.human.events import Event
@@ -75,4 +77,4 @@ def summary(results: list[EventResult], data_dir: str, config: str | None, patte
 
 
 def write_json(path: Path, data: dict[str, Any]) -> None:
-    path.write_text(json.dumps(data, indent=1, sort_keys=False, default=float) + "\n")
+    path.write_text(jsonio.dumps(data, indent=1, sort_keys=False) + "\n")

@@ -10,7 +10,9 @@ from typing import Any
 import yaml
 from tqdm import tqdm
 
-from lcptools.paths import ROOT, ecu_binary
+from lcptools import jsonio
+from lcptools import build
+from lcptools.paths import ROOT
 
 
 def parse_sets(items: list[str]) -> dict[str, Any]:
@@ -34,10 +36,12 @@ def main(args: Any) -> int:
         print(f"lcp sumo: {e}", file=sys.stderr)
         return 2
     drivers = ["lcp", "sumo"] if args.driver == "both" else [args.driver]
-    if "lcp" in drivers and not ecu_binary(args.preset).exists():
-        print(f"lcp sumo: {ecu_binary(args.preset)} is not built (cmake --preset {args.preset} && "
-              f"cmake --build --preset {args.preset})", file=sys.stderr)
-        return 2
+    if "lcp" in drivers:
+        try:
+            args.preset = build.resolve(args.preset, "lcp sumo")
+        except build.BuildError as e:
+            print(e, file=sys.stderr)
+            return 1
     out = Path(args.out)
     jobs = [episode.Job(world=str(args.world), seed=args.seed, driver=d, overrides=overrides,
                         transport=args.transport, iface=args.iface, preset=args.preset, out=str(out),
@@ -56,7 +60,7 @@ def main(args: Any) -> int:
         bar.close()
     results.sort(key=lambda m: drivers.index(m["driver"]))
     summary = out / f"{world.name}_s{args.seed}.json"
-    summary.write_text(json.dumps(results, indent=2, default=str))
+    summary.write_text(jsonio.dumps(results, indent=2))
     print(metrics.table(results))
     for m in results:
         extra = []
@@ -92,7 +96,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream",
                    help="stream: lcp-ecu on pipes in lockstep (default); socketcan: lcp-ecu on --iface")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
-    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    build.add_preset_argument(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a world-file key, e.g. --set traffic.flow_vph_per_lane=2000 (repeatable)")
     p.add_argument("--out", default=str(ROOT / "out" / "sumo"), help="results folder (default out/sumo)")

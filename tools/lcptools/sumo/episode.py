@@ -17,6 +17,7 @@ from typing import Any, Iterator
 
 import can
 
+from lcptools import jsonio
 from lcptools.paths import ROOT, ecu_binary
 
 #: netconvert's output is cached here, shared by every worker and run.
@@ -94,7 +95,7 @@ def run_job(job: Job) -> dict[str, Any]:
             from lcptools.sumo.plots import plot_episode
 
             m["plots"] = [str(p) for p in plot_episode(ep, out, stem)]
-        (out / f"{stem}.json").write_text(json.dumps(m, indent=2, default=str))
+        (out / f"{stem}.json").write_text(jsonio.dumps(m, indent=2))
     return m
 
 

@@ -38,6 +38,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import os
 import statistics
 import sys
 from dataclasses import dataclass
@@ -47,6 +48,8 @@ from typing import Any, Callable, Iterator
 import yaml
 from tqdm import tqdm
 
+from lcptools import jsonio
+from lcptools import build
 from lcptools.paths import ROOT
 from lcptools.scenario import ScenarioError, _Ctx
 from lcptools.sumo.episode import Job, run_job
@@ -164,7 +167,7 @@ def to_row(m: dict[str, Any]) -> dict[str, str]:
     row = {}
     for k in CSV_COLUMNS:
         v = m.get(k)
-        row[k] = json.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else ("" if v is None else str(v))
+        row[k] = jsonio.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else ("" if v is None else str(v))
     return row
 
 
@@ -424,9 +427,12 @@ def main(args: Any) -> int:
     except WorldError as e:
         print(f"lcp sweep: {e}", file=sys.stderr)
         return 2
-    if "lcp" in camp.drivers and not ecu_binary(args.preset).exists():
-        print(f"lcp sweep: {ecu_binary(args.preset)} is not built", file=sys.stderr)
-        return 2
+    if "lcp" in camp.drivers:
+        try:
+            args.preset = build.resolve(args.preset, "lcp sweep")
+        except build.BuildError as e:
+            print(e, file=sys.stderr)
+            return 1
     out = Path(args.out) if args.out else ROOT / "out" / "sweep" / camp.name
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / "episodes.csv"
@@ -469,7 +475,7 @@ def main(args: Any) -> int:
     summary = summarise(rows)
     results = check_criteria(camp.criteria, summary)
     summary["criteria"] = [{"criterion": n, "ok": ok, "detail": d} for n, ok, d in results]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.json").write_text(jsonio.dumps(summary, indent=2))
     (out / "summary.md").write_text(markdown(summary, camp.name) + "".join(
         f"\n- {'met' if ok else 'MISSED'}: {n}: {d}" for n, ok, d in results) + "\n")
     print(summary_table(summary))
@@ -493,9 +499,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--engine", choices=["local", "ray"], default="local",
                    help="local: a process pool on this machine (default); ray: Ray tasks")
     p.add_argument("--address", default=None, help="Ray cluster address (ray.init(address=...)); default: a local Ray")
-    p.add_argument("-j", "--jobs", type=int, default=2, help="parallel episodes (pool workers / local Ray CPUs; default 2)")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                   help=f"parallel episodes (pool workers / local Ray CPUs; default: the core count, {os.cpu_count() or 1})")
     p.add_argument("--out", default=None, help="results folder (default out/sweep/<campaign name>)")
     p.add_argument("--fresh", action="store_true", help="discard earlier results of this folder instead of resuming")
-    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    build.add_preset_argument(p)
     p.add_argument("--no-plots", action="store_true", help="skip the summary plot")
     p.set_defaults(func=main)
