@@ -42,11 +42,27 @@ def decode_signals(msg: cantools.database.can.Message, payload: bytes, *, choice
     return out
 
 
+def flat(msg: cantools.database.can.Message) -> bool:
+    """True when every signal is in every frame of the message: not multiplexed, or
+    multiplexed (LCP_PREVIEW by Point, LCP_PATTERN by Group) with every multiplexed signal
+    present for each value of its multiplexor - one fixed layout, packed and unpacked here."""
+    if not msg.is_multiplexed():
+        return True
+    for s in msg.signals:
+        if s.multiplexer_ids is None:
+            continue
+        mux = msg.get_signal_by_name(s.multiplexer_signal)
+        lo, hi = int(mux.minimum or 0), int(mux.maximum if mux.maximum is not None else (1 << mux.length) - 1)
+        if set(range(lo, hi + 1)) - set(s.multiplexer_ids):
+            return False
+    return True
+
+
 @lru_cache(maxsize=None)
 def _unpacker(frame_id: int) -> tuple[tuple[str, int, int, int, Any], ...] | None:
     msg = database().get_message_by_frame_id(frame_id)
-    if msg.is_multiplexed() or not all(s.byte_order == "little_endian" and not s.conversion.is_float
-                                       for s in msg.signals):
+    if not flat(msg) or not all(s.byte_order == "little_endian" and not s.conversion.is_float
+                                for s in msg.signals):
         return None
     return tuple((s.name, s.start, (1 << s.length) - 1, (1 << (s.length - 1)) if s.is_signed else 0, s.conversion)
                  for s in msg.signals)
@@ -180,8 +196,7 @@ def _layout(name: str) -> tuple[Any, frozenset[str], bool, tuple[_Field, ...], i
     protected = is_e2e(msg)
     fields = tuple(_Field(s.name, s.minimum, s.maximum, s.conversion, s.start, (1 << s.length) - 1, s.is_signed)
                    for s in msg.signals if not (protected and s.name in E2E_SIGNALS))
-    packable = all(s.byte_order == "little_endian" and not s.conversion.is_float and s.multiplexer_ids is None
-                   and not s.is_multiplexer for s in msg.signals) and not msg.is_multiplexed()
+    packable = all(s.byte_order == "little_endian" and not s.conversion.is_float for s in msg.signals) and flat(msg)
     return msg, frozenset(s.name for s in msg.signals), protected, fields, data_id(msg), packable
 
 

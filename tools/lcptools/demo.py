@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import argparse
 import subprocess
+import textwrap
 import sys
 
-from lcptools import bus, vm
+from lcptools import bus, evaluate, vm
 from lcptools.paths import ROOT, VENV_PYTHON
 
 
@@ -39,7 +40,8 @@ def run(args) -> int:
 
 def add_parser(sub) -> None:
     p = sub.add_parser("demo", help="run lcp-ecu on vcan0 against the paper's Fig. 12 scenarios (README command 1)",
-                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+                       description=__doc__ + "\n" + textwrap.fill(evaluate.LEGEND, 88),
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default=str(ROOT / "out" / "demo"), help="folder for results and plots (default out/demo)")
     p.add_argument("--timeout", type=float, default=900.0, help="hard limit of the VM run, seconds")
     p.set_defaults(func=run)

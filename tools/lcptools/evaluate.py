@@ -190,8 +190,16 @@ def criteria(run: Run, m: dict[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+#: What the columns of table() mean (shown by `lcp run --help` and `lcp demo --help`).
+LEGEND = ("table columns: pass = all criteria met; first = the first segment-1 behaviour; cat = state "
+          "categories seen (A-D); start / done = time of the lateral start / of completion [s]; lane = final "
+          "lane; abort = the change was aborted; min gap = the smallest bumper gap to any neighbour [m]; "
+          "a_pk = peak longitudinal acceleration [m/s^2]; aLat = peak lateral acceleration [m/s^2]; "
+          "j_pk = peak longitudinal jerk [m/s^3]; - = did not happen.")
+
+
 def table(results: list[dict[str, Any]]) -> str:
-    """A fixed-width summary table of several evaluations."""
+    """A fixed-width summary table of several evaluations (columns: LEGEND)."""
     cols = [("scenario", 24), ("pass", 5), ("first", 11), ("cat", 7), ("start", 6), ("done", 6), ("lane", 4),
             ("abort", 5), ("min gap", 7), ("a_pk", 5), ("aLat", 5), ("j_pk", 5)]
     lines = [" ".join(f"{n:<{w}}" for n, w in cols)]

@@ -190,7 +190,8 @@ def add_parser(sub) -> None:
     p = sub.add_parser("run", help="run scenario files in closed loop against lcp-ecu and evaluate them",
                        description="Run scenarios (YAML files or folders of them) in closed loop against lcp-ecu, "
                        "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
-                       "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.")
+                       "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.",
+                       epilog=evaluate.LEGEND)
     p.add_argument("paths", nargs="+", help="scenario files or folders")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")

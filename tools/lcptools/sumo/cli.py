@@ -10,8 +10,7 @@ from typing import Any
 import yaml
 from tqdm import tqdm
 
-from lcptools import jsonio
-from lcptools import build
+from lcptools import build, jsonio
 from lcptools.paths import ROOT
 
 
@@ -88,7 +87,8 @@ def add_parser(sub: Any) -> None:
         "the host over the DBC (stream transport in lockstep, or SocketCAN), one 20 ms tick per SUMO step; "
         "SUMO's own driver drives the same seeded traffic as the baseline. Prints the metrics table, writes "
         "JSON and PNGs to --out. Exit 0 when it ran, 1 when lcp collided (as the collider) or overran a lane "
-        "end / missed the exit, or on a runtime error, 2 on a bad world file or option.")
+        "end / missed the exit, or on a runtime error, 2 on a bad world file or option.",
+        epilog=__import__("lcptools.sumo.metrics", fromlist=["LEGEND"]).LEGEND)
     p.add_argument("world", help="world file (YAML), e.g. tools/sumo/highway.yaml")
     p.add_argument("--seed", type=int, default=1, help="traffic seed (demand and SUMO's RNG; default 1)")
     p.add_argument("--driver", choices=["lcp", "sumo", "both"], default="both",

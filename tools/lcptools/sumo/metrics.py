@@ -224,6 +224,11 @@ COLUMNS = [("world", "world", 14), ("driver", "drv", 4), ("seed", "seed", 4), ("
            ("max_switches_per_2s", "sw2s", 4), ("x_real_time", "xRT", 5)]
 
 
+#: What the columns of table() mean (shown by `lcp sumo --help`): each header is short
+#: for a metric of the episode JSON (definitions at the top of this file).
+LEGEND = "table columns (episode JSON key; - = none): " + ", ".join(f"{h} = {k}" for k, h, _ in COLUMNS if h != k)
+
+
 def _cell(v: Any, width: int) -> str:
     if v is None:
         s = "-"
