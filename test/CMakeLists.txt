@@ -109,3 +109,10 @@ else()
   add_library(lcp_fail_shim SHARED unit/fail_shim.c)
   target_link_libraries(lcp_fail_shim PRIVATE dl)
 endif()
+
+# The C example of README.md (docs/examples/minimal.c, test/py/test_readme.py checks the
+# README shows exactly this file): built against the public API and run.
+add_executable(example_minimal ${PROJECT_SOURCE_DIR}/docs/examples/minimal.c)
+target_link_libraries(example_minimal PRIVATE lcp lcp_flags m)
+add_test(NAME example_minimal COMMAND example_minimal)
+set_tests_properties(example_minimal PROPERTIES PASS_REGULAR_EXPRESSION "lateral motion of [0-9.]+ s to the left")

@@ -88,6 +88,9 @@ def test_bootstrap_without_root_prints_the_command(tmp_path: Path) -> None:
     apt = d / "apt.txt"
     apt.write_text("# test list\ncmake\nlcp-no-such-package\n")
     apt.chmod(0o644)
+    table = d / "deps.txt"  # `--help` needs the list above (the real table: python3 and python3-venv)
+    table.write_text("help: @all +core\n")
+    table.chmod(0o644)
     # A copy of the script where that user can read it, wherever this checkout lives.
     (d / "tools").mkdir(mode=0o755)
     script = d / "tools" / "lcp"
@@ -95,7 +98,7 @@ def test_bootstrap_without_root_prints_the_command(tmp_path: Path) -> None:
     script.chmod(0o755)
     r = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", str(script),
                         "--help"], capture_output=True, text=True, timeout=60,
-                       env={"PATH": "/usr/bin:/bin", "LCP_APT_LIST": str(apt)})
+                       env={"PATH": "/usr/bin:/bin", "LCP_APT_LIST": str(apt), "LCP_DEPS_FILE": str(table)})
     assert r.returncode == 1, r.stdout + r.stderr
     assert "missing Debian packages: lcp-no-such-package" in r.stderr
     assert "apt-get update && apt-get install -y --no-install-recommends lcp-no-such-package" in r.stderr

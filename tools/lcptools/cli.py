@@ -33,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  "`lcp COMMAND --help` for each command)")
     ap.add_argument("--version", action="version", version=f"lcp {lcptools.__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, deps, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, deps, docgen, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
 
@@ -52,6 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_vm(sub)
     _add_bus(sub)
     deps.add_parser(sub)
+    docgen.add_parser(sub)
     return ap
 
 
