@@ -49,7 +49,7 @@ def flat(msg: cantools.database.can.Message) -> bool:
     if not msg.is_multiplexed():
         return True
     for s in msg.signals:
-        if s.multiplexer_ids is None:
+        if s.multiplexer_ids is None or s.multiplexer_signal is None:
             continue
         mux = msg.get_signal_by_name(s.multiplexer_signal)
         lo, hi = int(mux.minimum or 0), int(mux.maximum if mux.maximum is not None else (1 << mux.length) - 1)

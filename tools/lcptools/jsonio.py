@@ -24,10 +24,10 @@ def finite(obj: Any) -> Any:
 
 def _default(o: Any) -> Any:
     """numpy scalars become Python numbers (then made finite); anything else its str."""
-    if hasattr(o, "item"):
-        return finite(o.item())
-    if hasattr(o, "tolist"):
+    if getattr(o, "ndim", 0) and hasattr(o, "tolist"):  # an array
         return finite(o.tolist())
+    if hasattr(o, "item"):  # a numpy scalar
+        return finite(o.item())
     return str(o)
 
 
