@@ -254,3 +254,18 @@ def test_bad_events_dir(tmp_path: Path) -> None:
     r = subprocess.run([sys.executable, "-m", "lcptools", "human", str(tmp_path / "nope")], cwd=ROOT / "tools",
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "not a directory" in r.stderr
+
+
+def test_training_split_is_in_the_clone_unchanged() -> None:
+    """data/ngsim-us101-lc is the default of `lcp human` / `lcp fit`, byte for byte as data/README.md records."""
+    import hashlib
+    import re as _re
+
+    from lcptools.human import cli as human_cli
+
+    data = ROOT / "data" / "ngsim-us101-lc"
+    assert human_cli.DEFAULT_DATA == data
+    recorded = dict((n, h) for h, n in _re.findall(r"^([0-9a-f]{64})  (\S+)$", (ROOT / "data" / "README.md").read_text(), _re.M))
+    assert sorted(recorded) == ["README.md", "events.csv", "lanes.csv.gz", "tracks.csv.gz"]
+    for name, h in recorded.items():
+        assert hashlib.sha256((data / name).read_bytes()).hexdigest() == h, name
