@@ -55,3 +55,23 @@ def test_version_is_the_version_file() -> None:
     r = subprocess.run([str(ecu_binary()), "--version"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and r.stdout.strip() == f"lcp-ecu {want}"
     assert "VERSION" in (ROOT / "CMakeLists.txt").read_text()
+
+
+@pytest.mark.parametrize("command,must", [("run", "min gap = "), ("demo", "a_pk = "), ("sumo", "tg_ld = new_leader_time_gap_s"),
+                                          ("sweep", "tgFmin = follower_time_gap_s_min")])
+def test_table_outputs_have_a_legend(command: str, must: str) -> None:
+    """Every short column name a command prints is explained in its --help."""
+    r = subprocess.run([sys.executable, "-m", "lcptools", command, "--help"], capture_output=True, text=True, timeout=60,
+                       env={"COLUMNS": "400", **__import__("os").environ})
+    assert r.returncode == 0 and must in " ".join(r.stdout.split()), r.stdout[-800:]
+
+
+def test_jobs_default_to_the_core_count() -> None:
+    import os
+
+    from lcptools import cli
+
+    ap = cli.build_parser()
+    for command in ("run", "sweep"):
+        args = ap.parse_args([command, "x.yaml"])
+        assert args.jobs == (os.cpu_count() or 1), command

@@ -261,6 +261,10 @@ SUMMARY_COLUMNS = [("episodes", "n", 3), ("success", "succ", 5), ("collisions", 
                    ("peak_lat_accel_mps2_max", "aLatMx", 6), ("max_switches_per_2s", "sw2s", 4),
                    ("x_real_time_median", "xRT", 5)]
 
+#: What the columns of summary_table() mean (`lcp sweep --help`): the summary.json key of each.
+SUMMARY_LEGEND = ("summary columns (summary.json key per group and driver; - = none): drv = driver, "
+                  + ", ".join(f"{h} = {k}" for k, h, _ in SUMMARY_COLUMNS))
+
 
 def summary_table(summary: dict[str, Any]) -> str:
     head = f"{'group':<52} {'drv':<4} " + " ".join(f"{h:<{w}}" for _, h, w in SUMMARY_COLUMNS)
@@ -494,7 +498,8 @@ def add_parser(sub: Any) -> None:
         description="Run every episode of a campaign file (tools/campaigns/*.yaml: worlds x grid x seeds x "
         "drivers), append one CSV row per episode to OUT/episodes.csv (a rerun resumes), print the summary "
         "(median / worst per group, lcp vs SUMO's driver), write summary.json and a plot. Exit 1 when a "
-        "criterion of the campaign is missed or an episode fails to run, 2 on a bad campaign or world file.")
+        "criterion of the campaign is missed or an episode fails to run, 2 on a bad campaign or world file.",
+        epilog=SUMMARY_LEGEND)
     p.add_argument("campaign", help="campaign file, e.g. tools/campaigns/smoke.yaml")
     p.add_argument("--engine", choices=["local", "ray"], default="local",
                    help="local: a process pool on this machine (default); ray: Ray tasks")
