@@ -50,7 +50,7 @@ def resolve(preset: str | None, tool: str) -> str:
     """The preset whose lcp-ecu the tool runs, built first when it is missing.
     An unknown preset is a user error (SystemExit with one line: exit 2)."""
     env = os.environ.get("LCP_ECU_PRESET")
-    if preset is None and env:
+    if env and preset in (None, "dev"):  # as lcptools.paths.ecu_binary: it stands in for dev
         preset = env
     if preset is not None and preset not in presets():
         raise SystemExit(f"{tool}: no preset {preset!r} in CMakePresets.json (one of: {', '.join(presets())})")

@@ -78,6 +78,15 @@ def run(gen: Path = BUILD / "dev" / "generated") -> Lint:
 
 
 def main(args) -> int:
+    from lcptools import build
+
+    # cppcheck reads the generated codec headers of the dev build: built when missing.
+    if not (BUILD / "dev" / "generated" / "lcp_dbc_meta.h").exists():
+        try:
+            build.resolve("dev", "lcp lint")
+        except build.BuildError as e:
+            print(e, file=sys.stderr)
+            return 1
     res = run()
     dev = deviations()
     print(f"{'rule':<6} {'room':<13} {'findings':>8}  justification")
