@@ -103,8 +103,9 @@ def test_c_example_is_the_tested_file() -> None:
 
 
 def test_c_example_runs_as_the_readme_says() -> None:
-    exe = ROOT / "build" / os.environ.get("LCP_ECU_PRESET", "dev") / "test" / "example_minimal"
-    assert exe.exists(), f"{exe} is not built (cmake --build --preset dev)"
+    presets = [p for p in (os.environ.get("LCP_ECU_PRESET"), "dev", "release") if p]
+    exe = next((e for e in (ROOT / "build" / p / "test" / "example_minimal" for p in presets) if e.exists()), None)
+    assert exe is not None, "example_minimal is not built (cmake --build --preset dev)"
     r = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     said = re.search(r"It prints `([^`]+)`", _text())
