@@ -142,3 +142,16 @@ def test_lcp_deps_prints_the_same_packages() -> None:
     r = subprocess.run([sys.executable, "-m", "lcptools", "deps", "nonsense"], capture_output=True, text=True,
                        timeout=60, cwd=ROOT)
     assert r.returncode == 2 and "no command 'nonsense'" in r.stderr
+
+
+def test_a_tool_inside_the_vm_gets_its_own_needs_too(tmp_path: Path) -> None:
+    """`lcp vm -- .venv/bin/python -m lcptools sumo ...` runs sumo in the VM: the VM's packages
+    and sumo's (the sumo extra) are installed on the host, whose tree the VM shares."""
+    script = _sandbox(tmp_path)
+    apt, _, extras = _plan(script, [], "vm", "--", ".venv/bin/python", "-m", "lcptools", "sumo", "w.yaml", "--help")
+    vm_pkgs, _ = deps.needs(TABLE, "vm")
+    sumo_pkgs, _ = deps.needs(TABLE, "sumo")
+    assert apt == vm_pkgs + [p for p in sumo_pkgs if p not in vm_pkgs]
+    assert extras == ["sumo"]
+    apt, _, extras = _plan(script, [], "vm", "--", "uname", "-r")
+    assert apt == vm_pkgs and extras == []
