@@ -112,6 +112,16 @@ def test_c_example_runs_as_the_readme_says() -> None:
     assert said and r.stdout.strip() == said.group(1), (r.stdout, said)
 
 
+def test_every_subcommand_has_an_example() -> None:
+    from lcptools import cli
+
+    sub = next(a for a in cli.build_parser()._actions if a.dest == "command")
+    cmds = commands()
+    for name in sub.choices:  # type: ignore[attr-defined]
+        assert any(c.startswith(f"tools/lcp {name} ") or c == f"tools/lcp {name}" or
+                   f"lcptools {name} " in c for c in cmds), f"no example of `lcp {name}` in README.md"
+
+
 def test_not_here_list_is_current() -> None:
     cmds = commands()
     for prefix, where in NOT_HERE.items():
