@@ -10,7 +10,8 @@ from typing import Any
 import yaml
 from tqdm import tqdm
 
-from lcptools.paths import ROOT, ecu_binary
+from lcptools import build, jsonio
+from lcptools.paths import ROOT
 from lcptools.secoc import add_secoc_argument, key_ok
 
 
@@ -37,10 +38,12 @@ def main(args: Any) -> int:
     drivers = ["lcp", "sumo"] if args.driver == "both" else [args.driver]
     if not key_ok("lcp sumo", args.secoc_key):
         return 2
-    if "lcp" in drivers and not ecu_binary(args.preset).exists():
-        print(f"lcp sumo: {ecu_binary(args.preset)} is not built (cmake --preset {args.preset} && "
-              f"cmake --build --preset {args.preset})", file=sys.stderr)
-        return 2
+    if "lcp" in drivers:
+        try:
+            args.preset = build.resolve(args.preset, "lcp sumo")
+        except build.BuildError as e:
+            print(e, file=sys.stderr)
+            return 1
     out = Path(args.out)
     jobs = [episode.Job(world=str(args.world), seed=args.seed, driver=d, overrides=overrides,
                         transport=args.transport, iface=args.iface, preset=args.preset, out=str(out),
@@ -59,7 +62,7 @@ def main(args: Any) -> int:
         bar.close()
     results.sort(key=lambda m: drivers.index(m["driver"]))
     summary = out / f"{world.name}_s{args.seed}.json"
-    summary.write_text(json.dumps(results, indent=2, default=str))
+    summary.write_text(jsonio.dumps(results, indent=2))
     print(metrics.table(results))
     for m in results:
         extra = []
@@ -87,7 +90,8 @@ def add_parser(sub: Any) -> None:
         "the host over the DBC (stream transport in lockstep, or SocketCAN), one 20 ms tick per SUMO step; "
         "SUMO's own driver drives the same seeded traffic as the baseline. Prints the metrics table, writes "
         "JSON and PNGs to --out. Exit 0 when it ran, 1 when lcp collided (as the collider) or overran a lane "
-        "end / missed the exit, or on a runtime error, 2 on a bad world file or option.")
+        "end / missed the exit, or on a runtime error, 2 on a bad world file or option.",
+        epilog=__import__("lcptools.sumo.metrics", fromlist=["LEGEND"]).LEGEND)
     p.add_argument("world", help="world file (YAML), e.g. tools/sumo/highway.yaml")
     p.add_argument("--seed", type=int, default=1, help="traffic seed (demand and SUMO's RNG; default 1)")
     p.add_argument("--driver", choices=["lcp", "sumo", "both"], default="both",
@@ -95,7 +99,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream",
                    help="stream: lcp-ecu on pipes in lockstep (default); socketcan: lcp-ecu on --iface")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
-    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    build.add_preset_argument(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a world-file key, e.g. --set traffic.flow_vph_per_lane=2000 (repeatable)")
     p.add_argument("--out", default=str(ROOT / "out" / "sumo"), help="results folder (default out/sumo)")

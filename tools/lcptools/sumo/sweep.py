@@ -38,6 +38,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import os
 import statistics
 import sys
 from dataclasses import dataclass
@@ -47,6 +48,8 @@ from typing import Any, Callable, Iterator
 import yaml
 from tqdm import tqdm
 
+from lcptools import jsonio
+from lcptools import build
 from lcptools.paths import ROOT
 from lcptools.scenario import ScenarioError, _Ctx
 from lcptools.secoc import add_secoc_argument, key_ok
@@ -165,7 +168,7 @@ def to_row(m: dict[str, Any]) -> dict[str, str]:
     row = {}
     for k in CSV_COLUMNS:
         v = m.get(k)
-        row[k] = json.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else ("" if v is None else str(v))
+        row[k] = jsonio.dumps(v, sort_keys=True) if isinstance(v, (dict, list)) else ("" if v is None else str(v))
     return row
 
 
@@ -258,6 +261,10 @@ SUMMARY_COLUMNS = [("episodes", "n", 3), ("success", "succ", 5), ("collisions", 
                    ("follower_brake_mps2_max", "brkMax", 6), ("min_ttc_s", "ttcMin", 6),
                    ("peak_lat_accel_mps2_max", "aLatMx", 6), ("max_switches_per_2s", "sw2s", 4),
                    ("x_real_time_median", "xRT", 5)]
+
+#: What the columns of summary_table() mean (`lcp sweep --help`): the summary.json key of each.
+SUMMARY_LEGEND = ("summary columns (summary.json key per group and driver; - = none): drv = driver, "
+                  + ", ".join(f"{h} = {k}" for k, h, _ in SUMMARY_COLUMNS))
 
 
 def summary_table(summary: dict[str, Any]) -> str:
@@ -425,9 +432,12 @@ def main(args: Any) -> int:
     except WorldError as e:
         print(f"lcp sweep: {e}", file=sys.stderr)
         return 2
-    if "lcp" in camp.drivers and not ecu_binary(args.preset).exists():
-        print(f"lcp sweep: {ecu_binary(args.preset)} is not built", file=sys.stderr)
-        return 2
+    if "lcp" in camp.drivers:
+        try:
+            args.preset = build.resolve(args.preset, "lcp sweep")
+        except build.BuildError as e:
+            print(e, file=sys.stderr)
+            return 1
     if not key_ok("lcp sweep", args.secoc_key):
         return 2
     out = Path(args.out) if args.out else ROOT / "out" / "sweep" / camp.name
@@ -473,7 +483,7 @@ def main(args: Any) -> int:
     summary = summarise(rows)
     results = check_criteria(camp.criteria, summary)
     summary["criteria"] = [{"criterion": n, "ok": ok, "detail": d} for n, ok, d in results]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.json").write_text(jsonio.dumps(summary, indent=2))
     (out / "summary.md").write_text(markdown(summary, camp.name) + "".join(
         f"\n- {'met' if ok else 'MISSED'}: {n}: {d}" for n, ok, d in results) + "\n")
     print(summary_table(summary))
@@ -492,15 +502,17 @@ def add_parser(sub: Any) -> None:
         description="Run every episode of a campaign file (tools/campaigns/*.yaml: worlds x grid x seeds x "
         "drivers), append one CSV row per episode to OUT/episodes.csv (a rerun resumes), print the summary "
         "(median / worst per group, lcp vs SUMO's driver), write summary.json and a plot. Exit 1 when a "
-        "criterion of the campaign is missed or an episode fails to run, 2 on a bad campaign or world file.")
+        "criterion of the campaign is missed or an episode fails to run, 2 on a bad campaign or world file.",
+        epilog=SUMMARY_LEGEND)
     p.add_argument("campaign", help="campaign file, e.g. tools/campaigns/smoke.yaml")
     p.add_argument("--engine", choices=["local", "ray"], default="local",
                    help="local: a process pool on this machine (default); ray: Ray tasks")
     p.add_argument("--address", default=None, help="Ray cluster address (ray.init(address=...)); default: a local Ray")
-    p.add_argument("-j", "--jobs", type=int, default=2, help="parallel episodes (pool workers / local Ray CPUs; default 2)")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                   help=f"parallel episodes (pool workers / local Ray CPUs; default: the core count, {os.cpu_count() or 1})")
     p.add_argument("--out", default=None, help="results folder (default out/sweep/<campaign name>)")
     p.add_argument("--fresh", action="store_true", help="discard earlier results of this folder instead of resuming")
-    p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
+    build.add_preset_argument(p)
     p.add_argument("--no-plots", action="store_true", help="skip the summary plot")
     add_secoc_argument(p)
     p.set_defaults(func=main)
