@@ -60,7 +60,7 @@ def test_every_subcommand_has_a_line() -> None:
 def test_pyproject_and_requirements_agree() -> None:
     py = tomllib.loads((ROOT / "tools" / "pyproject.toml").read_text())["project"]
     lists = {"core": py["dependencies"], **py["optional-dependencies"]}
-    assert set(lists) == {"core", "sumo", "ray", "dev"}
+    assert set(lists) == {"core", "sumo", "ray", "formats", "dev"}
     declared: dict[str, str] = {}
     for name, lst in lists.items():
         for k, v in _pins(lst).items():
@@ -84,13 +84,13 @@ def test_the_demo_needs_no_test_only_tools() -> None:
     pkgs, extras = deps.needs(TABLE, "decode")
     assert pkgs == ["python3", "python3-venv"] and extras == ["core"]
     pkgs, extras = deps.needs(TABLE, "test")
-    assert pkgs == deps.apt_list() and sorted(extras) == ["core", "dev", "ray", "sumo"]
+    assert pkgs == deps.apt_list() and sorted(extras) == ["core", "dev", "formats", "ray", "sumo"]
 
 
 def _sandbox(tmp_path: Path) -> Path:
     """A copy of the wrapper with the project's tables and no venv: the wrapper's view of a fresh clone."""
     (tmp_path / "tools").mkdir()
-    for f in ("lcp", "deps.txt", "apt-packages.txt", "requirements.txt", "pyproject.toml"):
+    for f in ("lcp", "deps.txt", "apt-packages.txt", "requirements.txt", "requirements-nodeps.txt", "pyproject.toml"):
         shutil.copy(ROOT / "tools" / f, tmp_path / "tools" / f)
     return tmp_path / "tools" / "lcp"
 
