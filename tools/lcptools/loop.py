@@ -37,6 +37,7 @@ class Run:
     wall_s: float = 0.0
     transport: str = ""
     stats: dict[str, int] = field(default_factory=dict)
+    frames: list[Any] = field(default_factory=list)  # record.Frame, when the bus was recorded
 
 
 #: Without an answer for this long, the tick's frames are sent again, byte for byte: a

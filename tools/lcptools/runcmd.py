@@ -21,6 +21,7 @@ from lcptools import evaluate, loop, scenario
 from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
 from lcptools.paths import ROOT, ecu_binary
+from lcptools.record import RecordingBus
 from lcptools.streambus import StreamBus
 
 
@@ -104,15 +105,20 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 
         try:
             if transport == "stream":
-                bus: can.BusABC = StreamBus(ecu=ecu_binary(preset), config=cfg)
+                bus = RecordingBus(StreamBus(ecu=ecu_binary(preset), config=cfg))
                 try:
-                    return loop.run(sc, bus, transport="stream", progress=tick)
+                    r = loop.run(sc, bus, transport="stream", progress=tick)
                 finally:
                     bus.shutdown()
+                r.frames = bus.frames
+                return r
             with ecu_on_iface(iface, cfg, preset):
-                with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as bus:
-                    return loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
-                                    timeout_s=30.0)
+                with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as inner:
+                    bus = RecordingBus(inner)
+                    r = loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
+                                 timeout_s=30.0)
+                    r.frames = bus.frames
+                    return r
         finally:
             bar.close()
 
@@ -120,8 +126,13 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 def _worker(args: tuple) -> dict[str, Any]:
     path, transport, iface, preset, plots = args[:5]
     realtime = bool(args[5]) if len(args) > 5 else False
+    artifacts = args[6] if len(args) > 6 else None
     r = run_one(Path(path), transport, iface, preset, realtime=realtime)
     m = evaluate.evaluate(r)
+    if artifacts:
+        from lcptools.mcap_writer import run_artifacts
+
+        m["artifacts"] = run_artifacts(r, Path(artifacts))
     if plots:
         m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
     return m
@@ -147,7 +158,7 @@ def main(args) -> int:
     if args.realtime and args.transport != "socketcan":
         print("lcp run: --realtime needs --transport socketcan", file=sys.stderr)
         return 2
-    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime) for p in paths]
+    jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, str(out)) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -186,7 +197,9 @@ def add_parser(sub) -> None:
     p = sub.add_parser("run", help="run scenario files in closed loop against lcp-ecu and evaluate them",
                        description="Run scenarios (YAML files or folders of them) in closed loop against lcp-ecu, "
                        "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
-                       "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.")
+                       "Writes <scenario>.json metrics, PNG plots, and the run itself (<scenario>.mcap for Foxglove, "
+                       "<scenario>.candump.log, <scenario>.csv per tick; docs/visualisation.md) to --out; "
+                       "exit 1 if any fails its criteria.")
     p.add_argument("paths", nargs="+", help="scenario files or folders")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")

@@ -35,6 +35,8 @@ class Job:
     out: str | None = None  # folder for JSON and plots, or None
     plots: bool = False
     keep_rows: bool = True
+    #: Write the episode's MCAP, candump log and per-tick CSV to out.
+    artifacts: bool = True
 
     @property
     def key(self) -> str:
@@ -74,12 +76,16 @@ def run_job(job: Job) -> dict[str, Any]:
     from lcptools.streambus import StreamBus
     from lcptools.sumo import bridge, metrics, worldfile
 
+    from lcptools.record import RecordingBus
+
     world = worldfile.load(job.world, job.overrides)
+    recorded: list[RecordingBus] = []
 
     def factory(cfg: Path | None) -> Any:
-        if job.transport == "socketcan":
-            return _SocketcanEcu(job.iface, cfg, job.preset)
-        return StreamBus(ecu=ecu_binary(job.preset), config=cfg)
+        inner: Any = (_SocketcanEcu(job.iface, cfg, job.preset) if job.transport == "socketcan"
+                      else StreamBus(ecu=ecu_binary(job.preset), config=cfg))
+        recorded.append(RecordingBus(inner))
+        return recorded[-1]
 
     ep = bridge.run_episode(world, job.seed, driver=job.driver, bus_factory=factory, cache=NET_CACHE,
                             transport=job.transport, keep_rows=True)
@@ -94,6 +100,12 @@ def run_job(job: Job) -> dict[str, Any]:
             from lcptools.sumo.plots import plot_episode
 
             m["plots"] = [str(p) for p in plot_episode(ep, out, stem)]
+        if job.artifacts:
+            from lcptools.mcap_writer import sumo_geometry, write_artifacts
+
+            hs = world.host
+            m["artifacts"] = write_artifacts(out, stem, recorded[0].frames if recorded else [], ep.rows,
+                                             sumo_geometry(world), (hs.length_m, hs.width_m))
         (out / f"{stem}.json").write_text(json.dumps(m, indent=2, default=str))
     return m
 
