@@ -130,3 +130,21 @@ def test_mcap_against_the_run(run_dir: Path) -> None:
         assert occupied == bin(int(rows[k]["grid8"])).count("1")
     # The planned path appears once the ECU sends a preview.
     assert any("path" in {e.id for e in s.entities} for s in scenes)
+
+
+def test_replay_writes_an_mcap_from_the_bus(tmp_path: Path) -> None:
+    trace = ROOT / "test" / "golden" / "fig12b_input.log"
+    r = lcp("replay", str(trace), "--stream", "--out", str(tmp_path / "out.log"), "--mcap", str(tmp_path / "r.mcap"))
+    assert r.returncode == 0, r.stderr
+    ins = list(can.LogReader(str(trace)))
+    outs = list(can.LogReader(str(tmp_path / "out.log")))
+    summary, msgs = read_mcap(tmp_path / "r.mcap")
+    counts = {c.topic: summary.statistics.channel_message_counts[c.id] for c in summary.channels.values()}
+    syncs = sum(1 for m in ins if m.arbitration_id == database().get_message_by_name("SIM_SYNC").frame_id)
+    assert counts["/scene"] == syncs > 100
+    assert counts["/can/raw"] == len(ins) + len(outs)
+    assert counts["/lcp/status"] == sum(1 for m in outs if m.arbitration_id == 0x182)
+    # The object list puts the neighbours into the bus scene.
+    cls = proto_class(next(summary.schemas[c.schema_id] for c in summary.channels.values() if c.topic == "/scene"))
+    last = cls.FromString([m for _, c, m in msgs if c.topic == "/scene"][-1].data)
+    assert any(e.id.startswith("veh/") for e in last.entities)

@@ -410,6 +410,32 @@ class BusScene:
                           int(st["Grid8"]) if st is not None else None)
 
 
+def trace_frames(inputs: list[Any], outputs: list[Any]) -> list[Frame]:
+    """Inputs and outputs of a replayed trace (can.Message lists) in one sequence, timed
+    by tick: input frames up to and including SIM_SYNC k belong to tick k, and lcp-ecu's
+    answer to tick k starts with its LCP_COMMAND."""
+    dt = tick_s()
+    sync = database().get_message_by_name("SIM_SYNC").frame_id
+    cmd = database().get_message_by_name("LCP_COMMAND").frame_id
+    ins: dict[int, list[Frame]] = {}
+    k = 0
+    for m in inputs:
+        ins.setdefault(k, []).append(Frame(k * dt, True, m.arbitration_id, bytes(m.data)))
+        if m.arbitration_id == sync:
+            k += 1
+    outs: dict[int, list[Frame]] = {}
+    k = -1
+    for m in outputs:
+        if m.arbitration_id == cmd:
+            k += 1
+        kk = max(k, 0)
+        outs.setdefault(kk, []).append(Frame(kk * dt, False, m.arbitration_id, bytes(m.data)))
+    out: list[Frame] = []
+    for k in sorted(set(ins) | set(outs)):
+        out += ins.get(k, []) + outs.get(k, [])
+    return out
+
+
 def write_frames(path: Path, frames: Iterable[Frame]) -> dict[str, int]:
     """Write an MCAP from frames alone (a replayed trace): the scene from the bus."""
     ctx = foxglove.Context()

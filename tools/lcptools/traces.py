@@ -227,6 +227,11 @@ def cmd_replay(args) -> int:
             for m in got:
                 log.on_message_received(m)
         print(f"lcp replay: outputs written to {args.out}")
+    if args.mcap:
+        from lcptools.mcap_writer import trace_frames, write_frames
+
+        counts = write_frames(Path(args.mcap), trace_frames(inputs, got))
+        print(f"lcp replay: {args.mcap}: {counts.get('/scene', 0)} scenes, {counts.get('/can/raw', 0)} frames")
     if args.golden:
         lines = diff(read(args.golden), got)
         if lines:
@@ -260,4 +265,6 @@ def add_parsers(sub) -> None:
     p.add_argument("--golden", help="trace of expected outputs")
     p.add_argument("--out", help="write the recorded outputs here (format by suffix)")
     p.add_argument("--config", help="lcp-ecu config file")
+    p.add_argument("--mcap", help="write inputs and outputs as an MCAP for Foxglove (scene from the bus; "
+                   "docs/visualisation.md)")
     p.set_defaults(func=cmd_replay)

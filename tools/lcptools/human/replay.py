@@ -29,6 +29,7 @@ from lcptools.frames import FrameSource
 from lcptools.human.convert import tick_inputs, ticks, request
 from lcptools.human.events import Event
 from lcptools.loop import LoopError, PATTERN_GROUPS, PATTERN_PER_FRAME, PATTERN_ROWS, wait_outputs
+from lcptools.record import RecordingBus
 from lcptools.streambus import StreamBus
 
 SEG = {v: k for k, v in choice_names("LCP_STATUS", "Segment").items()}
@@ -39,6 +40,7 @@ PREVIEW_DT_S = 1.0
 @dataclass
 class Pass:
     rows: list[dict[str, Any]] = field(default_factory=list)
+    frames: list[Any] = field(default_factory=list)  # record.Frame: every frame of the pass
 
     def first_motion(self) -> dict[str, Any] | None:
         return next((r for r in self.rows if r["segment"] == SEG["motion"]), None)
@@ -60,7 +62,8 @@ def run_pass(ev: Event, t_request: float, *, with_objects: bool, ecu: str | Path
     """Frames of the event from its first sample (to t_stop), the request from t_request on."""
     out = Pass()
     src = FrameSource()
-    bus = StreamBus(ecu=ecu, config=config)
+    bus = RecordingBus(StreamBus(ecu=ecu, config=config))
+    out.frames = bus.frames
     try:
         for k, t in enumerate(ticks(ev)):
             t = float(t)

@@ -58,8 +58,14 @@ def run_events(events: list[Event], ecu: str | Path, config: str | Path | None, 
     work.mkdir(parents=True, exist_ok=True)
     cfg = replay.observe_config(config, work)
     out = []
+    from lcptools.mcap_writer import write_frames
+    from lcptools.record import write_candump
+
     for ev in events:
         out.append(run_event(ev, ecu, cfg))
+        # The scene pass as the bus carried it (MCAP for Foxglove, candump log).
+        write_frames(work / f"{ev.event_id}.mcap", out[-1].scene.frames)
+        write_candump(out[-1].scene.frames, work / f"{ev.event_id}.candump.log")
         if progress is not None:
             progress(1)
     return out
