@@ -64,7 +64,10 @@ CSV_COLUMNS = ["key", "world", "family", "overrides", "seed", "driver", "directi
                "min_ttc_s", "peak_lat_accel_mps2", "peak_lon_accel_mps2", "peak_lat_jerk_mps3", "peak_lon_jerk_mps3",
                "overrun", "off_road", "stopped_before_end", "starts", "cancels", "cancel_reasons", "aborts",
                "abort_reasons", "aborts_after_crossing", "behaviour_switches", "max_switches_per_2s",
-               "placement_err_max_m", "placement_err_rms_m", "collision_list", "sim_s", "wall_s", "x_real_time"]
+               "placement_err_max_m", "placement_err_rms_m", "collision_list", "flag", "kept", "command", "sim_s",
+               "wall_s", "x_real_time"]
+#: --keep: which episodes keep their MCAP, candump log, CSV and plots in OUT/episodes/.
+KEEP = ("none", "failures", "all")
 
 
 @dataclass(frozen=True)
@@ -158,6 +161,50 @@ def load_campaign(path: str | Path) -> Campaign:
 
 
 # ---- results ---------------------------------------------------------------------------
+
+
+def flag_of(m: dict[str, Any]) -> str:
+    """Why an episode is worth a look: `failed` (not a success), `flagged: ...` (a success
+    with a collision, an abort after the crossing, a return, a stop before the end), or ''."""
+    if not m.get("success"):
+        return "failed: " + str(m.get("end", ""))
+    why = [k for k in ("collisions", "aborts_after_crossing", "returns_after_crossing") if m.get(k)]
+    if m.get("stopped_before_end"):
+        why.append("stopped_before_end")
+    return "flagged: " + ", ".join(why) if why else ""
+
+
+def _yaml_arg(v: Any) -> str:
+    """A --set value that `lcp sumo` reads back as the same value (YAML)."""
+    if isinstance(v, str) and yaml.safe_load(v) == v:
+        return v
+    return json.dumps(v)
+
+
+def command_of(job: Job) -> str:
+    """The `lcp sumo` command line that runs this episode alone (same world, seed, driver, overrides)."""
+    import shlex
+
+    w = Path(job.world)
+    try:
+        w = w.relative_to(ROOT)
+    except ValueError:
+        pass
+    argv = ["tools/lcp", "sumo", str(w), "--seed", str(job.seed), "--driver", job.driver]
+    for k, v in sorted(job.overrides.items()):
+        argv += ["--set", f"{k}={_yaml_arg(v)}"]
+    if job.transport != "stream":
+        argv += ["--transport", job.transport, "--iface", job.iface]
+    if job.preset != "dev":
+        argv += ["--preset", job.preset]
+    return " ".join(shlex.quote(a) for a in argv)
+
+
+def episode_dir(job: Job) -> str:
+    """The folder (relative to OUT) of a kept episode: its world, seed, driver, and a hash of its key."""
+    import hashlib
+
+    return f"episodes/{Path(job.world).stem}_s{job.seed}_{job.driver}_{hashlib.sha1(job.key.encode()).hexdigest()[:8]}"
 
 
 def to_row(m: dict[str, Any]) -> dict[str, str]:
@@ -441,7 +488,14 @@ def main(args: Any) -> int:
         print(f"lcp sweep: {csv_path} came from another lcp-ecu build, campaign or co-simulation code: "
               f"set aside as episodes.csv.stale, running the campaign afresh", file=sys.stderr)
     fp_path.write_text(fp + "\n")
+    import dataclasses
+    import shutil
+
+    keep = getattr(args, "keep", "failures")
     jobs = camp.jobs(preset=args.preset, keep_rows=True)
+    if keep != "none":
+        jobs = [dataclasses.replace(j, out=str(out / episode_dir(j)), plots=True, artifacts=True) for j in jobs]
+    by_key = {j.key: j for j in jobs}
     have = {r["key"] for r in read_rows(csv_path)}
     todo = [j for j in jobs if j.key not in have]
     print(f"lcp sweep: campaign {camp.name}: {len(jobs)} episodes, {len(jobs) - len(todo)} already in {csv_path}, "
@@ -455,6 +509,13 @@ def main(args: Any) -> int:
         try:
             it = run_ray(todo, args.address, args.jobs) if args.engine == "ray" else run_local(todo, args.jobs)
             for m in it:
+                job = by_key[m["key"]]
+                m["flag"] = flag_of(m)
+                m["command"] = command_of(job)
+                if job.out is not None and (keep == "all" or (keep == "failures" and m["flag"])):
+                    m["kept"] = episode_dir(job)
+                elif job.out is not None:
+                    shutil.rmtree(job.out, ignore_errors=True)
                 w.writerow(to_row(m))
                 f.flush()
                 bar.update(1)
@@ -498,4 +559,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--fresh", action="store_true", help="discard earlier results of this folder instead of resuming")
     p.add_argument("--preset", default="dev", help="which build's lcp-ecu (default dev)")
     p.add_argument("--no-plots", action="store_true", help="skip the summary plot")
+    p.add_argument("--keep", choices=KEEP, default="failures",
+                   help="episodes that keep their MCAP, candump log, per-tick CSV and plots in OUT/episodes/ "
+                   "(default failures: failed or flagged episodes; none, all). Every row of episodes.csv has the "
+                   "`lcp sumo` command that reruns its episode (column command)")
     p.set_defaults(func=main)
