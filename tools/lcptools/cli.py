@@ -45,6 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     fuzz.add_parser(sub)
     lint.add_parser(sub)
     mutate.add_parser(sub)
+    from lcptools import report  # noqa: the runs' report
+    report.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
     return ap
