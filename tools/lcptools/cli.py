@@ -45,8 +45,9 @@ def build_parser() -> argparse.ArgumentParser:
     fuzz.add_parser(sub)
     lint.add_parser(sub)
     mutate.add_parser(sub)
-    from lcptools import report  # noqa: the runs' report
+    from lcptools import monitor, report  # noqa: the runs' report and live view
     report.add_parser(sub)
+    monitor.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
     return ap

@@ -16,7 +16,7 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, TextIO, cast
+from typing import Any, Callable, Iterable, TextIO, cast
 
 import can
 
@@ -30,24 +30,31 @@ class Frame:
 
 
 class RecordingBus(can.BusABC):
-    """A bus that forwards to `inner` and keeps every frame (see the module doc).
-    Any other attribute (stderr_text, channel_info) is the inner bus's."""
+    """A bus that forwards to `inner` and keeps every frame (see the module doc), and
+    hands each to `on_frame` if given (a live view). Any other attribute (stderr_text,
+    channel_info) is the inner bus's."""
 
-    def __init__(self, inner: Any) -> None:
+    def __init__(self, inner: Any, on_frame: Callable[[Frame], None] | None = None) -> None:
         self.inner = inner
         self.frames: list[Frame] = []
+        self.on_frame = on_frame
         self._t_s = 0.0
         super().__init__(channel=getattr(inner, "channel", "lcp"))
 
+    def _keep(self, fr: Frame) -> None:
+        self.frames.append(fr)
+        if self.on_frame is not None:
+            self.on_frame(fr)
+
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         self._t_s = float(msg.timestamp)
-        self.frames.append(Frame(self._t_s, True, msg.arbitration_id, bytes(msg.data)))
+        self._keep(Frame(self._t_s, True, msg.arbitration_id, bytes(msg.data)))
         self.inner.send(msg, timeout=timeout)
 
     def recv(self, timeout: float | None = None) -> can.Message | None:
         m = self.inner.recv(timeout=timeout)
         if m is not None:
-            self.frames.append(Frame(self._t_s, False, m.arbitration_id, bytes(m.data)))
+            self._keep(Frame(self._t_s, False, m.arbitration_id, bytes(m.data)))
         return m
 
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:

@@ -1,0 +1,296 @@
+"""`lcp monitor`: a live view of lcp-ecu - the topics of a run's MCAP (lcptools.mcap_writer)
+streamed by foxglove-sdk's WebSocket server (Foxglove: open a connection to
+ws://localhost:8765), and a terminal view for a machine without a GUI.
+
+Where the frames come from:
+  --iface IFACE   a SocketCAN bus on which a tool and lcp-ecu talk (any of them, e.g.
+                  `lcp run --transport socketcan --realtime`); on a kernel without CAN run
+                  it inside the VM: `tools/lcp vm --forward 8765 -- tools/lcp monitor ...
+                  --host 0.0.0.0`, the VM forwards the port to the host;
+  --candump FILE  a candump -l stream (a file, or - for stdin: `candump -L vcan0 | ...`);
+  --run SCENARIO  runs the scenario file in closed loop against lcp-ecu over the stream
+                  transport and shows that stream (--realtime paces it at wall time).
+The scene is the bus's own (host from HOST_MOTION/HOST_LANE, objects from the object
+list); log time is the simulation time of SIM_SYNC's tick when there is one.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import re
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import Any, TextIO
+
+import can
+
+from lcptools.dbc import database, tick_s
+from lcptools.mcap_writer import BusScene, Publisher, SceneState
+from lcptools.record import Frame
+
+
+def fault_names() -> dict[int, str]:
+    """Bit -> name of LCP_STATUS.Faults, from its DBC comment (`b0 host b1 lane ...`)."""
+    sig = database().get_message_by_name("LCP_STATUS").get_signal_by_name("Faults")
+    text = sig.comment if isinstance(sig.comment, str) else ""
+    return {int(b): n.strip() for b, n in re.findall(r"b(\d+) ([a-z ]+?)(?=\s+b\d|$)", text.split(":", 1)[-1])}
+
+
+class TerminalView:
+    """Decoded status, command, faults, diagnostics and a small top-down view as text."""
+
+    def __init__(self, out: TextIO, every_s: float = 0.25, cols: int = 72, range_m: float = 60.0) -> None:
+        self.out = out
+        self.tty = out.isatty()
+        self.every_s = every_s if self.tty else 1.0
+        self.cols = cols
+        self.range_m = range_m
+        self.faults = fault_names()
+        self._last = 0.0
+
+    def topdown(self, st: SceneState, lanes: int, w: float) -> list[str]:
+        """One text row per lane (leftmost on top), the host H, others by the last digit of their id."""
+        grid = [["." for _ in range(self.cols)] for _ in range(lanes)]
+
+        def put(s: float, d: float, ch: str) -> None:
+            x = int(round((s - st.host.s + self.range_m) / (2 * self.range_m) * (self.cols - 1)))
+            lane = int(round(d / w))
+            if 0 <= x < self.cols and 0 <= lane < lanes:
+                grid[lanes - 1 - lane][x] = ch
+
+        for v in st.others:
+            put(v.s, v.d, v.id[-1:] or "o")
+        put(st.host.s, st.host.d, "H")
+        return ["|" + "".join(r) + "|" for r in grid] + [
+            f" {-self.range_m:+.0f} m".ljust(self.cols // 2) + f"{self.range_m:+.0f} m".rjust(self.cols // 2 + 2)]
+
+    def text(self, pub: Publisher, st: SceneState | None, lanes: int, w: float) -> str:
+        s = pub._status
+        cmd = pub.last.get("LCP_COMMAND", {})
+        diag = pub.last.get("LCP_DIAG", {})
+        faults = int(s.get("faults", 0) or 0)
+        names = [self.faults.get(b, f"b{b}") for b in range(8) if faults >> b & 1]
+        t = pub.last.get("SIM_SYNC", {}).get("t", 0.0)
+        lines = [
+            f"lcp monitor  t={t:7.2f} s  tick={s.get('tick', '-')}",
+            f"status   segment={s.get('segment_name', '-'):<10} behaviour={s.get('behaviour_name', '-'):<12} "
+            f"reason={s.get('reason_name', '-')}",
+        ]
+        extra = [f"{k[:-5]}={v}" for k, v in s.items() if k.endswith("_name")
+                 and k[:-5] not in ("segment", "behaviour", "reason")]
+        lines.append("         " + " ".join(extra))
+        lines.append(f"command  accel={cmd.get('TargetAccel', math.nan):+6.2f} m/s2  "
+                     f"curvature={cmd.get('TargetCurvature', math.nan):+8.5f} 1/m  "
+                     f"steer={cmd.get('TargetSteer', math.nan):+7.4f} rad  active={cmd.get('Active', '-')}")
+        lines.append(f"faults   {', '.join(names) if names else 'none'}   diag: tick {diag.get('TickTimeUs', '-')} us, "
+                     f"worst {diag.get('WorstTickUs', '-')} us, deadline misses {diag.get('DeadlineMisses', '-')}")
+        if st is not None:
+            lines += self.topdown(st, lanes, w)
+        return "\n".join(lines)
+
+    def show(self, pub: Publisher, st: SceneState | None, lanes: int, w: float, force: bool = False) -> None:
+        now = time.monotonic()
+        if not force and now - self._last < self.every_s:
+            return
+        self._last = now
+        text = self.text(pub, st, lanes, w)
+        if self.tty:
+            self.out.write("\x1b[H\x1b[2J" + text + "\n")
+        else:
+            self.out.write(text.splitlines()[0] + " | " + text.splitlines()[1].strip() + "\n")
+        self.out.flush()
+
+
+class Live:
+    """The publisher on a context served over WebSocket, the bus scene, the terminal view."""
+
+    def __init__(self, *, host: str, port: int | None, view: TerminalView | None,
+                 wait_client: bool = False) -> None:
+        import foxglove
+
+        self.ctx = foxglove.Context()
+        self.pub = Publisher(self.ctx)
+        self.scene = BusScene(self.pub)
+        self.view = view
+        self.subscribed = threading.Event()
+        self.server = None
+        self.last_state: SceneState | None = None
+        self.sim_t: float | None = None
+        self.t0 = time.monotonic()
+        if port is not None:
+            live = self
+
+            class Listener:
+                def on_subscribe(self, client: Any, channel: Any) -> None:
+                    live.subscribed.set()
+
+            self.server = foxglove.start_server(name="lcp monitor", host=host, port=port, context=self.ctx,
+                                                server_listener=Listener())
+        self.wait_client = wait_client
+        self.host = host
+
+    @property
+    def url(self) -> str:
+        host = "127.0.0.1" if self.host in ("0.0.0.0", "", "::") else self.host
+        return f"ws://{host}:{self.server.port if self.server is not None else '-'}"
+
+    def frame(self, fr: Frame) -> None:
+        st = self.scene.frame(fr)
+        if st is not None:
+            self.pub.scene(st, self.scene.geom)
+            self.last_state = st
+        if self.view is not None:
+            g = self.scene.geom
+            self.view.show(self.pub, self.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m)
+
+    def message(self, m: can.Message) -> None:
+        """A frame seen on a bus (not sent by us): timed by the last SIM_SYNC's tick."""
+        sync = _SYNC_ID
+        if m.arbitration_id == sync and len(m.data) >= 1:
+            try:
+                self.sim_t = float(database().get_message_by_frame_id(sync).decode(bytes(m.data))["Tick"]) * tick_s()
+            except Exception:
+                pass
+        t = self.sim_t if self.sim_t is not None else time.monotonic() - self.t0
+        try:
+            tx = database().get_message_by_frame_id(m.arbitration_id).senders != ["LCP_ECU"]
+        except KeyError:
+            tx = True
+        self.frame(Frame(t, tx, m.arbitration_id, bytes(m.data)))
+
+    def stop(self) -> None:
+        if self.server is not None:
+            self.server.stop()
+
+
+_SYNC_ID = 0x100
+
+
+def _source_iface(live: Live, iface: str, until: float) -> int:
+    try:
+        bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
+    except (OSError, can.CanError) as e:
+        print(f"lcp monitor: cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm "
+              f"--forward 8765 -- ...`)", file=sys.stderr)
+        return 2
+    with bus:
+        while time.monotonic() < until:
+            m = bus.recv(timeout=0.5)
+            if m is not None:
+                live.message(m)
+    return 0
+
+
+def _source_candump(live: Live, path: str, until: float) -> int:
+    f: TextIO
+    try:
+        f = sys.stdin if path == "-" else open(path)
+    except OSError as e:
+        print(f"lcp monitor: {path}: {e.strerror}", file=sys.stderr)
+        return 2
+    with f:
+        for line in f:
+            if time.monotonic() > until:
+                break
+            if not line.strip():
+                continue
+            try:
+                msgs = list(can.CanutilsLogReader(io.StringIO(line)))
+            except Exception:
+                print(f"lcp monitor: {path}: not a candump -l line: {line.strip()[:80]}", file=sys.stderr)
+                return 2
+            for m in msgs:
+                live.message(m)
+    return 0
+
+
+def _source_run(live: Live, scenario_path: str, preset: str, realtime: bool) -> int:
+    from lcptools import loop, scenario
+    from lcptools.paths import ecu_binary
+    from lcptools.record import RecordingBus
+    from lcptools.runcmd import config_file
+    from lcptools.streambus import StreamBus
+    import tempfile
+
+    try:
+        sc = scenario.load(Path(scenario_path))
+    except scenario.ScenarioError as e:
+        print(f"lcp monitor: {e}", file=sys.stderr)
+        return 2
+    if not ecu_binary(preset).exists():
+        print(f"lcp monitor: {ecu_binary(preset)} is not built (cmake --build --preset {preset})", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory(prefix="lcp-monitor-") as tmp:
+        cfg = config_file(sc, Path(tmp))
+        bus = RecordingBus(StreamBus(ecu=ecu_binary(preset), config=cfg), on_frame=live.frame)
+        try:
+            r = loop.run(sc, bus, transport="stream", realtime=realtime)
+        except loop.LoopError as e:
+            print(f"lcp monitor: {e}", file=sys.stderr)
+            return 1
+        finally:
+            bus.shutdown()
+    print(f"lcp monitor: {sc.name}: {len(r.rows)} ticks streamed", file=sys.stderr)
+    return 0
+
+
+def main(args: Any) -> int:
+    view = None if args.no_tui else TerminalView(sys.stdout)
+    try:
+        live = Live(host=args.host, port=None if args.no_ws else args.port, view=view,
+                    wait_client=args.wait_client)
+    except Exception as e:  # the port is taken, or the address is not ours
+        print(f"lcp monitor: cannot serve on {args.host}:{args.port}: {e}", file=sys.stderr)
+        return 2
+    if live.server is not None:
+        print(f"lcp monitor: serving {live.url} (Foxglove: Open connection > Foxglove WebSocket)", flush=True,
+              file=sys.stderr if view is not None and view.tty else sys.stdout)
+    until = time.monotonic() + (args.duration if args.duration else math.inf)
+    try:
+        if args.wait_client and live.server is not None:
+            while not live.subscribed.wait(timeout=0.5):
+                if time.monotonic() > until:
+                    return 0
+        if args.run:
+            rc = _source_run(live, args.run, args.preset, args.realtime)
+        elif args.candump:
+            rc = _source_candump(live, args.candump, until)
+        else:
+            rc = _source_iface(live, args.iface, until)
+        if view is not None:
+            g = live.scene.geom
+            view.show(live.pub, live.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m, force=True)
+        if args.linger and live.server is not None:
+            time.sleep(args.linger)  # let clients read the last messages
+        return rc
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        live.stop()
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "monitor", help="live view of lcp-ecu: Foxglove WebSocket server (ws://localhost:8765) and a terminal view",
+        description="Stream the topics of a run's MCAP (scene, one topic per DBC message, /lcp/status, raw frames) "
+        "live over foxglove-sdk's WebSocket server, and print a terminal view (status, command, faults, a small "
+        "top-down). Frames from a SocketCAN bus (--iface, default), a candump -l stream (--candump FILE or -), or "
+        "a scenario run over the stream transport (--run). On a kernel without CAN, run it inside "
+        "`tools/lcp vm --forward PORT -- ...` with --host 0.0.0.0. Exit 2 on a bad option or source.")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--iface", default="vcan0", help="SocketCAN interface to listen on (default vcan0)")
+    src.add_argument("--candump", metavar="FILE", help="read a candump -l stream (- for stdin)")
+    src.add_argument("--run", metavar="SCENARIO", help="run this scenario file against lcp-ecu and show it")
+    p.add_argument("--realtime", action="store_true", help="--run: pace the ticks at wall-clock time")
+    p.add_argument("--preset", default="dev", help="--run: which build's lcp-ecu (default dev)")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1; 0.0.0.0 in the VM)")
+    p.add_argument("--port", type=int, default=8765, help="WebSocket port (default 8765; 0 = any free port)")
+    p.add_argument("--no-ws", action="store_true", help="no WebSocket server, the terminal view only")
+    p.add_argument("--no-tui", action="store_true", help="no terminal view")
+    p.add_argument("--wait-client", action="store_true", help="start reading only once a client has subscribed")
+    p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    p.add_argument("--linger", type=float, default=0.0, help="keep serving this many seconds after the source ends")
+    p.set_defaults(func=main)
