@@ -62,7 +62,7 @@ def test_run_report_renders(tmp_path: Path) -> None:
     assert res.errors == []
     v = res.value
     m = json.loads((out / "fig12a_wait.json").read_text())
-    assert sorted(i["src"] for i in v["images"]) == sorted(Path(p).name for p in m["plots"]) and len(v["images"]) == 3
+    assert sorted(i["src"] for i in v["images"]) == sorted(Path(p).name for p in m["plots"]) and len(v["images"]) == 4
     assert all(i["ok"] and i["w"] > 500 for i in v["images"])
     # The timeline: one band per run of equal segment / behaviour values in the CSV.
     with (out / "fig12a_wait.csv").open() as f:
@@ -92,14 +92,14 @@ def test_sweep_report_lists_failures_with_their_command(tmp_path: Path) -> None:
     assert res.errors == []
     v = res.value
     srcs = {i["src"] for i in v["images"]}
-    assert {"report_distributions.png", "rep_summary.png"} <= srcs and all(i["ok"] for i in v["images"])
+    assert {"rep_distributions.png", "rep_summary.png"} <= srcs and all(i["ok"] for i in v["images"])
     # Every failed or flagged episode: its command, and a page of its own that renders.
     assert sorted(v["codes"]) == sorted(x["command"] for x in flagged)
     for x in flagged:
         page = f"{x['kept']}/index.html"
         assert page in v["links"]
         sub = browser.load((out / page).as_uri(), script=PROBE)
-        assert sub.errors == [] and len(sub.value["images"]) == 2 and all(i["ok"] for i in sub.value["images"])
+        assert sub.errors == [] and len(sub.value["images"]) == 3 and all(i["ok"] for i in sub.value["images"])
         assert any(h.endswith(".mcap") for h in sub.value["links"])
 
 

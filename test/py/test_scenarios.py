@@ -68,7 +68,7 @@ def test_same_scenario_twice_identical(tmp_path: Path) -> None:
             bus.shutdown()
     assert runs[0].rows == runs[1].rows
     files = plots.plot_run(runs[0], tmp_path)
-    assert len(files) == 3
+    assert len(files) == 4  # top-down, moments, series, pattern
     for f in files:
         assert f.stat().st_size > 20_000, f  # a real picture, not an empty canvas
     m = evaluate.evaluate(runs[0])

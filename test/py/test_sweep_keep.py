@@ -42,7 +42,7 @@ def test_a_kept_failure_reproduces_from_its_command(tmp_path: Path) -> None:
     # Only the failure keeps its files.
     kept = out / failed["kept"]
     stem = "highway_s5_lcp"
-    for suffix in (".mcap", ".candump.log", ".csv", ".json", "_topdown.png", "_series.png"):
+    for suffix in (".mcap", ".candump.log", ".csv", ".json", "_topdown.png", "_moments.png", "_series.png"):
         assert (kept / f"{stem}{suffix}").is_file(), suffix
     assert sorted(p.name for p in (out / "episodes").iterdir()) == [kept.name]
 

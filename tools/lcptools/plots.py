@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 
 from lcptools.evaluate import BEH_NAMES, SEG_NAMES  # noqa: E402
 from lcptools.loop import Run  # noqa: E402
+from lcptools.snapshots import mark_moments, plot_moments  # noqa: E402
 
 PATTERN_ROWS = (["bias"] + [f"{c} {f}" for c in ("own front", "own back", "tgt front", "tgt side", "tgt back")
                             for f in ("occ", "dist", "speed")]
@@ -63,9 +64,15 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     axr.set_xlim(-100, 100)
     axr.set_xlabel("s - s_host [m]")
     ax.set_title(f"{sc.name}: top-down view (road frame, and relative to the host)")
+    host_size = (sc.host.length_m, sc.host.width_m)
+    mark_moments(ax, rows, host_size)
     files.append(out_dir / f"{sc.name}_topdown.png")
     fig.savefig(files[-1], dpi=110)
     plt.close(fig)
+    files.append(plot_moments(rows, out_dir / f"{sc.name}_moments.png", f"{sc.name}: the vehicles at the request, "
+                              "the start, the crossing and the end (host frame)", (0, sc.road.lanes - 1),
+                              sc.road.lane_width_m, host_size, {str(n.id): (n.length_m, n.width_m)
+                                                               for n in sc.neighbours}))
 
     # 2. Time series and timeline.
     fig, axs = plt.subplots(6, 1, figsize=(11, 12), sharex=True)

@@ -276,8 +276,12 @@ def sweep_report(folder: Path) -> str:
             body.append(table(["criterion", "ok", "detail"], [
                 [esc(c["criterion"]), f"<span class=\"{'ok' if c['ok'] else 'bad'}\">"
                  f"{'met' if c['ok'] else 'MISSED'}</span>", esc(c["detail"])] for c in summary["criteria"]], left=3))
-    dist = distributions(rows, folder / "report_distributions.png", f"campaign {name}")
-    body += ["<h2>distributions</h2>", f"<div><img class=\"fig\" src=\"{esc(dist.name)}\" alt=\"distributions\"></div>"]
+    # The sweep's own distributions figure, or one made now (a sweep run with --no-plots).
+    dists = sorted(folder.glob("*_distributions.png")) or [
+        distributions(rows, folder / "report_distributions.png", f"campaign {name}")]
+    body.append("<h2>distributions</h2>")
+    for p in dists:
+        body.append(f"<div><img class=\"fig\" src=\"{esc(p.name)}\" alt=\"distributions\"></div>")
     for p in sorted(folder.glob("*_summary.png")):
         body.append(f"<div><img class=\"fig\" src=\"{esc(p.name)}\" alt=\"{esc(p.stem)}\"></div>")
     flagged = [r for r in rows if r.get("flag")]

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from lcptools.evaluate import BEH_NAMES, SEG_NAMES  # noqa: E402
+from lcptools.snapshots import mark_moments, plot_moments  # noqa: E402
 from lcptools.sumo.bridge import Episode  # noqa: E402
 
 
@@ -61,9 +62,14 @@ def plot_episode(ep: Episode, out_dir: Path, stem: str) -> list[Path]:
     axr.set_xlim(-120, 120)
     axr.set_xlabel("s - s_host [m]")
     ax.set_title(f"{stem}: top-down view (road frame, and relative to the host)")
+    host_size = (ep.world.host.length_m, ep.world.host.width_m)
+    mark_moments(ax, rows, host_size)
     files.append(out_dir / f"{stem}_topdown.png")
     fig.savefig(files[-1], dpi=100)
     plt.close(fig)
+    lo = min(p.lo for p in road.pieces)
+    files.append(plot_moments(rows, out_dir / f"{stem}_moments.png", f"{stem}: the vehicles at the request, the "
+                              "start, the crossing and the end (host frame)", (lo, road.n_max - 1), w, host_size))
 
     # 2. Time series and lcp's timeline.
     lcp = rows and rows[0]["segment"] >= 0

@@ -446,6 +446,9 @@ def plot_summary(rows: list[dict[str, str]], out: Path, name: str) -> list[Path]
     files.append(out / f"{name}_summary.png")
     fig.savefig(files[-1], dpi=100)
     plt.close(fig)
+    from lcptools.report import distributions
+
+    files.append(distributions(rows, out / f"{name}_distributions.png", f"campaign {name}"))
     return files
 
 
