@@ -113,7 +113,7 @@ def load(url: str, *, script: str | None = None, screenshot: Path | None = None,
             assert proc.stderr is not None
             ws_url = None
             deadline = time.monotonic() + timeout_s
-            lines = []
+            lines: list[str] = []
             while ws_url is None:
                 line = proc.stderr.readline()
                 if not line:

@@ -27,7 +27,7 @@ from typing import Any, TextIO
 
 import can
 
-from lcptools.dbc import database, tick_s
+from lcptools.dbc import database, decode_signals, tick_s
 from lcptools.mcap_writer import BusScene, Publisher, SceneState
 from lcptools.record import Frame
 
@@ -121,9 +121,11 @@ class Live:
         self.sim_t: float | None = None
         self.t0 = time.monotonic()
         if port is not None:
+            from foxglove.websocket import ServerListener
+
             live = self
 
-            class Listener:
+            class Listener(ServerListener):  # the protocol's defaults for every other callback
                 def on_subscribe(self, client: Any, channel: Any) -> None:
                     live.subscribed.set()
 
@@ -151,7 +153,8 @@ class Live:
         sync = _SYNC_ID
         if m.arbitration_id == sync and len(m.data) >= 1:
             try:
-                self.sim_t = float(database().get_message_by_frame_id(sync).decode(bytes(m.data))["Tick"]) * tick_s()
+                sig = decode_signals(database().get_message_by_frame_id(sync), bytes(m.data))
+                self.sim_t = float(sig["Tick"]) * tick_s()
             except Exception:
                 pass
         t = self.sim_t if self.sim_t is not None else time.monotonic() - self.t0
@@ -169,13 +172,19 @@ class Live:
 _SYNC_ID = 0x100
 
 
-def _source_iface(live: Live, iface: str, until: float) -> int:
+def _ready(path: str | None) -> None:
+    if path:
+        Path(path).write_text("ready\n")
+
+
+def _source_iface(live: Live, iface: str, until: float, ready_file: str | None = None) -> int:
     try:
         bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
     except (OSError, can.CanError) as e:
         print(f"lcp monitor: cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm "
               f"--forward 8765 -- ...`)", file=sys.stderr)
         return 2
+    _ready(ready_file)
     with bus:
         while time.monotonic() < until:
             m = bus.recv(timeout=0.5)
@@ -255,11 +264,13 @@ def main(args: Any) -> int:
                 if time.monotonic() > until:
                     return 0
         if args.run:
+            _ready(args.ready_file)
             rc = _source_run(live, args.run, args.preset, args.realtime)
         elif args.candump:
+            _ready(args.ready_file)
             rc = _source_candump(live, args.candump, until)
         else:
-            rc = _source_iface(live, args.iface, until)
+            rc = _source_iface(live, args.iface, until, args.ready_file)
         if view is not None:
             g = live.scene.geom
             view.show(live.pub, live.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m, force=True)
@@ -293,4 +304,6 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--wait-client", action="store_true", help="start reading only once a client has subscribed")
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     p.add_argument("--linger", type=float, default=0.0, help="keep serving this many seconds after the source ends")
+    p.add_argument("--ready-file", metavar="PATH", help="write PATH once the source is open (and, with "
+                   "--wait-client, a client has subscribed): a script can start the run then")
     p.set_defaults(func=main)

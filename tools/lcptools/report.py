@@ -203,11 +203,13 @@ def run_report(folder: Path, out_base: Path | None = None) -> str:
 # ---- a sweep folder -------------------------------------------------------------------
 
 def _num(v: str | None) -> float | None:
+    if v is None or v == "":
+        return None
     try:
-        x = float(v) if v not in (None, "") else None
+        x = float(v)
     except ValueError:
         return None
-    return x if x is not None and x == x else None
+    return x if x == x else None
 
 
 def distributions(rows: list[dict[str, str]], path: Path, title: str) -> Path:
@@ -329,8 +331,8 @@ def main(args: Any) -> int:
         except browser.BrowserError as e:
             print(f"lcp report: {e}", file=sys.stderr)
             return 1
-        for e in res.errors:
-            print(f"lcp report: browser console: {e}", file=sys.stderr)
+        for err in res.errors:
+            print(f"lcp report: browser console: {err}", file=sys.stderr)
         print(f"lcp report: screenshot {args.screenshot} (headless chromium, {len(res.errors)} console errors)")
         return 1 if res.errors else 0
     return 0
