@@ -69,7 +69,7 @@ def test_monitor_serves_the_status_while_a_scenario_runs(tmp_path: Path) -> None
             proc.kill()
             proc.wait()
     # Every tick's status, timed by the tick, as `lcp run` records the same scenario.
-    assert len(status) == 1500 and scenes >= 1400
+    assert len(status) == 1500 and scenes >= 10  # live scenes come at most every 50 ms of wall time
     assert [t for t, _ in status] == [round(s["tick"] * tick_s() * 1e9) for _, s in status]
     assert [s["tick"] for _, s in status] == list(range(1500))
     out = tmp_path / "run"

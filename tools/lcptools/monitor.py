@@ -104,6 +104,10 @@ class TerminalView:
         self.out.flush()
 
 
+#: Live scenes at most this often (wall time) [s].
+SCENE_EVERY_S = 0.05
+
+
 class Live:
     """The publisher on a context served over WebSocket, the bus scene, the terminal view."""
 
@@ -120,6 +124,7 @@ class Live:
         self.last_state: SceneState | None = None
         self.sim_t: float | None = None
         self.t0 = time.monotonic()
+        self._scene_wall = -math.inf
         if port is not None:
             from foxglove.websocket import ServerListener
 
@@ -142,7 +147,12 @@ class Live:
     def frame(self, fr: Frame) -> None:
         st = self.scene.frame(fr)
         if st is not None:
-            self.pub.scene(st, self.scene.geom)
+            # A live scene at most every SCENE_EVERY_S of wall time: a viewer needs no more,
+            # and the bus topics keep every frame.
+            now = time.monotonic()
+            if now - self._scene_wall >= SCENE_EVERY_S:
+                self.pub.scene(st, self.scene.geom)
+                self._scene_wall = now
             self.last_state = st
         if self.view is not None:
             g = self.scene.geom
@@ -170,6 +180,8 @@ class Live:
 
 
 _SYNC_ID = 0x100
+#: Receive queue of the monitor's CAN socket [bytes].
+RCVBUF_BYTES = 16 << 20
 
 
 def _ready(path: str | None) -> None:
@@ -184,6 +196,19 @@ def _source_iface(live: Live, iface: str, until: float, ready_file: str | None =
         print(f"lcp monitor: cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm "
               f"--forward 8765 -- ...`)", file=sys.stderr)
         return 2
+    # A deep receive queue: a view that falls behind for a while (a slow machine, the VM)
+    # catches up instead of losing frames (SO_RCVBUFFORCE as root, else up to rmem_max).
+    import socket as _socket
+
+    sock = getattr(bus, "socket", None)
+    if sock is not None:
+        for opt in (getattr(_socket, "SO_RCVBUFFORCE", None), _socket.SO_RCVBUF):
+            try:
+                if opt is not None:
+                    sock.setsockopt(_socket.SOL_SOCKET, opt, RCVBUF_BYTES)
+                    break
+            except OSError:
+                continue
     _ready(ready_file)
     with bus:
         while time.monotonic() < until:
