@@ -61,7 +61,8 @@ class RecordingBus(can.BusABC):
         return self.recv(timeout), True
 
     def shutdown(self) -> None:
-        self.inner.shutdown()
+        if not getattr(self.inner, "_is_shutdown", False):
+            self.inner.shutdown()
         super().shutdown()
 
     def __getattr__(self, name: str) -> Any:

@@ -115,8 +115,11 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
             with ecu_on_iface(iface, cfg, preset):
                 with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as inner:
                     bus = RecordingBus(inner)
-                    r = loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
-                                 timeout_s=30.0)
+                    try:
+                        r = loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
+                                     timeout_s=30.0)
+                    finally:
+                        bus.shutdown()
                     r.frames = bus.frames
                     return r
         finally:
