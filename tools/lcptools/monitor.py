@@ -189,7 +189,8 @@ def _ready(path: str | None) -> None:
         Path(path).write_text("ready\n")
 
 
-def _source_iface(live: Live, iface: str, until: float, ready_file: str | None = None) -> int:
+def _source_iface(live: Live, iface: str, until: float, ready_file: str | None = None,
+                  idle_s: float | None = None) -> int:
     try:
         bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
     except (OSError, can.CanError) as e:
@@ -210,11 +211,16 @@ def _source_iface(live: Live, iface: str, until: float, ready_file: str | None =
             except OSError:
                 continue
     _ready(ready_file)
+    seen = False
+    last = time.monotonic()
     with bus:
         while time.monotonic() < until:
             m = bus.recv(timeout=0.5)
             if m is not None:
                 live.message(m)
+                seen, last = True, time.monotonic()
+            elif idle_s is not None and seen and time.monotonic() - last > idle_s:
+                break  # the bus went quiet (the run ended): every frame queued is shown
     return 0
 
 
@@ -295,7 +301,7 @@ def main(args: Any) -> int:
             _ready(args.ready_file)
             rc = _source_candump(live, args.candump, until)
         else:
-            rc = _source_iface(live, args.iface, until, args.ready_file)
+            rc = _source_iface(live, args.iface, until, args.ready_file, args.idle)
         if view is not None:
             g = live.scene.geom
             view.show(live.pub, live.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m, force=True)
@@ -328,6 +334,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--no-tui", action="store_true", help="no terminal view")
     p.add_argument("--wait-client", action="store_true", help="start reading only once a client has subscribed")
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    p.add_argument("--idle", type=float, default=None, metavar="S",
+                   help="--iface: stop once the bus has been quiet for S seconds (after its first frame)")
     p.add_argument("--linger", type=float, default=0.0, help="keep serving this many seconds after the source ends")
     p.add_argument("--ready-file", metavar="PATH", help="write PATH once the source is open (and, with "
                    "--wait-client, a client has subscribed): a script can start the run then")
