@@ -5,8 +5,7 @@ ws://localhost:8765), and a terminal view for a machine without a GUI.
 Where the frames come from:
   --iface IFACE   a SocketCAN bus on which a tool and lcp-ecu talk (any of them, e.g.
                   `lcp run --transport socketcan --realtime`); on a kernel without CAN run
-                  it inside the VM: `tools/lcp vm --forward 8765 -- tools/lcp monitor ...
-                  --host 0.0.0.0`, the VM forwards the port to the host;
+                  it inside `tools/lcp vm` next to the tool;
   --candump FILE  a candump -l stream (a file, or - for stdin: `candump -L vcan0 | ...`);
   --run SCENARIO  runs the scenario file in closed loop against lcp-ecu over the stream
                   transport and shows that stream (--realtime paces it at wall time).
@@ -194,8 +193,8 @@ def _source_iface(live: Live, iface: str, until: float, ready_file: str | None =
     try:
         bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
     except (OSError, can.CanError) as e:
-        print(f"lcp monitor: cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm "
-              f"--forward 8765 -- ...`)", file=sys.stderr)
+        print(f"lcp monitor: cannot open {iface}: {e} (on a kernel without CAN run it inside `tools/lcp vm -- ...`, "
+              f"or use --run / --candump)", file=sys.stderr)
         return 2
     # A deep receive queue: a view that falls behind for a while (a slow machine, the VM)
     # catches up instead of losing frames (SO_RCVBUFFORCE as root, else up to rmem_max).
@@ -321,14 +320,14 @@ def add_parser(sub: Any) -> None:
         "live over foxglove-sdk's WebSocket server, and print a terminal view (status, command, faults, a small "
         "top-down). Frames from a SocketCAN bus (--iface, default), a candump -l stream (--candump FILE or -), or "
         "a scenario run over the stream transport (--run). On a kernel without CAN, run it inside "
-        "`tools/lcp vm --forward PORT -- ...` with --host 0.0.0.0. Exit 2 on a bad option or source.")
+        "`tools/lcp vm -- ...` next to the tool. Exit 2 on a bad option or source.")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--iface", default="vcan0", help="SocketCAN interface to listen on (default vcan0)")
     src.add_argument("--candump", metavar="FILE", help="read a candump -l stream (- for stdin)")
     src.add_argument("--run", metavar="SCENARIO", help="run this scenario file against lcp-ecu and show it")
     p.add_argument("--realtime", action="store_true", help="--run: pace the ticks at wall-clock time")
     p.add_argument("--preset", default="dev", help="--run: which build's lcp-ecu (default dev)")
-    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1; 0.0.0.0 in the VM)")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1; 0.0.0.0 for other machines)")
     p.add_argument("--port", type=int, default=8765, help="WebSocket port (default 8765; 0 = any free port)")
     p.add_argument("--no-ws", action="store_true", help="no WebSocket server, the terminal view only")
     p.add_argument("--no-tui", action="store_true", help="no terminal view")
