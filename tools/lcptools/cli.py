@@ -52,6 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
     lint.add_parser(sub)
     mutate.add_parser(sub)
     secoc_cli.add_parser(sub)
+    from lcptools import monitor, report  # noqa: the runs' report and live view
+    report.add_parser(sub)
+    monitor.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
     deps.add_parser(sub)

@@ -24,6 +24,7 @@ from lcptools.dbc import check, data_id, database, tick_s
 from lcptools.proc import StderrDrain, stop
 from lcptools.secoc import SecocError, Signer, add_secoc_argument, key_ok
 from lcptools.paths import ROOT, ecu_binary
+from lcptools.record import RecordingBus
 from lcptools.streambus import StreamBus
 
 
@@ -114,15 +115,23 @@ def run_one(path: Path, transport: str, iface: str, preset: str, realtime: bool 
 
         try:
             if transport == "stream":
-                bus: can.BusABC = StreamBus(ecu=ecu_binary(preset), config=cfg)
+                bus = RecordingBus(StreamBus(ecu=ecu_binary(preset), config=cfg))
                 try:
-                    return loop.run(sc, bus, transport="stream", progress=tick, signer=signer)
+                    r = loop.run(sc, bus, transport="stream", progress=tick, signer=signer)
                 finally:
                     bus.shutdown()
+                r.frames = bus.frames
+                return r
             with ecu_on_iface(iface, cfg, preset):
-                with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as bus:
-                    return loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
-                                    timeout_s=30.0, signer=signer)
+                with can.Bus(interface="socketcan", channel=iface, receive_own_messages=False) as inner:
+                    bus = RecordingBus(inner)
+                    try:
+                        r = loop.run(sc, bus, transport=f"socketcan:{iface}", realtime=realtime, progress=tick,
+                                     timeout_s=30.0, signer=signer)
+                    finally:
+                        bus.shutdown()
+                    r.frames = bus.frames
+                    return r
         finally:
             bar.close()
 
@@ -133,11 +142,16 @@ def _worker(args: tuple) -> dict[str, Any]:
     load = args[6] if len(args) > 6 else {}  # formats.load options: host, request
     solution = args[7] if len(args) > 7 else None
     secoc_key = args[8] if len(args) > 8 else None
+    artifacts = args[9] if len(args) > 9 else None
     r = run_one(Path(path), transport, iface, preset, realtime=realtime, load=load, secoc_key=secoc_key)
     m = evaluate.evaluate(r)
     report = getattr(r.scenario.script, "report", None)
     if report is not None:  # the format's own results (CommonRoad: goal_reached, solution)
         m.update(report(r, solution))
+    if artifacts:
+        from lcptools.mcap_writer import run_artifacts
+
+        m["artifacts"] = run_artifacts(r, Path(artifacts))
     if plots:
         m["plots"] = [str(p) for p in __import__("lcptools.plots", fromlist=["plot_run"]).plot_run(r, Path(plots))]
     return m
@@ -172,7 +186,7 @@ def main(args) -> int:
     if not key_ok("lcp run", args.secoc_key):
         return 2
     jobs = [(str(p), args.transport, args.iface, args.preset, plots, args.realtime, load, args.solution,
-             args.secoc_key) for p in paths]
+             args.secoc_key, str(out)) for p in paths]
     results: list[dict[str, Any]] = []
     parallel = args.transport == "stream" and args.jobs > 1 and len(jobs) > 1
     bar = tqdm(total=len(jobs), desc="scenarios", unit="run", file=sys.stderr, disable=len(jobs) < 2)
@@ -212,7 +226,9 @@ def add_parser(sub) -> None:
                        description="Run scenarios (lcp YAML files or folders of them, OpenSCENARIO .xosc, CommonRoad .xml; "
                        "see docs/scenario-formats.md) in closed loop against lcp-ecu, "
                        "over the stream transport (lcp-ecu on pipes, parallel) or SocketCAN (one ECU on IFACE). "
-                       "Writes <scenario>.json metrics and PNG plots to --out; exit 1 if any fails its criteria.",
+                       "Writes <scenario>.json metrics, PNG plots, and the run itself (<scenario>.mcap for Foxglove, "
+                       "<scenario>.candump.log, <scenario>.csv per tick; docs/visualisation.md) to --out; "
+                       "exit 1 if any fails its criteria.",
                        epilog=evaluate.LEGEND)
     p.add_argument("paths", nargs="+", help="scenario files (lcp .yaml, OpenSCENARIO .xosc, CommonRoad .xml) "
                    "or folders of .yaml files")

@@ -332,6 +332,11 @@ def cmd_replay(args) -> int:
             for m in got:
                 log.on_message_received(m)
         print(f"lcp replay: outputs written to {args.out}")
+    if args.mcap:
+        from lcptools.mcap_writer import trace_frames, write_frames
+
+        counts = write_frames(Path(args.mcap), trace_frames(inputs, got))
+        print(f"lcp replay: {args.mcap}: {counts.get('/scene', 0)} scenes, {counts.get('/can/raw', 0)} frames")
     if args.golden:
         lines = diff(read(args.golden), got)
         if lines:
@@ -378,4 +383,6 @@ def add_parsers(sub) -> None:
                    help="with --secoc-key: send the trace's frames as recorded (its own authenticators: a replay "
                    "attack, rejected by lcp-ecu) instead of signing them afresh as a new trip")
     build.add_preset_argument(p)
+    p.add_argument("--mcap", help="write inputs and outputs as an MCAP for Foxglove (scene from the bus; "
+                   "docs/visualisation.md)")
     p.set_defaults(func=cmd_replay)
