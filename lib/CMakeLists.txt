@@ -26,6 +26,9 @@ add_library(lcp STATIC
   src/segments/behaviour_step.c
   src/segments/lateral_step.c
   src/segments/paced.c
+  src/rules/seg1.c
+  src/rules/wait.c
+  src/rules/seg2.c
   src/outputs.c
   src/planner.c)
 add_library(lcp::lcp ALIAS lcp)

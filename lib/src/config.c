@@ -125,6 +125,9 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     if (cfg->pattern_future > 1u) {
         return bad(bad_field, "pattern_future");
     }
+    if ((cfg->rules_disabled & ~(unsigned)LCP_RULES_DISABLEABLE) != 0u) {
+        return bad(bad_field, "rules_disabled");
+    }
     for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
         for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
             for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {

@@ -14,6 +14,12 @@
 LCP_NAME_FN_(lcp_behaviour_name, lcp_behaviour_t, LCP_BEHAVIOUR_LIST, LCP_BEH_COUNT_)
 LCP_NAME_FN_(lcp_segment_name, lcp_segment_t, LCP_SEGMENT_LIST, LCP_SEG_COUNT_)
 LCP_NAME_FN_(lcp_reason_name, lcp_reason_t, LCP_REASON_LIST, LCP_REASON_COUNT_)
+#define LCP_RULE_NAME_(name, value, text, kind) [value] = text,
+const char *lcp_rule_name(lcp_rule_t v)
+{
+    static const char *const n[LCP_RULE_COUNT_] = {LCP_RULE_LIST(LCP_RULE_NAME_)};
+    return (unsigned)v < (unsigned)LCP_RULE_COUNT_ ? n[v] : "?";
+}
 LCP_NAME_FN_(lcp_category_name, lcp_category_t, LCP_CATEGORY_LIST, LCP_CAT_COUNT_)
 LCP_NAME_FN_(lcp_side_name, lcp_side_t, LCP_SIDE_LIST, LCP_SIDE_COUNT_)
 LCP_NAME_FN_(lcp_gap_name, lcp_gap_t, LCP_GAP_LIST, LCP_GAP_COUNT_)

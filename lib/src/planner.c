@@ -9,6 +9,7 @@
 #include "decide/grid.h"
 #include "decide/pattern.h"
 #include "planner_state.h"
+#include "rules/rules.h"
 #include "util.h"
 
 /* Preview time of pure pursuit (the segments give the reference at this time). */
@@ -151,9 +152,11 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
 {
     const lcp_world_t *w = &p->world;
     const lcp_host_t *h = &w->in->host;
+    /* The rules of every segment, after the segment's own (lcp_rules.h). */
+    lcp_bound_t cmd = st->cmd;
     /* The own lane ends: whatever the segment chose, stop before the end (a no-op when
      * the lane does not end or the host has left it). */
-    lcp_real_t a = lcp_fmin(st->a_cmd_mps2, lcp_change_lane_end_accel(p));
+    lcp_bound_min(&cmd, LCP_RULE_LANE_END, lcp_change_lane_end_accel(p));
     /* A slow car ahead beside the own lane: pass it at most adjacent_dv_max_mps faster.
      * In lane keeping every lane beside; in segment 1 the lane other than the target (the
      * behaviours set the speed against the target lane: a mandatory wait matches its flow,
@@ -161,17 +164,19 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
      * motion (it keeps the speed profile its check judged). */
     if (p->fsm.segment == LCP_SEG_IDLE || p->fsm.segment == LCP_SEG_BEHAVIOUR) {
         int skip = p->fsm.segment == LCP_SEG_BEHAVIOUR ? lcp_side_sign(p->fsm.side) : 0;
-        a = lcp_fmin(a, lcp_world_adjacent_accel(w, skip));
+        lcp_bound_min(&cmd, LCP_RULE_ADJACENT, lcp_world_adjacent_accel(w, skip));
     }
     /* Input loss, in every segment: without its own motion the host cannot follow
-     * anything (the comfortable deceleration exactly); without lane or objects it cannot
-     * see where it goes or what is ahead (at most that deceleration). A lost request only
-     * ends the change (segments); it does not slow the car. */
+     * anything (the comfortable deceleration exactly, whatever the other rules say);
+     * without lane or objects it cannot see where it goes or what is ahead (at most that
+     * deceleration). A lost request only ends the change (segments); it does not slow
+     * the car. */
     if (!w->host_ok) {
-        a = p->cfg.invalid_decel_mps2;
+        lcp_bound_only(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
     } else if (!w->lane_ok || !w->objects_ok) {
-        a = lcp_fmin(a, p->cfg.invalid_decel_mps2);
+        lcp_bound_min(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
     }
+    lcp_real_t a = cmd.a_mps2;
     lcp_real_t kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
                                     PURSUIT_PREVIEW_S, h->curvature_1pm);
     if (!w->lane_ok) {
@@ -179,6 +184,7 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     }
     lcp_ctrl_envelope(&p->cfg, w->v_mps, w->dt_s, p->prev_accel_mps2, p->prev_curv_1pm, &a, &kappa,
                       &p->counters.envelope);
+    out->limiting_rule = a != cmd.a_mps2 ? LCP_RULE_ENVELOPE : cmd.rule;
     p->prev_accel_mps2 = a;
     p->prev_curv_1pm = kappa;
     out->accel_mps2 = a;
@@ -227,7 +233,9 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
         lcp_lateral_step(p, &st);
         break;
     default:
-        st.a_cmd_mps2 = lcp_world_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps);
+        lcp_bound_init(&st.cmd, &p->cfg);
+        lcp_bound_min(&st.cmd, LCP_RULE_LANE_LAW, lcp_world_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps));
+        lcp_bound_attribute_yield(&p->world, &st.cmd);
         break;
     }
     out->reason = st.reason;

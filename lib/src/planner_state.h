@@ -11,6 +11,7 @@
 #include "lcp/lcp_planner.h"
 #include "math/poly.h"
 #include "plan/lateral.h"
+#include "rules/bound.h"
 #include "world/collision.h"
 #include "world/world.h"
 
@@ -78,7 +79,7 @@ typedef struct {
 
 /** What a segment step decides in one tick (planner.c applies it). */
 typedef struct {
-    lcp_real_t a_cmd_mps2;         /* longitudinal command before guards and envelope */
+    lcp_bound_t cmd;           /* longitudinal command before guards and envelope, and its rule */
     lcp_real_t d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
     lcp_reason_t reason;       /* the reason of this tick, decided once */
     uint16_t candidates, feasible;

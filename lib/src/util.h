@@ -85,6 +85,12 @@
  * plan/lateral.c). */
 #define LCP_PACE_MIN_GAP_S LCP_R(0.5)
 
+/* A new leader braking less than this is "not braking" for the pre-crossing cap on the
+ * following law (rule NEW_LEADER_CAP; a dawdling driver reads up to ~0.5 m/s^2). */
+#define LEADER_STEADY_DECEL_MPS2 LCP_R(0.5)
+/* Time gap kept to the leader of the lane the host is leaving (s; rule LEAVING_LEADER). */
+#define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
+
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)
 /* lcp_world_adjacent_accel(): below this bumper gap (m) a body counts as beside the host,

@@ -60,6 +60,7 @@
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
+ * | rules_disabled            | 0       | -      | LCP_RULES_DISABLEABLE bits | rules that do not bind (bit LCP_RULE_BIT(r), lcp_rules.h; the SAFETY rules cannot be disabled; docs/rules.md) |
  * | weights                   | see below | -      | finite       | classifier W (eq. 10), defaults in lib/src/decide/behaviour.c |
  */
 #ifndef LCP_CONFIG_H
@@ -68,6 +69,7 @@
 #include "lcp/lcp_error.h"
 #include "lcp/lcp_limits.h"
 #include "lcp/lcp_real.h"
+#include "lcp/lcp_rules.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -99,6 +101,8 @@ typedef struct {
     unsigned full_enumeration;
     /** 1: the pattern has the predicted columns (eq. 9); 0: history and now only (eq. 10). */
     unsigned pattern_future;
+    /** Rules that do not bind (bits LCP_RULE_BIT of lcp_rules.h; only LCP_RULES_DISABLEABLE). */
+    unsigned rules_disabled;
     /** Classifier weights W[behaviour][row][column] of eq. (10), y_b = sum W * P. */
     lcp_real_t weights[LCP_BEHAVIOURS][LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
 } lcp_config_t;

@@ -15,6 +15,7 @@
 #include "lcp/lcp_error.h"
 #include "lcp/lcp_limits.h"
 #include "lcp/lcp_real.h"
+#include "lcp/lcp_rules.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -263,6 +264,7 @@ typedef struct {
     lcp_real_t scores[LCP_BEHAVIOURS]; /**< classifier scores y = W.P per behaviour */
     lcp_real_t pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
     lcp_reason_t reason;
+    lcp_rule_t limiting_rule;  /**< the rule whose bound set accel_mps2 this tick (lcp_rules.h) */
     lcp_err_t input_error;     /**< why inputs were rejected this tick, LCP_OK if not */
     uint32_t tick;             /**< ticks since init */
     uint16_t candidates;       /**< candidate trajectories evaluated this tick */

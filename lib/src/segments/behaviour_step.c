@@ -8,6 +8,7 @@
 #include "decide/behaviour.h"
 #include "plan/longitudinal.h"
 #include "planner_state.h"
+#include "rules/rules.h"
 #include "util.h"
 
 /* Look-ahead of the acceleration command (actuator lag). */
@@ -280,234 +281,54 @@ static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, cons
     return b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
 }
 
-/* Waiting in a mandatory change: a host faster than the target lane's flow (its leader
- * within LCP_FLOW_LOOK_M) passes every gap at the speed difference and then needs to
- * brake behind the new leader that the start check bounds; a driver who must merge
- * slows to the flow first. Returns the gentle deceleration toward that speed, or no
- * limit (discretionary changes keep the paper's wait: keep speed). */
-static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
+/* The plan a move (accelerate / decelerate) follows from this tick: the one kept from
+ * the last tick, shifted to now, or the one chosen now; its acceleration at the
+ * look-ahead. */
+static lcp_real_t commit_move_plan(lcp_state_t *p, lcp_behaviour_t b, const seg1_options_t *o)
 {
     const lcp_world_t *w = &p->world;
-    const lcp_request_t *rq = &w->in->request;
-    lcp_real_t gap;
-    lcp_real_t vl;
-    if (!w->request_ok || !rq->mandatory || !rq->has_end || lcp_world_leader(w, tgt, &gap, &vl) < 0 ||
-        gap > LCP_FLOW_LOOK_M || vl >= w->v_mps) {
-        return LCP_NO_LIMIT_MPS2;
+    if (o->keep_plan) {
+        lcp_real_t el = (lcp_real_t)(w->now_us - p->lon_t0_us) * LCP_R(1e-6);
+        lcp_poly_t shifted;
+        lcp_poly_shift(&p->lon_plan, el, &shifted);
+        shifted.c[0] = LCP_R(0.0);
+        p->lon_plan = shifted;
+        p->lon_T_s -= el;
+    } else {
+        p->lon_plan = o->lon[b].s;
+        p->lon_T_s = o->lon[b].T_s;
     }
-    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
+    p->lon_t0_us = w->now_us;
+    p->t_behaviour_s = p->lon_T_s;
+    p->have_lon_plan = 1;
+    lcp_poly_t a;
+    lcp_poly_deriv(&p->lon_plan, &a);
+    lcp_poly_deriv(&a, &a);
+    return lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s));
 }
 
-/* The time gap segment 1 keeps to the own lane's leader while it moves the host for a
- * gap (an accelerate, or the wait's place in the gap). A discretionary change closes up
- * to the gap the change itself keeps behind a leader (leader_time_gap_s): at the cruise
- * gap the host was held beside a car just behind its rear, the gap in front of that car
- * out of reach. A mandatory one keeps the cruise gap (time_gap_s): it slows to the
- * target lane's flow and drops back instead (closing up missed an exit in SUMO's
- * traffic). */
-static lcp_real_t own_leader_time_gap_s(const lcp_state_t *p)
-{
-    return p->world.in->request.mandatory ? p->cfg.time_gap_s : p->cfg.leader_time_gap_s;
-}
-
-/* The gap beside the host, as the wait's rules read it: the follower's front to the
- * host's rear (*g_f) and the host's front to the leader's rear (*g_l, LCP_FAR_M without
- * a leader). */
-static void gap_edges(const lcp_config_t *cfg, const lcp_prediction_t *L, const lcp_prediction_t *F, lcp_real_t *g_f,
-                      lcp_real_t *g_l)
-{
-    lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
-    *g_f = -F->s0_m - LCP_R(0.5) * F->length_m - hl;
-    *g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M;
-}
-
-/* The room the start needs behind the host for follower F (lcp_start_room_m). */
-static lcp_real_t follower_share_m(const lcp_config_t *cfg, const lcp_prediction_t *F)
-{
-    return lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
-}
-
-/* Waiting beside a gap that moves at about the host's speed: nothing brings the gap to
- * the host (the paper's wait keeps speed), and the place it keeps in it is where it
- * happened to be - often too close to the follower while the leader is far. The host
- * moves (gently) to the place that splits the room as the start check needs it; in a
- * wide gap, or one with no leader in range, only as far as it is short of the
- * follower's or the leader's share, not to the middle: a car a few metres behind the
- * host's rear that keeps its speed never drops back by itself. A mandatory change keeps to
- * gaps with a leader and at most LCP_GAP_POS_ROOM_M: it slows to the target lane's flow
- * (flow_match_accel) and drops back behind a car that mirrors it rather than chase it
- * (chasing one missed an exit in SUMO's traffic). Returns 0 when it does not apply (no
- * follower beside, a gap much faster or slower, one too small for the two time gaps). */
-static int gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
-                              lcp_real_t *a_mps2)
-{
-    if (F == NULL) {
-        return 0;
-    }
-    const lcp_config_t *cfg = &p->cfg;
-    lcp_real_t v = p->world.v_mps;
-    lcp_real_t v_gap = L != NULL ? LCP_R(0.5) * (L->v0_mps + F->v0_mps) : F->v0_mps;
-    lcp_real_t g_f;
-    lcp_real_t g_l;
-    gap_edges(cfg, L, F, &g_f, &g_l);
-    lcp_real_t room = g_f + g_l;
-    /* Only a gap that is acceptable once the host is in its place (the follower's and the
-     * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
-    lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
-    int mandatory = p->world.in->request.mandatory != 0;
-    if (room < need || (mandatory && (L == NULL || room > LCP_GAP_POS_ROOM_M))) {
-        return 0;
-    }
-    lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
-    lcp_real_t place = share * room;
-    /* A wide gap (discretionary): room for the follower's share (its time gap at the
-     * crossing plus d_min) and the leader's (the change's leader gap plus d_min) with
-     * room to spare. Anywhere between them is a place: the host moves only when it is
-     * short of one (relative to that car), and otherwise keeps its lane's law. */
-    lcp_real_t fol_need = follower_share_m(cfg, F);
-    lcp_real_t lead_need = L != NULL ? cfg->leader_time_gap_s * L->v0_mps + cfg->d_min_m : LCP_R(0.0);
-    int behind_leader = 0;
-    if (!mandatory && room >= fol_need + lead_need) {
-        if (g_f < fol_need) {
-            place = fol_need;
-            v_gap = F->v0_mps;
-        } else if (L != NULL && g_l < lead_need) {
-            /* too close to the leader: drop back to its share whatever its speed (a faster
-             * one opens the gap itself, the command only stops the host following it in) */
-            place = room - lead_need;
-            v_gap = L->v0_mps;
-            behind_leader = 1;
-        } else {
-            return 0;
-        }
-    }
-    lcp_real_t e = place - g_f; /* > 0: the host should be further forward */
-    if (!behind_leader && lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS) {
-        return 0;
-    }
-    /* A place ahead that the own lane's leader keeps out of reach (it would have to close
-     * up beyond own_leader_time_gap_s): no place; the host keeps its lane's law, and a
-     * target lane faster than its own brings the gap (waiting just ahead of a car that
-     * is a little faster, held by its own leader, the host blocked both). */
-    lcp_real_t g_own;
-    lcp_real_t v_own;
-    if (e > LCP_R(0.0) && lcp_world_leader(&p->world, 0, &g_own, &v_own) >= 0 &&
-        e > g_own - LCP_R(0.5) * cfg->d_min_m - own_leader_time_gap_s(p) * v_own) {
-        return 0;
-    }
-    *a_mps2 = lcp_clamp(LCP_GAP_POS_K_POS * e + LCP_GAP_POS_K_VEL * (v_gap - v), -LCP_GAP_POS_ACCEL_MPS2,
-                        LCP_GAP_POS_ACCEL_MPS2);
-    return 1;
-}
-
-/* Waiting for a discretionary change into a faster lane: the gap beside the host moves
- * away at the speed difference, and every gap that comes is judged against a follower
- * closing at it. A driver matches the speed of the car it is to change in front of,
- * once that car is far enough back for the start (its follower_min_gap_s plus d_min),
- * at most v_set, closing up to the own lane's leader as an accelerate would
- * (own_leader_time_gap_s). Held at its lane's cruise gap, the host sat 4 m/s below a
- * 2000 veh/h/lane target lane for 25 s and never found a gap. Only from inside the
- * gap: a follower closer than that share, or a leader still beside the host (its rear
- * not ahead of the host's front), is let pass instead - matching the follower's speed
- * kept the gap's leader beside the host for the rest of a SUMO episode (seed 6, left,
- * 1500 veh/h/lane), where its lane's law let it pass and the change went in behind it.
- * Returns 0 when it does not apply (mandatory, no follower, not in the gap, not
- * faster). */
-static int flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
-                         lcp_real_t *a_mps2)
+/* Gap report and the longitudinal command of segment 1 (the rule set of rules/seg1.c). */
+static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o, lcp_bound_t *cmd)
 {
     const lcp_world_t *w = &p->world;
-    const lcp_config_t *cfg = &p->cfg;
-    if (w->in->request.mandatory || F == NULL) {
-        return 0;
-    }
-    lcp_real_t g_f;
-    lcp_real_t g_l;
-    gap_edges(cfg, L, F, &g_f, &g_l);
-    lcp_real_t v_flow = lcp_fmin(F->v0_mps, cfg->v_set_mps);
-    if (g_f < follower_share_m(cfg, F) || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
-        return 0;
-    }
-    lcp_real_t a_up = lcp_fmin(LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
-    *a_mps2 = lcp_fmin(a_up, lcp_world_follow_accel_tg(w, 0, 0, cfg->v_max_mps, own_leader_time_gap_s(p)));
-    return 1;
-}
-
-/* A mandatory accelerate toward a gap whose leader is slower than the host (a target
- * lane slower than its own): the plan's end state sits in the gap, but the host would
- * run into that leader's place at its own speed, and every gap of the lane after it
- * passes at the speed difference (SUMO, exit seed 125: 33 m/s for 14 s beside a lane
- * at 25 m/s, the exit missed). The gap's leader is followed as from the target lane
- * (the following law at leader_time_gap_s, the gap the change keeps), braking at most
- * LCP_FLOW_MATCH_ACCEL_MPS2; a leader far enough ahead leaves the accelerate alone (one
- * that gets ahead of a car keeping pace beside it). No limit otherwise. */
-static lcp_real_t gap_leader_accel(const lcp_state_t *p, const lcp_prediction_t *L)
-{
-    const lcp_world_t *w = &p->world;
-    if (!w->request_ok || !w->in->request.mandatory || L == NULL || L->v0_mps >= w->v_mps) {
-        return LCP_NO_LIMIT_MPS2;
-    }
-    lcp_real_t gap_m = L->s0_m - LCP_R(0.5) * (p->cfg.host_length_m + L->length_m);
-    lcp_real_t a = lcp_ctrl_follow_accel_tg(&p->cfg, p->cfg.leader_time_gap_s, w->v_mps, gap_m, L->v0_mps,
-                                            L->a_mps2, p->cfg.v_max_mps);
-    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, a);
-}
-
-/* Gap report and the longitudinal command of segment 1. */
-static lcp_real_t command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_options_t *o)
-{
-    const lcp_world_t *w = &p->world;
-    const lcp_prediction_t *L = NULL;
-    const lcp_prediction_t *F = NULL;
-    lcp_real_t a_cmd;
+    lcp_seg1_view_t v;
+    memset(&v, 0, sizeof v);
+    v.behaviour = b;
+    v.tgt = tgt;
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
         p->gap = o->gaps[b];
-        L = o->gl[b];
-        F = o->gf[b];
-        if (o->keep_plan) {
-            lcp_real_t el = (lcp_real_t)(w->now_us - p->lon_t0_us) * LCP_R(1e-6);
-            lcp_poly_t shifted;
-            lcp_poly_shift(&p->lon_plan, el, &shifted);
-            shifted.c[0] = LCP_R(0.0);
-            p->lon_plan = shifted;
-            p->lon_T_s -= el;
-        } else {
-            p->lon_plan = o->lon[b].s;
-            p->lon_T_s = o->lon[b].T_s;
-        }
-        p->lon_t0_us = w->now_us;
-        p->t_behaviour_s = p->lon_T_s;
-        p->have_lon_plan = 1;
-        lcp_poly_t a;
-        lcp_poly_deriv(&p->lon_plan, &a);
-        lcp_poly_deriv(&a, &a);
-        /* The plan may leave v_set on purpose; only the own-lane leader limits it, for a
-         * discretionary change at the time gap the change keeps behind a leader (see
-         * own_leader_time_gap_s). */
-        a_cmd = lcp_fmin(lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s)),
-                         lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
-        if (b == LCP_BEH_ACCELERATE) {
-            a_cmd = lcp_fmin(a_cmd, gap_leader_accel(p, L));
-        }
+        v.leader = o->gl[b];
+        v.follower = o->gf[b];
+        v.a_plan_mps2 = commit_move_plan(p, b, o);
     } else {
-        p->gap = lcp_world_gap(w, tgt, b, &L, &F);
+        p->gap = lcp_world_gap(w, tgt, b, &v.leader, &v.follower);
         p->have_lon_plan = 0;
         p->t_behaviour_s = LCP_R(0.0);
-        a_cmd = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
-        lcp_real_t a_pos;
-        if (b == LCP_BEH_WAIT && gap_position_accel(p, L, F, &a_pos)) {
-            /* the own lane's leader still caps it (own_leader_time_gap_s); v_max, not
-             * v_set: the place decides */
-            a_cmd = lcp_fmin(a_pos, lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, own_leader_time_gap_s(p)));
-        } else if (b == LCP_BEH_WAIT && flow_up_accel(p, L, F, &a_pos)) {
-            a_cmd = lcp_fmax(a_cmd, a_pos); /* the lane's own law when it asks for more */
-        }
-        a_cmd = lcp_fmin(a_cmd, flow_match_accel(p, tgt));
     }
-    p->gap_leader_id = L != NULL ? L->id : LCP_NO_ID;
-    p->gap_follower_id = F != NULL ? F->id : LCP_NO_ID;
+    lcp_seg1_command(p, &v, cmd);
+    p->gap_leader_id = v.leader != NULL ? v.leader->id : LCP_NO_ID;
+    p->gap_follower_id = v.follower != NULL ? v.follower->id : LCP_NO_ID;
     p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
-    return a_cmd;
 }
 
 /* Commit the change-now plan and enter segment 2. */
@@ -547,6 +368,8 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
             p->cancel_us = p->world.now_us; /* a request still held is tried again later */
             p->retry_pending = 1;
         }
+        lcp_bound_init(&st->cmd, &p->cfg);
+        lcp_bound_min(&st->cmd, LCP_RULE_SEGMENT_END, LCP_R(0.0)); /* the segment ends: no acceleration */
         st->reason = cancel;
         return;
     }
@@ -604,10 +427,16 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
         p->gap_leader_id = paced->id;
         p->gap_follower_id = LCP_NO_ID;
         p->follower_brake_mps2 = LCP_R(0.0);
-        st->a_cmd_mps2 = lcp_fmin(a_pass, lcp_world_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps));
+        lcp_seg1_view_t v;
+        memset(&v, 0, sizeof v);
+        v.behaviour = act;
+        v.tgt = tgt;
+        v.pacing = 1;
+        v.a_pass_mps2 = a_pass;
+        lcp_seg1_command(p, &v, &st->cmd);
         reason = LCP_REASON_PACED_FOLLOWER;
     } else {
-        st->a_cmd_mps2 = command(p, tgt, act, &o);
+        command(p, tgt, act, &o, &st->cmd);
     }
     st->d_ref_preview_m = LCP_R(0.0);
 

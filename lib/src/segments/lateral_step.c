@@ -5,11 +5,11 @@
 
 #include "plan/longitudinal.h"
 #include "planner_state.h"
+#include "rules/rules.h"
 #include "util.h"
 #include "control/control.h"
 
-/* Look-ahead of the acceleration command (actuator lag) and preview of pure pursuit. */
-#define T_LOOK_S LCP_R(0.1)
+/* Preview of pure pursuit. */
 #define PURSUIT_PREVIEW_S LCP_R(1.0)
 /* Durations of a return to the origin lane. */
 #define ABORT_T_MIN_S LCP_R(2.0)
@@ -26,11 +26,6 @@
  * far from the plan's end speed (m/s), over at least this long (s); see refresh_speed(). */
 #define LCP_REFRESH_DV_MPS LCP_R(1.0)
 #define LCP_REFRESH_T_MIN_S LCP_R(1.0)
-/* A new leader braking less than this is "not braking" for the pre-crossing bound on the
- * following law (a Krauss driver's dawdling reads up to ~0.5 m/s^2). */
-#define LEADER_STEADY_DECEL_MPS2 LCP_R(0.5)
-/* Time gap kept to the leader of the lane the host is leaving (s). */
-#define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
 
 /* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
  * centre if there is one, else the least lateral motion (the lateral speed brought to
@@ -231,58 +226,19 @@ static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_ABORTING;
 }
 
-/* Track the committed plan: acceleration command and the pursuit reference. */
+/* Track the committed plan: acceleration command (the rule set of rules/seg2.c) and the
+ * pursuit reference. */
 static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     const lcp_host_traj_t *pl = &p->plan.traj;
-    lcp_real_t t = lcp_change_t(p);
-    lcp_poly_t a;
-    lcp_poly_deriv(&pl->lon, &a);
-    lcp_poly_deriv(&a, &a);
-    lcp_real_t a_plan = t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : LCP_R(0.0);
+    lcp_seg2_view_t v;
+    v.t_s = lcp_change_t(p);
     lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
-    int lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
-    /* The lane it goes to: the following law toward its leader (the plan's speed is that
-     * lane's flow). The lane it leaves: only keep clear of its leader (a short time gap),
-     * not slow down to it - the host is leaving, and a change that brakes for the old
-     * leader is not the change its checks judged. */
-    /* Toward the target lane the host keeps the gap its check judged (leader_time_gap_s);
-     * after the change the lane-keeping law re-opens it to time_gap_s gently (ACC model). */
-    lcp_real_t tg = lane_goal != 0 ? p->cfg.leader_time_gap_s : p->cfg.time_gap_s;
-    lcp_real_t a_law = lcp_world_follow_accel_tg(w, lane_goal, lane_goal, p->cfg.v_max_mps, tg);
-    if (p->fsm.segment == LCP_SEG_MOTION && lane_goal != 0) {
-        /* Before the crossing, behind a new leader that is not braking, the host brakes at
-         * most as its start check bounded it (lcp_change_leader_brake_max): braking harder there
-         * slows it in front of its new follower (0.6 s planned, 0.47 s got in SUMO); the
-         * motion's own check still judges every tick. */
-        lcp_real_t gl;
-        lcp_real_t vl;
-        int ti = lcp_world_leader(w, lane_goal, &gl, &vl);
-        if (ti >= 0 && w->preds[ti].a_mps2 >= -LEADER_STEADY_DECEL_MPS2) {
-            a_law = lcp_fmax(a_law, -lcp_change_leader_brake_max(p));
-        }
-    }
-    st->a_cmd_mps2 = lcp_fmin(a_plan, a_law);
-    if (lane_goal != 0) {
-        /* The lane it leaves is led by the body in it now (or in the host's corridor): one
-         * predicted to enter it later - a neighbour moving over into the lane the host
-         * vacates - arrives after the host has gone (the motion's check judges that path),
-         * and braking for it slowed a host in SUMO at 2 m/s^2 in front of its new follower
-         * (0.50 s at the crossing) with nobody ahead in either lane. */
-        lcp_real_t gap;
-        lcp_real_t vl;
-        int li = lcp_world_leader_now(w, 0, &gap, &vl);
-        if (li >= 0) {
-            st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, lcp_ctrl_follow_accel_tg(&p->cfg, LCP_LEAVING_TIME_GAP_S, w->v_mps,
-                                                                               gap, vl, w->preds[li].a_mps2,
-                                                                               p->cfg.v_max_mps));
-        }
-    }
-    if (brake || p->hold_brake) {
-        st->a_cmd_mps2 = lcp_fmin(st->a_cmd_mps2, p->cfg.invalid_decel_mps2);
-    }
-    lcp_real_t tp = t + PURSUIT_PREVIEW_S;
+    v.lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
+    v.brake = brake;
+    lcp_seg2_command(p, &v, &st->cmd);
+    lcp_real_t tp = v.t_s + PURSUIT_PREVIEW_S;
     lcp_real_t d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
 }
@@ -309,7 +265,9 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
             p->armed = 1; /* the request still stands: try again from the origin lane */
         }
         st->reason = cancelled ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
-        st->a_cmd_mps2 = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+        lcp_bound_init(&st->cmd, &p->cfg);
+        lcp_bound_min(&st->cmd, LCP_RULE_LANE_LAW, lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps));
+        lcp_bound_attribute_yield(w, &st->cmd);
         st->d_ref_preview_m = LCP_R(0.0);
         return;
     }

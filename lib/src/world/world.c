@@ -156,7 +156,7 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  * (blind highway seed 89); ignored, the host stayed beside a car that kept pace and
  * wanted the host's lane while the host wanted its own (highway seeds 1 and 20, right,
  * 1500 veh/h/lane: the changes timed out). */
-static lcp_real_t yield_accel(const lcp_world_t *w)
+lcp_real_t lcp_world_yield_accel(const lcp_world_t *w)
 {
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
@@ -178,7 +178,7 @@ static lcp_real_t yield_accel(const lcp_world_t *w)
 static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desired_mps, lcp_real_t time_gap_s,
                               lcp_real_t a_in)
 {
-    lcp_real_t a = lane == 0 ? lcp_fmin(a_in, yield_accel(w)) : a_in;
+    lcp_real_t a = lane == 0 ? lcp_fmin(a_in, lcp_world_yield_accel(w)) : a_in;
     lcp_real_t gap;
     lcp_real_t vl;
     int li = lcp_world_leader(w, lane, &gap, &vl);

@@ -115,6 +115,12 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  *  may cut in at any moment (a queue at a lane end, a jam in the next lane); passing it
  *  at the bound, the host can stop behind it.
  *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
+/** The yield to a car beside the host (its centre ahead of the host's, its rear behind the
+ *  host's front) predicted to move into the host's lane: -LCP_YIELD_DECEL_MPS2 while one
+ *  is there, else LCP_NO_LIMIT_MPS2. Part of every lane-0 following law (rule YIELD).
+ *  Cost O(objects). */
+lcp_real_t lcp_world_yield_accel(const lcp_world_t *w);
+
 lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane);
 
 /** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
