@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from lcptools.evaluate import BEH_NAMES, SEG_NAMES  # noqa: E402
+from lcptools.evaluate import BEH_NAMES, RULES, SEG_NAMES  # noqa: E402
 from lcptools.loop import Run  # noqa: E402
 
 PATTERN_ROWS = (["bias"] + [f"{c} {f}" for c in ("own front", "own back", "tgt front", "tgt side", "tgt back")
@@ -68,7 +68,7 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     plt.close(fig)
 
     # 2. Time series and timeline.
-    fig, axs = plt.subplots(6, 1, figsize=(11, 12), sharex=True)
+    fig, axs = plt.subplots(7, 1, figsize=(11, 14), sharex=True)
     axs[0].plot(t, [r["host_v"] for r in rows], label="host speed")
     for i, nid in enumerate(ids):
         axs[0].plot(t, [r["neighbours"][i][3] for r in rows], lw=0.8, ls="--", label=f"#{nid}")
@@ -92,7 +92,15 @@ def plot_run(run: Run, out_dir: Path) -> list[Path]:
     axs[5].set_yticks(range(5))
     axs[5].set_yticklabels([BEH_NAMES[k] for k in range(5)], fontsize=7)
     axs[5].set_ylabel("behaviour")
-    axs[5].set_xlabel("t [s]")
+    # The rule that bound the acceleration command each tick (LCP_STATUS.LimitingRule),
+    # on a row per rule that occurs.
+    used = sorted({r["limiting_rule"] for r in rows})
+    row_of = {code: i for i, code in enumerate(used)}
+    axs[6].step(t, [row_of[r["limiting_rule"]] for r in rows], where="post", color="tab:green")
+    axs[6].set_yticks(range(len(used)))
+    axs[6].set_yticklabels([RULES.get(c, str(c)) for c in used], fontsize=7)
+    axs[6].set_ylabel("limiting rule")
+    axs[6].set_xlabel("t [s]")
     axs[0].set_title(f"{sc.name}: time series and behaviour/segment timeline")
     fig.tight_layout()
     files.append(out_dir / f"{sc.name}_series.png")

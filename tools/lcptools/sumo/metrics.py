@@ -24,7 +24,7 @@ import math
 from typing import Any
 
 from lcptools.dbc import tick_s
-from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, SEG_NAMES, max_in_window
+from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, RULES, SEG_NAMES, max_in_window
 from lcptools.sumo.bridge import Episode
 
 SEG_MOTION, SEG_COMPLETE, SEG_CANCELLED, SEG_ABORTING = 2, 3, 4, 5
@@ -51,6 +51,22 @@ def _diff(xs: list[float], dt: float) -> list[float]:
 
 def _fmt_reason(code: int) -> str:
     return REASONS.get(code, str(code))
+
+
+def _limiting_rules(rows: list[dict[str, Any]], crossings: list[int]) -> tuple[str | None, str | None]:
+    """lcp's limiting rule (LCP_STATUS.LimitingRule): the one that bound the command on
+    the most ticks (the first of equal counts in rule order), and the one at the first
+    crossing; None for SUMO's driver (no bus)."""
+    counts: dict[int, int] = {}
+    for r in rows:
+        code = r.get("limiting_rule", -1)
+        if code >= 0:
+            counts[code] = counts.get(code, 0) + 1
+    if not counts:
+        return None, None
+    most = max(sorted(counts), key=lambda c: counts[c])
+    at = rows[crossings[0]].get("limiting_rule", -1) if crossings else -1
+    return RULES.get(most, str(most)), (RULES.get(at, str(at)) if at >= 0 else None)
 
 
 def episode_metrics(ep: Episode) -> dict[str, Any]:
@@ -162,6 +178,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
             switches.append(r["t"])
         prev_seg, prev_beh = seg, beh
     max_sw_2s = max_in_window(switches, 2.0)
+    rule_most, rule_at_crossing = _limiting_rules(rows, cross_into_target or crossings)
 
     collisions = [dict(c, segment=SEG_NAMES.get(c["segment"], "-"), behaviour=BEH_NAMES.get(c["behaviour"], "-"),
                        reason=_fmt_reason(c["reason"]) if c["reason"] >= 0 else "-") for c in ep.collisions]
@@ -206,6 +223,7 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         "starts": starts, "cancels": sum(cancels.values()), "cancel_reasons": cancels,
         "aborts": sum(aborts.values()), "abort_reasons": aborts, "aborts_after_crossing": aborts_after_crossing,
         "behaviour_switches": len(switches), "max_switches_per_2s": max_sw_2s,
+        "limiting_rule_most": rule_most, "limiting_rule_at_crossing": rule_at_crossing,
         "placement_err_max_m": round(max(ep.placement_err_m), 3) if ep.placement_err_m else None,
         "placement_err_rms_m": round(math.sqrt(sum(e * e for e in ep.placement_err_m) / len(ep.placement_err_m)), 3)
         if ep.placement_err_m else None,

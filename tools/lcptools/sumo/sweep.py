@@ -64,7 +64,7 @@ CSV_COLUMNS = ["key", "world", "family", "overrides", "seed", "driver", "directi
                "min_ttc_s", "peak_lat_accel_mps2", "peak_lon_accel_mps2", "peak_lat_jerk_mps3", "peak_lon_jerk_mps3",
                "overrun", "off_road", "stopped_before_end", "starts", "cancels", "cancel_reasons", "aborts",
                "abort_reasons", "aborts_after_crossing", "behaviour_switches", "max_switches_per_2s",
-               "placement_err_max_m", "placement_err_rms_m", "collision_list", "sim_s", "wall_s", "x_real_time"]
+               "limiting_rule_most", "limiting_rule_at_crossing", "placement_err_max_m", "placement_err_rms_m", "collision_list", "sim_s", "wall_s", "x_real_time"]
 
 
 @dataclass(frozen=True)
