@@ -10,6 +10,7 @@
 typedef struct {
     lcp_behaviour_t first_behaviour;  /* first behaviour of segment 1 */
     unsigned reasons_seen[LCP_REASON_COUNT_];
+    unsigned rules_seen[LCP_RULE_COUNT_];     /* ticks each rule bound the command */
     unsigned segments_seen[LCP_SEG_ABORTING + 1];
     unsigned categories_seen[LCP_CAT_D + 1];
     double t_complete, t_motion;
@@ -57,6 +58,7 @@ static inline void run_scenario(lcp_planner_t *P, sim_t *w, double duration_s, s
             r->first_behaviour = out.behaviour;
         }
         r->reasons_seen[out.reason]++;
+        r->rules_seen[(unsigned)out.limiting_rule < LCP_RULE_COUNT_ ? out.limiting_rule : LCP_RULE_NONE]++;
         r->segments_seen[out.segment]++;
         r->categories_seen[out.category]++;
         if (out.segment == LCP_SEG_MOTION && r->t_motion < 0) r->t_motion = w->t;

@@ -158,6 +158,9 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  * 1500 veh/h/lane: the changes timed out). */
 lcp_real_t lcp_world_yield_accel(const lcp_world_t *w)
 {
+    if ((w->cfg->rules_disabled & LCP_RULE_BIT(LCP_RULE_YIELD)) != 0u) {
+        return LCP_NO_LIMIT_MPS2; /* rule YIELD disabled */
+    }
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_prediction_t *pr = &w->preds[i];
         lcp_real_t rear_ahead_m = pr->s0_m - LCP_R(0.5) * (w->cfg->host_length_m + pr->length_m);
