@@ -200,7 +200,7 @@ int lcp_config_parse(const char *name, const char *text, lcp_config_t *cfg, lcp_
             return -1;
         }
         if (k->kind == K_UNSIGNED) {
-            if (v < 0.0 || v > 1e6 || floor(v) != v) {
+            if (v < 0.0 || v > 4294967295.0 || floor(v) != v) {
                 snprintf(msg, msg_len, "%s:%u: key '%s': '%s' is not a whole number >= 0", name, lineno, key, val);
                 return -1;
             }

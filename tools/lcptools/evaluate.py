@@ -190,6 +190,9 @@ def criteria(run: Run, m: dict[str, Any]) -> list[dict[str, Any]]:
     if e.no_return_after_crossing is not None:
         add("no_return_after_crossing", (m["returns_after_crossing"] == 0) == e.no_return_after_crossing,
             f"{m['returns_after_crossing']} returns after the crossing")
+    if e.limiting_rules is not None:
+        missing = [x for x in e.limiting_rules if not m["rule_ticks"].get(x)]
+        add("limiting_rules", not missing, f"bound the command: {m['rule_ticks']}, expected {e.limiting_rules}")
     if e.before_end is not None:
         add("before_end", bool(m["end_constraint_met"]) == e.before_end,
             f"completed at s={m['complete_distance_m']}, end at {run.scenario.road.end_m}")

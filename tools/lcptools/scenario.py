@@ -51,6 +51,7 @@ Schema (every key is checked; unknown keys are errors):
       never_past_m: 390               # the host's front bumper never passes this s in its start lane
       max_switches_per_2s: 1          # segment-1 behaviour switches in any 2 s window
       no_return_after_crossing: true  # once its centre crossed the lane line, the host does not go back
+      limiting_rules: [flow_up]       # rules (docs/rules.md) that must each bind the command on some tick
 """
 
 from __future__ import annotations
@@ -60,6 +61,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import yaml
+
+from lcptools.dbc import choice_names
 
 
 class ScenarioError(ValueError):
@@ -126,6 +129,7 @@ class Expect:
     never_past_m: float | None = None
     max_switches_per_2s: int | None = None
     no_return_after_crossing: bool | None = None
+    limiting_rules: list[str] | None = None
 
 
 @dataclass
@@ -294,14 +298,18 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
     e = c.mapping(top.get("expect"), "expect", {"behaviours", "final_lane", "complete_before_s", "no_collision",
                                                 "aborted", "cancelled", "categories", "max_abs_accel_mps2",
                                                 "max_abs_jerk_mps3", "before_end", "never_past_m",
-                                                "max_switches_per_2s", "no_return_after_crossing"})
+                                                "max_switches_per_2s", "no_return_after_crossing", "limiting_rules"})
     beh = e.get("behaviours")
     if beh is not None and (not isinstance(beh, list) or not all(b in BEHAVIOURS for b in beh)):
         c.fail("expect.behaviours", "a list of " + ", ".join(BEHAVIOURS), beh)
     cats = e.get("categories")
     if cats is not None and (not isinstance(cats, list) or not all(x in CATEGORIES for x in cats)):
         c.fail("expect.categories", "a list of A, B, C, D", cats)
-    expect = Expect(behaviours=beh, final_lane=c.opt_integer(e, "final_lane", "expect", None, 0, road.lanes - 1),
+    rules = e.get("limiting_rules")
+    known = sorted(choice_names("LCP_STATUS", "LimitingRule").values())
+    if rules is not None and (not isinstance(rules, list) or not all(r in known for r in rules)):
+        c.fail("expect.limiting_rules", "a list of " + ", ".join(known), rules)
+    expect = Expect(behaviours=beh, limiting_rules=rules, final_lane=c.opt_integer(e, "final_lane", "expect", None, 0, road.lanes - 1),
                     complete_before_s=c.opt_num(e, "complete_before_s", "expect", None, 0, 600),
                     no_collision=bool(c.flag(e, "no_collision", "expect", True)),
                     aborted=c.flag(e, "aborted", "expect", None), cancelled=c.flag(e, "cancelled", "expect", None),

@@ -25,3 +25,4 @@ expect:
   aborted: false
   max_switches_per_2s: 1
   no_return_after_crossing: true
+  limiting_rules: [own_leader]

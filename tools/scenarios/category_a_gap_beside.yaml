@@ -19,3 +19,4 @@ expect:
   final_lane: 0
   complete_before_s: 18
   no_collision: true
+  limiting_rules: [motion_plan]

@@ -16,3 +16,4 @@ expect:
   categories: [D]
   final_lane: 0
   no_collision: true
+  limiting_rules: [lane_law]

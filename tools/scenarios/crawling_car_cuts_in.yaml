@@ -19,3 +19,4 @@ expect:
   final_lane: 1
   no_collision: true
   max_abs_accel_mps2: 3.5
+  limiting_rules: [adjacent]

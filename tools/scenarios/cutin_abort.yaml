@@ -14,3 +14,4 @@ expect:
   aborted: true
   final_lane: 2
   no_collision: true
+  limiting_rules: [hold_brake]

@@ -29,3 +29,4 @@ expect:
   max_abs_accel_mps2: 3.5
   no_return_after_crossing: true
   max_switches_per_2s: 1
+  limiting_rules: [paced_pass]

@@ -16,3 +16,4 @@ expect:
   complete_before_s: 28
   no_collision: true
   max_abs_accel_mps2: 3.5
+  limiting_rules: [new_leader_cap]

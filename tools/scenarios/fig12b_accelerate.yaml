@@ -17,3 +17,4 @@ expect:
   complete_before_s: 20
   no_collision: true
   max_abs_accel_mps2: 3.5
+  limiting_rules: [envelope]

@@ -39,3 +39,4 @@ expect:
   never_past_m: 170.5
   cancelled: false
   max_abs_accel_mps2: 3.5
+  limiting_rules: [flow_match, lane_end]

@@ -16,3 +16,4 @@ expect:
   final_lane: 1
   complete_before_s: 10
   no_collision: true
+  limiting_rules: [leaving_leader]

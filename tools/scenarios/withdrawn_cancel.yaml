@@ -17,3 +17,4 @@ expect:
   aborted: false
   final_lane: 1
   no_collision: true
+  limiting_rules: [segment_end]
