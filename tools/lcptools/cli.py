@@ -29,7 +29,7 @@ def _add_bus(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="lcp", description="lcp lane-change planner tools")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, fuzz, lint, mutate, rules_doc, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
 
@@ -45,6 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     fuzz.add_parser(sub)
     lint.add_parser(sub)
     mutate.add_parser(sub)
+    rules_doc.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
     return ap
