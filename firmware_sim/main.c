@@ -61,7 +61,7 @@ static void usage(FILE *f)
             "                  (default); trace (stream only): tick every period on the trace timestamps\n"
             "  --period-ms N   tick period, 5..100 ms (default 20)\n"
             "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h)\n"
-            "  --log FILE      event log (changes of segment, reason, limiting rule, faults)\n"
+            "  --log FILE      event log (changes of segment, reason, limiting rule, check, faults)\n"
             "  --print-config  print the planner config in effect (defaults + --config) as a config file\n");
 }
 
@@ -74,21 +74,23 @@ static uint64_t mono_us(void)
 
 static void log_events(uint64_t now_us, const lcp_outputs_t *o, uint8_t faults)
 {
-    static int last_seg = -1, last_reason = -1, last_faults = -1, last_rule = -1;
+    static int last_seg = -1, last_reason = -1, last_faults = -1, last_rule = -1, last_check = -1;
     if (g_log == NULL) {
         return;
     }
     if ((int)o->segment != last_seg || (int)o->reason != last_reason || (int)faults != last_faults ||
-        (int)o->limiting_rule != last_rule) {
+        (int)o->limiting_rule != last_rule || (int)o->check_rule != last_check) {
         fprintf(g_log,
-                "%" PRIu64 ".%06" PRIu64 " tick=%" PRIu32 " segment=%s behaviour=%s reason=%s rule=%s faults=0x%02x\n",
+                "%" PRIu64 ".%06" PRIu64 " tick=%" PRIu32 " segment=%s behaviour=%s reason=%s rule=%s check=%s faults=0x%02x\n",
                 now_us / 1000000u, now_us % 1000000u, o->tick, lcp_segment_name(o->segment),
-                lcp_behaviour_name(o->behaviour), lcp_reason_name(o->reason), lcp_rule_name(o->limiting_rule), faults);
+                lcp_behaviour_name(o->behaviour), lcp_reason_name(o->reason), lcp_rule_name(o->limiting_rule),
+                lcp_veto_name(o->check_rule), faults);
         fflush(g_log);
         last_seg = (int)o->segment;
         last_reason = (int)o->reason;
         last_faults = (int)faults;
         last_rule = (int)o->limiting_rule;
+        last_check = (int)o->check_rule;
     }
 }
 

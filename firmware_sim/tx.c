@@ -81,6 +81,7 @@ unsigned lcp_tx_build(lcp_tx_t *tx, const lcp_outputs_t *o, uint8_t faults, uint
         m.faults = faults;
         m.input_error = (uint8_t)((unsigned)o->input_error & 15u);
         m.limiting_rule = (uint8_t)((unsigned)o->limiting_rule & 31u);
+        m.check_rule = (uint8_t)((unsigned)o->check_rule & 15u);
         out[n].id = LCP_DBC_LCP_STATUS_FRAME_ID;
         lcp_dbc_lcp_status_pack(out[n].data, &m, 8);
         lcp_e2e_protect(LCP_DBC_LCP_STATUS_E2E_DATA_ID, tx->status_counter++, out[n].data);

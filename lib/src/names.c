@@ -20,6 +20,7 @@ const char *lcp_rule_name(lcp_rule_t v)
     static const char *const n[LCP_RULE_COUNT_] = {LCP_RULE_LIST(LCP_RULE_NAME_)};
     return (unsigned)v < (unsigned)LCP_RULE_COUNT_ ? n[v] : "?";
 }
+LCP_NAME_FN_(lcp_veto_name, lcp_veto_t, LCP_VETO_LIST, LCP_VETO_COUNT_)
 LCP_NAME_FN_(lcp_category_name, lcp_category_t, LCP_CATEGORY_LIST, LCP_CAT_COUNT_)
 LCP_NAME_FN_(lcp_side_name, lcp_side_t, LCP_SIDE_LIST, LCP_SIDE_COUNT_)
 LCP_NAME_FN_(lcp_gap_name, lcp_gap_t, LCP_GAP_LIST, LCP_GAP_COUNT_)

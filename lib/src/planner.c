@@ -54,7 +54,7 @@ const lcp_counters_t *lcp_planner_counters(const lcp_planner_t *planner)
 /* A time jump: forget everything that assumed continuous time. */
 static void reset_state(lcp_state_t *p)
 {
-    lcp_fsm_set(p, LCP_SEG_IDLE, p->last_us);
+    lcp_fsm_go(p, LCP_SEG_IDLE, p->last_us);
     p->behaviour = LCP_BEH_NONE;
     p->gap = LCP_GAP_NONE;
     lcp_fsm_end_segment(p);
@@ -116,8 +116,7 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
         if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
             return LCP_REASON_INPUT_INVALID;
         }
-        if (lcp_fsm_set(p, LCP_SEG_BEHAVIOUR, w->now_us)) {
-            p->fsm.side = rq->direction;
+        if (lcp_fsm_begin(p, rq->direction, w->now_us)) {
             p->confirm_count = 0;
             p->armed = 0;
         }
@@ -215,7 +214,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
 
     /* One-tick segments fall back to idle. */
     if (p->fsm.segment == LCP_SEG_COMPLETE || p->fsm.segment == LCP_SEG_CANCELLED) {
-        lcp_fsm_set(p, LCP_SEG_IDLE, now_us);
+        lcp_fsm_go(p, LCP_SEG_IDLE, now_us);
         p->behaviour = LCP_BEH_NONE;
         p->gap = LCP_GAP_NONE;
     }
@@ -239,6 +238,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
         break;
     }
     out->reason = st.reason;
+    out->check_rule = st.check;
     out->candidates = st.candidates;
     out->feasible = st.feasible;
     control(p, &st, out);

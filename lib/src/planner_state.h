@@ -82,6 +82,7 @@ typedef struct {
     lcp_bound_t cmd;           /* longitudinal command before guards and envelope, and its rule */
     lcp_real_t d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
     lcp_reason_t reason;       /* the reason of this tick, decided once */
+    lcp_veto_t check;         /* the check that vetoed the start or the continuation */
     uint16_t candidates, feasible;
 } lcp_step_t;
 
@@ -109,6 +110,18 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
  *  counters.illegal_transitions, keep the segment (0) and, in builds with
  *  LCP_FSM_TRAP, trap. Entering BEHAVIOUR stamps seg_start_us. Cost O(1). */
 int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us);
+
+/** The safe state after a refused transition: IDLE (lane keeping), the segment's memory
+ *  cleared. Cost O(1). */
+void lcp_fsm_safe(lcp_state_t *p, uint64_t now_us);
+
+/** lcp_fsm_set() for a transition the caller's segment allows: a refused one (a bug,
+ *  counted in illegal_transitions) ends in the safe state (lcp_fsm_safe). Cost O(1). */
+void lcp_fsm_go(lcp_state_t *p, lcp_segment_t to, uint64_t now_us);
+
+/** Enter segment 1 for a change to `side` (the one writer of fsm.side besides IDLE).
+ *  @return 1 when entered, 0 when the table refuses it (counted). Cost O(1). */
+int lcp_fsm_begin(lcp_state_t *p, lcp_side_t side, uint64_t now_us);
 
 /** Clear what a segment leaves behind (plans, hysteresis counters) when one ends. */
 void lcp_fsm_end_segment(lcp_state_t *p);

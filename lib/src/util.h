@@ -66,7 +66,7 @@
  * LCP_FLOW_MATCH_ACCEL_MPS2) but not below LCP_PACE_V_MIN_MPS, until the car's rear is
  * ahead of the host's front, for at most LCP_PACE_PASS_MAX_S. A car is watched only while
  * the host is faster than LCP_PACE_V_WATCH_MPS: in slow traffic (up to 60 km/h, German
- * StVO sec. 7 (2a), the rule SUMO's drivers follow) passing on the right is allowed, so
+ * StVO sec. 7 (2a)) passing on the right is allowed, so
  * equal speeds there are a queue's, and a car held behind above it passes below it. */
 #define LCP_PACE_DV_MPS LCP_R(1.5)
 #define LCP_PACE_TIME_S LCP_R(3.0)

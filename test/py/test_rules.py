@@ -117,3 +117,22 @@ def test_input_loss_on_the_bus(tmp_path: Path) -> None:
     # the command ramps down to invalid_decel_mps2 within the jerk envelope, then stays
     # at that deceleration
     assert names[-200:] == ["INPUT_LOSS"] * 200, names[n1:]
+
+
+#: A library scenario in which each check vetoes a start or the continuation.
+CHECK_SCENES = {"follower_brake": "rule_flow_up", "follower_gap": "category_a_gap_beside",
+                "follower_dmin": "fig12b_accelerate", "leader_brake": "rule_gap_leader", "same_gap": "fig12a_wait",
+                "conflict": "cutin_abort"}
+
+
+def test_every_check_is_reported_on_the_bus() -> None:
+    checks = choice_names("LCP_STATUS", "CheckRule")
+    assert set(CHECK_SCENES) == set(checks.values()) - {"none"}
+    paths = [str(ROOT / "tools" / "scenarios" / f"{s}.yaml") for s in CHECK_SCENES.values()]
+    with ProcessPoolExecutor(max_workers=2) as ex:
+        ms = list(ex.map(_worker, [(p, "stream", "vcan0", "dev", None) for p in paths]))
+    for check, m in zip(CHECK_SCENES, ms):
+        assert m["check_ticks"].get(check, 0) > 0, (check, m["scenario"], m["check_ticks"])
+    # a continuation veto: the committed change's check turned unsafe before its abort
+    cut = ms[list(CHECK_SCENES).index("conflict")]
+    assert any(e["reason"] == "unsafe_confirming" and e["check"] == "conflict" for e in cut["timeline"])

@@ -35,3 +35,9 @@ def test_cli_check_fails_on_a_stale_file(tmp_path) -> None:
     r = subprocess.run([sys.executable, "-m", "lcptools", "rules", "--check", str(rules_doc.DOC)], capture_output=True,
                        text=True, cwd=ROOT / "tools", timeout=60)
     assert r.returncode == 0, r.stderr
+
+
+def test_every_check_is_listed_with_its_bus_value() -> None:
+    text = rules_doc.DOC.read_text()
+    for v, name in choice_names("LCP_STATUS", "CheckRule").items():
+        assert f"| {v} | `{name}` |" in text

@@ -988,10 +988,11 @@ static double judge_follower(const lcp_config_t *cfg, const lcp_host_traj_t *h, 
                              double host_brake_mps2, int *fi)
 {
     f.lane_rel = f.lane_rel_end = 1;
-    int li = -2;
-    *fi = -2;
-    return lcp_lat_follower_brake(cfg, h, 4.0, &f, 1, 1u, 1, 1.7, committed, committed ? 0.0 : cfg->follower_min_gap_s,
-                                  committed ? 0.0 : host_brake_mps2, cfg->leader_brake_max_mps2, fi, &li);
+    lcp_fb_out_t fo = {-2, -2, LCP_VETO_NONE};
+    double b = lcp_lat_follower_brake(cfg, h, 4.0, &f, 1, 1u, 1, 1.7, committed, committed ? 0.0 : cfg->follower_min_gap_s,
+                                      committed ? 0.0 : host_brake_mps2, cfg->leader_brake_max_mps2, &fo);
+    *fi = fo.follower;
+    return b;
 }
 
 /* A start needs the new follower's time gap at the crossing: the host at 25 m/s crosses
@@ -1204,14 +1205,15 @@ static void test_leader_time_gap_decides_the_leader_bound(void **state)
     lcp_host_traj_t h = change_at_25();
     lcp_prediction_t l = test_straight_prediction(20.0 + 0.5 * (4.5 + cfg.host_length_m), 3.5, 25.0, 0.0);
     l.lane_rel = l.lane_rel_end = 1;
-    int fi = -2;
-    int li = -2;
-    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fi, &li);
+    lcp_fb_out_t fo = {-2, -2, LCP_VETO_NONE};
+    double b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fo);
     assert_true(b < cfg.follower_brake_max_mps2);
-    assert_int_equal(li, 0);
+    assert_int_equal(fo.leader, 0);
+    assert_int_equal(fo.veto, LCP_VETO_NONE);
     cfg.leader_time_gap_s = cfg.time_gap_s;
-    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fi, &li);
+    b = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, cfg.leader_brake_max_mps2, &fo);
     assert_true(b >= LCP_BRAKE_INFEASIBLE_MPS2);
+    assert_int_equal(fo.veto, LCP_VETO_LEADER_BRAKE);
 }
 
 /* The braking a change may ask of the host behind its new leader rises with the urgency
@@ -1253,18 +1255,17 @@ static void test_leader_bound_rises_with_urgency(void **state)
     assert_true(gap > 0.0);
     lcp_prediction_t l = test_straight_prediction(gap + 0.5 * (4.5 + cfg.host_length_m), 3.5, 25.0, 0.0);
     l.lane_rel = l.lane_rel_end = 1;
-    int fi = -2;
-    int li = -2;
+    lcp_fb_out_t fo = {-2, -2, LCP_VETO_NONE};
     in.request = (lcp_request_t){LCP_SIDE_LEFT, 1, 900.0, 0.0, 1, 0};
     double far = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, lcp_change_leader_brake_max(s),
-                                        &fi, &li);
+                                        &fo);
     in.request.dist_to_end_m = 50.0;
     double bound_near = lcp_change_leader_brake_max(s);
-    double near = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, bound_near, &fi, &li);
+    double near = lcp_lat_follower_brake(&cfg, &h, 4.0, &l, 1, 1u, 1, 1.7, 0, 0.0, 0.0, bound_near, &fo);
     assert_true(fabs(bound_near - 2.8) < 1e-12);
     assert_true(far >= LCP_BRAKE_INFEASIBLE_MPS2);
     assert_true(near < LCP_BRAKE_INFEASIBLE_MPS2);
-    assert_int_equal(li, 0);
+    assert_int_equal(fo.leader, 0);
 }
 
 /* A start judges a vehicle behind at its pace when a dip hides it: the host of

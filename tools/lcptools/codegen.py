@@ -34,7 +34,8 @@ def c_name(name: str) -> str:
 STATUS_ENUMS = {"Behaviour": ("LCP_BEH_", "LCP_BEH_COUNT_"), "Segment": ("LCP_SEG_", "LCP_SEG_COUNT_"),
                 "Side": ("LCP_SIDE_", "LCP_SIDE_COUNT_"), "Category": ("LCP_CAT_", "LCP_CAT_COUNT_"),
                 "Gap": ("LCP_GAP_", "LCP_GAP_COUNT_"), "Reason": ("LCP_REASON_", "LCP_REASON_COUNT_"),
-                "InputError": ("LCP_", "LCP_ERR_COUNT_"), "LimitingRule": ("LCP_RULE_", "LCP_RULE_COUNT_")}
+                "InputError": ("LCP_", "LCP_ERR_COUNT_"), "LimitingRule": ("LCP_RULE_", "LCP_RULE_COUNT_"),
+                "CheckRule": ("LCP_VETO_", "LCP_VETO_COUNT_")}
 
 
 def object_slots(db: cantools.database.can.Database, where: str) -> tuple[int, int, int]:

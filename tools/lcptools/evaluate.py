@@ -15,6 +15,7 @@ BEH_LANE_CHANGE = {v: k for k, v in BEH_NAMES.items()}["lane_change"]
 CAT_NAMES = {v: ("-" if n == "none" else n.upper()) for v, n in choice_names("LCP_STATUS", "Category").items()}
 REASONS = choice_names("LCP_STATUS", "Reason")
 RULES = choice_names("LCP_STATUS", "LimitingRule")
+CHECKS = choice_names("LCP_STATUS", "CheckRule")
 
 
 
@@ -72,14 +73,18 @@ def evaluate(run: Run) -> dict[str, Any]:
     timeline = []
     last = None
     rule_ticks: dict[str, int] = {}
+    check_ticks: dict[str, int] = {}
     for r in rows:
         rule = RULES.get(r["limiting_rule"], "?")
         rule_ticks[rule] = rule_ticks.get(rule, 0) + 1
+        check = CHECKS.get(r["check_rule"], "?")
+        if check != "none":
+            check_ticks[check] = check_ticks.get(check, 0) + 1
         key = (r["segment"], r["behaviour"], r["reason"])
         if key != last:
             timeline.append({"t": round(r["t"], 2), "segment": SEG_NAMES.get(r["segment"], "?"),
                              "behaviour": BEH_NAMES.get(r["behaviour"], "?"),
-                             "reason": REASONS.get(r["reason"], "?"), "rule": rule})
+                             "reason": REASONS.get(r["reason"], "?"), "rule": rule, "check": check})
             last = key
     seg1 = [r for r in rows if r["segment"] == 1]
     first_behaviour = BEH_NAMES.get(seg1[0]["behaviour"]) if seg1 else None
@@ -142,6 +147,7 @@ def evaluate(run: Run) -> dict[str, Any]:
         "max_switches_per_2s": max_sw, "max_front_m": max_front, "returns_after_crossing": returns,
         "timeline": timeline,
         "rule_ticks": dict(sorted(rule_ticks.items())),
+        "check_ticks": dict(sorted(check_ticks.items())),
         "sim_s_per_wall_s": (len(rows) * dt / run.wall_s) if run.wall_s > 0 else None,
         # What the bus could not carry as asked (saturated to the DBC range, objects beyond
         # the slots) and the lockstep resends: a run that needed them says so.

@@ -30,6 +30,15 @@ def rules() -> list[tuple[int, str, str, str, str]]:
     return out
 
 
+def checks() -> list[tuple[int, str, str]]:
+    """(value, name, description) of LCP_VETO_LIST, in order."""
+    text = HEADER.read_text()
+    text = text[text.index("#define LCP_VETO_LIST"):]
+    text = text[:text.index("#define LCP_ENUM_VETO_")]
+    return [(int(m.group(2)), m.group(3), m.group(4))
+            for m in re.finditer(r'X\((\w+), (\d+), "(\w+)"\)\s*/\*\s*(.*?)\s*\*/', text)]
+
+
 def fold_order(path: Path) -> list[str]:
     """The rule ids of the const table in `path`, in table order."""
     text = path.read_text()
@@ -101,6 +110,14 @@ def render() -> str:
         lines.append(f"- {seg} (`{path.relative_to(ROOT)}`): {order}")
     lines.append("- every segment, after the segment's own (`lib/src/planner.c` control()): `lane_end` -> "
                  "`adjacent` (lane keeping and segment 1) -> `input_loss` -> `envelope`")
+    lines += ["", "## Checks (vetoes of a start or of the continuation)", "",
+              "The start check (segment 1's change-now plan) and the continuation check (segment 2, every",
+              "tick, on the committed plan) report the check that rejected the change in",
+              "`lcp_outputs_t.check_rule`, on the bus as `LCP_STATUS.CheckRule` (for a start: the check that",
+              "rejected the cheapest candidate), in `lcp-ecu --log` (`check=`) and in `lcp run`'s",
+              "`check_ticks` and timeline.", "",
+              "| id | check | what it rejects |", "|---:|-------|-----------------|"]
+    lines += [f"| {v} | `{n}` | {d} |" for v, n, d in checks()]
     lines += ["", "Lane keeping and the tick that completes a change use `lane_law` alone (with `yield` when the",
               "yield to a car moving in is the part of the lane's law that binds); the tick on which",
               "segment 1 ends uses `segment_end`.", ""]

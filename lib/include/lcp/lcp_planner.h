@@ -123,6 +123,7 @@ const char *lcp_behaviour_name(lcp_behaviour_t b);
 const char *lcp_segment_name(lcp_segment_t s);
 const char *lcp_reason_name(lcp_reason_t r);
 const char *lcp_rule_name(lcp_rule_t r);
+const char *lcp_veto_name(lcp_veto_t v);
 const char *lcp_category_name(lcp_category_t c);
 const char *lcp_side_name(lcp_side_t s);
 const char *lcp_gap_name(lcp_gap_t g);

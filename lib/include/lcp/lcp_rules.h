@@ -48,6 +48,22 @@ extern "C" {
     X(INPUT_LOSS, 18, "input_loss", SAFETY) /* host motion, lane or objects lost: comfortable deceleration */ \
     X(ENVELOPE, 19, "envelope", SAFETY) /* the output envelope (jerk, acceleration bounds) clipped the command */
 
+/** The checks that veto a start (segment 1's change-now plan) or the continuation of a
+ *  committed change (segment 2's check every tick): which one rejected it, reported in
+ *  lcp_outputs_t.check_rule and LCP_STATUS.CheckRule. X(NAME, value, "name"). */
+#define LCP_VETO_LIST(X) \
+    X(NONE, 0, "none") /* the check passed, or none ran this tick */ \
+    X(FOLLOWER_BRAKE, 1, "follower_brake") /* the new follower would brake more than the bound (a start: a share of it) */ \
+    X(FOLLOWER_GAP, 2, "follower_gap") /* a start: the new follower's time gap at the crossing below follower_min_gap_s */ \
+    X(FOLLOWER_DMIN, 3, "follower_dmin") /* a start: the new follower closer than d_min now */ \
+    X(LEADER_BRAKE, 4, "leader_brake") /* the host would brake more than the bound behind its new leader */ \
+    X(SAME_GAP, 5, "same_gap") /* a target-lane car would pass from ahead of the host to behind it, or back */ \
+    X(CONFLICT, 6, "conflict") /* the path collides with the scene, or ends in an inevitable collision */
+
+#define LCP_ENUM_VETO_(name, value, text) LCP_VETO_##name = value,
+/** See LCP_VETO_LIST. */
+typedef enum { LCP_VETO_LIST(LCP_ENUM_VETO_) LCP_VETO_COUNT_ } lcp_veto_t;
+
 #define LCP_ENUM_RULE_(name, value, text, kind) LCP_RULE_##name = value,
 /** See LCP_RULE_LIST. */
 typedef enum { LCP_RULE_LIST(LCP_ENUM_RULE_) LCP_RULE_COUNT_ } lcp_rule_t;

@@ -265,6 +265,7 @@ typedef struct {
     lcp_real_t pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
     lcp_reason_t reason;
     lcp_rule_t limiting_rule;  /**< the rule whose bound set accel_mps2 this tick (lcp_rules.h) */
+    lcp_veto_t check_rule;    /**< the check that vetoed the start or the continuation this tick */
     lcp_err_t input_error;     /**< why inputs were rejected this tick, LCP_OK if not */
     uint32_t tick;             /**< ticks since init */
     uint16_t candidates;       /**< candidate trajectories evaluated this tick */

@@ -154,8 +154,9 @@ static int pacing_gap(const lcp_config_t *cfg, const lcp_prediction_t *f, lcp_re
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
-                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, int *follower, int *leader)
+                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
 {
+    o->veto = LCP_VETO_NONE;
     /* Moment the host centre crosses the lane line: between the first sample past it and
      * the one before, linearly interpolated (else T/2). Not the first sample itself: a
      * symmetric change crosses exactly at T/2, a sample, where rounding decided which
@@ -228,8 +229,9 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             if (m == 0u) {
                 ahead0 = ahead;
             } else if (ahead != ahead0) {
-                *follower = -1;
-                *leader = -1;
+                o->follower = -1;
+                o->leader = -1;
+                o->veto = LCP_VETO_SAME_GAP;
                 return LCP_BRAKE_INFEASIBLE_MPS2;
             }
             if (!ahead && os > f_s[m]) {
@@ -250,8 +252,9 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
      * flow, does (its prediction from the history cannot know). */
     if (min_gap_s > LCP_R(0.0) && fi[0] >= 0 &&
         h_s[0] - f_s[0] - LCP_R(0.5) * (cfg->host_length_m + preds[fi[0]].length_m) < cfg->d_min_m) {
-        *follower = fi[2];
-        *leader = li[2];
+        o->follower = fi[2];
+        o->leader = li[2];
+        o->veto = LCP_VETO_FOLLOWER_DMIN;
         return LCP_BRAKE_INFEASIBLE_MPS2;
     }
     lcp_real_t worst = LCP_R(0.0);
@@ -268,8 +271,9 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                          : lcp_fmax(LCP_R(0.0), -lcp_ctrl_follow_accel_tg(cfg, cfg->leader_time_gap_s, h_v[m], gap, l_v[m],
                                                                           LCP_R(0.0), cfg->v_max_mps));
             if (b_lead > leader_brake_max_mps2) {
-                *follower = fi[2];
-                *leader = li[2];
+                o->follower = fi[2];
+                o->leader = li[2];
+                o->veto = LCP_VETO_LEADER_BRAKE;
                 return LCP_BRAKE_INFEASIBLE_MPS2;
             }
         }
@@ -300,24 +304,25 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
             /* ... and a follower that keeps pace with the host now must leave it at least
              * LCP_PACE_MIN_GAP_S (never more than min_gap_s) if it matched the host's
              * acceleration: its predicted motion keeps min_gap_s, the worst case the
-             * least a driver leaves (a start that counted on the host's acceleration left
-             * 0.47-0.49 s behind three such cars in SUMO's traffic, right, 1500
-             * veh/h/lane, where 0.6 s had been planned). */
+             * least a driver leaves (a start that counts on the host's acceleration
+             * leaves less than planned behind such a car). Regression: test_decisions
+             * test_follower_that_keeps_pace_gains_nothing_from_the_host_acceleration. */
             lcp_real_t gap_p = gap;
             lcp_real_t v_p = f_v[m];
             int paced = m == 1u && min_gap_s > LCP_R(0.0) &&
                         pacing_gap(cfg, &preds[fi[m]], h_s[0], h_v[0], h_v[1], t, min_gap_s, &gap_p, &v_p);
             if (m == 1u && f_v[m] > LCP_R(1.0) &&
                 (gap < min_gap_s * f_v[m] || (paced && gap_p < lcp_fmin(min_gap_s, LCP_PACE_MIN_GAP_S) * v_p))) {
-                *follower = fi[2];
-                *leader = li[2];
+                o->follower = fi[2];
+                o->leader = li[2];
+                o->veto = LCP_VETO_FOLLOWER_GAP;
                 return LCP_BRAKE_INFEASIBLE_MPS2;
             }
             worst = lcp_fmax(worst, lcp_follower_brake_need(cfg, gap, f_v[m], hv_eff));
         }
     }
-    *follower = fi[2];
-    *leader = li[2];
+    o->follower = fi[2];
+    o->leader = li[2];
     return worst;
 }
 
@@ -381,17 +386,23 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
  * whole horizon (the host keeps its end speed after T in the new lane). mask: the scene
  * objects checked as obstacles; judged: those the follower/leader bounds judge. */
 static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, uint64_t judged,
-                    const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, int *fi, int *li, lcp_lat_result_t *res)
+                    const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, lcp_fb_out_t *fo, lcp_lat_result_t *res)
 {
     *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
                                  LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s,
-                                 pb->host_brake_mps2, pb->leader_brake_max_mps2, fi, li);
+                                 pb->host_brake_mps2, pb->leader_brake_max_mps2, fo);
+    lcp_veto_t veto = LCP_VETO_NONE;
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
-        return 0;
+        veto = fo->veto != LCP_VETO_NONE ? fo->veto : LCP_VETO_FOLLOWER_BRAKE;
+    } else if (lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
+                                cfg->horizon_s, cfg->ics_brake_mps2)) {
+        veto = LCP_VETO_CONFLICT;
     }
-    return !lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
-                             cfg->horizon_s, cfg->ics_brake_mps2);
+    if (veto != LCP_VETO_NONE && res->veto == LCP_VETO_NONE) {
+        res->veto = veto; /* the cheapest candidate's (candidates come in cost order) */
+    }
+    return veto == LCP_VETO_NONE;
 }
 
 uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
@@ -454,21 +465,21 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         lcp_host_traj_t traj;
         lcp_real_t T;
         (void)build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T); /* built once above */
-        int fi = -1;
-        int li = -1;
+        lcp_fb_out_t fo = {-1, -1, LCP_VETO_NONE};
         lcp_real_t fb = LCP_R(0.0);
-        if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fi, &li, res)) {
+        if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fo, res)) {
             continue;
         }
         res->feasible++;
         if (!res->found || c[best].cost < res->cost) {
             res->found = 1;
+            res->veto = LCP_VETO_NONE;
             res->traj = traj;
             res->T_s = T;
             res->cost = c[best].cost;
             res->follower_brake_mps2 = fb;
-            res->follower_index = fi;
-            res->leader_index = li;
+            res->follower_index = fo.follower;
+            res->leader_index = fo.leader;
         }
         if (!exhaustive) {
             break;

@@ -20,6 +20,7 @@
 
 #include "world/collision.h"
 #include "lcp/lcp_config.h"
+#include "lcp/lcp_rules.h"
 #include "math/poly.h"
 
 #ifdef __cplusplus
@@ -79,6 +80,7 @@ typedef struct {
     int follower_index;          /**< prediction index of the new follower, -1 none */
     int leader_index;            /**< prediction index of the new leader, -1 none */
     int rejected_follower;       /**< some candidate failed only on the follower bound */
+    lcp_veto_t veto;            /**< not found: the check that rejected the cheapest candidate */
     uint16_t evaluated, feasible;
 } lcp_lat_result_t;
 
@@ -115,10 +117,10 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * it (leaders: the host follows them; LCP_REACT_LEADERS). Bit i = prediction i. For the
  * host lane (goal_rel 0: a change past its crossing, where the target lane is the host's
  * in the tick frame, or a return) only the leaders: its followers stay in the scene check.
- * Masking none there judged the new leader, which the host follows, as an obstacle of
- * the committed speed profile once the centre had crossed: a leader braking at
- * 2.5 m/s^2 turned a change back after its crossing (SUMO, held-out highway seed 19,
- * right, 2000 veh/h/lane). Cost O(n).
+ * Masking none there would judge the new leader, which the host follows, as an obstacle
+ * of the committed speed profile once the centre has crossed, and a braking leader would
+ * turn the change back after its crossing. Regression: test_decisions test_reacting_mask,
+ * test_change_past_its_crossing_follows_a_braking_leader. Cost O(n).
  */
 uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
                                unsigned which);
@@ -151,12 +153,20 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
  * (>= 0): braking the host is held to until its centre crosses the line whatever its plan
  * says (its own lane's end: the stop law stays on until it has left the lane); the
  * follower is judged against a host that brakes that much (or behind its new leader,
- * whichever takes more). *follower / *leader: prediction indices at T, -1 none. Cost O(n).
+ * whichever takes more). o: the follower / leader prediction indices at T and, for
+ * LCP_BRAKE_INFEASIBLE_MPS2, which check it was (LCP_VETO_*). Cost O(n).
  */
+/** What lcp_lat_follower_brake() found besides the braking. */
+typedef struct {
+    int follower;              /**< prediction index of the new follower at T, -1 none */
+    int leader;                /**< prediction index of the new leader at T, -1 none */
+    lcp_veto_t veto;          /**< why LCP_BRAKE_INFEASIBLE_MPS2 was returned (LCP_VETO_NONE otherwise) */
+} lcp_fb_out_t;
+
 lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
-                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, int *follower, int *leader);
+                              lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
 
 #ifdef __cplusplus
 }

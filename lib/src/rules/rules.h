@@ -49,7 +49,7 @@ lcp_real_t lcp_own_leader_time_gap_s(const lcp_state_t *p);
  *  change keeps to gaps with a leader and at most LCP_GAP_POS_ROOM_M (it slows to the
  *  flow and drops back instead). 1 and *a_mps2 when it applies; 0 with no follower
  *  beside, a gap much faster or slower, or one too small for the two time gaps.
- *  Scenario: tools/scenarios/car_behind_in_wide_gap.yaml. Cost O(objects). */
+ *  Regression: tools/scenarios/rule_gap_position.yaml. Cost O(objects). */
 int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F,
                            lcp_real_t *a_mps2);
 
@@ -58,7 +58,7 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
  *  most LCP_FLOW_MATCH_ACCEL_MPS2), once that car is far enough back for the start and
  *  the gap's leader is no longer beside the host. 1 and *a_mps2 (before the own
  *  leader's cap) when it applies; 0 for a mandatory change, no follower, not in the gap
- *  or a target lane not faster. Scenario: tools/scenarios/dense_target_lane.yaml.
+ *  or a target lane not faster. Regression: tools/scenarios/rule_flow_up.yaml.
  *  Cost O(1). */
 int lcp_flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F, lcp_real_t *a_mps2);
 

@@ -32,8 +32,8 @@ lcp_real_t lcp_own_leader_time_gap_s(const lcp_state_t *p)
  * within LCP_FLOW_LOOK_M) passes every gap at the speed difference and then needs to
  * brake behind the new leader that the start check bounds; a driver who must merge
  * slows to the flow first. The gentle deceleration toward that speed, or no limit
- * (discretionary changes keep the paper's wait: keep speed). Scenario:
- * tools/scenarios/exit_decelerate.yaml. */
+ * (discretionary changes keep the paper's wait: keep speed). Regression:
+ * tools/scenarios/lane_end_no_gap.yaml; test_decisions test_mandatory_wait_slows_to_the_target_flow. */
 static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
 {
     const lcp_world_t *w = &p->world;
@@ -52,8 +52,8 @@ static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
  * place, and every gap of the lane after it passes at the speed difference. The gap's
  * leader is followed as from the target lane (the following law at leader_time_gap_s,
  * the gap the change keeps), braking at most LCP_FLOW_MATCH_ACCEL_MPS2. No limit
- * otherwise. Regression: test_decisions (mandatory accelerate behind a slower gap
- * leader). */
+ * otherwise. Regression: tools/scenarios/rule_gap_leader.yaml; test_decisions
+ * test_mandatory_accelerate_follows_its_gaps_leader. */
 static lcp_real_t gap_leader_accel(const lcp_state_t *p, const lcp_prediction_t *L)
 {
     const lcp_world_t *w = &p->world;

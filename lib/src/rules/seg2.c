@@ -37,7 +37,7 @@ static lcp_real_t rule_target_leader(const seg2_eval_t *e)
 /* Before the crossing, behind a new leader that is not braking, the host brakes at most
  * as its start check bounded it (lcp_change_leader_brake_max): braking harder there
  * slows it in front of its new follower; the motion's own check still judges every
- * tick. Scenario: tools/scenarios/queue_braking_leader.yaml. */
+ * tick. Regression: test_decisions test_motion_brakes_behind_a_steady_new_leader_as_checked. */
 static lcp_real_t rule_new_leader_cap(const seg2_eval_t *e)
 {
     return e->capped ? -lcp_change_leader_brake_max(e->p) : LCP_NO_LIMIT_MPS2;

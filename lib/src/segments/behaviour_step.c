@@ -352,6 +352,8 @@ static void start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
     if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
         p->unsafe_count = 0;
         p->counters.lane_changes++;
+    } else {
+        lcp_fsm_safe(p, w->now_us); /* refused (counted in illegal_transitions) */
     }
 }
 
@@ -360,7 +362,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     lcp_reason_t cancel = cancel_reason(p);
     if (cancel != LCP_REASON_IDLE) {
         p->counters.cancels++;
-        lcp_fsm_set(p, LCP_SEG_CANCELLED, p->world.now_us);
+        lcp_fsm_go(p, LCP_SEG_CANCELLED, p->world.now_us);
         lcp_fsm_end_segment(p);
         if (cancel == LCP_REASON_CANCEL_INPUT) {
             p->armed = 1; /* retry when the inputs are back */
@@ -439,6 +441,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
         command(p, tgt, act, &o, &st->cmd);
     }
     st->d_ref_preview_m = LCP_R(0.0);
+    st->check = o.lat_done ? o.lat.veto : LCP_VETO_NONE;
 
     /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */
     int start = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) && o.lat.found && b != LCP_BEH_WAIT;

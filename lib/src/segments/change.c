@@ -59,8 +59,8 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
         /* A return toward a lane that ends, its centre still in the other lane (which the
          * request describes): the end it goes back to is the one the change left (a hold
          * in the lane beside is not held to it). Without it a return at a standing start's
-         * stop point crept past the end of the on-ramp (SUMO, traffic that makes no room,
-         * seed 2 at 2000 veh/h/lane). */
+         * stop point would creep past the end. Regression:
+         * tools/scenarios/lane_end_standstill_start.yaml. */
         dist_to_end_m = p->plan.origin_end_s_road_m - w->host_s_road_m;
     } else {
         return LCP_NO_LIMIT_MPS2;
@@ -137,8 +137,9 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.leader_brake_max_mps2 = lcp_change_leader_brake_max(p);
     /* A start from a lane that ends: the stop law stays on until the host's centre has left
      * the lane (control), whatever the plan's speed profile says - the follower is judged
-     * against a host that brakes as that law asks now (a start that ignored it left the
-     * new follower 0.22 s behind at the crossing in SUMO's on-ramp traffic). */
+     * against a host that brakes as that law asks now (ignoring it leaves the new follower
+     * much closer at the crossing than judged). Regression: test_decisions
+     * test_follower_judged_against_the_lane_end_braking. */
     if (follower_min_gap_s > LCP_R(0.0)) {
         lcp_real_t a_end = lcp_change_lane_end_accel(p);
         pb.host_brake_mps2 = a_end < LCP_R(0.0) ? -a_end : LCP_R(0.0);

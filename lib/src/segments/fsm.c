@@ -43,6 +43,34 @@ int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us)
     return 1;
 }
 
+void lcp_fsm_safe(lcp_state_t *p, uint64_t now_us)
+{
+    /* IDLE is reachable from every segment; an out-of-range one is overwritten. */
+    if (!lcp_fsm_set(p, LCP_SEG_IDLE, now_us)) {
+        p->fsm.segment = LCP_SEG_IDLE;
+        p->fsm.side = LCP_SIDE_NONE;
+    }
+    p->behaviour = LCP_BEH_NONE;
+    p->gap = LCP_GAP_NONE;
+    lcp_fsm_end_segment(p);
+}
+
+void lcp_fsm_go(lcp_state_t *p, lcp_segment_t to, uint64_t now_us)
+{
+    if (!lcp_fsm_set(p, to, now_us)) {
+        lcp_fsm_safe(p, now_us); /* refused (counted in illegal_transitions) */
+    }
+}
+
+int lcp_fsm_begin(lcp_state_t *p, lcp_side_t side, uint64_t now_us)
+{
+    if (!lcp_fsm_set(p, LCP_SEG_BEHAVIOUR, now_us)) {
+        return 0;
+    }
+    p->fsm.side = side;
+    return 1;
+}
+
 void lcp_fsm_end_segment(lcp_state_t *p)
 {
     p->have_lon_plan = 0;

@@ -83,11 +83,11 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_reason_t why;
     if (fin.found && (crossed || !ab.found)) {
         lcp_change_commit(p, &fin.traj, fin.T_s);
-        lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us);
+        lcp_fsm_go(p, LCP_SEG_MOTION, w->now_us);
         why = LCP_REASON_FINISH_SAFER;
     } else if (ab.found) {
         lcp_change_commit(p, &ab.traj, ab.T_s);
-        lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
+        lcp_fsm_go(p, LCP_SEG_ABORTING, w->now_us);
         p->counters.aborts++;
         if (crossed) {
             p->counters.aborts_after_crossing++;
@@ -95,7 +95,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
         why = abort_reason;
     } else {
         hold_lane(p, d_tick, vd, ad, crossed ? to_target : to_origin, crossed ? tgt_rel : org_rel, st);
-        lcp_fsm_set(p, LCP_SEG_ABORTING, w->now_us);
+        lcp_fsm_go(p, LCP_SEG_ABORTING, w->now_us);
         p->counters.aborts++;
         p->counters.no_safe_option++;
         why = LCP_REASON_NO_SAFE_OPTION;
@@ -107,7 +107,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
 /* A tick-frame plan h (from now) against the scene: the check segment 2 runs every tick
  * on the committed plan (a motion, a return or a hold), the start's check with less
  * (see lcp_lat_conflict). */
-static int traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
+static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
 {
     const lcp_world_t *w = &p->world;
     lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
@@ -123,22 +123,22 @@ static int traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
     const uint64_t followers = lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_FOLLOWERS);
     uint64_t mask = ~lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_BOTH);
     if (goal_rel != 0) {
-        int fi = -1;
-        int li = -1;
+        lcp_fb_out_t fo;
         lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, h, h->lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
                                            LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0),
-                                           lcp_change_leader_brake_max(p), &fi, &li);
+                                           lcp_change_leader_brake_max(p), &fo);
         if (fb > p->cfg.follower_brake_mandatory_mps2) {
-            return 1;
+            return fo.veto != LCP_VETO_NONE ? fo.veto : LCP_VETO_FOLLOWER_BRAKE;
         }
     }
-    return lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
-                            lcp_fmin(p->cfg.horizon_s, h->lat_T_s + LCP_CONTINUE_LOOK_S),
-                            lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
+                                    lcp_fmin(p->cfg.horizon_s, h->lat_T_s + LCP_CONTINUE_LOOK_S),
+                                    lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+    return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 
 /* The committed plan from its time t on, checked as traj_unsafe() does. */
-static int plan_unsafe(const lcp_state_t *p)
+static lcp_veto_t plan_unsafe(const lcp_state_t *p)
 {
     lcp_host_traj_t h;
     lcp_change_from(p, lcp_change_t(p), &h);
@@ -182,7 +182,7 @@ static int refresh_speed(lcp_state_t *p)
         return 0;
     }
     h.lon_T_s = rest;
-    if (traj_unsafe(p, &h)) {
+    if (traj_unsafe(p, &h) != LCP_VETO_NONE) {
         return 0;
     }
     /* Only the speed profile is replaced, in the plan's own time base (the lateral path,
@@ -197,7 +197,8 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
 {
     const lcp_world_t *w = &p->world;
     int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
-    int unsafe = plan_unsafe(p);
+    st->check = plan_unsafe(p);
+    int unsafe = st->check != LCP_VETO_NONE;
     p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
     if (!unsafe && !inputs_lost && !withdrawn) {
         (void)refresh_speed(p);
@@ -218,7 +219,8 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
  * return that turns unsafe is decided again (finish, another return, or hold). */
 static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
 {
-    int unsafe = !p->hold_brake && plan_unsafe(p);
+    st->check = p->hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
+    int unsafe = st->check != LCP_VETO_NONE;
     p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
     if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
@@ -259,7 +261,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
          * standing at a lane end reported one it never made). */
         int done_in_target = lcp_fabs(d_host_road - p->plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
         int cancelled = !done_in_target;
-        lcp_fsm_set(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
+        lcp_fsm_go(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);
         if (cancelled) {
             p->armed = 1; /* the request still stands: try again from the origin lane */

@@ -4,8 +4,9 @@
  * Why: a car that does not pass on the right sits a few metres behind the host's rear
  * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
  * and the gentle decelerate of the cheapest plan it follows too, so the gap beside never
- * opens and the host drove past its exit (10 of the 13 exits missed on SUMO seeds 1-90
- * were beside such a car for most of segment 1). */
+ * opens and the host drives past its exit. Rule PACED_PASS (docs/rules.md). Regression:
+ * tools/scenarios/exit_car_keeps_pace.yaml, pacing_car_behind.yaml; test_decisions
+ * test_car_that_keeps_pace_is_let_pass. */
 #include "math/real.h"
 #include <stddef.h>
 

@@ -110,9 +110,9 @@ static int in_corridor(const lcp_world_t *w, unsigned i)
 /* The nearest body ahead counted in `lane`: by its lane now or predicted (predicted != 0)
  * or now only, and for lane 0 any body in the host's corridor. A body counted by its
  * prediction alone leads only once its rear is ahead of the host's front: beside the
- * host it cannot move in (its own job is to wait), and followed at a gap of 0 a car
- * signalling beside the host had the law brake at the envelope for 3 s in a wait (SUMO,
- * blind highway seed 89, right, 1000 veh/h/lane). */
+ * host it cannot move in (its own job is to wait), and followed at a gap of 0 it would
+ * have the law brake at the envelope (the yield, lcp_world_yield_accel, lets it in
+ * instead). Regression: test_decisions test_signalling_car_beside_is_no_leader. */
 static int leader_of(const lcp_world_t *w, int lane, int predicted, lcp_real_t *gap_m, lcp_real_t *v_mps)
 {
     int best = -1;
@@ -149,13 +149,12 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
     return lcp_world_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->cfg->time_gap_s);
 }
 
-/* A body beside the host (its centre ahead of the host's, its rear behind the host's
- * front) predicted to move into the host's lane is no leader (leader_of) - it cannot move
- * in there - but a driver lets it in: LCP_YIELD_DECEL_MPS2 while one is there, else no
- * limit. Treated as a leader at a gap of 0 it had the host brake at the envelope for 3 s
- * (blind highway seed 89); ignored, the host stayed beside a car that kept pace and
- * wanted the host's lane while the host wanted its own (highway seeds 1 and 20, right,
- * 1500 veh/h/lane: the changes timed out). */
+/* Rule YIELD: a body beside the host (its centre ahead of the host's, its rear behind the
+ * host's front) predicted to move into the host's lane is no leader (leader_of) - it
+ * cannot move in there - but a driver lets it in: LCP_YIELD_DECEL_MPS2 while one is
+ * there, else no limit. As a leader at a gap of 0 it would have the host brake at the
+ * envelope; ignored, a host beside a car that keeps pace and wants the host's lane never
+ * resolves the standoff. Regression: tools/scenarios/rule_yield.yaml. */
 lcp_real_t lcp_world_yield_accel(const lcp_world_t *w)
 {
     if ((w->cfg->rules_disabled & LCP_RULE_BIT(LCP_RULE_YIELD)) != 0u) {
@@ -175,9 +174,8 @@ lcp_real_t lcp_world_yield_accel(const lcp_world_t *w)
 /* The following law behind the leaders of one lane: the nearest body counted in it by
  * prediction and the nearest in it now, when they differ. The nearest by prediction can be
  * a faster car predicted to cut in between the host and a slower leader; followed alone,
- * the host sped up toward that leader of its lane (SUMO, held-out exit seed 19,
- * 2000 veh/h/lane: +1.8 m/s^2 with a leader 13 m/s slower 28 m ahead, then a rear-end
- * collision at the envelope's -3.5 m/s^2). */
+ * the host would speed up toward the slower leader of its lane. Regression:
+ * test_decisions test_cut_in_does_not_hide_the_slower_leader. */
 static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desired_mps, lcp_real_t time_gap_s,
                               lcp_real_t a_in)
 {
@@ -196,10 +194,9 @@ static lcp_real_t follow_lane(const lcp_world_t *w, int lane, lcp_real_t v_desir
     }
     if (lane == 0) {
         /* Every body ahead in the host's corridor, not only the nearest: a lane is wide
-         * enough for a car to pass one standing at its edge, and following the one that
-         * passed, the host ran into the standing one (SUMO's sublane traffic, blind
-         * lane-drop seed 77, 1000 veh/h/lane: +1.8 m/s^2 toward a car standing 40 m
-         * ahead, 1.2 m right of the host's line, behind a car passing it). */
+         * enough for a car to pass one standing at its edge, and following only the one
+         * that passed, the host would run into the standing one. Regression:
+         * test_decisions test_standing_car_beyond_the_leader_in_the_corridor. */
         for (unsigned i = 0; i < w->n; ++i) {
             const lcp_prediction_t *pr = &w->preds[i];
             if ((int)i == li || (int)i == ln || pr->s0_m <= LCP_R(0.0) || !in_corridor(w, i)) {
@@ -252,13 +249,12 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  * room, the host and the leader's share (leader_time_gap_s at its speed plus d_min; a
  * smaller one is the wait's to place the host in, gap_position_accel). Accelerating
  * ahead of that car is the paper's accelerate (Fig. 7): aiming past the next car ahead
- * instead sent the host for a gap beyond a car 128 m up the lane, found infeasible,
- * while the one beside it needed 12 m more (a missed exit in SUMO's traffic, seed 34 at
- * 1000 veh/h/lane). Mandatory changes only: a discretionary wait moves the host to that
- * place itself (gap_position_accel, wide gaps included), where a mandatory one keeps to
- * narrow gaps with a leader (it drops back behind a car that mirrors it); as a
- * discretionary accelerate it cost 1 of 180 highway changes and left a follower 0.45 s
- * behind at the crossing. Not for a follower found keeping pace (segments/paced.c). */
+ * instead sends the host for a far gap that is often infeasible, while the one beside
+ * needs only a little more room. Mandatory changes only: a discretionary wait moves the
+ * host to that place itself (rule GAP_POSITION, wide gaps included), where a mandatory
+ * one keeps to narrow gaps with a leader (it drops back behind a car that mirrors it).
+ * Not for a follower found keeping pace (segments/paced.c). Regression: test_decisions
+ * test_accelerate_gets_ahead_of_the_car_just_behind, tools/scenarios/exit_car_just_behind.yaml. */
 static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *pr, const unsigned *idx, unsigned m,
                                  unsigned beside)
 {
