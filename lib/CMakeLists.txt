@@ -20,6 +20,7 @@ add_library(lcp STATIC
   src/decide/behaviour.c
   src/plan/longitudinal.c
   src/plan/lateral.c
+  src/plan/follower.c
   src/control/control.c
   src/segments/fsm.c
   src/segments/change.c
