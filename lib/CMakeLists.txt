@@ -25,6 +25,7 @@ add_library(lcp STATIC
   src/segments/fsm.c
   src/segments/change.c
   src/segments/behaviour_step.c
+  src/segments/seg1_edges.c
   src/segments/lateral_step.c
   src/segments/paced.c
   src/rules/seg1.c

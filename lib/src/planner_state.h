@@ -131,6 +131,20 @@ void lcp_fsm_end_segment(lcp_state_t *p);
 /** Segment 1 (behaviour): cancel, choose, command, maybe start the motion. */
 void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st);
 
+/** Why segment 1 must end now (a CANCEL_* reason: request withdrawn, inputs lost, no
+ *  target lane, too late or timed out), or LCP_REASON_IDLE when it goes on
+ *  (segments/seg1_edges.c). Cost O(1). */
+lcp_reason_t lcp_seg1_cancel_reason(const lcp_state_t *p);
+
+/** The reason of a segment-1 tick that goes on (before the start decision): the
+ *  classifier's first choice `first`, the behaviour in effect b, the change-now plan of
+ *  this tick (NULL when none was computed). Cost O(1). */
+lcp_reason_t lcp_seg1_choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const lcp_lat_result_t *lat);
+
+/** Commit segment 1's change-now plan `lat` into lane tgt and enter segment 2 (a refused
+ *  transition ends in the safe state). Cost O(1). */
+void lcp_seg1_start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat);
+
 /** Segment 2 and abort: check, finish or return, track the committed plan. */
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
 

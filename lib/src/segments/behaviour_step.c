@@ -4,7 +4,6 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "control/control.h"
 #include "decide/behaviour.h"
 #include "plan/longitudinal.h"
 #include "planner_state.h"
@@ -29,36 +28,6 @@ typedef struct {
     lcp_gap_t gaps[LCP_BEHAVIOURS];
     int keep_plan;                          /* follow the last accelerate / decelerate plan */
 } seg1_options_t;
-
-/* Why segment 1 must end now (a CANCEL_* reason), or IDLE when it goes on. */
-static lcp_reason_t cancel_reason(const lcp_state_t *p)
-{
-    const lcp_world_t *w = &p->world;
-    const lcp_config_t *cfg = &p->cfg;
-    const lcp_request_t *rq = &w->in->request;
-    if (!w->request_ok || rq->direction != p->fsm.side) {
-        return LCP_REASON_CANCEL_WITHDRAWN;
-    }
-    if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
-        return LCP_REASON_CANCEL_INPUT;
-    }
-    lcp_real_t t_in = (lcp_real_t)(w->now_us - p->fsm.seg_start_us) * LCP_R(1e-6);
-    lcp_real_t need_m = w->v_mps * cfg->lat_t_min_s + cfg->d_min_m;
-    int too_late = rq->has_end && (rq->dist_to_end_m < need_m ||
-                                   (rq->time_to_end_s > LCP_R(0.0) && rq->time_to_end_s < cfg->lat_t_min_s));
-    if (!lcp_world_has_lane(w, p->fsm.side)) {
-        return LCP_REASON_CANCEL_NO_GAP;
-    }
-    /* A mandatory change has no time-out, and an own lane that ends is never too late:
-     * the host stops before the end (control) and keeps looking for a gap. */
-    if (rq->mandatory && rq->lane_ends) {
-        return LCP_REASON_IDLE;
-    }
-    if ((t_in > cfg->max_behaviour_s && !rq->mandatory) || too_late) {
-        return LCP_REASON_CANCEL_NO_GAP;
-    }
-    return LCP_REASON_IDLE;
-}
 
 /* Segment 2 from the current state into the target lane, fully checked, start margin. */
 static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
@@ -269,18 +238,6 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
     return b;
 }
 
-/* The reason of a segment-1 tick that goes on (before the start decision). */
-static lcp_reason_t choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const seg1_options_t *o)
-{
-    if (first == LCP_BEH_LANE_CHANGE && o->lat_done && !o->lat.found && o->lat.rejected_follower) {
-        return LCP_REASON_FOLLOWER_BRAKE;
-    }
-    if (b == LCP_BEH_WAIT && first != LCP_BEH_WAIT) {
-        return LCP_REASON_NO_FEASIBLE;
-    }
-    return b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
-}
-
 /* The plan a move (accelerate / decelerate) follows from this tick: the one kept from
  * the last tick, shifted to now, or the one chosen now; its acceleration at the
  * look-ahead. */
@@ -331,35 +288,9 @@ static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_optio
     p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
 }
 
-/* Commit the change-now plan and enter segment 2. */
-static void start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
-{
-    const lcp_world_t *w = &p->world;
-    p->gap = LCP_GAP_BESIDE;
-    if (lat->leader_index >= 0) {
-        p->gap_leader_id = w->preds[lat->leader_index].id;
-    }
-    if (lat->follower_index >= 0) {
-        p->gap_follower_id = w->preds[lat->follower_index].id;
-    }
-    lcp_change_commit(p, &lat->traj, lat->T_s);
-    p->plan.origin_d_road_m = w->lane_d_road_m;
-    p->plan.target_d_road_m = w->lane_d_road_m + (lcp_real_t)tgt * w->in->host.lane_width_m;
-    const lcp_request_t *rq = &w->in->request;
-    p->plan.origin_end_s_road_m =
-        w->request_ok && rq->has_end && rq->lane_ends ? w->host_s_road_m + rq->dist_to_end_m : LCP_FAR_M;
-    p->plan.origin_end_d_road_m = w->lane_d_road_m;
-    if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
-        p->unsafe_count = 0;
-        p->counters.lane_changes++;
-    } else {
-        lcp_fsm_safe(p, w->now_us); /* refused (counted in illegal_transitions) */
-    }
-}
-
 void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st)
 {
-    lcp_reason_t cancel = cancel_reason(p);
+    lcp_reason_t cancel = lcp_seg1_cancel_reason(p);
     if (cancel != LCP_REASON_IDLE) {
         p->counters.cancels++;
         lcp_fsm_go(p, LCP_SEG_CANCELLED, p->world.now_us);
@@ -421,7 +352,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
     st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
     p->behaviour = act;
-    lcp_reason_t reason = choice_reason(first, b, &o);
+    lcp_reason_t reason = lcp_seg1_choice_reason(first, b, o.lat_done ? &o.lat : NULL);
     if (pacing) {
         p->gap = LCP_GAP_BEHIND;
         p->have_lon_plan = 0;
@@ -454,7 +385,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
             p->behaviour = b; /* the behaviour that starts the change (lane change, or the move that made room) */
             p->behaviour_since_us = p->world.now_us;
         }
-        start_motion(p, tgt, &o.lat);
+        lcp_seg1_start_motion(p, tgt, &o.lat);
         reason = LCP_REASON_MOTION_STARTED;
     }
     st->reason = reason;
