@@ -131,6 +131,10 @@ void lcp_fsm_end_segment(lcp_state_t *p);
 /** Segment 1 (behaviour): cancel, choose, command, maybe start the motion. */
 void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st);
 
+/** Segment 1 ends this tick with reason `cancel` (a CANCEL_* reason): counted, the
+ *  segment CANCELLED, a retry armed as the reason allows; command rule SEGMENT_END. */
+void lcp_seg1_end(lcp_state_t *p, lcp_reason_t cancel, lcp_step_t *st);
+
 /** Why segment 1 must end now (a CANCEL_* reason: request withdrawn, inputs lost, no
  *  target lane, too late or timed out), or LCP_REASON_IDLE when it goes on
  *  (segments/seg1_edges.c). Cost O(1). */
@@ -160,6 +164,11 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
+
+/** The host lets the car `paced` pass (lcp_paced_step returned 1 with a_pass): the gap
+ *  behind it is reported, the command is rule PACED_PASS with the lane's law. */
+void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
+                       lcp_real_t a_pass, lcp_bound_t *cmd);
 
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 

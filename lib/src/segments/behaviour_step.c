@@ -288,22 +288,45 @@ static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_optio
     p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
 }
 
+/* While a change-now is being confirmed (start_confirm_ticks), the host goes on with the
+ * behaviour in effect: the change becomes the behaviour when it starts. A gap that is
+ * feasible for a tick or two and then not is no behaviour switch. Regression:
+ * test_decisions test_flickering_gap_is_no_behaviour_switch. */
+static lcp_behaviour_t while_confirming(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options_t *o)
+{
+    if (b != LCP_BEH_LANE_CHANGE || !o->lat.found || p->behaviour == LCP_BEH_LANE_CHANGE ||
+        p->confirm_count + 1u >= p->cfg.start_confirm_ticks) {
+        return b;
+    }
+    if (p->behaviour == LCP_BEH_NONE || p->behaviour == LCP_BEH_WAIT) {
+        return LCP_BEH_WAIT; /* entering segment 1: the paper's default until a change starts */
+    }
+    if (feasible_now(p, tgt, p->behaviour, o)) {
+        return p->behaviour;
+    }
+    if (keeps_plan(p)) {
+        o->keep_plan = 1;
+        return p->behaviour;
+    }
+    return b;
+}
+
+/* The candidate counts of this tick's plans. */
+static void count_candidates(const seg1_options_t *o, lcp_step_t *st)
+{
+    for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
+        st->candidates = (uint16_t)(st->candidates + o->lon[i].evaluated);
+        st->feasible = (uint16_t)(st->feasible + o->lon[i].feasible);
+    }
+    st->candidates = (uint16_t)(st->candidates + o->lat.evaluated);
+    st->feasible = (uint16_t)(st->feasible + o->lat.feasible);
+}
+
 void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st)
 {
     lcp_reason_t cancel = lcp_seg1_cancel_reason(p);
     if (cancel != LCP_REASON_IDLE) {
-        p->counters.cancels++;
-        lcp_fsm_go(p, LCP_SEG_CANCELLED, p->world.now_us);
-        lcp_fsm_end_segment(p);
-        if (cancel == LCP_REASON_CANCEL_INPUT) {
-            p->armed = 1; /* retry when the inputs are back */
-        } else if (cancel == LCP_REASON_CANCEL_NO_GAP) {
-            p->cancel_us = p->world.now_us; /* a request still held is tried again later */
-            p->retry_pending = 1;
-        }
-        lcp_bound_init(&st->cmd, &p->cfg);
-        lcp_bound_min(&st->cmd, LCP_RULE_SEGMENT_END, LCP_R(0.0)); /* the segment ends: no acceleration */
-        st->reason = cancel;
+        lcp_seg1_end(p, cancel, st);
         return;
     }
     int tgt = lcp_side_sign(p->fsm.side);
@@ -315,22 +338,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
         !o.lat_done) {
         plan_change_now(p, tgt, &o); /* accelerate / decelerate end in a change: checked each tick */
     }
-    /* While a change-now is being confirmed (start_confirm_ticks), the host goes on with
-     * the behaviour in effect: the change becomes the behaviour when it starts. A gap that
-     * is feasible for a tick or two and then not is no behaviour switch (it was one, to
-     * lane_change and back, every time a gap flickered). */
-    lcp_behaviour_t act = b;
-    if (b == LCP_BEH_LANE_CHANGE && o.lat.found && p->behaviour != LCP_BEH_LANE_CHANGE &&
-        p->confirm_count + 1u < p->cfg.start_confirm_ticks) {
-        if (p->behaviour == LCP_BEH_NONE || p->behaviour == LCP_BEH_WAIT) {
-            act = LCP_BEH_WAIT; /* entering segment 1: the paper's default until a change starts */
-        } else if (feasible_now(p, tgt, p->behaviour, &o)) {
-            act = p->behaviour;
-        } else if (keeps_plan(p)) {
-            act = p->behaviour;
-            o.keep_plan = 1;
-        }
-    }
+    lcp_behaviour_t act = while_confirming(p, tgt, b, &o);
     /* A target-lane car that keeps pace just behind the host: the host lets it pass, a
      * decelerate for the gap behind it whatever the table and the classifier say (they
      * cannot know that it mirrors every gentler move; segments/paced.c). A change that is
@@ -345,28 +353,11 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     if (act != p->behaviour) {
         p->behaviour_since_us = p->world.now_us;
     }
-    for (unsigned i = 0; i < LCP_BEHAVIOURS; ++i) {
-        st->candidates = (uint16_t)(st->candidates + o.lon[i].evaluated);
-        st->feasible = (uint16_t)(st->feasible + o.lon[i].feasible);
-    }
-    st->candidates = (uint16_t)(st->candidates + o.lat.evaluated);
-    st->feasible = (uint16_t)(st->feasible + o.lat.feasible);
+    count_candidates(&o, st);
     p->behaviour = act;
     lcp_reason_t reason = lcp_seg1_choice_reason(first, b, o.lat_done ? &o.lat : NULL);
     if (pacing) {
-        p->gap = LCP_GAP_BEHIND;
-        p->have_lon_plan = 0;
-        p->t_behaviour_s = LCP_R(0.0);
-        p->gap_leader_id = paced->id;
-        p->gap_follower_id = LCP_NO_ID;
-        p->follower_brake_mps2 = LCP_R(0.0);
-        lcp_seg1_view_t v;
-        memset(&v, 0, sizeof v);
-        v.behaviour = act;
-        v.tgt = tgt;
-        v.pacing = 1;
-        v.a_pass_mps2 = a_pass;
-        lcp_seg1_command(p, &v, &st->cmd);
+        lcp_paced_command(p, tgt, act, paced, a_pass, &st->cmd);
         reason = LCP_REASON_PACED_FOLLOWER;
     } else {
         command(p, tgt, act, &o, &st->cmd);

@@ -9,8 +9,10 @@
  * test_car_that_keeps_pace_is_let_pass. */
 #include "math/real.h"
 #include <stddef.h>
+#include <string.h>
 
 #include "planner_state.h"
+#include "rules/rules.h"
 #include "util.h"
 
 /* The follower of the gap beside the host in lane tgt (the last car there whose centre is
@@ -100,4 +102,23 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
     *a_mps2 = lcp_clamp(LCP_PACE_GAIN_PER_S * (v_hold - w->v_mps), -LCP_PACE_DECEL_MPS2, LCP_FLOW_MATCH_ACCEL_MPS2);
     *follower = G;
     return 1;
+}
+
+/* Letting a car that keeps pace pass (rule PACED_PASS): the gap behind it, the command. */
+void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
+                       lcp_real_t a_pass, lcp_bound_t *cmd)
+{
+    p->gap = LCP_GAP_BEHIND;
+    p->have_lon_plan = 0;
+    p->t_behaviour_s = LCP_R(0.0);
+    p->gap_leader_id = paced->id;
+    p->gap_follower_id = LCP_NO_ID;
+    p->follower_brake_mps2 = LCP_R(0.0);
+    lcp_seg1_view_t v;
+    memset(&v, 0, sizeof v);
+    v.behaviour = act;
+    v.tgt = tgt;
+    v.pacing = 1;
+    v.a_pass_mps2 = a_pass;
+    lcp_seg1_command(p, &v, cmd);
 }

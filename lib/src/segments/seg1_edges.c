@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "planner_state.h"
+#include "rules/bound.h"
 #include "util.h"
 
 /* Why segment 1 must end now (a CANCEL_* reason), or IDLE when it goes on. */
@@ -71,4 +72,21 @@ lcp_reason_t lcp_seg1_choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, co
         return LCP_REASON_NO_FEASIBLE;
     }
     return b == first ? LCP_REASON_SELECTED : LCP_REASON_FALLBACK;
+}
+
+/* Segment 1 ends this tick with reason `cancel` (a CANCEL_* reason). */
+void lcp_seg1_end(lcp_state_t *p, lcp_reason_t cancel, lcp_step_t *st)
+{
+    p->counters.cancels++;
+    lcp_fsm_go(p, LCP_SEG_CANCELLED, p->world.now_us);
+    lcp_fsm_end_segment(p);
+    if (cancel == LCP_REASON_CANCEL_INPUT) {
+        p->armed = 1; /* retry when the inputs are back */
+    } else if (cancel == LCP_REASON_CANCEL_NO_GAP) {
+        p->cancel_us = p->world.now_us; /* a request still held is tried again later */
+        p->retry_pending = 1;
+    }
+    lcp_bound_init(&st->cmd, &p->cfg);
+    lcp_bound_min(&st->cmd, LCP_RULE_SEGMENT_END, LCP_R(0.0)); /* the segment ends: no acceleration */
+    st->reason = cancel;
 }
