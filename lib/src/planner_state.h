@@ -72,6 +72,8 @@ typedef struct {
     lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
     uint8_t pace_adapted;      /* its speed has followed the host's since the watch began */
     uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
+    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
+    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
@@ -160,7 +162,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  has lasted behaviour_dwell_s), the host lets it pass, for at least behaviour_dwell_s -
  *  *a_mps2, the acceleration that holds the host below the car's speed (not below
  *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
- *  is no gap to accelerate ahead of (world.paced_id) until the segment ends.
+ *  is no gap to accelerate ahead of (paced_id) until the segment ends.
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);

@@ -80,5 +80,5 @@ void lcp_fsm_end_segment(lcp_state_t *p)
     p->pending_count = 0;
     p->pace_id = LCP_NO_ID;
     p->pace_pass_since_us = 0;
-    p->world.has_paced = 0;
+    p->has_paced = 0;
 }

@@ -53,7 +53,7 @@ static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
 
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2)
 {
-    lcp_world_t *w = &p->world;
+    const lcp_world_t *w = &p->world;
     const uint64_t now = w->now_us;
     const lcp_prediction_t *F = pacing_now(p, tgt);
     *follower = NULL;
@@ -83,14 +83,14 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
             return 0;
         }
         p->pace_pass_since_us = now;
-        w->paced_id = F->id; /* F != NULL: adapts */
-        w->has_paced = 1u;
+        p->paced_id = F->id; /* F != NULL: adapts */
+        p->has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
      * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over - and for at least
      * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
      * alongside that starts to pass at once had the host switch twice within 2 s). */
-    const lcp_prediction_t *G = find(w, w->paced_id);
+    const lcp_prediction_t *G = find(w, p->paced_id);
     lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
     int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
     if (G == NULL || ((by || passing_s > LCP_PACE_PASS_MAX_S) && passing_s >= p->cfg.behaviour_dwell_s)) {

@@ -256,14 +256,14 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  * Not for a follower found keeping pace (segments/paced.c). Regression: test_decisions
  * test_accelerate_gets_ahead_of_the_car_just_behind, tools/scenarios/exit_car_just_behind.yaml. */
 static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *pr, const unsigned *idx, unsigned m,
-                                 unsigned beside)
+                                 unsigned beside, int has_paced, uint16_t paced_id)
 {
     if (beside == 0u) {
         return 0;
     }
     const lcp_config_t *cfg = w->cfg;
     const lcp_prediction_t *F = &pr[idx[beside - 1u]];
-    if (w->has_paced && F->id == w->paced_id) {
+    if (has_paced && F->id == paced_id) {
         return 0; /* it keeps pace with the host: getting ahead of it never works */
     }
     const lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
@@ -293,6 +293,12 @@ static lcp_gap_t gap_at(const lcp_prediction_t *pr, const unsigned *idx, unsigne
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                         const lcp_prediction_t **follower)
 {
+    return lcp_world_gap_paced(w, tgt, b, 0, 0u, leader, follower);
+}
+
+lcp_gap_t lcp_world_gap_paced(const lcp_world_t *w, int tgt, lcp_behaviour_t b, int has_paced, uint16_t paced_id,
+                              const lcp_prediction_t **leader, const lcp_prediction_t **follower)
+{
     const lcp_prediction_t *pr = w->preds;
     unsigned idx[LCP_MAX_OBJECTS] = {0};
     unsigned m = 0;
@@ -318,7 +324,7 @@ lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const 
     }
     unsigned pick = beside;
     lcp_gap_t kind = LCP_GAP_BESIDE;
-    if (b == LCP_BEH_ACCELERATE && w->in->request.mandatory && beside_follower_close(w, pr, idx, m, beside)) {
+    if (b == LCP_BEH_ACCELERATE && w->in->request.mandatory && beside_follower_close(w, pr, idx, m, beside, has_paced, paced_id)) {
         return gap_at(pr, idx, m, beside, leader, follower); /* get ahead of the car behind */
     }
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {

@@ -33,8 +33,6 @@ typedef struct {
     /* kept across ticks */
     lcp_track_t tracks[LCP_MAX_OBJECTS];
     lcp_real_t host_s_road_m;               /**< host odometry along the lane */
-    uint16_t paced_id;                      /**< a target-lane follower found keeping pace with the host */
-    uint8_t has_paced;                      /**< paced_id is set (segments/paced.c; cleared when a segment ends) */
     /* this tick (valid after lcp_world_build) */
     const lcp_config_t *cfg;
     const lcp_inputs_t *in;             /**< the sanitised inputs */
@@ -143,6 +141,11 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  */
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                         const lcp_prediction_t **follower);
+
+/** lcp_world_gap() where the car with track id paced_id (has_paced != 0: a follower found
+ *  keeping pace with the host, segments/paced.c) is no follower to get ahead of. */
+lcp_gap_t lcp_world_gap_paced(const lcp_world_t *w, int tgt, lcp_behaviour_t b, int has_paced, uint16_t paced_id,
+                              const lcp_prediction_t **leader, const lcp_prediction_t **follower);
 
 #ifdef __cplusplus
 }
