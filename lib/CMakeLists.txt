@@ -20,12 +20,17 @@ add_library(lcp STATIC
   src/decide/behaviour.c
   src/plan/longitudinal.c
   src/plan/lateral.c
+  src/plan/follower.c
   src/control/control.c
   src/segments/fsm.c
   src/segments/change.c
   src/segments/behaviour_step.c
+  src/segments/seg1_edges.c
   src/segments/lateral_step.c
   src/segments/paced.c
+  src/rules/seg1.c
+  src/rules/wait.c
+  src/rules/seg2.c
   src/outputs.c
   src/planner.c)
 add_library(lcp::lcp ALIAS lcp)

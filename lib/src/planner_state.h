@@ -11,6 +11,7 @@
 #include "lcp/lcp_planner.h"
 #include "math/poly.h"
 #include "plan/lateral.h"
+#include "rules/bound.h"
 #include "world/collision.h"
 #include "world/world.h"
 
@@ -71,6 +72,8 @@ typedef struct {
     lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
     uint8_t pace_adapted;      /* its speed has followed the host's since the watch began */
     uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
+    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
+    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
@@ -78,9 +81,10 @@ typedef struct {
 
 /** What a segment step decides in one tick (planner.c applies it). */
 typedef struct {
-    lcp_real_t a_cmd_mps2;         /* longitudinal command before guards and envelope */
+    lcp_bound_t cmd;           /* longitudinal command before guards and envelope, and its rule */
     lcp_real_t d_ref_preview_m;    /* lateral reference at the pursuit preview, tick frame */
     lcp_reason_t reason;       /* the reason of this tick, decided once */
+    lcp_veto_t check;         /* the check that vetoed the start or the continuation */
     uint16_t candidates, feasible;
 } lcp_step_t;
 
@@ -109,6 +113,18 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
  *  LCP_FSM_TRAP, trap. Entering BEHAVIOUR stamps seg_start_us. Cost O(1). */
 int lcp_fsm_set(lcp_state_t *p, lcp_segment_t to, uint64_t now_us);
 
+/** The safe state after a refused transition: IDLE (lane keeping), the segment's memory
+ *  cleared. Cost O(1). */
+void lcp_fsm_safe(lcp_state_t *p, uint64_t now_us);
+
+/** lcp_fsm_set() for a transition the caller's segment allows: a refused one (a bug,
+ *  counted in illegal_transitions) ends in the safe state (lcp_fsm_safe). Cost O(1). */
+void lcp_fsm_go(lcp_state_t *p, lcp_segment_t to, uint64_t now_us);
+
+/** Enter segment 1 for a change to `side` (the one writer of fsm.side besides IDLE).
+ *  @return 1 when entered, 0 when the table refuses it (counted). Cost O(1). */
+int lcp_fsm_begin(lcp_state_t *p, lcp_side_t side, uint64_t now_us);
+
 /** Clear what a segment leaves behind (plans, hysteresis counters) when one ends. */
 void lcp_fsm_end_segment(lcp_state_t *p);
 
@@ -116,6 +132,24 @@ void lcp_fsm_end_segment(lcp_state_t *p);
 
 /** Segment 1 (behaviour): cancel, choose, command, maybe start the motion. */
 void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS], lcp_step_t *st);
+
+/** Segment 1 ends this tick with reason `cancel` (a CANCEL_* reason): counted, the
+ *  segment CANCELLED, a retry armed as the reason allows; command rule SEGMENT_END. */
+void lcp_seg1_end(lcp_state_t *p, lcp_reason_t cancel, lcp_step_t *st);
+
+/** Why segment 1 must end now (a CANCEL_* reason: request withdrawn, inputs lost, no
+ *  target lane, too late or timed out), or LCP_REASON_IDLE when it goes on
+ *  (segments/seg1_edges.c). Cost O(1). */
+lcp_reason_t lcp_seg1_cancel_reason(const lcp_state_t *p);
+
+/** The reason of a segment-1 tick that goes on (before the start decision): the
+ *  classifier's first choice `first`, the behaviour in effect b, the change-now plan of
+ *  this tick (NULL when none was computed). Cost O(1). */
+lcp_reason_t lcp_seg1_choice_reason(lcp_behaviour_t first, lcp_behaviour_t b, const lcp_lat_result_t *lat);
+
+/** Commit segment 1's change-now plan `lat` into lane tgt and enter segment 2 (a refused
+ *  transition ends in the safe state). Cost O(1). */
+void lcp_seg1_start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat);
 
 /** Segment 2 and abort: check, finish or return, track the committed plan. */
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
@@ -128,10 +162,15 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  has lasted behaviour_dwell_s), the host lets it pass, for at least behaviour_dwell_s -
  *  *a_mps2, the acceleration that holds the host below the car's speed (not below
  *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
- *  is no gap to accelerate ahead of (world.paced_id) until the segment ends.
+ *  is no gap to accelerate ahead of (paced_id) until the segment ends.
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
+
+/** The host lets the car `paced` pass (lcp_paced_step returned 1 with a_pass): the gap
+ *  behind it is reported, the command is rule PACED_PASS with the lane's law. */
+void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
+                       lcp_real_t a_pass, lcp_bound_t *cmd);
 
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 

@@ -66,7 +66,7 @@
  * LCP_FLOW_MATCH_ACCEL_MPS2) but not below LCP_PACE_V_MIN_MPS, until the car's rear is
  * ahead of the host's front, for at most LCP_PACE_PASS_MAX_S. A car is watched only while
  * the host is faster than LCP_PACE_V_WATCH_MPS: in slow traffic (up to 60 km/h, German
- * StVO sec. 7 (2a), the rule SUMO's drivers follow) passing on the right is allowed, so
+ * StVO sec. 7 (2a)) passing on the right is allowed, so
  * equal speeds there are a queue's, and a car held behind above it passes below it. */
 #define LCP_PACE_DV_MPS LCP_R(1.5)
 #define LCP_PACE_TIME_S LCP_R(3.0)
@@ -84,6 +84,12 @@
  * least a driver leaves, where follower_min_gap_s is planned on its predicted motion;
  * plan/lateral.c). */
 #define LCP_PACE_MIN_GAP_S LCP_R(0.5)
+
+/* A new leader braking less than this is "not braking" for the pre-crossing cap on the
+ * following law (rule NEW_LEADER_CAP; a dawdling driver reads up to ~0.5 m/s^2). */
+#define LEADER_STEADY_DECEL_MPS2 LCP_R(0.5)
+/* Time gap kept to the leader of the lane the host is leaving (s; rule LEAVING_LEADER). */
+#define LCP_LEAVING_TIME_GAP_S LCP_R(0.6)
 
 /* "No limit" from a longitudinal constraint (min() with it changes nothing). */
 #define LCP_NO_LIMIT_MPS2 LCP_R(1e9)

@@ -33,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  "`lcp COMMAND --help` for each command)")
     ap.add_argument("--version", action="version", version=f"lcp {lcptools.__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, deps, docgen, fuzz, lint, mutate, runcmd, secoc_cli, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, deps, docgen, fuzz, lint, mutate, rules_doc, runcmd, secoc_cli, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
     from lcptools.formats import convert
@@ -55,6 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     from lcptools import monitor, report  # noqa: the runs' report and live view
     report.add_parser(sub)
     monitor.add_parser(sub)
+    rules_doc.add_parser(sub)
     _add_vm(sub)
     _add_bus(sub)
     deps.add_parser(sub)

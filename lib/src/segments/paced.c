@@ -4,12 +4,15 @@
  * Why: a car that does not pass on the right sits a few metres behind the host's rear
  * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
  * and the gentle decelerate of the cheapest plan it follows too, so the gap beside never
- * opens and the host drove past its exit (10 of the 13 exits missed on SUMO seeds 1-90
- * were beside such a car for most of segment 1). */
+ * opens and the host drives past its exit. Rule PACED_PASS (docs/rules.md). Regression:
+ * tools/scenarios/exit_car_keeps_pace.yaml, pacing_car_behind.yaml; test_decisions
+ * test_car_that_keeps_pace_is_let_pass. */
 #include "math/real.h"
 #include <stddef.h>
+#include <string.h>
 
 #include "planner_state.h"
+#include "rules/rules.h"
 #include "util.h"
 
 /* The follower of the gap beside the host in lane tgt (the last car there whose centre is
@@ -50,7 +53,7 @@ static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
 
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2)
 {
-    lcp_world_t *w = &p->world;
+    const lcp_world_t *w = &p->world;
     const uint64_t now = w->now_us;
     const lcp_prediction_t *F = pacing_now(p, tgt);
     *follower = NULL;
@@ -80,14 +83,14 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
             return 0;
         }
         p->pace_pass_since_us = now;
-        w->paced_id = F->id; /* F != NULL: adapts */
-        w->has_paced = 1u;
+        p->paced_id = F->id; /* F != NULL: adapts */
+        p->has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
      * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over - and for at least
      * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
      * alongside that starts to pass at once had the host switch twice within 2 s). */
-    const lcp_prediction_t *G = find(w, w->paced_id);
+    const lcp_prediction_t *G = find(w, p->paced_id);
     lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
     int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
     if (G == NULL || ((by || passing_s > LCP_PACE_PASS_MAX_S) && passing_s >= p->cfg.behaviour_dwell_s)) {
@@ -99,4 +102,23 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
     *a_mps2 = lcp_clamp(LCP_PACE_GAIN_PER_S * (v_hold - w->v_mps), -LCP_PACE_DECEL_MPS2, LCP_FLOW_MATCH_ACCEL_MPS2);
     *follower = G;
     return 1;
+}
+
+/* Letting a car that keeps pace pass (rule PACED_PASS): the gap behind it, the command. */
+void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
+                       lcp_real_t a_pass, lcp_bound_t *cmd)
+{
+    p->gap = LCP_GAP_BEHIND;
+    p->have_lon_plan = 0;
+    p->t_behaviour_s = LCP_R(0.0);
+    p->gap_leader_id = paced->id;
+    p->gap_follower_id = LCP_NO_ID;
+    p->follower_brake_mps2 = LCP_R(0.0);
+    lcp_seg1_view_t v;
+    memset(&v, 0, sizeof v);
+    v.behaviour = act;
+    v.tgt = tgt;
+    v.pacing = 1;
+    v.a_pass_mps2 = a_pass;
+    lcp_seg1_command(p, &v, cmd);
 }

@@ -33,8 +33,6 @@ typedef struct {
     /* kept across ticks */
     lcp_track_t tracks[LCP_MAX_OBJECTS];
     lcp_real_t host_s_road_m;               /**< host odometry along the lane */
-    uint16_t paced_id;                      /**< a target-lane follower found keeping pace with the host */
-    uint8_t has_paced;                      /**< paced_id is set (segments/paced.c; cleared when a segment ends) */
     /* this tick (valid after lcp_world_build) */
     const lcp_config_t *cfg;
     const lcp_inputs_t *in;             /**< the sanitised inputs */
@@ -115,6 +113,12 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  *  may cut in at any moment (a queue at a lane end, a jam in the next lane); passing it
  *  at the bound, the host can stop behind it.
  *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
+/** The yield to a car beside the host (its centre ahead of the host's, its rear behind the
+ *  host's front) predicted to move into the host's lane: -LCP_YIELD_DECEL_MPS2 while one
+ *  is there, else LCP_NO_LIMIT_MPS2. Part of every lane-0 following law (rule YIELD).
+ *  Cost O(objects). */
+lcp_real_t lcp_world_yield_accel(const lcp_world_t *w);
+
 lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane);
 
 /** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
@@ -137,6 +141,11 @@ lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_
  */
 lcp_gap_t lcp_world_gap(const lcp_world_t *w, int tgt, lcp_behaviour_t b, const lcp_prediction_t **leader,
                         const lcp_prediction_t **follower);
+
+/** lcp_world_gap() where the car with track id paced_id (has_paced != 0: a follower found
+ *  keeping pace with the host, segments/paced.c) is no follower to get ahead of. */
+lcp_gap_t lcp_world_gap_paced(const lcp_world_t *w, int tgt, lcp_behaviour_t b, int has_paced, uint16_t paced_id,
+                              const lcp_prediction_t **leader, const lcp_prediction_t **follower);
 
 #ifdef __cplusplus
 }
