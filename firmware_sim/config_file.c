@@ -27,7 +27,7 @@ static const key_t_ k_keys[] = {
     D(follower_brake_max_mps2), D(leader_brake_max_mps2), D(history_dt_s), D(track_timeout_s), U(start_confirm_ticks),
     U(abort_confirm_ticks), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(invalid_decel_mps2),
     D(preview_dt_s), U(full_enumeration), D(lane_end_margin_m), D(mandatory_urgent_m),
-    D(follower_brake_mandatory_mps2), D(behaviour_hysteresis), D(behaviour_dwell_s), D(follower_time_gap_s), D(retry_after_cancel_s), D(follower_min_gap_s), D(leader_time_gap_s), D(wait_patience_s), D(adjacent_dv_max_mps),
+    D(follower_brake_mandatory_mps2), D(behaviour_hysteresis), D(behaviour_dwell_s), D(follower_time_gap_s), D(retry_after_cancel_s), D(follower_min_gap_s), D(leader_time_gap_s), D(wait_patience_s), D(adjacent_dv_max_mps), D(lane_hold_s),
     U(pattern_future),
     {"gate_steer_rate_max_radps", offsetof(lcp_ecu_file_opts_t, gate_steer_rate_max_radps), K_ECU_DOUBLE},
 };

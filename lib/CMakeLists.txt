@@ -8,6 +8,7 @@ add_library(lcp STATIC
   src/config.c
   src/names.c
   src/inputs.c
+  src/input_hold.c
   src/math/poly.c
   src/math/lsq_fit.cpp
   src/world/predict.c

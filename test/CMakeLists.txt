@@ -109,3 +109,15 @@ else()
   add_library(lcp_fail_shim SHARED unit/fail_shim.c)
   target_link_libraries(lcp_fail_shim PRIVATE dl)
 endif()
+
+# Input faults in every phase of a change (the matrix of docs/faults.md), double and float.
+lcp_unit_test(test_faults_motion unit/test_faults_motion.c)
+add_executable(test_faults_motion_float unit/test_faults_motion.c unit/sim_helper.c ${LCP_CORE_SOURCES_FOR_O0})
+target_include_directories(test_faults_motion_float PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src unit)
+target_include_directories(test_faults_motion_float SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+target_compile_definitions(test_faults_motion_float PRIVATE EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0
+                           EIGEN_NO_IO LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS} LCP_REAL_FLOAT=1)
+target_compile_options(test_faults_motion_float PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+target_link_libraries(test_faults_motion_float PRIVATE lcp_flags PkgConfig::CMOCKA m)
+add_test(NAME test_faults_motion_float COMMAND test_faults_motion_float)
+set_tests_properties(test_faults_motion_float PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")

@@ -47,7 +47,7 @@ static const range_t k_ranges[] = {
     R(behaviour_dwell_s, LCP_R(2.0), LCP_R(0.0), LCP_R(10.0)), R(follower_time_gap_s, LCP_R(1.0), LCP_R(0.3), LCP_R(4.0)),
     R(retry_after_cancel_s, LCP_R(3.0), LCP_R(0.0), LCP_R(60.0)), R(follower_min_gap_s, LCP_R(0.6), LCP_R(0.0), LCP_R(3.0)),
     R(leader_time_gap_s, LCP_R(0.7), LCP_R(0.3), LCP_R(4.0)), R(wait_patience_s, LCP_R(3.0), LCP_R(0.0), LCP_R(60.0)),
-    R(adjacent_dv_max_mps, LCP_R(10.0), LCP_R(0.0), LCP_R(40.0)),
+    R(adjacent_dv_max_mps, LCP_R(10.0), LCP_R(0.0), LCP_R(40.0)), R(lane_hold_s, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)),
 };
 #undef R
 

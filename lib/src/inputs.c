@@ -88,9 +88,10 @@ static int object_ok(const lcp_object_t *o, lcp_err_t *err)
     return 1;
 }
 
-lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped)
+lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped, uint8_t *bad)
 {
     lcp_err_t first = LCP_OK;
+    *bad = 0;
     *out = *in;
     out->valid = (uint8_t)(in->valid & LCP_VALID_ALL);
     const lcp_host_t *h = &in->host;
@@ -98,6 +99,7 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     lcp_err_t e = check_rows(h, k_motion, ROWS(k_motion));
     if (e != LCP_OK) {
         note(&first, e);
+        *bad = (uint8_t)(*bad | LCP_VALID_HOST);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_HOST);
         out->host.speed_mps = LCP_R(0.0);
         out->host.accel_mps2 = LCP_R(0.0);
@@ -113,6 +115,7 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
     }
     if (e != LCP_OK) {
         note(&first, e);
+        *bad = (uint8_t)(*bad | LCP_VALID_LANE);
         out->valid = (uint8_t)(out->valid & ~LCP_VALID_LANE);
         out->host.lat_offset_m = LCP_R(0.0);
         out->host.heading_err_rad = LCP_R(0.0);

@@ -64,7 +64,8 @@ static void reset_state(lcp_state_t *p)
 /* Sanitise the inputs and check the clock; the error of this tick and its dt. */
 static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t *inputs, lcp_real_t *dt_s)
 {
-    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped);
+    uint8_t bad = 0;
+    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped, &bad);
     *dt_s = p->cfg.tick_s;
     if (p->have_last) {
         if (now_us <= p->last_us) {
@@ -86,11 +87,15 @@ static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t
             *dt_s = (lcp_real_t)(now_us - p->last_us) * LCP_R(1e-6);
         }
     }
+    lcp_input_hold_apply(&p->input_hold, &p->cfg, inputs->valid, bad, *dt_s, &p->work_inputs);
     p->last_us = now_us;
     p->have_last = 1;
     p->counters.ticks++;
     if (ierr != LCP_OK) {
         p->counters.input_errors++;
+    }
+    if ((inputs->valid & LCP_VALID_ALL) != LCP_VALID_ALL) {
+        p->counters.inputs_invalid++;
     }
     return ierr;
 }
@@ -112,7 +117,8 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
         if (!lcp_world_has_lane(w, rq->direction)) {
             return LCP_REASON_NO_TARGET_LANE;
         }
-        if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
+        /* An estimated lane (lcp_input_hold_apply) bridges a change under way, never starts one. */
+        if (!w->host_ok || !w->lane_ok || !w->objects_ok || p->input_hold.lane_held_s > LCP_R(0.0)) {
             return LCP_REASON_INPUT_INVALID;
         }
         if (lcp_fsm_set(p, LCP_SEG_BEHAVIOUR, w->now_us)) {

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "decide/pattern.h"
+#include "input_hold.h"
 #include "lcp/lcp_planner.h"
 #include "math/poly.h"
 #include "plan/lateral.h"
@@ -74,6 +75,7 @@ typedef struct {
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
+    lcp_input_hold_t input_hold; /* last good host record, bridging bad fields */
 } lcp_state_t;
 
 /** What a segment step decides in one tick (planner.c applies it). */
@@ -98,9 +100,11 @@ typedef enum { LCP_INPUT_MOTION, LCP_INPUT_LANE, LCP_INPUT_OBJECT } lcp_input_gr
 /** The range table of one input group (tests compare it with the DBC). Cost O(1). */
 const lcp_input_range_t *lcp_input_ranges(lcp_input_group_t group, unsigned *count);
 
-/** Validate and copy inputs; bad objects are dropped and counted in *dropped.
+/** Validate and copy inputs; bad objects are dropped and counted in *dropped; *bad gets
+ *  the LCP_VALID_HOST / LCP_VALID_LANE bit of a group whose values failed their checks
+ *  (its fields are then placeholders: lcp_input_hold_apply replaces them).
  *  @return the first error found (LCP_OK if none). Cost O(LCP_MAX_OBJECTS^2). */
-lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped);
+lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped, uint8_t *bad);
 
 /* ---- segments/fsm.c ------------------------------------------------------------ */
 

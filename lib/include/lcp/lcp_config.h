@@ -58,6 +58,7 @@
  * | wait_patience_s           | 3.0     | s      | 0..60        | a wait that has not started the change after this long gives way to a feasible accelerate / decelerate whatever the scores (0 = never: the classifier alone) |
  * | retry_after_cancel_s      | 3.0     | s      | 0..60        | a request still held after CANCEL_NO_GAP is tried again after this (0 = never) |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
+ * | lane_hold_s               | 0.3     | s      | 0..2         | a lane field bad while marked valid: the lane state is estimated by odometry this long, then the lane counts as lost (docs/faults.md) |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
  * | weights                   | see below | -      | finite       | classifier W (eq. 10), defaults in lib/src/decide/behaviour.c |
@@ -95,6 +96,7 @@ typedef struct {
     lcp_real_t behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
     lcp_real_t leader_time_gap_s, wait_patience_s, adjacent_dv_max_mps;
     lcp_real_t preview_dt_s;
+    lcp_real_t lane_hold_s;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;
     /** 1: the pattern has the predicted columns (eq. 9); 0: history and now only (eq. 10). */

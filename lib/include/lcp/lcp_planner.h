@@ -64,6 +64,7 @@ typedef struct {
     uint32_t lane_changes, aborts, cancels;
     uint32_t aborts_after_crossing; /**< returns decided after the host's centre crossed the lane line */
     uint32_t no_safe_option;   /**< ticks that found neither finishing nor returning safe (held the lane) */
+    uint32_t inputs_invalid;   /**< ticks with an input group the sender marked invalid (a valid bit clear) */
     lcp_envelope_stats_t envelope;
 } lcp_counters_t;
 
