@@ -29,7 +29,7 @@ def _add_bus(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="lcp", description="lcp lane-change planner tools")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, faults, fuzz, lint, mutate, runcmd, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
 
@@ -43,6 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     human_cli.add_fit_parser(sub)
     bench.add_parser(sub)
     fuzz.add_parser(sub)
+    faults.add_parser(sub)
     lint.add_parser(sub)
     mutate.add_parser(sub)
     _add_vm(sub)
