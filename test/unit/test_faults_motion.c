@@ -49,6 +49,8 @@ typedef struct {
 } outcome_t;
 
 static lcp_planner_t P;
+static unsigned g_fault_ticks = FAULT_TICKS; /* length of the injected fault */
+static unsigned g_lost_reason_tick; /* first tick of the fault with ABORT_INPUT / FINISH_SAFER, 0: none */
 
 static void init_planner(lcp_config_t *cfg)
 {
@@ -134,6 +136,7 @@ static int reason_reports_loss(group_t g, lcp_reason_t r)
 static void run_case(group_t g, kind_t k, phase_t ph, int fault_on, outcome_t *res)
 {
     memset(res, 0, sizeof *res);
+    g_lost_reason_tick = 0;
     res->finite = 1;
     res->in_envelope = 1;
     res->v_min_mps = 1e9;
@@ -160,6 +163,10 @@ static void run_case(group_t g, kind_t k, phase_t ph, int fault_on, outcome_t *r
         if (fault_left > 0u && fault_on) {
             if ((e != LCP_OK && out.input_error == e) || reason_reports_loss(g, out.reason)) {
                 res->fault_ticks_reported++;
+            }
+            if (g_lost_reason_tick == 0u &&
+                (out.reason == LCP_REASON_ABORT_INPUT || out.reason == LCP_REASON_FINISH_SAFER)) {
+                g_lost_reason_tick = g_fault_ticks - fault_left + 1u;
             }
             --fault_left;
         }
@@ -211,7 +218,7 @@ static void run_case(group_t g, kind_t k, phase_t ph, int fault_on, outcome_t *r
         if (!res->fault_started && arrived && phase_begins(ph, &out, motion_ticks, w.d - origin_d, w.lane_width)) {
             res->fault_started = 1;
             res->seg_at_fault = out.segment;
-            fault_left = FAULT_TICKS;
+            fault_left = g_fault_ticks;
         }
         sim_step(&w, &out);
     }
@@ -248,6 +255,23 @@ static void test_nan_lane_field_in_motion_does_not_collide(void **state)
     assert_true(bad.change_over);
     ASSERT_NEAR(bad.max_excursion_m, clean.max_excursion_m, 0.05);
     assert_true(bad.v_min_mps > clean.v_min_mps - 0.5);
+}
+
+/* A lane field bad for longer than lane_hold_s: the estimate stands in for lane_hold_s,
+ * then the lane counts as lost and the motion returns or finishes (the degradation of a
+ * lane the sender marks invalid), without a collision. */
+static void test_lane_fault_longer_than_the_hold_degrades(void **state)
+{
+    (void)state;
+    outcome_t o;
+    g_fault_ticks = 100u; /* 2 s */
+    run_case(G_LANE, K_NAN, P_AFTER_CROSSING, 1, &o);
+    g_fault_ticks = FAULT_TICKS;
+    assert_true(o.fault_started);
+    assert_false(o.collided);
+    assert_true(o.finite && o.in_envelope);
+    /* lane_hold_s = 0.3 s = 15 ticks of estimate, then lost on the 16th */
+    assert_int_equal(g_lost_reason_tick, 16u);
 }
 
 /* Why a case fails its criteria (0: it passes). A rejected field (NaN, infinity) is
@@ -324,6 +348,7 @@ int main(int argc, char **argv)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nan_lane_field_in_motion_does_not_collide),
+        cmocka_unit_test(test_lane_fault_longer_than_the_hold_degrades),
         cmocka_unit_test(test_fault_matrix),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
