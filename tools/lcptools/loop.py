@@ -141,6 +141,7 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
             "active": cmd["Active"], "behaviour": int(st["Behaviour"]), "segment": segment, "side": int(st["Side"]),
             "grid8": int(st["Grid8"]), "state5": int(st["State5"]), "category": int(st["Category"]),
             "gap": int(st["Gap"]), "reason": int(st["Reason"]), "faults": int(st["Faults"]),
+            "input_error": int(st["InputError"]),
             "t_lateral": st2["TLateral"], "t_behaviour": st2["TBehaviour"], "follower_brake": st2["FollowerBrake"],
             "scores": [last_scores.get(n, 0.0) for n in ("ScoreLC", "ScoreWait", "ScoreAcc", "ScoreDec")],
             "pattern": list(last_pattern),
