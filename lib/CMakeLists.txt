@@ -15,6 +15,7 @@ add_library(lcp STATIC
   src/world/tracks.c
   src/world/collision.c
   src/world/world.c
+  src/world/odometry.c
   src/decide/grid.c
   src/decide/state_table.c
   src/decide/pattern.c

@@ -121,3 +121,16 @@ target_compile_options(test_faults_motion_float PRIVATE $<$<COMPILE_LANGUAGE:CXX
 target_link_libraries(test_faults_motion_float PRIVATE lcp_flags PkgConfig::CMOCKA m)
 add_test(NAME test_faults_motion_float COMMAND test_faults_motion_float)
 set_tests_properties(test_faults_motion_float PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+
+# Odometry over a 24 h drive (double and float).
+lcp_unit_test(test_odometry unit/test_odometry.c)
+target_compile_definitions(test_odometry PRIVATE ODO_HOURS=1.0)
+add_executable(test_odometry_float unit/test_odometry.c ${LCP_CORE_SOURCES_FOR_O0})
+target_include_directories(test_odometry_float PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_SOURCE_DIR}/lib/src unit)
+target_include_directories(test_odometry_float SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+target_compile_definitions(test_odometry_float PRIVATE EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0
+                           EIGEN_NO_IO LCP_MAX_OBJECTS=${LCP_MAX_OBJECTS} LCP_REAL_FLOAT=1)
+target_compile_options(test_odometry_float PRIVATE -O2 $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+target_link_libraries(test_odometry_float PRIVATE lcp_flags PkgConfig::CMOCKA m)
+add_test(NAME test_odometry_float COMMAND test_odometry_float)
+set_tests_properties(test_odometry_float PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")

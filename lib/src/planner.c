@@ -212,6 +212,9 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     out->input_error = ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
+    if (p->plan.origin_end_s_road_m < LCP_FAR_M) {
+        p->plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
+    }
 
     /* One-tick segments fall back to idle. */
     if (p->fsm.segment == LCP_SEG_COMPLETE || p->fsm.segment == LCP_SEG_CANCELLED) {

@@ -33,6 +33,7 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
     w->d_m = h->lat_offset_m;
     w->vd_mps = h->speed_mps * lcp_sin(h->heading_err_rad);
     w->host_s_road_m += w->v_mps * dt_s;
+    lcp_world_rebase_if_far(w);
     lcp_world_tracks_update(w, now_us, fallbacks);
     for (unsigned i = 0; i < w->n; ++i) {
         const lcp_object_t *o = &in->objects[i];

@@ -32,7 +32,9 @@ extern "C" {
 typedef struct {
     /* kept across ticks */
     lcp_track_t tracks[LCP_MAX_OBJECTS];
-    lcp_real_t host_s_road_m;               /**< host odometry along the lane */
+    lcp_real_t host_s_road_m;               /**< host odometry along the lane, from a base that moves
+                                                 with the host (lcp_world_rebase_if_far) */
+    lcp_real_t rebased_m;                   /**< how far the base moved this tick (0 or LCP_ODO_REBASE_M) */
     uint16_t paced_id;                      /**< a target-lane follower found keeping pace with the host */
     uint8_t has_paced;                      /**< paced_id is set (segments/paced.c; cleared when a segment ends) */
     /* this tick (valid after lcp_world_build) */
@@ -50,6 +52,11 @@ typedef struct {
     lcp_scene_t scene;
     lcp_body_t scratch[LCP_MAX_OBJECTS]; /**< bodies at a future time (lcp_world_bodies_at) */
 } lcp_world_t;
+
+/** Move the odometry base forward when the host is far from it, shifting every position
+ *  the world keeps (host, track histories, fits) by the same amount; sets rebased_m, which
+ *  positions kept elsewhere must be shifted by. Cost O(tracks x history). */
+void lcp_world_rebase_if_far(lcp_world_t *w);
 
 /** Forget every track (a time jump makes their histories meaningless). Cost O(tracks). */
 void lcp_world_forget(lcp_world_t *w);
