@@ -42,11 +42,11 @@ void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out)
     lcp_segment_t seg = p->fsm.segment;
     int idle = seg == LCP_SEG_IDLE;
     int lateral = seg == LCP_SEG_MOTION || seg == LCP_SEG_ABORTING;
-    out->segment = seg;
-    out->side = idle ? LCP_SIDE_NONE : p->fsm.side;
-    out->behaviour = idle ? LCP_BEH_NONE : p->behaviour;
+    out->segment = (uint8_t)seg;
+    out->side = (uint8_t)(idle ? LCP_SIDE_NONE : p->fsm.side);
+    out->behaviour = (uint8_t)(idle ? LCP_BEH_NONE : p->behaviour);
     out->active = (uint8_t)(seg == LCP_SEG_BEHAVIOUR || lateral);
-    out->gap = idle ? LCP_GAP_NONE : p->gap;
+    out->gap = (uint8_t)(idle ? LCP_GAP_NONE : p->gap);
     out->gap_leader_id = idle ? LCP_NO_ID : p->gap_leader_id;
     out->gap_follower_id = idle ? LCP_NO_ID : p->gap_follower_id;
     out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : LCP_R(0.0);

@@ -145,7 +145,7 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     uint8_t allowed = 0;
     int passes = side != LCP_SIDE_NONE &&
                  lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, LCP_PASS_DV_MPS);
-    out->category = side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE;
+    out->category = (uint8_t)(side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE);
     out->allowed = allowed;
     lcp_pattern_step(&p->pattern, &p->cfg, w, side, out->pattern_now);
     lcp_behaviour_scores(&p->cfg.weights[0][0][0], &p->pattern.P[0][0], out->scores);

@@ -49,8 +49,11 @@ static inline void run_scenario(lcp_planner_t *P, sim_t *w, double duration_s, s
         lcp_planner_tick(P, 1000000u + (uint64_t)i * 20000u, &in, &out);
         r->hash = fnv1a(r->hash, &out.accel_mps2, sizeof out.accel_mps2);
         r->hash = fnv1a(r->hash, &out.curvature_1pm, sizeof out.curvature_1pm);
-        r->hash = fnv1a(r->hash, &out.segment, sizeof out.segment);
-        r->hash = fnv1a(r->hash, &out.reason, sizeof out.reason);
+        /* enum values as 4-byte words: the hash of a run does not depend on the field width */
+        const uint32_t seg32 = out.segment;
+        const uint32_t reason32 = out.reason;
+        r->hash = fnv1a(r->hash, &seg32, sizeof seg32);
+        r->hash = fnv1a(r->hash, &reason32, sizeof reason32);
         r->hash = fnv1a(r->hash, out.scores, sizeof out.scores);
         r->hash = fnv1a(r->hash, out.preview, sizeof out.preview);
         if (out.segment == LCP_SEG_BEHAVIOUR && r->first_behaviour == LCP_BEH_NONE) {

@@ -10,6 +10,7 @@
 #ifndef LCP_TYPES_H
 #define LCP_TYPES_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "lcp/lcp_error.h"
@@ -141,7 +142,7 @@ typedef struct {
 
 /** Lane-change request from the driver or the route. */
 typedef struct {
-    lcp_side_t direction;      /**< NONE withdraws a request */
+    uint8_t direction;         /**< an lcp_side_t; LCP_SIDE_NONE withdraws a request */
     uint8_t has_end;           /**< 1: the change must be done before an exit / lane end */
     lcp_real_t dist_to_end_m;      /**< distance left to the exit or lane end, [0, 5000] (has_end) */
     lcp_real_t time_to_end_s;      /**< time left, [0, 600]; 0 = use distance only (has_end) */
@@ -166,7 +167,7 @@ typedef struct {
                                         the sensor gives none. The planner takes the box's extent along
                                         and across the lane (lcp_object_extent): a car standing angled
                                         across a lane line occupies both lanes */
-    lcp_obj_behaviour_t behaviour;
+    uint8_t behaviour;         /**< an lcp_obj_behaviour_t */
 } lcp_object_t;
 
 /** Everything the planner reads in one tick. */
@@ -247,14 +248,14 @@ typedef struct {
     lcp_real_t curvature_1pm;      /**< target path curvature, left + */
     lcp_real_t steer_angle_rad;    /**< target road-wheel angle = atan(wheelbase * curvature) */
     uint8_t active;            /**< 1 while a lane change is being executed (segments 1, 2, abort) */
-    lcp_behaviour_t behaviour;
-    lcp_segment_t segment;
-    lcp_side_t side;           /**< side of the change being worked on */
+    uint8_t behaviour;         /**< an lcp_behaviour_t */
+    uint8_t segment;           /**< an lcp_segment_t */
+    uint8_t side;              /**< an lcp_side_t: side of the change being worked on */
     uint8_t grid8;             /**< occupancy of the 8 cells, bits LCP_CELL_* */
     uint8_t state5;            /**< 5-cell state for side, bits LCP_S5_*, 0..31 */
-    lcp_category_t category;
+    uint8_t category;          /**< an lcp_category_t */
     uint8_t allowed;           /**< LCP_BEH_BIT mask the category allows */
-    lcp_gap_t gap;             /**< gap aimed for */
+    uint8_t gap;               /**< an lcp_gap_t: gap aimed for */
     uint16_t gap_leader_id;    /**< 0xFFFF = none */
     uint16_t gap_follower_id;  /**< 0xFFFF = none */
     lcp_real_t t_behaviour_s;      /**< chosen operation time of segment 1 (0 when none) */
@@ -262,14 +263,35 @@ typedef struct {
     lcp_real_t follower_brake_mps2; /**< braking the new follower would need (>= 0) */
     lcp_real_t scores[LCP_BEHAVIOURS]; /**< classifier scores y = W.P per behaviour */
     lcp_real_t pattern_now[LCP_PATTERN_ROWS]; /**< current pattern column, rows LCP_PR_* */
-    lcp_reason_t reason;
-    lcp_err_t input_error;     /**< why inputs were rejected this tick, LCP_OK if not */
+    uint8_t reason;            /**< an lcp_reason_t */
+    uint8_t input_error;       /**< an lcp_err_t: why inputs were rejected this tick, LCP_OK if not */
     uint32_t tick;             /**< ticks since init */
     uint16_t candidates;       /**< candidate trajectories evaluated this tick */
     uint16_t feasible;         /**< of which feasible */
     uint8_t preview_count;
     lcp_preview_point_t preview[LCP_PREVIEW_POINTS];
 } lcp_outputs_t;
+
+/* Fixed layout: enums are stored in uint8_t fields, so a record is the same bytes with
+ * and without short enums (arm-none-eabi) for a given lcp_real_t and LCP_MAX_OBJECTS:
+ * inputs logged on a target replay on a host. test/py/test_abi_layout.py compares every
+ * public struct across compilers and flags. */
+#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
+#define LCP_R_SZ_ sizeof(lcp_real_t)
+_Static_assert(sizeof(lcp_host_t) == 9u * LCP_R_SZ_, "lcp_host_t layout");
+_Static_assert(sizeof(lcp_request_t) == 4u * LCP_R_SZ_, "lcp_request_t layout");
+_Static_assert(sizeof(lcp_object_t) == 10u * LCP_R_SZ_, "lcp_object_t layout");
+_Static_assert(offsetof(lcp_inputs_t, request) == 9u * LCP_R_SZ_, "lcp_inputs_t.request");
+_Static_assert(offsetof(lcp_inputs_t, object_count) == 13u * LCP_R_SZ_, "lcp_inputs_t.object_count");
+_Static_assert(offsetof(lcp_inputs_t, objects) == 14u * LCP_R_SZ_, "lcp_inputs_t.objects");
+_Static_assert(offsetof(lcp_inputs_t, valid) == (14u + 10u * LCP_MAX_OBJECTS) * LCP_R_SZ_, "lcp_inputs_t.valid");
+_Static_assert(sizeof(lcp_inputs_t) == (15u + 10u * LCP_MAX_OBJECTS) * LCP_R_SZ_, "lcp_inputs_t layout");
+_Static_assert(offsetof(lcp_outputs_t, active) == 3u * LCP_R_SZ_, "lcp_outputs_t.active");
+_Static_assert(offsetof(lcp_outputs_t, gap_leader_id) == 3u * LCP_R_SZ_ + 10u, "lcp_outputs_t.gap_leader_id");
+_Static_assert(sizeof(((lcp_outputs_t *)0)->reason) == 1u && sizeof(((lcp_outputs_t *)0)->input_error) == 1u,
+               "lcp_outputs_t enums are bytes");
+#undef LCP_R_SZ_
+#endif
 
 #ifdef __cplusplus
 }
