@@ -27,7 +27,7 @@ from typing import Any, Callable
 
 import can
 
-from lcptools import loop
+from lcptools import faultinject, loop
 from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.sumo import net
@@ -337,6 +337,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     touching: set[str] = set()
     requested_sumo = False
     hs = world.host
+    inject = None if world.faults.empty else faultinject.Injector(world.faults, ep.seed, ep.stats)
     for k in range(n_ticks):
         t = k * dt
         cmd: dict[str, Any] = {}
@@ -348,6 +349,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
             # The object list goes out every src.slow_every ticks (its DBC cycle): built only then.
             objs = objects(host, vehs, idmap, slots) if k % src.slow_every == 0 else []
             frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction), objs)
+            if inject is not None:
+                frames = inject(k, frames, src)
 
             def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
                 for fid, data in frames:

@@ -40,6 +40,12 @@ the file and the field):
       at_s: 5.0                      # when the driver asks
     slow_vehicle: {gap_m: 80, speed_mps: 22}   # overtake: a slow car ahead in the host's lane
     planner: {v_set_mps: 33.33}      # lcp-ecu config overrides (keys of lcp_config_t)
+    faults:                          # sensor faults injected into the frames (lcptools.faultinject):
+      objects_lost: {rate_per_s: 0.05, duration_s: 0.3}   # object-list dropouts
+      lane_lost: {rate_per_s: 0.05, duration_s: 0.3}      # lane-signal loss (HOST_LANE dropped)
+      motion_lost: {rate_per_s: 0.02, duration_s: 0.2}    # HOST_MOTION dropped
+      ghosts: {rate_per_s: 0.05, cycles: 3}               # a ghost car beside the host, 1..5 cycles
+      objects_delay_s: 0.1                                # the object list arrives late, 0..0.3 s
 
 Campaigns override keys by dotted path (`traffic.flow_vph_per_lane: 2000`) before the
 file is checked, so an override is checked exactly like the file.
@@ -54,6 +60,7 @@ from typing import Any
 
 import yaml
 
+from lcptools import faultinject
 from lcptools.scenario import ScenarioError, _Ctx
 from lcptools.sumo.road import Piece, Road
 
@@ -103,6 +110,7 @@ class SumoWorld:
     slow_vehicle: tuple[float, float] | None  # (gap_m, speed_mps)
     planner: dict[str, float]
     path: str
+    faults: faultinject.FaultSpec = faultinject.FaultSpec()
 
     @property
     def mandatory(self) -> bool:
@@ -152,7 +160,7 @@ def parse(data: Any, path: str = "<world>") -> SumoWorld:
 
 def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     top = c.mapping(data, "(top)", {"name", "description", "family", "duration_s", "road", "traffic", "host",
-                                    "request", "slow_vehicle", "planner"})
+                                    "request", "slow_vehicle", "planner", "faults"})
     if not top:
         c.fail("(top)", "a mapping with family, road, traffic, host", data)
     family = c.choice(top, "family", "(top)", "highway", FAMILIES)
@@ -239,13 +247,17 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     if not isinstance(planner, dict) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
                                                 for v in planner.values()):
         c.fail("planner", "a mapping of lcp-ecu config keys to numbers", planner)
+    try:
+        faults = faultinject.parse(top.get("faults"))
+    except faultinject.FaultSpecError as e:
+        raise WorldError(f"{path}: {e}") from None
     name = top.get("name", Path(path).stem)
     if not isinstance(name, str) or not name:
         c.fail("name", "a non-empty string", name)
     return SumoWorld(name=name, description=str(top.get("description", "")), family=family,
                      duration_s=c.num(top, "duration_s", "(top)", 40.0, 0.1, 600.0), road=road, main_lanes=main,
                      traffic=traffic, host=host, direction=direction, request_at_s=at_s, slow_vehicle=slow,
-                     planner={k: float(v) for k, v in planner.items()}, path=path)
+                     planner={k: float(v) for k, v in planner.items()}, path=path, faults=faults)
 
 
 def override(data: Any, overrides: dict[str, Any], path: str = "<world>") -> Any:
