@@ -276,21 +276,19 @@ typedef struct {
  * and without short enums (arm-none-eabi) for a given lcp_real_t and LCP_MAX_OBJECTS:
  * inputs logged on a target replay on a host. test/py/test_abi_layout.py compares every
  * public struct across compilers and flags. */
-#if !defined(__cplusplus) && defined(__STDC_VERSION__) && __STDC_VERSION__ >= 201112L
-#define LCP_R_SZ_ sizeof(lcp_real_t)
-_Static_assert(sizeof(lcp_host_t) == 9u * LCP_R_SZ_, "lcp_host_t layout");
-_Static_assert(sizeof(lcp_request_t) == 4u * LCP_R_SZ_, "lcp_request_t layout");
-_Static_assert(sizeof(lcp_object_t) == 10u * LCP_R_SZ_, "lcp_object_t layout");
-_Static_assert(offsetof(lcp_inputs_t, request) == 9u * LCP_R_SZ_, "lcp_inputs_t.request");
-_Static_assert(offsetof(lcp_inputs_t, object_count) == 13u * LCP_R_SZ_, "lcp_inputs_t.object_count");
-_Static_assert(offsetof(lcp_inputs_t, objects) == 14u * LCP_R_SZ_, "lcp_inputs_t.objects");
-_Static_assert(offsetof(lcp_inputs_t, valid) == (14u + 10u * LCP_MAX_OBJECTS) * LCP_R_SZ_, "lcp_inputs_t.valid");
-_Static_assert(sizeof(lcp_inputs_t) == (15u + 10u * LCP_MAX_OBJECTS) * LCP_R_SZ_, "lcp_inputs_t layout");
-_Static_assert(offsetof(lcp_outputs_t, active) == 3u * LCP_R_SZ_, "lcp_outputs_t.active");
-_Static_assert(offsetof(lcp_outputs_t, gap_leader_id) == 3u * LCP_R_SZ_ + 10u, "lcp_outputs_t.gap_leader_id");
-_Static_assert(sizeof(((lcp_outputs_t *)0)->reason) == 1u && sizeof(((lcp_outputs_t *)0)->input_error) == 1u,
+#ifndef __cplusplus
+_Static_assert(sizeof(lcp_host_t) == 9u * sizeof(lcp_real_t), "lcp_host_t layout");
+_Static_assert(sizeof(lcp_request_t) == 4u * sizeof(lcp_real_t), "lcp_request_t layout");
+_Static_assert(sizeof(lcp_object_t) == 10u * sizeof(lcp_real_t), "lcp_object_t layout");
+_Static_assert(offsetof(lcp_inputs_t, request) == 9u * sizeof(lcp_real_t), "lcp_inputs_t.request");
+_Static_assert(offsetof(lcp_inputs_t, object_count) == 13u * sizeof(lcp_real_t), "lcp_inputs_t.object_count");
+_Static_assert(offsetof(lcp_inputs_t, objects) == 14u * sizeof(lcp_real_t), "lcp_inputs_t.objects");
+_Static_assert(offsetof(lcp_inputs_t, valid) == (14u + 10u * LCP_MAX_OBJECTS) * sizeof(lcp_real_t), "lcp_inputs_t.valid");
+_Static_assert(sizeof(lcp_inputs_t) == (15u + 10u * LCP_MAX_OBJECTS) * sizeof(lcp_real_t), "lcp_inputs_t layout");
+_Static_assert(offsetof(lcp_outputs_t, active) == 3u * sizeof(lcp_real_t), "lcp_outputs_t.active");
+_Static_assert(offsetof(lcp_outputs_t, gap_leader_id) == 3u * sizeof(lcp_real_t) + 10u, "lcp_outputs_t.gap_leader_id");
+_Static_assert(sizeof((lcp_outputs_t){0}.reason) == 1u && sizeof((lcp_outputs_t){0}.input_error) == 1u,
                "lcp_outputs_t enums are bytes");
-#undef LCP_R_SZ_
 #endif
 
 #ifdef __cplusplus
