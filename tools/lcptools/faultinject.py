@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Mapping, cast
 
 from lcptools.dbc import data_id, database, protect
 from lcptools.frames import FrameSource
@@ -102,7 +102,7 @@ class Injector:
         out: Frames = []
         for i, d in fr:
             if i == self.header.frame_id:
-                sig = self.header.decode(d, decode_choices=False)
+                sig: dict[str, Any] = dict(cast(Mapping[str, Any], self.header.decode(d, decode_choices=False)))
                 n = int(sig["Count"])
                 if n >= 32:
                     return fr
