@@ -19,13 +19,14 @@
 
 typedef enum { G_MOTION, G_LANE, G_REQUEST, G_OBJECTS, G_COUNT } group_t;
 typedef enum { K_VALID_CLEARED, K_NAN, K_INF, K_COUNT } kind_t;
-typedef enum { P_BEHAVIOUR, P_BEFORE_CROSSING, P_AFTER_CROSSING, P_ABORTING, P_COUNT } phase_t;
+typedef enum { P_BEHAVIOUR, P_BEFORE_CROSSING, P_AT_CROSSING, P_AFTER_CROSSING, P_ABORTING, P_COUNT } phase_t;
 
 static const char *const k_group[G_COUNT] = {"host motion", "host lane", "request", "object list"};
 static const char *const k_kind[K_COUNT] = {"valid bit cleared", "NaN in one field, valid bit set",
                                             "infinity in one field, valid bit set"};
 static const char *const k_phase[P_COUNT] = {"behaviour segment", "motion before the crossing",
-                                             "motion after the crossing", "aborting"};
+                                             "motion across the lane line", "motion after the crossing",
+                                             "aborting"};
 
 #define FAULT_TICKS 10u   /* 200 ms */
 #define RUN_TICKS 1000u   /* 20 s */
@@ -105,6 +106,8 @@ static int phase_begins(phase_t ph, const lcp_outputs_t *o, unsigned motion_tick
         return o->segment == LCP_SEG_BEHAVIOUR;
     case P_BEFORE_CROSSING:
         return o->segment == LCP_SEG_MOTION && motion_ticks >= 25u;
+    case P_AT_CROSSING: /* the fault spans the tick the host's centre crosses the line */
+        return o->segment == LCP_SEG_MOTION && fabs(d_from_origin) > 0.45 * lane_w;
     case P_AFTER_CROSSING:
         return o->segment == LCP_SEG_MOTION && fabs(d_from_origin) > 0.6 * lane_w;
     default:
@@ -116,7 +119,7 @@ static int phase_begins(phase_t ph, const lcp_outputs_t *o, unsigned motion_tick
  * crossed (it must return or wait), a following driver (IDM) once it has. */
 static void arrive(sim_t *w, phase_t ph)
 {
-    if (ph == P_AFTER_CROSSING) {
+    if (ph == P_AFTER_CROSSING || ph == P_AT_CROSSING) {
         sim_obj_t *o = sim_add(w, ARRIVE_ID, 2, w->s - 30.0, 30.0);
         o->idm = 1;
         o->v_desired = 30.0;
