@@ -8,12 +8,14 @@ add_library(lcp STATIC
   src/config.c
   src/names.c
   src/inputs.c
+  src/input_hold.c
   src/math/poly.c
   src/math/lsq_fit.cpp
   src/world/predict.c
   src/world/tracks.c
   src/world/collision.c
   src/world/world.c
+  src/world/odometry.c
   src/decide/grid.c
   src/decide/state_table.c
   src/decide/pattern.c

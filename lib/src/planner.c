@@ -65,7 +65,8 @@ static void reset_state(lcp_state_t *p)
 /* Sanitise the inputs and check the clock; the error of this tick and its dt. */
 static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t *inputs, lcp_real_t *dt_s)
 {
-    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped);
+    uint8_t bad = 0;
+    lcp_err_t ierr = lcp_inputs_sanitize(inputs, &p->work_inputs, &p->counters.objects_dropped, &bad);
     *dt_s = p->cfg.tick_s;
     if (p->have_last) {
         if (now_us <= p->last_us) {
@@ -87,11 +88,15 @@ static lcp_err_t take_inputs(lcp_state_t *p, uint64_t now_us, const lcp_inputs_t
             *dt_s = (lcp_real_t)(now_us - p->last_us) * LCP_R(1e-6);
         }
     }
+    lcp_input_hold_apply(&p->input_hold, &p->cfg, inputs->valid, bad, *dt_s, &p->work_inputs);
     p->last_us = now_us;
     p->have_last = 1;
     p->counters.ticks++;
     if (ierr != LCP_OK) {
         p->counters.input_errors++;
+    }
+    if ((inputs->valid & LCP_VALID_ALL) != LCP_VALID_ALL) {
+        p->counters.inputs_invalid++;
     }
     return ierr;
 }
@@ -113,7 +118,8 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
         if (!lcp_world_has_lane(w, rq->direction)) {
             return LCP_REASON_NO_TARGET_LANE;
         }
-        if (!w->host_ok || !w->lane_ok || !w->objects_ok) {
+        /* An estimated lane (lcp_input_hold_apply) bridges a change under way, never starts one. */
+        if (!w->host_ok || !w->lane_ok || !w->objects_ok || p->input_hold.lane_held_s > LCP_R(0.0)) {
             return LCP_REASON_INPUT_INVALID;
         }
         if (lcp_fsm_begin(p, rq->direction, w->now_us)) {
@@ -139,7 +145,7 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     uint8_t allowed = 0;
     int passes = side != LCP_SIDE_NONE &&
                  lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, LCP_PASS_DV_MPS);
-    out->category = side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE;
+    out->category = (uint8_t)(side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE);
     out->allowed = allowed;
     lcp_pattern_step(&p->pattern, &p->cfg, w, side, out->pattern_now);
     lcp_behaviour_scores(&p->cfg.weights[0][0][0], &p->pattern.P[0][0], out->scores);
@@ -211,6 +217,9 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     out->input_error = ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
+    if (p->plan.origin_end_s_road_m < LCP_FAR_M) {
+        p->plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
+    }
 
     /* One-tick segments fall back to idle. */
     if (p->fsm.segment == LCP_SEG_COMPLETE || p->fsm.segment == LCP_SEG_CANCELLED) {

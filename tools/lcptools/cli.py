@@ -33,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
                                  "`lcp COMMAND --help` for each command)")
     ap.add_argument("--version", action="version", version=f"lcp {lcptools.__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from lcptools import bench, demo, deps, docgen, fuzz, lint, mutate, rules_doc, runcmd, secoc_cli, testrun, traces  # noqa: local import keeps --help fast
+    from lcptools import bench, demo, deps, docgen, faults, fuzz, lint, mutate, rules_doc, runcmd, secoc_cli, testrun, traces  # noqa: local import keeps --help fast
     from lcptools.sumo import cli as sumo_cli, sweep
     from lcptools.human import cli as human_cli
     from lcptools.formats import convert
@@ -49,6 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     human_cli.add_fit_parser(sub)
     bench.add_parser(sub)
     fuzz.add_parser(sub)
+    faults.add_parser(sub)
     lint.add_parser(sub)
     mutate.add_parser(sub)
     secoc_cli.add_parser(sub)

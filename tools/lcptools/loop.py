@@ -151,6 +151,7 @@ def run(sc: Scenario, bus: can.BusABC, *, transport: str = "", realtime: bool = 
             "grid8": int(st["Grid8"]), "state5": int(st["State5"]), "category": int(st["Category"]),
             "gap": int(st["Gap"]), "reason": int(st["Reason"]), "faults": int(st["Faults"]),
             "limiting_rule": int(st["LimitingRule"]), "check_rule": int(st["CheckRule"]),
+            "input_error": int(st["InputError"]),
             "t_lateral": st2["TLateral"], "t_behaviour": st2["TBehaviour"], "follower_brake": st2["FollowerBrake"],
             "scores": [last_scores.get(n, 0.0) for n in ("ScoreLC", "ScoreWait", "ScoreAcc", "ScoreDec")],
             "pattern": list(last_pattern),
