@@ -189,7 +189,7 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     }
     lcp_ctrl_envelope(&p->cfg, w->v_mps, w->dt_s, p->prev_accel_mps2, p->prev_curv_1pm, &a, &kappa,
                       &p->counters.envelope);
-    out->limiting_rule = a != cmd.a_mps2 ? LCP_RULE_ENVELOPE : cmd.rule;
+    out->limiting_rule = (uint8_t)(a != cmd.a_mps2 ? LCP_RULE_ENVELOPE : cmd.rule);
     p->prev_accel_mps2 = a;
     p->prev_curv_1pm = kappa;
     out->accel_mps2 = a;
