@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # lcp: one build for the planner core (lib/), the ECU-sim (firmware_sim/) and tests.
 cmake_minimum_required(VERSION 3.25)
 # The one version source: VERSION (read by the tools too; `lcp --version`, `lcp-ecu --version`).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The C codec is generated from dbc/lcp.dbc at build time by cantools (pinned in
 # tools/requirements.txt, installed in .venv by tools/lcp), never committed.
 set(LCP_DBC ${PROJECT_SOURCE_DIR}/dbc/lcp.dbc)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # LCP_* options. Every value is validated: an unknown LCP_* variable or a bad value
 # stops configuration with a message that names it.
 

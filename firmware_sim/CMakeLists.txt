@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # firmware_sim/: the ECU-sim host process lcp-ecu (thin shell around lib/).
 # mbedTLS (Debian libmbedtls-dev) gives AES-128-CMAC for SecOC (secoc.c). Its static
 # libmbedcrypto is linked, so lcp-ecu needs no mbedTLS shared library where it runs (the VM).

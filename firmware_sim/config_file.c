@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Config file parsing: key = value overrides of lcp_config_t. */
 #include "config_file.h"
 

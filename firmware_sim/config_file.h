@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file config_file.h
  * @brief Planner config file: planner defaults overridden by `key = value` lines.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* CRC-8 SAE J1850 and the alive-counter check. */
 #include "e2e.h"
 

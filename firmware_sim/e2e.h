@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file e2e.h
  * @brief End-to-end protection of safety-relevant frames (AUTOSAR profile 1 style).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The ECU core: rx -> planner -> gate -> tx. */
 #include "ecu.h"
 

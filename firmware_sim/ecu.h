@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file ecu.h
  * @brief The ECU core, independent of transport and clock: frames in, one planner tick,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file gate.h
  * @brief Output gate: whatever the planner says, what goes on the bus stays inside the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* lcp-ecu: the ECU-sim host process. Owns sockets, timers, signals and logs; calls lib/.
  *
  *   lcp-ecu --iface vcan0 [--clock realtime|bus] [--period-ms 20] [--config FILE] [--log FILE]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Receive side: validity table, E2E, object list assembly, decode to planner inputs. */
 #include "rx.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file rx.h
  * @brief Receive side: decode input frames, E2E and timeout checks (one static table in

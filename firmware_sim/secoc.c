@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* SecOC-style authentication of input cycles: hold, verify (AES-128-CMAC, mbedTLS), release. */
 #define _GNU_SOURCE
 #include "secoc.h"

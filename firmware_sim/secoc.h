@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file secoc.h
  * @brief SecOC-style authentication of the input frames (see docs/secoc.md).

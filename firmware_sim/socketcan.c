@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* SocketCAN CAN_RAW transport. A plain non-blocking socket in the can-utils style. */
 #define _DEFAULT_SOURCE
 #include <errno.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* candump -l line format: "(1436509053.850870) vcan0 123#DEADBEEF". */
 #include <ctype.h>
 #include <inttypes.h>

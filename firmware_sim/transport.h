@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file transport.h
  * @brief The two transports of lcp-ecu behind one frame type: SocketCAN CAN_RAW

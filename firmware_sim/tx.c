@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Transmit side: clamp, encode (generated codec), protect. */
 #include "tx.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file tx.h
  * @brief Transmit side: planner outputs and diagnostics -> E2E-protected frames.

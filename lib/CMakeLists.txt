@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # lib/: the planner core. Pure computation: no heap, no I/O, no clock.
 # Rooms (lib/src/): math/ (polynomials, least squares), world/ (tracks, predictions,
 # scene, lane and gap queries), decide/ (grid, state table, pattern, classifier),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests: cmocka unit tests (test/unit), run through ctest. Python tests live in test/py
 # and test/vcan and are run by `tools/lcp test`.
 find_package(PkgConfig REQUIRED)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Shared pytest setup: paths and the built binaries."""
 
 from __future__ import annotations

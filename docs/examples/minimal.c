@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The library API in one file: a free 3-lane road, a request to change left, 20 ms ticks. */
 #include <stdio.h>
 #include <string.h>

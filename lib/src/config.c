@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Planner defaults and their validation (table in lcp_config.h). */
 #include "lcp/lcp_config.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The message table of lcp_err_t. */
 #include "lcp/lcp_error.h"
 

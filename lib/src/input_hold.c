@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Held host state through bad input fields: no substitute that reads as a real value. */
 #include "input_hold.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The last good host record, held through input faults (input_hold.c). */
 #ifndef LCP_INPUT_HOLD_H
 #define LCP_INPUT_HOLD_H

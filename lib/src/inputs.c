@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Input validation: everything the planner reads is checked before use. */
 #include "planner_state.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Static names of the planner's enums, from the X-macro lists of lcp_types.h. */
 #include "lcp/lcp_planner.h"
 #include "lcp/lcp_config.h"

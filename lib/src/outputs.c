@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The outputs' view of the planner state: trajectory preview and status fields. */
 #include <stddef.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The planner tick, one pass: sanitise -> world -> grid/state/pattern -> segment step
  * (state machine) -> guards -> control and envelope -> outputs. */
 #include "math/real.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The planner's private state and the interfaces between its rooms (not installed). */
 #ifndef LCP_PLANNER_STATE_H
 #define LCP_PLANNER_STATE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Every private header of lib/, for intrusive tests and benchmarks (include by path:
  * lib/src on the include path). Not installed; production code includes what it uses. */
 #ifndef LCP_PRIVATE_API_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private helpers and named constants shared by lib/src files (not installed). */
 #ifndef LCP_UTIL_H
 #define LCP_UTIL_H

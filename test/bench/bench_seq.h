@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The benchmark's closed-loop tick sequences, shared by the host bench (bench_tick.c)
  * and the emulated Cortex-M4 bench (m4/m4_bench.c), so both measure the same ticks.
  * The world is test/unit/sim_helper.c (double); the planner sees it through its inputs. */

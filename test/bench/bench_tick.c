@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Tick-time benchmark of lcp_planner_tick on representative closed-loop sequences.
  *
  *   bench_tick [--objects N] [--ticks N] [--baseline] [--seq idle|wait|adjust|motion|abort|all] [--stack]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Run two programs; fail unless both succeed and print identical output.
 execute_process(COMMAND ${A} OUTPUT_VARIABLE out_a RESULT_VARIABLE rc_a)
 execute_process(COMMAND ${B} OUTPUT_VARIABLE out_b RESULT_VARIABLE rc_b)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # lib/ as a package, end to end: configure lib/ alone (LCP_LIB_ONLY, no Python: LCP_PYTHON
 # points nowhere), build, install to a prefix, then build test/consumer against it with
 # find_package(lcp) and with pkg-config, and run both. Usage:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* One planner tick through the installed public API only (lcp/lcp.h). */
 #include <stdio.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets (preset `fuzz`: clang, -fsanitize=fuzzer,address,undefined). Run by
 # `tools/lcp fuzz` (and 60 s each in `tools/lcp test`), seeded from corpus/<target>/.
 foreach(t stream planner config)

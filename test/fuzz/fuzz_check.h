@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Output checks shared by the fuzz targets: every output frame decodes with the DBC's
  * generated codec, carries a valid E2E CRC, and lies inside the planner's envelope. A
  * violation aborts (libFuzzer records the input as a crash). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the config file parser. Whatever it accepts is a config the planner
  * and lcp-ecu accept; whatever it rejects comes with a message. */
 #include <stdint.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the planner with adversarial inputs. The bytes are a sequence of
  * ticks: a time step and every input field as raw bytes (NaN, Inf, huge, negative, bad
  * enums, duplicate ids, too many objects). Every output must be finite and enveloped. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: candump text -> stream parser -> rx (validity, E2E, object list) ->
  * planner tick on every SIM_SYNC -> tx. Outputs are checked frame by frame. An input that
  * starts with the line "#secoc" runs with authentication required (docs/secoc.md) under

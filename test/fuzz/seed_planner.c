@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Writes seed inputs for fuzz_planner (the byte layout it reads: a time step, the host,
  * the request, the validity bits, an object count and the objects) from the closed-loop
  * test world: a lane change with neighbours, so the fuzzer starts deep in the planner.

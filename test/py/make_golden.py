@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Regenerate the committed golden traces of test_stream_golden.py:
 
     .venv/bin/python test/py/make_golden.py

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The public structs have one layout: sizeof and offsetof of every field of every public
 struct (lib/include/lcp/*.h) are the same with and without -fshort-enums on the host and
 for the Cortex-M4F (arm-none-eabi-gcc, hard float), for each lcp_real_t. The host figures

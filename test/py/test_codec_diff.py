@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Differential test: the generated C codec against cantools (Python), every message.
 
 Decode: >= 10,000 random payloads per message through the C probe and through

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The documented defaults are the defaults: the table of lib/include/lcp/lcp_config.h
 against what lcp-ecu --print-config says is in effect, and a printed config reads back
 to the same config."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The DBC: loads strictly, is complete, and the bus-load budget holds."""
 
 from __future__ import annotations

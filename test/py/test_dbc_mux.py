@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """LCP_PREVIEW (by Point) and LCP_PATTERN (by Group) are declared as multiplexed messages, so
 generic DBC tools (cantools, SavvyCAN) tell their frames apart; every signal is in every
 frame (extended multiplexing), and the tools' own codec gives the same values as cantools'

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """What each command installs: tools/deps.txt (read by the bash wrapper and by `lcp deps`),
 tools/apt-packages.txt, tools/requirements.txt and tools/pyproject.toml agree, and the
 wrapper installs a command's packages only. The wrapper runs here against overrides

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The generated tables of docs/ are what `lcp docs` makes of their sources today: the
 config defaults of lcp_config.h (docs/configuration.md) and the committed campaign results
 docs/results/*.summary.json (docs/sumo.md). An edit by hand, or a source changed without

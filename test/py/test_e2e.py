@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The C CRC vectors in test/unit/test_ecu.c, recomputed with the Python reference."""
 
 from __future__ import annotations

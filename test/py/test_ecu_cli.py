@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """lcp-ecu command line: usage errors, config files, missing interface."""
 
 from __future__ import annotations

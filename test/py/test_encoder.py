@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The tools cannot send a wrong frame without a word: strict encoding against the DBC,
 compared with an independent encoder (cantools with explicit values, the E2E bytes
 written by hand)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The bus-level input-fault matrix: each input group x bus fault kind x phase of a change,
 closed loop through lcp-ecu on the stream transport, with a car arriving in the target
 lane (docs/faults.md). Every case: no collision, the command inside the output envelope,

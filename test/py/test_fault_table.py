@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """docs/faults.md holds the fault matrix the cmocka binaries print now (lcp faults), and
 every case of it passes."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Sensor faults of SUMO world files (lcptools.faultinject): the `faults:` block is
 checked like every key, and the injector does what the block says, reproducibly."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The fault handling table, measured: each fault injected into lcp-ecu's inputs
 (stream transport, bus clock, the same rx code as SocketCAN), ticks until the status
 shows it, what the planner does meanwhile, ticks until it is gone after the fault ends.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """CommonRoad in closed loop: two NGSIM US-101 scenarios (written with commonroad-io from the
 repository's NGSIM data) with recorded traffic, the goal and collision results checked against
 commonroad-io's own geometry, and the solution file checked with commonroad-drivability-checker."""

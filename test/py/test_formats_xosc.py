@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """OpenSCENARIO in and out: a third-party cut-in .xosc in closed loop (its triggers fire where
 the file says), the library exported to .xosc (scenariogeneration parses it, the ASAM checker
 finds nothing, it runs to the YAML's results, it converts back to the same scenario), and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One host model: the C test simulator (test/unit/sim_helper.c) and the tools' world
 (lcptools.world) move the same car for the same commands."""
 

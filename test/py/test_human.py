@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """lcp human / lcp fit on a two-event NGSIM fixture (test/py/fixtures/ngsim) and on
 synthetic data with known answers."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One car-following law: the simulators' Python IDM (lcptools.idm) and lib's C
 lcp_idm_accel give the same bits on random inputs (both are IEEE double with the same
 operations in the same order; Python's math.pow is the C library's pow)."""

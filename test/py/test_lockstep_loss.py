@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Lockstep over a lossy transport recovers by itself: a SIM_SYNC lost on the way to
 lcp-ecu is delivered by the tool's resend, an answer lost on the way back is asked for
 again (lcp-ecu answers a repeated SIM_SYNC with the same frames, no new tick). Both runs

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Lockstep recovery on the bus clock (lcp-ecu --stream, the same rx code as SocketCAN):
 a SIM_SYNC repeated byte for byte is answered again with the same frames and no extra
 tick (a peer that lost our answer asks again), and a lost SIM_SYNC costs only its own

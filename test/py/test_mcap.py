@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp run` writes the run itself: an MCAP for Foxglove, the candump log, the per-tick CSV.
 
 The MCAP is read back with the `mcap` reader and checked against the two other files,

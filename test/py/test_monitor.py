@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp monitor` serves a Foxglove WebSocket client while a scenario runs: the client
 (the `websockets` package; it offers foxglove.websocket.v1 and foxglove.sdk.v1, and
 foxglove-sdk 0.30 speaks the latter, the same protocol renamed) sees the channels

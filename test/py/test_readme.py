@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """README.md is a guide that tells the truth: at most 250 lines, its links lead somewhere,
 its C example is docs/examples/minimal.c (built and run by ctest as example_minimal), and
 every shell command in its ```sh blocks runs as pasted, from the repository root, exit 0.
@@ -72,7 +73,7 @@ def test_readme_is_a_short_guide() -> None:
 def test_readme_links_exist() -> None:
     """Every relative link of README.md and docs/*.md leads to a file, except the pages other
     work adds (listed: the coordinator checks them at merge)."""
-    pending = {"docs/rules.md", "docs/visualisation.md", "docs/scenarios-formats.md", "docs/secoc.md"}
+    pending: set[str] = set()
     pages = [README, *sorted((ROOT / "docs").glob("*.md")), ROOT / "CHANGELOG.md"]
     missing = []
     for page in pages:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The float core against the double core, and the emulated Cortex-M4F against the host.
 
 Differential bounds of the float build (README, "Real types"), over the whole scenario

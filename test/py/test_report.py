@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp report`: the HTML page of a run folder and of a sweep folder, rendered by headless
 Chromium (Debian's chromium, over the DevTools protocol): the figures load, the timeline
 is drawn, the console has no error, and a screenshot is taken."""

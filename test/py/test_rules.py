@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The decision layer's rules on the bus: each rule of lib/include/lcp/lcp_rules.h has a
 regression scenario that makes it bind the command (LCP_STATUS.LimitingRule, decoded
 with cantools by the closed loop), a BOUND rule disabled in the configuration

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """docs/rules.md is generated from the rule list and tables (tools/lcptools/rules_doc.py)
 and lists every rule of lib/include/lcp/lcp_rules.h: it cannot go stale."""
 

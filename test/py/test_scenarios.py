@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The scenario library in closed loop over the stream transport, determinism, plots,
 and clear errors for bad scenario files."""
 

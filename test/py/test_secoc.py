@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SecOC (docs/secoc.md) on the host: the CMAC against RFC 4493 and mbedTLS, key files, and
 the attacks over the stream transport (lcp-ecu on pipes): forged, replayed and stale
 frames and a flood of authenticators reach no planner and start no lane change."""

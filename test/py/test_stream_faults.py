@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Regression tests of stream-input faults (issue findings F1, F4, F7 on the command line)."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Stream mode: a committed input trace replays to identical bytes, twice, and to the
 committed golden output; the outputs decode and carry valid E2E."""
 

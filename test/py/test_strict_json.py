@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Every JSON the tools write is strict JSON (RFC 8259): no Infinity, -Infinity or NaN, which
 JavaScript's JSON.parse rejects and jq turns into 1.8e308. The writers go through
 lcptools.jsonio (non-finite numbers become null); the scenario library's result files and

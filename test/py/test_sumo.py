@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The SUMO co-simulation: world files, road frame, collisions, the bridge and the campaign engines.
 
 Independent references: SUMO's own lane coordinates (lane index, lane position, lateral

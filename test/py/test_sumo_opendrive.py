@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A user's OpenDRIVE road in a SUMO world (road.opendrive): netconvert's lanes sit where lcp's
 frame puts them, a short episode runs on it, and roads a SUMO world cannot take are one-line
 errors."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp sweep --keep failures`: a failed episode keeps its MCAP, candump log, CSV and plots,
 and the `lcp sumo` command written in its row reproduces that row."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Trace tools: replay to golden, readable diffs, formats by suffix, decoded view."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The lcptools package type-checks (mypy)."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A user error is one line on stderr and exit 2, never a Python traceback: missing or bad
 files, unknown presets, bad options, a trace that cannot be replayed."""
 

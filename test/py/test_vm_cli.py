@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp vm` and the CLI: exit codes, one-line failure reasons, honest --help."""
 
 from __future__ import annotations

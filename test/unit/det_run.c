@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Determinism probe: a 70 s closed-loop run through lane changes in both directions,
  * printing one hash of every output. Built at -O0 and -O2 from the same sources; the
  * ctest determinism_O0_vs_O2 requires identical prints. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* LD_PRELOAD shim for fault-injection tests: the system call named in $LCP_FAIL_CALL
  * fails with EMFILE (or the errno in $LCP_FAIL_ERRNO); every other call goes through.
  * Used by test/vcan/test_ecu_vcan.py to check that lcp-ecu names each failing call. */

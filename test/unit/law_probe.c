@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Probe of the shared car-following law for test/py/test_idm.py: each stdin line
  * "a_max b_comf time_gap s0 delta v gap v_lead v_desired" (gap < 0: no leader) prints
  * lcp_idm_accel() with 17 significant digits, so the Python twin can be compared bit

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A neighbour prediction on a straight line at constant d (tests of the scene, the
  * collision checks and the segment plans). */
 #ifndef LCP_TEST_PRED_HELPER_H

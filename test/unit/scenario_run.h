@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Closed-loop scenario runner for planner tests (header-only). */
 #ifndef LCP_TEST_SCENARIO_RUN_H
 #define LCP_TEST_SCENARIO_RUN_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* AES-128-CMAC with lcp-ecu's mbedTLS code (firmware_sim/secoc.c), for the differential
  * test against the Python signer (test/py/test_secoc.py). stdin lines: '<32 hex key>
  * <hex message>' (an empty message is '-'); stdout: the 16-byte CMAC in hex, or 'error'. */

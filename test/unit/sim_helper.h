@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A small closed-loop world for planner tests: a kinematic host driven by the planner's
  * commands and neighbours with constant speed (optionally a lane change of their own, or
  * the shared IDM). Positions are absolute road coordinates, lane 0 centre at d = 0; the

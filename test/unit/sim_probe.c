@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Probe of the C test simulator's host model for test/py/test_host_model.py: first line
  * "v0 lane lane_count curvature", then one "accel steer" command per line; prints
  * "s d v psi" after each step with 17 significant digits. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Pattern (features in [-1, 1], history columns) and the restricted linear classifier. */
 #include "test_util.h"
 

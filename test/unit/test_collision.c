@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Collision checking: constructed hit / miss / inevitable cases, follower braking. */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Configuration defaults and validation. */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Decisions that hold up in traffic: the lane-end stop, the urgency of a mandatory
  * change, the stable behaviour choice, start implies continue, and the paper's Fig. 7
  * case B (decelerate to let the target-lane vehicle pass). Values are computed here

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The error paths and bounds of lib/'s private functions, each with its documented
  * answer: NULL arguments, out-of-capacity sizes, singular problems, every cross-field
  * check of the config, out-of-range enum names. (Intrusive: lib/src/private_api.h.) */

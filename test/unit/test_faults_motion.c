@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Input faults during a lane change, over the public API: for every input group x fault
  * kind x phase of the change, a car arrives in the target lane while the fault lasts.
  * Each case asserts: no collision, every output finite and inside the envelope, the fault

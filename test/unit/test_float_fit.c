@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The prediction fit's conditioning in single precision (built with LCP_REAL_FLOAT=1
  * from the core's sources, test/CMakeLists.txt): the float fit of the rows the
  * prediction builds (abscissae centred on the object and scaled by 50 m) against a

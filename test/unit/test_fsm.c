@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The segment state machine (intrusive: lib/src/segments/fsm.c through planner_state.h):
  * the transition table against an independent statement of lcp_planner.h, the counted
  * fallback of an illegal transition, and the opaque storage bound. */

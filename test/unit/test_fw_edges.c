@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* firmware_sim's input paths, line by line: every way a candump line can be malformed
  * (and the forms that are not), every config file error with its message, rx's
  * malformed / ignored / headerless frames, NaN before an encode. (The object list's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Adaptive grid (eq. 2), occupancy, and the 64-entry state/category table. */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Bad inputs: a clear error code, a safe finite output, and the planner keeps going. */
 #include "test_util.h"
 

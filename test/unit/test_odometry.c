@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Odometry that lasts: a 24 h drive at 30 m/s (4.32 million ticks of 20 ms, a trivial
  * scene), then a car at the host's speed 30 m ahead for 20 s: the pace the planner
  * measures for it (its track's mean speed) stays within 0.05 m/s of 30 m/s. Built for

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Closed-loop planner scenarios: the paper's Fig. 12 cases, an exit, a cut-in (abort),
  * a withdrawn request (cancel), idle following, and determinism. */
 #include "test_util.h"

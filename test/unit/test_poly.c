@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Polynomials: boundary conditions, exact ranges and closed-form integrals. */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Least-squares fit and Frenet prediction of neighbours. */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Every reason code and segment transition that only rare traffic reaches, each in a
  * closed loop with the outputs around it asserted: give up segment 1 on time and on a
  * deadline, withdraw during the motion before and after half way (return / finish),

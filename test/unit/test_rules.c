@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The rule set of the decision layer (lcp_rules.h): for each rule a scene built to
  * trigger it reports it as lcp_outputs_t.limiting_rule, and with the rule disabled in the
  * configuration (rules_disabled) it never does - and the run differs, so the rule bound

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 #define _GNU_SOURCE /* mkstemp */
 #include <stdlib.h>
 /* SecOC (firmware_sim/secoc.c): AES-128-CMAC against RFC 4493, the key file rules, and the

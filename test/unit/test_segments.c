@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 1 (quartic, eq. 4-5) and segment 2 (quintic, eq. 7-8). */
 #include "test_util.h"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SocketCAN tests need a real vcan0: fail (never skip) when there is none."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Bus smoke test: can-utils and python-can exchange frames both ways on a real vcan0."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """lcp-ecu on a real vcan0: lockstep ticks, validity faults, E2E rejection, realtime clock."""
 
 from __future__ import annotations

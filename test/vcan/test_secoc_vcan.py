@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SecOC on a real vcan0 (docs/secoc.md): an authenticated scenario run passes as a plain
 one; a forging node on the bus (its own socket) gets no lane change and its frames are
 counted as authentication failures; an earlier trip's frames are rejected."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp sumo --transport socketcan`: the same SUMO episode over vcan0 and over the stream
 transport gives identical rows (lcp-ecu on the bus clock, lockstep on SIM_SYNC)."""
 

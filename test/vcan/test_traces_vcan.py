@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Trace replay in lockstep over vcan0 gives the golden outputs; record writes traces."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The simulator gives bit-identical results over vcan0 and over the stream transport."""
 
 from __future__ import annotations

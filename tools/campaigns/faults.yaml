@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: faults
 description: >
   Sensor-fault campaign: the highway world with object-list dropouts, lane-signal loss,

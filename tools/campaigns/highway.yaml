@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway
 description: >
   Discretionary lane changes left and right on a straight three-lane highway, SUMO

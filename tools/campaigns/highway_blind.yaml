@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_blind
 description: >
   The highway campaign on seeds 61-90 (360 episodes), the next blind check after the fresh

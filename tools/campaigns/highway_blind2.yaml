@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_blind2
 description: >
   The highway campaign on seeds 91-120 (360 episodes), the next blind check after seeds

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_fresh
 description: >
   The highway campaign on seeds 31-60 (360 episodes): run once, on 1d4b4c4 (2026-12-21),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_heldout
 description: >
   The highway campaign on seeds 11-30 (240 episodes): traffic the planner was not

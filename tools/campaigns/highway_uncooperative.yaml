@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_uncooperative
 description: >
   The highway campaign (left and right, 1000 / 1500 / 2000 veh/h/lane, lcp and SUMO's

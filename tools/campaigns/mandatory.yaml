@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: mandatory
 description: >
   Mandatory lane changes: a lane drop, an on-ramp merge and an exit, SUMO traffic at

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: mandatory_blind
 description: >
   The mandatory campaign on seeds 61-90 (540 episodes), the next blind check after the fresh

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: mandatory_blind3
 description: >
   The mandatory campaign on seeds 121-150 (540 episodes), the next blind check after

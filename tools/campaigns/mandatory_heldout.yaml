@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: mandatory_heldout
 description: >
   The mandatory campaign on seeds 11-30 (360 episodes): lane drop, on-ramp and exit in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: mandatory_uncooperative
 description: >
   The mandatory campaign (lane drop, on-ramp, exit; 1000 / 1500 / 2000 veh/h/lane, 10

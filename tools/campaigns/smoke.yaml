@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: smoke
 description: >
   A few short episodes for `lcp test`: a discretionary change left in light traffic and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """lcptools: the Python side of lcp (build/test runner, VM with a real vcan0, bus tools)."""
 
 from pathlib import Path as _Path

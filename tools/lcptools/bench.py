@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp bench`: the figures a planner ECU is judged by, each with how it was measured.
 
 Prints one table and writes it as JSON (out/bench/bench.json). Wall times are

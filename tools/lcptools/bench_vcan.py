@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """vcan0 figures for `lcp bench` (runs where vcan0 is: host or VM).
 
 Sync-to-command latency: lcp-ecu --clock bus on vcan0; per tick the input frames and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Load a page in headless Chromium (Debian's `chromium`) over the DevTools protocol:
 what the console said, what a script on the page evaluates to, and a screenshot.
 

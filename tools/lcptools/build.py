@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The build a tool runs: pick the preset's lcp-ecu and build it when it is missing.
 
 Every command that runs lcp-ecu takes `--preset`. Without it, a tool uses the dev build

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp bus up [IFACE]`: create and raise a virtual CAN interface on a kernel with CAN."""
 
 from __future__ import annotations

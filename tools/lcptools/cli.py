@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The `lcp` command line: one entry point, one subcommand per job."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Build-time generator of DBC-derived C tables (run by CMake, not by hand).
 
 Writes, from dbc/lcp.dbc:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Coverage of lib/ and firmware_sim/ from the coverage build (gcov, counted by gcovr),
 and the gate `lcp test` applies: lib/ lines >= 95 %, branches >= 90 %; firmware_sim/
 lines >= 90 %, branches >= 80 %. Everything that ran the coverage build counts: the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The bus as the tools see it: dbc/lcp.dbc through cantools, plus the E2E layer.
 
 E2E (see dbc/lcp.dbc and firmware_sim/e2e.h): byte 0 is CRC-8 SAE J1850 over the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp demo`: the main job on an embedded default.
 
 Builds, brings up vcan0 (the host's when the kernel has CAN, else inside the VM),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The demo's inside (runs where vcan0 is: on the host or in the VM).
 
 Starts lcp-ecu on vcan0 in bus-clocked mode for each of the paper's two Fig. 12

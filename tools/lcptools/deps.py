@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp deps COMMAND`: the Debian packages and Python extras a command needs.
 
 The table is tools/deps.txt, the same file tools/lcp (bash) reads before Python exists:

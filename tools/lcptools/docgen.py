@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp docs`: the generated parts of docs/, made from their sources.
 
 A page marks each generated block with `<!-- lcp docs: NAME -->` ... `<!-- lcp docs: end -->`:

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Evaluation of one closed-loop run: safety, comfort, timing, and the scenario's criteria."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Sensor faults injected into the frames a bridge sends to lcp-ecu (SUMO world files'
 `faults:` block, docs/faults.md).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp faults`: the input-fault matrix table of docs/faults.md.
 
 The library-API matrix runs in the cmocka test test_faults_motion (lcp_real_t = double)
@@ -56,11 +57,17 @@ def splice(doc: str, section: str) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
+    from lcptools import build
+
     try:
+        if not all((build_dir(args.preset) / "test" / name).exists() for _, name in BINARIES):
+            print(f"lcp faults: the fault-matrix binaries of the {args.preset} preset are not built: building it",
+                  file=sys.stderr, flush=True)
+            build.build(args.preset, "lcp faults")
         section, ok = generated_section(args.preset)
         doc = DOC.read_text()
         new = splice(doc, section)
-    except (FaultTableError, OSError, subprocess.TimeoutExpired) as e:
+    except (FaultTableError, build.BuildError, OSError, subprocess.TimeoutExpired) as e:
         print(f"lcp faults: {e}", file=sys.stderr)
         return 2
     if args.write:

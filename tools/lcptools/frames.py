@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Input frames of one tick, built from a scene with the DBC (cantools) and E2E.
 
 Schedule (DBC cycle times, tick = 20 ms): HOST_MOTION and HOST_LANE every tick,

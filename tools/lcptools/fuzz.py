@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp fuzz`: the libFuzzer targets of test/fuzz (clang, ASan + UBSan, preset `fuzz`).
 
   fuzz_stream   candump text -> parser -> rx (E2E, validity, object list) -> tick -> tx

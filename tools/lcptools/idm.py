@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The Intelligent Driver Model exactly as lib/ computes it (lcp_idm_accel in
 lib/src/control/control.c): one law for the planner, the C test simulator and this
 simulator. test/py/test_idm.py checks the two implementations agree bit for bit."""

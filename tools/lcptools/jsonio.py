@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Strict JSON for every file the tools write: a non-finite float is written as null.
 
 Python's json writes `Infinity` and `NaN` by default, which is not JSON (RFC 8259:

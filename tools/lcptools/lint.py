@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp lint`: static analysis of lib/ and firmware_sim/ with cppcheck and its MISRA
 C:2012 addon. Every cppcheck warning is an error; a MISRA finding must be covered by a
 justified deviation of its rule for its room in tools/misra_deviations.txt, and a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Closed loop: the world sends its frames, the ECU answers, the world moves.
 
 One tick: HOST_MOTION/HOST_LANE (+ LC_REQUEST and the object list every 5th tick, as

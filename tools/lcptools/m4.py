@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The emulated target: lcp_m4_bench on QEMU mps2-an386 (a Cortex-M4 with FPU).
 
 The image (test/bench/m4, built by the cortex-m4f / cortex-m4f-double presets) runs the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A run as Foxglove sees it: the scene, every DBC message decoded, lcp's status, the raw
 frames - written to an MCAP file or streamed live (lcp monitor), the same topics both ways.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp monitor`: a live view of lcp-ecu - the topics of a run's MCAP (lcptools.mcap_writer)
 streamed by foxglove-sdk's WebSocket server (Foxglove: open a connection to
 ws://localhost:8765), and a terminal view for a machine without a GUI.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp mutate`: mutation testing of lib/ against its cmocka suite.
 
 A copy of the repository (build/mutate/src) is configured once; then each mutant

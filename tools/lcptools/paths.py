@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Where things are: the repository root, build folders, caches."""
 
 from __future__ import annotations

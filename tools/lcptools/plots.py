@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Plots of one run (matplotlib, PNG): top-down view, time series, behaviour/segment
 timeline, 9-cell grid over time, and the driving-scene pattern as a heat map in the
 manner of the paper's Figs. 11 and 13."""

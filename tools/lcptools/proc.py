@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Child processes of the tools: stderr drained continuously (a child that writes more
 than a pipe buffer of warnings must never block), and readiness waited for, not slept."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """What a run leaves beside its metrics: every frame on the bus (in simulation time) and
 the per-tick series.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp report DIR`: one static HTML page for a results folder (no server, no internet).
 
 A run folder (`lcp run`, `lcp sumo`): per run its metrics, the criteria, the

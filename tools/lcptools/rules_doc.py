@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp rules`: the decision layer's rule set as a document (docs/rules.md), generated
 from the C sources so it cannot go stale: the rule list of lib/include/lcp/lcp_rules.h
 (ids, names, kinds, descriptions), the fold order of the rule tables in lib/src/rules/,

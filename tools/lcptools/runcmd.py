@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp run`: run scenarios in closed loop against lcp-ecu, evaluate, plot, summarise."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Scenario files (YAML): a highway situation, what the planner is asked, what must happen.
 
 Schema (every key is checked; unknown keys are errors):

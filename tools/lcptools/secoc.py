@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SecOC-style authentication of the input frames, the sender's side (docs/secoc.md).
 
 Per input cycle one authenticator frame follows the cycle's frames: SECOC_AUTH_HOST after

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A forging node for the SecOC attack tests (docs/secoc.md, "What it stops").
 
 The forger sees every frame on the bus but has no key. It sends well-formed frames: the

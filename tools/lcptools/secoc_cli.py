@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp secoc`: keys and figures of the input authentication (docs/secoc.md)."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The moments of a lane change as pictures: the vehicles as boxes at the request, the
 start of the lateral motion, the crossing of the lane line and the end of the run, in
 the host's frame (s - s_host, d), with the lanes, the ids and a legend. Used by the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A python-can bus over an `lcp-ecu --stream - --out -` subprocess.
 
 The same simulator code runs over SocketCAN (`can.Bus(interface="socketcan")`) and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp test`: build with warnings as errors and run every test there is.
 
 Stages (each one reported with its time, none silently skipped):

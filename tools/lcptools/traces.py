@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Traces: `lcp record`, `lcp replay`, `lcp decode` (python-can readers/writers, cantools).
 
 Any format python-can knows works, chosen by file suffix (.log candump, .asc, .blf,

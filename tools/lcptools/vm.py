@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Run a command inside a small QEMU VM that has a real vcan0.
 
 For kernels built without CAN (socket(PF_CAN) fails with EAFNOSUPPORT). The recipe

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The simulated world: a kinematic-bicycle host with actuator lag and scripted or
 reacting neighbours, in the road's Frenet frame (s along lane 0's centre line, d to
 the left from it). All state is plain floats, stepped with a fixed dt, so the same

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: car_behind_in_wide_gap
 description: >
   A right change beside a wide gap with a car just behind the host's rear (issue: in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: category_a_gap_beside
 description: >
   Category A: target front and target back occupied, the side free, a 22 m gap beside

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: category_d_wait
 description: >
   Category D: the target lane is full around the host (front, side and back occupied);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: crawling_car_cuts_in
 description: >
   A car crawling at 3 m/s at the end of the lane beside the host squeezes into the

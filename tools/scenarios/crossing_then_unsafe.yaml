@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: crossing_then_unsafe
 description: >
   The side-swipe case: the change right has crossed the lane line when the car ahead in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: curve_left_change
 description: >
   A left change on a left-hand curve of radius 500 m at 25 m/s (1.25 m/s² of the

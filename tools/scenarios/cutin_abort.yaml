@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: cutin_abort
 description: >
   A car two lanes over cuts into the target lane beside the host just after the host

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: dense_target_26
 description: >
   The Fig. 12b geometry with the target-lane cars at 26 m/s, just faster than the host

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: dense_target_lane
 description: >
   Dense target lane: cars every 24 m at 24 m/s on the right, one beside the host.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: exit_car_just_behind
 description: >
   An exit 600 m on, to the right. The car in the exit lane 10 m behind the host (centre

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: exit_car_keeps_pace
 description: >
   An exit 900 m on, to the right; the own lane's leader 50 m ahead slows from 27 to

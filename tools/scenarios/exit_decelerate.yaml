@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: exit_decelerate
 description: >
   An exit 300 m ahead on the right, a platoon in the exit lane beside and ahead of the

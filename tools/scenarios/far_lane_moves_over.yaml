@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: far_lane_moves_over
 description: >
   The host (middle lane, 28.3 m/s) changes left into a free lane while a slower car in

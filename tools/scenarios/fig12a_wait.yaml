@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: fig12a_wait
 description: >
   Paper Fig. 12(a): two fast vehicles approach in the target (right) lane. The planner

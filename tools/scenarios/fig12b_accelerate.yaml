@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: fig12b_accelerate
 description: >
   Paper Fig. 12(b): two slow vehicles in the target (right) lane, one beside the host.

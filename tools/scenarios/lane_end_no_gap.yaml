@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: lane_end_no_gap
 description: >
   The host's own lane ends at 180 m and the lane beside it is a standing queue with no

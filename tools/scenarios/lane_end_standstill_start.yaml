@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: lane_end_standstill_start
 description: >
   The scene of lane_end_no_gap until the host has stopped before the end of its lane;

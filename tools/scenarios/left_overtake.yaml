@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: left_overtake
 description: >
   Left change to overtake: a slow truck ahead in the host lane, the left lane free but

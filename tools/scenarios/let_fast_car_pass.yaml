@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: let_fast_car_pass
 description: >
   The paper's Fig. 7 case B (and Fig. 1): a faster car closes in from behind in the

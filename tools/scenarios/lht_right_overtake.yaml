@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: lht_right_overtake
 description: >
   Left-hand traffic (as in Japan, where the paper's data was recorded): the slow lane is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: onramp_merge
 description: >
   On-ramp: the host is in the acceleration lane (lane 0), which ends 300 m ahead.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: pacing_car_behind
 description: >
   A right change beside a gap that moves with the host (issue: in SUMO's right lanes a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: queue_braking_leader
 description: >
   Lane keeping behind a leader that brakes at 3 m/s^2 into a standing queue (issue: in the

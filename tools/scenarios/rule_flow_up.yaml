@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: rule_flow_up
 description: >
   Rule FLOW_UP (docs/rules.md): a discretionary change left into a faster lane whose

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: rule_gap_leader
 description: >
   Rule GAP_LEADER (docs/rules.md): a mandatory change to the right toward an exit 645 m

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: rule_gap_position
 description: >
   Rule GAP_POSITION (docs/rules.md): a right change beside a gap that moves at the host's

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: rule_yield
 description: >
   Rule YIELD (docs/rules.md): no request; a car beside the host in the left lane (its

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: withdrawn_cancel
 description: >
   The driver asks for a right change while fast traffic approaches in the right lane;

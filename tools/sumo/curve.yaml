@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: curve
 description: >
   A three-lane highway on a constant left curve (radius 1000 m), 1200 veh/h/lane; the

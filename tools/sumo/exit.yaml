@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: exit
 description: >
   Exit: three lanes, the host in the middle lane must reach the rightmost lane before

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway
 description: >
   Straight three-lane highway, SUMO traffic at 1500 veh/h/lane (Krauss, SL2015),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: highway_faults
 description: >
   The highway world (three lanes, 1500 veh/h/lane, a change to the left at 5 s) with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: lane_drop
 description: >
   Three lanes, the rightmost ends at 1000 m (mandatory merge). The host drives in the

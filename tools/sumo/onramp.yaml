@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: onramp
 description: >
   On-ramp: two main lanes, the host enters on a 300 m acceleration lane at 22 m/s and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 name: overtake
 description: >
   A slow vehicle (22 m/s) 80 m ahead of the host in the middle lane; the host asks to

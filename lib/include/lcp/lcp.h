@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp.h
  * @brief Umbrella header of the lcp planner core: include this one.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_config.h
  * @brief Planner parameters: one table of defaults with units and ranges.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_error.h
  * @brief The one error enum of lcp and its message table.

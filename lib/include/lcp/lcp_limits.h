@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_limits.h
  * @brief Compile-time capacities. Every array in lcp is sized by one of these, so the

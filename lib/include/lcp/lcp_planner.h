@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_planner.h
  * @brief The planner: one deterministic, fixed-allocation tick.

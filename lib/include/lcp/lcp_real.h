@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_real.h
  * @brief lcp_real_t, the core's floating-point type, chosen at build time.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_rules.h
  * @brief The decision layer's rules: one id per rule, the one that bound each tick's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * @file lcp_types.h
  * @brief Inputs, outputs and the enums they use.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Control: the following law, trajectory to commands, and the output envelope. */
 #include "control/control.h"
 

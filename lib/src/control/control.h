@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * The control layer (trajectory tracking): planned trajectory -> target acceleration,
  * curvature and steering angle; the output envelope every command passes through; and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Behaviour selection: y = W . P (eq. 10) with documented default weights. */
 #include "decide/behaviour.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * decide/behaviour.h
  * @brief Behaviour selection: the linear classifier y = W . P of eq. (10), restricted

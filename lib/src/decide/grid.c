@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Adaptive 9-cell grid (eq. 2), the one cell-membership rule, the 5-cell state (Fig. 6). */
 #include "decide/grid.h"
 

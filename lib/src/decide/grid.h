@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * The adaptive 9-cell grid (paper sec. II-C, eq. (2)) and the 5-cell lane-change state
  * with its category table (sec. III-A, Fig. 6-8).

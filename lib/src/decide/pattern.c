@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The driving-scene pattern (sec. IV, Fig. 11). */
 #include "decide/pattern.h"
 

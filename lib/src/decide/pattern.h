@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * The time-based driving-scene pattern P (sec. IV, eq. (9)-(10), Fig. 11).
  *

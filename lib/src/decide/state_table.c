@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The 32-entry 5-cell state table (paper Fig. 8, derived; see decide/grid.h).
  *
  * The paper gives the categories in words and the table as a figure that is not in

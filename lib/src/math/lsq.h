@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Weighted least squares on a fixed-size system (Eigen behind a C ABI, lsq_fit.cpp). */
 #ifndef LCP_MATH_LSQ_H
 #define LCP_MATH_LSQ_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Weighted least-squares polynomial fit with Eigen fixed-size QR behind a C ABI.
 //
 // The QR factorisation is done with Givens rotations (Eigen::JacobiRotation applied

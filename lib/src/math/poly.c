@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Polynomials in time: boundary value problems, ranges, exact integrals. */
 #include "math/poly.h"
 

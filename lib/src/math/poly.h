@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * math/poly.h
  * @brief Polynomials in time: the quartic (segment 1) and quintic (segment 2) boundary

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Math functions in lcp_real_t: one name per operation, sqrtf/sqrt etc. chosen with
  * the real type, so no call promotes a float to double. */
 #ifndef LCP_MATH_REAL_H

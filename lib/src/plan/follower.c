@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 2's judgement of the target lane's vehicles: the new follower's braking and
  * time gap and the host's braking behind its new leader (lcp_lat_follower_brake), and
  * which vehicles a committed change judges by braking (lcp_lat_reacting_mask). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 2: quintic lateral profiles, cost eq. (7), slip bound eq. (8). */
 #include "plan/lateral.h"
 

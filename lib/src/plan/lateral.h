@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * Segment 2 ("motion segment"): quintic lateral profiles sampled over the
  *        lateral duration T and a few terminal offsets, cost eq. (7), slip bound eq. (8),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 1: quartic longitudinal profiles, cost eq. (5), reserve eq. (4). */
 #include "plan/longitudinal.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * Segment 1 ("behaviour segment"): quartic longitudinal profiles sampled over
  *        operation time T and final speed, cost eq. (5) in closed form, safety reserve

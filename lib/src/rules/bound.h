@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The longitudinal command as the minimum over the bounds of the active rules, and the
  * rule of the smallest one (lcp_rules.h). Not installed. */
 #ifndef LCP_RULES_BOUND_H

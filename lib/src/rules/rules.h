@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The decision layer's rule sets (lcp_rules.h): segment 1's command (rules/seg1.c, the
  * wait's placement laws in rules/wait.c) and segment 2's (rules/seg2.c). Not installed. */
 #ifndef LCP_RULES_RULES_H

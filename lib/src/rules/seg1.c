@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The bounds of segment 1's longitudinal command as one table (lcp_rules.h): each rule
  * a predicate over the world and the behaviour in effect, folded into the command as the
  * minimum over the active ones (rules/bound.h). */

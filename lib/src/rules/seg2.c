@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The bounds of the longitudinal command in segment 2 and in a return, as one table
  * (lcp_rules.h), folded as the minimum over the active ones (rules/bound.h). */
 #include "rules/rules.h"

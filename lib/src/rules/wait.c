@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The wait's placement laws (rules GAP_POSITION and FLOW_UP, rules/seg1.c): where the
  * host keeps itself beside the gap while it waits for the change to become feasible. */
 #include "rules/rules.h"

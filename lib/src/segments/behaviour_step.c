@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 1, the behaviour segment: wait, accelerate or decelerate for a gap, then start
  * the lateral motion when the change is feasible (paper sec. III). */
 #include "math/real.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The lateral plan of a change (start, continue, finish or return) and its commitment. */
 #include "math/real.h"
 #include <stddef.h>

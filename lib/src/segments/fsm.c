@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The segment state machine: one table of allowed transitions, one writer. */
 #include <stddef.h>
 

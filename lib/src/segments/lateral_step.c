@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 2 (the lateral motion) and the abort back to the origin lane. */
 #include "math/real.h"
 #include <stddef.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A target-lane follower that keeps pace just behind the host (segment 1 of a mandatory
  * change): found by watching it, then let pass (constants LCP_PACE_* in util.h).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Where segment 1 ends or goes on: the cancel conditions, the reason of a tick that goes
  * on, and the start of the lateral motion. */
 #include "math/real.h"

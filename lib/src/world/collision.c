@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Sampled collision checking, ICS test, follower braking (sec. II-F). */
 #include "world/collision.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * Host candidate trajectories and sampled collision checking against the
  *        predicted neighbours (sec. II-F), with an inevitable-collision-state test

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Odometry kept near its origin: every position the world keeps along the road is
  * relative to a base that moves with the host, so a long drive loses no precision. */
 #include "world/world.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Frenet-frame polynomial prediction of neighbours (sec. II-E). */
 #include "world/predict.h"
 

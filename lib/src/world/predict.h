@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * Neighbour tracks and their Frenet-frame polynomial prediction (sec. II-E).
  *

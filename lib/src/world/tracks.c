@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Neighbour tracks of the world model: history by id, and their predictions this tick. */
 #include "math/real.h"
 #include <string.h>

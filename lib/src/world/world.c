@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The world model: built once per tick, then lane and gap queries on it. */
 #include "world/world.h"
 

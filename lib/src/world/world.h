@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /**
  * The world model of one tick: everything the planner knows about the scene, built once
  * per tick from the sanitised inputs, then only read.

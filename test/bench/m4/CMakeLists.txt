@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The tick benchmark for the emulated Cortex-M4F (lcp bench --target m4).
 # Cross builds (cortex-m4f, cortex-m4f-double presets): lcp_m4_bench.elf, a bare-metal
 # image for QEMU mps2-an386 with newlib's semihosting (rdimon). Host builds: the same

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* QEMU TCG plugin: exact guest instruction counts per planner tick of lcp_m4_bench.
  *
  *   qemu-system-arm ... -plugin ./libinsn_count_plugin.so,series=ADDR,begin=ADDR,keep=ADDR,skip=ADDR,out=FILE[,mode=insn]

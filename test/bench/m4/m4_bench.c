@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The tick benchmark as one program for the emulated Cortex-M4F (QEMU mps2-an386,
  * semihosting) and, built from the same source, for the host (to check the counting
  * method against callgrind and the emulated commands against a host build).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The part of QEMU's TCG plugin C API (plugin API version 1, QEMU 7.x) that
  * insn_count_plugin.c uses, declared here because Debian ships no qemu-plugin.h.
  * The functions are resolved from the QEMU binary when it loads the plugin; QEMU's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Start-up for the bare-metal bench image on QEMU mps2-an386 (Cortex-M4 with FPU):
  * the vector table, the FPU enable the reset handler must do before any float
  * instruction, then newlib's crt0 (_start: semihosting heap/stack, .bss, main, exit).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Scenario formats lcp reads besides its YAML: OpenSCENARIO (.xosc, on OpenDRIVE roads) and
 CommonRoad (.xml). load() picks the reader by the file's suffix."""
 

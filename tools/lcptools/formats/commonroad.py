@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """CommonRoad scenarios (.xml, 2020a and later, read with commonroad-io): the host at the
 planning problem's initial state (or in place of a recorded vehicle), every other obstacle
 moving as recorded, and CommonRoad's answers: goal_reached, the time to the goal, a solution.

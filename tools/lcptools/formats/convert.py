@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp convert IN OUT`: lcp YAML -> OpenSCENARIO (+ its OpenDRIVE road) and OpenSCENARIO ->
 lcp YAML."""
 

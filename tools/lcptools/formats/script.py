@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Scripted actors: an OpenSCENARIO storyboard evaluated every tick of lcp's world.
 
 The storyboard (parsed by lcptools.formats.xosc into the frozen spec classes below) is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """OpenDRIVE roads: read the part lcp's world can represent, write lcp roads.
 
 lcp's world is one road in the Frenet frame of its rightmost lane's centre line: a number of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """OpenSCENARIO 1.0-1.3 (.xosc): read into an lcp Scenario with a storyboard script, write
 an lcp Scenario as .xosc + .xodr.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """An lcp scenario as OpenSCENARIO 1.2 + OpenDRIVE, written with scenariogeneration.
 
 The road is one line or arc whose reference line is lane 0's centre (lcptools.formats.xodr),

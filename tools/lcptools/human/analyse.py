@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Figures of one event, human vs lcp, and the totals over events (what `lcp human` reports).
 
 Both sides are measured the same way (`profile`): a lateral path sampled at 10 Hz, its

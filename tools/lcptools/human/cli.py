@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp human EVENTS_DIR` and `lcp fit EVENTS_DIR`: lcp against real human lane changes."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One human event as lcp inputs, tick by tick (what `lcp human` sends lcp-ecu).
 
 Frames of the road (README of the data): s along a fixed straight reference line, d to

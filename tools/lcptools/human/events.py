@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """NGSIM lane-change events (the layout of data/ngsim-us101-lc/README.md), read at run time.
 
 `load_events(dir)` reads events.csv, tracks.csv.gz and lanes.csv.gz into `Event`s: the

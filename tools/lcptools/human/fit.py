@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp fit`: the motion cost weight and the classifier W from human lane changes.
 
 **Motion** (the firm part: complete, not staged events). lcp's lateral duration T comes

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The human side of an event: lateral motion, the request moment and the behaviour label.
 
 Rules (documented in the README, "lcp human"):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Plots of `lcp human`: per-event overlays of the human and lcp lateral paths, histograms."""
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Replay one human event through lcp-ecu in observe mode.
 
 lcp-ecu runs on the stream transport in lockstep (one SIM_SYNC per 20 ms tick), with the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp human` for a list of events: both replay passes, the figures, the summary."""
 
 from __future__ import annotations

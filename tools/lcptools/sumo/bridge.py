@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One co-simulation episode: lcp-ecu (or SUMO's own driver) as the host in SUMO traffic.
 
 Per tick (20 ms = one SUMO step):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp sumo`: lcp-ecu as the host in SUMO traffic, side by side with SUMO's own driver."""
 
 from __future__ import annotations

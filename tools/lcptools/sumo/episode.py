@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """One episode as a job: a picklable description, run in a process of its own.
 
 libsumo holds one simulation per process, so every episode runs in a fresh worker

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Oriented boxes in the plane and their overlap (separating axis theorem)."""
 
 from __future__ import annotations

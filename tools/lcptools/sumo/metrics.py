@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Figures of one co-simulation episode, the same for lcp and for SUMO's driver.
 
 Every figure is computed from the host's recorded truth and the recorded vehicles,

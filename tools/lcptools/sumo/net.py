@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SUMO inputs of a world: the network (netconvert from plain XML) and the demand.
 
 The network depends only on the road, so it is built once per road into a cache

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A user's OpenDRIVE road as the road of a SUMO world (`road.opendrive: FILE`).
 
 The road is read with lcptools.formats.xodr (one road, equal lanes along s); a SUMO world's

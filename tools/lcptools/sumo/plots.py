@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Plots of one co-simulation episode (matplotlib, PNG): top-down view with SUMO's
 vehicles, time series of the host, and lcp's segment/behaviour timeline."""
 

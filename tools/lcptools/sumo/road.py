@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The road of a SUMO world: pieces along s, global lanes, and the Frenet frame.
 
 Frame (the same as the scenario world's): s along the centre line of global lane 0,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """`lcp sweep`: a campaign of co-simulation episodes over a grid, local or on Ray.
 
 Campaign file (YAML, every key checked):

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """SUMO world files (YAML): a road family, its traffic, the host and its request.
 
 Schema (every key is checked; unknown keys are errors; a bad file is one line naming
