@@ -25,6 +25,8 @@ from typing import Any
 
 from websockets.sync.client import connect
 
+from lcptools import jsonio
+
 
 class BrowserError(RuntimeError):
     pass
@@ -57,7 +59,7 @@ class _Cdp:
         msg: dict[str, Any] = {"id": self.n, "method": method, "params": params or {}}
         if session:
             msg["sessionId"] = session
-        self.ws.send(json.dumps(msg))
+        self.ws.send(jsonio.dumps(msg))
         deadline = time.monotonic() + timeout_s
         while True:
             left = deadline - time.monotonic()

@@ -35,6 +35,7 @@ from foxglove.messages import (Color, CubePrimitive, FrameTransform, LinePrimiti
                                Pose, Quaternion, SceneEntity, SceneEntityDeletion, SceneEntityDeletionType,
                                SceneUpdate, TextPrimitive, Timestamp, Vector3)
 
+from lcptools import jsonio
 from lcptools.dbc import database, decode_signals, tick_s
 from lcptools.record import Frame, write_candump, write_csv
 
@@ -122,7 +123,7 @@ RAW_SCHEMA: dict[str, Any] = {
 
 
 def _schema(d: dict[str, Any]) -> foxglove.Schema:
-    return foxglove.Schema(name=d["title"], encoding="jsonschema", data=json.dumps(d).encode())
+    return foxglove.Schema(name=d["title"], encoding="jsonschema", data=jsonio.dumps(d).encode())
 
 
 @lru_cache(maxsize=None)

@@ -21,6 +21,8 @@ from typing import Any, Callable, Iterable, TextIO, cast
 
 import can
 
+from lcptools import jsonio
+
 
 @dataclass(frozen=True)
 class Frame:
@@ -86,7 +88,7 @@ def _cell(v: Any) -> Any:
     if isinstance(v, float):
         return "" if math.isnan(v) else repr(v)
     if isinstance(v, (list, tuple, dict)):
-        return json.dumps(v)
+        return jsonio.dumps(v)
     return v
 
 

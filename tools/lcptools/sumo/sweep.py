@@ -184,7 +184,7 @@ def _yaml_arg(v: Any) -> str:
     """A --set value that `lcp sumo` reads back as the same value (YAML)."""
     if isinstance(v, str) and yaml.safe_load(v) == v:
         return v
-    return json.dumps(v)
+    return jsonio.dumps(v)
 
 
 def command_of(job: Job) -> str:
