@@ -31,7 +31,10 @@ def measure(build: Path = BUILD / "coverage", out: Path | None = None) -> dict[s
     for room in GATES:
         cmd = [str(VENV_PYTHON), "-m", "gcovr", "-r", str(ROOT), "--object-directory", str(build),
                "--filter", f"{ROOT / room}", "--exclude-unreachable-branches", "--exclude-throw-branches",
-               "--gcov-ignore-parse-errors=negative_hits.warn_once_per_file", "--json-summary", "-"]
+               "--gcov-ignore-parse-errors=negative_hits.warn_once_per_file",
+               # the 24 h odometry drive runs hot loops ~1e10 times: real counts, above gcovr's
+               # default 2^32; gcov's bogus counts (GCC bug 68080) are near 2^64
+               "--gcov-suspicious-hits-threshold", "1000000000000", "--json-summary", "-"]
         r = subprocess.run(cmd, capture_output=True, text=True, check=True)
         s = json.loads(r.stdout)
         res[room] = Cover(float(s["line_percent"]), float(s["branch_percent"]),
@@ -43,6 +46,7 @@ def measure(build: Path = BUILD / "coverage", out: Path | None = None) -> dict[s
                         "--filter", str(ROOT / "lib/"), "--filter", str(ROOT / "firmware_sim/"),
                         "--exclude-unreachable-branches", "--exclude-throw-branches",
                         "--gcov-ignore-parse-errors=negative_hits.warn_once_per_file",
+                        "--gcov-suspicious-hits-threshold", "1000000000000",
                         "--html-details", str(out / "index.html"), "--txt", str(out / "coverage.txt")],
                        capture_output=True, text=True, check=True)
     return res
