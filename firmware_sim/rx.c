@@ -112,7 +112,7 @@ static void decode_request(lcp_rx_t *rx, const uint8_t *d)
 {
     struct lcp_dbc_lc_request_t m;
     lcp_dbc_lc_request_unpack(&m, d, 8);
-    rx->request.direction = m.direction < (unsigned)LCP_SIDE_COUNT_ ? (lcp_side_t)m.direction : LCP_SIDE_NONE;
+    rx->request.direction = (uint8_t)(m.direction < (unsigned)LCP_SIDE_COUNT_ ? (lcp_side_t)m.direction : LCP_SIDE_NONE);
     rx->request.has_end = m.has_end;
     rx->request.dist_to_end_m = (lcp_real_t)lcp_dbc_lc_request_dist_to_end_decode(m.dist_to_end);
     rx->request.time_to_end_s = (lcp_real_t)lcp_dbc_lc_request_time_to_end_decode(m.time_to_end);
@@ -233,7 +233,7 @@ static lcp_rx_result_t object_frame(lcp_rx_t *rx, uint32_t id, const uint8_t *d,
             s->obj.rel_s_m = (lcp_real_t)lcp_dbc_obj_a_00_rel_s_decode(m.rel_s);
             s->obj.rel_d_m = (lcp_real_t)lcp_dbc_obj_a_00_rel_d_decode(m.rel_d);
             s->obj.rel_vs_mps = (lcp_real_t)lcp_dbc_obj_a_00_rel_vs_decode(m.rel_vs);
-            s->obj.behaviour = m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP;
+            s->obj.behaviour = (uint8_t)(m.behaviour < (unsigned)LCP_OBJ_COUNT_ ? (lcp_obj_behaviour_t)m.behaviour : LCP_OBJ_KEEP);
             s->have_a = 1;
         } else {
             struct lcp_dbc_obj_b_00_t m;

@@ -215,7 +215,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     }
     lcp_real_t dt_s;
     lcp_err_t ierr = take_inputs(p, now_us, inputs, &dt_s);
-    out->input_error = ierr;
+    out->input_error = (uint8_t)ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
     if (p->plan.origin_end_s_road_m < LCP_FAR_M) {
@@ -247,8 +247,8 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
         lcp_bound_attribute_yield(&p->world, &st.cmd);
         break;
     }
-    out->reason = st.reason;
-    out->check_rule = st.check;
+    out->reason = (uint8_t)st.reason;
+    out->check_rule = (uint8_t)st.check;
     out->candidates = st.candidates;
     out->feasible = st.feasible;
     control(p, &st, out);

@@ -110,7 +110,7 @@ void sim_inputs(const sim_t *w, lcp_inputs_t *in)
             x->behaviour = o->change_to_d > o->d_start ? LCP_OBJ_CHANGE_LEFT : LCP_OBJ_CHANGE_RIGHT;
         }
         if (o->signal != 0) {
-            x->behaviour = (lcp_obj_behaviour_t)o->signal;
+            x->behaviour = (uint8_t)(lcp_obj_behaviour_t)o->signal;
         }
     }
 }
