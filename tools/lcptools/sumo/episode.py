@@ -40,6 +40,8 @@ class Job:
     secoc_key: str | None = None  # key file: authenticated inputs (docs/secoc.md)
     #: Write the episode's MCAP, candump log and per-tick CSV to out.
     artifacts: bool = True
+    #: The RSS judge's parameters (lcptools.sumo.rss.RssParams; None: its defaults).
+    rss: Any = None
 
     @property
     def key(self) -> str:
@@ -92,7 +94,7 @@ def run_job(job: Job) -> dict[str, Any]:
 
     ep = bridge.run_episode(world, job.seed, driver=job.driver, bus_factory=factory, cache=NET_CACHE,
                             transport=job.transport, keep_rows=True, secoc_key=job.secoc_key)
-    m = metrics.episode_metrics(ep)
+    m = metrics.episode_metrics(ep, job.rss)
     m["key"] = job.key
     m["overrides"] = dict(job.overrides)
     if job.out is not None:

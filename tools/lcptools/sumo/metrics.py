@@ -10,7 +10,21 @@ Definitions (documented in the README's `lcp sumo` section):
   crossing: the host's centre passes the line between two lanes;
   new leader / follower: the nearest vehicle ahead / behind in the lane entered, at the
       crossing; time gap = bumper gap / the follower's speed (host for the leader);
-  new follower braking: its most negative acceleration within 3 s after the crossing;
+  new follower braking (follower_brake_mps2 of a crossing gap): its most negative
+      acceleration within 3 s after the crossing, 0 when it does not brake; one value per
+      lane change (crossing into the target lane) that has a new follower;
+  follower braking over many changes: p95 by nearest rank (the smallest value that at
+      least 95 % of the changes do not exceed: sorted[ceil(0.95 n) - 1]), the max, the
+      share of changes at most 2 m/s^2 and the share above 3.5 m/s^2 (also among the
+      discretionary changes: worlds that are not a mandatory family);
+  crossing after an abort decision: the host's centre crosses a lane line (the per-tick
+      lane changes) at a tick after lcp's segment entered ABORTING while the host was
+      still on the origin side (no crossing between the latest entry into MOTION, or the
+      first tick when there is none, and the abort), up to the next entry into MOTION or
+      the episode's end; each such crossing counts (the way over and the way back are 2);
+      always 0 for SUMO's driver (no segment);
+  RSS: lcptools/sumo/rss.py (the share of changes with a dangerous situation for which
+      the host is responsible);
   min TTC: over vehicles overlapping the host laterally, bumper gap / closing speed;
   accel and jerk: longitudinal from the host's acceleration, lateral from the second
       derivative of d; both over a 0.1 s moving average, jerk by differences;
@@ -22,16 +36,52 @@ Definitions (documented in the README's `lcp sumo` section):
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from lcptools.dbc import tick_s
 from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, RULES, SEG_NAMES, max_in_window
 from lcptools.sumo.bridge import Episode
 
+if TYPE_CHECKING:
+    from lcptools.sumo.rss import RssParams
+
 SEG_MOTION, SEG_COMPLETE, SEG_CANCELLED, SEG_ABORTING = 2, 3, 4, 5
 SEG_ADJUST = 1
 LAT_START_MPS = 0.1
 FOLLOWER_WINDOW_S = 3.0
+#: New-follower braking bounds of the campaign summary: a follower that brakes at most
+#: FOLLOWER_BRAKE_OK_MPS2 accepted the cut-in (MOBIL's b_safe); above FOLLOWER_BRAKE_HARD_MPS2
+#: it brakes hard.
+FOLLOWER_BRAKE_OK_MPS2 = 2.0
+FOLLOWER_BRAKE_HARD_MPS2 = 3.5
+
+
+def p95(xs: list[float]) -> float | None:
+    """The 95th percentile by nearest rank: sorted(xs)[ceil(0.95 n) - 1]; None for no values."""
+    if not xs:
+        return None
+    return sorted(xs)[max(0, math.ceil(0.95 * len(xs)) - 1)]
+
+
+def crossings_after_abort(rows: list[dict[str, Any]]) -> int:
+    """Lane-line crossings of the host's centre after an abort decided on the origin side
+    (definition at the top of this file)."""
+    n = 0
+    last_motion, last_cross, abort_at = 0, -1, None
+    for i in range(1, len(rows)):
+        seg, prev = rows[i]["segment"], rows[i - 1]["segment"]
+        if seg == SEG_MOTION and prev != SEG_MOTION:
+            last_motion, abort_at = i, None
+        crossed = rows[i]["lane"] != rows[i - 1]["lane"]
+        if abort_at is not None and crossed:
+            n += 1
+        if crossed:
+            last_cross = i
+        # The row's segment answers the row's host state: a crossing on the tick of the
+        # decision is a crossing before it.
+        if seg == SEG_ABORTING and prev != SEG_ABORTING and last_cross < last_motion:
+            abort_at = i
+    return n
 
 
 def _smooth(xs: list[float], n: int) -> list[float]:
@@ -70,7 +120,10 @@ def _limiting_rules(rows: list[dict[str, Any]], crossings: list[int]) -> tuple[s
     return RULES.get(most, str(most)), (RULES.get(at, str(at)) if at >= 0 else None)
 
 
-def episode_metrics(ep: Episode) -> dict[str, Any]:
+def episode_metrics(ep: Episode, rss_params: RssParams | None = None) -> dict[str, Any]:
+    """The figures of one episode; rss_params: the RSS judge's (rss.py; None: its defaults)."""
+    from lcptools.sumo import rss
+
     w = ep.world
     road = w.road
     rows = ep.rows
@@ -112,6 +165,15 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         while i1 < len(rows) - 1 and sign * vd[i1 + 1] > LAT_START_MPS:
             i1 += 1
         lat_start, lat_end = t[i0], t[i1]
+
+    # RSS over each change: from its lateral start (as above) to the crossing and after.
+    windows = []
+    for ic in cross_into_target:
+        i0 = ic
+        while i0 > 0 and sign * vd[i0 - 1] > LAT_START_MPS:
+            i0 -= 1
+        windows.append((i0, ic))
+    verdicts = rss.judge_changes(rows, hs.length_m, hs.width_m, dt, windows, rss_params or rss.RssParams())
 
     # New leader and follower at each crossing into the target lane.
     gaps = []
@@ -215,6 +277,11 @@ def episode_metrics(ep: Episode) -> dict[str, Any]:
         "lateral_duration_s": round(lat_end - lat_start, 2) if lat_start is not None and lat_end is not None else None,
         "new_leader_time_gap_s": worst("leader_time_gap_s"), "new_follower_time_gap_s": worst("follower_time_gap_s"),
         "new_follower_brake_mps2": worst("follower_brake_mps2", max), "crossing_gaps": gaps,
+        "discretionary": not w.mandatory,
+        "follower_brakes_mps2": [round(g["follower_brake_mps2"], 3) for g in gaps if "follower_brake_mps2" in g],
+        "crossings_after_abort": crossings_after_abort(rows),
+        "rss_changes": len(verdicts), "rss_dangerous": sum(1 for v in verdicts if v["dangerous"]),
+        "rss_host_responsible": sum(1 for v in verdicts if v["host_responsible"]), "rss_verdicts": verdicts,
         "min_ttc_s": finite(min_ttc),
         "peak_lat_accel_mps2": max((abs(x) for x in lat_a[skip:]), default=0.0),
         "peak_lon_accel_mps2": max((abs(x) for x in lon_a[skip:]), default=0.0),

@@ -22,6 +22,20 @@ Campaign file (YAML, every key checked):
       max_switches_per_2s: 1             # behaviour switches in any 2 s window
       max_abort_share: 0.01              # aborts / lateral starts
       max_aborts_after_crossing: 0
+      max_crossings_after_abort: 0       # lane-line crossings after an abort decided before the line
+      max_follower_brake_mps2: 3.5       # the new follower's braking (metrics.py), worst change
+      p95_follower_brake_mps2: 2.0       # ... its 95th percentile over the campaign's changes
+    rss:                                 # the RSS judge (lcptools/sumo/rss.py); every key optional
+      host: {response_time_s: 0.5}       # the host's RSS dynamics (rss.py: keys and defaults)
+      others: {response_time_s: 1.0}     # every other vehicle's
+      lateral_fluctuation_margin_m: 0.1
+
+The new follower's braking is one value per lane change with a new follower (metrics.py);
+the summary gives its max and p95 per group and driver and in total, the share of changes
+at most 2 m/s^2 and above 3.5 m/s^2 (and above 3.5 among discretionary changes),
+crossings after an abort decision, and rss_host_responsible_share: the share of lane
+changes with an RSS-dangerous situation for which the host is responsible (rss.py), for
+lcp and SUMO's driver alike.
 
 Results: one CSV row per episode in OUT/episodes.csv (appended as episodes finish, so a
 campaign that stops resumes where it stopped: episodes already there are skipped; only
@@ -54,11 +68,14 @@ from lcptools import build
 from lcptools.paths import ROOT
 from lcptools.scenario import ScenarioError, _Ctx
 from lcptools.secoc import add_secoc_argument, key_ok
+from lcptools.sumo import metrics, rss
+from lcptools.sumo.rss import RssParams
 from lcptools.sumo.episode import Job, run_job
 from lcptools.sumo.worldfile import WorldError, load
 
 CRITERIA = {"collisions", "collisions_by_host", "overruns", "off_road", "success_min", "success_vs_sumo",
-            "min_follower_time_gap_s", "max_switches_per_2s", "max_abort_share", "max_aborts_after_crossing"}
+            "min_follower_time_gap_s", "max_switches_per_2s", "max_abort_share", "max_aborts_after_crossing",
+            "max_follower_brake_mps2", "p95_follower_brake_mps2", "max_crossings_after_abort"}
 #: Columns that depend on the machine, not on the episode: left out when rows are compared.
 TIMING = ("wall_s", "x_real_time")
 #: The scalar columns of episodes.csv (in this order); dicts/lists go in as JSON.
@@ -66,6 +83,8 @@ CSV_COLUMNS = ["key", "world", "family", "overrides", "seed", "driver", "directi
                "car_following", "transport", "success", "end", "collisions", "collisions_by_host", "sumo_collisions",
                "lc_requested", "lc_completed", "crossings", "returns_after_crossing", "request_to_lateral_s",
                "lateral_duration_s", "new_leader_time_gap_s", "new_follower_time_gap_s", "new_follower_brake_mps2",
+               "discretionary", "follower_brakes_mps2", "crossings_after_abort", "rss_changes", "rss_dangerous",
+               "rss_host_responsible",
                "min_ttc_s", "peak_lat_accel_mps2", "peak_lon_accel_mps2", "peak_lat_jerk_mps3", "peak_lon_jerk_mps3",
                "overrun", "off_road", "stopped_before_end", "starts", "cancels", "cancel_reasons", "aborts",
                "abort_reasons", "aborts_after_crossing", "behaviour_switches", "max_switches_per_2s",
@@ -86,6 +105,7 @@ class Campaign:
     grid: tuple[tuple[str, tuple[Any, ...]], ...]
     criteria: dict[str, Any]
     path: str
+    rss: RssParams = RssParams()
 
     def jobs(self, **kw: Any) -> list[Job]:
         keys = [k for k, _ in self.grid]
@@ -96,7 +116,7 @@ class Campaign:
                 over = dict(zip(keys, combo))
                 for seed in self.seeds:
                     for d in self.drivers:
-                        out.append(Job(world=w, seed=seed, driver=d, overrides=over, **kw))
+                        out.append(Job(world=w, seed=seed, driver=d, overrides=over, rss=self.rss, **kw))
         return out
 
 
@@ -111,7 +131,8 @@ def parse(data: Any, path: str) -> Campaign:
 
 def _parse(data: Any, path: str) -> Campaign:
     c = _Ctx(path)
-    top = c.mapping(data, "(top)", {"name", "description", "worlds", "seeds", "drivers", "grid", "criteria"})
+    top = c.mapping(data, "(top)", {"name", "description", "worlds", "seeds", "drivers", "grid", "criteria",
+                                        "rss"})
     base = Path(path).parent
     worlds = top.get("worlds")
     if not isinstance(worlds, list) or not worlds or not all(isinstance(w, str) for w in worlds):
@@ -143,7 +164,7 @@ def _parse(data: Any, path: str) -> Campaign:
     crit = c.mapping(top.get("criteria"), "criteria", CRITERIA)
     camp = Campaign(name=str(top.get("name", Path(path).stem)), description=str(top.get("description", "")),
                     worlds=tuple(resolved), seeds=tuple(seeds), drivers=tuple(drivers), grid=tuple(grid),
-                    criteria=dict(crit), path=path)
+                    criteria=dict(crit), path=path, rss=rss.parse(top.get("rss"), c))
     # Every world with every grid point must be a valid world: checked now, not mid-campaign.
     for w in camp.worlds:
         keys = [k for k, _ in camp.grid]
@@ -253,6 +274,23 @@ def _stats(rows: list[dict[str, str]]) -> dict[str, Any]:
         xs = col(k)
         return round(fn(xs), 3) if xs else None
 
+    def total(k: str) -> int:
+        return sum(int(_num(r.get(k, "")) or 0) for r in rows)
+
+    # One new-follower braking per lane change (metrics.py), over every episode of the group.
+    brakes: list[float] = []
+    brakes_disc: list[float] = []
+    for r in rows:
+        xs = [float(x) for x in json.loads(r.get("follower_brakes_mps2") or "[]")]
+        brakes += xs
+        if _bool(r.get("discretionary", "")):
+            brakes_disc += xs
+
+    def share(xs: list[float], ok: Callable[[float], bool]) -> float | None:
+        return round(sum(1 for x in xs if ok(x)) / len(xs), 3) if xs else None
+
+    p95 = metrics.p95(brakes)
+    rss_changes = total("rss_changes")
     n = len(rows)
     starts = sum(int(_num(r["starts"]) or 0) for r in rows)
     aborts = sum(int(_num(r["aborts"]) or 0) for r in rows)
@@ -270,12 +308,34 @@ def _stats(rows: list[dict[str, str]]) -> dict[str, Any]:
         "request_to_lateral_s": med("request_to_lateral_s"),
         "lateral_duration_s": med("lateral_duration_s"),
         "follower_time_gap_s_min": worst("new_follower_time_gap_s", min),
-        "follower_brake_mps2_max": worst("new_follower_brake_mps2", max),
+        "follower_brake_mps2_max": round(max(brakes), 3) if brakes else None,
+        "follower_brake_mps2_p95": round(p95, 3) if p95 is not None else None,
+        "follower_brake_changes": len(brakes),
+        "follower_brake_le_2_share": share(brakes, lambda x: x <= metrics.FOLLOWER_BRAKE_OK_MPS2),
+        "follower_brake_gt_3p5_share": share(brakes, lambda x: x > metrics.FOLLOWER_BRAKE_HARD_MPS2),
+        "follower_brake_gt_3p5_share_discretionary": share(brakes_disc,
+                                                           lambda x: x > metrics.FOLLOWER_BRAKE_HARD_MPS2),
+        "crossings_after_abort": total("crossings_after_abort"),
+        "rss_changes": rss_changes, "rss_dangerous": total("rss_dangerous"),
+        "rss_host_responsible": total("rss_host_responsible"),
+        "rss_host_responsible_share": round(total("rss_host_responsible") / rss_changes, 3) if rss_changes else None,
         "min_ttc_s": worst("min_ttc_s", min),
         "peak_lat_accel_mps2_max": worst("peak_lat_accel_mps2", max),
         "max_switches_per_2s": worst("max_switches_per_2s", max),
         "x_real_time_median": med("x_real_time"),
     }
+
+
+#: The criteria keys and the `rss:` key (`lcp sweep --help`; the module docstring explains each).
+CRITERIA_LEGEND = ("campaign criteria keys (checked on lcp's episodes; the module docstring of lcptools/sumo/sweep.py "
+                   "explains each): " + ", ".join(sorted(CRITERIA)) + "; max_follower_brake_mps2 / "
+                   "p95_follower_brake_mps2 bound the new follower's braking per lane change (max / 95th percentile, "
+                   "nearest rank), max_crossings_after_abort the lane-line crossings after an abort decided on the "
+                   "origin side. Campaign key rss: {host: {...}, others: {...}, lateral_fluctuation_margin_m, "
+                   "before_s, after_s, step_s}: the RSS judge's parameters (response_time_s, accel_max_mps2, "
+                   "brake_min_mps2, brake_max_mps2, brake_min_correct_mps2, lat_accel_max_mps2, lat_brake_min_mps2; "
+                   "defaults in lcptools/sumo/rss.py); rssH = the share of lane changes with an RSS-dangerous "
+                   "situation the host is responsible for.")
 
 
 #: Short names of common grid keys in group labels.
@@ -307,7 +367,10 @@ SUMMARY_COLUMNS = [("episodes", "n", 3), ("success", "succ", 5), ("collisions", 
                    ("abort_share", "abrt", 5),
                    ("aborts_after_crossing", "aXc", 3), ("request_to_lateral_s", "t_req", 5),
                    ("lateral_duration_s", "t_lat", 5), ("follower_time_gap_s_min", "tgFmin", 6),
-                   ("follower_brake_mps2_max", "brkMax", 6), ("min_ttc_s", "ttcMin", 6),
+                   ("follower_brake_mps2_max", "brkMax", 6), ("follower_brake_mps2_p95", "brkP95", 6),
+                   ("follower_brake_le_2_share", "brk<=2", 6), ("follower_brake_gt_3p5_share", "brk>3.5", 7),
+                   ("crossings_after_abort", "xAb", 3), ("rss_host_responsible_share", "rssH", 5),
+                   ("min_ttc_s", "ttcMin", 6),
                    ("peak_lat_accel_mps2_max", "aLatMx", 6), ("max_switches_per_2s", "sw2s", 4),
                    ("x_real_time_median", "xRT", 5)]
 
@@ -341,7 +404,10 @@ MD_COLUMNS = [("episodes", "n"), ("success", "success"), ("collisions", "collisi
               ("stopped_before_end", "stopped"),
               ("abort_share", "aborts/starts"), ("aborts_after_crossing", "aborts after crossing"),
               ("lateral_duration_s", "lateral s (median)"), ("follower_time_gap_s_min", "follower gap s (min)"),
-              ("follower_brake_mps2_max", "follower brake (max)"), ("max_switches_per_2s", "switches/2 s (max)")]
+              ("follower_brake_mps2_max", "follower brake (max)"), ("follower_brake_mps2_p95", "follower brake (p95)"),
+              ("follower_brake_le_2_share", "follower brake <= 2"), ("follower_brake_gt_3p5_share", "follower brake > 3.5"),
+              ("crossings_after_abort", "crossings after abort"),
+              ("rss_host_responsible_share", "RSS: host responsible"), ("max_switches_per_2s", "switches/2 s (max)")]
 
 
 def markdown(summary: dict[str, Any], name: str) -> str:
@@ -374,6 +440,15 @@ def check_criteria(crit: dict[str, Any], summary: dict[str, Any]) -> list[tuple[
     if "max_aborts_after_crossing" in crit:
         add("max_aborts_after_crossing", lcp["aborts_after_crossing"] <= crit["max_aborts_after_crossing"],
             f"{lcp['aborts_after_crossing']} (limit {crit['max_aborts_after_crossing']})")
+    if "max_crossings_after_abort" in crit:
+        add("max_crossings_after_abort", lcp["crossings_after_abort"] <= crit["max_crossings_after_abort"],
+            f"{lcp['crossings_after_abort']} (limit {crit['max_crossings_after_abort']})")
+    for key, st_key in (("max_follower_brake_mps2", "follower_brake_mps2_max"),
+                        ("p95_follower_brake_mps2", "follower_brake_mps2_p95")):
+        if key in crit:
+            v = lcp.get(st_key)
+            add(key, v is None or v <= crit[key],
+                f"{v} over {lcp.get('follower_brake_changes', 0)} changes with a new follower (max {crit[key]})")
     if "success_min" in crit:
         add("success_min", (lcp["success"] or 0.0) >= crit["success_min"], f"{lcp['success']} (min {crit['success_min']})")
     if crit.get("success_vs_sumo"):
@@ -569,7 +644,7 @@ def add_parser(sub: Any) -> None:
         "drivers), append one CSV row per episode to OUT/episodes.csv (a rerun resumes), print the summary "
         "(median / worst per group, lcp vs SUMO's driver), write summary.json and a plot. Exit 1 when a "
         "criterion of the campaign is missed or an episode fails to run, 2 on a bad campaign or world file.",
-        epilog=SUMMARY_LEGEND)
+        epilog=SUMMARY_LEGEND + "\n\n" + CRITERIA_LEGEND)
     p.add_argument("campaign", help="campaign file, e.g. tools/campaigns/smoke.yaml")
     p.add_argument("--engine", choices=["local", "ray"], default="local",
                    help="local: a process pool on this machine (default); ray: Ray tasks")
