@@ -134,6 +134,16 @@ class Vehicle:
     a_mps2: float = 0.0
 
 
+@dataclass(frozen=True)
+class Verdict:
+    """ad-rss's state of one neighbour at one tick."""
+    lon_safe: bool
+    lat_safe: bool
+    lon_evaluator: str  # e.g. LongitudinalDistanceSameDirectionEgoFront (the host ahead)
+    lon_safe_distance_m: float
+    lon_distance_m: float
+
+
 class Judge:
     """Feeds ad-rss one tick after the other (its history matters) and applies the blame rule."""
 
@@ -178,9 +188,8 @@ class Judge:
         st.speed_range.minimum = st.speed_range.maximum = speed
         return o
 
-    def states(self, host: Vehicle, others: list[Vehicle]) -> dict[int, tuple[bool, bool, str]]:
-        """ad-rss's verdict for one tick: per neighbour (longitudinal safe, lateral safe,
-        longitudinal evaluator name)."""
+    def states(self, host: Vehicle, others: list[Vehicle]) -> dict[int, Verdict]:
+        """ad-rss's verdict for one tick, per neighbour within NEAR_D_M laterally."""
         ad = self.ad
         W, P = ad.rss.world, ad.physics
         near = [o for o in others if abs(o.d_m - host.d_m) <= NEAR_D_M]
@@ -215,16 +224,19 @@ class Judge:
             raise RuntimeError(f"ad-rss rejected the world model at time index {self.time_index}")
         out = {}
         for s in snap.individual_responses:
-            lon = s.longitudinal_state
-            out[int(s.object_id)] = (bool(lon.is_safe), bool(s.lateral_state_left.is_safe and s.lateral_state_right.is_safe),
-                                     str(lon.rss_state_information.evaluator))
+            lon, info = s.longitudinal_state, s.longitudinal_state.rss_state_information
+            out[int(s.object_id)] = Verdict(bool(lon.is_safe),
+                                            bool(s.lateral_state_left.is_safe and s.lateral_state_right.is_safe),
+                                            str(info.evaluator), float(info.safe_distance.mDistance),
+                                            float(info.current_distance.mDistance))
         return out
 
     def step(self, t_s: float, host: Vehicle, others: list[Vehicle]) -> None:
         """Judge one tick (ticks in order, t_s increasing)."""
         by_id = {o.oid: o for o in others}
         ph = self.p.host
-        for oid, (lon_ok, lat_ok, evaluator) in self.states(host, others).items():
+        for oid, verdict in self.states(host, others).items():
+            lon_ok, lat_ok, evaluator = verdict.lon_safe, verdict.lat_safe, verdict.lon_evaluator
             if lon_ok or lat_ok:
                 self.last_safe[oid] = (lon_ok, lat_ok)
                 self.blame.pop(oid, None)
