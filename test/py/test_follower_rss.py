@@ -226,3 +226,8 @@ def test_traffic_family_campaigns() -> None:
             assert c.worlds == camps[base].worlds and c.seeds == camps[base].seeds
             assert set(camps[base].criteria) < set(c.criteria)
             assert c.criteria["max_crossings_after_abort"] == 0
+
+
+def test_a_crossing_after_an_abort_flags_the_episode() -> None:
+    assert sweep.flag_of({"success": True, "crossings_after_abort": 2}) == "flagged: crossings_after_abort"
+    assert sweep.flag_of({"success": True, "crossings_after_abort": 0}) == ""

@@ -192,10 +192,12 @@ def load_campaign(path: str | Path) -> Campaign:
 
 def flag_of(m: dict[str, Any]) -> str:
     """Why an episode is worth a look: `failed` (not a success), `flagged: ...` (a success
-    with a collision, an abort after the crossing, a return, a stop before the end), or ''."""
+    with a collision, an abort after the crossing, a return, a crossing after an abort
+    decided before the line, a stop before the end), or ''."""
     if not m.get("success"):
         return "failed: " + str(m.get("end", ""))
-    why = [k for k in ("collisions", "aborts_after_crossing", "returns_after_crossing") if m.get(k)]
+    why = [k for k in ("collisions", "aborts_after_crossing", "returns_after_crossing", "crossings_after_abort")
+           if m.get(k)]
     if m.get("stopped_before_end"):
         why.append("stopped_before_end")
     return "flagged: " + ", ".join(why) if why else ""
