@@ -213,6 +213,9 @@ def test_campaign_rss_key(tmp_path: Path) -> None:
     f.write_text(base + "rss: {host: {response_time_s: -1}}\n")
     with pytest.raises(WorldError, match=r"rss.host.response_time_s: expected a number"):
         sweep.load_campaign(f)
+    f.write_text(base + "rss: {others: {brake_max_mps2: 3.0}}\n")  # below brake_min (4): ad-rss would reject it
+    with pytest.raises(WorldError, match=r"rss.others: expected brake_max_mps2 >= brake_min_mps2"):
+        sweep.load_campaign(f)
 
 
 def test_traffic_family_campaigns() -> None:

@@ -80,8 +80,14 @@ def parse(raw: Any, ctx: Any) -> RssParams:
     def actor(key: str, dflt: Actor) -> Actor:
         a = ctx.mapping(top.get(key), f"rss.{key}", ACTOR_KEYS)
         hi = {"response_time_s": 10.0}
-        return Actor(**{k: ctx.num(a, k, f"rss.{key}", getattr(dflt, k), 0.01 if k == "response_time_s" else 0.0,
-                                   hi.get(k, 20.0)) for k in sorted(ACTOR_KEYS)})
+        lo = {"response_time_s": 0.01, "lat_brake_min_mps2": 0.01, "brake_min_correct_mps2": 0.01}
+        out = Actor(**{k: ctx.num(a, k, f"rss.{key}", getattr(dflt, k), lo.get(k, 0.0), hi.get(k, 20.0))
+                       for k in sorted(ACTOR_KEYS)})
+        # RSS's (and ad-rss's) order of the braking bounds.
+        if not out.brake_max_mps2 >= out.brake_min_mps2 >= out.brake_min_correct_mps2:
+            ctx.fail(f"rss.{key}", "brake_max_mps2 >= brake_min_mps2 >= brake_min_correct_mps2",
+                     (out.brake_max_mps2, out.brake_min_mps2, out.brake_min_correct_mps2))
+        return out
 
     return RssParams(host=actor("host", base.host), others=actor("others", base.others),
                      lateral_fluctuation_margin_m=ctx.num(top, "lateral_fluctuation_margin_m", "rss",
