@@ -307,6 +307,7 @@ COLUMNS = [("world", "world", 14), ("driver", "drv", 4), ("seed", "seed", 4), ("
            ("new_leader_time_gap_s", "tg_ld", 5), ("new_follower_time_gap_s", "tg_fl", 5),
            ("new_follower_brake_mps2", "brk", 4), ("min_ttc_s", "ttc", 5), ("peak_lat_accel_mps2", "aLat", 4),
            ("peak_lon_accel_mps2", "aLon", 4), ("aborts", "abrt", 4), ("cancels", "cncl", 4),
+           ("crossings_after_abort", "xAb", 3), ("rss_host_responsible", "rssH", 4),
            ("max_switches_per_2s", "sw2s", 4), ("x_real_time", "xRT", 5)]
 
 
