@@ -234,3 +234,14 @@ def test_traffic_family_campaigns() -> None:
 def test_a_crossing_after_an_abort_flags_the_episode() -> None:
     assert sweep.flag_of({"success": True, "crossings_after_abort": 2}) == "flagged: crossings_after_abort"
     assert sweep.flag_of({"success": True, "crossings_after_abort": 0}) == ""
+
+
+def test_how_deep_into_the_rss_zone() -> None:
+    """lon_ratio_min: gap / RSS safe distance over the dangerous ticks; at equal speeds the
+    gap stays, so it is the starting gap over the formula's distance."""
+    p = rss.RssParams()
+    d_safe = rss_safe_distance(25.0, 25.0, p.others, p.host)
+    j, _ = cut_in(0.5 * d_safe, 25.0)
+    assert j.lon_ratio_min == pytest.approx(0.5, abs=1e-6)
+    j, _ = cut_in(150.0, 25.0)
+    assert j.lon_ratio_min is None

@@ -30,6 +30,9 @@ no blame time in the window and is counted dangerous, not attributed.
 
 A lane change (metrics.py: a crossing into the target lane) is judged over its window:
 from BEFORE_S ahead of its lateral start to AFTER_S after the crossing, every STEP_S.
+How deep a change went into RSS's unsafe zone: lon_ratio_min, the least longitudinal
+distance / RSS safe longitudinal distance over the dangerous ticks of the situations that
+became dangerous in the window (1 at RSS's bound, 0 bumper to bumper).
 """
 
 from __future__ import annotations
@@ -165,6 +168,9 @@ class Judge:
         self.blame: dict[int, dict[str, Any]] = {}
         self.dangerous = False
         self.unattributed = False
+        #: The least longitudinal distance / RSS safe distance over the dangerous ticks
+        #: (1: at RSS's bound, 0: bumper to bumper); None while nothing was dangerous.
+        self.lon_ratio_min: float | None = None
         self.responsible = False
         self.events: list[dict[str, Any]] = []
 
@@ -258,6 +264,9 @@ class Judge:
                 if before is None:
                     self.unattributed = True
                 self.blame[oid] = b
+            if (b["lat"] or b["lon"]) and verdict.lon_safe_distance_m > 0:
+                ratio = verdict.lon_distance_m / verdict.lon_safe_distance_m
+                self.lon_ratio_min = ratio if self.lon_ratio_min is None else min(self.lon_ratio_min, ratio)
             dt = t_s - b["t_b"]
             why = None
             if b["lat"]:
@@ -299,6 +308,7 @@ def judge_changes(rows: list[dict[str, Any]], host_length_m: float, host_width_m
             j.step(r["t"], host, others)
         names = {v: k for k, v in ids.items()}
         out.append({"dangerous": j.dangerous, "host_responsible": j.responsible, "unattributed": j.unattributed,
+                    "lon_ratio_min": None if j.lon_ratio_min is None else round(j.lon_ratio_min, 3),
                     "events": [dict(e, object=names.get(e["object"], str(e["object"]))) for e in j.events]})
     return out
 

@@ -35,7 +35,8 @@ the summary gives its max and p95 per group and driver and in total, the share o
 at most 2 m/s^2 and above 3.5 m/s^2 (and above 3.5 among discretionary changes),
 crossings after an abort decision, and rss_host_responsible_share: the share of lane
 changes with an RSS-dangerous situation for which the host is responsible (rss.py), for
-lcp and SUMO's driver alike.
+lcp and SUMO's driver alike, and rss_lon_ratio_median: how deep those changes went into
+RSS's unsafe zone (the median of each episode's least gap / RSS safe gap).
 
 Results: one CSV row per episode in OUT/episodes.csv (appended as episodes finish, so a
 campaign that stops resumes where it stopped: episodes already there are skipped; only
@@ -84,7 +85,7 @@ CSV_COLUMNS = ["key", "world", "family", "overrides", "seed", "driver", "directi
                "lc_requested", "lc_completed", "crossings", "returns_after_crossing", "request_to_lateral_s",
                "lateral_duration_s", "new_leader_time_gap_s", "new_follower_time_gap_s", "new_follower_brake_mps2",
                "discretionary", "follower_brakes_mps2", "crossings_after_abort", "rss_changes", "rss_dangerous",
-               "rss_host_responsible",
+               "rss_host_responsible", "rss_lon_ratio_min",
                "min_ttc_s", "peak_lat_accel_mps2", "peak_lon_accel_mps2", "peak_lat_jerk_mps3", "peak_lon_jerk_mps3",
                "overrun", "off_road", "stopped_before_end", "starts", "cancels", "cancel_reasons", "aborts",
                "abort_reasons", "aborts_after_crossing", "behaviour_switches", "max_switches_per_2s",
@@ -321,6 +322,7 @@ def _stats(rows: list[dict[str, str]]) -> dict[str, Any]:
         "rss_changes": rss_changes, "rss_dangerous": total("rss_dangerous"),
         "rss_host_responsible": total("rss_host_responsible"),
         "rss_host_responsible_share": round(total("rss_host_responsible") / rss_changes, 3) if rss_changes else None,
+        "rss_lon_ratio_median": med("rss_lon_ratio_min"),
         "min_ttc_s": worst("min_ttc_s", min),
         "peak_lat_accel_mps2_max": worst("peak_lat_accel_mps2", max),
         "max_switches_per_2s": worst("max_switches_per_2s", max),
@@ -337,7 +339,8 @@ CRITERIA_LEGEND = ("campaign criteria keys (checked on lcp's episodes; the modul
                    "before_s, after_s, step_s}: the RSS judge's parameters (response_time_s, accel_max_mps2, "
                    "brake_min_mps2, brake_max_mps2, brake_min_correct_mps2, lat_accel_max_mps2, lat_brake_min_mps2; "
                    "defaults in lcptools/sumo/rss.py); rssH = the share of lane changes with an RSS-dangerous "
-                   "situation the host is responsible for.")
+                   "situation the host is responsible for; rssGap = the median over episodes of the least "
+                   "longitudinal gap / RSS safe gap in the situations a change made dangerous.")
 
 
 #: Short names of common grid keys in group labels.
@@ -372,7 +375,7 @@ SUMMARY_COLUMNS = [("episodes", "n", 3), ("success", "succ", 5), ("collisions", 
                    ("follower_brake_mps2_max", "brkMax", 6), ("follower_brake_mps2_p95", "brkP95", 6),
                    ("follower_brake_le_2_share", "brk<=2", 6), ("follower_brake_gt_3p5_share", "brk>3.5", 7),
                    ("crossings_after_abort", "xAb", 3), ("rss_host_responsible_share", "rssH", 5),
-                   ("min_ttc_s", "ttcMin", 6),
+                   ("rss_lon_ratio_median", "rssGap", 6), ("min_ttc_s", "ttcMin", 6),
                    ("peak_lat_accel_mps2_max", "aLatMx", 6), ("max_switches_per_2s", "sw2s", 4),
                    ("x_real_time_median", "xRT", 5)]
 
@@ -409,7 +412,8 @@ MD_COLUMNS = [("episodes", "n"), ("success", "success"), ("collisions", "collisi
               ("follower_brake_mps2_max", "follower brake (max)"), ("follower_brake_mps2_p95", "follower brake (p95)"),
               ("follower_brake_le_2_share", "follower brake <= 2"), ("follower_brake_gt_3p5_share", "follower brake > 3.5"),
               ("crossings_after_abort", "crossings after abort"),
-              ("rss_host_responsible_share", "RSS: host responsible"), ("max_switches_per_2s", "switches/2 s (max)")]
+              ("rss_host_responsible_share", "RSS: host responsible"), ("rss_lon_ratio_median", "RSS: gap / safe gap"),
+              ("max_switches_per_2s", "switches/2 s (max)")]
 
 
 def markdown(summary: dict[str, Any], name: str) -> str:
