@@ -245,3 +245,26 @@ def test_how_deep_into_the_rss_zone() -> None:
     assert j.lon_ratio_min == pytest.approx(0.5, abs=1e-6)
     j, _ = cut_in(150.0, 25.0)
     assert j.lon_ratio_min is None
+
+
+@pytest.mark.parametrize("brakes, responsible", [(False, True), (True, False)])
+def test_closing_on_a_leader_is_a_longitudinal_conflict(brakes: bool, responsible: bool) -> None:
+    """The host in its lane closes on a slower leader: the longitudinal distance is lost
+    last, the host is the rear vehicle and must brake by brake_min after its response
+    time; braking harder than that is RSS's proper response."""
+    p = rss.RssParams()
+    j = rss.Judge(p)
+    s_h, v_h, s_l, a_h = 0.0, 30.0, 150.0 + LEN, 0.0
+    for k in range(80):
+        t = 0.1 * k
+        j.step(t, rss.Vehicle(0, s_h, 0.0, LEN, WID, v_h, 0.0, a_h), [rss.Vehicle(1, s_l, 0.0, LEN, WID, 20.0, 0.0)])
+        if j.dangerous and brakes:
+            a_h = -5.0
+        v_h = max(0.0, v_h + a_h * 0.1)
+        s_h += v_h * 0.1
+        s_l += 20.0 * 0.1
+    # The formula: the host (rear, rho 0.5 s) at 30 m/s behind 20 m/s needs more than 150 m only later.
+    assert rss_safe_distance(30.0, 20.0, p.host, p.others) < 150.0
+    assert j.dangerous and j.responsible is responsible
+    if responsible:
+        assert j.events[0]["conflict"] == "longitudinal"
