@@ -247,24 +247,25 @@ def test_how_deep_into_the_rss_zone() -> None:
     assert j.lon_ratio_min is None
 
 
-@pytest.mark.parametrize("brakes, responsible", [(False, True), (True, False)])
-def test_closing_on_a_leader_is_a_longitudinal_conflict(brakes: bool, responsible: bool) -> None:
-    """The host in its lane closes on a slower leader: the longitudinal distance is lost
-    last, the host is the rear vehicle and must brake by brake_min after its response
-    time; braking harder than that is RSS's proper response."""
+@pytest.mark.parametrize("a_response, responsible", [(0.0, True), (-3.0, True), (-5.0, False)])
+def test_a_braking_leader_is_a_longitudinal_conflict(a_response: float, responsible: bool) -> None:
+    """The host follows its leader in its lane at a safe distance; the leader brakes at
+    brake_max: the longitudinal distance is lost last, the host is the rear vehicle and
+    must brake by at least brake_min (4 m/s^2) after its response time (0.5 s): braking
+    3 m/s^2 is not enough, 5 m/s^2 is RSS's proper response."""
     p = rss.RssParams()
+    gap0 = 95.0
+    assert gap0 > rss_safe_distance(30.0, 30.0, p.host, p.others)  # safe before the leader brakes
     j = rss.Judge(p)
-    s_h, v_h, s_l, a_h = 0.0, 30.0, 150.0 + LEN, 0.0
+    s_h, v_h, a_h, s_l, v_l = 0.0, 30.0, 0.0, gap0 + LEN, 30.0
     for k in range(80):
         t = 0.1 * k
-        j.step(t, rss.Vehicle(0, s_h, 0.0, LEN, WID, v_h, 0.0, a_h), [rss.Vehicle(1, s_l, 0.0, LEN, WID, 20.0, 0.0)])
-        if j.dangerous and brakes:
-            a_h = -5.0
-        v_h = max(0.0, v_h + a_h * 0.1)
-        s_h += v_h * 0.1
-        s_l += 20.0 * 0.1
-    # The formula: the host (rear, rho 0.5 s) at 30 m/s behind 20 m/s needs more than 150 m only later.
-    assert rss_safe_distance(30.0, 20.0, p.host, p.others) < 150.0
+        a_l = -p.others.brake_max_mps2 if t >= 1.0 else 0.0
+        j.step(t, rss.Vehicle(0, s_h, 0.0, LEN, WID, v_h, 0.0, a_h), [rss.Vehicle(1, s_l, 0.0, LEN, WID, v_l, 0.0, a_l)])
+        if j.dangerous:
+            a_h = a_response
+        v_h, v_l = max(0.0, v_h + a_h * 0.1), max(0.0, v_l + a_l * 0.1)
+        s_h, s_l = s_h + v_h * 0.1, s_l + v_l * 0.1
     assert j.dangerous and j.responsible is responsible
     if responsible:
         assert j.events[0]["conflict"] == "longitudinal"
