@@ -4,7 +4,7 @@
 # libmbedcrypto is linked, so lcp-ecu needs no mbedTLS shared library where it runs (the VM).
 find_path(MBEDTLS_INCLUDE_DIR mbedtls/cmac.h REQUIRED)
 find_library(MBEDCRYPTO_LIBRARY NAMES libmbedcrypto.a mbedcrypto REQUIRED)
-add_library(lcp_ecu_core STATIC e2e.c rx.c secoc.c tx.c gate.c config_file.c ecu.c stream.c socketcan.c)
+add_library(lcp_ecu_core STATIC e2e.c rx.c secoc.c tx.c gate.c config_file.c ecu.c stream.c socketcan.c input_record.c)
 target_include_directories(lcp_ecu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(lcp_ecu_core SYSTEM PUBLIC ${MBEDTLS_INCLUDE_DIR})
 target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc ${MBEDCRYPTO_LIBRARY} PRIVATE lcp_flags)

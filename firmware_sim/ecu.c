@@ -37,6 +37,7 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
     if (lcp_planner_init(&e->planner, &c) != LCP_OK) {
         return -1;
     }
+    e->cfg = c;
     lcp_rx_init(&e->rx);
     lcp_secoc_init_off(&e->secoc);
     lcp_tx_init(&e->tx);
@@ -101,12 +102,12 @@ static unsigned add_secoc_diag(const lcp_ecu_t *e, lcp_tx_frame_t out[LCP_TX_MAX
 
 unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES])
 {
-    lcp_inputs_t in;
-    uint8_t faults = lcp_rx_fill_inputs(&e->rx, now_us, e->bus_clock, &in);
-    lcp_planner_tick(&e->planner, now_us, &in, &e->out);
+    const lcp_inputs_t *in = &e->in;
+    uint8_t faults = lcp_rx_fill_inputs(&e->rx, now_us, e->bus_clock, &e->in);
+    lcp_planner_tick(&e->planner, now_us, in, &e->out);
     /* The gate works in double whatever the core's real type: convert at the edge. */
     double a_mps2 = e->out.accel_mps2, kappa_1pm = e->out.curvature_1pm, steer_rad = e->out.steer_angle_rad;
-    lcp_gate_apply(&e->gate, &e->gate_cfg, in.host.speed_mps, (double)e->period_us * 1e-6, &a_mps2, &kappa_1pm,
+    lcp_gate_apply(&e->gate, &e->gate_cfg, in->host.speed_mps, (double)e->period_us * 1e-6, &a_mps2, &kappa_1pm,
                    &steer_rad);
     e->out.accel_mps2 = (lcp_real_t)a_mps2;
     e->out.curvature_1pm = (lcp_real_t)kappa_1pm;

@@ -44,6 +44,8 @@ typedef struct {
     uint32_t tx_dropped, rx_errors;
     uint64_t frames_in, frames_out;
     uint8_t last_faults;
+    lcp_config_t cfg;        /* the planner's config in effect (tick_s = the period) */
+    lcp_inputs_t in;         /* the inputs of the last tick (--record-inputs) */
     lcp_outputs_t out;
 } lcp_ecu_t;
 

@@ -3,6 +3,7 @@
  *
  *   lcp-ecu --iface vcan0 [--clock realtime|bus] [--period-ms 20] [--config FILE] [--log FILE]
  *   lcp-ecu --stream IN --out OUT [--clock bus|trace] [--period-ms 20] [--config FILE] [--log FILE]
+ *   either with [--record-inputs FILE]: each tick's planner inputs (docs/recorded-inputs.md)
  *
  * Exit codes: 0 clean stop (SIGINT/SIGTERM or end of stream), 1 bad config file,
  * 2 missing/down interface or no CAN in the kernel, 3 I/O error, 64 bad usage.
@@ -26,6 +27,7 @@
 
 #include "config_file.h"
 #include "ecu.h"
+#include "input_record.h"
 #include "transport.h"
 
 #define EXIT_CONFIG 1
@@ -34,7 +36,7 @@
 #define EXIT_USAGE 64
 
 typedef struct {
-    const char *iface, *stream_in, *stream_out, *config, *log;
+    const char *iface, *stream_in, *stream_out, *config, *log, *record_inputs;
     const char *clock; /* realtime | bus | trace */
     unsigned period_ms;
     int period_given;
@@ -51,6 +53,8 @@ typedef struct {
 
 static lcp_ecu_t g_ecu; /* planner + rx/tx state, sizeof ~60 KiB with 32 objects: static, not on the stack */
 static FILE *g_log;
+static FILE *g_record;  /* --record-inputs */
+static int g_record_failed;
 
 static void usage(FILE *f)
 {
@@ -66,6 +70,8 @@ static void usage(FILE *f)
             "  --config FILE   planner overrides, 'key = value' lines (see firmware_sim/config_file.h);\n"
             "                  secoc.key_file = KEYFILE requires authenticated inputs (docs/secoc.md)\n"
             "  --log FILE      event log (changes of segment, reason, limiting rule, check, faults)\n"
+            "  --record-inputs FILE  write the config and each tick's time and planner inputs to FILE\n"
+            "                  (binary, versioned: docs/recorded-inputs.md; tools/lcptools/recorded_inputs.py)\n"
             "  --print-config  print the planner config in effect (defaults + --config) as a config file\n"
             "  --version       print the version (the repository's VERSION file) and exit\n");
 }
@@ -218,6 +224,10 @@ static int do_tick(uint64_t now_us, uint32_t tick, int timed, emit_fn emit, void
         }
     }
     log_events(now_us, &g_ecu.out, g_ecu.last_faults);
+    if (g_record != NULL && !g_record_failed && lcp_inrec_write(g_record, now_us, &g_ecu.in) != 0) {
+        g_record_failed = 1; /* reported once at exit; the ECU keeps running */
+        fprintf(stderr, "lcp-ecu: writing --record-inputs: %s\n", strerror(errno));
+    }
     return emit_all(out, n, now_us, emit, ctx);
 }
 
@@ -587,6 +597,7 @@ int main(int argc, char **argv)
         {"out", required_argument, NULL, 'o'},   {"clock", required_argument, NULL, 'c'},
         {"period-ms", required_argument, NULL, 'p'}, {"config", required_argument, NULL, 'f'},
         {"log", required_argument, NULL, 'l'},   {"help", no_argument, NULL, 'h'},
+        {"record-inputs", required_argument, NULL, 'R'},
         {"print-config", no_argument, NULL, 'P'}, {"version", no_argument, NULL, 'V'},
         {NULL, 0, NULL, 0},
     };
@@ -599,6 +610,7 @@ int main(int argc, char **argv)
         case 'c': o.clock = optarg; break;
         case 'f': o.config = optarg; break;
         case 'l': o.log = optarg; break;
+        case 'R': o.record_inputs = optarg; break;
         case 'p': {
             char *end;
             unsigned long v = strtoul(optarg, &end, 10);
@@ -705,6 +717,13 @@ int main(int argc, char **argv)
             return EXIT_IO;
         }
     }
+    if (o.record_inputs != NULL) {
+        g_record = fopen(o.record_inputs, "wb");
+        if (g_record == NULL || lcp_inrec_begin(g_record, &g_ecu.cfg) != 0) {
+            fprintf(stderr, "lcp-ecu: cannot write --record-inputs %s: %s\n", o.record_inputs, strerror(errno));
+            return EXIT_IO;
+        }
+    }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -717,6 +736,12 @@ int main(int argc, char **argv)
     lcp_ecu_free(&g_ecu);
     if (g_log != NULL && fclose(g_log) != 0) {
         sys_fail("closing the log");
+        rc = rc == 0 ? EXIT_IO : rc;
+    }
+    if (g_record != NULL && (fclose(g_record) != 0 || g_record_failed)) {
+        if (!g_record_failed) {
+            sys_fail("closing --record-inputs");
+        }
         rc = rc == 0 ? EXIT_IO : rc;
     }
     return rc;

@@ -29,13 +29,14 @@ SIM_SYNC_ID = 0x100
 
 class StreamBus(can.BusABC):
     def __init__(self, channel: Any = "lcp0", ecu: str | Path | None = None, config: str | Path | None = None,
-                 **kwargs: Any) -> None:
+                 ecu_args: list[str] | None = None, **kwargs: Any) -> None:
         from lcptools.paths import ecu_binary
 
         exe = str(ecu or ecu_binary())
         argv = [exe, "--stream", "-", "--out", "-", "--clock", "bus"]
         if config is not None:
             argv += ["--config", str(config)]
+        argv += ecu_args or []  # e.g. --record-inputs FILE
         # Block-buffered pipes: the frames of a tick go out in one write at SIM_SYNC (a
         # line-buffered pipe costs lcp-ecu one wake-up per frame).
         self._proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,

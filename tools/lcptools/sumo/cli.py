@@ -46,9 +46,13 @@ def main(args: Any) -> int:
             print(e, file=sys.stderr)
             return 1
     out = Path(args.out)
+    if args.record_inputs:
+        Path(args.record_inputs).resolve().parent.mkdir(parents=True, exist_ok=True)
     jobs = [episode.Job(world=str(args.world), seed=args.seed, driver=d, overrides=overrides,
                         transport=args.transport, iface=args.iface, preset=args.preset, out=str(out),
-                        plots=not args.no_plots, secoc_key=args.secoc_key) for d in drivers]
+                        plots=not args.no_plots, secoc_key=args.secoc_key,
+                        record_inputs=str(Path(args.record_inputs).resolve()) if args.record_inputs and d == "lcp"
+                        else None) for d in drivers]
     results: list[dict[str, Any]] = []
     bar = tqdm(total=len(jobs), desc=f"{world.name} seed {args.seed}", unit="episode", file=sys.stderr)
     try:
@@ -105,5 +109,7 @@ def add_parser(sub: Any) -> None:
                    help="override a world-file key, e.g. --set traffic.flow_vph_per_lane=2000 (repeatable)")
     p.add_argument("--out", default=str(ROOT / "out" / "sumo"), help="results folder (default out/sumo)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--record-inputs", metavar="FILE", default=None,
+                   help="lcp-ecu records its planner inputs of the lcp episode to FILE (docs/recorded-inputs.md)")
     add_secoc_argument(p)
     p.set_defaults(func=main)

@@ -40,6 +40,8 @@ class Job:
     secoc_key: str | None = None  # key file: authenticated inputs (docs/secoc.md)
     #: Write the episode's MCAP, candump log and per-tick CSV to out.
     artifacts: bool = True
+    #: lcp-ecu records its planner inputs to this file (--record-inputs, docs/recorded-inputs.md).
+    record_inputs: str | None = None
 
     @property
     def key(self) -> str:
@@ -50,10 +52,10 @@ class Job:
 class _SocketcanEcu:
     """lcp-ecu on a SocketCAN interface, behind the bus interface the bridge uses."""
 
-    def __init__(self, iface: str, cfg: Path | None, preset: str) -> None:
+    def __init__(self, iface: str, cfg: Path | None, preset: str, extra: list[str] | None = None) -> None:
         from lcptools.runcmd import ecu_on_iface
 
-        self._cm = ecu_on_iface(iface, cfg, preset)
+        self._cm = ecu_on_iface(iface, cfg, preset, extra=extra)
         self._cm.__enter__()
         try:
             self._bus = can.Bus(interface="socketcan", channel=iface, receive_own_messages=False)
@@ -84,9 +86,11 @@ def run_job(job: Job) -> dict[str, Any]:
     world = worldfile.load(job.world, job.overrides)
     recorded: list[RecordingBus] = []
 
+    extra = ["--record-inputs", job.record_inputs] if job.record_inputs else []
+
     def factory(cfg: Path | None) -> Any:
-        inner: Any = (_SocketcanEcu(job.iface, cfg, job.preset) if job.transport == "socketcan"
-                      else StreamBus(ecu=ecu_binary(job.preset), config=cfg))
+        inner: Any = (_SocketcanEcu(job.iface, cfg, job.preset, extra) if job.transport == "socketcan"
+                      else StreamBus(ecu=ecu_binary(job.preset), config=cfg, ecu_args=extra))
         recorded.append(RecordingBus(inner))
         return recorded[-1]
 

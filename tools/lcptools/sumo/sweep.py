@@ -514,6 +514,11 @@ def main(args: Any) -> int:
                      secoc_key=str(Path(args.secoc_key).resolve()) if args.secoc_key else None)
     if keep != "none":
         jobs = [dataclasses.replace(j, out=str(out / episode_dir(j)), plots=True, artifacts=True) for j in jobs]
+    if getattr(args, "record_inputs", None):
+        rec = Path(args.record_inputs).resolve()
+        rec.mkdir(parents=True, exist_ok=True)
+        jobs = [dataclasses.replace(j, record_inputs=str(rec / f"{Path(episode_dir(j)).name}.lcpin"))
+                if j.driver == "lcp" else j for j in jobs]
     by_key = {j.key: j for j in jobs}
     have = {r["key"] for r in read_rows(csv_path)}
     todo = [j for j in jobs if j.key not in have]
@@ -585,4 +590,7 @@ def add_parser(sub: Any) -> None:
                    help="episodes that keep their MCAP, candump log, per-tick CSV and plots in OUT/episodes/ "
                    "(default failures: failed or flagged episodes; none, all). Every row of episodes.csv has the "
                    "`lcp sumo` command that reruns its episode (column command)")
+    p.add_argument("--record-inputs", metavar="DIR", default=None,
+                   help="lcp-ecu records the planner inputs of every lcp episode it runs to DIR/<episode>.lcpin "
+                   "(docs/recorded-inputs.md; resumed episodes are not rerun, use --fresh)")
     p.set_defaults(func=main)
