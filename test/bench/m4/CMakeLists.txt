@@ -4,7 +4,8 @@
 # image for QEMU mps2-an386 with newlib's semihosting (rdimon). Host builds: the same
 # program for the host (checked against callgrind and used as the host reference of the
 # emulated commands) and the QEMU plugin that counts the instructions.
-set(_m4_sources m4_bench.c ${PROJECT_SOURCE_DIR}/test/bench/bench_seq.c ${PROJECT_SOURCE_DIR}/test/unit/sim_helper.c)
+set(_m4_sources m4_bench.c ${PROJECT_SOURCE_DIR}/test/bench/bench_seq.c ${PROJECT_SOURCE_DIR}/test/unit/sim_helper.c
+                ${PROJECT_SOURCE_DIR}/firmware_sim/input_record.c)
 if(CMAKE_CROSSCOMPILING)
   add_executable(lcp_m4_bench ${_m4_sources} startup_mps2.c)
   target_link_options(lcp_m4_bench PRIVATE --specs=rdimon.specs -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld
@@ -21,5 +22,6 @@ else()
                          -fvisibility=hidden)
 endif()
 target_include_directories(lcp_m4_bench PRIVATE ${PROJECT_SOURCE_DIR}/test/bench ${PROJECT_SOURCE_DIR}/test/unit
+                           ${PROJECT_SOURCE_DIR}/firmware_sim
                            ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(lcp_m4_bench PRIVATE lcp lcp_flags m)
