@@ -31,6 +31,7 @@ lcp_unit_test(test_fsm unit/test_fsm.c)
 lcp_unit_test(test_edges unit/test_edges.c)
 lcp_unit_test(test_reasons unit/test_reasons.c)
 lcp_unit_test(test_decisions unit/test_decisions.c)
+lcp_unit_test(test_fmath unit/test_fmath.c)
 
 # Determinism across optimisation levels: the same 60+ s closed-loop run, built from the
 # same sources at -O0 and at -O2, must print the same hash of every output.

@@ -34,7 +34,7 @@ static lcp_real_t cah_accel(lcp_real_t v, lcp_real_t gap, lcp_real_t v_lead, lcp
 lcp_real_t lcp_idm_accel(const lcp_idm_t *m, lcp_real_t v_mps, lcp_real_t gap_m, lcp_real_t v_lead_mps, lcp_real_t v_desired_mps)
 {
     lcp_real_t v0 = lcp_fmax(v_desired_mps, LCP_R(0.1));
-    lcp_real_t free_term = LCP_R(1.0) - lcp_pow(lcp_fmax(v_mps, LCP_R(0.0)) / v0, m->delta);
+    lcp_real_t free_term = LCP_R(1.0) - lcp_pow_real(lcp_fmax(v_mps, LCP_R(0.0)) / v0, m->delta);
     lcp_real_t inter = LCP_R(0.0);
     if (gap_m >= LCP_R(0.0)) {
         lcp_real_t s_star = m->s0_m + v_mps * m->time_gap_s +

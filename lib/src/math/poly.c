@@ -94,7 +94,7 @@ lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
         lcp_real_t acc = LCP_R(0.0);
         for (unsigned i = 0; i < p->n; ++i) {
             for (unsigned j = 0; j < p->n; ++j) {
-                acc += p->c[i] * p->c[j] * lcp_pow(T, (lcp_real_t)(i + j + 1u)) / (lcp_real_t)(i + j + 1u);
+                acc += p->c[i] * p->c[j] * lcp_powi(T, i + j + 1u) / (lcp_real_t)(i + j + 1u);
             }
         }
         return acc;
