@@ -5,7 +5,9 @@ Prints one table and writes it as JSON (out/bench/bench.json). Wall times are
 measurements on this (shared, noisy) host, not assertions; instruction counts
 (callgrind), sizes and allocation counts are repeatable. --target m4 (or all, the
 default) adds instructions per tick of the float and double builds on an emulated
-Cortex-M4F (QEMU mps2-an386 with our counting plugin; tools/lcptools/m4.py).
+Cortex-M4F (QEMU mps2-an386 with our counting plugin; tools/lcptools/m4.py), and the
+float build on planner inputs recorded from dense SUMO episodes, replayed on the M4F and
+on its host twin with every output bit compared (tools/lcptools/m4_recorded.py).
 """
 
 from __future__ import annotations
@@ -199,9 +201,11 @@ def fmt(x: Any, nd: int = 1) -> str:
     return f"{x:.{nd}f}" if isinstance(x, float) else str(x)
 
 
-def m4_figures(ticks: int, double_ticks: int) -> dict[str, Any]:
+def m4_figures(ticks: int, double_ticks: int, episodes: int = 0, rerecord: bool = False) -> dict[str, Any]:
     """Instructions per tick on the emulated Cortex-M4F, float and double, with the
-    counting method's check against callgrind and the library's size per real type."""
+    counting method's check against callgrind and the library's size per real type;
+    with episodes > 0, the float build on the inputs recorded from that many dense SUMO
+    episodes per family (m4_recorded.py)."""
     from tqdm import tqdm
 
     res: dict[str, Any] = {"ticks": {"float": ticks, "double": double_ticks}, "cpi": m4.CPI,
@@ -212,6 +216,16 @@ def m4_figures(ticks: int, double_ticks: int) -> dict[str, Any]:
         res[f"summary_{real}"] = m4.summary(res["rows"][real])
         res[f"size_{real}"] = m4.lib_size(real)
     res["counting_check"] = m4.counting_check()
+    if episodes > 0:
+        from lcptools import m4_recorded
+
+        n = len(m4_recorded.episodes(episodes))
+        with tqdm(total=n, desc="recording dense SUMO episodes", unit="episode", file=sys.stderr) as bar:
+            paths = m4_recorded.record(episodes, force=rerecord, progress=lambda k, n: bar.update(k - bar.n))
+        with tqdm(total=n, desc="M4F float on recorded inputs", unit="episode", file=sys.stderr) as bar:
+            rec = m4_recorded.measure(paths, progress=lambda k, n: bar.update(1))
+        res["recorded"] = rec.pop("rows")
+        res["recorded_summary"] = rec
     return res
 
 
@@ -226,7 +240,7 @@ def main(args) -> int:
         print("lcp bench: instructions per tick on the emulated Cortex-M4F (QEMU mps2-an386 + counting plugin)",
               file=sys.stderr)
         try:
-            res["m4"] = m4_figures(args.m4_ticks, args.m4_double_ticks)
+            res["m4"] = m4_figures(args.m4_ticks, args.m4_double_ticks, args.m4_episodes, args.m4_rerecord)
         except m4.M4Error as e:
             res["m4"] = {"error": str(e)}
         if target == "m4":
@@ -286,6 +300,12 @@ def report_m4(m: dict[str, Any]) -> str:
              f"{ok(zf['text'] <= m4.BUDGET_TEXT_BYTES)}")
     L.append(f"{'lib/ .data + .bss [B]':<40} {zf['data'] + zf['bss']:>12} {zd['data'] + zd['bss']:>12} {'0':>15}  "
              f"{ok(zf['data'] + zf['bss'] == 0)}")
+    if "recorded" in m:
+        from lcptools import m4_recorded
+
+        L.append(f"\nFloat build on planner inputs recorded from dense SUMO episodes ({m['recorded_summary']['flow_vph_per_lane']} "
+                 f"veh/h/lane; lcp-ecu --record-inputs), replayed on the emulated M4F and on its host twin:")
+        L.append(m4_recorded.table({"rows": m["recorded"], **m["recorded_summary"]}))
     return "\n".join(L)
 
 
@@ -373,6 +393,13 @@ def add_parser(sub) -> None:
                    help="measured ticks per sequence and object count on the emulated M4F, float (default 1000)")
     p.add_argument("--m4-double-ticks", type=int, default=250,
                    help="the same for the double build, ~16x the instructions (default 250)")
+    p.add_argument("--m4-episodes", type=int, default=3,
+                   help="dense SUMO episodes per family (left, right, lane drop; 2000 veh/h/lane) whose recorded "
+                   "inputs the float build replays on the emulated M4F (bench.json m4.recorded; default 3, "
+                   "~20,000 ticks; the issue's 30 episodes: 10; 0 skips)")
+    p.add_argument("--m4-rerecord", action="store_true",
+                   help="record the episodes again (default: reuse build/m4-recordings when made from the same "
+                   "lcp-ecu, world files and episode list)")
     p.add_argument("--out", default=str(ROOT / "out" / "bench"))
     p.add_argument("--no-vcan", action="store_true", help="skip the vcan0 figures (no VM boot)")
     p.add_argument("--no-sumo", action="store_true", help="skip the SUMO co-simulation speed")

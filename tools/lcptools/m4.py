@@ -122,11 +122,9 @@ def _argv(exe: Path, args: list[str], emulated: bool, plugin_arg: str | None) ->
     return [str(exe), *args]
 
 
-def run(exe: Path, args: list[str], *, emulated: bool = True, count: bool = True, mode: str = "tb",
-        timeout_s: float = 1800.0) -> list[Series]:
-    """Run lcp_m4_bench with these arguments; with count, under the plugin (mode tb or
-    insn). Emulated: on qemu-system-arm; else the host twin (under qemu-x86_64 when
-    counting). Returns one Series per series the program reported."""
+def _execute(exe: Path, args: list[str], emulated: bool, count: bool, mode: str,
+             timeout_s: float) -> tuple[str, list[str]]:
+    """Run lcp_m4_bench; its stdout and (with count) the plugin's series lines."""
     if not exe.exists():
         raise M4Error(f"{exe} is not built")
     with tempfile.TemporaryDirectory() as tmp:
@@ -141,8 +139,12 @@ def run(exe: Path, args: list[str], *, emulated: bool = True, count: bool = True
             raise M4Error(f"{argv[0]} {exe.name} {' '.join(args)}: no end within {timeout_s:.0f} s") from e
         if r.returncode:
             raise M4Error(f"{exe.name} {' '.join(args)} exited with {r.returncode}: {(r.stderr or r.stdout).strip()[-500:]}")
-        infos = [json.loads(ln) for ln in r.stdout.splitlines() if ln.startswith("{")]
         lines = counts_file.read_text().splitlines() if count else []
+    return r.stdout, lines
+
+
+def _series(exe: Path, stdout: str, lines: list[str], count: bool) -> list[Series]:
+    infos = [json.loads(ln) for ln in stdout.splitlines() if ln.startswith("{")]
     series = []
     for i, info in enumerate(infos):
         counts: list[int] = []
@@ -157,6 +159,43 @@ def run(exe: Path, args: list[str], *, emulated: bool = True, count: bool = True
             counts = [int(x) for x in f[3:]]
         series.append(Series(info, counts, total))
     return series
+
+
+def run(exe: Path, args: list[str], *, emulated: bool = True, count: bool = True, mode: str = "tb",
+        timeout_s: float = 1800.0) -> list[Series]:
+    """Run lcp_m4_bench with these arguments; with count, under the plugin (mode tb or
+    insn). Emulated: on qemu-system-arm; else the host twin (under qemu-x86_64 when
+    counting). Returns one Series per series the program reported."""
+    stdout, lines = _execute(exe, args, emulated, count, mode, timeout_s)
+    return _series(exe, stdout, lines, count)
+
+
+#: Columns of lcp_m4_bench --replay's per-tick lines (ints; the command bits and the hash hex).
+REPLAY_COLUMNS = ("tick", "segment", "behaviour", "reason", "objects", "candidates", "feasible",
+                  "accel_bits", "curvature_bits", "steer_bits", "hash")
+
+
+def replay(recording: Path, real: str = "float", *, emulated: bool = True, count: bool = True,
+           host_preset: str | None = None, timeout_s: float = 3600.0) -> tuple[list[dict[str, int]], Series]:
+    """The planner on recorded inputs (lcp-ecu --record-inputs of the same real type), on
+    the emulated M4F or on the host twin (natively, or under qemu-x86_64 when counting).
+    Returns one dict per tick (REPLAY_COLUMNS) and the series (with count: instructions
+    of every tick)."""
+    exe = image(real) if emulated else host_twin(real, host_preset)
+    stdout, lines = _execute(exe, ["--replay", str(recording)], emulated, count, "tb", timeout_s)
+    series = _series(exe, stdout, lines, count)
+    if len(series) != 1:
+        raise M4Error(f"{exe.name} --replay {recording}: {len(series)} series reported")
+    rows = []
+    for ln in stdout.splitlines():
+        f = ln.split()
+        if len(f) != len(REPLAY_COLUMNS) or not f[0].isdigit():
+            continue
+        rows.append({c: int(v, 16) if c.endswith("bits") or c == "hash" else int(v) for c, v in zip(REPLAY_COLUMNS, f)})
+    if len(rows) != series[0].info["ticks"] or (count and len(series[0].counts) != len(rows)):
+        raise M4Error(f"{exe.name} --replay {recording}: {len(rows)} tick lines, {series[0].info['ticks']} ticks, "
+                      f"{len(series[0].counts)} counts")
+    return rows, series[0]
 
 
 def measure(real: str, objects: tuple[int, ...] = (0, 8, 16, 32), ticks: int = 1000,
