@@ -7,9 +7,11 @@ library in closed loop over the stream transport:
   SWITCH_TOL_TICKS ticks of the double build's;
 - on ticks where both are in the same state: |accel difference| <= ACCEL_TOL_MPS2 and
   |curvature difference| <= CURV_TOL_1PM (on the bus, i.e. after the DBC's scaling).
-The emulated M4F must give the commands of the host build of the same real type (the
-same arithmetic; libm's sinf/atanf/... may differ in the last bit) within the same
-bounds, and the instruction counter is checked against callgrind and against itself.
+The emulated M4F must give the commands of the host build of the same real type: the
+same bits in the float build (its transcendental functions are lib's own, not libm's:
+test_m4_recorded.py compares every output on recorded traffic), within the same bounds
+in the double build (libm's sin/atan/pow differ in the last bit between newlib and
+glibc), and the instruction counter is checked against callgrind and against itself.
 These builds are made by `lcp test` (dev, float, cortex-m4f, cortex-m4f-double presets).
 """
 
@@ -120,6 +122,8 @@ def test_emulated_m4_gives_the_host_commands(real: str) -> None:
     host = m4.trace(real, "abort", n, emulated=False, host_preset="float" if real == "float" else "dev")
     assert {1, 2, 5} <= {t[0] for t in target}  # segment 1, the lateral motion and the abort are in it
     assert compare(host, target) == []
+    if real == "float":  # round-trip digits of every command: the same bits
+        assert target == host
 
 
 def test_counting_plugin_agrees_with_callgrind() -> None:
