@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* The float build's own sin, cos, atan, tanh and exp (lib/src/math/fmath.h) against the
+/* The float build's own sin, cos, atan, tanh and exp (lib/src/math/real.h) against the
  * C library's double functions rounded to float: within 3 ulp over the ranges the
  * planner uses and beyond, exact at the special points, NaN for NaN. (That they give
  * the same bits on the Cortex-M4F is test/py/test_m4_recorded.py's replay.) */
@@ -7,7 +7,7 @@
 
 #include <float.h>
 
-#include "math/fmath.h"
+#include "math/real.h"
 
 typedef float (*own_fn)(float);
 typedef double (*ref_fn)(double);

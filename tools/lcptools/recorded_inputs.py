@@ -48,6 +48,7 @@ def struct_dtype(name: str, real_bytes: int, max_objects: int) -> np.dtype:
     align = 1
     for f in FIELDS[name]:
         fname, ftype = f[0], f[1]
+        dt: np.dtype[Any]
         if ftype == "real":
             dt = np.dtype("<f4" if real_bytes == 4 else "<f8")
         elif ftype in FIELDS:
@@ -109,7 +110,7 @@ def read(path: str | Path) -> Recording:
     if len(data) < HEADER.itemsize or data[:8] != MAGIC:
         raise RecordingError(f"{path}: not a recording of planner inputs (no LCPINREC magic)")
     h = np.frombuffer(data[: HEADER.itemsize], HEADER)[0]
-    header = {k: int(h[k]) for k in HEADER.names if k != "magic"}
+    header = {k: int(h[k]) for k in HEADER.names or () if k != "magic"}
     if header["version"] != VERSION or header["header_bytes"] != HEADER.itemsize:
         raise RecordingError(f"{path}: recording version {header['version']}, this reader reads {VERSION}")
     if header["real_bytes"] not in (4, 8):

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Math functions in lcp_real_t: one name per operation, sqrtf/sqrt etc. chosen with
  * the real type, so no call promotes a float to double. In the float build the
- * transcendental ones are our own (math/fmath.h): the same bits on every target, where
+ * transcendental ones are our own (below): the same bits on every target, where
  * libm's differ between C libraries; sqrt, fabs, floor, ceil, lround, fmin and fmax are
  * exact operations in every C library. The double build keeps libm's, whose results its
  * references (stream goldens, the Python twins) were made with. */
@@ -9,14 +9,205 @@
 #define LCP_MATH_REAL_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "lcp/lcp_real.h"
 
 /** +infinity in lcp_real_t (INFINITY itself is a float). */
 #define LCP_REAL_INF ((lcp_real_t)INFINITY)
 
+/* The float build's sin, cos, atan, tanh and exp, from IEEE additions, multiplications,
+ * divisions and floorf only, so every target gives the same bits: the C libraries' sinf,
+ * cosf, atanf, tanhf and expf round differently (newlib on the Cortex-M4F has the older
+ * fdlibm code, glibc newer algorithms or FMA variants), so with them a target and its host
+ * twin would differ in the last bits. The kernels are fdlibm's single-precision
+ * polynomials (errors within 3 ulp, test/unit/test_fmath.c); arguments are reduced by
+ * Cody-Waite with three-part constants, exact for |x| < 2^7 * pi/2 (accuracy degrades
+ * smoothly beyond, results stay the same bits on every target). Non-finite in, NaN out
+ * (+-1 for tanh(+-inf), 0 / inf for exp). Cost: 10-20 float operations, one or two
+ * divisions; no tables, no state. */
+/* sin on [-pi/4, pi/4]. */
+static inline float lcp_f_ksin(float x)
+{
+    const float z = x * x;
+    const float v = z * x;
+    const float r = 8.3333337680e-03f +
+                    z * (-1.9841270114e-04f + z * (2.7557314297e-06f + z * (-2.5050759689e-08f + z * 1.5896910177e-10f)));
+    return x + v * (-1.6666667163e-01f + z * r);
+}
+
+/* cos on [-pi/4, pi/4]; beyond 0.3, 1 - x^2/2 is split at qx (exact: x/4 or 0.28125) so
+ * the large part is subtracted without rounding (fdlibm's __kernel_cosf). */
+static inline float lcp_f_kcos(float x)
+{
+    const float z = x * x;
+    const float r = z * (4.1666667908e-02f +
+                         z * (-1.3888889225e-03f +
+                              z * (2.4801587642e-05f + z * (-2.7557314297e-07f + z * (2.0875723372e-09f + z * -1.1359647598e-11f)))));
+    const float ax = fabsf(x);
+    if (ax < 0.3f) {
+        return 1.0f - (0.5f * z - z * r);
+    }
+    const float qx = ax > 0.78125f ? 0.28125f : ax * 0.25f;
+    return (1.0f - qx) - ((0.5f * z - qx) - z * r);
+}
+
+/* x = q pi/2 + r with |r| <= ~pi/4; returns r, q in {0, 1, 2, 3}. */
+static inline float lcp_f_reduce(float x, unsigned *q)
+{
+    /* pi/2 in three parts (the first two with trailing zero bits: k * part is exact) */
+    const float pio2_1 = 1.5707855225e+00f, pio2_2 = 1.0804273188e-05f, pio2_3 = 6.0770943833e-11f;
+    const float k = floorf(x * 6.3661974669e-01f + 0.5f);
+    /* k as a whole number (|k| < 2^31 for every finite reduced argument used here). */
+    const int32_t ki = fabsf(k) < 2147483520.0f ? (int32_t)k : 0;
+    *q = (unsigned)ki & 3u;
+    return ((x - k * pio2_1) - k * pio2_2) - k * pio2_3;
+}
+
+static inline float lcp_f_sin(float x)
+{
+    if (!(fabsf(x) <= 3.4028235e38f)) {
+        return x - x; /* NaN for inf and NaN */
+    }
+    if (fabsf(x) < 0.7853981f) {
+        return lcp_f_ksin(x);
+    }
+    unsigned q;
+    const float r = lcp_f_reduce(x, &q);
+    switch (q) {
+    case 0u: return lcp_f_ksin(r);
+    case 1u: return lcp_f_kcos(r);
+    case 2u: return -lcp_f_ksin(r);
+    default: return -lcp_f_kcos(r);
+    }
+}
+
+static inline float lcp_f_cos(float x)
+{
+    if (!(fabsf(x) <= 3.4028235e38f)) {
+        return x - x;
+    }
+    if (fabsf(x) < 0.7853981f) {
+        return lcp_f_kcos(x);
+    }
+    unsigned q;
+    const float r = lcp_f_reduce(x, &q);
+    switch (q) {
+    case 0u: return lcp_f_kcos(r);
+    case 1u: return -lcp_f_ksin(r);
+    case 2u: return -lcp_f_kcos(r);
+    default: return lcp_f_ksin(r);
+    }
+}
+
+/* fdlibm's atanf: |x| reduced to one of five intervals around atan(0, 0.5, 1, 1.5, inf). */
+static inline float lcp_f_atan(float x)
+{
+    static const float atanhi[4] = {4.6364760399e-01f, 7.8539812565e-01f, 9.8279368877e-01f, 1.5707962513e+00f};
+    static const float atanlo[4] = {5.0121582440e-09f, 3.7748947079e-08f, 3.4473217170e-08f, 7.5497894159e-08f};
+    if (x != x) {
+        return x;
+    }
+    const float ax = fabsf(x);
+    if (ax >= 67108864.0f) { /* 2^26: atan is pi/2 to float precision (also for inf) */
+        return x > 0.0f ? atanhi[3] + atanlo[3] : -atanhi[3] - atanlo[3];
+    }
+    int id;
+    float t;
+    if (ax < 0.4375f) {
+        if (ax < 2.44140625e-04f) { /* 2^-12 */
+            return x;
+        }
+        id = -1;
+        t = x;
+    } else if (ax < 0.6875f) {
+        id = 0;
+        t = (2.0f * ax - 1.0f) / (2.0f + ax);
+    } else if (ax < 1.1875f) {
+        id = 1;
+        t = (ax - 1.0f) / (ax + 1.0f);
+    } else if (ax < 2.4375f) {
+        id = 2;
+        t = (ax - 1.5f) / (1.0f + 1.5f * ax);
+    } else {
+        id = 3;
+        t = -1.0f / ax;
+    }
+    const float z = t * t;
+    const float w = z * z;
+    const float s1 = z * (3.3333334327e-01f +
+                          w * (1.4285714924e-01f + w * (9.0908870101e-02f + w * (6.6610731184e-02f +
+                                                                                w * (4.9768779427e-02f + w * 1.6285819933e-02f)))));
+    const float s2 = w * (-2.0000000298e-01f +
+                          w * (-1.1111110449e-01f + w * (-7.6918758452e-02f + w * (-5.8335702866e-02f + w * -3.6531571299e-02f))));
+    if (id < 0) {
+        return t - t * (s1 + s2);
+    }
+    const float r = atanhi[id] - ((t * (s1 + s2) - atanlo[id]) - t);
+    return x < 0.0f ? -r : r;
+}
+
+/* 2^k for a whole k in [-126, 127], from its bits. */
+static inline float lcp_f_pow2i(int32_t k)
+{
+    const uint32_t bits = (uint32_t)(k + 127) << 23;
+    float f;
+    memcpy(&f, &bits, sizeof f);
+    return f;
+}
+
+/* fdlibm's expf: x = k ln2 + r, a rational approximation of e^r, times 2^k. */
+static inline float lcp_f_exp(float x)
+{
+    if (x != x) {
+        return x;
+    }
+    if (x > 88.72f) {
+        return HUGE_VALF;
+    }
+    if (x < -87.33f) {
+        return 0.0f; /* below the normal range: flushed (the planner never gets there) */
+    }
+    const float k = floorf(x * 1.4426950216e+00f + 0.5f);
+    const float hi = x - k * 6.9314575195e-01f; /* ln 2 in two parts, k * part exact */
+    const float lo = k * 1.4286067653e-06f;
+    const float r = hi - lo;
+    const float t = r * r;
+    const float c = r - t * (1.6666667163e-01f +
+                             t * (-2.7777778450e-03f + t * (6.6137559770e-05f + t * (-1.6533901999e-06f + t * 4.1381369442e-08f))));
+    const float y = 1.0f - ((lo - (r * c) / (2.0f - c)) - hi);
+    const int32_t ki = (int32_t)k;
+    return ki > 127 ? y * 2.0f * lcp_f_pow2i(ki - 1) : ki < -126 ? y * lcp_f_pow2i(ki + 1) * 0.5f : y * lcp_f_pow2i(ki);
+}
+
+/* tanh: Lambert's continued fraction near 0 (no cancellation), 1 - 2 / (e^2|x| + 1)
+ * beyond, 1 where float cannot tell. */
+static inline float lcp_f_tanh(float x)
+{
+    if (x != x) {
+        return x;
+    }
+    const float ax = fabsf(x);
+    float r;
+    if (ax < 0.625f) {
+        const float z = x * x;
+        /* x / (1 + z / (3 + z / (5 + ... z / 17))): truncation error < 1e-12 for z < 0.4 */
+        float d = 17.0f;
+        for (int n = 15; n >= 1; n -= 2) {
+            d = (float)n + z / d;
+        }
+        return x / d;
+    }
+    if (ax > 9.1f) {
+        r = 1.0f;
+    } else {
+        r = 1.0f - 2.0f / (lcp_f_exp(2.0f * ax) + 1.0f);
+    }
+    return x < 0.0f ? -r : r;
+}
+
 #if LCP_REAL_FLOAT
-#include "math/fmath.h"
 #define lcp_sqrt sqrtf
 #define lcp_fabs fabsf
 #define lcp_floor floorf
@@ -50,8 +241,8 @@
 /**
  * x^n for a whole n >= 0. Float build: square and multiply (at most 2 log2(n) IEEE
  * products), so the result is the same bits with any C library; libm's powf rounds
- * differently in newlib and glibc, which made the Cortex-M4F and its host twin disagree
- * in the last bit. Double build: libm's pow, whose results the double build's references
+ * differently in newlib and glibc, so with it the Cortex-M4F and its host twin would
+ * disagree in the last bit. Double build: libm's pow, whose results the double build's references
  * (goldens, the Python twins) were made with.
  */
 static inline lcp_real_t lcp_powi(lcp_real_t x, unsigned n)
