@@ -11,7 +11,7 @@
 #include <stdint.h>
 
 /** Speed (m/s) below which the curvature bound is taken at this speed: the value of
- *  lib's envelope (LCP_ENVELOPE_V_FLOOR_MPS, checked equal by test_fw_edges). */
+ *  lib's envelope default (envelope_v_floor_mps, checked equal by test_fw_edges). */
 #define LCP_GATE_V_FLOOR_MPS 5.0
 
 typedef struct {

@@ -13,9 +13,6 @@
 #include "rules/rules.h"
 #include "util.h"
 
-/* Preview time of pure pursuit (the segments give the reference at this time). */
-#define PURSUIT_PREVIEW_S LCP_R(1.0)
-
 _Static_assert(sizeof(lcp_state_t) <= sizeof(lcp_planner_t), "LCP_PLANNER_STORAGE_BYTES is too small");
 _Static_assert(_Alignof(lcp_state_t) <= _Alignof(lcp_planner_t), "lcp_planner_t is not aligned enough");
 
@@ -145,7 +142,7 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     out->state5 = lcp_grid_state5(out->grid8, side);
     uint8_t allowed = 0;
     int passes = side != LCP_SIDE_NONE &&
-                 lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, LCP_PASS_DV_MPS);
+                 lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, p->cfg.pass_dv_mps);
     out->category = (uint8_t)(side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE);
     out->allowed = allowed;
     lcp_pattern_step(&p->pattern, &p->cfg, w, side, out->pattern_now);
@@ -183,8 +180,8 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
         lcp_bound_min(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
     }
     lcp_real_t a = cmd.a_mps2;
-    lcp_real_t kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
-                                    PURSUIT_PREVIEW_S, h->curvature_1pm);
+    lcp_real_t kappa = lcp_ctrl_pursuit(&p->cfg, w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
+                                    p->cfg.pursuit_preview_s, h->curvature_1pm);
     if (!w->lane_ok) {
         kappa = p->prev_curv_1pm; /* no lane: hold the wheel */
     }

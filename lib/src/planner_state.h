@@ -162,11 +162,11 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
 /* ---- segments/paced.c: a target-lane follower that keeps pace ------------------- */
 
 /** Segment 1 of a mandatory change (call once per tick): watch the follower of the gap
- *  beside the host in lane tgt for keeping pace just behind it (LCP_PACE_* in util.h);
- *  once it has for LCP_PACE_TIME_S while adapting to the host (and the behaviour in effect
+ *  beside the host in lane tgt for keeping pace just behind it (the pace_* fields of lcp_config_t);
+ *  once it has for cfg.pace_time_s while adapting to the host (and the behaviour in effect
  *  has lasted behaviour_dwell_s), the host lets it pass, for at least behaviour_dwell_s -
  *  *a_mps2, the acceleration that holds the host below the car's speed (not below
- *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
+ *  cfg.pace_v_min_mps), until the car's rear is ahead of the host's front - and that car
  *  is no gap to accelerate ahead of (paced_id) until the segment ends.
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
@@ -188,7 +188,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
                      lcp_lat_result_t *res);
 
 /** The speed a change into lane target_rel ends at: that lane's flow (its leader within
- *  LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS from the present speed,
+ *  cfg.flow_look_m, else v_set), at most cfg.change_dv_max_mps from the present speed,
  *  within [0, v_max]. Cost O(objects). */
 lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
 
@@ -197,7 +197,7 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
 lcp_real_t lcp_change_urgency(const lcp_state_t *p);
 
 /** The acceleration a plan of this tick starts from: the last command within the
- *  envelope, and not below 0 below LCP_STANDSTILL_MPS (the braking that holds a standing
+ *  envelope, and not below 0 below cfg.standstill_mps (the braking that holds a standing
  *  host is no deceleration; a profile from it starts backwards and fails its bounds, so
  *  a host stopped at a lane end never planned a change again). Cost O(1). */
 lcp_real_t lcp_change_plan_a0(const lcp_state_t *p);

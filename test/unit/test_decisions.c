@@ -14,6 +14,18 @@
 #include "util.h"
 #include "scenario_run.h"
 
+/* The default configuration (the thresholds the scenes below are built around). */
+static const lcp_config_t *dflt(void)
+{
+    static lcp_config_t c;
+    static int init;
+    if (!init) {
+        lcp_config_default(&c);
+        init = 1;
+    }
+    return &c;
+}
+
 static lcp_planner_t P;
 
 static lcp_config_t cfg_with(double v_set)
@@ -199,8 +211,8 @@ static void test_exit_does_not_stop(void **state)
 /* Waiting for a gap of a mandatory change (an exit 2 km on) beside a dense target lane
  * that is 7 m/s slower (a platoon 9 m apart: no room for the 4.7 m host at all, so no
  * place in a gap to move to either; the host drifts ~27 m back along it): the host
- * slows to that lane's flow - LCP_FLOW_MATCH_GAIN_PER_S on the speed
- * difference, at most LCP_FLOW_MATCH_ACCEL_MPS2 - so gaps stop passing by at 7 m/s. Closed
+ * slows to that lane's flow - cfg.flow_match_gain_per_s on the speed
+ * difference, at most cfg.flow_match_accel_mps2 - so gaps stop passing by at 7 m/s. Closed
  * form of v' = max(-1, 0.5 (23 - v)) from 30 m/s: -1 m/s^2 down to 25 m/s (5 s), then
  * 23 + 2 e^{-t/2}: 23.08 m/s at 11.5 s after the request. A discretionary request keeps
  * the paper's wait (keep speed). */
@@ -234,7 +246,7 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
     double v = flow_case(1, &dec);
     print_message("mandatory: %.2f m/s after 11.5 s (closed form 23.08), peak |a| %.2f\n", v, dec);
     assert_true(fabs(v - 23.08) < 0.3); /* the actuator lag and the jerk ramp shift it a little */
-    assert_true(dec <= LCP_FLOW_MATCH_ACCEL_MPS2 + 0.05);
+    assert_true(dec <= dflt()->flow_match_accel_mps2 + 0.05);
     v = flow_case(0, &dec);
     assert_true(v > 29.0); /* discretionary: keeps its speed (it passes the platoon and changes behind it) */
 }
@@ -246,7 +258,7 @@ static void test_mandatory_wait_slows_to_the_target_flow(void **state)
  * the follower's braking) and held the host at 33 m/s past every gap of a lane 8 m/s
  * slower: the exit was missed. Now the gap's leader caps it as if the host were in the
  * target lane (the following law at leader_time_gap_s), braking at most
- * LCP_FLOW_MATCH_ACCEL_MPS2: the host slows (it kept 33.9 m/s before), no harder than
+ * cfg.flow_match_accel_mps2: the host slows (it kept 33.9 m/s before), no harder than
  * 1 m/s^2, so no slower than 31.8 - 4 = 27.8 m/s at 4 s. A discretionary accelerate is
  * the paper's and is not held to the slower lane. */
 typedef struct {
@@ -291,8 +303,8 @@ static void test_mandatory_accelerate_follows_its_gaps_leader(void **state)
                   c.acc_ticks, c.min_accel);
     assert_true(c.acc_ticks >= 190u); /* the accelerate is the behaviour in effect throughout */
     assert_true(v < 31.0);
-    assert_true(v >= 31.8 - 4.0 * LCP_FLOW_MATCH_ACCEL_MPS2 - 0.05);
-    assert_true(c.min_accel >= -LCP_FLOW_MATCH_ACCEL_MPS2 - 1e-9);
+    assert_true(v >= 31.8 - 4.0 * dflt()->flow_match_accel_mps2 - 0.05);
+    assert_true(c.min_accel >= -dflt()->flow_match_accel_mps2 - 1e-9);
     v = flow_acc_case(0, &c);
     print_message("discretionary: %.2f m/s after 4 s\n", v);
     assert_true(v > 33.0); /* discretionary: the paper's accelerate toward its gap */
@@ -304,7 +316,7 @@ static void test_mandatory_accelerate_follows_its_gaps_leader(void **state)
  * and the ~0.7 s behind the leader only if the host moves ~13 m forward in it (to
  * follower : leader = 0.6 : 0.7 of the room); the paper's wait (keep speed) would keep it
  * where it is until the request times out. The host moves to its place, at most
- * LCP_GAP_POS_ACCEL_MPS2 either way, and changes into the gap. */
+ * cfg.gap_pos_accel_mps2 either way, and changes into the gap. */
 typedef struct {
     double t_start, follower_gap_at_start_m, max_abs_accel_seg1;
     double t_cross, follower_gap_s_at_cross; /* the host's centre over the line to lane 0 */
@@ -348,7 +360,7 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     /* it moved forward in the gap (from 5.4 m; the 0.6 s = 15 m are judged at the crossing,
      * which comes ~2 s later while the host is still ~1 m/s faster) */
     assert_true(c.follower_gap_at_start_m > 12.0);
-    assert_true(c.max_abs_accel_seg1 <= LCP_GAP_POS_ACCEL_MPS2 + 1e-9);
+    assert_true(c.max_abs_accel_seg1 <= dflt()->gap_pos_accel_mps2 + 1e-9);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s < w.s && w.obj[1].s > w.s); /* in the gap */
@@ -428,7 +440,7 @@ static void test_wait_moves_forward_in_a_wide_gap(void **state)
      * the 3 m it had, not past its place. */
     assert_true(c.follower_gap_at_start_m > 6.0 && c.follower_gap_at_start_m < 21.0);
     assert_true(c.follower_gap_s_at_cross >= 0.6 - 0.05);
-    assert_true(c.max_abs_accel_seg1 <= LCP_GAP_POS_ACCEL_MPS2 + 1e-9);
+    assert_true(c.max_abs_accel_seg1 <= dflt()->gap_pos_accel_mps2 + 1e-9);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s < w.s); /* ahead of the car */
@@ -858,7 +870,7 @@ static void test_conflict_check_monotone(void **state)
         h.lat_T_s = T;
         h.lon_T_s = T;
         int cont = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T, 0.0,
-                                    T + LCP_CONTINUE_LOOK_S, LCP_CONTINUE_ICS_FACTOR * s->cfg.ics_brake_mps2);
+                                    T + dflt()->continue_look_s, dflt()->continue_ics_factor * s->cfg.ics_brake_mps2);
         int start = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T,
                                      s->cfg.start_margin_m, s->cfg.horizon_s, s->cfg.ics_brake_mps2);
         if (cont) {
@@ -918,10 +930,10 @@ static void test_back_passes(void **state)
     lcp_config_t cfg = cfg_with(25.0);
     /* Both in the left back cell (eq. 2 sizes it from each one's closing speed). */
     lcp_body_t b[2] = {{-15.0, 3.5, 5.0, 4.5, 1.8}, {-10.0, 3.5, 3.0, 4.5, 1.8}};
-    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, LCP_PASS_DV_MPS), 1);
-    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_RIGHT, LCP_PASS_DV_MPS), 0); /* empty */
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, dflt()->pass_dv_mps), 1);
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_RIGHT, dflt()->pass_dv_mps), 0); /* empty */
     b[1].vs_rel_mps = 0.5; /* one that does not pass */
-    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, LCP_PASS_DV_MPS), 0);
+    assert_int_equal(lcp_grid_back_passes(&cfg, 3.5, b, 2, LCP_SIDE_LEFT, dflt()->pass_dv_mps), 0);
 }
 
 /* Closed loop, Fig. 1 / Fig. 7 case B: a faster car closes in from behind in the
@@ -1058,7 +1070,7 @@ static void test_follower_at_the_minimum_distance_now(void **state)
 
 /* ... and a follower that keeps pace with the host now (at its speed within 1.5 m/s,
  * closer than the start's room follower_min_gap_s * v + d_min = 18 m): it is also judged
- * as if it matched the host's acceleration, and must then still be LCP_PACE_MIN_GAP_S
+ * as if it matched the host's acceleration, and must then still be cfg.pace_min_gap_s
  * (0.5 s) behind. The host goes from 20 to 25 m/s over the 4 s change (quartic, v = 20 +
  * 5 (3 u^2 - 2 u^3), u = t / 4) and crosses the line at t_c (just before 2 s), 20 (u^3 -
  * u^4 / 2) = 1.80 m further than at 20 m/s, at 22.44 m/s. A follower at 20 m/s 10.5 m
@@ -1526,7 +1538,7 @@ static void test_standing_car_beyond_the_leader_in_the_corridor(void **state)
  * centre 2 m ahead, its rear behind the host's front) at 24 m/s whose turn signal says
  * it changes right, into the host's lane, but which stays in its lane. Beside the host
  * it cannot move in, so its prediction alone does not make it the host's leader; the
- * host lets it in, slowing at LCP_YIELD_DECEL_MPS2 (1 m/s^2) and never harder (as a
+ * host lets it in, slowing at cfg.yield_decel_mps2 (1 m/s^2) and never harder (as a
  * leader at a gap of 0 it had the host brake at the envelope's 3.5 m/s^2: 17.7 m/s after
  * 3 s; SUMO, blind highway seed 89). The same car 12 m ahead (its rear 7.4 m ahead of
  * the host's front) can move in: the host follows it, braking below -1 m/s^2 (the
@@ -1558,8 +1570,8 @@ static void test_signalling_car_beside_is_no_leader(void **state)
     double v_end;
     double beside = signalling_case(2.0, &v_end);
     print_message("signalling car beside: min command %.2f m/s^2, host %.2f m/s after 3 s\n", beside, v_end);
-    assert_true(fabs(beside + LCP_YIELD_DECEL_MPS2) < 1e-9); /* it yields, at exactly that */
-    assert_true(v_end > 25.0 - 3.0 * LCP_YIELD_DECEL_MPS2 && v_end < 24.0);
+    assert_true(fabs(beside + dflt()->yield_decel_mps2) < 1e-9); /* it yields, at exactly that */
+    assert_true(v_end > 25.0 - 3.0 * dflt()->yield_decel_mps2 && v_end < 24.0);
     double ahead = signalling_case(12.0, &v_end);
     print_message("signalling car 12 m ahead: min command %.2f m/s^2, host %.2f m/s after 3 s\n", ahead, v_end);
     assert_true(ahead < -1.0);
@@ -1573,7 +1585,7 @@ static void test_signalling_car_beside_is_no_leader(void **state)
  * 24.6 m), but closing at 7 m/s, so the follower check (follower_brake_max_mps2 set to
  * 2 m/s^2 here: the default 2.5 takes that start at once) rejects a start at 24 m/s. The
  * wait alone runs (bias-only classifier, no patience). The wait matches that car's
- * speed (at most LCP_FLOW_MATCH_ACCEL_MPS2, 1 m/s^2), the check passes once the closing speed
+ * speed (at most cfg.flow_match_accel_mps2, 1 m/s^2), the check passes once the closing speed
  * is down, and the host changes in front of it with at least follower_min_gap_s at the
  * crossing (1.12 s). Keeping its lane's law (24-26 m/s; checked with the rule
  * disabled) it let the car pass and changed behind it at 12.3 s. */
@@ -1614,7 +1626,7 @@ static void test_wait_matches_a_faster_target_lane(void **state)
                   "follower %.2f s behind, own leader at least %.1f m ahead\n", c.max_cmd_seg1, c.t_start, c.t_cross,
                   c.follower_gap_s_at_cross, c.min_own_gap_m);
     assert_true(c.max_cmd_seg1 > 0.5);
-    assert_true(c.max_cmd_seg1 <= LCP_FLOW_MATCH_ACCEL_MPS2 + 1e-9);
+    assert_true(c.max_cmd_seg1 <= dflt()->flow_match_accel_mps2 + 1e-9);
     assert_true(c.t_start > 0.0);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 2);
@@ -1939,10 +1951,10 @@ static void paced_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
  * alongside it, 2 m behind (centre to centre) - and,
  * like a driver who does not pass on the right, takes the host's speed whatever it does
  * above 60 km/h. Accelerating ahead of it (the host speeds up toward v_set) or waiting
- * never opens the gap. After LCP_PACE_TIME_S (3 s) of it keeping pace while the host's
+ * never opens the gap. After cfg.pace_time_s (3 s) of it keeping pace while the host's
  * speed changed, the host lets it pass, a decelerate for the gap behind it: it holds
- * LCP_PACE_PASS_DV_MPS (2.5 m/s) below the car, which slows with it - braking at about
- * LCP_PACE_DECEL_MPS2 - until the car stops keeping pace at 60 km/h and passes; the host
+ * cfg.pace_pass_dv_mps (2.5 m/s) below the car, which slows with it - braking at about
+ * cfg.pace_decel_mps2 - until the car stops keeping pace at 60 km/h and passes; the host
  * changes in behind it before the exit. */
 static void test_car_that_keeps_pace_is_let_pass(void **state)
 {

@@ -150,7 +150,9 @@ static void test_tx_clamp_nan(void **state)
     ASSERT_NEAR(lcp_tx_clamp(&tx, 5.0, -1.0, 1.0), 1.0, 0.0);
     ASSERT_NEAR(lcp_tx_clamp(&tx, -1.0, -1.0, 1.0), -1.0, 0.0); /* at the bound: not a clamp */
     assert_int_equal(tx.clamped, 2u);
-    ASSERT_NEAR(LCP_GATE_V_FLOOR_MPS, LCP_ENVELOPE_V_FLOOR_MPS, 0.0); /* one floor for gate and envelope */
+    lcp_config_t dc;
+    lcp_config_default(&dc);
+    ASSERT_NEAR(LCP_GATE_V_FLOOR_MPS, dc.envelope_v_floor_mps, 0.0); /* one floor for gate and envelope */
     lcp_tx_frame_t a;
     lcp_tx_alive(&tx, LCP_ALIVE_READY, 7u, &a);
     assert_int_equal(a.id, LCP_DBC_LCP_ALIVE_FRAME_ID);

@@ -60,6 +60,64 @@
  * | retry_after_cancel_s      | 3.0     | s      | 0..60        | a request still held after CANCEL_NO_GAP is tried again after this (0 = never) |
  * | preview_dt_s              | 0.5     | s      | 0.05..2      | spacing of the trajectory preview |
  * | lane_hold_s               | 0.3     | s      | 0..2         | a lane field bad while marked valid: the lane state is estimated by odometry this long, then the lane counts as lost (docs/faults.md) |
+ * | start_follower_share      | 0.8     | -      | 0.1..1.0 | Schmitt trigger of the follower bound: a change infeasible on the last tick starts only when the new follower needs at most this share of its braking bound |
+ * | finish_progress           | 0.5     | -      | 0.0..1.0 | share of the lateral move after which an unsafe change finishes rather than returns |
+ * | envelope_v_floor_mps      | 5.0     | m/s    | 0.5..30.0 | below this speed the envelope's curvature bounds are taken at this speed (kappa ~ 1 / v^2) |
+ * | change_dv_max_mps         | 3.0     | m/s    | 0.0..20.0 | a change ends at most this much faster or slower than it starts, toward the target lane's flow |
+ * | standstill_mps            | 0.5     | m/s    | 0.0..5.0 | below this speed the host is standing: a plan starts from no deceleration |
+ * | flow_look_m               | 100.0   | m      | 0.0..1000.0 | a lane's flow is its leader's speed within this distance |
+ * | flow_match_gain_per_s     | 0.5     | 1/s    | 0.0..10.0 | waiting for a gap: gain on the speed difference to the target lane's flow |
+ * | flow_match_accel_mps2     | 1.0     | m/s^2  | 0.0..4.0 | waiting for a gap: at most this acceleration or braking toward the flow (also the pass-letting's speed-up bound) |
+ * | gap_pos_dv_max_mps        | 2.0     | m/s    | 0.0..20.0 | rule GAP_POSITION: gaps within this speed of the host's are moved to |
+ * | gap_pos_k_pos_per_s2      | 0.1     | 1/s^2  | 0.0..10.0 | rule GAP_POSITION: gain on the position error in the gap |
+ * | gap_pos_k_vel_per_s       | 0.5     | 1/s    | 0.0..10.0 | rule GAP_POSITION: gain on the speed difference to the gap |
+ * | gap_pos_accel_mps2        | 0.5     | m/s^2  | 0.0..4.0 | rule GAP_POSITION: at most this acceleration or braking |
+ * | gap_pos_room_m            | 80.0    | m      | 0.0..1000.0 | rule GAP_POSITION: a mandatory change moves only in gaps with a leader and at most this room |
+ * | corridor_margin_m         | 0.3     | m      | 0.0..2.0 | lateral clearance beyond the half widths within which a body ahead is the host's leader whatever its lane |
+ * | yield_decel_mps2          | 1.0     | m/s^2  | 0.0..8.0 | rule YIELD: braking while a car beside that moves into the host's lane is let in |
+ * | pace_dv_mps               | 1.5     | m/s    | 0.0..10.0 | pacing: a target-lane follower close behind at the host's speed within this keeps pace |
+ * | pace_time_s               | 3.0     | s      | 0.0..60.0 | pacing: ... for this long while adapting to the host |
+ * | pace_host_dv_mps          | 1.0     | m/s    | 0.0..20.0 | pacing: once the host's speed changed this much, the car's changed the same way by |
+ * | pace_follow_share         | 0.5     | -      | 0.0..1.0 | pacing: ... at least this share of the host's change |
+ * | pace_pass_dv_mps          | 2.5     | m/s    | 0.0..20.0 | pacing, mandatory change: the host holds this much below the pacing car's speed to let it pass |
+ * | pace_gain_per_s           | 1.0     | 1/s    | 0.0..10.0 | pacing: gain on the speed error of the pass-letting |
+ * | pace_decel_mps2           | 2.5     | m/s^2  | 0.0..8.0 | pacing: braking bound of the pass-letting |
+ * | pace_v_watch_mps          | 16.7    | m/s    | 0.0..70.0 | pacing: cars are watched only while the host is faster (below, passing on the right is allowed: StVO sec. 7 (2a)) |
+ * | pace_v_min_mps            | 10.0    | m/s    | 0.0..70.0 | pacing: the pass-letting does not slow below this |
+ * | pace_pass_max_s           | 15.0    | s      | 0.0..300.0 | pacing: the pass-letting lasts at most this long |
+ * | pace_min_gap_s            | 0.5     | s      | 0.0..3.0 | start check: a pacing follower, as if it matched the host's speed changes, is still at least this time gap behind at the crossing |
+ * | leader_steady_decel_mps2  | 0.5     | m/s^2  | 0.0..8.0 | rule NEW_LEADER_CAP: a new leader braking less than this is not braking |
+ * | leaving_time_gap_s        | 0.6     | s      | 0.0..4.0 | rule LEAVING_LEADER: time gap kept to the leader of the lane the host leaves |
+ * | adj_min_gap_m             | 1.0     | m      | 0.0..50.0 | rule ADJACENT: below this bumper gap a body counts as beside the host |
+ * | adj_gain_per_s            | 1.0     | 1/s    | 0.0..10.0 | rule ADJACENT: the excess speed over the bound is taken out at this rate |
+ * | continue_ics_factor       | 1.5     | -      | 1.0..5.0 | a committed change's ICS test brakes this much harder than the start's (ics_brake_mps2) |
+ * | continue_look_s           | 1.0     | s      | 0.0..10.0 | segment 2 checks a plan this long past the end of its lateral motion |
+ * | ics_brake_hardest_mps2    | 8.0     | m/s^2  | 1.0..20.0 | the hardest braking the continuation's ICS test assumes (magnitude) |
+ * | abort_t_min_s             | 2.0     | s      | 0.5..15.0 | durations of a return to the origin lane: shortest |
+ * | abort_t_max_s             | 4.0     | s      | 0.5..15.0 | ... longest (>= abort_t_min_s) |
+ * | hold_drift_s              | 0.5     | s      | 0.0..5.0 | a hold with no checked path stops the lateral drift within this much of its speed |
+ * | done_tol_m                | 0.3     | m      | 0.0..2.0 | lateral error at which a change or return counts as done |
+ * | done_grace_s              | 2.0     | s      | 0.0..20.0 | how long past its planned end a plan may take to get there |
+ * | refresh_dv_mps            | 1.0     | m/s    | 0.0..20.0 | a change in motion plans its speed again when the target lane's flow moved this far from the plan's end speed |
+ * | refresh_t_min_s           | 1.0     | s      | 0.0..15.0 | ... with at least this much lateral time left |
+ * | pursuit_preview_s         | 1.0     | s      | 0.1..5.0 | preview time of pure pursuit |
+ * | cmd_look_s                | 0.1     | s      | 0.0..1.0 | the acceleration command is the planned profile this far ahead (actuator lag) |
+ * | behaviour_confirm_s       | 0.2     | s      | 0.0..10.0 | a voluntary segment-1 behaviour switch is made after it was the choice this long in a row (whole ticks, at least 1) |
+ * | keep_plan_min_s           | 0.5     | s      | 0.0..10.0 | a kept segment-1 plan needs at least this much of it left |
+ * | lane_end_brake_factor     | 1.15    | -      | 1.0..3.0 | the lane-end stop's kinematic deceleration is taken this much harder (actuator lag, jerk bound) |
+ * | lane_end_room_min_m       | 0.5     | m      | 0.1..10.0 | ... never over less room than this |
+ * | lane_end_motion_decel_mps2 | 1.0     | m/s^2  | 0.0..8.0 | moving out of an ending lane: the host follows the speed of a stop at this deceleration at the end |
+ * | lane_end_motion_gain_per_s | 1.0     | 1/s    | 0.0..10.0 | ... with this gain on the speed error |
+ * | grid_lane_overlap_m       | 0.3     | m      | 0.0..2.0 | lateral overlap of a body with a lane needed to count as in that lane |
+ * | pass_dv_mps               | 1.0     | m/s    | 0.0..20.0 | a target-back vehicle this much faster than the host counts as passing |
+ * | pattern_dist_scale_m      | 100.0   | m      | 1.0..1000.0 | pattern P: distance scale of the cell features |
+ * | pattern_speed_scale_mps   | 20.0    | m/s    | 1.0..100.0 | pattern P: relative speed scale |
+ * | pattern_curv_scale_1pm    | 0.01    | 1/m    | 0.0001..1.0 | pattern P: curvature scale |
+ * | pattern_accel_scale_mps2  | 3.0     | m/s^2  | 0.1..20.0 | pattern P: host longitudinal and lateral acceleration scale |
+ * | pattern_lat_speed_scale_mps | 2.0     | m/s    | 0.1..20.0 | pattern P: host lateral speed scale |
+ * | idm_b_comf_mps2           | 1.5     | m/s^2  | 0.1..8.0 | following law (IDM / ACC model): comfortable deceleration b |
+ * | acc_coolness              | 0.99    | -      | 0.0..1.0 | following law: the ACC model's coolness c (blend toward the constant-acceleration heuristic) |
+ * | pursuit_min_lookahead_m   | 5.0     | m      | 0.5..50.0 | pure pursuit looks at least this far ahead (a short look-ahead at low speed turns small lateral errors into large curvatures) |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
  * | rules_disabled            | 0       | -      | LCP_RULES_DISABLEABLE bits | rules that do not bind (bit LCP_RULE_BIT(r), lcp_rules.h; the SAFETY rules cannot be disabled; docs/rules.md) |
@@ -100,6 +158,21 @@ typedef struct {
     lcp_real_t leader_time_gap_s, wait_patience_s, adjacent_dv_max_mps;
     lcp_real_t preview_dt_s;
     lcp_real_t lane_hold_s;
+    /* Thresholds of the rules and segments (table above; decelerations as magnitudes). */
+    lcp_real_t start_follower_share, finish_progress, envelope_v_floor_mps, change_dv_max_mps;
+    lcp_real_t standstill_mps, flow_look_m, flow_match_gain_per_s, flow_match_accel_mps2, gap_pos_dv_max_mps;
+    lcp_real_t gap_pos_k_pos_per_s2, gap_pos_k_vel_per_s, gap_pos_accel_mps2, gap_pos_room_m;
+    lcp_real_t corridor_margin_m, yield_decel_mps2, pace_dv_mps, pace_time_s, pace_host_dv_mps;
+    lcp_real_t pace_follow_share, pace_pass_dv_mps, pace_gain_per_s, pace_decel_mps2, pace_v_watch_mps;
+    lcp_real_t pace_v_min_mps, pace_pass_max_s, pace_min_gap_s, leader_steady_decel_mps2, leaving_time_gap_s;
+    lcp_real_t adj_min_gap_m, adj_gain_per_s, continue_ics_factor, continue_look_s, ics_brake_hardest_mps2;
+    lcp_real_t abort_t_min_s, abort_t_max_s, hold_drift_s, done_tol_m, done_grace_s, refresh_dv_mps;
+    lcp_real_t refresh_t_min_s, pursuit_preview_s, cmd_look_s, behaviour_confirm_s, keep_plan_min_s;
+    lcp_real_t lane_end_brake_factor, lane_end_room_min_m, lane_end_motion_decel_mps2;
+    lcp_real_t lane_end_motion_gain_per_s, grid_lane_overlap_m, pass_dv_mps, pattern_dist_scale_m;
+    lcp_real_t pattern_speed_scale_mps, pattern_curv_scale_1pm, pattern_accel_scale_mps2;
+    lcp_real_t pattern_lat_speed_scale_mps;
+    lcp_real_t idm_b_comf_mps2, acc_coolness, pursuit_min_lookahead_m;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */
     unsigned full_enumeration;
     /** 1: the pattern has the predicted columns (eq. 9); 0: history and now only (eq. 10). */

@@ -7,11 +7,6 @@
 #include "util.h"
 
 #define IDM_DELTA LCP_R(4.0)
-#define IDM_B_COMF_MPS2 LCP_R(1.5)
-/* Pure pursuit looks at least this far ahead (m): a short look-ahead at low speed
- * would turn small lateral errors into large curvatures. */
-#define PURSUIT_MIN_LOOKAHEAD_M LCP_R(5.0)
-#define ACC_COOLNESS LCP_R(0.99)
 
 /* Constant-acceleration heuristic (CAH) of the ACC model: the deceleration needed if the
  * leader keeps its acceleration and nobody overreacts. A standing leader (v_lead = 0,
@@ -49,7 +44,7 @@ lcp_real_t lcp_idm_accel(const lcp_idm_t *m, lcp_real_t v_mps, lcp_real_t gap_m,
 void lcp_idm_of_config(const lcp_config_t *cfg, lcp_idm_t *m)
 {
     m->a_max_mps2 = cfg->a_max_mps2;
-    m->b_comf_mps2 = IDM_B_COMF_MPS2;
+    m->b_comf_mps2 = cfg->idm_b_comf_mps2;
     m->time_gap_s = cfg->time_gap_s;
     m->s0_m = LCP_R(0.5) * cfg->d_min_m;
     m->delta = IDM_DELTA;
@@ -78,14 +73,14 @@ lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap
     if (a_idm >= a_cah) {
         return a_idm;
     }
-    return (LCP_R(1.0) - ACC_COOLNESS) * a_idm +
-           ACC_COOLNESS * (a_cah + IDM_B_COMF_MPS2 * lcp_tanh((a_idm - a_cah) / IDM_B_COMF_MPS2));
+    return (LCP_R(1.0) - cfg->acc_coolness) * a_idm +
+           cfg->acc_coolness * (a_cah + cfg->idm_b_comf_mps2 * lcp_tanh((a_idm - a_cah) / cfg->idm_b_comf_mps2));
 }
 
-lcp_real_t lcp_ctrl_pursuit(lcp_real_t v_mps, lcp_real_t d_m, lcp_real_t heading_rad, lcp_real_t d_ref_m, lcp_real_t preview_s,
+lcp_real_t lcp_ctrl_pursuit(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t d_m, lcp_real_t heading_rad, lcp_real_t d_ref_m, lcp_real_t preview_s,
                          lcp_real_t kappa_road_1pm)
 {
-    lcp_real_t L = lcp_fmax(v_mps * preview_s, PURSUIT_MIN_LOOKAHEAD_M);
+    lcp_real_t L = lcp_fmax(v_mps * preview_s, cfg->pursuit_min_lookahead_m);
     /* Lateral offset of the preview point from the host's straight-ahead line. */
     lcp_real_t e = d_ref_m - (d_m + L * lcp_sin(heading_rad));
     return kappa_road_1pm + LCP_R(2.0) * e * lcp_cos(heading_rad) / (L * L);
@@ -102,7 +97,7 @@ void lcp_ctrl_envelope(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t dt_
         *kappa = lcp_finite(k_prev) ? k_prev : LCP_R(0.0);
         stats->not_finite++;
     }
-    lcp_real_t v = lcp_fmax(lcp_finite(v_mps) ? v_mps : LCP_R(0.0), LCP_ENVELOPE_V_FLOOR_MPS);
+    lcp_real_t v = lcp_fmax(lcp_finite(v_mps) ? v_mps : LCP_R(0.0), cfg->envelope_v_floor_mps);
     lcp_real_t da = cfg->jerk_max_mps3 * dt_s;
     lcp_real_t x = lcp_clamp(*a, a_prev - da, a_prev + da);
     if (x != *a) {

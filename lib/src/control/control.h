@@ -61,15 +61,16 @@ lcp_real_t lcp_ctrl_follow_accel_tg(const lcp_config_t *cfg, lcp_real_t time_gap
 /**
  * Pure-pursuit curvature toward the reference lateral position d_ref_m at preview time
  * preview_s ahead (tick frame), from the host at lateral d_m with heading error
- * heading_rad, plus the road curvature. Cost O(1).
+ * heading_rad, plus the road curvature; the look-ahead is at least
+ * cfg->pursuit_min_lookahead_m. Cost O(1).
  */
-lcp_real_t lcp_ctrl_pursuit(lcp_real_t v_mps, lcp_real_t d_m, lcp_real_t heading_rad, lcp_real_t d_ref_m, lcp_real_t preview_s,
+lcp_real_t lcp_ctrl_pursuit(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t d_m, lcp_real_t heading_rad, lcp_real_t d_ref_m, lcp_real_t preview_s,
                         lcp_real_t kappa_road_1pm);
 
 /**
  * Put (a, kappa) inside the envelope: a in [a_min, a_max], |a - a_prev| <= jerk_max dt,
  * |kappa| <= a_lat_max / v^2, |kappa - kappa_prev| <= j_lat_max / v^2 * dt (v at least
- * LCP_ENVELOPE_V_FLOOR_MPS for these bounds), non-finite values replaced by the previous
+ * cfg.envelope_v_floor_mps for these bounds), non-finite values replaced by the previous
  * ones; every intervention is counted in *stats. Cost O(1).
  */
 void lcp_ctrl_envelope(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t dt_s, lcp_real_t a_prev, lcp_real_t k_prev, lcp_real_t *a,

@@ -16,7 +16,7 @@ void lcp_grid_cells(const lcp_config_t *cfg, lcp_real_t rel_speed_mps, lcp_grid_
     cells->back_end_m = -half - cfg->back_factor * (cfg->d_min_m + cfg->alpha_s * closing_back);
 }
 
-uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m)
+uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m, lcp_real_t overlap_m)
 {
     lcp_real_t lo = d_m - LCP_R(0.5) * width_m;
     lcp_real_t hi = d_m + LCP_R(0.5) * width_m;
@@ -25,7 +25,7 @@ uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width
         lcp_real_t lane_lo = ((lcp_real_t)k - LCP_R(0.5)) * lane_width_m;
         lcp_real_t lane_hi = ((lcp_real_t)k + LCP_R(0.5)) * lane_width_m;
         lcp_real_t overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
-        if (overlap > LCP_GRID_LANE_OVERLAP_M) {
+        if (overlap > overlap_m) {
             mask = (uint8_t)(mask | (1u << (unsigned)(k + 1)));
         }
     }
@@ -49,7 +49,7 @@ lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, lcp_real_t lane_width_m
         rows |= LCP_ROW_BACK;
     }
     lcp_grid_place_t p;
-    p.lanes = lcp_grid_lanes(lane_width_m, body->d_m, body->width_m);
+    p.lanes = lcp_grid_lanes(lane_width_m, body->d_m, body->width_m, cfg->grid_lane_overlap_m);
     p.rows = (uint8_t)rows;
     return p;
 }

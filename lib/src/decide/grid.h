@@ -14,7 +14,7 @@
  *
  * The one cell-membership rule (lcp_grid_place): a body occupies every row whose cell
  * (sized with its own relative speed) its extent [s - len/2, s + len/2] overlaps, in
- * every lane its width overlaps by more than LCP_GRID_LANE_OVERLAP_M. The grid and the
+ * every lane its width overlaps by more than cfg.grid_lane_overlap_m. The grid and the
  * driving-scene pattern both use it.
  */
 #ifndef LCP_DECIDE_GRID_H
@@ -30,9 +30,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Lateral overlap (m) of a body with a lane needed to count as in that lane. */
-#define LCP_GRID_LANE_OVERLAP_M LCP_R(0.3)
 
 /** Row bits of lcp_grid_place_t.rows. */
 #define LCP_ROW_FRONT 0x1u
@@ -74,7 +71,7 @@ void lcp_grid_cells(const lcp_config_t *cfg, lcp_real_t rel_speed_mps, lcp_grid_
  * Lanes (-1 right, 0 own, +1 left) a body centred at d_m (from the host lane centre)
  * overlaps, as LCP_LANE_* bits. Cost O(1).
  */
-uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m);
+uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m, lcp_real_t overlap_m);
 
 /** The cell-membership rule above for one body. Cost O(1). */
 lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *body);
@@ -112,9 +109,6 @@ lcp_category_t lcp_state_category(uint8_t state5, uint8_t *allowed);
  * with the table's rules. back_passes = 0 gives lcp_state_category(). Cost O(1).
  */
 lcp_category_t lcp_state_category_passing(uint8_t state5, int back_passes, uint8_t *allowed);
-
-/** Speed margin (m/s) by which a target-back vehicle must be faster to count as passing. */
-#define LCP_PASS_DV_MPS LCP_R(1.0)
 
 /**
  * Whether the target back cell (side lane, back row only) holds at least one body and

@@ -9,11 +9,6 @@
 #include "util.h"
 #include "decide/grid.h"
 
-#define PAT_DIST_SCALE_M LCP_R(100.0)
-#define PAT_SPEED_SCALE_MPS LCP_R(20.0)
-#define PAT_CURV_SCALE_1PM LCP_R(0.01)
-#define PAT_ACCEL_SCALE_MPS2 LCP_R(3.0)
-#define PAT_LAT_SPEED_SCALE_MPS LCP_R(2.0)
 #define PAT_HIST_STEP_US 500000u
 
 void lcp_pattern_reset(lcp_pattern_t *p)
@@ -78,16 +73,16 @@ void lcp_pattern_column(const lcp_config_t *cfg, const lcp_host_t *host, const l
     for (unsigned k = 0; k < LCP_PC_COUNT; ++k) {
         int occ = best[k] < LCP_REAL_INF;
         col[LCP_PR_OCC(k)] = occ ? LCP_R(1.0) : -LCP_R(1.0);
-        col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], PAT_DIST_SCALE_M) : LCP_R(1.0);
-        col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], PAT_SPEED_SCALE_MPS) : LCP_R(0.0);
+        col[LCP_PR_DIST(k)] = occ ? lcp_norm01(best[k], cfg->pattern_dist_scale_m) : LCP_R(1.0);
+        col[LCP_PR_SPEED(k)] = occ ? lcp_norm_sym(speed[k], cfg->pattern_speed_scale_mps) : LCP_R(0.0);
         int target_cell = k == LCP_PC_TGT_FRONT || k == LCP_PC_TGT_SIDE || k == LCP_PC_TGT_BACK;
         col[LCP_PR_LAT(k)] = occ ? lcp_norm_sym(lat[k], lat_scale) : (target_cell ? LCP_R(0.5) : LCP_R(0.0));
     }
-    col[LCP_PR_CURVATURE] = lcp_norm_sym(host->curvature_1pm, PAT_CURV_SCALE_1PM);
+    col[LCP_PR_CURVATURE] = lcp_norm_sym(host->curvature_1pm, cfg->pattern_curv_scale_1pm);
     col[LCP_PR_HOST_SPEED] = lcp_norm01(host->speed_mps, cfg->v_max_mps);
-    col[LCP_PR_HOST_ACCEL] = lcp_norm_sym(host->accel_mps2, PAT_ACCEL_SCALE_MPS2);
-    col[LCP_PR_HOST_LAT_SPEED] = lcp_norm_sym(host->speed_mps * lcp_sin(host->heading_err_rad), PAT_LAT_SPEED_SCALE_MPS);
-    col[LCP_PR_HOST_LAT_ACCEL] = lcp_norm_sym(host->yaw_rate_radps * host->speed_mps, PAT_ACCEL_SCALE_MPS2);
+    col[LCP_PR_HOST_ACCEL] = lcp_norm_sym(host->accel_mps2, cfg->pattern_accel_scale_mps2);
+    col[LCP_PR_HOST_LAT_SPEED] = lcp_norm_sym(host->speed_mps * lcp_sin(host->heading_err_rad), cfg->pattern_lat_speed_scale_mps);
+    col[LCP_PR_HOST_LAT_ACCEL] = lcp_norm_sym(host->yaw_rate_radps * host->speed_mps, cfg->pattern_accel_scale_mps2);
     /* Urgency rises from -1 (no constraint / far) to +1 (at the end). */
     lcp_real_t ud = -LCP_R(1.0);
     lcp_real_t ut = -LCP_R(1.0);

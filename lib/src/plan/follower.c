@@ -13,7 +13,7 @@
 
 /* A start's follower that keeps pace with the host now - closer than the start's room
  * behind it (min_gap_s at its speed plus d_min) at the host's speed within
- * LCP_PACE_DV_MPS: the gap at the crossing (time t, host at v_cross_mps) if it matched
+ * cfg.pace_dv_mps: the gap at the crossing (time t, host at v_cross_mps) if it matched
  * the host's speed changes - the gap of now plus what the speed difference of now adds -
  * in *gap_m, and its speed then (the host's) in *v_mps; returns 1. The host's own
  * acceleration opens no gap in front of a car that follows it (one that does not pass
@@ -23,7 +23,7 @@ static int pacing_gap(const lcp_config_t *cfg, const lcp_prediction_t *f, lcp_re
 {
     lcp_real_t v_f = lcp_fmax(f->v0_mps, f->v_pace_mps);
     lcp_real_t gap0 = host_s0_m - f->s0_m - LCP_R(0.5) * (cfg->host_length_m + f->length_m);
-    if (gap0 < LCP_R(0.0) || gap0 >= lcp_start_room_m(min_gap_s, v_f, cfg->d_min_m) || lcp_fabs(v_f - host_v0_mps) >= LCP_PACE_DV_MPS) {
+    if (gap0 < LCP_R(0.0) || gap0 >= lcp_start_room_m(min_gap_s, v_f, cfg->d_min_m) || lcp_fabs(v_f - host_v0_mps) >= cfg->pace_dv_mps) {
         return 0;
     }
     *gap_m = gap0 + (host_v0_mps - v_f) * t;
@@ -180,7 +180,7 @@ static lcp_veto_t judge_at(const lcp_config_t *cfg, const lcp_prediction_t *pred
      * follower much slower than the host need not brake, yet a 0.3 s gap is not one a
      * driver leaves (a committed change is judged by the braking alone, so what starts
      * continues) ... and a follower that keeps pace with the host now must leave it at
-     * least LCP_PACE_MIN_GAP_S (never more than min_gap_s) if it matched the host's
+     * least cfg.pace_min_gap_s (never more than min_gap_s) if it matched the host's
      * acceleration: its predicted motion keeps min_gap_s, the worst case the least a
      * driver leaves. Regression: test_decisions test_follower_min_gap_at_the_crossing,
      * test_follower_that_keeps_pace_gains_nothing_from_the_host_acceleration. */
@@ -189,7 +189,7 @@ static lcp_veto_t judge_at(const lcp_config_t *cfg, const lcp_prediction_t *pred
     int paced = m == 1u && min_gap_s > LCP_R(0.0) &&
                 pacing_gap(cfg, &preds[g->fi[m]], g->h_s[0], g->h_v[0], g->h_v[1], t, min_gap_s, &gap_p, &v_p);
     if (m == 1u && g->f_v[m] > LCP_R(1.0) &&
-        (gap < min_gap_s * g->f_v[m] || (paced && gap_p < lcp_fmin(min_gap_s, LCP_PACE_MIN_GAP_S) * v_p))) {
+        (gap < min_gap_s * g->f_v[m] || (paced && gap_p < lcp_fmin(min_gap_s, cfg->pace_min_gap_s) * v_p))) {
         return LCP_VETO_FOLLOWER_GAP;
     }
     *worst = lcp_fmax(*worst, lcp_follower_brake_need(cfg, gap, g->f_v[m], hv_eff));

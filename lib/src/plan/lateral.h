@@ -101,8 +101,8 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * test at the plan's end and the sampled check against the scene on [0, horizon_s] with
  * margin_m of extra longitudinal margin, the ICS braking at ics_brake_mps2. Segment 1
  * calls it with the start margin, the full horizon and cfg->ics_brake_mps2, segment 2
- * with no extra margin, the manoeuvre's own time (its rest + LCP_CONTINUE_LOOK_S) and
- * LCP_CONTINUE_ICS_FACTOR times that braking: whatever segment 2 rejects, segment 1
+ * with no extra margin, the manoeuvre's own time (its rest + cfg.continue_look_s) and
+ * cfg.continue_ics_factor times that braking: whatever segment 2 rejects, segment 1
  * rejected in the same world, so a change that starts continues unless the world changes.
  * @return 1 on a conflict. Cost O(samples * n).
  */
@@ -129,15 +129,6 @@ uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
                      lcp_real_t ics_brake_mps2);
-
-/** The inevitable-collision test of a committed change brakes this much harder than the
- *  start's (cfg->ics_brake_mps2): the start must leave room to spare (a Schmitt trigger,
- *  as for the follower bound), an emergency stop is still a way out once moving. */
-#define LCP_CONTINUE_ICS_FACTOR LCP_R(1.5)
-
-/** How long after the end of its lateral motion segment 2 keeps checking a plan [s]:
- *  later conflicts are the following law's (in the new lane), not a reason to abort. */
-#define LCP_CONTINUE_LOOK_S LCP_R(1.0)
 
 /**
  * New follower and leader in the target lane (in it now or at the end of the

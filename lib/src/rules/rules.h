@@ -44,10 +44,10 @@ void lcp_seg2_command(const lcp_state_t *p, const lcp_seg2_view_t *v, lcp_bound_
 lcp_real_t lcp_own_leader_time_gap_s(const lcp_state_t *p);
 
 /** The wait beside a gap that moves at about the host's speed (within
- *  LCP_GAP_POS_DV_MAX_MPS): nothing brings that gap to the host, so it moves gently to
+ *  cfg.gap_pos_dv_max_mps): nothing brings that gap to the host, so it moves gently to
  *  the place that splits the room as the start check needs it (in a wide discretionary
  *  gap only as far as it is short of the follower's or the leader's share). A mandatory
- *  change keeps to gaps with a leader and at most LCP_GAP_POS_ROOM_M (it slows to the
+ *  change keeps to gaps with a leader and at most cfg.gap_pos_room_m (it slows to the
  *  flow and drops back instead). 1 and *a_mps2 when it applies; 0 with no follower
  *  beside, a gap much faster or slower, or one too small for the two time gaps.
  *  Regression: tools/scenarios/rule_gap_position.yaml. Cost O(objects). */
@@ -55,8 +55,8 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
                            lcp_real_t *a_mps2);
 
 /** The discretionary wait beside a faster target lane: the host matches the speed of
- *  the car it is to change in front of (at most v_set, gain LCP_FLOW_MATCH_GAIN_PER_S, at
- *  most LCP_FLOW_MATCH_ACCEL_MPS2), once that car is far enough back for the start and
+ *  the car it is to change in front of (at most v_set, gain cfg.flow_match_gain_per_s, at
+ *  most cfg.flow_match_accel_mps2), once that car is far enough back for the start and
  *  the gap's leader is no longer beside the host. 1 and *a_mps2 (before the own
  *  leader's cap) when it applies; 0 for a mandatory change, no follower, not in the gap
  *  or a target lane not faster. Regression: tools/scenarios/rule_flow_up.yaml.

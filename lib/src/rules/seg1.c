@@ -30,7 +30,7 @@ lcp_real_t lcp_own_leader_time_gap_s(const lcp_state_t *p)
 }
 
 /* Waiting in a mandatory change: a host faster than the target lane's flow (its leader
- * within LCP_FLOW_LOOK_M) passes every gap at the speed difference and then needs to
+ * within cfg.flow_look_m) passes every gap at the speed difference and then needs to
  * brake behind the new leader that the start check bounds; a driver who must merge
  * slows to the flow first. The gentle deceleration toward that speed, or no limit
  * (discretionary changes keep the paper's wait: keep speed). Regression:
@@ -42,17 +42,17 @@ static lcp_real_t flow_match_accel(const lcp_state_t *p, int tgt)
     lcp_real_t gap;
     lcp_real_t vl;
     if (!w->request_ok || !rq->mandatory || !rq->has_end || lcp_world_leader(w, tgt, &gap, &vl) < 0 ||
-        gap > LCP_FLOW_LOOK_M || vl >= w->v_mps) {
+        gap > p->cfg.flow_look_m || vl >= w->v_mps) {
         return LCP_NO_LIMIT_MPS2;
     }
-    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (vl - w->v_mps));
+    return lcp_fmax(-p->cfg.flow_match_accel_mps2, p->cfg.flow_match_gain_per_s * (vl - w->v_mps));
 }
 
 /* A mandatory accelerate toward a gap whose leader is slower than the host: the plan's
  * end state sits in the gap, but at its own speed the host would run into that leader's
  * place, and every gap of the lane after it passes at the speed difference. The gap's
  * leader is followed as from the target lane (the following law at leader_time_gap_s,
- * the gap the change keeps), braking at most LCP_FLOW_MATCH_ACCEL_MPS2. No limit
+ * the gap the change keeps), braking at most cfg.flow_match_accel_mps2. No limit
  * otherwise. Regression: tools/scenarios/rule_gap_leader.yaml; test_decisions
  * test_mandatory_accelerate_follows_its_gaps_leader. */
 static lcp_real_t gap_leader_accel(const lcp_state_t *p, const lcp_prediction_t *L)
@@ -64,7 +64,7 @@ static lcp_real_t gap_leader_accel(const lcp_state_t *p, const lcp_prediction_t 
     lcp_real_t gap_m = L->s0_m - LCP_R(0.5) * (p->cfg.host_length_m + L->length_m);
     lcp_real_t a = lcp_ctrl_follow_accel_tg(&p->cfg, p->cfg.leader_time_gap_s, w->v_mps, gap_m, L->v0_mps,
                                             L->a_mps2, p->cfg.v_max_mps);
-    return lcp_fmax(-LCP_FLOW_MATCH_ACCEL_MPS2, a);
+    return lcp_fmax(-p->cfg.flow_match_accel_mps2, a);
 }
 
 /* ---- the rules: each returns its bound, or LCP_NO_LIMIT_MPS2 when it is not active - */

@@ -10,7 +10,6 @@
 #include "util.h"
 
 /* Look-ahead of the acceleration command (actuator lag). */
-#define T_LOOK_S LCP_R(0.1)
 
 typedef struct {
     const lcp_state_t *p;
@@ -27,7 +26,7 @@ static lcp_real_t rule_motion_plan(const seg2_eval_t *e)
     lcp_poly_deriv(&pl->lon, &a);
     lcp_poly_deriv(&a, &a);
     lcp_real_t t = e->v->t_s;
-    return t + T_LOOK_S < pl->lon_T_s ? lcp_poly_eval(&a, t + T_LOOK_S) : LCP_R(0.0);
+    return t + e->p->cfg.cmd_look_s < pl->lon_T_s ? lcp_poly_eval(&a, t + e->p->cfg.cmd_look_s) : LCP_R(0.0);
 }
 
 static lcp_real_t rule_target_leader(const seg2_eval_t *e)
@@ -61,7 +60,7 @@ static lcp_real_t rule_leaving_leader(const seg2_eval_t *e)
     if (li < 0) {
         return LCP_NO_LIMIT_MPS2;
     }
-    return lcp_ctrl_follow_accel_tg(&e->p->cfg, LCP_LEAVING_TIME_GAP_S, w->v_mps, gap, vl, w->preds[li].a_mps2,
+    return lcp_ctrl_follow_accel_tg(&e->p->cfg, e->p->cfg.leaving_time_gap_s, w->v_mps, gap, vl, w->preds[li].a_mps2,
                                     e->p->cfg.v_max_mps);
 }
 
@@ -97,7 +96,7 @@ void lcp_seg2_command(const lcp_state_t *p, const lcp_seg2_view_t *v, lcp_bound_
         lcp_real_t gl;
         lcp_real_t vl;
         int ti = lcp_world_leader(w, v->lane_goal, &gl, &vl);
-        e.capped = ti >= 0 && w->preds[ti].a_mps2 >= -LEADER_STEADY_DECEL_MPS2 &&
+        e.capped = ti >= 0 && w->preds[ti].a_mps2 >= -p->cfg.leader_steady_decel_mps2 &&
                    e.law_mps2 < -lcp_change_leader_brake_max(p);
     }
     lcp_bound_init(cmd, &p->cfg);

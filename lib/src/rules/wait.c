@@ -74,7 +74,7 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
      * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
     lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
     int mandatory = p->world.in->request.mandatory != 0;
-    if (room < need || (mandatory && (L == NULL || room > LCP_GAP_POS_ROOM_M))) {
+    if (room < need || (mandatory && (L == NULL || room > p->cfg.gap_pos_room_m))) {
         return 0;
     }
     lcp_real_t place;
@@ -83,7 +83,7 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
         return 0;
     }
     lcp_real_t e = place - g_f; /* > 0: the host should be further forward */
-    if (!behind_leader && lcp_fabs(v_gap - v) > LCP_GAP_POS_DV_MAX_MPS) {
+    if (!behind_leader && lcp_fabs(v_gap - v) > p->cfg.gap_pos_dv_max_mps) {
         return 0;
     }
     /* A place ahead that the own lane's leader keeps out of reach (it would have to close
@@ -95,8 +95,8 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
         e > g_own - LCP_R(0.5) * cfg->d_min_m - lcp_own_leader_time_gap_s(p) * v_own) {
         return 0;
     }
-    *a_mps2 = lcp_clamp(LCP_GAP_POS_K_POS * e + LCP_GAP_POS_K_VEL * (v_gap - v), -LCP_GAP_POS_ACCEL_MPS2,
-                        LCP_GAP_POS_ACCEL_MPS2);
+    *a_mps2 = lcp_clamp(p->cfg.gap_pos_k_pos_per_s2 * e + p->cfg.gap_pos_k_vel_per_s * (v_gap - v), -p->cfg.gap_pos_accel_mps2,
+                        p->cfg.gap_pos_accel_mps2);
     return 1;
 }
 
@@ -114,6 +114,6 @@ int lcp_flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp
     if (g_f < follower_share_m(cfg, F) || g_l < LCP_R(0.0) || v_flow <= w->v_mps) {
         return 0;
     }
-    *a_mps2 = lcp_fmin(LCP_FLOW_MATCH_ACCEL_MPS2, LCP_FLOW_MATCH_GAIN_PER_S * (v_flow - w->v_mps));
+    *a_mps2 = lcp_fmin(p->cfg.flow_match_accel_mps2, p->cfg.flow_match_gain_per_s * (v_flow - w->v_mps));
     return 1;
 }

@@ -11,13 +11,6 @@
 #include "rules/rules.h"
 #include "util.h"
 
-/* Look-ahead of the acceleration command (actuator lag). */
-#define T_LOOK_S LCP_R(0.1)
-/* Ticks a voluntary behaviour switch must be chosen in a row before it is made. */
-#define LCP_BEHAVIOUR_CONFIRM_TICKS 10u
-/* A kept segment-1 plan needs at least this much of it left (s). */
-#define LCP_KEEP_PLAN_MIN_S LCP_R(0.5)
-
 /* Plans of one tick, computed lazily: a behaviour's plan only when the choice reaches it. */
 typedef struct {
     lcp_lat_result_t lat;                   /* change now (segment 2 from here) */
@@ -71,12 +64,12 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
      * takes only plans that outlast behaviour_dwell_s (plus the rest it keeps them for),
      * so it is not left again after a 1 s plan ends; a running one takes any. */
     if (b != p->behaviour) {
-        pb.t_min_s = cfg->behaviour_dwell_s + LCP_KEEP_PLAN_MIN_S;
+        pb.t_min_s = cfg->behaviour_dwell_s + cfg->keep_plan_min_s;
     } else {
         /* A running one within its dwell: plans that last to the dwell's end (a stopping
          * plan at a crawl would otherwise end, and the behaviour with it, within it). */
         lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->behaviour_since_us) * LCP_R(1e-6);
-        pb.t_min_s = left_s > LCP_R(0.0) ? left_s + LCP_KEEP_PLAN_MIN_S : LCP_R(0.0);
+        pb.t_min_s = left_s > LCP_R(0.0) ? left_s + cfg->keep_plan_min_s : LCP_R(0.0);
     }
     /* A discretionary move is a comfort manoeuvre: it brakes at most as hard as the
      * envelope lets it accelerate (the cheapest profile of eq. 5 that drops back behind a
@@ -184,7 +177,7 @@ static int keeps_plan(const lcp_state_t *p)
     lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
     lcp_real_t rest_s = p->lon_T_s - (lcp_real_t)(p->world.now_us - p->lon_t0_us) * LCP_R(1e-6);
     return (p->behaviour == LCP_BEH_ACCELERATE || p->behaviour == LCP_BEH_DECELERATE) && p->have_lon_plan &&
-           dwell_s < p->cfg.behaviour_dwell_s && rest_s > LCP_KEEP_PLAN_MIN_S;
+           dwell_s < p->cfg.behaviour_dwell_s && rest_s > p->cfg.keep_plan_min_s;
 }
 
 /* Stable choice: the behaviour of the last tick is kept, while it is allowed and
@@ -227,13 +220,13 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
         return prev;
     }
     /* A voluntary switch must be the choice (allowed, feasible, better) for
-     * LCP_BEHAVIOUR_CONFIRM_TICKS in a row: a plan that is feasible for one tick only would
+     * cfg.behaviour_confirm_s in a row: a plan that is feasible for one tick only would
      * otherwise be entered and left again at once. */
     if (p->pending_behaviour != b) {
         p->pending_behaviour = b;
         p->pending_count = 0;
     }
-    if (++p->pending_count < LCP_BEHAVIOUR_CONFIRM_TICKS) {
+    if (++p->pending_count < lcp_ticks(p->cfg.behaviour_confirm_s, p->cfg.tick_s)) {
         return prev;
     }
     p->pending_count = 0;
@@ -263,7 +256,7 @@ static lcp_real_t commit_move_plan(lcp_state_t *p, lcp_behaviour_t b, const seg1
     lcp_poly_t a;
     lcp_poly_deriv(&p->lon_plan, &a);
     lcp_poly_deriv(&a, &a);
-    return lcp_poly_eval(&a, lcp_fmin(T_LOOK_S, p->lon_T_s));
+    return lcp_poly_eval(&a, lcp_fmin(p->cfg.cmd_look_s, p->lon_T_s));
 }
 
 /* Gap report and the longitudinal command of segment 1 (the rule set of rules/seg1.c). */

@@ -8,21 +8,10 @@
 #include "util.h"
 #include "control/control.h"
 
-/* The lane-end stop: the kinematic deceleration is taken this much harder (actuator lag
- * and jerk bound), and never over less room than this. */
-#define LANE_END_BRAKE_FACTOR LCP_R(1.15)
-#define LANE_END_ROOM_MIN_M LCP_R(0.5)
-/* In the lateral motion from the ending lane the host may move on (a change started
- * standing must), along the speed of a constant LANE_END_MOTION_DECEL_MPS2 stop at the
- * end: toward it with LANE_END_MOTION_GAIN_PER_S on the speed error, the deceleration of
- * that stop fed forward, so riding the curve it stops there. */
-#define LANE_END_MOTION_DECEL_MPS2 LCP_R(1.0)
-#define LANE_END_MOTION_GAIN_PER_S LCP_R(1.0)
-
 lcp_real_t lcp_change_plan_a0(const lcp_state_t *p)
 {
     lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
-    return p->world.v_mps < LCP_STANDSTILL_MPS ? lcp_fmax(a0, LCP_R(0.0)) : a0;
+    return p->world.v_mps < p->cfg.standstill_mps ? lcp_fmax(a0, LCP_R(0.0)) : a0;
 }
 
 lcp_real_t lcp_change_urgency(const lcp_state_t *p)
@@ -82,18 +71,18 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
      * envelope and overshoots by the actuator lag): at least the constant deceleration
      * that stops at the jam distance d_min / 2 before the point, with room for the lag.
      * That bound is never positive, so it lets no host start: in the motion, below the
-     * speed of a LANE_END_MOTION_DECEL_MPS2 stop there, the host follows that speed. */
-    lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
-    lcp_real_t a_end = -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (LCP_R(2.0) * room);
-    lcp_real_t v_stop = lcp_sqrt(LCP_R(2.0) * LANE_END_MOTION_DECEL_MPS2 * room);
+     * speed of a cfg.lane_end_motion_decel_mps2 stop there, the host follows that speed. */
+    lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, p->cfg.lane_end_room_min_m);
+    lcp_real_t a_end = -p->cfg.lane_end_brake_factor * w->v_mps * w->v_mps / (LCP_R(2.0) * room);
+    lcp_real_t v_stop = lcp_sqrt(LCP_R(2.0) * p->cfg.lane_end_motion_decel_mps2 * room);
     if (motion && w->v_mps < v_stop) {
-        a_end = -LANE_END_MOTION_DECEL_MPS2 + LANE_END_MOTION_GAIN_PER_S * (v_stop - w->v_mps);
+        a_end = -p->cfg.lane_end_motion_decel_mps2 + p->cfg.lane_end_motion_gain_per_s * (v_stop - w->v_mps);
     }
     return lcp_fmin(a, a_end);
 }
 
 /* The speed a change ends at: toward the flow of the lane it goes to (its leader within
- * LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS away from the present
+ * cfg.flow_look_m, else v_set), at most cfg.change_dv_max_mps away from the present
  * speed; the bounds of each candidate and the following law limit it further. Humans
  * adapt to the target lane during the change instead of following the origin lane's
  * slow leader to its speed. */
@@ -103,10 +92,10 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel)
     lcp_real_t v_flow = p->cfg.v_set_mps;
     lcp_real_t gap;
     lcp_real_t vl;
-    if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < LCP_FLOW_LOOK_M) {
+    if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < p->cfg.flow_look_m) {
         v_flow = lcp_fmin(v_flow, vl);
     }
-    lcp_real_t vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -LCP_CHANGE_DV_MAX_MPS, LCP_CHANGE_DV_MAX_MPS);
+    lcp_real_t vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -p->cfg.change_dv_max_mps, p->cfg.change_dv_max_mps);
     return lcp_clamp(vT, LCP_R(0.0), p->cfg.v_max_mps);
 }
 
@@ -150,7 +139,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
      * the threshold. A mandatory change accepts more braking of the new follower as the
      * end nears (never more than follower_brake_mandatory_mps2). */
     lcp_real_t fb_max = raised_with_urgency(p, p->cfg.follower_brake_max_mps2);
-    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : LCP_START_FOLLOWER_SHARE);
+    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
     if (pb.committed) {
         pb.follower_brake_max_mps2 = p->cfg.follower_brake_mandatory_mps2; /* plan_unsafe's hard bound */
     }

@@ -10,24 +10,6 @@
 #include "util.h"
 #include "control/control.h"
 
-/* Preview of pure pursuit. */
-#define PURSUIT_PREVIEW_S LCP_R(1.0)
-/* Durations of a return to the origin lane. */
-#define ABORT_T_MIN_S LCP_R(2.0)
-#define ABORT_T_MAX_S LCP_R(4.0)
-/* Lateral error at which a change (or return) counts as done, and how long past its
- * planned end a plan may take to get there. */
-#define DONE_TOL_M LCP_R(0.3)
-#define DONE_GRACE_S LCP_R(2.0)
-/* A hold with no checked path stops the lateral drift within this much of its speed. */
-#define HOLD_DRIFT_S LCP_R(0.5)
-/* The hardest braking the continuation's ICS test assumes (m/s^2). */
-#define LCP_ICS_BRAKE_HARDEST_MPS2 -LCP_R(8.0)
-/* A change in motion plans its speed again when the target lane's flow has moved this
- * far from the plan's end speed (m/s), over at least this long (s); see refresh_speed(). */
-#define LCP_REFRESH_DV_MPS LCP_R(1.0)
-#define LCP_REFRESH_T_MIN_S LCP_R(1.0)
-
 /* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
  * centre if there is one, else the least lateral motion (the lateral speed brought to
  * zero where the host is); the host brakes (track()) until the segment ends. */
@@ -36,10 +18,10 @@ static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &h);
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, 1, LCP_R(0.0), LCP_R(0.0), &h);
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
-        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, LCP_R(0.0), LCP_R(0.0),
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + p->cfg.hold_drift_s * vd, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_min_s, 0, LCP_R(0.0), LCP_R(0.0),
                         &h);
     }
     if (h.found) {
@@ -71,14 +53,14 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_real_t host_road = w->lane_d_road_m + w->d_m;
     lcp_real_t progress = lcp_fabs(host_road - p->plan.origin_d_road_m) /
                       lcp_fmax(lcp_fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), LCP_R(0.1));
-    int crossed = progress >= LCP_FINISH_PROGRESS;
+    int crossed = progress >= p->cfg.finish_progress;
 
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
     lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
     /* Finishing is judged as segment 2 judges the committed plan (checked = 2). */
     lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 2, LCP_R(0.0), LCP_R(0.0), &fin);
-    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &ab);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, 1, LCP_R(0.0), LCP_R(0.0), &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -116,7 +98,7 @@ static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
     int goal_rel = (int)lcp_lround(to_goal / w->in->host.lane_width_m);
     /* Vehicles behind the host in the lane it goes to are judged by the braking they
      * need (they see the host ahead and react), not as if they would drive into it: the
-     * same bound segment 1 applied with room to spare (LCP_START_FOLLOWER_SHARE), here
+     * same bound segment 1 applied with room to spare (cfg.start_follower_share), here
      * at the hard bound of a committed change. Vehicles entirely ahead of it there are
      * the ones the host follows (track()): a leader that slows - or only reads a dip in
      * its acceleration - is braked for, not a collision of the committed speed profile.
@@ -133,8 +115,8 @@ static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
         }
     }
     int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
-                                    lcp_fmin(p->cfg.horizon_s, h->lat_T_s + LCP_CONTINUE_LOOK_S),
-                                    lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+                                    lcp_fmin(p->cfg.horizon_s, h->lat_T_s + p->cfg.continue_look_s),
+                                    lcp_fmax(p->cfg.continue_ics_factor * p->cfg.ics_brake_mps2, -p->cfg.ics_brake_hardest_mps2));
     return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 
@@ -148,9 +130,9 @@ static lcp_veto_t plan_unsafe(const lcp_state_t *p)
 
 /* A change in motion keeps adapting its speed to the lane it goes to (humans do; the
  * start fixed the end speed to that lane's flow as it was then): when the flow now
- * differs from the plan's end speed by more than LCP_REFRESH_DV_MPS, the speed profile
+ * differs from the plan's end speed by more than cfg.refresh_dv_mps, the speed profile
  * from here is planned again (a quartic from the present speed and acceleration to the
- * flow, over the lateral time left, when at least LCP_REFRESH_T_MIN_S), the lateral path
+ * flow, over the lateral time left, when at least cfg.refresh_t_min_s), the lateral path
  * kept. It is committed only within the envelope and when it passes the same check as
  * the plan it replaces (a target lane that speeds up no longer closes its follower in
  * on a host that holds the speed of the start); not from a lane that ends until the
@@ -162,7 +144,7 @@ static int refresh_speed(lcp_state_t *p)
     lcp_real_t rest = p->plan.T_s - t;
     /* Not while the stop law of an ending lane holds the host (control): it would not
      * drive the new profile, and its check would judge a host that is not there. */
-    if (p->fsm.segment != LCP_SEG_MOTION || rest < LCP_REFRESH_T_MIN_S ||
+    if (p->fsm.segment != LCP_SEG_MOTION || rest < p->cfg.refresh_t_min_s ||
         lcp_change_lane_end_accel(p) < LCP_NO_LIMIT_MPS2) {
         return 0;
     }
@@ -172,7 +154,7 @@ static int refresh_speed(lcp_state_t *p)
     lcp_real_t v_plan = lcp_poly_eval(&v, pl->lon_T_s);
     int tgt_rel = (int)lcp_lround((p->plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
     lcp_real_t v_flow = lcp_change_end_speed(p, tgt_rel);
-    if (lcp_fabs(v_flow - v_plan) <= LCP_REFRESH_DV_MPS) {
+    if (lcp_fabs(v_flow - v_plan) <= p->cfg.refresh_dv_mps) {
         return 0;
     }
     lcp_host_traj_t h;
@@ -241,7 +223,7 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     v.lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
     v.brake = brake;
     lcp_seg2_command(p, &v, &st->cmd);
-    lcp_real_t tp = v.t_s + PURSUIT_PREVIEW_S;
+    lcp_real_t tp = v.t_s + p->cfg.pursuit_preview_s;
     lcp_real_t d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
 }
@@ -255,7 +237,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
     lcp_real_t d_host_road = w->lane_d_road_m + w->d_m;
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
-    if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
+    if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < p->cfg.done_tol_m || t >= p->plan.T_s + p->cfg.done_grace_s)) {
         /* Judged by where the host is, not where the plan aimed: a return or hold that
          * ends with the host's centre in the target lane is a completed change, and a
          * motion whose time ran out with the centre short of it is none (a host held

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* A target-lane follower that keeps pace just behind the host (segment 1 of a mandatory
- * change): found by watching it, then let pass (constants LCP_PACE_* in util.h).
+ * change): found by watching it, then let pass (the pace_* fields of lcp_config_t).
  *
  * Why: a car that does not pass on the right sits a few metres behind the host's rear
  * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
@@ -19,14 +19,14 @@
 /* The follower of the gap beside the host in lane tgt (the last car there whose centre is
  * behind the host's: alongside it or behind) when it keeps pace with the host this tick
  * (its front short of the start's room behind the host, at its speed within
- * LCP_PACE_DV_MPS), else NULL. */
+ * cfg.pace_dv_mps), else NULL. */
 static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
 {
     const lcp_world_t *w = &p->world;
     const lcp_config_t *cfg = &p->cfg;
     const lcp_prediction_t *L = NULL;
     const lcp_prediction_t *F = NULL;
-    if (!w->request_ok || !w->in->request.mandatory || w->v_mps <= LCP_PACE_V_WATCH_MPS) {
+    if (!w->request_ok || !w->in->request.mandatory || w->v_mps <= p->cfg.pace_v_watch_mps) {
         return NULL;
     }
     (void)lcp_world_gap(w, tgt, LCP_BEH_WAIT, &L, &F);
@@ -35,7 +35,7 @@ static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
     }
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
     lcp_real_t room_m = lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
-    if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= LCP_PACE_DV_MPS) {
+    if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= p->cfg.pace_dv_mps) {
         return NULL;
     }
     return F;
@@ -69,17 +69,17 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
     if (p->pace_pass_since_us == 0u) {
         lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
         /* It adapts when its speed moved the way the host's did, by at least
-         * LCP_PACE_FOLLOW_SHARE of it (a car that stays behind slows even more); seen once,
+         * cfg.pace_follow_share of it (a car that stays behind slows even more); seen once,
          * it counts for the rest of the watch (its measured speed is noisy). */
         lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace_v0_mps : LCP_R(0.0);
-        if (F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS && dv_car * dv_host > LCP_R(0.0) &&
-            lcp_fabs(dv_car) >= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host)) {
+        if (F != NULL && lcp_fabs(dv_host) >= p->cfg.pace_host_dv_mps && dv_car * dv_host > LCP_R(0.0) &&
+            lcp_fabs(dv_car) >= p->cfg.pace_follow_share * lcp_fabs(dv_host)) {
             p->pace_adapted = 1u;
         }
         int adapts = F != NULL && p->pace_adapted;
         /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
         lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
-        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S ||
+        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < p->cfg.pace_time_s ||
             (p->behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
             return 0;
         }
@@ -88,19 +88,19 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
         p->has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
-     * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over - and for at least
+     * is the decelerate's), it is gone, or cfg.pace_pass_max_s is over - and for at least
      * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
      * alongside that starts to pass at once had the host switch twice within 2 s). */
     const lcp_prediction_t *G = find(w, p->paced_id);
     lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
     int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
-    if (G == NULL || ((by || passing_s > LCP_PACE_PASS_MAX_S) && passing_s >= p->cfg.behaviour_dwell_s)) {
+    if (G == NULL || ((by || passing_s > p->cfg.pace_pass_max_s) && passing_s >= p->cfg.behaviour_dwell_s)) {
         p->pace_pass_since_us = 0u;
         p->pace_id = LCP_NO_ID;
         return 0;
     }
-    lcp_real_t v_hold = lcp_fmax(G->v0_mps - LCP_PACE_PASS_DV_MPS, LCP_PACE_V_MIN_MPS);
-    *a_mps2 = lcp_clamp(LCP_PACE_GAIN_PER_S * (v_hold - w->v_mps), -LCP_PACE_DECEL_MPS2, LCP_FLOW_MATCH_ACCEL_MPS2);
+    lcp_real_t v_hold = lcp_fmax(G->v0_mps - p->cfg.pace_pass_dv_mps, p->cfg.pace_v_min_mps);
+    *a_mps2 = lcp_clamp(p->cfg.pace_gain_per_s * (v_hold - w->v_mps), -p->cfg.pace_decel_mps2, p->cfg.flow_match_accel_mps2);
     *follower = G;
     return 1;
 }

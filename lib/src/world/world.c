@@ -100,13 +100,13 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b)
     return m;
 }
 
-/* Whether body i overlaps the host's corridor laterally now (with LCP_CORRIDOR_MARGIN_M):
+/* Whether body i overlaps the host's corridor laterally now (with cfg.corridor_margin_m):
  * a vehicle straddling the lane line ahead (a sublane merge, a change half done) blocks
  * the host whatever lane its centre is counted in. */
 static int in_corridor(const lcp_world_t *w, unsigned i)
 {
     return lcp_fabs(w->now[i].d_m - w->d_m) <
-           LCP_R(0.5) * (w->now[i].width_m + w->cfg->host_width_m) + LCP_CORRIDOR_MARGIN_M;
+           LCP_R(0.5) * (w->now[i].width_m + w->cfg->host_width_m) + w->cfg->corridor_margin_m;
 }
 
 /* The nearest body ahead counted in `lane`: by its lane now or predicted (predicted != 0)
@@ -153,7 +153,7 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
 
 /* Rule YIELD: a body beside the host (its centre ahead of the host's, its rear behind the
  * host's front) predicted to move into the host's lane is no leader (leader_of) - it
- * cannot move in there - but a driver lets it in: LCP_YIELD_DECEL_MPS2 while one is
+ * cannot move in there - but a driver lets it in: cfg.yield_decel_mps2 while one is
  * there, else no limit. As a leader at a gap of 0 it would have the host brake at the
  * envelope; ignored, a host beside a car that keeps pace and wants the host's lane never
  * resolves the standoff. Regression: tools/scenarios/rule_yield.yaml. */
@@ -167,7 +167,7 @@ lcp_real_t lcp_world_yield_accel(const lcp_world_t *w)
         lcp_real_t rear_ahead_m = pr->s0_m - LCP_R(0.5) * (w->cfg->host_length_m + pr->length_m);
         if (pr->lane_rel != 0 && pr->lane_rel_end == 0 && !in_corridor(w, i) && pr->s0_m > LCP_R(0.0) &&
             rear_ahead_m <= LCP_R(0.0)) {
-            return -LCP_YIELD_DECEL_MPS2;
+            return -w->cfg->yield_decel_mps2;
         }
     }
     return LCP_NO_LIMIT_MPS2;
@@ -229,8 +229,8 @@ lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane)
         }
         lcp_real_t gap = pr->s0_m - half;
         lcp_real_t need = closing * closing - cfg->adjacent_dv_max_mps * cfg->adjacent_dv_max_mps;
-        lcp_real_t ai = gap > LCP_ADJ_MIN_GAP_M ? -need / (LCP_R(2.0) * gap)
-                                                 : -LCP_ADJ_GAIN_PER_S * (closing - cfg->adjacent_dv_max_mps);
+        lcp_real_t ai = gap > cfg->adj_min_gap_m ? -need / (LCP_R(2.0) * gap)
+                                                 : -cfg->adj_gain_per_s * (closing - cfg->adjacent_dv_max_mps);
         a = lcp_fmin(a, ai);
     }
     return a;

@@ -94,7 +94,7 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
 
 /** Nearest object ahead in relative lane `lane` (now or predicted) - for the own lane
  *  (lane 0) also any body whose width overlaps the host's corridor now (within
- *  LCP_CORRIDOR_MARGIN_M), whatever lane its centre is in: index into w->preds, or -1;
+ *  cfg.corridor_margin_m), whatever lane its centre is in: index into w->preds, or -1;
  *  *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
 int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
@@ -109,7 +109,7 @@ int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_
  *  another one - a faster car predicted to cut in ahead does not hide a slower leader
  *  beyond it - and, for lane 0, every body ahead in the host's corridor (a car passing
  *  one that stands at the lane's edge does not hide it). For lane 0, while a body beside
- *  the host is predicted to move into its lane, at most -LCP_YIELD_DECEL_MPS2 (it is let
+ *  the host is predicted to move into its lane, at most -cfg.yield_decel_mps2 (it is let
  *  in). Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
@@ -122,7 +122,7 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  *  at the bound, the host can stop behind it.
  *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
 /** The yield to a car beside the host (its centre ahead of the host's, its rear behind the
- *  host's front) predicted to move into the host's lane: -LCP_YIELD_DECEL_MPS2 while one
+ *  host's front) predicted to move into the host's lane: -cfg.yield_decel_mps2 while one
  *  is there, else LCP_NO_LIMIT_MPS2. Part of every lane-0 following law (rule YIELD).
  *  Cost O(objects). */
 lcp_real_t lcp_world_yield_accel(const lcp_world_t *w);
