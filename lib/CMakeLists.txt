@@ -24,6 +24,7 @@ add_library(lcp STATIC
   src/plan/longitudinal.c
   src/plan/lateral.c
   src/plan/follower.c
+  src/plan/check.c
   src/control/control.c
   src/segments/fsm.c
   src/segments/change.c

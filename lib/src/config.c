@@ -154,6 +154,9 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     if (cfg->v_set_mps > cfg->v_max_mps) {
         return bad(bad_field, "v_set_mps");
     }
+    if (-cfg->ics_brake_hardest_mps2 > cfg->ics_brake_mps2) {
+        return bad(bad_field, "ics_brake_hardest_mps2"); /* a continuation never brakes softer than a start (plan/check.h) */
+    }
     if (cfg->abort_t_max_s < cfg->abort_t_min_s) {
         return bad(bad_field, "abort_t_max_s");
     }

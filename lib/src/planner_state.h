@@ -180,12 +180,11 @@ void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_p
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 
 /** Plan a lateral move from (d0, vd0, ad0) to d_target (tick frame) into lane target_rel,
- *  durations t_min..t_max; checked = 0 skips every collision check; a start passes
- *  cfg.follower_min_gap_s (the new follower's time gap at the crossing), finishes, returns
- *  and holds 0. Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
+ *  durations t_min..t_max, its candidates judged by the check profile `check` (plan/check.h:
+ *  START, FINISH, RETURN or HOLD; CONTINUE is segment 2's check of the committed plan).
+ *  Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
 void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
-                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
-                     lcp_lat_result_t *res);
+                     lcp_real_t t_min, lcp_real_t t_max, lcp_check_id_t check, lcp_lat_result_t *res);
 
 /** The speed a change into lane target_rel ends at: that lane's flow (its leader within
  *  cfg.flow_look_m, else v_set), at most cfg.change_dv_max_mps from the present speed,

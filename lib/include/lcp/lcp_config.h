@@ -92,7 +92,7 @@
  * | adj_gain_per_s            | 1.0     | 1/s    | 0.0..10.0 | rule ADJACENT: the excess speed over the bound is taken out at this rate |
  * | continue_ics_factor       | 1.5     | -      | 1.0..5.0 | a committed change's ICS test brakes this much harder than the start's (ics_brake_mps2) |
  * | continue_look_s           | 1.0     | s      | 0.0..10.0 | segment 2 checks a plan this long past the end of its lateral motion |
- * | ics_brake_hardest_mps2    | 8.0     | m/s^2  | 1.0..20.0 | the hardest braking the continuation's ICS test assumes (magnitude) |
+ * | ics_brake_hardest_mps2    | 8.0     | m/s^2  | 1.0..20.0 | the hardest braking the continuation's ICS test assumes (magnitude; at least -ics_brake_mps2) |
  * | abort_t_min_s             | 2.0     | s      | 0.5..15.0 | durations of a return to the origin lane: shortest |
  * | abort_t_max_s             | 4.0     | s      | 0.5..15.0 | ... longest (>= abort_t_min_s) |
  * | hold_drift_s              | 0.5     | s      | 0.0..5.0 | a hold with no checked path stops the lateral drift within this much of its speed |

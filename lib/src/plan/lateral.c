@@ -202,7 +202,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
         res->rejected_follower = 1;
         veto = fo->veto != LCP_VETO_NONE ? fo->veto : LCP_VETO_FOLLOWER_BRAKE;
     } else if (lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
-                                cfg->horizon_s, cfg->ics_brake_mps2)) {
+                                lcp_check_horizon_s(cfg, pb->check, T), lcp_check_ics_brake_mps2(cfg, pb->check))) {
         veto = LCP_VETO_CONFLICT;
     }
     if (veto != LCP_VETO_NONE && res->veto == LCP_VETO_NONE) {

@@ -23,6 +23,7 @@
 #include "lcp/lcp_config.h"
 #include "lcp/lcp_rules.h"
 #include "math/poly.h"
+#include "plan/check.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -71,6 +72,8 @@ typedef struct {
                                           lane behind the host and entirely ahead of it are judged by the
                                           braking they / the host need (reacting followers), not as obstacles
                                           of the scene check - the rules of segment 2's own check */
+    const lcp_check_profile_t *check; /**< the profile's horizon and ICS braking (plan/check.h); NULL:
+                                          horizon_s and ics_brake_mps2 */
 } lcp_lat_problem_t;
 
 typedef struct {

@@ -29,9 +29,8 @@ static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
     const lcp_world_t *w = &p->world;
     /* The start margin shrinks with the urgency of a mandatory change (the collision
      * check with its footprint margins stays whole: the safety bound). */
-    lcp_real_t margin = p->cfg.start_margin_m * (LCP_R(1.0) - lcp_change_urgency(p));
     lcp_change_plan(p, w->d_m, w->vd_mps, LCP_R(0.0), (lcp_real_t)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
-                    p->cfg.lat_t_max_s, 1, margin, p->cfg.follower_min_gap_s, &o->lat);
+                    p->cfg.lat_t_max_s, LCP_CHECK_START, &o->lat);
     p->lc_feasible_prev = (uint8_t)(o->lat.found != 0);
     o->lat_done = 1;
 }

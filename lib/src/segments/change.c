@@ -100,10 +100,10 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel)
 }
 
 void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
-                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
-                     lcp_lat_result_t *res)
+                     lcp_real_t t_min, lcp_real_t t_max, lcp_check_id_t check, lcp_lat_result_t *res)
 {
     const lcp_world_t *w = &p->world;
+    const lcp_check_profile_t *c = &lcp_check_profiles[check];
     lcp_lat_problem_t pb;
     memset(&pb, 0, sizeof pb);
     pb.d0_m = d0;
@@ -117,20 +117,21 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;
     pb.sample_offsets = 1;
-    pb.scene = checked ? &w->scene : NULL;
-    pb.committed = checked == 2;
+    pb.scene = c->scene ? &w->scene : NULL;
+    pb.committed = c->committed;
+    pb.check = c;
     pb.preds = w->preds;
     pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
-    pb.extra_margin_m = extra_margin_m;
-    pb.follower_min_gap_s = follower_min_gap_s;
+    pb.extra_margin_m = c->margin ? lcp_check_margin_m(&p->cfg, c, lcp_change_urgency(p)) : LCP_R(0.0);
+    pb.follower_min_gap_s = lcp_check_min_gap_s(&p->cfg, c);
     pb.leader_brake_max_mps2 = lcp_change_leader_brake_max(p);
     /* A start from a lane that ends: the stop law stays on until the host's centre has left
      * the lane (control), whatever the plan's speed profile says - the follower is judged
      * against a host that brakes as that law asks now (ignoring it leaves the new follower
      * much closer at the crossing than judged). Regression: test_decisions
      * test_follower_judged_against_the_lane_end_braking. */
-    if (follower_min_gap_s > LCP_R(0.0)) {
+    if (pb.follower_min_gap_s > LCP_R(0.0)) {
         lcp_real_t a_end = lcp_change_lane_end_accel(p);
         pb.host_brake_mps2 = a_end < LCP_R(0.0) ? -a_end : LCP_R(0.0);
     }
@@ -138,11 +139,12 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the
      * end nears (never more than follower_brake_mandatory_mps2). */
-    lcp_real_t fb_max = raised_with_urgency(p, p->cfg.follower_brake_max_mps2);
-    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
-    if (pb.committed) {
-        pb.follower_brake_max_mps2 = p->cfg.follower_brake_mandatory_mps2; /* plan_unsafe's hard bound */
+    lcp_real_t fb_start = LCP_R(0.0);
+    if (!c->hard_bound) {
+        fb_start = raised_with_urgency(p, p->cfg.follower_brake_max_mps2) *
+                   (p->lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
     }
+    pb.follower_brake_max_mps2 = lcp_check_follower_bound_mps2(&p->cfg, c, fb_start);
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;

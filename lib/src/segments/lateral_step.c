@@ -18,11 +18,11 @@ static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, 1, LCP_R(0.0), LCP_R(0.0), &h);
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &h);
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
-        lcp_change_plan(p, d_tick, vd, ad, d_tick + p->cfg.hold_drift_s * vd, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_min_s, 0, LCP_R(0.0), LCP_R(0.0),
-                        &h);
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + p->cfg.hold_drift_s * vd, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_min_s,
+                        LCP_CHECK_HOLD, &h);
     }
     if (h.found) {
         lcp_change_commit(p, &h.traj, h.T_s);
@@ -58,9 +58,9 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
     lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
-    /* Finishing is judged as segment 2 judges the committed plan (checked = 2). */
-    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 2, LCP_R(0.0), LCP_R(0.0), &fin);
-    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, 1, LCP_R(0.0), LCP_R(0.0), &ab);
+    /* Finishing is judged as segment 2 judges the committed plan (FINISH: committed, hard bound). */
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), LCP_CHECK_FINISH, &fin);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -103,20 +103,21 @@ static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
      * the ones the host follows (track()): a leader that slows - or only reads a dip in
      * its acceleration - is braked for, not a collision of the committed speed profile.
      * finish_or_abort's finishing candidates are judged by the same rules. */
+    const lcp_check_profile_t *c = &lcp_check_profiles[LCP_CHECK_CONTINUE];
     const uint64_t followers = lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_FOLLOWERS);
     uint64_t mask = ~lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_BOTH);
     if (goal_rel != 0) {
         lcp_fb_out_t fo;
         lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, h, h->lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
-                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0),
+                                           LCP_R(0.5) * to_goal, c->committed, lcp_check_min_gap_s(&p->cfg, c), LCP_R(0.0),
                                            lcp_change_leader_brake_max(p), &fo);
-        if (fb > p->cfg.follower_brake_mandatory_mps2) {
+        if (fb > lcp_check_follower_bound_mps2(&p->cfg, c, LCP_R(0.0))) {
             return fo.veto != LCP_VETO_NONE ? fo.veto : LCP_VETO_FOLLOWER_BRAKE;
         }
     }
-    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
-                                    lcp_fmin(p->cfg.horizon_s, h->lat_T_s + p->cfg.continue_look_s),
-                                    lcp_fmax(p->cfg.continue_ics_factor * p->cfg.ics_brake_mps2, -p->cfg.ics_brake_hardest_mps2));
+    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s,
+                                    lcp_check_margin_m(&p->cfg, c, LCP_R(0.0)), lcp_check_horizon_s(&p->cfg, c, h->lat_T_s),
+                                    lcp_check_ics_brake_mps2(&p->cfg, c));
     return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 
