@@ -89,6 +89,42 @@ static int object_ok(const lcp_object_t *o, lcp_err_t *err)
     return 1;
 }
 
+/* The objects of in that pass their checks, each id once, into out (at most
+ * LCP_MAX_OBJECTS); the others counted in *dropped, the first error noted in *first. */
+static void sanitize_objects(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped, lcp_err_t *first)
+{
+    unsigned n = in->object_count;
+    if (n > LCP_MAX_OBJECTS) {
+        note(first, LCP_ERR_TOO_MANY_OBJECTS);
+        *dropped += n - LCP_MAX_OBJECTS;
+        n = LCP_MAX_OBJECTS;
+    }
+    unsigned kept = 0;
+    for (unsigned i = 0; i < n; ++i) {
+        const lcp_object_t *o = &in->objects[i];
+        lcp_err_t e = LCP_OK;
+        if (!object_ok(o, &e)) {
+            note(first, e);
+            (*dropped)++;
+            continue;
+        }
+        int dup = 0;
+        for (unsigned j = 0; j < kept; ++j) {
+            if (out->objects[j].id == o->id) {
+                dup = 1;
+                break;
+            }
+        }
+        if (dup) {
+            note(first, LCP_ERR_DUPLICATE_ID);
+            (*dropped)++;
+            continue;
+        }
+        out->objects[kept++] = *o;
+    }
+    out->object_count = (uint8_t)kept;
+}
+
 lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_t *dropped, uint8_t *bad)
 {
     lcp_err_t first = LCP_OK;
@@ -138,36 +174,7 @@ lcp_err_t lcp_inputs_sanitize(const lcp_inputs_t *in, lcp_inputs_t *out, uint32_
         memset(&out->request, 0, sizeof out->request);
     }
 
-    unsigned n = in->object_count;
-    if (n > LCP_MAX_OBJECTS) {
-        note(&first, LCP_ERR_TOO_MANY_OBJECTS);
-        *dropped += n - LCP_MAX_OBJECTS;
-        n = LCP_MAX_OBJECTS;
-    }
-    unsigned kept = 0;
-    for (unsigned i = 0; i < n; ++i) {
-        const lcp_object_t *o = &in->objects[i];
-        e = LCP_OK;
-        if (!object_ok(o, &e)) {
-            note(&first, e);
-            (*dropped)++;
-            continue;
-        }
-        int dup = 0;
-        for (unsigned j = 0; j < kept; ++j) {
-            if (out->objects[j].id == o->id) {
-                dup = 1;
-                break;
-            }
-        }
-        if (dup) {
-            note(&first, LCP_ERR_DUPLICATE_ID);
-            (*dropped)++;
-            continue;
-        }
-        out->objects[kept++] = *o;
-    }
-    out->object_count = (uint8_t)kept;
+    sanitize_objects(in, out, dropped, &first);
     if (!(out->valid & LCP_VALID_OBJECTS)) {
         out->object_count = 0; /* stale object list: nothing to plan against, and no change */
     }

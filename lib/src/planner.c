@@ -131,7 +131,7 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
 /* Grid, 5-cell state, category and pattern of this tick; the allowed behaviours. */
 static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
 {
-    lcp_world_t *w = &p->world;
+    const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
     out->grid8 = lcp_grid_occupancy(&p->cfg, w->in->host.lane_width_m, w->now, w->n);
     if (!w->request_ok || rq->direction == LCP_SIDE_NONE) {

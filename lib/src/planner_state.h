@@ -20,7 +20,8 @@
 #define LCP_PLANNER_MAGIC 0x4C435031u /* "LCP1" */
 #define LCP_NO_ID 0xFFFFu
 
-/** The state machine's state: written only through lcp_fsm_set() (segments/fsm.c). */
+/** The state machine's state: written only in segments/fsm.c (lcp_fsm_set, lcp_fsm_begin for the
+ *  side, lcp_fsm_safe) and set to IDLE by lcp_planner_init. */
 typedef struct {
     lcp_segment_t segment;
     lcp_side_t side;           /* side of the change being worked on */

@@ -11,9 +11,9 @@
 /* Constant-acceleration heuristic (CAH) of the ACC model: the deceleration needed if the
  * leader keeps its acceleration and nobody overreacts. A standing leader (v_lead = 0,
  * a_lead = 0) makes the first branch 0/0; its limit (a_lead -> 0-, and its value for any
- * a_lead at v_lead = 0) is -v^2 / (2 gap), the stop at the leader. Taking 0 there had the
- * host close on a standing car at the blend's -1.5 m/s^2 until an emergency stop 5 m
- * before it (15 m/s, 55 m). */
+ * a_lead at v_lead = 0) is -v^2 / (2 gap), the stop at the leader. Taking 0 there would
+ * let the host close on a standing car at the blend's comfortable deceleration until an
+ * emergency stop just before it. */
 static lcp_real_t cah_accel(lcp_real_t v, lcp_real_t gap, lcp_real_t v_lead, lcp_real_t a_lead)
 {
     lcp_real_t al = lcp_fmin(a_lead, LCP_R(0.0));

@@ -133,7 +133,7 @@ void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const lcp_real_t now_
     }
 }
 
-void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w, lcp_side_t side,
+void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, const lcp_world_t *w, lcp_side_t side,
                       lcp_real_t now_col[LCP_PATTERN_ROWS])
 {
     lcp_real_t fut[LCP_PATTERN_FUT_COLS][LCP_PATTERN_ROWS];
@@ -150,7 +150,7 @@ void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w,
         lcp_request_t rq = w->in->request;
         rq.dist_to_end_m = lcp_fmax(LCP_R(0.0), rq.dist_to_end_m - w->v_mps * tau);
         rq.time_to_end_s = rq.time_to_end_s > LCP_R(0.0) ? lcp_fmax(LCP_R(1e-3), rq.time_to_end_s - tau) : LCP_R(0.0);
-        lcp_pattern_column(cfg, h, &rq, lcp_world_bodies_at(w, tau), w->n, side, fut[f]);
+        lcp_pattern_column(cfg, h, &rq, lcp_world_bodies_at(w, tau, p->at), w->n, side, fut[f]);
     }
     lcp_pattern_update(p, w->now_us, now_col, &fut[0][0]);
 }

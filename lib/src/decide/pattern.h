@@ -38,6 +38,7 @@ typedef struct {
     unsigned head;           /**< newest */
     uint64_t last_push_us;
     lcp_real_t P[LCP_PATTERN_ROWS][LCP_PATTERN_COLS];
+    lcp_body_t at[LCP_MAX_OBJECTS]; /**< scratch: the bodies at a future column's time */
 } lcp_pattern_t;
 
 /** Empty history. */
@@ -63,7 +64,7 @@ void lcp_pattern_update(lcp_pattern_t *p, uint64_t now_us, const lcp_real_t now_
  * columns (predicted bodies, the end constraint moved closer at the host's speed), then
  * lcp_pattern_update(). Writes the column now to now_col. Cost O((1 + FUT_COLS) * n).
  */
-void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, lcp_world_t *w, lcp_side_t side,
+void lcp_pattern_step(lcp_pattern_t *p, const lcp_config_t *cfg, const lcp_world_t *w, lcp_side_t side,
                       lcp_real_t now_col[LCP_PATTERN_ROWS]);
 
 #ifdef __cplusplus

@@ -48,7 +48,7 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
     return LCP_OK;
 }
 
-const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s)
+const lcp_body_t *lcp_world_bodies_at(const lcp_world_t *w, lcp_real_t tau_s, lcp_body_t out[LCP_MAX_OBJECTS])
 {
     if (!(tau_s > LCP_R(0.0))) {
         return w->now;
@@ -58,14 +58,14 @@ const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s)
         lcp_real_t d;
         lcp_real_t v;
         lcp_predict_at(&w->preds[i], tau_s, &s, &d, &v);
-        lcp_body_t *b = &w->scratch[i];
+        lcp_body_t *b = &out[i];
         b->s_m = s - w->v_mps * tau_s;
         b->d_m = d;
         b->vs_rel_mps = v - w->v_mps;
         b->length_m = w->now[i].length_m;
         b->width_m = w->now[i].width_m;
     }
-    return w->scratch;
+    return out;
 }
 
 int lcp_side_sign(lcp_side_t s)

@@ -49,7 +49,6 @@ typedef struct {
     lcp_prediction_t preds[LCP_MAX_OBJECTS];
     lcp_body_t now[LCP_MAX_OBJECTS];    /**< bodies as measured now */
     lcp_scene_t scene;
-    lcp_body_t scratch[LCP_MAX_OBJECTS]; /**< bodies at a future time (lcp_world_bodies_at) */
 } lcp_world_t;
 
 /** Move the odometry base forward when the host is far from it, shifting every position
@@ -79,8 +78,8 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
 void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks);
 
 /** Bodies of the objects at tau >= 0 s with the host at constant speed: w->now for 0,
- *  the predictions otherwise (written to w->scratch). @return the array. Cost O(n). */
-const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s);
+ *  the predictions otherwise (written to out, the world is only read). @return the array. Cost O(n). */
+const lcp_body_t *lcp_world_bodies_at(const lcp_world_t *w, lcp_real_t tau_s, lcp_body_t out[LCP_MAX_OBJECTS]);
 
 /** +1 left, -1 right, 0 none. */
 int lcp_side_sign(lcp_side_t s);
