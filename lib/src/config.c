@@ -39,7 +39,8 @@ static const range_t k_ranges[] = {
     R(w_error, LCP_R(10.0), LCP_R(0.0), LCP_R(1e6)), R(w_heading, LCP_R(100.0), LCP_R(0.0), LCP_R(1e6)), R(w_smooth, LCP_R(10.0), LCP_R(0.0), LCP_R(1e6)),
     R(horizon_s, LCP_R(8.0), LCP_R(2.0), LCP_R(12.0)), R(collision_dt_s, LCP_R(0.2), LCP_R(0.05), LCP_R(1.0)), R(margin_long_m, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
     R(margin_lat_m, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)), R(start_margin_m, LCP_R(3.0), LCP_R(0.0), LCP_R(20.0)), R(ics_brake_mps2, -LCP_R(4.0), -LCP_R(10.0), -LCP_R(1.0)),
-    R(ics_horizon_s, LCP_R(3.0), LCP_R(0.5), LCP_R(10.0)), R(follower_brake_max_mps2, LCP_R(2.5), LCP_R(0.1), LCP_R(8.0)),
+    R(ics_horizon_s, LCP_R(3.0), LCP_R(0.5), LCP_R(10.0)), R(start_confirm_s, LCP_R(0.06), LCP_R(0.0), LCP_R(1.0)),
+    R(abort_confirm_s, LCP_R(0.06), LCP_R(0.0), LCP_R(1.0)), R(follower_brake_max_mps2, LCP_R(2.5), LCP_R(0.1), LCP_R(8.0)),
     R(leader_brake_max_mps2, LCP_R(1.0), LCP_R(0.1), LCP_R(4.0)), R(history_dt_s, LCP_R(0.1), LCP_R(0.005), LCP_R(1.0)), R(track_timeout_s, LCP_R(0.5), LCP_R(0.05), LCP_R(5.0)),
     R(max_behaviour_s, LCP_R(25.0), LCP_R(1.0), LCP_R(300.0)), R(urgency_dist_m, LCP_R(1000.0), LCP_R(10.0), LCP_R(5000.0)),
     R(urgency_time_s, LCP_R(40.0), LCP_R(1.0), LCP_R(600.0)), R(invalid_decel_mps2, -LCP_R(1.5), -LCP_R(4.0), LCP_R(0.0)), R(preview_dt_s, LCP_R(0.5), LCP_R(0.05), LCP_R(2.0)),
@@ -122,8 +123,6 @@ void lcp_config_default(lcp_config_t *cfg)
         *field_of(cfg, k_ranges[i].offset) = k_ranges[i].def;
     }
     cfg->lon_dv_count = 7;
-    cfg->start_confirm_ticks = 3;
-    cfg->abort_confirm_ticks = 3;
     cfg->full_enumeration = 0;
     cfg->pattern_future = 1;
     lcp_behaviour_default_weights(cfg->weights);
@@ -177,12 +176,6 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     }
     if (cfg->horizon_s / cfg->collision_dt_s > (lcp_real_t)(LCP_MAX_COLLISION_SAMPLES - 1)) {
         return bad(bad_field, "collision_dt_s");
-    }
-    if (cfg->start_confirm_ticks < 1u || cfg->start_confirm_ticks > 50u) {
-        return bad(bad_field, "start_confirm_ticks");
-    }
-    if (cfg->abort_confirm_ticks < 1u || cfg->abort_confirm_ticks > 50u) {
-        return bad(bad_field, "abort_confirm_ticks");
     }
     if (cfg->full_enumeration > 1u) {
         return bad(bad_field, "full_enumeration");

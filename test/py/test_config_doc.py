@@ -69,9 +69,9 @@ def test_documented_defaults_are_in_effect() -> None:
 
 def test_printed_config_reads_back(tmp_path) -> None:
     f = tmp_path / "c.cfg"
-    f.write_text("v_set_mps = 27.5\nw_time = 2\nstart_confirm_ticks = 4\n")
+    f.write_text("v_set_mps = 27.5\nw_time = 2\nstart_confirm_s = 0.08\n")
     first = _printed("--config", str(f))
-    assert first["v_set_mps"] == 27.5 and first["start_confirm_ticks"] == 4
+    assert first["v_set_mps"] == 27.5 and first["start_confirm_s"] == 0.08
     g = tmp_path / "all.cfg"
     g.write_text("".join(f"{k} = {v!r}\n" for k, v in first.items() if k not in ("full_enumeration", "pattern_future"))
                  + f"full_enumeration = {int(first['full_enumeration'])}\n"

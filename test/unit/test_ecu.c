@@ -271,12 +271,12 @@ static void test_config_parse(void **state)
     lcp_config_default(&cfg);
     lcp_ecu_file_opts_t o = {.gate_steer_rate_max_radps = 0.5, .tick_s_set = 0};
     char msg[256];
-    assert_int_equal(lcp_config_parse("t.cfg", "d_min_m = 7.5\n  # c\nstart_confirm_ticks=5\n", &cfg, &o, msg, sizeof msg), 0);
+    assert_int_equal(lcp_config_parse("t.cfg", "d_min_m = 7.5\n  # c\nlon_dv_count=5\n", &cfg, &o, msg, sizeof msg), 0);
     ASSERT_NEAR(cfg.d_min_m, 7.5, 0);
-    assert_int_equal(cfg.start_confirm_ticks, 5);
+    assert_int_equal(cfg.lon_dv_count, 5);
     assert_int_equal(lcp_config_parse("t.cfg", "\nnope = 1\n", &cfg, &o, msg, sizeof msg), -1);
     assert_string_equal(msg, "t.cfg:2: unknown key 'nope'");
-    assert_int_equal(lcp_config_parse("t.cfg", "start_confirm_ticks = 2.5\n", &cfg, &o, msg, sizeof msg), -1);
+    assert_int_equal(lcp_config_parse("t.cfg", "lon_dv_count = 2.5\n", &cfg, &o, msg, sizeof msg), -1);
     assert_non_null(strstr(msg, "whole number"));
     assert_int_equal(lcp_config_parse("t.cfg", "a_max_mps2 = 9\n", &cfg, &o, msg, sizeof msg), -1);
     assert_non_null(strstr(msg, "'a_max_mps2' is out of its range"));

@@ -73,8 +73,8 @@ static void test_config_cross_checks(void **state)
         void (*set)(lcp_config_t *);
     } cases[] = {
         {"v_set_mps", NULL}, {"lon_t_max_s", NULL}, {"lon_dv_count", NULL}, {"lat_t_max_s", NULL},
-        {"history_dt_s", NULL}, {"collision_dt_s", NULL}, {"start_confirm_ticks", NULL},
-        {"abort_confirm_ticks", NULL}, {"full_enumeration", NULL}, {"weights", NULL}, {"tick_s", NULL},
+        {"history_dt_s", NULL}, {"collision_dt_s", NULL}, {"start_confirm_s", NULL},
+        {"abort_confirm_s", NULL}, {"full_enumeration", NULL}, {"weights", NULL}, {"tick_s", NULL},
     };
     for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         lcp_config_t c = cfg;
@@ -85,8 +85,8 @@ static void test_config_cross_checks(void **state)
         case 3: c.lat_t_max_s = c.lat_t_min_s - 0.5; break;
         case 4: c.history_dt_s = c.tick_s / 2.0; break;
         case 5: c.collision_dt_s = 0.05; c.horizon_s = 12.0; break; /* 240 samples > capacity */
-        case 6: c.start_confirm_ticks = 0; break;
-        case 7: c.abort_confirm_ticks = 51; break;
+        case 6: c.start_confirm_s = -0.02; break;
+        case 7: c.abort_confirm_s = 1.5; break;
         case 8: c.full_enumeration = 2; break;
         case 9: c.weights[1][2][3] = NAN; break;
         default: c.tick_s = INFINITY; break;
@@ -113,10 +113,10 @@ static void test_config_cross_checks(void **state)
     c.lon_dv_count = 0;
     assert_int_equal(lcp_config_validate(&c, &bad), LCP_ERR_CONFIG);
     c = cfg;
-    c.start_confirm_ticks = 51;
+    c.start_confirm_s = 1.02;
     assert_int_equal(lcp_config_validate(&c, &bad), LCP_ERR_CONFIG);
     c = cfg;
-    c.abort_confirm_ticks = 0;
+    c.abort_confirm_s = -1.0;
     assert_int_equal(lcp_config_validate(&c, &bad), LCP_ERR_CONFIG);
     static lcp_planner_t p;
     assert_int_equal(lcp_planner_init(NULL, &cfg), LCP_ERR_NULL);

@@ -122,7 +122,7 @@ static void test_cut_in_during_motion_aborts(void **state)
     run_scenario(&P, &w, 12.0, release_on_abort_done, NULL, &r);
     assert_true(r.t_motion >= 0.0 && r.t_motion < 1.0);         /* the change had started */
     assert_true(r.reasons_seen[LCP_REASON_ABORT_GAP_CLOSED] > 0);
-    /* abort_confirm_ticks - 1 before the abort; the return is checked every tick too (the
+    /* abort_confirm_s / tick_s - 1 ticks before the abort; the return is checked every tick too (the
      * cut-in car is still near for a moment) and may be decided again. */
     assert_true(r.reasons_seen[LCP_REASON_UNSAFE_CONFIRMING] >= 2);
 
@@ -462,7 +462,7 @@ static void test_gap_and_hysteresis(void **state)
     assert_int_equal(c.first.gap_follower_id, 1);
     assert_int_equal(c.first.gap_leader_id, 0xFFFF);
     assert_true(c.first.t_behaviour_s >= 1.0);
-    /* The change starts after start_confirm_ticks (3) feasible ticks: 2 confirming. */
+    /* The change starts after start_confirm_s (0.06 s, 3 ticks) feasible: 2 confirming. */
     assert_int_equal(r_global.reasons_seen[LCP_REASON_GAP_CONFIRMING], 2);
     assert_int_equal(r_global.reasons_seen[LCP_REASON_MOTION_STARTED], 1);
 }

@@ -41,8 +41,8 @@
  * | leader_brake_max_mps2     | 1.0     | m/s^2  | 0.1..4       | max braking behind the new leader (a mandatory change: raised with urgency toward follower_brake_mandatory_mps2) |
  * | history_dt_s              | 0.1     | s      | tick..1      | prediction history sampling |
  * | track_timeout_s           | 0.5     | s      | 0.05..5      | forget a track not seen this long |
- * | start_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to start lateral motion |
- * | abort_confirm_ticks       | 3       | ticks  | 1..50        | hysteresis to abort |
+ * | start_confirm_s           | 0.06    | s      | 0..1         | hysteresis to start lateral motion (whole ticks, at least 1) |
+ * | abort_confirm_s           | 0.06    | s      | 0..1         | hysteresis to abort (whole ticks, at least 1) |
  * | max_behaviour_s           | 25      | s      | 1..300       | give up segment 1 after this long |
  * | urgency_dist_m            | 1000    | m      | 10..5000     | distance where urgency starts |
  * | urgency_time_s            | 40      | s      | 1..600       | time where urgency starts |
@@ -151,7 +151,7 @@ typedef struct {
     lcp_real_t horizon_s, collision_dt_s, margin_long_m, margin_lat_m, start_margin_m;
     lcp_real_t ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
     lcp_real_t history_dt_s, track_timeout_s;
-    unsigned start_confirm_ticks, abort_confirm_ticks;
+    lcp_real_t start_confirm_s, abort_confirm_s;
     lcp_real_t max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
     lcp_real_t lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
     lcp_real_t behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;

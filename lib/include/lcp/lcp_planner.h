@@ -25,10 +25,10 @@
  * State machine (lcp_segment_t, transition table in lib/src/segments/fsm.c): IDLE ->
  * BEHAVIOUR on a new request (the request must return to NONE after a change completes
  * or is cancelled before another one starts); BEHAVIOUR -> MOTION when the change is
- * feasible for start_confirm_ticks ticks and the classifier does not prefer to wait;
+ * feasible for start_confirm_s and the classifier does not prefer to wait;
  * BEHAVIOUR -> CANCELLED on withdrawal, input loss, timeout or a deadline that can no
  * longer be met; MOTION -> COMPLETE at the target lane centre; MOTION -> ABORTING (or a
- * new MOTION plan that finishes) after abort_confirm_ticks unsafe ticks or on input loss;
+ * new MOTION plan that finishes) after abort_confirm_s of unsafe ticks or on input loss;
  * MOTION -> CANCELLED (reason ABORT_DONE) when the plan's time has run out with the
  * host's centre still outside the target lane (a request still held is tried again);
  * ABORTING -> CANCELLED (reason ABORT_DONE) back in the origin lane; COMPLETE and

@@ -282,14 +282,14 @@ static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_optio
     p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
 }
 
-/* While a change-now is being confirmed (start_confirm_ticks), the host goes on with the
+/* While a change-now is being confirmed (start_confirm_s), the host goes on with the
  * behaviour in effect: the change becomes the behaviour when it starts. A gap that is
  * feasible for a tick or two and then not is no behaviour switch. Regression:
  * test_decisions test_flickering_gap_is_no_behaviour_switch. */
 static lcp_behaviour_t while_confirming(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options_t *o)
 {
     if (b != LCP_BEH_LANE_CHANGE || !o->lat.found || p->behaviour == LCP_BEH_LANE_CHANGE ||
-        p->confirm_count + 1u >= p->cfg.start_confirm_ticks) {
+        p->confirm_count + 1u >= lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
         return b;
     }
     if (p->behaviour == LCP_BEH_NONE || p->behaviour == LCP_BEH_WAIT) {
@@ -363,7 +363,7 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     int start = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) && o.lat.found && b != LCP_BEH_WAIT;
     if (!start) {
         p->confirm_count = 0;
-    } else if (++p->confirm_count < p->cfg.start_confirm_ticks) {
+    } else if (++p->confirm_count < lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
         reason = LCP_REASON_GAP_CONFIRMING;
     } else {
         if (p->behaviour != b) {

@@ -193,7 +193,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     if (withdrawn) {
         return finish_or_abort(p, LCP_REASON_CANCEL_WITHDRAWN, st);
     }
-    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+    if (p->unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_MOTION;
@@ -206,7 +206,7 @@ static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
     st->check = p->hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
     int unsafe = st->check != LCP_VETO_NONE;
     p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
-    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+    if (p->unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_ABORTING;
