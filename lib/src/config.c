@@ -4,6 +4,7 @@
 
 #include "math/real.h"
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "decide/behaviour.h"
@@ -18,109 +19,163 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     return (unsigned)lcp_floor((cfg->lat_t_max_s - cfg->lat_t_min_s) / cfg->lat_t_step_s + LCP_R(1e-9)) + 1u;
 }
 
-/* Every real-valued field once: default and range (the table of lcp_config.h). */
-typedef struct {
-    size_t offset;
-    const char *name;
-    lcp_real_t def, lo, hi;
-} range_t;
+/* Every real-valued field once: default and range (the table of lcp_config.h), as an
+ * X-macro that makes parallel arrays: no pointer per field, names in one block. */
+#define LCP_CONFIG_REALS(X) \
+    X(tick_s, 0.02, 0.005, 0.1) \
+    X(host_length_m, 4.7, 2.0, 20.0) \
+    X(host_width_m, 1.85, 1.0, 3.0) \
+    X(wheelbase_m, 2.8, 1.5, 8.0) \
+    X(d_min_m, 6.0, 1.0, 50.0) \
+    X(alpha_s, 0.8, 0.0, 3.0) \
+    X(beta, 1.2, 1.01, 3.0) \
+    X(back_factor, 1.5, 1.0, 3.0) \
+    X(v_max_mps, 36.0, 5.0, 70.0) \
+    X(v_set_mps, 30.0, 0.0, 70.0) \
+    X(a_max_mps2, 2.0, 0.1, 4.0) \
+    X(a_min_mps2, -3.5, -8.0, -0.1) \
+    X(jerk_max_mps3, 2.5, 0.1, 20.0) \
+    X(a_lat_max_mps2, 2.0, 0.1, 6.0) \
+    X(j_lat_max_mps3, 5.0, 0.1, 20.0) \
+    X(time_gap_s, 1.5, 0.5, 4.0) \
+    X(lon_t_min_s, 1.0, 0.5, 20.0) \
+    X(lon_t_max_s, 8.0, 0.5, 20.0) \
+    X(lon_t_step_s, 1.0, 0.1, 5.0) \
+    X(lon_dv_step_mps, 1.0, 0.1, 10.0) \
+    X(w_dist, 1.0, 0.0, 1e6) \
+    X(w_acc, 4.0, 0.0, 1e6) \
+    X(lat_t_min_s, 3.0, 1.0, 15.0) \
+    X(lat_t_max_s, 7.0, 1.0, 15.0) \
+    X(lat_t_step_s, 0.5, 0.1, 5.0) \
+    X(lat_end_offset_m, 0.2, 0.0, 1.0) \
+    X(w_jerk, 1.0, 0.0, 1e6) \
+    X(w_time, 5.0, 0.0, 1e6) \
+    X(w_error, 10.0, 0.0, 1e6) \
+    X(w_heading, 100.0, 0.0, 1e6) \
+    X(w_smooth, 10.0, 0.0, 1e6) \
+    X(horizon_s, 8.0, 2.0, 12.0) \
+    X(collision_dt_s, 0.2, 0.05, 1.0) \
+    X(margin_long_m, 1.0, 0.0, 10.0) \
+    X(margin_lat_m, 0.3, 0.0, 2.0) \
+    X(start_margin_m, 3.0, 0.0, 20.0) \
+    X(ics_brake_mps2, -4.0, -10.0, -1.0) \
+    X(ics_horizon_s, 3.0, 0.5, 10.0) \
+    X(start_confirm_s, 0.06, 0.0, 1.0) \
+    X(abort_confirm_s, 0.06, 0.0, 1.0) \
+    X(follower_brake_max_mps2, 2.5, 0.1, 8.0) \
+    X(leader_brake_max_mps2, 1.0, 0.1, 4.0) \
+    X(history_dt_s, 0.1, 0.005, 1.0) \
+    X(track_timeout_s, 0.5, 0.05, 5.0) \
+    X(max_behaviour_s, 25.0, 1.0, 300.0) \
+    X(urgency_dist_m, 1000.0, 10.0, 5000.0) \
+    X(urgency_time_s, 40.0, 1.0, 600.0) \
+    X(invalid_decel_mps2, -1.5, -4.0, 0.0) \
+    X(preview_dt_s, 0.5, 0.05, 2.0) \
+    X(lane_end_margin_m, 10.0, 0.0, 100.0) \
+    X(mandatory_urgent_m, 500.0, 10.0, 2000.0) \
+    X(follower_brake_mandatory_mps2, 3.0, 0.1, 8.0) \
+    X(behaviour_hysteresis, 0.05, 0.0, 10.0) \
+    X(behaviour_dwell_s, 2.0, 0.0, 10.0) \
+    X(follower_time_gap_s, 1.0, 0.3, 4.0) \
+    X(retry_after_cancel_s, 3.0, 0.0, 60.0) \
+    X(follower_min_gap_s, 0.6, 0.0, 3.0) \
+    X(leader_time_gap_s, 0.7, 0.3, 4.0) \
+    X(wait_patience_s, 3.0, 0.0, 60.0) \
+    X(adjacent_dv_max_mps, 10.0, 0.0, 40.0) \
+    X(lane_hold_s, 0.3, 0.0, 2.0) \
+    X(start_follower_share, 0.8, 0.1, 1.0) \
+    X(finish_progress, 0.5, 0.0, 1.0) \
+    X(envelope_v_floor_mps, 5.0, 0.5, 30.0) \
+    X(change_dv_max_mps, 3.0, 0.0, 20.0) \
+    X(standstill_mps, 0.5, 0.0, 5.0) \
+    X(flow_look_m, 100.0, 0.0, 1000.0) \
+    X(flow_match_gain_per_s, 0.5, 0.0, 10.0) \
+    X(flow_match_accel_mps2, 1.0, 0.0, 4.0) \
+    X(gap_pos_dv_max_mps, 2.0, 0.0, 20.0) \
+    X(gap_pos_k_pos_per_s2, 0.1, 0.0, 10.0) \
+    X(gap_pos_k_vel_per_s, 0.5, 0.0, 10.0) \
+    X(gap_pos_accel_mps2, 0.5, 0.0, 4.0) \
+    X(gap_pos_room_m, 80.0, 0.0, 1000.0) \
+    X(corridor_margin_m, 0.3, 0.0, 2.0) \
+    X(yield_decel_mps2, 1.0, 0.0, 8.0) \
+    X(pace_dv_mps, 1.5, 0.0, 10.0) \
+    X(pace_time_s, 3.0, 0.0, 60.0) \
+    X(pace_host_dv_mps, 1.0, 0.0, 20.0) \
+    X(pace_follow_share, 0.5, 0.0, 1.0) \
+    X(pace_pass_dv_mps, 2.5, 0.0, 20.0) \
+    X(pace_gain_per_s, 1.0, 0.0, 10.0) \
+    X(pace_decel_mps2, 2.5, 0.0, 8.0) \
+    X(pace_v_watch_mps, 16.7, 0.0, 70.0) \
+    X(pace_v_min_mps, 10.0, 0.0, 70.0) \
+    X(pace_pass_max_s, 15.0, 0.0, 300.0) \
+    X(pace_min_gap_s, 0.5, 0.0, 3.0) \
+    X(leader_steady_decel_mps2, 0.5, 0.0, 8.0) \
+    X(leaving_time_gap_s, 0.6, 0.0, 4.0) \
+    X(adj_min_gap_m, 1.0, 0.0, 50.0) \
+    X(adj_gain_per_s, 1.0, 0.0, 10.0) \
+    X(continue_ics_factor, 1.5, 1.0, 5.0) \
+    X(continue_look_s, 1.0, 0.0, 10.0) \
+    X(ics_brake_hardest_mps2, 8.0, 1.0, 20.0) \
+    X(abort_t_min_s, 2.0, 0.5, 15.0) \
+    X(abort_t_max_s, 4.0, 0.5, 15.0) \
+    X(hold_drift_s, 0.5, 0.0, 5.0) \
+    X(done_tol_m, 0.3, 0.0, 2.0) \
+    X(done_grace_s, 2.0, 0.0, 20.0) \
+    X(refresh_dv_mps, 1.0, 0.0, 20.0) \
+    X(refresh_t_min_s, 1.0, 0.0, 15.0) \
+    X(pursuit_preview_s, 1.0, 0.1, 5.0) \
+    X(cmd_look_s, 0.1, 0.0, 1.0) \
+    X(behaviour_confirm_s, 0.2, 0.0, 10.0) \
+    X(keep_plan_min_s, 0.5, 0.0, 10.0) \
+    X(lane_end_brake_factor, 1.15, 1.0, 3.0) \
+    X(lane_end_room_min_m, 0.5, 0.1, 10.0) \
+    X(lane_end_motion_decel_mps2, 1.0, 0.0, 8.0) \
+    X(lane_end_motion_gain_per_s, 1.0, 0.0, 10.0) \
+    X(grid_lane_overlap_m, 0.3, 0.0, 2.0) \
+    X(pass_dv_mps, 1.0, 0.0, 20.0) \
+    X(pattern_dist_scale_m, 100.0, 1.0, 1000.0) \
+    X(pattern_speed_scale_mps, 20.0, 1.0, 100.0) \
+    X(pattern_curv_scale_1pm, 0.01, 0.0001, 1.0) \
+    X(pattern_accel_scale_mps2, 3.0, 0.1, 20.0) \
+    X(pattern_lat_speed_scale_mps, 2.0, 0.1, 20.0) \
+    X(idm_b_comf_mps2, 1.5, 0.1, 8.0) \
+    X(acc_coolness, 0.99, 0.0, 1.0) \
+    X(pursuit_min_lookahead_m, 5.0, 0.5, 50.0)
 
-#define R(field, def, lo, hi) {offsetof(lcp_config_t, field), #field, (def), (lo), (hi)}
-static const range_t k_ranges[] = {
-    R(tick_s, LCP_R(0.02), LCP_R(0.005), LCP_R(0.1)), R(host_length_m, LCP_R(4.7), LCP_R(2.0), LCP_R(20.0)), R(host_width_m, LCP_R(1.85), LCP_R(1.0), LCP_R(3.0)),
-    R(wheelbase_m, LCP_R(2.8), LCP_R(1.5), LCP_R(8.0)), R(d_min_m, LCP_R(6.0), LCP_R(1.0), LCP_R(50.0)), R(alpha_s, LCP_R(0.8), LCP_R(0.0), LCP_R(3.0)), R(beta, LCP_R(1.2), LCP_R(1.01), LCP_R(3.0)),
-    R(back_factor, LCP_R(1.5), LCP_R(1.0), LCP_R(3.0)), R(v_max_mps, LCP_R(36.0), LCP_R(5.0), LCP_R(70.0)), R(v_set_mps, LCP_R(30.0), LCP_R(0.0), LCP_R(70.0)),
-    R(a_max_mps2, LCP_R(2.0), LCP_R(0.1), LCP_R(4.0)), R(a_min_mps2, -LCP_R(3.5), -LCP_R(8.0), -LCP_R(0.1)), R(jerk_max_mps3, LCP_R(2.5), LCP_R(0.1), LCP_R(20.0)),
-    R(a_lat_max_mps2, LCP_R(2.0), LCP_R(0.1), LCP_R(6.0)), R(j_lat_max_mps3, LCP_R(5.0), LCP_R(0.1), LCP_R(20.0)), R(time_gap_s, LCP_R(1.5), LCP_R(0.5), LCP_R(4.0)),
-    R(lon_t_min_s, LCP_R(1.0), LCP_R(0.5), LCP_R(20.0)), R(lon_t_max_s, LCP_R(8.0), LCP_R(0.5), LCP_R(20.0)), R(lon_t_step_s, LCP_R(1.0), LCP_R(0.1), LCP_R(5.0)),
-    R(lon_dv_step_mps, LCP_R(1.0), LCP_R(0.1), LCP_R(10.0)), R(w_dist, LCP_R(1.0), LCP_R(0.0), LCP_R(1e6)), R(w_acc, LCP_R(4.0), LCP_R(0.0), LCP_R(1e6)),
-    R(lat_t_min_s, LCP_R(3.0), LCP_R(1.0), LCP_R(15.0)), R(lat_t_max_s, LCP_R(7.0), LCP_R(1.0), LCP_R(15.0)), R(lat_t_step_s, LCP_R(0.5), LCP_R(0.1), LCP_R(5.0)),
-    R(lat_end_offset_m, LCP_R(0.2), LCP_R(0.0), LCP_R(1.0)), R(w_jerk, LCP_R(1.0), LCP_R(0.0), LCP_R(1e6)), R(w_time, LCP_R(5.0), LCP_R(0.0), LCP_R(1e6)),
-    R(w_error, LCP_R(10.0), LCP_R(0.0), LCP_R(1e6)), R(w_heading, LCP_R(100.0), LCP_R(0.0), LCP_R(1e6)), R(w_smooth, LCP_R(10.0), LCP_R(0.0), LCP_R(1e6)),
-    R(horizon_s, LCP_R(8.0), LCP_R(2.0), LCP_R(12.0)), R(collision_dt_s, LCP_R(0.2), LCP_R(0.05), LCP_R(1.0)), R(margin_long_m, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
-    R(margin_lat_m, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)), R(start_margin_m, LCP_R(3.0), LCP_R(0.0), LCP_R(20.0)), R(ics_brake_mps2, -LCP_R(4.0), -LCP_R(10.0), -LCP_R(1.0)),
-    R(ics_horizon_s, LCP_R(3.0), LCP_R(0.5), LCP_R(10.0)), R(start_confirm_s, LCP_R(0.06), LCP_R(0.0), LCP_R(1.0)),
-    R(abort_confirm_s, LCP_R(0.06), LCP_R(0.0), LCP_R(1.0)), R(follower_brake_max_mps2, LCP_R(2.5), LCP_R(0.1), LCP_R(8.0)),
-    R(leader_brake_max_mps2, LCP_R(1.0), LCP_R(0.1), LCP_R(4.0)), R(history_dt_s, LCP_R(0.1), LCP_R(0.005), LCP_R(1.0)), R(track_timeout_s, LCP_R(0.5), LCP_R(0.05), LCP_R(5.0)),
-    R(max_behaviour_s, LCP_R(25.0), LCP_R(1.0), LCP_R(300.0)), R(urgency_dist_m, LCP_R(1000.0), LCP_R(10.0), LCP_R(5000.0)),
-    R(urgency_time_s, LCP_R(40.0), LCP_R(1.0), LCP_R(600.0)), R(invalid_decel_mps2, -LCP_R(1.5), -LCP_R(4.0), LCP_R(0.0)), R(preview_dt_s, LCP_R(0.5), LCP_R(0.05), LCP_R(2.0)),
-    R(lane_end_margin_m, LCP_R(10.0), LCP_R(0.0), LCP_R(100.0)), R(mandatory_urgent_m, LCP_R(500.0), LCP_R(10.0), LCP_R(2000.0)),
-    R(follower_brake_mandatory_mps2, LCP_R(3.0), LCP_R(0.1), LCP_R(8.0)), R(behaviour_hysteresis, LCP_R(0.05), LCP_R(0.0), LCP_R(10.0)),
-    R(behaviour_dwell_s, LCP_R(2.0), LCP_R(0.0), LCP_R(10.0)), R(follower_time_gap_s, LCP_R(1.0), LCP_R(0.3), LCP_R(4.0)),
-    R(retry_after_cancel_s, LCP_R(3.0), LCP_R(0.0), LCP_R(60.0)), R(follower_min_gap_s, LCP_R(0.6), LCP_R(0.0), LCP_R(3.0)),
-    R(leader_time_gap_s, LCP_R(0.7), LCP_R(0.3), LCP_R(4.0)), R(wait_patience_s, LCP_R(3.0), LCP_R(0.0), LCP_R(60.0)),
-    R(adjacent_dv_max_mps, LCP_R(10.0), LCP_R(0.0), LCP_R(40.0)), R(lane_hold_s, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)),
-    R(start_follower_share, LCP_R(0.8), LCP_R(0.1), LCP_R(1.0)),
-    R(finish_progress, LCP_R(0.5), LCP_R(0.0), LCP_R(1.0)),
-    R(envelope_v_floor_mps, LCP_R(5.0), LCP_R(0.5), LCP_R(30.0)),
-    R(change_dv_max_mps, LCP_R(3.0), LCP_R(0.0), LCP_R(20.0)),
-    R(standstill_mps, LCP_R(0.5), LCP_R(0.0), LCP_R(5.0)),
-    R(flow_look_m, LCP_R(100.0), LCP_R(0.0), LCP_R(1000.0)),
-    R(flow_match_gain_per_s, LCP_R(0.5), LCP_R(0.0), LCP_R(10.0)),
-    R(flow_match_accel_mps2, LCP_R(1.0), LCP_R(0.0), LCP_R(4.0)),
-    R(gap_pos_dv_max_mps, LCP_R(2.0), LCP_R(0.0), LCP_R(20.0)),
-    R(gap_pos_k_pos_per_s2, LCP_R(0.1), LCP_R(0.0), LCP_R(10.0)),
-    R(gap_pos_k_vel_per_s, LCP_R(0.5), LCP_R(0.0), LCP_R(10.0)),
-    R(gap_pos_accel_mps2, LCP_R(0.5), LCP_R(0.0), LCP_R(4.0)),
-    R(gap_pos_room_m, LCP_R(80.0), LCP_R(0.0), LCP_R(1000.0)),
-    R(corridor_margin_m, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)),
-    R(yield_decel_mps2, LCP_R(1.0), LCP_R(0.0), LCP_R(8.0)),
-    R(pace_dv_mps, LCP_R(1.5), LCP_R(0.0), LCP_R(10.0)),
-    R(pace_time_s, LCP_R(3.0), LCP_R(0.0), LCP_R(60.0)),
-    R(pace_host_dv_mps, LCP_R(1.0), LCP_R(0.0), LCP_R(20.0)),
-    R(pace_follow_share, LCP_R(0.5), LCP_R(0.0), LCP_R(1.0)),
-    R(pace_pass_dv_mps, LCP_R(2.5), LCP_R(0.0), LCP_R(20.0)),
-    R(pace_gain_per_s, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
-    R(pace_decel_mps2, LCP_R(2.5), LCP_R(0.0), LCP_R(8.0)),
-    R(pace_v_watch_mps, LCP_R(16.7), LCP_R(0.0), LCP_R(70.0)),
-    R(pace_v_min_mps, LCP_R(10.0), LCP_R(0.0), LCP_R(70.0)),
-    R(pace_pass_max_s, LCP_R(15.0), LCP_R(0.0), LCP_R(300.0)),
-    R(pace_min_gap_s, LCP_R(0.5), LCP_R(0.0), LCP_R(3.0)),
-    R(leader_steady_decel_mps2, LCP_R(0.5), LCP_R(0.0), LCP_R(8.0)),
-    R(leaving_time_gap_s, LCP_R(0.6), LCP_R(0.0), LCP_R(4.0)),
-    R(adj_min_gap_m, LCP_R(1.0), LCP_R(0.0), LCP_R(50.0)),
-    R(adj_gain_per_s, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
-    R(continue_ics_factor, LCP_R(1.5), LCP_R(1.0), LCP_R(5.0)),
-    R(continue_look_s, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
-    R(ics_brake_hardest_mps2, LCP_R(8.0), LCP_R(1.0), LCP_R(20.0)),
-    R(abort_t_min_s, LCP_R(2.0), LCP_R(0.5), LCP_R(15.0)),
-    R(abort_t_max_s, LCP_R(4.0), LCP_R(0.5), LCP_R(15.0)),
-    R(hold_drift_s, LCP_R(0.5), LCP_R(0.0), LCP_R(5.0)),
-    R(done_tol_m, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)),
-    R(done_grace_s, LCP_R(2.0), LCP_R(0.0), LCP_R(20.0)),
-    R(refresh_dv_mps, LCP_R(1.0), LCP_R(0.0), LCP_R(20.0)),
-    R(refresh_t_min_s, LCP_R(1.0), LCP_R(0.0), LCP_R(15.0)),
-    R(pursuit_preview_s, LCP_R(1.0), LCP_R(0.1), LCP_R(5.0)),
-    R(cmd_look_s, LCP_R(0.1), LCP_R(0.0), LCP_R(1.0)),
-    R(behaviour_confirm_s, LCP_R(0.2), LCP_R(0.0), LCP_R(10.0)),
-    R(keep_plan_min_s, LCP_R(0.5), LCP_R(0.0), LCP_R(10.0)),
-    R(lane_end_brake_factor, LCP_R(1.15), LCP_R(1.0), LCP_R(3.0)),
-    R(lane_end_room_min_m, LCP_R(0.5), LCP_R(0.1), LCP_R(10.0)),
-    R(lane_end_motion_decel_mps2, LCP_R(1.0), LCP_R(0.0), LCP_R(8.0)),
-    R(lane_end_motion_gain_per_s, LCP_R(1.0), LCP_R(0.0), LCP_R(10.0)),
-    R(grid_lane_overlap_m, LCP_R(0.3), LCP_R(0.0), LCP_R(2.0)),
-    R(pass_dv_mps, LCP_R(1.0), LCP_R(0.0), LCP_R(20.0)),
-    R(pattern_dist_scale_m, LCP_R(100.0), LCP_R(1.0), LCP_R(1000.0)),
-    R(pattern_speed_scale_mps, LCP_R(20.0), LCP_R(1.0), LCP_R(100.0)),
-    R(pattern_curv_scale_1pm, LCP_R(0.01), LCP_R(0.0001), LCP_R(1.0)),
-    R(pattern_accel_scale_mps2, LCP_R(3.0), LCP_R(0.1), LCP_R(20.0)),
-    R(pattern_lat_speed_scale_mps, LCP_R(2.0), LCP_R(0.1), LCP_R(20.0)),
-    R(idm_b_comf_mps2, LCP_R(1.5), LCP_R(0.1), LCP_R(8.0)),
-    R(acc_coolness, LCP_R(0.99), LCP_R(0.0), LCP_R(1.0)),
-    R(pursuit_min_lookahead_m, LCP_R(5.0), LCP_R(0.5), LCP_R(50.0)),
-};
-#undef R
+#define NAME_FIELD(f, def, lo, hi) char f[sizeof #f];
+#define NAME_INIT(f, def, lo, hi) #f,
+#define NAME_OFF(f, def, lo, hi) (uint16_t)offsetof(names_t, f),
+#define FIELD_OFF(f, def, lo, hi) (uint16_t)offsetof(lcp_config_t, f),
+#define DEF(f, def, lo, hi) LCP_R(def),
+#define LO(f, def, lo, hi) LCP_R(lo),
+#define HI(f, def, lo, hi) LCP_R(hi),
+typedef struct {
+    LCP_CONFIG_REALS(NAME_FIELD)
+} names_t;
+static const names_t k_names = {LCP_CONFIG_REALS(NAME_INIT)};
+static const uint16_t k_name_off[] = {LCP_CONFIG_REALS(NAME_OFF)};
+static const uint16_t k_off[] = {LCP_CONFIG_REALS(FIELD_OFF)};
+static const lcp_real_t k_def[] = {LCP_CONFIG_REALS(DEF)};
+static const lcp_real_t k_lo[] = {LCP_CONFIG_REALS(LO)};
+static const lcp_real_t k_hi[] = {LCP_CONFIG_REALS(HI)};
+#define REALS (sizeof k_off / sizeof k_off[0])
+_Static_assert(sizeof(lcp_config_t) <= 65535u && sizeof(names_t) <= 65535u, "config offsets fit 16 bits");
 
 static lcp_real_t *field_of(lcp_config_t *cfg, size_t offset)
 {
     return (lcp_real_t *)(void *)((char *)cfg + offset);
 }
 
+static const char *name_of(unsigned i)
+{
+    return (const char *)&k_names + k_name_off[i];
+}
+
 void lcp_config_default(lcp_config_t *cfg)
 {
     memset(cfg, 0, sizeof *cfg);
-    for (unsigned i = 0; i < sizeof k_ranges / sizeof k_ranges[0]; ++i) {
-        *field_of(cfg, k_ranges[i].offset) = k_ranges[i].def;
+    for (unsigned i = 0; i < REALS; ++i) {
+        *field_of(cfg, k_off[i]) = k_def[i];
     }
     cfg->lon_dv_count = 7;
     cfg->full_enumeration = 0;
@@ -144,10 +199,10 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     if (bad_field != NULL) {
         *bad_field = NULL;
     }
-    for (unsigned i = 0; i < sizeof k_ranges / sizeof k_ranges[0]; ++i) {
-        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + k_ranges[i].offset);
-        if (!isfinite(v) || v < k_ranges[i].lo || v > k_ranges[i].hi) {
-            return bad(bad_field, k_ranges[i].name);
+    for (unsigned i = 0; i < REALS; ++i) {
+        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + k_off[i]);
+        if (!isfinite(v) || v < k_lo[i] || v > k_hi[i]) {
+            return bad(bad_field, name_of(i));
         }
     }
     if (cfg->v_set_mps > cfg->v_max_mps) {
