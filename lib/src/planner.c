@@ -39,7 +39,7 @@ lcp_err_t lcp_planner_init(lcp_planner_t *planner, const lcp_config_t *cfg)
     p->behaviour = LCP_BEH_NONE;
     p->gap_leader_id = LCP_NO_ID;
     p->gap_follower_id = LCP_NO_ID;
-    p->pace_id = LCP_NO_ID;
+    lcp_pacing_end(&p->pace);
     return LCP_OK;
 }
 

@@ -41,6 +41,18 @@ typedef struct {
     lcp_real_t origin_end_s_road_m, origin_end_d_road_m;
 } lcp_commit_t;
 
+/** The pacing watch of segment 1 (segments/paced.c): one target-lane follower watched for
+ *  keeping pace with the host, and the pass-letting. Reset by lcp_pacing_end(). */
+typedef struct {
+    uint16_t id;               /* the follower watched (LCP_NO_ID: none) */
+    uint64_t since_us;         /* since when it keeps pace */
+    lcp_real_t v_host0_mps, v0_mps; /* the host's and its speed when the watch began */
+    uint8_t adapted;           /* its speed has followed the host's since the watch began */
+    uint64_t pass_since_us;    /* since when the host lets it pass (0: it does not) */
+    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
+    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
+} lcp_pacing_t;
+
 /** Everything the planner keeps across ticks. */
 typedef struct {
     lcp_config_t cfg;
@@ -70,13 +82,7 @@ typedef struct {
     uint8_t have_lon_plan;
     lcp_real_t follower_brake_mps2;
     uint16_t gap_leader_id, gap_follower_id;
-    uint16_t pace_id;          /* the target-lane follower watched for keeping pace (segments/paced.c) */
-    uint64_t pace_since_us;    /* since when it keeps pace (pace_id LCP_NO_ID: none does) */
-    lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
-    uint8_t pace_adapted;      /* its speed has followed the host's since the watch began */
-    uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
-    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
-    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
+    lcp_pacing_t pace;         /* the pacing watch of segment 1 (segments/paced.c) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
@@ -172,6 +178,10 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
+
+/** The pacing watch's reset (at init and when a segment ends): no car watched, no
+ *  pass-letting, no paced follower. Cost O(1). */
+void lcp_pacing_end(lcp_pacing_t *pace);
 
 /** The host lets the car `paced` pass (lcp_paced_step returned 1 with a_pass): the gap
  *  behind it is reported, the command is rule PACED_PASS with the lane's law. */

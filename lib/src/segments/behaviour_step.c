@@ -40,7 +40,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
 {
     const lcp_config_t *cfg = &p->cfg;
     const lcp_world_t *w = &p->world;
-    o->gaps[b] = lcp_world_gap_paced(w, tgt, b, p->has_paced, p->paced_id, &o->gl[b], &o->gf[b]);
+    o->gaps[b] = lcp_world_gap_paced(w, tgt, b, p->pace.has_paced, p->pace.paced_id, &o->gl[b], &o->gf[b]);
     lcp_lon_problem_t pb;
     memset(&pb, 0, sizeof pb);
     pb.v0_mps = w->v_mps;
@@ -197,7 +197,7 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
          * own lane (capped by its leader) goes on for the dwell. */
         if (keeps_plan(p)) {
             o->keep_plan = 1;
-            o->gaps[prev] = lcp_world_gap_paced(&p->world, tgt, prev, p->has_paced, p->paced_id, &o->gl[prev],
+            o->gaps[prev] = lcp_world_gap_paced(&p->world, tgt, prev, p->pace.has_paced, p->pace.paced_id, &o->gl[prev],
                                                 &o->gf[prev]); /* for the report */
             return prev;
         }

@@ -79,7 +79,5 @@ void lcp_fsm_end_segment(lcp_state_t *p)
     p->unsafe_count = 0;
     p->hold_brake = 0;
     p->pending_count = 0;
-    p->pace_id = LCP_NO_ID;
-    p->pace_pass_since_us = 0;
-    p->has_paced = 0;
+    lcp_pacing_end(&p->pace);
 }

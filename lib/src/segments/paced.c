@@ -52,6 +52,13 @@ static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
     return NULL;
 }
 
+void lcp_pacing_end(lcp_pacing_t *pace)
+{
+    pace->id = LCP_NO_ID;
+    pace->pass_since_us = 0;
+    pace->has_paced = 0;
+}
+
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2)
 {
     const lcp_world_t *w = &p->world;
@@ -59,44 +66,44 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
     const lcp_prediction_t *F = pacing_now(p, tgt);
     *follower = NULL;
     *a_mps2 = LCP_NO_LIMIT_MPS2;
-    if (F == NULL || F->id != p->pace_id) {
-        p->pace_id = F != NULL ? F->id : LCP_NO_ID;
-        p->pace_since_us = now;
-        p->pace_v_host0_mps = w->v_mps;
-        p->pace_v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
-        p->pace_adapted = 0u;
+    if (F == NULL || F->id != p->pace.id) {
+        p->pace.id = F != NULL ? F->id : LCP_NO_ID;
+        p->pace.since_us = now;
+        p->pace.v_host0_mps = w->v_mps;
+        p->pace.v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
+        p->pace.adapted = 0u;
     }
-    if (p->pace_pass_since_us == 0u) {
-        lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
+    if (p->pace.pass_since_us == 0u) {
+        lcp_real_t dv_host = w->v_mps - p->pace.v_host0_mps;
         /* It adapts when its speed moved the way the host's did, by at least
          * cfg.pace_follow_share of it (a car that stays behind slows even more); seen once,
          * it counts for the rest of the watch (its measured speed is noisy). */
-        lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace_v0_mps : LCP_R(0.0);
+        lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace.v0_mps : LCP_R(0.0);
         if (F != NULL && lcp_fabs(dv_host) >= p->cfg.pace_host_dv_mps && dv_car * dv_host > LCP_R(0.0) &&
             lcp_fabs(dv_car) >= p->cfg.pace_follow_share * lcp_fabs(dv_host)) {
-            p->pace_adapted = 1u;
+            p->pace.adapted = 1u;
         }
-        int adapts = F != NULL && p->pace_adapted;
+        int adapts = F != NULL && p->pace.adapted;
         /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
         lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
-        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < p->cfg.pace_time_s ||
+        if (!adapts || (lcp_real_t)(now - p->pace.since_us) * LCP_R(1e-6) < p->cfg.pace_time_s ||
             (p->behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
             return 0;
         }
-        p->pace_pass_since_us = now;
-        p->paced_id = F->id; /* F != NULL: adapts */
-        p->has_paced = 1u;
+        p->pace.pass_since_us = now;
+        p->pace.paced_id = F->id; /* F != NULL: adapts */
+        p->pace.has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
      * is the decelerate's), it is gone, or cfg.pace_pass_max_s is over - and for at least
      * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
      * alongside that starts to pass at once had the host switch twice within 2 s). */
-    const lcp_prediction_t *G = find(w, p->paced_id);
-    lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
+    const lcp_prediction_t *G = find(w, p->pace.paced_id);
+    lcp_real_t passing_s = (lcp_real_t)(now - p->pace.pass_since_us) * LCP_R(1e-6);
     int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
     if (G == NULL || ((by || passing_s > p->cfg.pace_pass_max_s) && passing_s >= p->cfg.behaviour_dwell_s)) {
-        p->pace_pass_since_us = 0u;
-        p->pace_id = LCP_NO_ID;
+        p->pace.pass_since_us = 0u;
+        p->pace.id = LCP_NO_ID;
         return 0;
     }
     lcp_real_t v_hold = lcp_fmax(G->v0_mps - p->cfg.pace_pass_dv_mps, p->cfg.pace_v_min_mps);
