@@ -51,6 +51,6 @@ void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out)
     out->gap_leader_id = idle ? LCP_NO_ID : p->gap_leader_id;
     out->gap_follower_id = idle ? LCP_NO_ID : p->gap_follower_id;
     out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : LCP_R(0.0);
-    out->t_lateral_s = lateral ? p->plan.T_s : LCP_R(0.0);
+    out->t_lateral_s = lateral ? p->seg2.plan.T_s : LCP_R(0.0);
     out->follower_brake_mps2 = idle ? LCP_R(0.0) : p->follower_brake_mps2;
 }

@@ -215,8 +215,8 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     out->input_error = (uint8_t)ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
-    if (p->plan.origin_end_s_road_m < LCP_FAR_M) {
-        p->plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
+    if (p->seg2.plan.origin_end_s_road_m < LCP_FAR_M) {
+        p->seg2.plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
     }
 
     /* One-tick segments fall back to idle. */

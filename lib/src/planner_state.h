@@ -41,6 +41,14 @@ typedef struct {
     lcp_real_t origin_end_s_road_m, origin_end_d_road_m;
 } lcp_commit_t;
 
+/** Segment 2's memory: the committed plan and the hysteresis of its check. The counters
+ *  are reset by lcp_seg2_end() (segments/lateral_step.c); the plan is replaced by each commit. */
+typedef struct {
+    lcp_commit_t plan;
+    unsigned unsafe_count;     /* ticks in a row the committed plan was unsafe (abort_confirm_s) */
+    uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
+} lcp_seg2_state_t;
+
 /** The pacing watch of segment 1 (segments/paced.c): one target-lane follower watched for
  *  keeping pace with the host, and the pass-letting. Reset by lcp_pacing_end(). */
 typedef struct {
@@ -71,10 +79,9 @@ typedef struct {
     uint8_t retry_pending;     /* a held request may start again once retry_after_cancel_s has passed */
     lcp_gap_t gap;
     uint8_t armed;             /* a new request may start a change */
-    unsigned confirm_count, unsafe_count;
+    unsigned confirm_count;
     uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
-    uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
-    lcp_commit_t plan;
+    lcp_seg2_state_t seg2;     /* segment 2: the committed plan and its checks */
     lcp_real_t t_behaviour_s;
     lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
     lcp_real_t lon_T_s;
@@ -178,6 +185,9 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
+
+/** Segment 2's reset when a segment ends: no unsafe ticks counted, no hold braking. Cost O(1). */
+void lcp_seg2_end(lcp_seg2_state_t *s);
 
 /** The pacing watch's reset (at init and when a segment ends): no car watched, no
  *  pass-letting, no paced follower. Cost O(1). */

@@ -300,9 +300,9 @@ static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
     in.host.lane_width_m = 3.5;
     in.request.direction = LCP_SIDE_LEFT; /* centre in the lane beside: no end reported */
     p.fsm.segment = LCP_SEG_ABORTING;
-    p.plan.origin_d_road_m = 0.0;
-    p.plan.origin_end_d_road_m = 0.0;
-    p.plan.target_d_road_m = 3.5;
+    p.seg2.plan.origin_d_road_m = 0.0;
+    p.seg2.plan.origin_end_d_road_m = 0.0;
+    p.seg2.plan.target_d_road_m = 3.5;
     p.world.lane_d_road_m = 3.5;
     p.world.d_m = -1.5; /* centre 2.0 m from lane 0's centre, 0.25 m past the line */
     const double speeds[3] = {2.3, 5.0, 10.0};
@@ -310,7 +310,7 @@ static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
     for (unsigned i = 0; i < 3; ++i) {
         p.world.v_mps = speeds[i];
         p.world.host_s_road_m = 890.0;
-        p.plan.origin_end_s_road_m = 890.0 + dists[i];
+        p.seg2.plan.origin_end_s_road_m = 890.0 + dists[i];
         double a = lcp_change_lane_end_accel(&p);
         double stop = speeds[i] * speeds[i] / (2.0 * (dists[i] - 0.5 * cfg.host_length_m));
         assert_true(a < 0.0);
@@ -326,12 +326,12 @@ static void test_return_toward_an_ending_lane_keeps_its_end(void **state)
         in.request.mandatory = 0;
         assert_true(a == a_reported);
     }
-    p.plan.origin_d_road_m = 3.5; /* a hold in the lane beside (its centre over the line) */
+    p.seg2.plan.origin_d_road_m = 3.5; /* a hold in the lane beside (its centre over the line) */
     assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
-    p.plan.origin_d_road_m = 0.0;
-    p.plan.origin_end_s_road_m = LCP_FAR_M; /* the lane left does not end */
+    p.seg2.plan.origin_d_road_m = 0.0;
+    p.seg2.plan.origin_end_s_road_m = LCP_FAR_M; /* the lane left does not end */
     assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
-    p.plan.origin_end_s_road_m = 899.7;
+    p.seg2.plan.origin_end_s_road_m = 899.7;
     p.fsm.segment = LCP_SEG_MOTION; /* on its way out, centre over the line */
     assert_true(lcp_change_lane_end_accel(&p) >= LCP_NO_LIMIT_MPS2);
 }

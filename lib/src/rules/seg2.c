@@ -21,7 +21,7 @@ typedef struct {
 /* The committed speed profile at the look-ahead (0 once it has ended). */
 static lcp_real_t rule_motion_plan(const seg2_eval_t *e)
 {
-    const lcp_host_traj_t *pl = &e->p->plan.traj;
+    const lcp_host_traj_t *pl = &e->p->seg2.plan.traj;
     lcp_poly_t a;
     lcp_poly_deriv(&pl->lon, &a);
     lcp_poly_deriv(&a, &a);
@@ -66,7 +66,7 @@ static lcp_real_t rule_leaving_leader(const seg2_eval_t *e)
 
 static lcp_real_t rule_hold_brake(const seg2_eval_t *e)
 {
-    return e->v->brake || e->p->hold_brake ? e->p->cfg.invalid_decel_mps2 : LCP_NO_LIMIT_MPS2;
+    return e->v->brake || e->p->seg2.hold_brake ? e->p->cfg.invalid_decel_mps2 : LCP_NO_LIMIT_MPS2;
 }
 
 typedef struct {

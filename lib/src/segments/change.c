@@ -44,19 +44,19 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
     lcp_real_t dist_to_end_m;
     if (w->request_ok && rq->has_end && rq->lane_ends) {
         dist_to_end_m = rq->dist_to_end_m;
-    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->plan.origin_end_s_road_m < LCP_FAR_M &&
-               lcp_fabs(p->plan.origin_d_road_m - p->plan.origin_end_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m) {
+    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->seg2.plan.origin_end_s_road_m < LCP_FAR_M &&
+               lcp_fabs(p->seg2.plan.origin_d_road_m - p->seg2.plan.origin_end_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m) {
         /* A return toward a lane that ends, its centre still in the other lane (which the
          * request describes): the end it goes back to is the one the change left (a hold
          * in the lane beside is not held to it). Without it a return at a standing start's
          * stop point would creep past the end. Regression:
          * tools/scenarios/lane_end_standstill_start.yaml. */
-        dist_to_end_m = p->plan.origin_end_s_road_m - w->host_s_road_m;
+        dist_to_end_m = p->seg2.plan.origin_end_s_road_m - w->host_s_road_m;
     } else {
         return LCP_NO_LIMIT_MPS2;
     }
     if (p->fsm.segment == LCP_SEG_MOTION &&
-        lcp_fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
+        lcp_fabs(w->lane_d_road_m + w->d_m - p->seg2.plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
     /* In the lateral motion the obstacle is the end itself: the host may use the margin
@@ -153,20 +153,20 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
 
 void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s)
 {
-    p->plan.traj = *traj;
-    p->plan.traj.lat.c[0] += p->world.lane_d_road_m;
-    p->plan.t0_us = p->world.now_us;
-    p->plan.T_s = T_s;
+    p->seg2.plan.traj = *traj;
+    p->seg2.plan.traj.lat.c[0] += p->world.lane_d_road_m;
+    p->seg2.plan.t0_us = p->world.now_us;
+    p->seg2.plan.T_s = T_s;
 }
 
 lcp_real_t lcp_change_t(const lcp_state_t *p)
 {
-    return (lcp_real_t)(p->world.now_us - p->plan.t0_us) * LCP_R(1e-6);
+    return (lcp_real_t)(p->world.now_us - p->seg2.plan.t0_us) * LCP_R(1e-6);
 }
 
 void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h)
 {
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     memset(h, 0, sizeof *h);
     if (t < pl->lon_T_s) {
         lcp_poly_shift(&pl->lon, t, &h->lon);
@@ -192,7 +192,7 @@ void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h)
 
 void lcp_change_lat_state(const lcp_state_t *p, lcp_real_t t, lcp_real_t *d, lcp_real_t *vd, lcp_real_t *ad)
 {
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_poly_t d1;
     lcp_poly_t d2;
     lcp_real_t tc = lcp_fmin(t, pl->lat_T_s);

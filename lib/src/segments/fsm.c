@@ -76,8 +76,7 @@ void lcp_fsm_end_segment(lcp_state_t *p)
 {
     p->have_lon_plan = 0;
     p->confirm_count = 0;
-    p->unsafe_count = 0;
-    p->hold_brake = 0;
+    lcp_seg2_end(&p->seg2);
     p->pending_count = 0;
     lcp_pacing_end(&p->pace);
 }

@@ -28,8 +28,8 @@ static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real
         lcp_change_commit(p, &h.traj, h.T_s);
     }
     /* The segment ends where the host holds: the centre of its lane. */
-    p->plan.origin_d_road_m = w->lane_d_road_m + to_lane;
-    p->hold_brake = 1;
+    p->seg2.plan.origin_d_road_m = w->lane_d_road_m + to_lane;
+    p->seg2.hold_brake = 1;
 }
 
 /* Decide between finishing and returning; commit the choice; the reason it gives.
@@ -46,18 +46,18 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_real_t ad;
     lcp_change_lat_state(p, t, &d, &vd, &ad);
     lcp_real_t d_tick = d - w->lane_d_road_m;
-    lcp_real_t to_target = p->plan.target_d_road_m - w->lane_d_road_m;
-    lcp_real_t to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
+    lcp_real_t to_target = p->seg2.plan.target_d_road_m - w->lane_d_road_m;
+    lcp_real_t to_origin = p->seg2.plan.origin_d_road_m - w->lane_d_road_m;
     int tgt_rel = (int)lcp_lround(to_target / w->in->host.lane_width_m);
     int org_rel = (int)lcp_lround(to_origin / w->in->host.lane_width_m);
     lcp_real_t host_road = w->lane_d_road_m + w->d_m;
-    lcp_real_t progress = lcp_fabs(host_road - p->plan.origin_d_road_m) /
-                      lcp_fmax(lcp_fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), LCP_R(0.1));
+    lcp_real_t progress = lcp_fabs(host_road - p->seg2.plan.origin_d_road_m) /
+                      lcp_fmax(lcp_fabs(p->seg2.plan.target_d_road_m - p->seg2.plan.origin_d_road_m), LCP_R(0.1));
     int crossed = progress >= p->cfg.finish_progress;
 
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
-    lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
+    lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->seg2.plan.T_s - t);
     /* Finishing is judged as segment 2 judges the committed plan (FINISH: committed, hard bound). */
     lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), LCP_CHECK_FINISH, &fin);
     lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &ab);
@@ -83,7 +83,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
         p->counters.no_safe_option++;
         why = LCP_REASON_NO_SAFE_OPTION;
     }
-    p->unsafe_count = 0;
+    p->seg2.unsafe_count = 0;
     return why;
 }
 
@@ -93,7 +93,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
 static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
 {
     const lcp_world_t *w = &p->world;
-    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     lcp_real_t to_goal = goal - w->lane_d_road_m;
     int goal_rel = (int)lcp_lround(to_goal / w->in->host.lane_width_m);
     /* Vehicles behind the host in the lane it goes to are judged by the braking they
@@ -142,18 +142,18 @@ static int refresh_speed(lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     lcp_real_t t = lcp_change_t(p);
-    lcp_real_t rest = p->plan.T_s - t;
+    lcp_real_t rest = p->seg2.plan.T_s - t;
     /* Not while the stop law of an ending lane holds the host (control): it would not
      * drive the new profile, and its check would judge a host that is not there. */
     if (p->fsm.segment != LCP_SEG_MOTION || rest < p->cfg.refresh_t_min_s ||
         lcp_change_lane_end_accel(p) < LCP_NO_LIMIT_MPS2) {
         return 0;
     }
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_poly_t v;
     lcp_poly_deriv(&pl->lon, &v);
     lcp_real_t v_plan = lcp_poly_eval(&v, pl->lon_T_s);
-    int tgt_rel = (int)lcp_lround((p->plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
+    int tgt_rel = (int)lcp_lround((p->seg2.plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
     lcp_real_t v_flow = lcp_change_end_speed(p, tgt_rel);
     if (lcp_fabs(v_flow - v_plan) <= p->cfg.refresh_dv_mps) {
         return 0;
@@ -171,8 +171,8 @@ static int refresh_speed(lcp_state_t *p)
     }
     /* Only the speed profile is replaced, in the plan's own time base (the lateral path,
      * its start time and its duration stay as they were committed). */
-    lcp_poly_shift(&h.lon, -t, &p->plan.traj.lon);
-    p->plan.traj.lon_T_s = t + rest;
+    lcp_poly_shift(&h.lon, -t, &p->seg2.plan.traj.lon);
+    p->seg2.plan.traj.lon_T_s = t + rest;
     return 1;
 }
 
@@ -183,7 +183,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
     st->check = plan_unsafe(p);
     int unsafe = st->check != LCP_VETO_NONE;
-    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
+    p->seg2.unsafe_count = unsafe ? p->seg2.unsafe_count + 1u : 0u;
     if (!unsafe && !inputs_lost && !withdrawn) {
         (void)refresh_speed(p);
     }
@@ -193,7 +193,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     if (withdrawn) {
         return finish_or_abort(p, LCP_REASON_CANCEL_WITHDRAWN, st);
     }
-    if (p->unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
+    if (p->seg2.unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_MOTION;
@@ -203,10 +203,10 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
  * return that turns unsafe is decided again (finish, another return, or hold). */
 static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
 {
-    st->check = p->hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
+    st->check = p->seg2.hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
     int unsafe = st->check != LCP_VETO_NONE;
-    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
-    if (p->unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
+    p->seg2.unsafe_count = unsafe ? p->seg2.unsafe_count + 1u : 0u;
+    if (p->seg2.unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_ABORTING;
@@ -217,10 +217,10 @@ static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
 static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_seg2_view_t v;
     v.t_s = lcp_change_t(p);
-    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     v.lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
     v.brake = brake;
     lcp_seg2_command(p, &v, &st->cmd);
@@ -229,21 +229,27 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
 }
 
+void lcp_seg2_end(lcp_seg2_state_t *s)
+{
+    s->unsafe_count = 0;
+    s->hold_brake = 0;
+}
+
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     int aborting = p->fsm.segment == LCP_SEG_ABORTING;
     lcp_real_t t = lcp_change_t(p);
-    lcp_real_t goal = aborting ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = aborting ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     lcp_real_t d_host_road = w->lane_d_road_m + w->d_m;
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
-    if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < p->cfg.done_tol_m || t >= p->plan.T_s + p->cfg.done_grace_s)) {
+    if (t >= p->seg2.plan.T_s && (lcp_fabs(d_host_road - goal) < p->cfg.done_tol_m || t >= p->seg2.plan.T_s + p->cfg.done_grace_s)) {
         /* Judged by where the host is, not where the plan aimed: a return or hold that
          * ends with the host's centre in the target lane is a completed change, and a
          * motion whose time ran out with the centre short of it is none (a host held
          * standing at a lane end reported one it never made). */
-        int done_in_target = lcp_fabs(d_host_road - p->plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
+        int done_in_target = lcp_fabs(d_host_road - p->seg2.plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
         int cancelled = !done_in_target;
         lcp_fsm_go(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);

@@ -50,14 +50,14 @@ void lcp_seg1_start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
         p->gap_follower_id = w->preds[lat->follower_index].id;
     }
     lcp_change_commit(p, &lat->traj, lat->T_s);
-    p->plan.origin_d_road_m = w->lane_d_road_m;
-    p->plan.target_d_road_m = w->lane_d_road_m + (lcp_real_t)tgt * w->in->host.lane_width_m;
+    p->seg2.plan.origin_d_road_m = w->lane_d_road_m;
+    p->seg2.plan.target_d_road_m = w->lane_d_road_m + (lcp_real_t)tgt * w->in->host.lane_width_m;
     const lcp_request_t *rq = &w->in->request;
-    p->plan.origin_end_s_road_m =
+    p->seg2.plan.origin_end_s_road_m =
         w->request_ok && rq->has_end && rq->lane_ends ? w->host_s_road_m + rq->dist_to_end_m : LCP_FAR_M;
-    p->plan.origin_end_d_road_m = w->lane_d_road_m;
+    p->seg2.plan.origin_end_d_road_m = w->lane_d_road_m;
     if (lcp_fsm_set(p, LCP_SEG_MOTION, w->now_us)) {
-        p->unsafe_count = 0;
+        p->seg2.unsafe_count = 0;
         p->counters.lane_changes++;
     } else {
         lcp_fsm_safe(p, w->now_us); /* refused (counted in illegal_transitions) */
