@@ -13,9 +13,9 @@ void lcp_outputs_preview(const lcp_state_t *p, lcp_outputs_t *out)
         lcp_change_from(p, lcp_change_t(p), &h);
     } else {
         memset(&h, 0, sizeof h);
-        if (seg == LCP_SEG_BEHAVIOUR && p->have_lon_plan) {
-            h.lon = p->lon_plan;
-            h.lon_T_s = p->lon_T_s;
+        if (seg == LCP_SEG_BEHAVIOUR && p->seg1.have_lon_plan) {
+            h.lon = p->seg1.lon_plan;
+            h.lon_T_s = p->seg1.lon_T_s;
         } else {
             h.lon.n = 2;
             h.lon.c[1] = p->world.v_mps;
@@ -45,12 +45,12 @@ void lcp_outputs_state(const lcp_state_t *p, lcp_outputs_t *out)
     int lateral = seg == LCP_SEG_MOTION || seg == LCP_SEG_ABORTING;
     out->segment = (uint8_t)seg;
     out->side = (uint8_t)(idle ? LCP_SIDE_NONE : p->fsm.side);
-    out->behaviour = (uint8_t)(idle ? LCP_BEH_NONE : p->behaviour);
+    out->behaviour = (uint8_t)(idle ? LCP_BEH_NONE : p->seg1.behaviour);
     out->active = (uint8_t)(seg == LCP_SEG_BEHAVIOUR || lateral);
-    out->gap = (uint8_t)(idle ? LCP_GAP_NONE : p->gap);
-    out->gap_leader_id = idle ? LCP_NO_ID : p->gap_leader_id;
-    out->gap_follower_id = idle ? LCP_NO_ID : p->gap_follower_id;
-    out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->t_behaviour_s : LCP_R(0.0);
+    out->gap = (uint8_t)(idle ? LCP_GAP_NONE : p->seg1.gap);
+    out->gap_leader_id = idle ? LCP_NO_ID : p->seg1.gap_leader_id;
+    out->gap_follower_id = idle ? LCP_NO_ID : p->seg1.gap_follower_id;
+    out->t_behaviour_s = seg == LCP_SEG_BEHAVIOUR ? p->seg1.t_behaviour_s : LCP_R(0.0);
     out->t_lateral_s = lateral ? p->seg2.plan.T_s : LCP_R(0.0);
-    out->follower_brake_mps2 = idle ? LCP_R(0.0) : p->follower_brake_mps2;
+    out->follower_brake_mps2 = idle ? LCP_R(0.0) : p->seg1.follower_brake_mps2;
 }

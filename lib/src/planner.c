@@ -36,10 +36,10 @@ lcp_err_t lcp_planner_init(lcp_planner_t *planner, const lcp_config_t *cfg)
     p->magic = LCP_PLANNER_MAGIC;
     p->armed = 1;
     p->fsm.segment = LCP_SEG_IDLE;
-    p->behaviour = LCP_BEH_NONE;
-    p->gap_leader_id = LCP_NO_ID;
-    p->gap_follower_id = LCP_NO_ID;
-    lcp_pacing_end(&p->pace);
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap_leader_id = LCP_NO_ID;
+    p->seg1.gap_follower_id = LCP_NO_ID;
+    lcp_pacing_reset(&p->pace);
     return LCP_OK;
 }
 
@@ -53,8 +53,8 @@ const lcp_counters_t *lcp_planner_counters(const lcp_planner_t *planner)
 static void reset_state(lcp_state_t *p)
 {
     lcp_fsm_go(p, LCP_SEG_IDLE, p->last_us);
-    p->behaviour = LCP_BEH_NONE;
-    p->gap = LCP_GAP_NONE;
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap = LCP_GAP_NONE;
     lcp_fsm_end_segment(p);
     lcp_world_forget(&p->world);
     lcp_pattern_reset(&p->pattern);
@@ -121,7 +121,7 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
             return LCP_REASON_INPUT_INVALID;
         }
         if (lcp_fsm_begin(p, rq->direction, w->now_us)) {
-            p->confirm_count = 0;
+            p->seg1.confirm_count = 0;
             p->armed = 0;
         }
     }
@@ -222,8 +222,8 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     /* One-tick segments fall back to idle. */
     if (p->fsm.segment == LCP_SEG_COMPLETE || p->fsm.segment == LCP_SEG_CANCELLED) {
         lcp_fsm_go(p, LCP_SEG_IDLE, now_us);
-        p->behaviour = LCP_BEH_NONE;
-        p->gap = LCP_GAP_NONE;
+        p->seg1.behaviour = LCP_BEH_NONE;
+        p->seg1.gap = LCP_GAP_NONE;
     }
     uint8_t allowed = read_scene(p, out);
 

@@ -41,8 +41,27 @@ typedef struct {
     lcp_real_t origin_end_s_road_m, origin_end_d_road_m;
 } lcp_commit_t;
 
+/** Segment 1's memory: the behaviour and gap, their confirmation, the longitudinal plan.
+ *  The hysteresis counters and the plan flag are reset by lcp_seg1_reset() (behaviour_step.c). */
+typedef struct {
+    lcp_behaviour_t behaviour;
+    uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
+    lcp_behaviour_t pending_behaviour; /* a better behaviour waiting for its confirmation */
+    unsigned pending_count;
+    lcp_gap_t gap;
+    unsigned confirm_count;
+    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
+    lcp_real_t t_behaviour_s;
+    lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
+    lcp_real_t lon_T_s;
+    uint64_t lon_t0_us;
+    uint8_t have_lon_plan;
+    lcp_real_t follower_brake_mps2;
+    uint16_t gap_leader_id, gap_follower_id;
+} lcp_seg1_state_t;
+
 /** Segment 2's memory: the committed plan and the hysteresis of its check. The counters
- *  are reset by lcp_seg2_end() (segments/lateral_step.c); the plan is replaced by each commit. */
+ *  are reset by lcp_seg2_reset() (segments/lateral_step.c); the plan is replaced by each commit. */
 typedef struct {
     lcp_commit_t plan;
     unsigned unsafe_count;     /* ticks in a row the committed plan was unsafe (abort_confirm_s) */
@@ -50,7 +69,7 @@ typedef struct {
 } lcp_seg2_state_t;
 
 /** The pacing watch of segment 1 (segments/paced.c): one target-lane follower watched for
- *  keeping pace with the host, and the pass-letting. Reset by lcp_pacing_end(). */
+ *  keeping pace with the host, and the pass-letting. Reset by lcp_pacing_reset(). */
 typedef struct {
     uint16_t id;               /* the follower watched (LCP_NO_ID: none) */
     uint64_t since_us;         /* since when it keeps pace */
@@ -71,24 +90,11 @@ typedef struct {
     lcp_pattern_t pattern;
     lcp_fsm_t fsm;
     /* memory of the segments */
-    lcp_behaviour_t behaviour;
-    uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
-    lcp_behaviour_t pending_behaviour; /* a better behaviour waiting for its confirmation */
-    unsigned pending_count;
+    lcp_seg1_state_t seg1;     /* segment 1: behaviour, gap, confirmation, plan */
     uint64_t cancel_us;        /* when segment 1 last ended in CANCEL_NO_GAP (retry of a held request) */
     uint8_t retry_pending;     /* a held request may start again once retry_after_cancel_s has passed */
-    lcp_gap_t gap;
     uint8_t armed;             /* a new request may start a change */
-    unsigned confirm_count;
-    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
     lcp_seg2_state_t seg2;     /* segment 2: the committed plan and its checks */
-    lcp_real_t t_behaviour_s;
-    lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
-    lcp_real_t lon_T_s;
-    uint64_t lon_t0_us;
-    uint8_t have_lon_plan;
-    lcp_real_t follower_brake_mps2;
-    uint16_t gap_leader_id, gap_follower_id;
     lcp_pacing_t pace;         /* the pacing watch of segment 1 (segments/paced.c) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
@@ -186,12 +192,15 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
 
+/** Segment 1's reset when a segment ends: no plan kept, no confirmation counted. Cost O(1). */
+void lcp_seg1_reset(lcp_seg1_state_t *s);
+
 /** Segment 2's reset when a segment ends: no unsafe ticks counted, no hold braking. Cost O(1). */
-void lcp_seg2_end(lcp_seg2_state_t *s);
+void lcp_seg2_reset(lcp_seg2_state_t *s);
 
 /** The pacing watch's reset (at init and when a segment ends): no car watched, no
  *  pass-letting, no paced follower. Cost O(1). */
-void lcp_pacing_end(lcp_pacing_t *pace);
+void lcp_pacing_reset(lcp_pacing_t *pace);
 
 /** The host lets the car `paced` pass (lcp_paced_step returned 1 with a_pass): the gap
  *  behind it is reported, the command is rule PACED_PASS with the lane's law. */

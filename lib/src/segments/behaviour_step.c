@@ -23,6 +23,13 @@ typedef struct {
     int keep_plan;                          /* follow the last accelerate / decelerate plan */
 } seg1_options_t;
 
+void lcp_seg1_reset(lcp_seg1_state_t *s)
+{
+    s->have_lon_plan = 0;
+    s->confirm_count = 0;
+    s->pending_count = 0;
+}
+
 /* Segment 2 from the current state into the target lane, fully checked, start margin. */
 static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
 {
@@ -31,7 +38,7 @@ static void plan_change_now(lcp_state_t *p, int tgt, seg1_options_t *o)
      * check with its footprint margins stays whole: the safety bound). */
     lcp_change_plan(p, w->d_m, w->vd_mps, LCP_R(0.0), (lcp_real_t)tgt * w->in->host.lane_width_m, tgt, p->cfg.lat_t_min_s,
                     p->cfg.lat_t_max_s, LCP_CHECK_START, &o->lat);
-    p->lc_feasible_prev = (uint8_t)(o->lat.found != 0);
+    p->seg1.lc_feasible_prev = (uint8_t)(o->lat.found != 0);
     o->lat_done = 1;
 }
 
@@ -62,12 +69,12 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     /* A behaviour entered must be able to last its dwell: a new accelerate / decelerate
      * takes only plans that outlast behaviour_dwell_s (plus the rest it keeps them for),
      * so it is not left again after a 1 s plan ends; a running one takes any. */
-    if (b != p->behaviour) {
+    if (b != p->seg1.behaviour) {
         pb.t_min_s = cfg->behaviour_dwell_s + cfg->keep_plan_min_s;
     } else {
         /* A running one within its dwell: plans that last to the dwell's end (a stopping
          * plan at a crawl would otherwise end, and the behaviour with it, within it). */
-        lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->behaviour_since_us) * LCP_R(1e-6);
+        lcp_real_t left_s = cfg->behaviour_dwell_s - (lcp_real_t)(w->now_us - p->seg1.behaviour_since_us) * LCP_R(1e-6);
         pb.t_min_s = left_s > LCP_R(0.0) ? left_s + cfg->keep_plan_min_s : LCP_R(0.0);
     }
     /* A discretionary move is a comfort manoeuvre: it brakes at most as hard as the
@@ -91,10 +98,10 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
  * one is allowed and feasible. */
 static int wait_expired(const lcp_state_t *p)
 {
-    if (p->cfg.wait_patience_s <= LCP_R(0.0) || p->behaviour != LCP_BEH_WAIT) {
+    if (p->cfg.wait_patience_s <= LCP_R(0.0) || p->seg1.behaviour != LCP_BEH_WAIT) {
         return 0;
     }
-    return (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6) >= p->cfg.wait_patience_s;
+    return (lcp_real_t)(p->world.now_us - p->seg1.behaviour_since_us) * LCP_R(1e-6) >= p->cfg.wait_patience_s;
 }
 
 /* The classifier's order (restricted to the category), each behaviour checked for
@@ -173,9 +180,9 @@ static int feasible_now(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
  * tick after its plan turns infeasible: a behaviour lasts long enough to act. */
 static int keeps_plan(const lcp_state_t *p)
 {
-    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
-    lcp_real_t rest_s = p->lon_T_s - (lcp_real_t)(p->world.now_us - p->lon_t0_us) * LCP_R(1e-6);
-    return (p->behaviour == LCP_BEH_ACCELERATE || p->behaviour == LCP_BEH_DECELERATE) && p->have_lon_plan &&
+    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->seg1.behaviour_since_us) * LCP_R(1e-6);
+    lcp_real_t rest_s = p->seg1.lon_T_s - (lcp_real_t)(p->world.now_us - p->seg1.lon_t0_us) * LCP_R(1e-6);
+    return (p->seg1.behaviour == LCP_BEH_ACCELERATE || p->seg1.behaviour == LCP_BEH_DECELERATE) && p->seg1.have_lon_plan &&
            dwell_s < p->cfg.behaviour_dwell_s && rest_s > p->cfg.keep_plan_min_s;
 }
 
@@ -186,7 +193,7 @@ static int keeps_plan(const lcp_state_t *p)
 static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, const lcp_real_t scores[LCP_BEHAVIOURS],
                                       lcp_behaviour_t b, seg1_options_t *o)
 {
-    lcp_behaviour_t prev = p->behaviour;
+    lcp_behaviour_t prev = p->seg1.behaviour;
     if (b == prev || b == LCP_BEH_LANE_CHANGE || (unsigned)prev >= (unsigned)LCP_BEH_NONE ||
         prev == LCP_BEH_LANE_CHANGE) {
         return b;
@@ -203,9 +210,9 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
         }
         return b;
     }
-    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->behaviour_since_us) * LCP_R(1e-6);
+    lcp_real_t dwell_s = (lcp_real_t)(p->world.now_us - p->seg1.behaviour_since_us) * LCP_R(1e-6);
     if (!feasible_now(p, tgt, prev, o)) {
-        p->pending_count = 0;
+        p->seg1.pending_count = 0;
         if (keeps_plan(p)) {
             o->keep_plan = 1;
             return prev;
@@ -215,20 +222,20 @@ static lcp_behaviour_t hold_behaviour(lcp_state_t *p, int tgt, uint8_t allowed, 
     int better = scores[b] - scores[prev] > p->cfg.behaviour_hysteresis || (b != LCP_BEH_WAIT && wait_expired(p));
     int wins = better && dwell_s >= p->cfg.behaviour_dwell_s;
     if (!wins) {
-        p->pending_count = 0;
+        p->seg1.pending_count = 0;
         return prev;
     }
     /* A voluntary switch must be the choice (allowed, feasible, better) for
      * cfg.behaviour_confirm_s in a row: a plan that is feasible for one tick only would
      * otherwise be entered and left again at once. */
-    if (p->pending_behaviour != b) {
-        p->pending_behaviour = b;
-        p->pending_count = 0;
+    if (p->seg1.pending_behaviour != b) {
+        p->seg1.pending_behaviour = b;
+        p->seg1.pending_count = 0;
     }
-    if (++p->pending_count < lcp_ticks(p->cfg.behaviour_confirm_s, p->cfg.tick_s)) {
+    if (++p->seg1.pending_count < lcp_ticks(p->cfg.behaviour_confirm_s, p->cfg.tick_s)) {
         return prev;
     }
-    p->pending_count = 0;
+    p->seg1.pending_count = 0;
     return b;
 }
 
@@ -239,23 +246,23 @@ static lcp_real_t commit_move_plan(lcp_state_t *p, lcp_behaviour_t b, const seg1
 {
     const lcp_world_t *w = &p->world;
     if (o->keep_plan) {
-        lcp_real_t el = (lcp_real_t)(w->now_us - p->lon_t0_us) * LCP_R(1e-6);
+        lcp_real_t el = (lcp_real_t)(w->now_us - p->seg1.lon_t0_us) * LCP_R(1e-6);
         lcp_poly_t shifted;
-        lcp_poly_shift(&p->lon_plan, el, &shifted);
+        lcp_poly_shift(&p->seg1.lon_plan, el, &shifted);
         shifted.c[0] = LCP_R(0.0);
-        p->lon_plan = shifted;
-        p->lon_T_s -= el;
+        p->seg1.lon_plan = shifted;
+        p->seg1.lon_T_s -= el;
     } else {
-        p->lon_plan = o->lon[b].s;
-        p->lon_T_s = o->lon[b].T_s;
+        p->seg1.lon_plan = o->lon[b].s;
+        p->seg1.lon_T_s = o->lon[b].T_s;
     }
-    p->lon_t0_us = w->now_us;
-    p->t_behaviour_s = p->lon_T_s;
-    p->have_lon_plan = 1;
+    p->seg1.lon_t0_us = w->now_us;
+    p->seg1.t_behaviour_s = p->seg1.lon_T_s;
+    p->seg1.have_lon_plan = 1;
     lcp_poly_t a;
-    lcp_poly_deriv(&p->lon_plan, &a);
+    lcp_poly_deriv(&p->seg1.lon_plan, &a);
     lcp_poly_deriv(&a, &a);
-    return lcp_poly_eval(&a, lcp_fmin(p->cfg.cmd_look_s, p->lon_T_s));
+    return lcp_poly_eval(&a, lcp_fmin(p->cfg.cmd_look_s, p->seg1.lon_T_s));
 }
 
 /* Gap report and the longitudinal command of segment 1 (the rule set of rules/seg1.c). */
@@ -267,19 +274,19 @@ static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_optio
     v.behaviour = b;
     v.tgt = tgt;
     if (b == LCP_BEH_ACCELERATE || b == LCP_BEH_DECELERATE) {
-        p->gap = o->gaps[b];
+        p->seg1.gap = o->gaps[b];
         v.leader = o->gl[b];
         v.follower = o->gf[b];
         v.a_plan_mps2 = commit_move_plan(p, b, o);
     } else {
-        p->gap = lcp_world_gap(w, tgt, b, &v.leader, &v.follower);
-        p->have_lon_plan = 0;
-        p->t_behaviour_s = LCP_R(0.0);
+        p->seg1.gap = lcp_world_gap(w, tgt, b, &v.leader, &v.follower);
+        p->seg1.have_lon_plan = 0;
+        p->seg1.t_behaviour_s = LCP_R(0.0);
     }
     lcp_seg1_command(p, &v, cmd);
-    p->gap_leader_id = v.leader != NULL ? v.leader->id : LCP_NO_ID;
-    p->gap_follower_id = v.follower != NULL ? v.follower->id : LCP_NO_ID;
-    p->follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
+    p->seg1.gap_leader_id = v.leader != NULL ? v.leader->id : LCP_NO_ID;
+    p->seg1.gap_follower_id = v.follower != NULL ? v.follower->id : LCP_NO_ID;
+    p->seg1.follower_brake_mps2 = o->lat.found ? o->lat.follower_brake_mps2 : LCP_R(0.0);
 }
 
 /* While a change-now is being confirmed (start_confirm_s), the host goes on with the
@@ -288,19 +295,19 @@ static void command(lcp_state_t *p, int tgt, lcp_behaviour_t b, const seg1_optio
  * test_decisions test_flickering_gap_is_no_behaviour_switch. */
 static lcp_behaviour_t while_confirming(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options_t *o)
 {
-    if (b != LCP_BEH_LANE_CHANGE || !o->lat.found || p->behaviour == LCP_BEH_LANE_CHANGE ||
-        p->confirm_count + 1u >= lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
+    if (b != LCP_BEH_LANE_CHANGE || !o->lat.found || p->seg1.behaviour == LCP_BEH_LANE_CHANGE ||
+        p->seg1.confirm_count + 1u >= lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
         return b;
     }
-    if (p->behaviour == LCP_BEH_NONE || p->behaviour == LCP_BEH_WAIT) {
+    if (p->seg1.behaviour == LCP_BEH_NONE || p->seg1.behaviour == LCP_BEH_WAIT) {
         return LCP_BEH_WAIT; /* entering segment 1: the paper's default until a change starts */
     }
-    if (feasible_now(p, tgt, p->behaviour, o)) {
-        return p->behaviour;
+    if (feasible_now(p, tgt, p->seg1.behaviour, o)) {
+        return p->seg1.behaviour;
     }
     if (keeps_plan(p)) {
         o->keep_plan = 1;
-        return p->behaviour;
+        return p->seg1.behaviour;
     }
     return b;
 }
@@ -344,11 +351,11 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     if (pacing) {
         act = LCP_BEH_DECELERATE;
     }
-    if (act != p->behaviour) {
-        p->behaviour_since_us = p->world.now_us;
+    if (act != p->seg1.behaviour) {
+        p->seg1.behaviour_since_us = p->world.now_us;
     }
     count_candidates(&o, st);
-    p->behaviour = act;
+    p->seg1.behaviour = act;
     lcp_reason_t reason = lcp_seg1_choice_reason(first, b, o.lat_done ? &o.lat : NULL);
     if (pacing) {
         lcp_paced_command(p, tgt, act, paced, a_pass, &st->cmd);
@@ -362,13 +369,13 @@ void lcp_behaviour_step(lcp_state_t *p, uint8_t allowed, const lcp_real_t scores
     /* Start segment 2 when allowed, feasible, not preferring to wait: confirmed N ticks. */
     int start = (allowed & LCP_BEH_BIT(LCP_BEH_LANE_CHANGE)) && o.lat.found && b != LCP_BEH_WAIT;
     if (!start) {
-        p->confirm_count = 0;
-    } else if (++p->confirm_count < lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
+        p->seg1.confirm_count = 0;
+    } else if (++p->seg1.confirm_count < lcp_ticks(p->cfg.start_confirm_s, p->cfg.tick_s)) {
         reason = LCP_REASON_GAP_CONFIRMING;
     } else {
-        if (p->behaviour != b) {
-            p->behaviour = b; /* the behaviour that starts the change (lane change, or the move that made room) */
-            p->behaviour_since_us = p->world.now_us;
+        if (p->seg1.behaviour != b) {
+            p->seg1.behaviour = b; /* the behaviour that starts the change (lane change, or the move that made room) */
+            p->seg1.behaviour_since_us = p->world.now_us;
         }
         lcp_seg1_start_motion(p, tgt, &o.lat);
         reason = LCP_REASON_MOTION_STARTED;

@@ -142,7 +142,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     lcp_real_t fb_start = LCP_R(0.0);
     if (!c->hard_bound) {
         fb_start = raised_with_urgency(p, p->cfg.follower_brake_max_mps2) *
-                   (p->lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
+                   (p->seg1.lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
     }
     pb.follower_brake_max_mps2 = lcp_check_follower_bound_mps2(&p->cfg, c, fb_start);
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {

@@ -51,8 +51,8 @@ void lcp_fsm_safe(lcp_state_t *p, uint64_t now_us)
         p->fsm.segment = LCP_SEG_IDLE;
         p->fsm.side = LCP_SIDE_NONE;
     }
-    p->behaviour = LCP_BEH_NONE;
-    p->gap = LCP_GAP_NONE;
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap = LCP_GAP_NONE;
     lcp_fsm_end_segment(p);
 }
 
@@ -74,9 +74,7 @@ int lcp_fsm_begin(lcp_state_t *p, lcp_side_t side, uint64_t now_us)
 
 void lcp_fsm_end_segment(lcp_state_t *p)
 {
-    p->have_lon_plan = 0;
-    p->confirm_count = 0;
-    lcp_seg2_end(&p->seg2);
-    p->pending_count = 0;
-    lcp_pacing_end(&p->pace);
+    lcp_seg1_reset(&p->seg1);
+    lcp_seg2_reset(&p->seg2);
+    lcp_pacing_reset(&p->pace);
 }

@@ -229,7 +229,7 @@ static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
 }
 
-void lcp_seg2_end(lcp_seg2_state_t *s)
+void lcp_seg2_reset(lcp_seg2_state_t *s)
 {
     s->unsafe_count = 0;
     s->hold_brake = 0;

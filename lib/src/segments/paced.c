@@ -52,7 +52,7 @@ static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
     return NULL;
 }
 
-void lcp_pacing_end(lcp_pacing_t *pace)
+void lcp_pacing_reset(lcp_pacing_t *pace)
 {
     pace->id = LCP_NO_ID;
     pace->pass_since_us = 0;
@@ -85,9 +85,9 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
         }
         int adapts = F != NULL && p->pace.adapted;
         /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
-        lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
+        lcp_real_t dwell_s = (lcp_real_t)(now - p->seg1.behaviour_since_us) * LCP_R(1e-6);
         if (!adapts || (lcp_real_t)(now - p->pace.since_us) * LCP_R(1e-6) < p->cfg.pace_time_s ||
-            (p->behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
+            (p->seg1.behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
             return 0;
         }
         p->pace.pass_since_us = now;
@@ -116,12 +116,12 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
 void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
                        lcp_real_t a_pass, lcp_bound_t *cmd)
 {
-    p->gap = LCP_GAP_BEHIND;
-    p->have_lon_plan = 0;
-    p->t_behaviour_s = LCP_R(0.0);
-    p->gap_leader_id = paced->id;
-    p->gap_follower_id = LCP_NO_ID;
-    p->follower_brake_mps2 = LCP_R(0.0);
+    p->seg1.gap = LCP_GAP_BEHIND;
+    p->seg1.have_lon_plan = 0;
+    p->seg1.t_behaviour_s = LCP_R(0.0);
+    p->seg1.gap_leader_id = paced->id;
+    p->seg1.gap_follower_id = LCP_NO_ID;
+    p->seg1.follower_brake_mps2 = LCP_R(0.0);
     lcp_seg1_view_t v;
     memset(&v, 0, sizeof v);
     v.behaviour = act;

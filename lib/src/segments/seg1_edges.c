@@ -42,12 +42,12 @@ lcp_reason_t lcp_seg1_cancel_reason(const lcp_state_t *p)
 void lcp_seg1_start_motion(lcp_state_t *p, int tgt, const lcp_lat_result_t *lat)
 {
     const lcp_world_t *w = &p->world;
-    p->gap = LCP_GAP_BESIDE;
+    p->seg1.gap = LCP_GAP_BESIDE;
     if (lat->leader_index >= 0) {
-        p->gap_leader_id = w->preds[lat->leader_index].id;
+        p->seg1.gap_leader_id = w->preds[lat->leader_index].id;
     }
     if (lat->follower_index >= 0) {
-        p->gap_follower_id = w->preds[lat->follower_index].id;
+        p->seg1.gap_follower_id = w->preds[lat->follower_index].id;
     }
     lcp_change_commit(p, &lat->traj, lat->T_s);
     p->seg2.plan.origin_d_road_m = w->lane_d_road_m;
