@@ -178,6 +178,7 @@ void lcp_config_default(lcp_config_t *cfg)
         *field_of(cfg, k_off[i]) = k_def[i];
     }
     cfg->lon_dv_count = 7;
+    cfg->pace_min_samples = 5;
     cfg->full_enumeration = 0;
     cfg->pattern_future = 1;
     lcp_behaviour_default_weights(cfg->weights);
@@ -231,6 +232,9 @@ lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
     }
     if (cfg->horizon_s / cfg->collision_dt_s > (lcp_real_t)(LCP_MAX_COLLISION_SAMPLES - 1)) {
         return bad(bad_field, "collision_dt_s");
+    }
+    if (cfg->pace_min_samples < 2u || cfg->pace_min_samples > LCP_HISTORY_LEN) {
+        return bad(bad_field, "pace_min_samples");
     }
     if (cfg->full_enumeration > 1u) {
         return bad(bad_field, "full_enumeration");

@@ -30,11 +30,10 @@ static lcp_track_t *find_or_alloc(lcp_world_t *w, uint16_t id, uint64_t now_us)
 
 /* A track's pace: its mean speed over the history (samples period_s apart), which a
  * driver's momentary dips (Krauss' dawdling, +-1 m/s within a second) do not hide; v0
- * while the history spans less than PACE_MIN_SAMPLES. */
-#define PACE_MIN_SAMPLES 5u
-static lcp_real_t track_pace_mps(const lcp_track_t *t, lcp_real_t period_s, lcp_real_t v0_mps)
+ * while the history holds fewer than min_samples samples (cfg.pace_min_samples). */
+static lcp_real_t track_pace_mps(const lcp_track_t *t, unsigned min_samples, lcp_real_t period_s, lcp_real_t v0_mps)
 {
-    if (t == NULL || t->count < PACE_MIN_SAMPLES || !(period_s > LCP_R(0.0))) {
+    if (t == NULL || t->count < min_samples || !(period_s > LCP_R(0.0))) {
         return v0_mps;
     }
     unsigned oldest = (t->head + LCP_HISTORY_LEN - (t->count - 1u)) % LCP_HISTORY_LEN;
@@ -121,7 +120,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
             /* Reuse the fit: current longitudinal state, lateral curve moved to this frame. */
             reuse_fit(w, o, t, pr);
         }
-        pr->v_pace_mps = track_pace_mps(t, period_s, pr->v0_mps);
+        pr->v_pace_mps = track_pace_mps(t, w->cfg->pace_min_samples, period_s, pr->v0_mps);
     }
     for (unsigned i = 0; i < LCP_MAX_OBJECTS; ++i) {
         lcp_track_t *t = &w->tracks[i];
