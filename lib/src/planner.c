@@ -13,9 +13,6 @@
 #include "rules/rules.h"
 #include "util.h"
 
-/* Preview time of pure pursuit (the segments give the reference at this time). */
-#define PURSUIT_PREVIEW_S LCP_R(1.0)
-
 _Static_assert(sizeof(lcp_state_t) <= sizeof(lcp_planner_t), "LCP_PLANNER_STORAGE_BYTES is too small");
 _Static_assert(_Alignof(lcp_state_t) <= _Alignof(lcp_planner_t), "lcp_planner_t is not aligned enough");
 
@@ -39,10 +36,10 @@ lcp_err_t lcp_planner_init(lcp_planner_t *planner, const lcp_config_t *cfg)
     p->magic = LCP_PLANNER_MAGIC;
     p->armed = 1;
     p->fsm.segment = LCP_SEG_IDLE;
-    p->behaviour = LCP_BEH_NONE;
-    p->gap_leader_id = LCP_NO_ID;
-    p->gap_follower_id = LCP_NO_ID;
-    p->pace_id = LCP_NO_ID;
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap_leader_id = LCP_NO_ID;
+    p->seg1.gap_follower_id = LCP_NO_ID;
+    lcp_pacing_reset(&p->pace);
     return LCP_OK;
 }
 
@@ -56,8 +53,8 @@ const lcp_counters_t *lcp_planner_counters(const lcp_planner_t *planner)
 static void reset_state(lcp_state_t *p)
 {
     lcp_fsm_go(p, LCP_SEG_IDLE, p->last_us);
-    p->behaviour = LCP_BEH_NONE;
-    p->gap = LCP_GAP_NONE;
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap = LCP_GAP_NONE;
     lcp_fsm_end_segment(p);
     lcp_world_forget(&p->world);
     lcp_pattern_reset(&p->pattern);
@@ -124,7 +121,7 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
             return LCP_REASON_INPUT_INVALID;
         }
         if (lcp_fsm_begin(p, rq->direction, w->now_us)) {
-            p->confirm_count = 0;
+            p->seg1.confirm_count = 0;
             p->armed = 0;
         }
     }
@@ -134,7 +131,7 @@ static lcp_reason_t idle_step(lcp_state_t *p, lcp_err_t ierr)
 /* Grid, 5-cell state, category and pattern of this tick; the allowed behaviours. */
 static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
 {
-    lcp_world_t *w = &p->world;
+    const lcp_world_t *w = &p->world;
     const lcp_request_t *rq = &w->in->request;
     out->grid8 = lcp_grid_occupancy(&p->cfg, w->in->host.lane_width_m, w->now, w->n);
     if (!w->request_ok || rq->direction == LCP_SIDE_NONE) {
@@ -145,7 +142,7 @@ static uint8_t read_scene(lcp_state_t *p, lcp_outputs_t *out)
     out->state5 = lcp_grid_state5(out->grid8, side);
     uint8_t allowed = 0;
     int passes = side != LCP_SIDE_NONE &&
-                 lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, LCP_PASS_DV_MPS);
+                 lcp_grid_back_passes(&p->cfg, w->in->host.lane_width_m, w->now, w->n, side, p->cfg.pass_dv_mps);
     out->category = (uint8_t)(side != LCP_SIDE_NONE ? lcp_state_category_passing(out->state5, passes, &allowed) : LCP_CAT_NONE);
     out->allowed = allowed;
     lcp_pattern_step(&p->pattern, &p->cfg, w, side, out->pattern_now);
@@ -183,8 +180,8 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
         lcp_bound_min(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
     }
     lcp_real_t a = cmd.a_mps2;
-    lcp_real_t kappa = lcp_ctrl_pursuit(w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
-                                    PURSUIT_PREVIEW_S, h->curvature_1pm);
+    lcp_real_t kappa = lcp_ctrl_pursuit(&p->cfg, w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,
+                                    p->cfg.pursuit_preview_s, h->curvature_1pm);
     if (!w->lane_ok) {
         kappa = p->prev_curv_1pm; /* no lane: hold the wheel */
     }
@@ -218,15 +215,15 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     out->input_error = (uint8_t)ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
-    if (p->plan.origin_end_s_road_m < LCP_FAR_M) {
-        p->plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
+    if (p->seg2.plan.origin_end_s_road_m < LCP_FAR_M) {
+        p->seg2.plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
     }
 
     /* One-tick segments fall back to idle. */
     if (p->fsm.segment == LCP_SEG_COMPLETE || p->fsm.segment == LCP_SEG_CANCELLED) {
         lcp_fsm_go(p, LCP_SEG_IDLE, now_us);
-        p->behaviour = LCP_BEH_NONE;
-        p->gap = LCP_GAP_NONE;
+        p->seg1.behaviour = LCP_BEH_NONE;
+        p->seg1.gap = LCP_GAP_NONE;
     }
     uint8_t allowed = read_scene(p, out);
 

@@ -20,7 +20,8 @@
 #define LCP_PLANNER_MAGIC 0x4C435031u /* "LCP1" */
 #define LCP_NO_ID 0xFFFFu
 
-/** The state machine's state: written only through lcp_fsm_set() (segments/fsm.c). */
+/** The state machine's state: written only in segments/fsm.c (lcp_fsm_set, lcp_fsm_begin for the
+ *  side, lcp_fsm_safe) and set to IDLE by lcp_planner_init. */
 typedef struct {
     lcp_segment_t segment;
     lcp_side_t side;           /* side of the change being worked on */
@@ -40,6 +41,45 @@ typedef struct {
     lcp_real_t origin_end_s_road_m, origin_end_d_road_m;
 } lcp_commit_t;
 
+/** Segment 1's memory: the behaviour and gap, their confirmation, the longitudinal plan.
+ *  The hysteresis counters and the plan flag are reset by lcp_seg1_reset() (behaviour_step.c). */
+typedef struct {
+    lcp_behaviour_t behaviour;
+    uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
+    lcp_behaviour_t pending_behaviour; /* a better behaviour waiting for its confirmation */
+    unsigned pending_count;
+    lcp_gap_t gap;
+    unsigned confirm_count;
+    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
+    lcp_real_t t_behaviour_s;
+    lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
+    lcp_real_t lon_T_s;
+    uint64_t lon_t0_us;
+    uint8_t have_lon_plan;
+    lcp_real_t follower_brake_mps2;
+    uint16_t gap_leader_id, gap_follower_id;
+} lcp_seg1_state_t;
+
+/** Segment 2's memory: the committed plan and the hysteresis of its check. The counters
+ *  are reset by lcp_seg2_reset() (segments/lateral_step.c); the plan is replaced by each commit. */
+typedef struct {
+    lcp_commit_t plan;
+    unsigned unsafe_count;     /* ticks in a row the committed plan was unsafe (abort_confirm_s) */
+    uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
+} lcp_seg2_state_t;
+
+/** The pacing watch of segment 1 (segments/paced.c): one target-lane follower watched for
+ *  keeping pace with the host, and the pass-letting. Reset by lcp_pacing_reset(). */
+typedef struct {
+    uint16_t id;               /* the follower watched (LCP_NO_ID: none) */
+    uint64_t since_us;         /* since when it keeps pace */
+    lcp_real_t v_host0_mps, v0_mps; /* the host's and its speed when the watch began */
+    uint8_t adapted;           /* its speed has followed the host's since the watch began */
+    uint64_t pass_since_us;    /* since when the host lets it pass (0: it does not) */
+    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
+    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
+} lcp_pacing_t;
+
 /** Everything the planner keeps across ticks. */
 typedef struct {
     lcp_config_t cfg;
@@ -50,32 +90,12 @@ typedef struct {
     lcp_pattern_t pattern;
     lcp_fsm_t fsm;
     /* memory of the segments */
-    lcp_behaviour_t behaviour;
-    uint64_t behaviour_since_us; /* when the segment-1 behaviour last changed */
-    lcp_behaviour_t pending_behaviour; /* a better behaviour waiting for its confirmation */
-    unsigned pending_count;
+    lcp_seg1_state_t seg1;     /* segment 1: behaviour, gap, confirmation, plan */
     uint64_t cancel_us;        /* when segment 1 last ended in CANCEL_NO_GAP (retry of a held request) */
     uint8_t retry_pending;     /* a held request may start again once retry_after_cancel_s has passed */
-    lcp_gap_t gap;
     uint8_t armed;             /* a new request may start a change */
-    unsigned confirm_count, unsafe_count;
-    uint8_t lc_feasible_prev;  /* the change-now plan was feasible on the last tick */
-    uint8_t hold_brake;        /* no safe option: holding the lane and braking until the segment ends */
-    lcp_commit_t plan;
-    lcp_real_t t_behaviour_s;
-    lcp_poly_t lon_plan;       /* segment-1 plan of this tick (s relative to the host at lon_t0_us) */
-    lcp_real_t lon_T_s;
-    uint64_t lon_t0_us;
-    uint8_t have_lon_plan;
-    lcp_real_t follower_brake_mps2;
-    uint16_t gap_leader_id, gap_follower_id;
-    uint16_t pace_id;          /* the target-lane follower watched for keeping pace (segments/paced.c) */
-    uint64_t pace_since_us;    /* since when it keeps pace (pace_id LCP_NO_ID: none does) */
-    lcp_real_t pace_v_host0_mps, pace_v0_mps; /* the host's and its speed when the watch began */
-    uint8_t pace_adapted;      /* its speed has followed the host's since the watch began */
-    uint64_t pace_pass_since_us; /* since when the host lets it pass (0: it does not) */
-    uint16_t paced_id;         /* a follower found keeping pace: no gap to get ahead of ... */
-    uint8_t has_paced;         /* ... while set (cleared when the segment ends) */
+    lcp_seg2_state_t seg2;     /* segment 2: the committed plan and its checks */
+    lcp_pacing_t pace;         /* the pacing watch of segment 1 (segments/paced.c) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
@@ -162,15 +182,25 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st);
 /* ---- segments/paced.c: a target-lane follower that keeps pace ------------------- */
 
 /** Segment 1 of a mandatory change (call once per tick): watch the follower of the gap
- *  beside the host in lane tgt for keeping pace just behind it (LCP_PACE_* in util.h);
- *  once it has for LCP_PACE_TIME_S while adapting to the host (and the behaviour in effect
+ *  beside the host in lane tgt for keeping pace just behind it (the pace_* fields of lcp_config_t);
+ *  once it has for cfg.pace_time_s while adapting to the host (and the behaviour in effect
  *  has lasted behaviour_dwell_s), the host lets it pass, for at least behaviour_dwell_s -
  *  *a_mps2, the acceleration that holds the host below the car's speed (not below
- *  LCP_PACE_V_MIN_MPS), until the car's rear is ahead of the host's front - and that car
+ *  cfg.pace_v_min_mps), until the car's rear is ahead of the host's front - and that car
  *  is no gap to accelerate ahead of (paced_id) until the segment ends.
  *  @return 1 while the host lets it pass (*follower: that car), else 0 (*a_mps2 =
  *  LCP_NO_LIMIT_MPS2). Cost O(objects). */
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2);
+
+/** Segment 1's reset when a segment ends: no plan kept, no confirmation counted. Cost O(1). */
+void lcp_seg1_reset(lcp_seg1_state_t *s);
+
+/** Segment 2's reset when a segment ends: no unsafe ticks counted, no hold braking. Cost O(1). */
+void lcp_seg2_reset(lcp_seg2_state_t *s);
+
+/** The pacing watch's reset (at init and when a segment ends): no car watched, no
+ *  pass-letting, no paced follower. Cost O(1). */
+void lcp_pacing_reset(lcp_pacing_t *pace);
 
 /** The host lets the car `paced` pass (lcp_paced_step returned 1 with a_pass): the gap
  *  behind it is reported, the command is rule PACED_PASS with the lane's law. */
@@ -180,15 +210,14 @@ void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_p
 /* ---- segments/change.c: the lateral plan of a change and its commitment --------- */
 
 /** Plan a lateral move from (d0, vd0, ad0) to d_target (tick frame) into lane target_rel,
- *  durations t_min..t_max; checked = 0 skips every collision check; a start passes
- *  cfg.follower_min_gap_s (the new follower's time gap at the crossing), finishes, returns
- *  and holds 0. Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
+ *  durations t_min..t_max, its candidates judged by the check profile `check` (plan/check.h:
+ *  START, FINISH, RETURN or HOLD; CONTINUE is segment 2's check of the committed plan).
+ *  Plan errors are counted (counters.plan_errors) and leave res->found = 0. */
 void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
-                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
-                     lcp_lat_result_t *res);
+                     lcp_real_t t_min, lcp_real_t t_max, lcp_check_id_t check, lcp_lat_result_t *res);
 
 /** The speed a change into lane target_rel ends at: that lane's flow (its leader within
- *  LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS from the present speed,
+ *  cfg.flow_look_m, else v_set), at most cfg.change_dv_max_mps from the present speed,
  *  within [0, v_max]. Cost O(objects). */
 lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
 
@@ -197,7 +226,7 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel);
 lcp_real_t lcp_change_urgency(const lcp_state_t *p);
 
 /** The acceleration a plan of this tick starts from: the last command within the
- *  envelope, and not below 0 below LCP_STANDSTILL_MPS (the braking that holds a standing
+ *  envelope, and not below 0 below cfg.standstill_mps (the braking that holds a standing
  *  host is no deceleration; a profile from it starts backwards and fails its bounds, so
  *  a host stopped at a lane end never planned a change again). Cost O(1). */
 lcp_real_t lcp_change_plan_a0(const lcp_state_t *p);

@@ -78,8 +78,8 @@ static void test_config_errors(void **state)
         {"v_set_mps = fast\n", "not a finite number"},
         {"v_set_mps = nan\n", "not a finite number"},
         {"v_set_mps = \n", "not a finite number"},
-        {"start_confirm_ticks = 2.5\n", "not a whole number"},
-        {"start_confirm_ticks = -1\n", "not a whole number"},
+        {"lon_dv_count = 2.5\n", "not a whole number"},
+        {"lon_dv_count = -1\n", "not a whole number"},
         {"v_set_mps = 99\n", "out of its range"},
         {"gate_steer_rate_max_radps = 9\n", "gate_steer_rate_max_radps"},
         {"weights.bias = 1 2 3\n", "'weights.bias': expected 4 numbers, got 3"},
@@ -150,7 +150,9 @@ static void test_tx_clamp_nan(void **state)
     ASSERT_NEAR(lcp_tx_clamp(&tx, 5.0, -1.0, 1.0), 1.0, 0.0);
     ASSERT_NEAR(lcp_tx_clamp(&tx, -1.0, -1.0, 1.0), -1.0, 0.0); /* at the bound: not a clamp */
     assert_int_equal(tx.clamped, 2u);
-    ASSERT_NEAR(LCP_GATE_V_FLOOR_MPS, LCP_ENVELOPE_V_FLOOR_MPS, 0.0); /* one floor for gate and envelope */
+    lcp_config_t dc;
+    lcp_config_default(&dc);
+    ASSERT_NEAR(LCP_GATE_V_FLOOR_MPS, dc.envelope_v_floor_mps, 0.0); /* one floor for gate and envelope */
     lcp_tx_frame_t a;
     lcp_tx_alive(&tx, LCP_ALIVE_READY, 7u, &a);
     assert_int_equal(a.id, LCP_DBC_LCP_ALIVE_FRAME_ID);

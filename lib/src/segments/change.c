@@ -8,21 +8,10 @@
 #include "util.h"
 #include "control/control.h"
 
-/* The lane-end stop: the kinematic deceleration is taken this much harder (actuator lag
- * and jerk bound), and never over less room than this. */
-#define LANE_END_BRAKE_FACTOR LCP_R(1.15)
-#define LANE_END_ROOM_MIN_M LCP_R(0.5)
-/* In the lateral motion from the ending lane the host may move on (a change started
- * standing must), along the speed of a constant LANE_END_MOTION_DECEL_MPS2 stop at the
- * end: toward it with LANE_END_MOTION_GAIN_PER_S on the speed error, the deceleration of
- * that stop fed forward, so riding the curve it stops there. */
-#define LANE_END_MOTION_DECEL_MPS2 LCP_R(1.0)
-#define LANE_END_MOTION_GAIN_PER_S LCP_R(1.0)
-
 lcp_real_t lcp_change_plan_a0(const lcp_state_t *p)
 {
     lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
-    return p->world.v_mps < LCP_STANDSTILL_MPS ? lcp_fmax(a0, LCP_R(0.0)) : a0;
+    return p->world.v_mps < p->cfg.standstill_mps ? lcp_fmax(a0, LCP_R(0.0)) : a0;
 }
 
 lcp_real_t lcp_change_urgency(const lcp_state_t *p)
@@ -55,19 +44,19 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
     lcp_real_t dist_to_end_m;
     if (w->request_ok && rq->has_end && rq->lane_ends) {
         dist_to_end_m = rq->dist_to_end_m;
-    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->plan.origin_end_s_road_m < LCP_FAR_M &&
-               lcp_fabs(p->plan.origin_d_road_m - p->plan.origin_end_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m) {
+    } else if (p->fsm.segment == LCP_SEG_ABORTING && p->seg2.plan.origin_end_s_road_m < LCP_FAR_M &&
+               lcp_fabs(p->seg2.plan.origin_d_road_m - p->seg2.plan.origin_end_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m) {
         /* A return toward a lane that ends, its centre still in the other lane (which the
          * request describes): the end it goes back to is the one the change left (a hold
          * in the lane beside is not held to it). Without it a return at a standing start's
          * stop point would creep past the end. Regression:
          * tools/scenarios/lane_end_standstill_start.yaml. */
-        dist_to_end_m = p->plan.origin_end_s_road_m - w->host_s_road_m;
+        dist_to_end_m = p->seg2.plan.origin_end_s_road_m - w->host_s_road_m;
     } else {
         return LCP_NO_LIMIT_MPS2;
     }
     if (p->fsm.segment == LCP_SEG_MOTION &&
-        lcp_fabs(w->lane_d_road_m + w->d_m - p->plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
+        lcp_fabs(w->lane_d_road_m + w->d_m - p->seg2.plan.origin_d_road_m) >= LCP_R(0.5) * w->in->host.lane_width_m) {
         return LCP_NO_LIMIT_MPS2; /* the centre has left the ending lane */
     }
     /* In the lateral motion the obstacle is the end itself: the host may use the margin
@@ -82,18 +71,18 @@ lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p)
      * envelope and overshoots by the actuator lag): at least the constant deceleration
      * that stops at the jam distance d_min / 2 before the point, with room for the lag.
      * That bound is never positive, so it lets no host start: in the motion, below the
-     * speed of a LANE_END_MOTION_DECEL_MPS2 stop there, the host follows that speed. */
-    lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, LANE_END_ROOM_MIN_M);
-    lcp_real_t a_end = -LANE_END_BRAKE_FACTOR * w->v_mps * w->v_mps / (LCP_R(2.0) * room);
-    lcp_real_t v_stop = lcp_sqrt(LCP_R(2.0) * LANE_END_MOTION_DECEL_MPS2 * room);
+     * speed of a cfg.lane_end_motion_decel_mps2 stop there, the host follows that speed. */
+    lcp_real_t room = lcp_fmax(gap - LCP_R(0.5) * p->cfg.d_min_m, p->cfg.lane_end_room_min_m);
+    lcp_real_t a_end = -p->cfg.lane_end_brake_factor * w->v_mps * w->v_mps / (LCP_R(2.0) * room);
+    lcp_real_t v_stop = lcp_sqrt(LCP_R(2.0) * p->cfg.lane_end_motion_decel_mps2 * room);
     if (motion && w->v_mps < v_stop) {
-        a_end = -LANE_END_MOTION_DECEL_MPS2 + LANE_END_MOTION_GAIN_PER_S * (v_stop - w->v_mps);
+        a_end = -p->cfg.lane_end_motion_decel_mps2 + p->cfg.lane_end_motion_gain_per_s * (v_stop - w->v_mps);
     }
     return lcp_fmin(a, a_end);
 }
 
 /* The speed a change ends at: toward the flow of the lane it goes to (its leader within
- * LCP_FLOW_LOOK_M, else v_set), at most LCP_CHANGE_DV_MAX_MPS away from the present
+ * cfg.flow_look_m, else v_set), at most cfg.change_dv_max_mps away from the present
  * speed; the bounds of each candidate and the following law limit it further. Humans
  * adapt to the target lane during the change instead of following the origin lane's
  * slow leader to its speed. */
@@ -103,18 +92,18 @@ lcp_real_t lcp_change_end_speed(const lcp_state_t *p, int target_rel)
     lcp_real_t v_flow = p->cfg.v_set_mps;
     lcp_real_t gap;
     lcp_real_t vl;
-    if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < LCP_FLOW_LOOK_M) {
+    if (lcp_world_leader(w, target_rel, &gap, &vl) >= 0 && gap < p->cfg.flow_look_m) {
         v_flow = lcp_fmin(v_flow, vl);
     }
-    lcp_real_t vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -LCP_CHANGE_DV_MAX_MPS, LCP_CHANGE_DV_MAX_MPS);
+    lcp_real_t vT = w->v_mps + lcp_clamp(v_flow - w->v_mps, -p->cfg.change_dv_max_mps, p->cfg.change_dv_max_mps);
     return lcp_clamp(vT, LCP_R(0.0), p->cfg.v_max_mps);
 }
 
 void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t ad0, lcp_real_t d_target, int target_rel,
-                     lcp_real_t t_min, lcp_real_t t_max, int checked, lcp_real_t extra_margin_m, lcp_real_t follower_min_gap_s,
-                     lcp_lat_result_t *res)
+                     lcp_real_t t_min, lcp_real_t t_max, lcp_check_id_t check, lcp_lat_result_t *res)
 {
     const lcp_world_t *w = &p->world;
+    const lcp_check_profile_t *c = &lcp_check_profiles[check];
     lcp_lat_problem_t pb;
     memset(&pb, 0, sizeof pb);
     pb.d0_m = d0;
@@ -128,20 +117,21 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;
     pb.sample_offsets = 1;
-    pb.scene = checked ? &w->scene : NULL;
-    pb.committed = checked == 2;
+    pb.scene = c->scene ? &w->scene : NULL;
+    pb.committed = c->committed;
+    pb.check = c;
     pb.preds = w->preds;
     pb.mask = ~(uint64_t)0;
     pb.target_lane_rel = (int8_t)target_rel;
-    pb.extra_margin_m = extra_margin_m;
-    pb.follower_min_gap_s = follower_min_gap_s;
+    pb.extra_margin_m = c->margin ? lcp_check_margin_m(&p->cfg, c, lcp_change_urgency(p)) : LCP_R(0.0);
+    pb.follower_min_gap_s = lcp_check_min_gap_s(&p->cfg, c);
     pb.leader_brake_max_mps2 = lcp_change_leader_brake_max(p);
     /* A start from a lane that ends: the stop law stays on until the host's centre has left
      * the lane (control), whatever the plan's speed profile says - the follower is judged
      * against a host that brakes as that law asks now (ignoring it leaves the new follower
      * much closer at the crossing than judged). Regression: test_decisions
      * test_follower_judged_against_the_lane_end_braking. */
-    if (follower_min_gap_s > LCP_R(0.0)) {
+    if (pb.follower_min_gap_s > LCP_R(0.0)) {
         lcp_real_t a_end = lcp_change_lane_end_accel(p);
         pb.host_brake_mps2 = a_end < LCP_R(0.0) ? -a_end : LCP_R(0.0);
     }
@@ -149,11 +139,12 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
      * tick becomes feasible only with room to spare, so feasibility does not flicker at
      * the threshold. A mandatory change accepts more braking of the new follower as the
      * end nears (never more than follower_brake_mandatory_mps2). */
-    lcp_real_t fb_max = raised_with_urgency(p, p->cfg.follower_brake_max_mps2);
-    pb.follower_brake_max_mps2 = fb_max * (p->lc_feasible_prev ? LCP_R(1.0) : LCP_START_FOLLOWER_SHARE);
-    if (pb.committed) {
-        pb.follower_brake_max_mps2 = p->cfg.follower_brake_mandatory_mps2; /* plan_unsafe's hard bound */
+    lcp_real_t fb_start = LCP_R(0.0);
+    if (!c->hard_bound) {
+        fb_start = raised_with_urgency(p, p->cfg.follower_brake_max_mps2) *
+                   (p->seg1.lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
     }
+    pb.follower_brake_max_mps2 = lcp_check_follower_bound_mps2(&p->cfg, c, fb_start);
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;
@@ -162,20 +153,20 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
 
 void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s)
 {
-    p->plan.traj = *traj;
-    p->plan.traj.lat.c[0] += p->world.lane_d_road_m;
-    p->plan.t0_us = p->world.now_us;
-    p->plan.T_s = T_s;
+    p->seg2.plan.traj = *traj;
+    p->seg2.plan.traj.lat.c[0] += p->world.lane_d_road_m;
+    p->seg2.plan.t0_us = p->world.now_us;
+    p->seg2.plan.T_s = T_s;
 }
 
 lcp_real_t lcp_change_t(const lcp_state_t *p)
 {
-    return (lcp_real_t)(p->world.now_us - p->plan.t0_us) * LCP_R(1e-6);
+    return (lcp_real_t)(p->world.now_us - p->seg2.plan.t0_us) * LCP_R(1e-6);
 }
 
 void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h)
 {
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     memset(h, 0, sizeof *h);
     if (t < pl->lon_T_s) {
         lcp_poly_shift(&pl->lon, t, &h->lon);
@@ -201,7 +192,7 @@ void lcp_change_from(const lcp_state_t *p, lcp_real_t t, lcp_host_traj_t *h)
 
 void lcp_change_lat_state(const lcp_state_t *p, lcp_real_t t, lcp_real_t *d, lcp_real_t *vd, lcp_real_t *ad)
 {
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_poly_t d1;
     lcp_poly_t d2;
     lcp_real_t tc = lcp_fmin(t, pl->lat_T_s);

@@ -51,8 +51,8 @@ void lcp_fsm_safe(lcp_state_t *p, uint64_t now_us)
         p->fsm.segment = LCP_SEG_IDLE;
         p->fsm.side = LCP_SIDE_NONE;
     }
-    p->behaviour = LCP_BEH_NONE;
-    p->gap = LCP_GAP_NONE;
+    p->seg1.behaviour = LCP_BEH_NONE;
+    p->seg1.gap = LCP_GAP_NONE;
     lcp_fsm_end_segment(p);
 }
 
@@ -74,12 +74,7 @@ int lcp_fsm_begin(lcp_state_t *p, lcp_side_t side, uint64_t now_us)
 
 void lcp_fsm_end_segment(lcp_state_t *p)
 {
-    p->have_lon_plan = 0;
-    p->confirm_count = 0;
-    p->unsafe_count = 0;
-    p->hold_brake = 0;
-    p->pending_count = 0;
-    p->pace_id = LCP_NO_ID;
-    p->pace_pass_since_us = 0;
-    p->has_paced = 0;
+    lcp_seg1_reset(&p->seg1);
+    lcp_seg2_reset(&p->seg2);
+    lcp_pacing_reset(&p->pace);
 }

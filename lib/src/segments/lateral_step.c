@@ -10,24 +10,6 @@
 #include "util.h"
 #include "control/control.h"
 
-/* Preview of pure pursuit. */
-#define PURSUIT_PREVIEW_S LCP_R(1.0)
-/* Durations of a return to the origin lane. */
-#define ABORT_T_MIN_S LCP_R(2.0)
-#define ABORT_T_MAX_S LCP_R(4.0)
-/* Lateral error at which a change (or return) counts as done, and how long past its
- * planned end a plan may take to get there. */
-#define DONE_TOL_M LCP_R(0.3)
-#define DONE_GRACE_S LCP_R(2.0)
-/* A hold with no checked path stops the lateral drift within this much of its speed. */
-#define HOLD_DRIFT_S LCP_R(0.5)
-/* The hardest braking the continuation's ICS test assumes (m/s^2). */
-#define LCP_ICS_BRAKE_HARDEST_MPS2 -LCP_R(8.0)
-/* A change in motion plans its speed again when the target lane's flow has moved this
- * far from the plan's end speed (m/s), over at least this long (s); see refresh_speed(). */
-#define LCP_REFRESH_DV_MPS LCP_R(1.0)
-#define LCP_REFRESH_T_MIN_S LCP_R(1.0)
-
 /* Hold the lane the host's centre is in (no safe option): a checked move to that lane's
  * centre if there is one, else the least lateral motion (the lateral speed brought to
  * zero where the host is); the host brakes (track()) until the segment ends. */
@@ -36,18 +18,18 @@ static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &h);
+    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &h);
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
-        lcp_change_plan(p, d_tick, vd, ad, d_tick + HOLD_DRIFT_S * vd, lane_rel, ABORT_T_MIN_S, ABORT_T_MIN_S, 0, LCP_R(0.0), LCP_R(0.0),
-                        &h);
+        lcp_change_plan(p, d_tick, vd, ad, d_tick + p->cfg.hold_drift_s * vd, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_min_s,
+                        LCP_CHECK_HOLD, &h);
     }
     if (h.found) {
         lcp_change_commit(p, &h.traj, h.T_s);
     }
     /* The segment ends where the host holds: the centre of its lane. */
-    p->plan.origin_d_road_m = w->lane_d_road_m + to_lane;
-    p->hold_brake = 1;
+    p->seg2.plan.origin_d_road_m = w->lane_d_road_m + to_lane;
+    p->seg2.hold_brake = 1;
 }
 
 /* Decide between finishing and returning; commit the choice; the reason it gives.
@@ -64,21 +46,21 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_real_t ad;
     lcp_change_lat_state(p, t, &d, &vd, &ad);
     lcp_real_t d_tick = d - w->lane_d_road_m;
-    lcp_real_t to_target = p->plan.target_d_road_m - w->lane_d_road_m;
-    lcp_real_t to_origin = p->plan.origin_d_road_m - w->lane_d_road_m;
+    lcp_real_t to_target = p->seg2.plan.target_d_road_m - w->lane_d_road_m;
+    lcp_real_t to_origin = p->seg2.plan.origin_d_road_m - w->lane_d_road_m;
     int tgt_rel = (int)lcp_lround(to_target / w->in->host.lane_width_m);
     int org_rel = (int)lcp_lround(to_origin / w->in->host.lane_width_m);
     lcp_real_t host_road = w->lane_d_road_m + w->d_m;
-    lcp_real_t progress = lcp_fabs(host_road - p->plan.origin_d_road_m) /
-                      lcp_fmax(lcp_fabs(p->plan.target_d_road_m - p->plan.origin_d_road_m), LCP_R(0.1));
-    int crossed = progress >= LCP_FINISH_PROGRESS;
+    lcp_real_t progress = lcp_fabs(host_road - p->seg2.plan.origin_d_road_m) /
+                      lcp_fmax(lcp_fabs(p->seg2.plan.target_d_road_m - p->seg2.plan.origin_d_road_m), LCP_R(0.1));
+    int crossed = progress >= p->cfg.finish_progress;
 
     lcp_lat_result_t fin;
     lcp_lat_result_t ab;
-    lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->plan.T_s - t);
-    /* Finishing is judged as segment 2 judges the committed plan (checked = 2). */
-    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), 2, LCP_R(0.0), LCP_R(0.0), &fin);
-    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, ABORT_T_MIN_S, ABORT_T_MAX_S, 1, LCP_R(0.0), LCP_R(0.0), &ab);
+    lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->seg2.plan.T_s - t);
+    /* Finishing is judged as segment 2 judges the committed plan (FINISH: committed, hard bound). */
+    lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), LCP_CHECK_FINISH, &fin);
+    lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &ab);
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -101,7 +83,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
         p->counters.no_safe_option++;
         why = LCP_REASON_NO_SAFE_OPTION;
     }
-    p->unsafe_count = 0;
+    p->seg2.unsafe_count = 0;
     return why;
 }
 
@@ -111,30 +93,31 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
 static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
 {
     const lcp_world_t *w = &p->world;
-    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     lcp_real_t to_goal = goal - w->lane_d_road_m;
     int goal_rel = (int)lcp_lround(to_goal / w->in->host.lane_width_m);
     /* Vehicles behind the host in the lane it goes to are judged by the braking they
      * need (they see the host ahead and react), not as if they would drive into it: the
-     * same bound segment 1 applied with room to spare (LCP_START_FOLLOWER_SHARE), here
+     * same bound segment 1 applied with room to spare (cfg.start_follower_share), here
      * at the hard bound of a committed change. Vehicles entirely ahead of it there are
      * the ones the host follows (track()): a leader that slows - or only reads a dip in
      * its acceleration - is braked for, not a collision of the committed speed profile.
      * finish_or_abort's finishing candidates are judged by the same rules. */
+    const lcp_check_profile_t *c = &lcp_check_profiles[LCP_CHECK_CONTINUE];
     const uint64_t followers = lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_FOLLOWERS);
     uint64_t mask = ~lcp_lat_reacting_mask(&p->cfg, w->preds, w->n, (int8_t)goal_rel, LCP_REACT_BOTH);
     if (goal_rel != 0) {
         lcp_fb_out_t fo;
         lcp_real_t fb = lcp_lat_follower_brake(&p->cfg, h, h->lat_T_s, w->preds, w->n, followers, (int8_t)goal_rel,
-                                           LCP_R(0.5) * to_goal, 1, LCP_R(0.0), LCP_R(0.0),
+                                           LCP_R(0.5) * to_goal, c->committed, lcp_check_min_gap_s(&p->cfg, c), LCP_R(0.0),
                                            lcp_change_leader_brake_max(p), &fo);
-        if (fb > p->cfg.follower_brake_mandatory_mps2) {
+        if (fb > lcp_check_follower_bound_mps2(&p->cfg, c, LCP_R(0.0))) {
             return fo.veto != LCP_VETO_NONE ? fo.veto : LCP_VETO_FOLLOWER_BRAKE;
         }
     }
-    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s, LCP_R(0.0),
-                                    lcp_fmin(p->cfg.horizon_s, h->lat_T_s + LCP_CONTINUE_LOOK_S),
-                                    lcp_fmax(LCP_CONTINUE_ICS_FACTOR * p->cfg.ics_brake_mps2, LCP_ICS_BRAKE_HARDEST_MPS2));
+    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s,
+                                    lcp_check_margin_m(&p->cfg, c, LCP_R(0.0)), lcp_check_horizon_s(&p->cfg, c, h->lat_T_s),
+                                    lcp_check_ics_brake_mps2(&p->cfg, c));
     return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 
@@ -148,9 +131,9 @@ static lcp_veto_t plan_unsafe(const lcp_state_t *p)
 
 /* A change in motion keeps adapting its speed to the lane it goes to (humans do; the
  * start fixed the end speed to that lane's flow as it was then): when the flow now
- * differs from the plan's end speed by more than LCP_REFRESH_DV_MPS, the speed profile
+ * differs from the plan's end speed by more than cfg.refresh_dv_mps, the speed profile
  * from here is planned again (a quartic from the present speed and acceleration to the
- * flow, over the lateral time left, when at least LCP_REFRESH_T_MIN_S), the lateral path
+ * flow, over the lateral time left, when at least cfg.refresh_t_min_s), the lateral path
  * kept. It is committed only within the envelope and when it passes the same check as
  * the plan it replaces (a target lane that speeds up no longer closes its follower in
  * on a host that holds the speed of the start); not from a lane that ends until the
@@ -159,20 +142,20 @@ static int refresh_speed(lcp_state_t *p)
 {
     const lcp_world_t *w = &p->world;
     lcp_real_t t = lcp_change_t(p);
-    lcp_real_t rest = p->plan.T_s - t;
+    lcp_real_t rest = p->seg2.plan.T_s - t;
     /* Not while the stop law of an ending lane holds the host (control): it would not
      * drive the new profile, and its check would judge a host that is not there. */
-    if (p->fsm.segment != LCP_SEG_MOTION || rest < LCP_REFRESH_T_MIN_S ||
+    if (p->fsm.segment != LCP_SEG_MOTION || rest < p->cfg.refresh_t_min_s ||
         lcp_change_lane_end_accel(p) < LCP_NO_LIMIT_MPS2) {
         return 0;
     }
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_poly_t v;
     lcp_poly_deriv(&pl->lon, &v);
     lcp_real_t v_plan = lcp_poly_eval(&v, pl->lon_T_s);
-    int tgt_rel = (int)lcp_lround((p->plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
+    int tgt_rel = (int)lcp_lround((p->seg2.plan.target_d_road_m - w->lane_d_road_m) / w->in->host.lane_width_m);
     lcp_real_t v_flow = lcp_change_end_speed(p, tgt_rel);
-    if (lcp_fabs(v_flow - v_plan) <= LCP_REFRESH_DV_MPS) {
+    if (lcp_fabs(v_flow - v_plan) <= p->cfg.refresh_dv_mps) {
         return 0;
     }
     lcp_host_traj_t h;
@@ -188,8 +171,8 @@ static int refresh_speed(lcp_state_t *p)
     }
     /* Only the speed profile is replaced, in the plan's own time base (the lateral path,
      * its start time and its duration stay as they were committed). */
-    lcp_poly_shift(&h.lon, -t, &p->plan.traj.lon);
-    p->plan.traj.lon_T_s = t + rest;
+    lcp_poly_shift(&h.lon, -t, &p->seg2.plan.traj.lon);
+    p->seg2.plan.traj.lon_T_s = t + rest;
     return 1;
 }
 
@@ -200,7 +183,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     int withdrawn = !w->request_ok || w->in->request.direction != p->fsm.side;
     st->check = plan_unsafe(p);
     int unsafe = st->check != LCP_VETO_NONE;
-    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
+    p->seg2.unsafe_count = unsafe ? p->seg2.unsafe_count + 1u : 0u;
     if (!unsafe && !inputs_lost && !withdrawn) {
         (void)refresh_speed(p);
     }
@@ -210,7 +193,7 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
     if (withdrawn) {
         return finish_or_abort(p, LCP_REASON_CANCEL_WITHDRAWN, st);
     }
-    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+    if (p->seg2.unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_MOTION;
@@ -220,10 +203,10 @@ static lcp_reason_t check_motion(lcp_state_t *p, int inputs_lost, lcp_step_t *st
  * return that turns unsafe is decided again (finish, another return, or hold). */
 static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
 {
-    st->check = p->hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
+    st->check = p->seg2.hold_brake ? LCP_VETO_NONE : plan_unsafe(p);
     int unsafe = st->check != LCP_VETO_NONE;
-    p->unsafe_count = unsafe ? p->unsafe_count + 1u : 0u;
-    if (p->unsafe_count >= p->cfg.abort_confirm_ticks) {
+    p->seg2.unsafe_count = unsafe ? p->seg2.unsafe_count + 1u : 0u;
+    if (p->seg2.unsafe_count >= lcp_ticks(p->cfg.abort_confirm_s, p->cfg.tick_s)) {
         return finish_or_abort(p, LCP_REASON_ABORT_GAP_CLOSED, st);
     }
     return unsafe ? LCP_REASON_UNSAFE_CONFIRMING : LCP_REASON_ABORTING;
@@ -234,16 +217,22 @@ static lcp_reason_t check_return(lcp_state_t *p, lcp_step_t *st)
 static void track(const lcp_state_t *p, int brake, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
-    const lcp_host_traj_t *pl = &p->plan.traj;
+    const lcp_host_traj_t *pl = &p->seg2.plan.traj;
     lcp_seg2_view_t v;
     v.t_s = lcp_change_t(p);
-    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     v.lane_goal = (int)lcp_lround((goal - w->lane_d_road_m) / w->in->host.lane_width_m);
     v.brake = brake;
     lcp_seg2_command(p, &v, &st->cmd);
-    lcp_real_t tp = v.t_s + PURSUIT_PREVIEW_S;
+    lcp_real_t tp = v.t_s + p->cfg.pursuit_preview_s;
     lcp_real_t d_ref = tp < pl->lat_T_s ? lcp_poly_eval(&pl->lat, tp) : lcp_poly_eval(&pl->lat, pl->lat_T_s);
     st->d_ref_preview_m = d_ref - w->lane_d_road_m;
+}
+
+void lcp_seg2_reset(lcp_seg2_state_t *s)
+{
+    s->unsafe_count = 0;
+    s->hold_brake = 0;
 }
 
 void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
@@ -251,16 +240,16 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
     const lcp_world_t *w = &p->world;
     int aborting = p->fsm.segment == LCP_SEG_ABORTING;
     lcp_real_t t = lcp_change_t(p);
-    lcp_real_t goal = aborting ? p->plan.origin_d_road_m : p->plan.target_d_road_m;
+    lcp_real_t goal = aborting ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
     lcp_real_t d_host_road = w->lane_d_road_m + w->d_m;
     int inputs_lost = !w->host_ok || !w->lane_ok || !w->objects_ok;
 
-    if (t >= p->plan.T_s && (lcp_fabs(d_host_road - goal) < DONE_TOL_M || t >= p->plan.T_s + DONE_GRACE_S)) {
+    if (t >= p->seg2.plan.T_s && (lcp_fabs(d_host_road - goal) < p->cfg.done_tol_m || t >= p->seg2.plan.T_s + p->cfg.done_grace_s)) {
         /* Judged by where the host is, not where the plan aimed: a return or hold that
          * ends with the host's centre in the target lane is a completed change, and a
          * motion whose time ran out with the centre short of it is none (a host held
          * standing at a lane end reported one it never made). */
-        int done_in_target = lcp_fabs(d_host_road - p->plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
+        int done_in_target = lcp_fabs(d_host_road - p->seg2.plan.target_d_road_m) < LCP_R(0.5) * w->in->host.lane_width_m;
         int cancelled = !done_in_target;
         lcp_fsm_go(p, cancelled ? LCP_SEG_CANCELLED : LCP_SEG_COMPLETE, w->now_us);
         lcp_fsm_end_segment(p);

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* A target-lane follower that keeps pace just behind the host (segment 1 of a mandatory
- * change): found by watching it, then let pass (constants LCP_PACE_* in util.h).
+ * change): found by watching it, then let pass (the pace_* fields of lcp_config_t).
  *
  * Why: a car that does not pass on the right sits a few metres behind the host's rear
  * and speeds up and slows down with it. The wait keeps speed, the accelerate it follows,
@@ -19,14 +19,14 @@
 /* The follower of the gap beside the host in lane tgt (the last car there whose centre is
  * behind the host's: alongside it or behind) when it keeps pace with the host this tick
  * (its front short of the start's room behind the host, at its speed within
- * LCP_PACE_DV_MPS), else NULL. */
+ * cfg.pace_dv_mps), else NULL. */
 static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
 {
     const lcp_world_t *w = &p->world;
     const lcp_config_t *cfg = &p->cfg;
     const lcp_prediction_t *L = NULL;
     const lcp_prediction_t *F = NULL;
-    if (!w->request_ok || !w->in->request.mandatory || w->v_mps <= LCP_PACE_V_WATCH_MPS) {
+    if (!w->request_ok || !w->in->request.mandatory || w->v_mps <= p->cfg.pace_v_watch_mps) {
         return NULL;
     }
     (void)lcp_world_gap(w, tgt, LCP_BEH_WAIT, &L, &F);
@@ -35,7 +35,7 @@ static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
     }
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
     lcp_real_t room_m = lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
-    if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= LCP_PACE_DV_MPS) {
+    if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= p->cfg.pace_dv_mps) {
         return NULL;
     }
     return F;
@@ -52,6 +52,13 @@ static const lcp_prediction_t *find(const lcp_world_t *w, uint16_t id)
     return NULL;
 }
 
+void lcp_pacing_reset(lcp_pacing_t *pace)
+{
+    pace->id = LCP_NO_ID;
+    pace->pass_since_us = 0;
+    pace->has_paced = 0;
+}
+
 int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, lcp_real_t *a_mps2)
 {
     const lcp_world_t *w = &p->world;
@@ -59,48 +66,48 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
     const lcp_prediction_t *F = pacing_now(p, tgt);
     *follower = NULL;
     *a_mps2 = LCP_NO_LIMIT_MPS2;
-    if (F == NULL || F->id != p->pace_id) {
-        p->pace_id = F != NULL ? F->id : LCP_NO_ID;
-        p->pace_since_us = now;
-        p->pace_v_host0_mps = w->v_mps;
-        p->pace_v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
-        p->pace_adapted = 0u;
+    if (F == NULL || F->id != p->pace.id) {
+        p->pace.id = F != NULL ? F->id : LCP_NO_ID;
+        p->pace.since_us = now;
+        p->pace.v_host0_mps = w->v_mps;
+        p->pace.v0_mps = F != NULL ? F->v0_mps : LCP_R(0.0);
+        p->pace.adapted = 0u;
     }
-    if (p->pace_pass_since_us == 0u) {
-        lcp_real_t dv_host = w->v_mps - p->pace_v_host0_mps;
+    if (p->pace.pass_since_us == 0u) {
+        lcp_real_t dv_host = w->v_mps - p->pace.v_host0_mps;
         /* It adapts when its speed moved the way the host's did, by at least
-         * LCP_PACE_FOLLOW_SHARE of it (a car that stays behind slows even more); seen once,
+         * cfg.pace_follow_share of it (a car that stays behind slows even more); seen once,
          * it counts for the rest of the watch (its measured speed is noisy). */
-        lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace_v0_mps : LCP_R(0.0);
-        if (F != NULL && lcp_fabs(dv_host) >= LCP_PACE_HOST_DV_MPS && dv_car * dv_host > LCP_R(0.0) &&
-            lcp_fabs(dv_car) >= LCP_PACE_FOLLOW_SHARE * lcp_fabs(dv_host)) {
-            p->pace_adapted = 1u;
+        lcp_real_t dv_car = F != NULL ? F->v0_mps - p->pace.v0_mps : LCP_R(0.0);
+        if (F != NULL && lcp_fabs(dv_host) >= p->cfg.pace_host_dv_mps && dv_car * dv_host > LCP_R(0.0) &&
+            lcp_fabs(dv_car) >= p->cfg.pace_follow_share * lcp_fabs(dv_host)) {
+            p->pace.adapted = 1u;
         }
-        int adapts = F != NULL && p->pace_adapted;
+        int adapts = F != NULL && p->pace.adapted;
         /* A behaviour lasts behaviour_dwell_s: the switch into this decelerate waits for it. */
-        lcp_real_t dwell_s = (lcp_real_t)(now - p->behaviour_since_us) * LCP_R(1e-6);
-        if (!adapts || (lcp_real_t)(now - p->pace_since_us) * LCP_R(1e-6) < LCP_PACE_TIME_S ||
-            (p->behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
+        lcp_real_t dwell_s = (lcp_real_t)(now - p->seg1.behaviour_since_us) * LCP_R(1e-6);
+        if (!adapts || (lcp_real_t)(now - p->pace.since_us) * LCP_R(1e-6) < p->cfg.pace_time_s ||
+            (p->seg1.behaviour != LCP_BEH_DECELERATE && dwell_s < p->cfg.behaviour_dwell_s)) {
             return 0;
         }
-        p->pace_pass_since_us = now;
-        p->paced_id = F->id; /* F != NULL: adapts */
-        p->has_paced = 1u;
+        p->pace.pass_since_us = now;
+        p->pace.paced_id = F->id; /* F != NULL: adapts */
+        p->pace.has_paced = 1u;
     }
     /* Letting it pass: until its rear is ahead of the host's front (then the gap behind it
-     * is the decelerate's), it is gone, or LCP_PACE_PASS_MAX_S is over - and for at least
+     * is the decelerate's), it is gone, or cfg.pace_pass_max_s is over - and for at least
      * behaviour_dwell_s while it is there (a behaviour lasts long enough to act: a car
      * alongside that starts to pass at once had the host switch twice within 2 s). */
-    const lcp_prediction_t *G = find(w, p->paced_id);
-    lcp_real_t passing_s = (lcp_real_t)(now - p->pace_pass_since_us) * LCP_R(1e-6);
+    const lcp_prediction_t *G = find(w, p->pace.paced_id);
+    lcp_real_t passing_s = (lcp_real_t)(now - p->pace.pass_since_us) * LCP_R(1e-6);
     int by = G != NULL && G->s0_m - LCP_R(0.5) * (G->length_m + p->cfg.host_length_m) > LCP_R(0.0);
-    if (G == NULL || ((by || passing_s > LCP_PACE_PASS_MAX_S) && passing_s >= p->cfg.behaviour_dwell_s)) {
-        p->pace_pass_since_us = 0u;
-        p->pace_id = LCP_NO_ID;
+    if (G == NULL || ((by || passing_s > p->cfg.pace_pass_max_s) && passing_s >= p->cfg.behaviour_dwell_s)) {
+        p->pace.pass_since_us = 0u;
+        p->pace.id = LCP_NO_ID;
         return 0;
     }
-    lcp_real_t v_hold = lcp_fmax(G->v0_mps - LCP_PACE_PASS_DV_MPS, LCP_PACE_V_MIN_MPS);
-    *a_mps2 = lcp_clamp(LCP_PACE_GAIN_PER_S * (v_hold - w->v_mps), -LCP_PACE_DECEL_MPS2, LCP_FLOW_MATCH_ACCEL_MPS2);
+    lcp_real_t v_hold = lcp_fmax(G->v0_mps - p->cfg.pace_pass_dv_mps, p->cfg.pace_v_min_mps);
+    *a_mps2 = lcp_clamp(p->cfg.pace_gain_per_s * (v_hold - w->v_mps), -p->cfg.pace_decel_mps2, p->cfg.flow_match_accel_mps2);
     *follower = G;
     return 1;
 }
@@ -109,12 +116,12 @@ int lcp_paced_step(lcp_state_t *p, int tgt, const lcp_prediction_t **follower, l
 void lcp_paced_command(lcp_state_t *p, int tgt, lcp_behaviour_t act, const lcp_prediction_t *paced,
                        lcp_real_t a_pass, lcp_bound_t *cmd)
 {
-    p->gap = LCP_GAP_BEHIND;
-    p->have_lon_plan = 0;
-    p->t_behaviour_s = LCP_R(0.0);
-    p->gap_leader_id = paced->id;
-    p->gap_follower_id = LCP_NO_ID;
-    p->follower_brake_mps2 = LCP_R(0.0);
+    p->seg1.gap = LCP_GAP_BEHIND;
+    p->seg1.have_lon_plan = 0;
+    p->seg1.t_behaviour_s = LCP_R(0.0);
+    p->seg1.gap_leader_id = paced->id;
+    p->seg1.gap_follower_id = LCP_NO_ID;
+    p->seg1.follower_brake_mps2 = LCP_R(0.0);
     lcp_seg1_view_t v;
     memset(&v, 0, sizeof v);
     v.behaviour = act;

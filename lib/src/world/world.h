@@ -49,7 +49,6 @@ typedef struct {
     lcp_prediction_t preds[LCP_MAX_OBJECTS];
     lcp_body_t now[LCP_MAX_OBJECTS];    /**< bodies as measured now */
     lcp_scene_t scene;
-    lcp_body_t scratch[LCP_MAX_OBJECTS]; /**< bodies at a future time (lcp_world_bodies_at) */
 } lcp_world_t;
 
 /** Move the odometry base forward when the host is far from it, shifting every position
@@ -79,8 +78,8 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
 void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallbacks);
 
 /** Bodies of the objects at tau >= 0 s with the host at constant speed: w->now for 0,
- *  the predictions otherwise (written to w->scratch). @return the array. Cost O(n). */
-const lcp_body_t *lcp_world_bodies_at(lcp_world_t *w, lcp_real_t tau_s);
+ *  the predictions otherwise (written to out, the world is only read). @return the array. Cost O(n). */
+const lcp_body_t *lcp_world_bodies_at(const lcp_world_t *w, lcp_real_t tau_s, lcp_body_t out[LCP_MAX_OBJECTS]);
 
 /** +1 left, -1 right, 0 none. */
 int lcp_side_sign(lcp_side_t s);
@@ -94,7 +93,7 @@ uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
 
 /** Nearest object ahead in relative lane `lane` (now or predicted) - for the own lane
  *  (lane 0) also any body whose width overlaps the host's corridor now (within
- *  LCP_CORRIDOR_MARGIN_M), whatever lane its centre is in: index into w->preds, or -1;
+ *  cfg.corridor_margin_m), whatever lane its centre is in: index into w->preds, or -1;
  *  *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
 int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
 
@@ -109,7 +108,7 @@ int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_
  *  another one - a faster car predicted to cut in ahead does not hide a slower leader
  *  beyond it - and, for lane 0, every body ahead in the host's corridor (a car passing
  *  one that stands at the lane's edge does not hide it). For lane 0, while a body beside
- *  the host is predicted to move into its lane, at most -LCP_YIELD_DECEL_MPS2 (it is let
+ *  the host is predicted to move into its lane, at most -cfg.yield_decel_mps2 (it is let
  *  in). Cost O(n). */
 lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
 
@@ -122,7 +121,7 @@ lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, 
  *  at the bound, the host can stop behind it.
  *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
 /** The yield to a car beside the host (its centre ahead of the host's, its rear behind the
- *  host's front) predicted to move into the host's lane: -LCP_YIELD_DECEL_MPS2 while one
+ *  host's front) predicted to move into the host's lane: -cfg.yield_decel_mps2 while one
  *  is there, else LCP_NO_LIMIT_MPS2. Part of every lane-0 following law (rule YIELD).
  *  Cost O(objects). */
 lcp_real_t lcp_world_yield_accel(const lcp_world_t *w);
