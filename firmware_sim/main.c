@@ -2,7 +2,8 @@
 /* lcp-ecu: the ECU-sim host process. Owns sockets, timers, signals and logs; calls lib/.
  *
  *   lcp-ecu --iface vcan0 [--clock realtime|bus] [--period-ms 20] [--config FILE] [--log FILE]
- *   lcp-ecu --stream IN --out OUT [--clock bus|trace] [--period-ms 20] [--config FILE] [--log FILE]
+ *   lcp-ecu --stream IN --out OUT [--format candump|binary] [--clock bus|trace] [--period-ms 20]
+ *           [--config FILE] [--log FILE]
  *
  * Exit codes: 0 clean stop (SIGINT/SIGTERM or end of stream), 1 bad config file,
  * 2 missing/down interface or no CAN in the kernel, 3 I/O error, 64 bad usage.
@@ -39,6 +40,7 @@ typedef struct {
     unsigned period_ms;
     int period_given;
     int print_config;
+    int binary; /* --format binary: binary records on the stream (transport.h) */
 } options_t;
 
 /* Trace clock: ticks run for one forward jump of the trace timestamps at most (1 s of
@@ -56,10 +58,13 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: lcp-ecu --iface IFACE [--clock realtime|bus] [--period-ms N] [--config FILE] [--log FILE]\n"
-            "       lcp-ecu --stream IN --out OUT [--clock bus|trace] [--period-ms N] [--config FILE] [--log FILE]\n"
+            "       lcp-ecu --stream IN --out OUT [--format candump|binary] [--clock bus|trace] [--period-ms N]\n"
+            "               [--config FILE] [--log FILE]\n"
             "  --iface IFACE   SocketCAN interface (CAN_RAW), e.g. vcan0\n"
             "  --stream IN     read candump -l lines from IN ('-' = stdin) instead of a socket\n"
             "  --out OUT       write output frames as candump -l lines to OUT ('-' = stdout)\n"
+            "  --format F      stream format, both directions: candump (default) or binary: a header, then\n"
+            "                  24-byte frame records (docs/bus.md, \"Binary stream\")\n"
             "  --clock C       realtime: tick every period (timerfd); bus: one tick per SIM_SYNC frame\n"
             "                  (default); trace (stream only): tick every period on the trace timestamps\n"
             "  --period-ms N   tick period, 5..100 ms (default 20)\n"
@@ -252,6 +257,7 @@ static void close_fds(int a, int b, int c, int d)
 typedef struct {
     FILE *out;
     char iface[32];
+    int binary; /* binary records (transport.h) instead of candump -l lines */
 } stream_ctx_t;
 
 static int stream_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
@@ -259,9 +265,17 @@ static int stream_emit(void *vctx, uint64_t t_us, const lcp_tx_frame_t *f)
     stream_ctx_t *c = vctx;
     lcp_frame_t fr;
     to_frame(f, &fr);
-    char line[LCP_STREAM_LINE_MAX];
-    lcp_stream_format(line, sizeof line, t_us, c->iface, &fr);
-    if (fputs(line, c->out) == EOF) {
+    int ok;
+    if (c->binary) {
+        uint8_t rec[LCP_BIN_RECORD_BYTES];
+        lcp_bin_encode(rec, t_us, &fr);
+        ok = fwrite(rec, sizeof rec, 1, c->out) == 1;
+    } else {
+        char line[LCP_STREAM_LINE_MAX];
+        lcp_stream_format(line, sizeof line, t_us, c->iface, &fr);
+        ok = fputs(line, c->out) != EOF;
+    }
+    if (!ok) {
         fprintf(stderr, "lcp-ecu: write error on output: %s\n", strerror(errno));
         return -1;
     }
@@ -273,6 +287,70 @@ static void on_signal(int s)
 {
     (void)s;
     g_stop = 1;
+}
+
+/* Where the next frame is read from, and how far the reader is (for messages). */
+typedef struct {
+    FILE *in;
+    const char *name;
+    unsigned long pos; /* line (candump) or record (binary) number */
+} stream_in_t;
+
+/* Next candump line. @return 1 frame, 0 line skipped (reported), -1 end of input. */
+static int read_line(stream_in_t *s, lcp_frame_t *f, uint64_t *t_us)
+{
+    char line[LCP_STREAM_LINE_MAX * 2];
+    if (g_stop || fgets(line, sizeof line, s->in) == NULL) {
+        return -1;
+    }
+    ++s->pos;
+    if (strchr(line, '\n') == NULL && !feof(s->in)) {
+        /* Longer than the buffer: one malformed line, the rest of it is skipped too
+         * (a frame hidden in its tail is not a frame of its own). */
+        int c;
+        while ((c = fgetc(s->in)) != EOF && c != '\n') {
+        }
+        fprintf(stderr, "lcp-ecu: %s:%lu: line longer than %u characters, skipped\n", s->name, s->pos,
+                (unsigned)sizeof line - 2u);
+        g_ecu.rx_errors++;
+        return 0;
+    }
+    if (line[0] == '\n' || line[0] == '#') {
+        return 0;
+    }
+    char iface[32];
+    if (lcp_stream_parse(line, f, t_us, iface, sizeof iface) != 0) {
+        fprintf(stderr, "lcp-ecu: %s:%lu: malformed candump line, skipped: %.60s", s->name, s->pos, line);
+        if (strchr(line, '\n') == NULL) {
+            fputc('\n', stderr);
+        }
+        g_ecu.rx_errors++;
+        return 0;
+    }
+    return 1;
+}
+
+/* Next binary record. @return 1 frame, 0 record skipped (reported), -1 end of input (a
+ * partial record at the end is reported and counted as an rx error). */
+static int read_record(stream_in_t *s, lcp_frame_t *f, uint64_t *t_us)
+{
+    uint8_t rec[LCP_BIN_RECORD_BYTES];
+    size_t n = g_stop ? 0u : fread(rec, 1, sizeof rec, s->in);
+    if (n != sizeof rec) {
+        if (n > 0u) {
+            fprintf(stderr, "lcp-ecu: %s: record %lu: %zu of %u bytes at the end of the stream, ignored\n", s->name,
+                    s->pos + 1u, n, (unsigned)sizeof rec);
+            g_ecu.rx_errors++;
+        }
+        return -1;
+    }
+    ++s->pos;
+    if (lcp_bin_decode(rec, f, t_us) != 0) {
+        fprintf(stderr, "lcp-ecu: %s: record %lu: malformed (dlc, flags or id), skipped\n", s->name, s->pos);
+        g_ecu.rx_errors++;
+        return 0;
+    }
+    return 1;
 }
 
 static int run_stream(const options_t *o)
@@ -290,39 +368,41 @@ static int run_stream(const options_t *o)
         return EXIT_IO;
     }
     strcpy(ctx.iface, "lcp0");
+    stream_in_t src = {.in = in, .name = o->stream_in, .pos = 0};
+    ctx.binary = o->binary;
+    if (o->binary) {
+        /* Our header first (the peer may wait for it), then the peer's. */
+        uint8_t h[LCP_BIN_HEADER_BYTES];
+        lcp_bin_header(h);
+        if (fwrite(h, sizeof h, 1, ctx.out) != 1 || fflush(ctx.out) != 0) {
+            sys_fail("writing the binary header");
+            return EXIT_IO;
+        }
+        size_t n = fread(h, 1, sizeof h, in);
+        if (n == 0u && feof(in)) {
+            return 0; /* empty input: nothing to do */
+        }
+        if (n != sizeof h || lcp_bin_check_header(h) != 0) {
+            fprintf(stderr, "lcp-ecu: %s: not a binary stream of version %u (header \"%s\", version, record size "
+                    "%u expected)\n", o->stream_in, (unsigned)LCP_BIN_VERSION, LCP_BIN_MAGIC,
+                    (unsigned)LCP_BIN_RECORD_BYTES);
+            return EXIT_IO;
+        }
+    }
     int trace_clock = strcmp(o->clock, "trace") == 0;
     const uint64_t period = (uint64_t)o->period_ms * 1000u;
     uint64_t next_tick_us = 0;
     uint32_t tick = 0;
     uint32_t last_sync = 0;
     int have_sync = 0;
-    char line[LCP_STREAM_LINE_MAX * 2];
-    unsigned long lineno = 0;
-    while (!g_stop && fgets(line, sizeof line, in) != NULL) {
-        ++lineno;
-        if (strchr(line, '\n') == NULL && !feof(in)) {
-            /* Longer than the buffer: one malformed line, the rest of it is skipped too
-             * (a frame hidden in its tail is not a frame of its own). */
-            int c;
-            while ((c = fgetc(in)) != EOF && c != '\n') {
-            }
-            fprintf(stderr, "lcp-ecu: %s:%lu: line longer than %u characters, skipped\n", o->stream_in, lineno,
-                    (unsigned)sizeof line - 2u);
-            g_ecu.rx_errors++;
-            continue;
-        }
-        if (line[0] == '\n' || line[0] == '#') {
-            continue;
-        }
+    for (;;) {
         lcp_frame_t f;
         uint64_t t_us;
-        char iface[32];
-        if (lcp_stream_parse(line, &f, &t_us, iface, sizeof iface) != 0) {
-            fprintf(stderr, "lcp-ecu: %s:%lu: malformed candump line, skipped: %.60s", o->stream_in, lineno, line);
-            if (strchr(line, '\n') == NULL) {
-                fputc('\n', stderr);
-            }
-            g_ecu.rx_errors++;
+        int got = o->binary ? read_record(&src, &f, &t_us) : read_line(&src, &f, &t_us);
+        if (got < 0) {
+            break;
+        }
+        if (got == 0) {
             continue;
         }
         if (trace_clock) {
@@ -334,7 +414,7 @@ static int run_stream(const options_t *o)
                  * then move the clock on (the planner sees the gap as a time fault). */
                 uint64_t skip = (t_us - next_tick_us) / period - LCP_TRACE_MAX_CATCHUP_TICKS + 1u;
                 fprintf(stderr, "lcp-ecu: %s:%lu: trace time jumps forward %.3f s; %u catch-up ticks, %" PRIu64
-                        " skipped\n", o->stream_in, lineno, (double)(t_us - next_tick_us) * 1e-6,
+                        " skipped\n", o->stream_in, src.pos, (double)(t_us - next_tick_us) * 1e-6,
                         (unsigned)LCP_TRACE_MAX_CATCHUP_TICKS, skip);
                 next_tick_us += skip * period;
             }
@@ -588,6 +668,7 @@ int main(int argc, char **argv)
         {"period-ms", required_argument, NULL, 'p'}, {"config", required_argument, NULL, 'f'},
         {"log", required_argument, NULL, 'l'},   {"help", no_argument, NULL, 'h'},
         {"print-config", no_argument, NULL, 'P'}, {"version", no_argument, NULL, 'V'},
+        {"format", required_argument, NULL, 'F'},
         {NULL, 0, NULL, 0},
     };
     int ch;
@@ -613,6 +694,13 @@ int main(int argc, char **argv)
         case 'h': usage(stdout); return 0;
         case 'V': printf("lcp-ecu %s\n", LCP_VERSION_STRING); return 0;
         case 'P': o.print_config = 1; break;
+        case 'F':
+            if (strcmp(optarg, "binary") != 0 && strcmp(optarg, "candump") != 0) {
+                fprintf(stderr, "lcp-ecu: --format must be candump or binary, got '%s'\n", optarg);
+                return EXIT_USAGE;
+            }
+            o.binary = strcmp(optarg, "binary") == 0;
+            break;
         default: usage(stderr); return EXIT_USAGE;
         }
     }
@@ -623,6 +711,10 @@ int main(int argc, char **argv)
     if (optind < argc || (o.iface == NULL) == (o.stream_in == NULL) || (o.stream_in != NULL && o.stream_out == NULL)) {
         fprintf(stderr, "lcp-ecu: give either --iface IFACE or --stream IN --out OUT\n");
         usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (o.binary && o.iface != NULL) {
+        fprintf(stderr, "lcp-ecu: --format is for --stream only (a socket carries CAN frames)\n");
         return EXIT_USAGE;
     }
     if (o.clock == NULL) {

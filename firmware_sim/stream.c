@@ -93,3 +93,63 @@ int lcp_stream_format(char *buf, size_t n, uint64_t t_us, const char *iface, con
     }
     return k;
 }
+
+/* ---- binary records ---- */
+
+static void put_le(uint8_t *p, uint64_t v, unsigned n)
+{
+    for (unsigned i = 0; i < n; ++i) {
+        p[i] = (uint8_t)(v >> (8u * i));
+    }
+}
+
+static uint64_t get_le(const uint8_t *p, unsigned n)
+{
+    uint64_t v = 0;
+    for (unsigned i = 0; i < n; ++i) {
+        v |= (uint64_t)p[i] << (8u * i);
+    }
+    return v;
+}
+
+void lcp_bin_header(uint8_t *h)
+{
+    memcpy(h, LCP_BIN_MAGIC, 4);
+    put_le(h + 4, LCP_BIN_VERSION, 2);
+    put_le(h + 6, LCP_BIN_RECORD_BYTES, 2);
+}
+
+int lcp_bin_check_header(const uint8_t *h)
+{
+    return memcmp(h, LCP_BIN_MAGIC, 4) == 0 && get_le(h + 4, 2) == LCP_BIN_VERSION &&
+                   get_le(h + 6, 2) == LCP_BIN_RECORD_BYTES
+               ? 0
+               : -1;
+}
+
+int lcp_bin_decode(const uint8_t *rec, lcp_frame_t *f, uint64_t *t_us)
+{
+    memset(f, 0, sizeof *f);
+    *t_us = get_le(rec, 8);
+    uint32_t id = (uint32_t)get_le(rec + 8, 4);
+    uint8_t dlc = rec[12], flags = rec[13];
+    const unsigned known = LCP_FRAME_EFF | LCP_FRAME_RTR | LCP_FRAME_ERR;
+    if (dlc > 8u || (flags & ~known) != 0u || rec[14] != 0u || rec[15] != 0u) return -1;
+    if (id > ((flags & LCP_FRAME_EFF) ? 0x1FFFFFFFu : 0x7FFu)) return -1;
+    f->id = id;
+    f->dlc = dlc;
+    f->flags = flags;
+    memcpy(f->data, rec + 16, dlc);
+    return 0;
+}
+
+void lcp_bin_encode(uint8_t *rec, uint64_t t_us, const lcp_frame_t *f)
+{
+    memset(rec, 0, LCP_BIN_RECORD_BYTES);
+    uint8_t dlc = f->dlc > 8u ? 8u : f->dlc;
+    put_le(rec, t_us, 8);
+    put_le(rec + 8, f->id, 4);
+    rec[12] = dlc;
+    rec[13] = (uint8_t)(f->flags & (LCP_FRAME_EFF | LCP_FRAME_RTR | LCP_FRAME_ERR));
+    memcpy(rec + 16, f->data, dlc);
+}

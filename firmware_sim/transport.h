@@ -2,7 +2,8 @@
 /**
  * @file transport.h
  * @brief The two transports of lcp-ecu behind one frame type: SocketCAN CAN_RAW
- *        (socketcan.c) and candump-format streams on files or pipes (stream.c).
+ *        (socketcan.c) and streams on files or pipes (stream.c): candump -l lines, or
+ *        fixed-size binary records for lockstep peers that want no text formatting.
  */
 #ifndef LCP_TRANSPORT_H
 #define LCP_TRANSPORT_H
@@ -54,5 +55,25 @@ int lcp_sc_send(int fd, const lcp_frame_t *f);
 int lcp_stream_parse(const char *line, lcp_frame_t *f, uint64_t *t_us, char *iface, size_t iface_len);
 /** Format a frame as a candump -l line (with '\n'). @return length written. */
 int lcp_stream_format(char *buf, size_t n, uint64_t t_us, const char *iface, const lcp_frame_t *f);
+
+/* ---- binary records (stream.c; docs/bus.md, "Binary stream") ---- */
+
+/** A binary stream starts with this header in each direction: "LCPB", version, record size. */
+#define LCP_BIN_MAGIC "LCPB"
+#define LCP_BIN_VERSION 1u
+#define LCP_BIN_HEADER_BYTES 8u
+/** One frame: u64 time [us], u32 id, u8 dlc, u8 flags (LCP_FRAME_EFF/RTR/ERR), u16 0, 8 data
+ *  bytes; little-endian, 24 bytes. Classic CAN only (dlc <= 8, no LCP_FRAME_FD). */
+#define LCP_BIN_RECORD_BYTES 24u
+
+/** Write the stream header (magic, version, record size) to h[LCP_BIN_HEADER_BYTES]. */
+void lcp_bin_header(uint8_t *h);
+/** @return 0 when h[LCP_BIN_HEADER_BYTES] is a header of this version and record size, else -1. */
+int lcp_bin_check_header(const uint8_t *h);
+/** Decode one record. @return 0, or -1 (dlc > 8, unknown flag bits, reserved bytes not 0,
+ *  or an id beyond its 11/29 bits). Cost: constant, no allocation. */
+int lcp_bin_decode(const uint8_t *rec, lcp_frame_t *f, uint64_t *t_us);
+/** Encode a classic frame (dlc <= 8, clipped otherwise) into rec[LCP_BIN_RECORD_BYTES]. */
+void lcp_bin_encode(uint8_t *rec, uint64_t t_us, const lcp_frame_t *f);
 
 #endif
