@@ -14,3 +14,14 @@ target_link_libraries(lcp_ecu_core PUBLIC lcp lcp_dbc ${MBEDCRYPTO_LIBRARY} PRIV
 add_executable(lcp-ecu main.c)
 target_link_libraries(lcp-ecu PRIVATE lcp_ecu_core lcp_flags)
 target_compile_definitions(lcp-ecu PRIVATE LCP_VERSION_STRING="${PROJECT_VERSION}")
+
+# The same ECU core as a shared library for in-process lockstep (inproc.c, loaded by
+# tools/lcptools/inproc.py): host builds only, position-independent code of the core.
+if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ)
+  set_property(TARGET lcp lcp_dbc lcp_ecu_core PROPERTY POSITION_INDEPENDENT_CODE ON)
+  # mbedTLS's static archive is not position-independent: its shared library comes first,
+  # so no member of the archive is linked in.
+  find_library(MBEDCRYPTO_SHARED NAMES libmbedcrypto.so REQUIRED)
+  add_library(lcp_ecu_inproc SHARED inproc.c)
+  target_link_libraries(lcp_ecu_inproc PRIVATE ${MBEDCRYPTO_SHARED} lcp_ecu_core lcp_flags)
+endif()

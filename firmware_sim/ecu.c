@@ -1,5 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* The ECU core: rx -> planner -> gate -> tx. */
+#include <inttypes.h>
+
 #include "ecu.h"
 
 #include <stdio.h>
@@ -124,4 +126,26 @@ unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame
     d.rx_errors = sat16((uint64_t)e->rx_errors + e->rx.malformed);
     unsigned n = lcp_tx_build(&e->tx, &e->out, faults, tick, &d, (tick % LCP_ECU_SLOW_EVERY) == 0u, out);
     return e->secoc.required ? add_secoc_diag(e, out, n) : n;
+}
+
+void lcp_ecu_summary(FILE *f, const lcp_ecu_t *e)
+{
+    if (e->secoc.required) {
+        const lcp_secoc_t *s = &e->secoc;
+        fprintf(f,
+                "lcp-ecu: secoc: cycles ok %" PRIu32 ", cycles rejected %" PRIu32 ", frames dropped %" PRIu32
+                ", bad mac %" PRIu32 ", stale %" PRIu32 ", unexpected %" PRIu32 ", syncs %" PRIu32
+                ", syncs rejected %" PRIu32 ", trip %u\n",
+                s->cycles_ok, s->cycles_rejected, s->frames_dropped, s->bad_mac, s->stale, s->unexpected, s->syncs,
+                s->syncs_rejected, (unsigned)s->trip);
+    }
+    fprintf(f,
+            "lcp-ecu: %" PRIu32 " ticks, frames in %" PRIu64 " out %" PRIu64 ", faults: crc %" PRIu32 " counter %" PRIu32
+            " timeouts %" PRIu32 " objlist %" PRIu32 " malformed %" PRIu32 ", tx dropped %" PRIu32 ", rx errors %" PRIu32
+            ", clipped %" PRIu32 ", deadline misses %" PRIu32 ", worst tick %" PRIu32 " us, syncs lost %" PRIu32
+            " repeated %" PRIu32 "\n",
+            e->ticks, e->frames_in, e->frames_out, e->rx.crc_errors, e->rx.counter_errors, e->rx.timeouts,
+            e->rx.objlist_errors, e->rx.malformed, e->tx_dropped, e->rx_errors,
+            e->gate.clipped + e->gate.not_finite + e->tx.clamped, e->deadline_misses, e->worst_tick_us, e->rx.sync_lost,
+            e->rx.sync_repeats);
 }

@@ -9,6 +9,7 @@
 #define LCP_ECU_H
 
 #include <stdint.h>
+#include <stdio.h>
 
 #include "config_file.h"
 #include "gate.h"
@@ -79,5 +80,9 @@ lcp_rx_result_t lcp_ecu_on_frame(lcp_ecu_t *e, uint32_t id, uint8_t dlc, const u
  * @return number of frames in out.
  */
 unsigned lcp_ecu_tick(lcp_ecu_t *e, uint64_t now_us, uint32_t tick, lcp_tx_frame_t out[LCP_TX_MAX_FRAMES]);
+
+/** The run's counters as lcp-ecu prints them at exit (one line, and one for SecOC when
+ *  authentication is required), to f. */
+void lcp_ecu_summary(FILE *f, const lcp_ecu_t *e);
 
 #endif

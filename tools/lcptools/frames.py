@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Input frames of one tick, built from a scene with the DBC (cantools) and E2E.
+"""Input frames of one tick, built from a scene with the DBC's layouts and E2E
+(lcptools.fastcodec: cantools' layouts and conversions, precomputed once).
 
 Schedule (DBC cycle times, tick = 20 ms): HOST_MOTION and HOST_LANE every tick,
 LC_REQUEST and the object list (OBJ_HEADER, then OBJ_A_kk / OBJ_B_kk per slot) every
@@ -12,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from lcptools.dbc import Encoder, every_ticks, object_slots
+from lcptools.fastcodec import Packer
 from lcptools.secoc import Signer
 
 SIDES = {"none": 0, "left": 1, "right": 2}
@@ -63,20 +65,27 @@ class FrameSource:
     obj_cycle: int = 0
     slow_every: int = field(default_factory=lambda: every_ticks("OBJ_HEADER"))
 
+    def __post_init__(self) -> None:
+        # Precomputed layouts (lcptools.fastcodec): the same bytes as Encoder.encode,
+        # sharing its counters and saturation counts.
+        p = lambda m, *names: Packer(self.enc, m, names)  # noqa: E731
+        self._motion = p("HOST_MOTION", "Speed", "Accel", "YawRate", "SteerAngle")
+        self._lane = p("HOST_LANE", "LatOffset", "HeadingErr", "Curvature", "LaneWidth", "LaneIndex", "LaneCount")
+        self._request = p("LC_REQUEST", "Direction", "HasEnd", "TrafficSide", "DistToEnd", "TimeToEnd", "Mandatory",
+                          "LaneEnds")
+        self._header = p("OBJ_HEADER", "Cycle", "Count")
+        self._obj_a = [p(f"OBJ_A_{k:02d}", "Id", "RelS", "RelD", "RelVs", "Behaviour") for k in range(object_slots())]
+        self._obj_b = [p(f"OBJ_B_{k:02d}", "Id", "RelVd", "Accel", "Length", "Width", "Heading")
+                       for k in range(object_slots())]
+        self._sync = p("SIM_SYNC", "Tick")
+
     def host_frames(self, h: Host) -> list[tuple[int, bytes]]:
-        return [
-            self.enc.encode("HOST_MOTION", {"Speed": h.speed, "Accel": h.accel, "YawRate": h.yaw_rate,
-                                            "SteerAngle": h.steer}),
-            self.enc.encode("HOST_LANE", {"LatOffset": h.lat_offset, "HeadingErr": h.heading,
-                                          "Curvature": h.curvature, "LaneWidth": h.lane_width,
-                                          "LaneIndex": h.lane_index, "LaneCount": h.lane_count}),
-        ]
+        return [self._motion(h.speed, h.accel, h.yaw_rate, h.steer),
+                self._lane(h.lat_offset, h.heading, h.curvature, h.lane_width, h.lane_index, h.lane_count)]
 
     def request_frame(self, r: Request) -> tuple[int, bytes]:
-        return self.enc.encode("LC_REQUEST", {"Direction": r.direction, "HasEnd": r.has_end,
-                                              "TrafficSide": r.traffic_side, "DistToEnd": r.dist_to_end,
-                                              "TimeToEnd": r.time_to_end, "Mandatory": r.mandatory,
-                                              "LaneEnds": r.lane_ends})
+        return self._request(r.direction, r.has_end, r.traffic_side, r.dist_to_end, r.time_to_end, r.mandatory,
+                             r.lane_ends)
 
     #: Object lists longer than the bus has slots: how often, and how many objects were cut
     #: (the nearest are kept: the world sorts them by distance). Reported by the run summary.
@@ -90,18 +99,15 @@ class FrameSource:
             self.overflows += 1
             self.objects_cut += len(objs) - object_slots()
             objs = objs[:object_slots()]
-        out = [self.enc.encode("OBJ_HEADER", {"Cycle": self.obj_cycle & 0xFF, "Count": len(objs)})]
+        out = [self._header(self.obj_cycle & 0xFF, len(objs))]
         self.obj_cycle += 1
         for k, o in enumerate(objs):
-            out.append(self.enc.encode(f"OBJ_A_{k:02d}", {"Id": o.id & 0xFF, "RelS": o.rel_s, "RelD": o.rel_d,
-                                                          "RelVs": o.rel_vs, "Behaviour": o.behaviour}))
-            out.append(self.enc.encode(f"OBJ_B_{k:02d}", {"Id": o.id & 0xFF, "RelVd": o.rel_vd, "Accel": o.accel,
-                                                          "Length": o.length, "Width": o.width,
-                                                          "Heading": o.heading}))
+            out.append(self._obj_a[k](o.id & 0xFF, o.rel_s, o.rel_d, o.rel_vs, o.behaviour))
+            out.append(self._obj_b[k](o.id & 0xFF, o.rel_vd, o.accel, o.length, o.width, o.heading))
         return out
 
     def sync_frame(self, tick: int) -> tuple[int, bytes]:
-        return self.enc.encode("SIM_SYNC", {"Tick": tick})
+        return self._sync(tick)
 
     def tick_frames(self, tick: int, host: Host, req: Request, objs: list[Obj], *,
                     send_objects: bool = True) -> list[tuple[int, bytes]]:

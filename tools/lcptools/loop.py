@@ -18,6 +18,7 @@ from typing import Any, Callable
 import can
 
 from lcptools.dbc import check, data_id, database, decode_signals, every_ticks, pattern_layout
+from lcptools.fastcodec import unpacker
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
 from lcptools.secoc import Signer
@@ -87,6 +88,61 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
         done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
         if done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
             return got
+
+
+def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
+                stats: dict[str, int] | None = None) -> dict[str, Any]:
+    """wait_outputs for a bus with recv_frame (StreamBus, RecordingBus): the same answer,
+    the same checks and recovery, with frames as (id, payload) and decoded with the
+    precomputed layouts (lcptools.fastcodec, cantools' values to the last bit)."""
+    got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    slow = tick % SLOW_EVERY == 0
+    deadline = time.monotonic() + timeout_s
+    quiet_since = time.monotonic()
+    recv = bus.recv_frame
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
+                            f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
+        fr = recv(min(left, 0.5))
+        if fr is None:
+            if resend is not None and time.monotonic() - quiet_since >= RESEND_AFTER_S:
+                resend()
+                quiet_since = time.monotonic()
+                if stats is not None:
+                    stats["resends"] = stats.get("resends", 0) + 1
+            continue
+        quiet_since = time.monotonic()
+        fid, payload = fr
+        lay = _rx_fast(fid)
+        if lay is None:
+            continue  # not in the DBC, our own frames looped back, or another sender
+        name, did, unpack = lay
+        if did is not None and not check(did, payload):
+            raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {name}")
+        sig = unpack(payload) if unpack is not None and len(payload) == 8 else \
+            decode_signals(database().get_message_by_frame_id(fid), payload)
+        if name == "LCP_PREVIEW":
+            got["preview"][int(sig["Point"])] = sig
+        elif name == "LCP_PATTERN":
+            got["pattern"][int(sig["Group"])] = sig
+        else:
+            got[name] = sig
+        if name == "LCP_STATUS2" and sig["Tick"] != tick:
+            raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
+        if "LCP_STATUS2" in got and "LCP_STATUS" in got and "LCP_COMMAND" in got \
+                and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
+            return got
+
+
+@lru_cache(maxsize=None)
+def _rx_fast(frame_id: int) -> tuple[str, int | None, Callable[[bytes], dict[str, Any]] | None] | None:
+    lay = _rx_layout(frame_id)
+    if lay is None:
+        return None
+    msg, did = lay
+    return msg.name, did, unpacker(frame_id) if msg.length == 8 else None
 
 
 @lru_cache(maxsize=None)

@@ -54,6 +54,29 @@ class RecordingBus(can.BusABC):
         self._keep(Frame(self._t_s, True, msg.arbitration_id, bytes(msg.data)))
         self.inner.send(msg, timeout=timeout)
 
+    def send_frames(self, frames: list[tuple[int, bytes]], t_s: float) -> None:
+        """A tick's frames (id, payload) stamped t_s, through the inner bus's send_frames
+        when it has one (StreamBus), else one can.Message each."""
+        self._t_s = t_s
+        for fid, data in frames:
+            self._keep(Frame(t_s, True, fid, data))
+        if hasattr(self.inner, "send_frames"):
+            self.inner.send_frames(frames, t_s)
+        else:
+            for fid, data in frames:
+                self.inner.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=t_s))
+
+    def recv_frame(self, timeout: float | None = None) -> tuple[int, bytes] | None:
+        """The next received frame as (id, payload) (the inner bus's recv_frame if it has one)."""
+        if hasattr(self.inner, "recv_frame"):
+            fr = self.inner.recv_frame(timeout)
+        else:
+            m = self.inner.recv(timeout=timeout)
+            fr = None if m is None else (m.arbitration_id, bytes(m.data))
+        if fr is not None:
+            self._keep(Frame(self._t_s, False, fr[0], fr[1]))
+        return fr
+
     def recv(self, timeout: float | None = None) -> can.Message | None:
         m = self.inner.recv(timeout=timeout)
         if m is not None:

@@ -346,6 +346,9 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     requested_sumo = False
     hs = world.host
     inject = None if world.faults.empty else faultinject.Injector(world.faults, ep.seed, ep.stats)
+    # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
+    # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
+    batched = bus is not None and getattr(bus, "binary", False)
     for k in range(n_ticks):
         t = k * dt
         cmd: dict[str, Any] = {}
@@ -360,15 +363,20 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
             if inject is not None:
                 frames = inject(k, frames, src)
 
-            def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                for fid, data in frames:
-                    bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
+            if batched:
+                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                    bus.send_frames(frames, k * dt)
+            else:
+                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                    for fid, data in frames:
+                        bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
 
             t_ecu = time.perf_counter()
             send_tick()
             if observer is not None:
                 observer(k, ls, host, frames, idmap.ids)
-            out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
+            out = (loop.wait_frames if batched else loop.wait_outputs)(bus, k, timeout_s, resend=send_tick,
+                                                                      stats=ep.stats)
             ep.ecu_s += time.perf_counter() - t_ecu
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])

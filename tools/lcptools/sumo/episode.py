@@ -32,6 +32,10 @@ class Job:
     driver: str = "lcp"  # lcp | sumo
     overrides: dict[str, Any] = field(default_factory=dict)
     transport: str = "stream"
+    #: How the stream transport reaches lcp-ecu: "inproc" (its core in this process,
+    #: lcptools.inproc), "binary" or "candump" (lcp-ecu as a process on pipes, its
+    #: binary records or candump -l lines). The episode is the same on all three.
+    lockstep: str = "inproc"
     iface: str = "vcan0"
     preset: str = "dev"
     out: str | None = None  # folder for JSON and plots, or None
@@ -85,8 +89,15 @@ def run_job(job: Job) -> dict[str, Any]:
     recorded: list[RecordingBus] = []
 
     def factory(cfg: Path | None) -> Any:
-        inner: Any = (_SocketcanEcu(job.iface, cfg, job.preset) if job.transport == "socketcan"
-                      else StreamBus(ecu=ecu_binary(job.preset), config=cfg))
+        inner: Any
+        if job.transport == "socketcan":
+            inner = _SocketcanEcu(job.iface, cfg, job.preset)
+        elif job.lockstep == "inproc":
+            from lcptools.inproc import InprocBus
+
+            inner = InprocBus(preset=job.preset, config=cfg)
+        else:
+            inner = StreamBus(ecu=ecu_binary(job.preset), config=cfg, binary=job.lockstep == "binary")
         recorded.append(RecordingBus(inner))
         return recorded[-1]
 

@@ -1,0 +1,174 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Precomputed frame layouts: the DBC's messages packed and unpacked without a cantools
+call per frame.
+
+Every signal of dbc/lcp.dbc is little-endian and integer-coded, so a frame is one 64-bit
+word: a signal is `(raw & mask) << start`. The layouts are read once from cantools'
+database (start bit, length, sign, scale, offset, range), and the raw values are computed
+with cantools' own formulas (`round((v - offset) / scale)`, `raw * scale + offset`), so
+the bytes and the decoded floats are cantools' to the last bit (test_fastcodec checks
+every message against cantools). Semantics of the encoder are those of
+`lcptools.dbc.Encoder`: values outside the DBC range are saturated and counted, a value
+that is not finite is an EncodeError, and E2E messages get their alive counter and CRC.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any, Callable, Sequence
+
+from lcptools.dbc import _CRC8, E2E_SIGNALS, EncodeError, Encoder, data_id, database, flat, is_e2e
+
+#: Conversion kinds: the raw value itself, or raw * scale + offset.
+_IDENTITY, _LINEAR = 0, 1
+
+
+def _kind(conv: Any) -> tuple[int, float, float]:
+    """(kind, scale, offset) of a cantools conversion; a choice table wraps one of them."""
+    inner = getattr(conv, "_conversion", conv)
+    if conv.is_float:
+        raise ValueError("float-coded signal")
+    name = type(inner).__name__
+    if name == "IdentityConversion":
+        return _IDENTITY, 1, 0
+    if name == "LinearConversion":
+        return _LINEAR, inner.scale, inner.offset
+    raise ValueError(f"conversion {name}")  # LinearIntegerConversion: not in our DBC
+
+
+@dataclass(frozen=True)
+class _Sig:
+    name: str
+    start: int
+    mask: int
+    sign_bit: int  # 0 for unsigned
+    kind: int
+    scale: float
+    offset: float
+    lo: float
+    hi: float
+
+
+@dataclass(frozen=True)
+class Layout:
+    """One message as a 64-bit little-endian word."""
+    name: str
+    frame_id: int
+    length: int
+    signals: tuple[_Sig, ...]
+    data_id: int | None  # E2E data id, None if unprotected
+
+    @property
+    def payload_signals(self) -> tuple[_Sig, ...]:
+        """The signals a sender gives (all but Crc/Counter of an E2E message)."""
+        if self.data_id is None:
+            return self.signals
+        return tuple(s for s in self.signals if s.name not in E2E_SIGNALS)
+
+
+@lru_cache(maxsize=None)
+def layout(name: str) -> Layout:
+    """The precomputed layout of a message (ValueError if it is not one 64-bit word of
+    little-endian integer signals with every signal in every frame)."""
+    msg = database().get_message_by_name(name)
+    if not flat(msg) or msg.length > 8 or any(s.byte_order != "little_endian" for s in msg.signals):
+        raise ValueError(f"{name}: no fixed little-endian layout")
+    sigs = []
+    for s in msg.signals:
+        kind, scale, offset = _kind(s.conversion)
+        sigs.append(_Sig(s.name, s.start, (1 << s.length) - 1, (1 << (s.length - 1)) if s.is_signed else 0, kind,
+                         scale, offset, -math.inf if s.minimum is None else s.minimum,
+                         math.inf if s.maximum is None else s.maximum))
+    return Layout(name, msg.frame_id, msg.length, tuple(sigs), data_id(msg) if is_e2e(msg) else None)
+
+
+@lru_cache(maxsize=None)
+def layout_by_id(frame_id: int) -> Layout | None:
+    try:
+        name = database().get_message_by_frame_id(frame_id).name
+    except KeyError:
+        return None
+    try:
+        return layout(name)
+    except ValueError:
+        return None
+
+
+def _crc_start(did: int) -> int:
+    """The CRC state after the data id's two bytes (dbc.frame_crc's first two steps)."""
+    return _CRC8[_CRC8[0xFF ^ (did & 0xFF)] ^ (did >> 8)]
+
+
+class Packer:
+    """Encodes one message from positional values in the order of `names` (given once:
+    an unknown or missing signal is an EncodeError here, not per frame). Shares counters
+    and saturation counts with an lcptools.dbc.Encoder, so packed and Encoder-encoded
+    frames of a message continue one alive counter."""
+
+    def __init__(self, enc: Encoder, message: str, names: Sequence[str]) -> None:
+        lay = layout(message)
+        by_name = {s.name: s for s in lay.payload_signals}
+        unknown = [n for n in names if n not in by_name]
+        if unknown:
+            raise EncodeError(f"{message}: no signal {', '.join(unknown)} in the DBC "
+                              f"(signals: {', '.join(sorted(by_name))})")
+        missing = [n for n in by_name if n not in names]
+        if missing:
+            raise EncodeError(f"{message}: signal {', '.join(missing)} not given")
+        self.message = message
+        self.frame_id = lay.frame_id
+        self._enc = enc
+        self._sigs = tuple((f"{message}.{s.name}", s.lo, s.hi, s.kind == _LINEAR, s.offset, s.scale, s.start, s.mask)
+                           for s in (by_name[n] for n in names))
+        self._did = lay.data_id
+        self._crc0 = _crc_start(lay.data_id) if lay.data_id is not None else 0
+
+    def __call__(self, *values: float) -> tuple[int, bytes]:
+        word = 0
+        for v, (key, lo, hi, linear, offset, scale, start, mask) in zip(values, self._sigs):
+            if v - v != 0:  # inf - inf and nan - nan are nan
+                raise EncodeError(f"{key} = {v}: not a finite number")
+            if v < lo or v > hi:
+                sat = self._enc.saturated
+                sat[key] = sat.get(key, 0) + 1
+                v = min(max(v, lo), hi)
+            raw = round((v - offset) / scale) if linear else round(v)
+            word |= (raw & mask) << start
+        if self._did is None:
+            return self.frame_id, word.to_bytes(8, "little")
+        counters = self._enc.counters
+        c = (counters.get(self.frame_id, -1) + 1) & 0x0F
+        counters[self.frame_id] = c
+        b = bytearray(word.to_bytes(8, "little"))
+        b[1] = (b[1] & 0xF0) | c
+        crc = self._crc0
+        for x in b[1:8]:
+            crc = _CRC8[crc ^ x]
+        b[0] = crc ^ 0xFF
+        return self.frame_id, bytes(b)
+
+
+@lru_cache(maxsize=None)
+def unpacker(frame_id: int) -> Callable[[bytes], dict[str, Any]] | None:
+    """A function that decodes a full-length payload of the message into its physical
+    values (as cantools decodes with scaling and no choice names), or None when the
+    message has no precomputed layout."""
+    lay = layout_by_id(frame_id)
+    if lay is None:
+        return None
+    sigs = tuple((s.name, s.start, s.mask, s.sign_bit, s.kind == _LINEAR, s.scale, s.offset) for s in lay.signals)
+    from_bytes = int.from_bytes
+
+    def unpack(payload: bytes) -> dict[str, Any]:
+        word = from_bytes(payload, "little")
+        out: dict[str, Any] = {}
+        for name, start, mask, sign_bit, linear, scale, offset in sigs:
+            raw = (word >> start) & mask
+            if raw & sign_bit:
+                raw -= mask + 1
+            out[name] = raw * scale + offset if linear else raw
+        return out
+
+    return unpack

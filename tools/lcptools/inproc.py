@@ -1,0 +1,141 @@
+# SPDX-License-Identifier: Apache-2.0
+"""lcp-ecu's core in this process: the lockstep stream transport over a function call.
+
+`InprocBus` has StreamBus's interface (send_frames/recv_frame, send/recv, shutdown,
+stderr_text) but instead of pipes to an `lcp-ecu --stream` process it loads
+liblcp_ecu_inproc.so (firmware_sim/inproc.c, built beside lcp-ecu from the same
+sources) with ctypes: a tick's frames go in as lcp-ecu's binary records (docs/bus.md)
+in one call, which runs what lcp-ecu runs on them (the tick on SIM_SYNC, the same
+answer to a repeated one) and returns the answer's records. No process hand-over per
+tick, so a lockstep co-simulation runs at the speed of its two halves even on a
+loaded host. One instance per process (the ECU state is static, as in lcp-ecu).
+"""
+
+from __future__ import annotations
+
+import collections
+import ctypes
+import time
+from pathlib import Path
+from typing import Any
+
+import can
+
+from lcptools.streambus import BIN_EFF, BIN_ERR, BIN_RECORD, BIN_RTR, SIM_SYNC_ID
+
+#: Most frames lcp-ecu answers one SIM_SYNC with (firmware_sim/tx.h LCP_TX_MAX_FRAMES is below).
+_OUT_PER_SYNC = 64
+_ABI_VERSION = 1
+
+
+class InprocError(can.CanOperationError):
+    pass
+
+
+def library(preset: str = "dev") -> Path:
+    from lcptools.paths import ecu_binary
+
+    return ecu_binary(preset).parent / "liblcp_ecu_inproc.so"
+
+
+_open_lib: Any = None
+
+
+def _load(path: Path) -> Any:
+    global _open_lib
+    if _open_lib is not None:
+        if Path(_open_lib._name) != path:
+            raise InprocError(f"another in-process ECU ({_open_lib._name}) is loaded in this process")
+        return _open_lib
+    if not path.exists():
+        raise InprocError(f"{path} is missing (cmake --build --preset <preset> builds it beside lcp-ecu)")
+    lib = ctypes.CDLL(str(path))
+    lib.lcp_inproc_version.restype = ctypes.c_int
+    if lib.lcp_inproc_version() != _ABI_VERSION:
+        raise InprocError(f"{path}: in-process ECU of another version (rebuild)")
+    lib.lcp_inproc_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_size_t]
+    lib.lcp_inproc_open.restype = ctypes.c_int
+    lib.lcp_inproc_feed.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_size_t]
+    lib.lcp_inproc_feed.restype = ctypes.c_long
+    lib.lcp_inproc_close.argtypes = [ctypes.c_char_p, ctypes.c_size_t]
+    lib.lcp_inproc_close.restype = None
+    _open_lib = lib
+    return lib
+
+
+class InprocBus(can.BusABC):
+    #: The bridge's fast path: frames as (id, payload), a tick's frames at once.
+    binary = True
+
+    def __init__(self, channel: Any = "lcp0", preset: str = "dev", config: str | Path | None = None,
+                 lib: str | Path | None = None, **kwargs: Any) -> None:
+        path = Path(lib) if lib is not None else library(preset)
+        self._lib = _load(path)
+        msg = ctypes.create_string_buffer(512)
+        if self._lib.lcp_inproc_open(None if config is None else str(config).encode(), msg, len(msg)) != 0:
+            raise InprocError(f"lcp-ecu (in-process): {msg.value.decode(errors='replace')}")
+        self._in = bytearray()
+        self._out = ctypes.create_string_buffer(BIN_RECORD.size * _OUT_PER_SYNC * 4)
+        self._frames: collections.deque[tuple[int, bytes]] = collections.deque()
+        self._closed = False
+        self.channel_info = f"lcp-ecu in-process ({path})"
+        self.stderr_text = ""
+        super().__init__(channel=channel, **kwargs)
+
+    def _feed(self, syncs: int) -> None:
+        if self._closed:
+            raise InprocError("the in-process ECU is closed")
+        need = BIN_RECORD.size * _OUT_PER_SYNC * max(1, syncs)
+        if len(self._out) < need:
+            self._out = ctypes.create_string_buffer(need)
+        data = bytes(self._in)
+        n = self._lib.lcp_inproc_feed(data, len(data) // BIN_RECORD.size, self._out, len(self._out) // BIN_RECORD.size)
+        del self._in[:]
+        if n < 0:
+            raise InprocError("the in-process ECU is not open")
+        for _t, fid, dlc, _flags, _res, payload in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size)):
+            self._frames.append((fid, payload[:dlc]))
+
+    def send_frames(self, frames: list[tuple[int, bytes]], t_s: float) -> None:
+        """A tick's frames (id, payload) stamped t_s; the ECU runs on them at SIM_SYNC."""
+        t_us = round(t_s * 1e6)
+        pack, buf = BIN_RECORD.pack, self._in
+        syncs = 0
+        for fid, data in frames:
+            buf += pack(t_us, fid, len(data), 0, 0, data)
+            syncs += fid == SIM_SYNC_ID
+        if syncs:
+            self._feed(syncs)
+
+    def send(self, msg: can.Message, timeout: float | None = None) -> None:
+        flags = (BIN_EFF if msg.is_extended_id else 0) | (BIN_RTR if msg.is_remote_frame else 0) | \
+            (BIN_ERR if msg.is_error_frame else 0)
+        data = bytes(msg.data)[:8]
+        self._in += BIN_RECORD.pack(round(float(msg.timestamp) * 1e6), msg.arbitration_id, len(data), flags, 0, data)
+        if msg.arbitration_id == SIM_SYNC_ID:
+            self._feed(1)
+
+    def recv_frame(self, timeout: float | None = None) -> tuple[int, bytes] | None:
+        """The next frame the ECU sent, or None: it answers within the call that fed it,
+        so nothing comes later (waits out timeout, as a quiet bus does)."""
+        if self._frames:
+            return self._frames.popleft()
+        if timeout:
+            time.sleep(timeout)
+        return None
+
+    def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
+        fr = self.recv_frame(timeout)
+        if fr is None:
+            return None, False
+        return can.Message(arbitration_id=fr[0], data=fr[1], is_extended_id=False), False
+
+    def shutdown(self) -> None:
+        if not self._closed:
+            if self._in:
+                self._feed(0)  # frames after the last SIM_SYNC, as lcp-ecu reads them before its end
+            buf = ctypes.create_string_buffer(4096)
+            self._lib.lcp_inproc_close(buf, len(buf))
+            self.stderr_text = buf.value.decode(errors="replace")
+            self._closed = True
+        super().shutdown()
