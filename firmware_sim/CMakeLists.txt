@@ -16,8 +16,9 @@ target_link_libraries(lcp-ecu PRIVATE lcp_ecu_core lcp_flags)
 target_compile_definitions(lcp-ecu PRIVATE LCP_VERSION_STRING="${PROJECT_VERSION}")
 
 # The same ECU core as a shared library for in-process lockstep (inproc.c, loaded by
-# tools/lcptools/inproc.py): host builds only, position-independent code of the core.
-if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ)
+# tools/lcptools/inproc.py): host builds without sanitizers (Python loads it), position-
+# independent code of the core.
+if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ AND NOT LCP_SANITIZE)
   set_property(TARGET lcp lcp_dbc lcp_ecu_core PROPERTY POSITION_INDEPENDENT_CODE ON)
   # mbedTLS's static archive is not position-independent: its shared library comes first,
   # so no member of the archive is linked in.

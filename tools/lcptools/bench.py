@@ -193,6 +193,36 @@ def cosim_speed() -> dict[str, Any]:
     return out
 
 
+#: lcp's episodes must reach this share of the speed of SUMO's own driver on the same traffic.
+COSIM_RATIO_MIN = 0.8
+
+
+def cosim_vs_sumo(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> dict[str, Any]:
+    """lcp against SUMO's own driver on the same traffic (3 lanes at 2000 veh/h/lane, 40 s,
+    the same seeds): one episode at a time in its own worker process, lcp and SUMO's driver
+    interleaved (lcp first on even rounds, SUMO first on odd ones, so a change of this
+    shared host's load hits both alike). Real-time factor = simulated seconds / wall
+    seconds of the episodes' loops, summed per driver; lcp runs with the default lockstep
+    (lcp-ecu's core in-process), release build."""
+    from lcptools.sumo.episode import Job, run_all
+
+    world = str(ROOT / "tools" / "sumo" / "highway.yaml")
+    over = {"traffic.flow_vph_per_lane": 2000, "duration_s": 40}
+    sim = {"lcp": 0.0, "sumo": 0.0}
+    wall = {"lcp": 0.0, "sumo": 0.0}
+    each: dict[str, list[float]] = {"lcp": [], "sumo": []}
+    for i, seed in enumerate(seeds):
+        for drv in (("lcp", "sumo") if i % 2 == 0 else ("sumo", "lcp")):
+            job = Job(world=world, seed=seed, driver=drv, overrides=over, preset="release", out=None, artifacts=False)
+            m = next(run_all([job], 1))
+            sim[drv] += m["sim_s"]
+            wall[drv] += m["wall_s"]
+            each[drv].append(m["x_real_time"])
+    lcp_x, sumo_x = sim["lcp"] / wall["lcp"], sim["sumo"] / wall["sumo"]
+    return {"lcp_x_rt": round(lcp_x, 2), "sumo_x_rt": round(sumo_x, 2), "lcp_over_sumo": round(lcp_x / sumo_x, 3),
+            "x_rt_each": each, "seeds": list(seeds), "lockstep": "inproc"}
+
+
 def fmt(x: Any, nd: int = 1) -> str:
     if x is None:
         return "-"
@@ -243,6 +273,8 @@ def main(args) -> int:
     if not args.no_sumo:
         print("lcp bench: co-simulation speed in SUMO traffic (3 lanes, 2000 veh/h/lane)", file=sys.stderr)
         res["cosim"] = cosim_speed()
+        print("lcp bench: co-simulation against SUMO's own driver on the same traffic, interleaved", file=sys.stderr)
+        res["cosim"].update(cosim_vs_sumo())
     if not args.no_vcan:
         print("lcp bench: latency and closed loop over vcan0", file=sys.stderr)
         res["vcan"] = vcan_figures(args.vm_timeout)
@@ -350,6 +382,12 @@ def report(res: dict[str, Any]) -> str:
         rows.append(("co-simulation, batch throughput [x real time per core]", fmt(cs["lcp_parallel_per_core_x"], 1),
                      "-", "the 6 episodes: simulated s / wall s / 2, process and SUMO start included"))
         rows.append(("SUMO's driver alone [x real time]", fmt(cs["sumo_driver_alone_x"], 1), "-", "same traffic, no lcp-ecu"))
+        if "lcp_x_rt" in cs:
+            ok = "met" if cs["lcp_over_sumo"] >= COSIM_RATIO_MIN else "MISSED"
+            rows.append(("co-simulation lcp / SUMO's driver [x real time]",
+                         f"{cs['lcp_x_rt']:.1f} / {cs['sumo_x_rt']:.1f} = {cs['lcp_over_sumo']:.2f}",
+                         f">= {COSIM_RATIO_MIN}", f"{ok}; same traffic, seeds {cs['seeds']}, interleaved, "
+                         "one episode at a time"))
     v = res.get("vcan")
     if v and "error" not in v:
         mark = " (emulated VM)" if v.get("emulated") else ""

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Sequence, cast
 
 from lcptools.dbc import _CRC8, E2E_SIGNALS, EncodeError, Encoder, data_id, database, flat, is_e2e
 
@@ -120,34 +120,55 @@ class Packer:
         self.message = message
         self.frame_id = lay.frame_id
         self._enc = enc
-        self._sigs = tuple((f"{message}.{s.name}", s.lo, s.hi, s.kind == _LINEAR, s.offset, s.scale, s.start, s.mask)
-                           for s in (by_name[n] for n in names))
+        sigs = [by_name[n] for n in names]
+        self._keys = tuple(f"{message}.{s.name}" for s in sigs)
+        self._bounds = tuple((s.lo, s.hi) for s in sigs)
         self._did = lay.data_id
         self._crc0 = _crc_start(lay.data_id) if lay.data_id is not None else 0
+        self._frame = self._compile(sigs)
+        self.pack = self._frame  # the same, without the __call__ hop
+
+    def _compile(self, sigs: list[_Sig]) -> Callable[..., tuple[int, bytes]]:
+        """The frame as one generated function: the layout's constants (exact float
+        reprs) inlined, one expression per signal, the E2E counter and the CRC unrolled
+        over the word's bytes, so a frame costs no loop and no lookups. A value outside
+        its range (or not finite: no comparison holds for nan) takes _slow, which
+        saturates and counts, or raises."""
+        args = ", ".join(f"v{i}" for i in range(len(sigs)))
+        lines = [f"def frame({args}):"]
+        terms = []
+        for i, s in enumerate(sigs):
+            lo, hi = repr(float(s.lo)), repr(float(s.hi))
+            lines.append(f"    if not ({lo} <= v{i} <= {hi}): v{i} = _slow({i}, v{i})")
+            raw = f"round((v{i} - {float(s.offset)!r}) / {float(s.scale)!r})" if s.kind == _LINEAR else f"round(v{i})"
+            terms.append(f"(({raw} & {s.mask}) << {s.start})")
+        lines.append("    w = " + (" | ".join(terms) if terms else "0"))
+        if self._did is not None:
+            # dbc.protect: the alive counter in byte 1 bits 0..3, then CRC-8 over the data
+            # id and bytes 1..7 into byte 0 (both fields are 0 in w).
+            lines += ["    counters = _enc.counters",
+                      f"    c = (counters.get({self.frame_id}, -1) + 1) & 15",
+                      f"    counters[{self.frame_id}] = c",
+                      "    w |= c << 8",
+                      f"    x = _T[{self._crc0} ^ ((w >> 8) & 255)]"]
+            lines += [f"    x = _T[x ^ ((w >> {8 * k}) & 255)]" for k in range(2, 8)]
+            lines.append("    w |= x ^ 255")
+        lines.append(f"    return {self.frame_id}, w.to_bytes(8, 'little')")
+        env: dict[str, Any] = {"_slow": self._slow, "_enc": self._enc, "_T": _CRC8, "inf": math.inf, "round": round}
+        exec("\n".join(lines), env)  # noqa: S102 - our own layout constants only
+        return cast(Callable[..., tuple[int, bytes]], env["frame"])
+
+    def _slow(self, i: int, v: float) -> float:
+        key = self._keys[i]
+        if v - v != 0:  # inf - inf and nan - nan are nan
+            raise EncodeError(f"{key} = {v}: not a finite number")
+        lo, hi = self._bounds[i]
+        sat = self._enc.saturated
+        sat[key] = sat.get(key, 0) + 1
+        return min(max(v, lo), hi)
 
     def __call__(self, *values: float) -> tuple[int, bytes]:
-        word = 0
-        for v, (key, lo, hi, linear, offset, scale, start, mask) in zip(values, self._sigs):
-            if v - v != 0:  # inf - inf and nan - nan are nan
-                raise EncodeError(f"{key} = {v}: not a finite number")
-            if v < lo or v > hi:
-                sat = self._enc.saturated
-                sat[key] = sat.get(key, 0) + 1
-                v = min(max(v, lo), hi)
-            raw = round((v - offset) / scale) if linear else round(v)
-            word |= (raw & mask) << start
-        if self._did is None:
-            return self.frame_id, word.to_bytes(8, "little")
-        counters = self._enc.counters
-        c = (counters.get(self.frame_id, -1) + 1) & 0x0F
-        counters[self.frame_id] = c
-        b = bytearray(word.to_bytes(8, "little"))
-        b[1] = (b[1] & 0xF0) | c
-        crc = self._crc0
-        for x in b[1:8]:
-            crc = _CRC8[crc ^ x]
-        b[0] = crc ^ 0xFF
-        return self.frame_id, bytes(b)
+        return self._frame(*values)
 
 
 @lru_cache(maxsize=None)

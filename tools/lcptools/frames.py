@@ -68,7 +68,7 @@ class FrameSource:
     def __post_init__(self) -> None:
         # Precomputed layouts (lcptools.fastcodec): the same bytes as Encoder.encode,
         # sharing its counters and saturation counts.
-        p = lambda m, *names: Packer(self.enc, m, names)  # noqa: E731
+        p = lambda m, *names: Packer(self.enc, m, names).pack  # noqa: E731
         self._motion = p("HOST_MOTION", "Speed", "Accel", "YawRate", "SteerAngle")
         self._lane = p("HOST_LANE", "LatOffset", "HeadingErr", "Curvature", "LaneWidth", "LaneIndex", "LaneCount")
         self._request = p("LC_REQUEST", "Direction", "HasEnd", "TrafficSide", "DistToEnd", "TimeToEnd", "Mandatory",

@@ -47,7 +47,8 @@ def main(args: Any) -> int:
             return 1
     out = Path(args.out)
     jobs = [episode.Job(world=str(args.world), seed=args.seed, driver=d, overrides=overrides,
-                        transport=args.transport, iface=args.iface, preset=args.preset, out=str(out),
+                        transport=args.transport, lockstep=args.lockstep, iface=args.iface, preset=args.preset,
+                        out=str(out),
                         plots=not args.no_plots, secoc_key=args.secoc_key) for d in drivers]
     results: list[dict[str, Any]] = []
     bar = tqdm(total=len(jobs), desc=f"{world.name} seed {args.seed}", unit="episode", file=sys.stderr)
@@ -99,6 +100,11 @@ def add_parser(sub: Any) -> None:
                    help="who drives the host (default both: lcp and SUMO's driver on the same traffic)")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream",
                    help="stream: lcp-ecu on pipes in lockstep (default); socketcan: lcp-ecu on --iface")
+    p.add_argument("--lockstep", choices=["inproc", "binary", "candump"], default="inproc",
+                   help="how the stream transport reaches lcp-ecu: inproc = its core in the episode's process "
+                   "(liblcp_ecu_inproc.so beside lcp-ecu; the pipes when that is not built), binary or candump = "
+                   "lcp-ecu as a process on pipes with binary records or candump -l lines (default inproc; the "
+                   "episode is the same on all three)")
     p.add_argument("--iface", default="vcan0", help="SocketCAN interface (default vcan0)")
     build.add_preset_argument(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",

@@ -80,6 +80,7 @@ class _SocketcanEcu:
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one episode and return its metrics (plus the files written)."""
+    from lcptools import inproc
     from lcptools.streambus import StreamBus
     from lcptools.sumo import bridge, metrics, worldfile
 
@@ -92,12 +93,12 @@ def run_job(job: Job) -> dict[str, Any]:
         inner: Any
         if job.transport == "socketcan":
             inner = _SocketcanEcu(job.iface, cfg, job.preset)
-        elif job.lockstep == "inproc":
-            from lcptools.inproc import InprocBus
-
-            inner = InprocBus(preset=job.preset, config=cfg)
+        elif job.lockstep == "inproc" and inproc.library(job.preset).exists():
+            inner = inproc.InprocBus(preset=job.preset, config=cfg)
         else:
             inner = StreamBus(ecu=ecu_binary(job.preset), config=cfg, binary=job.lockstep == "binary")
+        if job.out is None or not job.artifacts:
+            return inner  # nothing is written: no frame log to keep
         recorded.append(RecordingBus(inner))
         return recorded[-1]
 

@@ -201,6 +201,8 @@ def command_of(job: Job) -> str:
         argv += ["--set", f"{k}={_yaml_arg(v)}"]
     if job.transport != "stream":
         argv += ["--transport", job.transport, "--iface", job.iface]
+    elif job.lockstep != "inproc":
+        argv += ["--lockstep", job.lockstep]
     if job.preset != "dev":
         argv += ["--preset", job.preset]
     return " ".join(shlex.quote(a) for a in argv)
