@@ -177,19 +177,35 @@ def unpacker(frame_id: int) -> Callable[[bytes], dict[str, Any]] | None:
     values (as cantools decodes with scaling and no choice names), or None when the
     message has no precomputed layout."""
     lay = layout_by_id(frame_id)
-    if lay is None:
-        return None
-    sigs = tuple((s.name, s.start, s.mask, s.sign_bit, s.kind == _LINEAR, s.scale, s.offset) for s in lay.signals)
-    from_bytes = int.from_bytes
+    return None if lay is None else _compile_unpack(lay, check_e2e=False)
 
-    def unpack(payload: bytes) -> dict[str, Any]:
-        word = from_bytes(payload, "little")
-        out: dict[str, Any] = {}
-        for name, start, mask, sign_bit, linear, scale, offset in sigs:
-            raw = (word >> start) & mask
-            if raw & sign_bit:
-                raw -= mask + 1
-            out[name] = raw * scale + offset if linear else raw
-        return out
 
-    return unpack
+@lru_cache(maxsize=None)
+def checked_unpacker(frame_id: int) -> Callable[[bytes], dict[str, Any] | None] | None:
+    """As unpacker, but for an E2E message the function first checks the frame's CRC
+    (lcptools.dbc.check) and returns None when it is wrong."""
+    lay = layout_by_id(frame_id)
+    return None if lay is None else _compile_unpack(lay, check_e2e=lay.data_id is not None)
+
+
+def _compile_unpack(lay: Layout, check_e2e: bool) -> Callable[[bytes], Any]:
+    """One generated function per layout: each signal one shift-and-mask expression,
+    sign-extended by (raw ^ sign_bit) - sign_bit, scaled with cantools' own scale and
+    offset objects (raw * scale + offset, their types kept), so the values are cantools'."""
+    lines = ["def unpack(p):"]
+    if check_e2e:
+        assert lay.data_id is not None
+        lines.append(f"    x = {_crc_start(lay.data_id)}")
+        lines += [f"    x = _T[x ^ p[{k}]]" for k in range(1, 8)]
+        lines.append("    if x ^ 255 != p[0]: return None")
+    lines.append("    w = _from(p, 'little')")
+    items = []
+    for s in lay.signals:
+        raw = f"((w >> {s.start}) & {s.mask})"
+        if s.sign_bit:
+            raw = f"(({raw} ^ {s.sign_bit}) - {s.sign_bit})"
+        items.append(f"{s.name!r}: " + (f"{raw} * {s.scale!r} + {s.offset!r}" if s.kind == _LINEAR else raw))
+    lines.append("    return {" + ", ".join(items) + "}")
+    env: dict[str, Any] = {"_T": _CRC8, "_from": int.from_bytes}
+    exec("\n".join(lines), env)  # noqa: S102 - our own layout constants only
+    return cast(Callable[[bytes], Any], env["unpack"])

@@ -18,7 +18,7 @@ from typing import Any, Callable
 import can
 
 from lcptools.dbc import check, data_id, database, decode_signals, every_ticks, pattern_layout
-from lcptools.fastcodec import unpacker
+from lcptools.fastcodec import checked_unpacker
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
 from lcptools.secoc import Signer
@@ -119,10 +119,14 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
         if lay is None:
             continue  # not in the DBC, our own frames looped back, or another sender
         name, did, unpack = lay
-        if did is not None and not check(did, payload):
+        if unpack is not None and len(payload) == 8:
+            sig = unpack(payload)  # None: bad CRC (checked inside)
+        elif did is None or check(did, payload):
+            sig = decode_signals(database().get_message_by_frame_id(fid), payload)
+        else:
+            sig = None
+        if sig is None:
             raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {name}")
-        sig = unpack(payload) if unpack is not None and len(payload) == 8 else \
-            decode_signals(database().get_message_by_frame_id(fid), payload)
         if name == "LCP_PREVIEW":
             got["preview"][int(sig["Point"])] = sig
         elif name == "LCP_PATTERN":
@@ -137,12 +141,12 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
 
 
 @lru_cache(maxsize=None)
-def _rx_fast(frame_id: int) -> tuple[str, int | None, Callable[[bytes], dict[str, Any]] | None] | None:
+def _rx_fast(frame_id: int) -> tuple[str, int | None, Callable[[bytes], dict[str, Any] | None] | None] | None:
     lay = _rx_layout(frame_id)
     if lay is None:
         return None
     msg, did = lay
-    return msg.name, did, unpacker(frame_id) if msg.length == 8 else None
+    return msg.name, did, checked_unpacker(frame_id) if msg.length == 8 else None
 
 
 @lru_cache(maxsize=None)
