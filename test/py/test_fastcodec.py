@@ -126,3 +126,26 @@ def test_frame_source_ticks_equal_the_encoder() -> None:
         want.append(enc.encode("SIM_SYNC", {"Tick": k}))
         assert got == want, k
     assert src.enc.saturated == enc.saturated
+
+
+@pytest.mark.parametrize("name", ["LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2", "LCP_ALIVE", "LCP_PATTERN"])
+def test_checked_unpack_rejects_a_bad_crc(name: str) -> None:
+    from lcptools.dbc import check
+    from lcptools.fastcodec import checked_unpacker
+
+    msg = database().get_message_by_name(name)
+    unpack, checked = unpacker(msg.frame_id), checked_unpacker(msg.frame_id)
+    assert unpack is not None and checked is not None
+    lay = layout(name)
+    rng = random.Random(name)
+    seen_bad = seen_good = 0
+    for _ in range(400):
+        payload = bytearray(rng.getrandbits(8) for _ in range(8))
+        if lay.data_id is not None and rng.random() < 0.5:
+            payload[0] = frame_crc_reference(lay.data_id, bytes(payload))
+        good = lay.data_id is None or check(lay.data_id, bytes(payload))
+        got = checked(bytes(payload))
+        assert got == (unpack(bytes(payload)) if good else None)
+        seen_good += good
+        seen_bad += not good
+    assert seen_good and (seen_bad or lay.data_id is None)
