@@ -66,6 +66,8 @@ def _load(path: Path) -> Any:
 class InprocBus(can.BusABC):
     #: The bridge's fast path: frames as (id, payload), a tick's frames at once.
     binary = True
+    #: The whole answer of a tick is there when send_frames returns (loop.wait_frames).
+    answers_at_once = True
 
     def __init__(self, channel: Any = "lcp0", preset: str = "dev", config: str | Path | None = None,
                  lib: str | Path | None = None, **kwargs: Any) -> None:
@@ -82,30 +84,34 @@ class InprocBus(can.BusABC):
         self.stderr_text = ""
         super().__init__(channel=channel, **kwargs)
 
-    def _feed(self, syncs: int) -> None:
+    def _feed(self, syncs: int, data: bytes | None = None) -> None:
+        """Run the ECU on the records collected (or on data, when given: a tick's records)."""
         if self._closed:
             raise InprocError("the in-process ECU is closed")
         need = BIN_RECORD.size * _OUT_PER_SYNC * max(1, syncs)
         if len(self._out) < need:
             self._out = ctypes.create_string_buffer(need)
-        data = bytes(self._in)
+        if data is None:
+            data = bytes(self._in)
+            del self._in[:]
         n = self._lib.lcp_inproc_feed(data, len(data) // BIN_RECORD.size, self._out, len(self._out) // BIN_RECORD.size)
-        del self._in[:]
         if n < 0:
             raise InprocError("the in-process ECU is not open")
-        for _t, fid, dlc, _flags, _res, payload in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size)):
-            self._frames.append((fid, payload[:dlc]))
+        self._frames.extend((fid, payload[:dlc]) for _t, fid, dlc, _f, _r, payload
+                            in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size)))
 
     def send_frames(self, frames: list[tuple[int, bytes]], t_s: float) -> None:
         """A tick's frames (id, payload) stamped t_s; the ECU runs on them at SIM_SYNC."""
         t_us = round(t_s * 1e6)
-        pack, buf = BIN_RECORD.pack, self._in
-        syncs = 0
-        for fid, data in frames:
-            buf += pack(t_us, fid, len(data), 0, 0, data)
-            syncs += fid == SIM_SYNC_ID
-        if syncs:
-            self._feed(syncs)
+        pack = BIN_RECORD.pack
+        data = b"".join([pack(t_us, fid, len(d), 0, 0, d) for fid, d in frames])
+        syncs = sum(1 for fid, _ in frames if fid == SIM_SYNC_ID)
+        if self._in or not syncs:
+            self._in += data  # after frames sent one by one, or before the tick's SIM_SYNC
+            if syncs:
+                self._feed(syncs)
+        else:
+            self._feed(syncs, data)
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         flags = (BIN_EFF if msg.is_extended_id else 0) | (BIN_RTR if msg.is_remote_frame else 0) | \
@@ -120,7 +126,7 @@ class InprocBus(can.BusABC):
         so nothing comes later (waits out timeout, as a quiet bus does)."""
         if self._frames:
             return self._frames.popleft()
-        if timeout:
+        if timeout:  # 0: a poll
             time.sleep(timeout)
         return None
 

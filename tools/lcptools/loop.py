@@ -97,9 +97,18 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
     precomputed layouts (lcptools.fastcodec, cantools' values to the last bit)."""
     got: dict[str, Any] = {"preview": {}, "pattern": {}}
     slow = tick % SLOW_EVERY == 0
+    recv = bus.recv_frame
+    if getattr(bus, "answers_at_once", False):
+        # The frames the bus has now, without a clock read per frame (InprocBus: the
+        # whole answer is there once the tick's frames went in); what is left after a
+        # complete answer stays for the next call, as on a stream.
+        fr = recv(0)
+        while fr is not None:
+            if _take(got, tick, fr[0], fr[1], slow):
+                return got
+            fr = recv(0)
     deadline = time.monotonic() + timeout_s
     quiet_since = time.monotonic()
-    recv = bus.recv_frame
     while True:
         left = deadline - time.monotonic()
         if left <= 0:
@@ -114,30 +123,34 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
                     stats["resends"] = stats.get("resends", 0) + 1
             continue
         quiet_since = time.monotonic()
-        fid, payload = fr
-        lay = _rx_fast(fid)
-        if lay is None:
-            continue  # not in the DBC, our own frames looped back, or another sender
-        name, did, unpack = lay
-        if unpack is not None and len(payload) == 8:
-            sig = unpack(payload)  # None: bad CRC (checked inside)
-        elif did is None or check(did, payload):
-            sig = decode_signals(database().get_message_by_frame_id(fid), payload)
-        else:
-            sig = None
-        if sig is None:
-            raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {name}")
-        if name == "LCP_PREVIEW":
-            got["preview"][int(sig["Point"])] = sig
-        elif name == "LCP_PATTERN":
-            got["pattern"][int(sig["Group"])] = sig
-        else:
-            got[name] = sig
-        if name == "LCP_STATUS2" and sig["Tick"] != tick:
-            raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
-        if "LCP_STATUS2" in got and "LCP_STATUS" in got and "LCP_COMMAND" in got \
-                and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
+        if _take(got, tick, fr[0], fr[1], slow):
             return got
+
+
+def _take(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) -> bool:
+    """One received frame into got (wait_outputs' checks); True when the tick's answer is complete."""
+    lay = _rx_fast(fid)
+    if lay is None:
+        return False  # not in the DBC, our own frames looped back, or another sender
+    name, did, unpack = lay
+    if unpack is not None and len(payload) == 8:
+        sig = unpack(payload)  # None: bad CRC (checked inside)
+    elif did is None or check(did, payload):
+        sig = decode_signals(database().get_message_by_frame_id(fid), payload)
+    else:
+        sig = None
+    if sig is None:
+        raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {name}")
+    if name == "LCP_PREVIEW":
+        got["preview"][int(sig["Point"])] = sig
+    elif name == "LCP_PATTERN":
+        got["pattern"][int(sig["Group"])] = sig
+    else:
+        got[name] = sig
+    if name == "LCP_STATUS2" and sig["Tick"] != tick:
+        raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
+    return "LCP_STATUS2" in got and "LCP_STATUS" in got and "LCP_COMMAND" in got \
+        and (not slow or PATTERN_GROUPS - 1 in got["pattern"])
 
 
 @lru_cache(maxsize=None)
