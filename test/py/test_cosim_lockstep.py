@@ -23,6 +23,7 @@ from lcptools.sumo import bridge, metrics, worldfile
 from lcptools.sumo.episode import NET_CACHE
 
 HIGHWAY = ROOT / "tools" / "sumo" / "highway.yaml"
+FAULTS = ROOT / "tools" / "sumo" / "highway_faults.yaml"
 #: Short, dense, and through the lane change (request at 5 s, lateral motion ~5.5..10 s).
 OVER = {"traffic.flow_vph_per_lane": 2000, "duration_s": 11}
 TIMING = ("wall_s", "x_real_time", "sumo_share", "ecu_share")
@@ -36,9 +37,9 @@ def _factory(kind: str):
     return make
 
 
-def _run(kind: str, seed: int) -> tuple[bridge.Episode, dict[str, Any]]:
-    world = worldfile.load(HIGHWAY, OVER)
-    ep = bridge.run_episode(world, seed, driver="lcp", cache=NET_CACHE, bus_factory=_factory(kind))
+def _run(kind: str, seed: int, path: Path = HIGHWAY, key: str | None = None) -> tuple[bridge.Episode, dict[str, Any]]:
+    world = worldfile.load(path, OVER)
+    ep = bridge.run_episode(world, seed, driver="lcp", cache=NET_CACHE, bus_factory=_factory(kind), secoc_key=key)
     m = metrics.episode_metrics(ep)
     for k in TIMING:
         m.pop(k, None)
@@ -49,12 +50,22 @@ def test_inproc_library_is_built() -> None:
     assert inproc.library().exists(), "liblcp_ecu_inproc.so is built beside lcp-ecu (firmware_sim/CMakeLists.txt)"
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_episode_identical_on_candump_binary_and_inproc(seed: int) -> None:
-    ref_ep, ref_m = _run("candump", seed)
+@pytest.mark.parametrize("seed, world, secoc", [(1, HIGHWAY, False), (2, HIGHWAY, False), (3, FAULTS, False),
+                                               (4, HIGHWAY, True)])
+def test_episode_identical_on_candump_binary_and_inproc(tmp_path: Path, seed: int, world: Path, secoc: bool) -> None:
+    key = None
+    if secoc:  # authenticated inputs: the key in lcp-ecu's config, SecOC frames on the bus
+        kf = tmp_path / "secoc.key"
+        kf.write_text("00112233445566778899aabbccddeeff\n")
+        kf.chmod(0o600)
+        key = str(kf)
+    ref_ep, ref_m = _run("candump", seed, world, key)
     assert ref_m["lc_completed"] or ref_ep.rows[-1]["segment"] > 0, "the episode reaches the lane change"
+    if world == FAULTS:
+        assert any(k.startswith("faults") or "lost" in k or "ghost" in k for k in ref_ep.stats), ref_ep.stats
     for kind in ("binary", "inproc"):
-        ep, m = _run(kind, seed)
+        ep, m = _run(kind, seed, world, key)
+        assert ep.stats == ref_ep.stats
         assert len(ep.rows) == len(ref_ep.rows)
         for a, b in zip(ref_ep.rows, ep.rows):
             assert a == b or _nan_equal(a, b), (kind, a["tick"])

@@ -99,7 +99,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--driver", choices=["lcp", "sumo", "both"], default="both",
                    help="who drives the host (default both: lcp and SUMO's driver on the same traffic)")
     p.add_argument("--transport", choices=["stream", "socketcan"], default="stream",
-                   help="stream: lcp-ecu on pipes in lockstep (default); socketcan: lcp-ecu on --iface")
+                   help="stream: lcp-ecu in lockstep, one tick per SUMO step (default; --lockstep says how); "
+                   "socketcan: lcp-ecu on --iface")
     p.add_argument("--lockstep", choices=["inproc", "binary", "candump"], default="inproc",
                    help="how the stream transport reaches lcp-ecu: inproc = its core in the episode's process "
                    "(liblcp_ecu_inproc.so beside lcp-ecu; the pipes when that is not built), binary or candump = "
