@@ -15,32 +15,27 @@
 
 #include "config_file.h"
 #include "ecu.h"
+#include "inproc.h"
 #include "transport.h"
 
-static lcp_ecu_t g_ecu;
-static int g_open;
-static uint64_t g_period_us;
-static uint32_t g_last_sync;
-static int g_have_sync;
-static lcp_tx_frame_t g_last[LCP_TX_MAX_FRAMES];
-static unsigned g_last_n;
-static uint64_t g_last_t_us;
+static lcp_ecu_t s_ecu;
+static int s_open;
+static uint64_t s_period_us;
+static uint32_t s_last_sync;
+static int s_have_sync;
+static unsigned s_last_n;
+static uint64_t s_last_t_us;
 /* What lcp-ecu prints at start (the key in use), given back with the summary. */
-static char g_start_note[LCP_CONFIG_PATH_MAX + 96];
+static char s_start_note[LCP_CONFIG_PATH_MAX + 96];
 
-/* The ABI version of this file's functions (checked by the loader). */
 int lcp_inproc_version(void)
 {
     return 1;
 }
 
-/**
- * Start the ECU with an optional config file (NULL: defaults), as lcp-ecu does at start.
- * @return 0, or -1 with a one-line reason in msg (config rejected, key unreadable, already open).
- */
 int lcp_inproc_open(const char *config, char *msg, size_t msg_len)
 {
-    if (g_open) {
+    if (s_open) {
         snprintf(msg, msg_len, "the in-process ECU is already open in this process");
         return -1;
     }
@@ -69,8 +64,8 @@ int lcp_inproc_open(const char *config, char *msg, size_t msg_len)
         snprintf(msg, msg_len, "%s: secoc.state_file needs lcp-ecu as a process (use the pipe transport)", name);
         return -1;
     }
-    memset(&g_ecu, 0, sizeof g_ecu);
-    if (lcp_ecu_init(&g_ecu, &cfg, &fopts, period_ms * 1000u, 1) != 0) {
+    memset(&s_ecu, 0, sizeof s_ecu);
+    if (lcp_ecu_init(&s_ecu, &cfg, &fopts, period_ms * 1000u, 1) != 0) {
         snprintf(msg, msg_len, "planner config rejected (period %u ms)", period_ms);
         return -1;
     }
@@ -81,24 +76,24 @@ int lcp_inproc_open(const char *config, char *msg, size_t msg_len)
             snprintf(msg, msg_len, "%s: %s", name, kmsg);
             return -1;
         }
-        int r = lcp_ecu_set_key(&g_ecu, key, 0);
+        int r = lcp_ecu_set_key(&s_ecu, key, 0);
         mbedtls_platform_zeroize(key, sizeof key);
         if (r != 0) {
             snprintf(msg, msg_len, "mbedTLS cannot set up AES-128-CMAC");
             return -1;
         }
     }
-    g_start_note[0] = '\0';
+    s_start_note[0] = '\0';
     if (fopts.secoc_key_file[0] != '\0') {
-        snprintf(g_start_note, sizeof g_start_note, "lcp-ecu: input authentication required (key from %s, trips from 0)\n",
+        snprintf(s_start_note, sizeof s_start_note, "lcp-ecu: input authentication required (key from %s, trips from 0)\n",
                  fopts.secoc_key_file);
     }
-    g_period_us = (uint64_t)period_ms * 1000u;
-    g_last_sync = 0;
-    g_have_sync = 0;
-    g_last_n = 0;
-    g_last_t_us = 0;
-    g_open = 1;
+    s_period_us = (uint64_t)period_ms * 1000u;
+    s_last_sync = 0;
+    s_have_sync = 0;
+    s_last_n = 0;
+    s_last_t_us = 0;
+    s_open = 1;
     return 0;
 }
 
@@ -112,7 +107,7 @@ static size_t emit(const lcp_tx_frame_t *f, unsigned n, uint64_t t_us, uint8_t *
         fr.dlc = 8;
         memcpy(fr.data, f[i].data, 8);
         lcp_bin_encode(out + at * LCP_BIN_RECORD_BYTES, t_us, &fr);
-        g_ecu.frames_out++;
+        s_ecu.frames_out++;
     }
     return at;
 }
@@ -124,49 +119,49 @@ static size_t emit(const lcp_tx_frame_t *f, unsigned n, uint64_t t_us, uint8_t *
  */
 long lcp_inproc_feed(const uint8_t *in, size_t n, uint8_t *out, size_t cap)
 {
-    if (!g_open) {
+    if (!s_open) {
         return -1;
     }
+    static lcp_tx_frame_t last[LCP_TX_MAX_FRAMES]; /* the last tick's answer, for a repeated sync */
     size_t at = 0;
     for (size_t k = 0; k < n; ++k) {
         lcp_frame_t f;
         uint64_t t_us;
         if (lcp_bin_decode(in + k * LCP_BIN_RECORD_BYTES, &f, &t_us) != 0) {
-            g_ecu.rx_errors++;
+            s_ecu.rx_errors++;
             continue;
         }
         if (f.flags & (LCP_FRAME_ERR | LCP_FRAME_FD | LCP_FRAME_RTR | LCP_FRAME_EFF)) {
             if (f.flags & LCP_FRAME_ERR) {
-                g_ecu.rx_errors++;
+                s_ecu.rx_errors++;
             }
             continue;
         }
         /* Bus clock: frames belong to the tick of the next sync; time = tick * period. */
-        uint64_t now = g_have_sync ? (uint64_t)(g_last_sync + 1u) * g_period_us : 0u;
-        lcp_rx_result_t r = lcp_ecu_on_frame(&g_ecu, f.id, f.dlc, f.data, now);
+        uint64_t now = s_have_sync ? (uint64_t)(s_last_sync + 1u) * s_period_us : 0u;
+        lcp_rx_result_t r = lcp_ecu_on_frame(&s_ecu, f.id, f.dlc, f.data, now);
         if (r == LCP_RX_SYNC_REPEAT) {
-            at = emit(g_last, g_last_n, g_last_t_us, out, at, cap);
+            at = emit(last, s_last_n, s_last_t_us, out, at, cap);
         }
         if (r == LCP_RX_SYNC_TICK) {
-            uint32_t st = g_ecu.rx.sync_tick;
-            if (!g_have_sync) {
-                lcp_rx_rebase(&g_ecu.rx, (uint64_t)st * g_period_us);
-                g_have_sync = 1;
+            uint32_t st = s_ecu.rx.sync_tick;
+            if (!s_have_sync) {
+                lcp_rx_rebase(&s_ecu.rx, (uint64_t)st * s_period_us);
+                s_have_sync = 1;
             }
-            g_last_sync = st;
-            uint64_t t = (uint64_t)st * g_period_us;
-            g_last_n = lcp_ecu_tick(&g_ecu, t, st, g_last);
-            g_last_t_us = t;
-            at = emit(g_last, g_last_n, t, out, at, cap);
+            s_last_sync = st;
+            uint64_t t = (uint64_t)st * s_period_us;
+            s_last_n = lcp_ecu_tick(&s_ecu, t, st, last);
+            s_last_t_us = t;
+            at = emit(last, s_last_n, t, out, at, cap);
         }
     }
     return (long)at;
 }
 
-/** Stop: the summary lcp-ecu prints at exit goes to buf (NUL-terminated, cut at len). */
 void lcp_inproc_close(char *buf, size_t len)
 {
-    if (!g_open) {
+    if (!s_open) {
         if (len > 0u) {
             buf[0] = '\0';
         }
@@ -174,10 +169,10 @@ void lcp_inproc_close(char *buf, size_t len)
     }
     FILE *f = fmemopen(buf, len, "w");
     if (f != NULL) {
-        fputs(g_start_note, f);
-        lcp_ecu_summary(f, &g_ecu);
+        fputs(s_start_note, f);
+        lcp_ecu_summary(f, &s_ecu);
         fclose(f);
     }
-    lcp_ecu_free(&g_ecu);
-    g_open = 0;
+    lcp_ecu_free(&s_ecu);
+    s_open = 0;
 }

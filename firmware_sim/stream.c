@@ -99,7 +99,8 @@ int lcp_stream_format(char *buf, size_t n, uint64_t t_us, const char *iface, con
 static void put_le(uint8_t *p, uint64_t v, unsigned n)
 {
     for (unsigned i = 0; i < n; ++i) {
-        p[i] = (uint8_t)(v >> (8u * i));
+        const unsigned shift = 8u * i;
+        p[i] = (uint8_t)(v >> shift);
     }
 }
 
@@ -107,7 +108,8 @@ static uint64_t get_le(const uint8_t *p, unsigned n)
 {
     uint64_t v = 0;
     for (unsigned i = 0; i < n; ++i) {
-        v |= (uint64_t)p[i] << (8u * i);
+        const unsigned shift = 8u * i;
+        v |= (uint64_t)p[i] << shift;
     }
     return v;
 }
