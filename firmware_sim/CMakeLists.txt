@@ -16,10 +16,11 @@ target_link_libraries(lcp-ecu PRIVATE lcp_ecu_core lcp_flags)
 target_compile_definitions(lcp-ecu PRIVATE LCP_VERSION_STRING="${PROJECT_VERSION}")
 
 # The same ECU core as a shared library for in-process lockstep (inproc.c, loaded by
-# tools/lcptools/inproc.py): host builds without sanitizers (Python loads it), position-
-# independent code of the core.
-if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ AND NOT LCP_SANITIZE)
-  set_property(TARGET lcp lcp_dbc lcp_ecu_core PROPERTY POSITION_INDEPENDENT_CODE ON)
+# tools/lcptools/inproc.py): host builds without sanitizers (Python loads it). The core's
+# objects are linked as they are built for lcp-ecu: position-independent because the
+# compiler builds PIE by default (Debian's gcc), so lcp-ecu's code is not changed for it.
+execute_process(COMMAND ${CMAKE_C_COMPILER} -v ERROR_VARIABLE LCP_CC_V OUTPUT_QUIET)
+if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ AND LCP_SANITIZE STREQUAL "none" AND LCP_CC_V MATCHES "enable-default-pie")
   # mbedTLS's static archive is not position-independent: its shared library comes first,
   # so no member of the archive is linked in.
   find_library(MBEDCRYPTO_SHARED NAMES libmbedcrypto.so REQUIRED)
