@@ -18,6 +18,7 @@ from typing import Any, Callable
 import can
 
 from lcptools.dbc import check, data_id, database, decode_signals, every_ticks, pattern_layout
+from lcptools.fastcodec import checked_unpacker
 from lcptools.frames import FrameSource
 from lcptools.scenario import Scenario
 from lcptools.secoc import Signer
@@ -87,6 +88,78 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
         done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
         if done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
             return got
+
+
+def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
+                stats: dict[str, int] | None = None) -> dict[str, Any]:
+    """wait_outputs for a bus with recv_frame (StreamBus, RecordingBus): the same answer,
+    the same checks and recovery, with frames as (id, payload) and decoded with the
+    precomputed layouts (lcptools.fastcodec, cantools' values to the last bit)."""
+    got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    slow = tick % SLOW_EVERY == 0
+    recv = bus.recv_frame
+    if getattr(bus, "answers_at_once", False):
+        # The frames the bus has now, without a clock read per frame (InprocBus: the
+        # whole answer is there once the tick's frames went in); what is left after a
+        # complete answer stays for the next call, as on a stream.
+        fr = recv(0)
+        while fr is not None:
+            if _take(got, tick, fr[0], fr[1], slow):
+                return got
+            fr = recv(0)
+    deadline = time.monotonic() + timeout_s
+    quiet_since = time.monotonic()
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
+                            f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
+        fr = recv(min(left, 0.5))
+        if fr is None:
+            if resend is not None and time.monotonic() - quiet_since >= RESEND_AFTER_S:
+                resend()
+                quiet_since = time.monotonic()
+                if stats is not None:
+                    stats["resends"] = stats.get("resends", 0) + 1
+            continue
+        quiet_since = time.monotonic()
+        if _take(got, tick, fr[0], fr[1], slow):
+            return got
+
+
+def _take(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) -> bool:
+    """One received frame into got (wait_outputs' checks); True when the tick's answer is complete."""
+    lay = _rx_fast(fid)
+    if lay is None:
+        return False  # not in the DBC, our own frames looped back, or another sender
+    name, did, unpack = lay
+    if unpack is not None and len(payload) == 8:
+        sig = unpack(payload)  # None: bad CRC (checked inside)
+    elif did is None or check(did, payload):
+        sig = decode_signals(database().get_message_by_frame_id(fid), payload)
+    else:
+        sig = None
+    if sig is None:
+        raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {name}")
+    if name == "LCP_PREVIEW":
+        got["preview"][int(sig["Point"])] = sig
+    elif name == "LCP_PATTERN":
+        got["pattern"][int(sig["Group"])] = sig
+    else:
+        got[name] = sig
+    if name == "LCP_STATUS2" and sig["Tick"] != tick:
+        raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
+    return "LCP_STATUS2" in got and "LCP_STATUS" in got and "LCP_COMMAND" in got \
+        and (not slow or PATTERN_GROUPS - 1 in got["pattern"])
+
+
+@lru_cache(maxsize=None)
+def _rx_fast(frame_id: int) -> tuple[str, int | None, Callable[[bytes], dict[str, Any] | None] | None] | None:
+    lay = _rx_layout(frame_id)
+    if lay is None:
+        return None
+    msg, did = lay
+    return msg.name, did, checked_unpacker(frame_id) if msg.length == 8 else None
 
 
 @lru_cache(maxsize=None)

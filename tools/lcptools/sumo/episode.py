@@ -32,6 +32,10 @@ class Job:
     driver: str = "lcp"  # lcp | sumo
     overrides: dict[str, Any] = field(default_factory=dict)
     transport: str = "stream"
+    #: How the stream transport reaches lcp-ecu: "inproc" (its core in this process,
+    #: lcptools.inproc), "binary" or "candump" (lcp-ecu as a process on pipes, its
+    #: binary records or candump -l lines). The episode is the same on all three.
+    lockstep: str = "inproc"
     iface: str = "vcan0"
     preset: str = "dev"
     out: str | None = None  # folder for JSON and plots, or None
@@ -80,6 +84,7 @@ class _SocketcanEcu:
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one episode and return its metrics (plus the files written)."""
+    from lcptools import inproc
     from lcptools.streambus import StreamBus
     from lcptools.sumo import bridge, metrics, worldfile
 
@@ -91,8 +96,17 @@ def run_job(job: Job) -> dict[str, Any]:
     extra = ["--record-inputs", job.record_inputs] if job.record_inputs else []
 
     def factory(cfg: Path | None) -> Any:
-        inner: Any = (_SocketcanEcu(job.iface, cfg, job.preset, extra) if job.transport == "socketcan"
-                      else StreamBus(ecu=ecu_binary(job.preset), config=cfg, ecu_args=extra))
+        inner: Any
+        if job.transport == "socketcan":
+            inner = _SocketcanEcu(job.iface, cfg, job.preset, extra)
+        elif job.lockstep == "inproc" and not extra and inproc.library(job.preset).exists():
+            # the in-process core takes no command line: a recording runs lcp-ecu itself
+            inner = inproc.InprocBus(preset=job.preset, config=cfg)
+        else:
+            inner = StreamBus(ecu=ecu_binary(job.preset), config=cfg, ecu_args=extra,
+                              binary=job.lockstep == "binary")
+        if job.out is None or not job.artifacts:
+            return inner  # nothing is written: no frame log to keep
         recorded.append(RecordingBus(inner))
         return recorded[-1]
 
