@@ -60,6 +60,11 @@ def test_vm_needs_a_command() -> None:
     assert r.returncode == 2 and "give a command" in r.stderr
 
 
+def test_vm_forward_needs_a_port() -> None:
+    r = run("vm", "--forward", "70000", "--", "true", timeout=60)
+    assert r.returncode == 2 and r.stderr.strip() == "lcp vm: --forward 70000: a TCP port is 1..65535"
+
+
 def test_help_lists_every_subcommand() -> None:
     r = run("--help")
     assert r.returncode == 0

@@ -18,6 +18,9 @@ def _add_vm(sub) -> None:
                    help="tcg (software emulation, default; env LCP_VM_ACCEL) or kvm")
     p.add_argument("--mem", type=int, default=2048, help="guest memory in MiB (default 2048)")
     p.add_argument("-v", "--verbose", action="store_true", help="print the exit code and duration")
+    p.add_argument("--forward", type=int, action="append", metavar="PORT",
+                   help="forward TCP PORT on the host's 127.0.0.1 to the guest (repeatable; e.g. 8765 for "
+                   "`lcp monitor --host 0.0.0.0` inside)")
     p.add_argument("cmd", nargs=argparse.REMAINDER, help="-- CMD [ARGS...]")
 
 

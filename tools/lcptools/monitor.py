@@ -112,7 +112,7 @@ class Live:
     """The publisher on a context served over WebSocket, the bus scene, the terminal view."""
 
     def __init__(self, *, host: str, port: int | None, view: TerminalView | None,
-                 wait_client: bool = False) -> None:
+                 wait_client: bool = False, backlog: int = 16384) -> None:
         import foxglove
 
         self.ctx = foxglove.Context()
@@ -120,6 +120,9 @@ class Live:
         self.scene = BusScene(self.pub)
         self.view = view
         self.subscribed = threading.Event()
+        #: The (client, channel) subscriptions open now; `_subs_changed` is notified on each change.
+        self._subs: set[tuple[int, int]] = set()
+        self._subs_changed = threading.Condition()
         self.server = None
         self.last_state: SceneState | None = None
         self.sim_t: float | None = None
@@ -132,10 +135,20 @@ class Live:
 
             class Listener(ServerListener):  # the protocol's defaults for every other callback
                 def on_subscribe(self, client: Any, channel: Any) -> None:
+                    with live._subs_changed:
+                        live._subs.add((client.id, channel.id))
+                        live._subs_changed.notify_all()
                     live.subscribed.set()
 
+                def on_unsubscribe(self, client: Any, channel: Any) -> None:  # also on a disconnect
+                    with live._subs_changed:
+                        live._subs.discard((client.id, channel.id))
+                        live._subs_changed.notify_all()
+
+            # The server drops a client's oldest message once `backlog` wait for it: a slow link
+            # (a forwarded port into the VM) or a monitor catching up after a stall must not.
             self.server = foxglove.start_server(name="lcp monitor", host=host, port=port, context=self.ctx,
-                                                server_listener=Listener())
+                                                server_listener=Listener(), message_backlog_size=backlog)
         self.wait_client = wait_client
         self.host = host
 
@@ -144,13 +157,22 @@ class Live:
         host = "127.0.0.1" if self.host in ("0.0.0.0", "", "::") else self.host
         return f"ws://{host}:{self.server.port if self.server is not None else '-'}"
 
+    def until_clients_leave(self, max_s: float) -> None:
+        """Serve until every subscription has ended (each client has read what it wanted and
+        left), at most max_s seconds."""
+        end = time.monotonic() + max_s
+        with self._subs_changed:
+            while self._subs and time.monotonic() < end:
+                self._subs_changed.wait(timeout=end - time.monotonic())
+
     def frame(self, fr: Frame) -> None:
         st = self.scene.frame(fr)
         if st is not None:
             # A live scene at most every SCENE_EVERY_S of wall time: a viewer needs no more,
-            # and the bus topics keep every frame.
+            # and the bus topics keep every frame. None is built while nobody listens.
             now = time.monotonic()
-            if now - self._scene_wall >= SCENE_EVERY_S:
+            if now - self._scene_wall >= SCENE_EVERY_S and (self.pub.scene_ch.has_sinks()
+                                                             or self.pub.tf_ch.has_sinks()):
                 self.pub.scene(st, self.scene.geom)
                 self._scene_wall = now
             self.last_state = st
@@ -278,10 +300,13 @@ def _source_run(live: Live, scenario_path: str, preset: str, realtime: bool) -> 
 
 
 def main(args: Any) -> int:
+    if args.backlog < 1:
+        print(f"lcp monitor: --backlog must be at least 1, not {args.backlog}", file=sys.stderr)
+        return 2
     view = None if args.no_tui else TerminalView(sys.stdout)
     try:
         live = Live(host=args.host, port=None if args.no_ws else args.port, view=view,
-                    wait_client=args.wait_client)
+                    wait_client=args.wait_client, backlog=args.backlog)
     except Exception as e:  # the port is taken, or the address is not ours
         print(f"lcp monitor: cannot serve on {args.host}:{args.port}: {e}", file=sys.stderr)
         return 2
@@ -305,8 +330,11 @@ def main(args: Any) -> int:
         if view is not None:
             g = live.scene.geom
             view.show(live.pub, live.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m, force=True)
+        c = live.pub.counts
+        print(f"lcp monitor: published {c.get('/lcp/status', 0)} status, {c.get('/can/raw', 0)} frames, "
+              f"{c.get('/scene', 0)} scenes", file=sys.stderr, flush=True)
         if args.linger and live.server is not None:
-            time.sleep(args.linger)  # let clients read the last messages
+            live.until_clients_leave(args.linger)  # let the clients read the last messages
         return rc
     except KeyboardInterrupt:
         return 0
@@ -336,7 +364,10 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
     p.add_argument("--idle", type=float, default=None, metavar="S",
                    help="--iface: stop once the bus has been quiet for S seconds (after its first frame)")
-    p.add_argument("--linger", type=float, default=0.0, help="keep serving this many seconds after the source ends")
+    p.add_argument("--linger", type=float, default=0.0, metavar="S",
+                   help="after the source ends, keep serving until every client has left, at most S seconds")
+    p.add_argument("--backlog", type=int, default=16384, metavar="N",
+                   help="messages queued per client before the oldest is dropped (default 16384)")
     p.add_argument("--ready-file", metavar="PATH", help="write PATH once the source is open (and, with "
                    "--wait-client, a client has subscribed): a script can start the run then")
     p.set_defaults(func=main)

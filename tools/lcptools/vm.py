@@ -10,6 +10,9 @@ For kernels built without CAN (socket(PF_CAN) fails with EAFNOSUPPORT). The reci
   virtio, 9p and CAN (insmod in dependency order);
 * the host's root shared read-write over 9p and chrooted into, so the same paths,
   binaries and venv work inside; vcan0 is created with the host's iproute2;
+* no network, unless `--forward PORT` asks for one: QEMU's user network (restricted,
+  the guest reaches nothing outside) with the host's 127.0.0.1:PORT forwarded to the
+  guest's PORT (e.g. `lcp monitor --host 0.0.0.0` inside, Foxglove on the host);
 * software emulation (TCG) by default, because nested KVM hangs at boot here;
   `LCP_VM_ACCEL=kvm` (or --accel kvm) for machines where KVM works.
 
@@ -53,7 +56,13 @@ MODULES = [
     "kernel/drivers/net/can/vcan.ko",
     "kernel/net/can/can.ko",
     "kernel/net/can/can-raw.ko",
+    # virtio-net, for the ports `lcp vm --forward` forwards to the guest.
+    "kernel/net/core/failover.ko",
+    "kernel/drivers/net/net_failover.ko",
+    "kernel/drivers/net/virtio_net.ko",
 ]
+#: The guest's address on QEMU's user network (its default DHCP lease, set statically).
+GUEST_IP = "10.0.2.15/24"
 
 #: Environment variables carried into the guest (everything else is dropped so the
 #: guest run does not depend on the caller's shell).
@@ -98,6 +107,9 @@ ip link set lo up
 if ! ip link add dev vcan0 type vcan || ! ip link set up vcan0; then
     echo "lcp-vm: could not create vcan0 in the guest" >&2
     finish 97
+fi
+if ip link show eth0 >/dev/null 2>&1; then
+    ip link set eth0 up && ip addr add {guest_ip} dev eth0
 fi
 echo "lcp-vm: guest kernel $(uname -r), vcan0 up"
 cd {cwd} || {{ echo "lcp-vm: cannot enter {cwd} in the guest" >&2; finish 96; }}
@@ -246,8 +258,11 @@ def run(
     cpus: int = 2,
     cwd: Path | None = None,
     out=None,
+    forward: list[int] | None = None,
 ) -> int:
-    """Run `cmd` in the VM; stream its output to `out`; return its exit code.
+    """Run `cmd` in the VM; stream its output to `out`; return its exit code. Each TCP
+    port in `forward` on the host's 127.0.0.1 reaches the same port in the guest (QEMU
+    user network, restricted: the guest reaches nothing else).
 
     Raises VmError with a one-line reason when the VM itself fails.
     """
@@ -274,6 +289,7 @@ def run(
                 job=shlex.quote(str(job)),
                 cwd=shlex.quote(str(cwd)),
                 cmd=" ".join(shlex.quote(c) for c in cmd),
+                guest_ip=GUEST_IP,
             )
         )
         argv = [
@@ -284,6 +300,9 @@ def run(
             "-serial", "stdio",
             "-virtfs", "local,path=/,mount_tag=hostroot,security_model=passthrough,multidevs=remap",
         ]
+        if forward:
+            fwd = ",".join(f"hostfwd=tcp:127.0.0.1:{p}-:{p}" for p in forward)
+            argv += ["-netdev", f"user,id=n0,restrict=on,{fwd}", "-device", "virtio-net-pci,netdev=n0"]
         if accel == "kvm":
             argv += ["-accel", "kvm", "-cpu", "host"]
         else:
@@ -361,9 +380,14 @@ def main(args) -> int:
     if not cmd:
         print("lcp vm: give a command after --, e.g. `tools/lcp vm -- uname -r`", file=sys.stderr)
         return 2
+    forward = list(getattr(args, "forward", None) or [])
+    bad = [p for p in forward if not 1 <= p <= 65535]
+    if bad:
+        print(f"lcp vm: --forward {bad[0]}: a TCP port is 1..65535", file=sys.stderr)
+        return 2
     t0 = time.monotonic()
     try:
-        rc = run(cmd, timeout_s=args.timeout, accel=args.accel, mem_mb=args.mem)
+        rc = run(cmd, timeout_s=args.timeout, accel=args.accel, mem_mb=args.mem, forward=forward)
     except VmError as e:
         print(f"lcp vm: {e}", file=sys.stderr)
         return 125
