@@ -262,14 +262,18 @@ class Publisher:
         self.preview: dict[int, dict[str, Any]] = {}
 
     def _log(self, ch: Any, topic: str, msg: Any, t_s: float) -> None:
-        ch.log(msg, log_time=ns(t_s))
-        self.counts[topic] = self.counts.get(topic, 0) + 1
+        # Only where a sink takes it (a file always does; a live server once a client subscribed).
+        if ch.has_sinks():
+            ch.log(msg, log_time=ns(t_s))
+            self.counts[topic] = self.counts.get(topic, 0) + 1
 
     def frame(self, fr: Frame) -> dict[str, Any] | None:
         msg = _message_of(fr.frame_id)
-        self._log(self.raw_ch, "/can/raw", {
-            "t": fr.t_s, "id": fr.frame_id, "name": msg.name if msg is not None else "", "dir": "tx" if fr.tx else "rx",
-            "dlc": len(fr.data), "data": list(fr.data), "hex": fr.data.hex()}, fr.t_s)
+        if self.raw_ch.has_sinks():  # the frame's JSON is built only for a listener
+            self._log(self.raw_ch, "/can/raw", {
+                "t": fr.t_s, "id": fr.frame_id, "name": msg.name if msg is not None else "",
+                "dir": "tx" if fr.tx else "rx", "dlc": len(fr.data), "data": list(fr.data), "hex": fr.data.hex()},
+                fr.t_s)
         if msg is None:
             return None
         try:

@@ -128,6 +128,7 @@ class Live:
         self.sim_t: float | None = None
         self.t0 = time.monotonic()
         self._scene_wall = -math.inf
+        self.frames = 0
         if port is not None:
             from foxglove.websocket import ServerListener
 
@@ -166,6 +167,7 @@ class Live:
                 self._subs_changed.wait(timeout=end - time.monotonic())
 
     def frame(self, fr: Frame) -> None:
+        self.frames += 1
         st = self.scene.frame(fr)
         if st is not None:
             # A live scene at most every SCENE_EVERY_S of wall time: a viewer needs no more,
@@ -331,8 +333,8 @@ def main(args: Any) -> int:
             g = live.scene.geom
             view.show(live.pub, live.last_state, g.pieces[0][3] - g.pieces[0][2] + 1, g.lane_width_m, force=True)
         c = live.pub.counts
-        print(f"lcp monitor: published {c.get('/lcp/status', 0)} status, {c.get('/can/raw', 0)} frames, "
-              f"{c.get('/scene', 0)} scenes", file=sys.stderr, flush=True)
+        print(f"lcp monitor: published {c.get('/lcp/status', 0)} status, {c.get('/scene', 0)} scenes "
+              f"({live.frames} frames read)", file=sys.stderr, flush=True)
         if args.linger and live.server is not None:
             live.until_clients_leave(args.linger)  # let the clients read the last messages
         return rc
