@@ -81,3 +81,18 @@ def test_monitor_serves_the_status_while_a_scenario_runs(tmp_path: Path) -> None
         rows = list(csv.DictReader(f))
     assert [s["segment"] for _, s in status] == [int(x["segment"]) for x in rows]
     assert [s["behaviour_name"] for _, s in status][-1] == "NONE" and "MOTION" in {s["segment_name"] for _, s in status}
+
+
+def test_the_receive_queue_is_deepened_past_rmem_max() -> None:
+    """The monitor's CAN socket gets a queue of seconds of bus (beyond net.core.rmem_max as
+    root): the default holds well under a second, and a monitor in the emulated VM falls
+    behind for longer than that. (A UDP socket here: the option is the socket layer's.)"""
+    import socket
+
+    from lcptools.monitor import RCVBUF_BYTES, deepen_receive_queue
+
+    rmem_max = int(Path("/proc/sys/net/core/rmem_max").read_text())
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        got = deepen_receive_queue(s, RCVBUF_BYTES)
+    # The kernel doubles what it grants; without CAP_NET_ADMIN it caps at rmem_max.
+    assert got == 2 * (RCVBUF_BYTES if os.geteuid() == 0 else min(RCVBUF_BYTES, rmem_max))

@@ -19,6 +19,7 @@ from __future__ import annotations
 import io
 import math
 import re
+import socket
 import sys
 import threading
 import time
@@ -208,6 +209,23 @@ _SYNC_ID = 0x100
 RCVBUF_BYTES = 16 << 20
 
 
+#: Linux's SO_RCVBUFFORCE (asm-generic/socket.h); Python's socket module does not name it.
+SO_RCVBUFFORCE = 33
+
+
+def deepen_receive_queue(sock: socket.socket, want_bytes: int) -> int:
+    """Ask for a receive queue of want_bytes: beyond net.core.rmem_max with CAP_NET_ADMIN
+    (SO_RCVBUFFORCE), else up to rmem_max (SO_RCVBUF). Returns the queue the kernel
+    granted [bytes] (it doubles the request for its bookkeeping)."""
+    for opt in (getattr(socket, "SO_RCVBUFFORCE", SO_RCVBUFFORCE), socket.SO_RCVBUF):
+        try:
+            sock.setsockopt(socket.SOL_SOCKET, opt, want_bytes)
+            break
+        except OSError:  # not permitted: the capped option next
+            continue
+    return int(sock.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF))
+
+
 def _ready(path: str | None) -> None:
     if path:
         Path(path).write_text("ready\n")
@@ -222,18 +240,14 @@ def _source_iface(live: Live, iface: str, until: float, ready_file: str | None =
               f"or use --run / --candump)", file=sys.stderr)
         return 2
     # A deep receive queue: a view that falls behind for a while (a slow machine, the VM)
-    # catches up instead of losing frames (SO_RCVBUFFORCE as root, else up to rmem_max).
-    import socket as _socket
-
+    # catches up instead of losing frames; the default (net.core.rmem_default) holds
+    # well under a second of a busy bus.
     sock = getattr(bus, "socket", None)
     if sock is not None:
-        for opt in (getattr(_socket, "SO_RCVBUFFORCE", None), _socket.SO_RCVBUF):
-            try:
-                if opt is not None:
-                    sock.setsockopt(_socket.SOL_SOCKET, opt, RCVBUF_BYTES)
-                    break
-            except OSError:
-                continue
+        got = deepen_receive_queue(sock, RCVBUF_BYTES)
+        if got < RCVBUF_BYTES:
+            print(f"lcp monitor: {iface}: receive queue {got >> 10} KiB, not {RCVBUF_BYTES >> 10} KiB (run as root, "
+                  f"or raise net.core.rmem_max): a monitor that falls behind the bus loses frames", file=sys.stderr)
     _ready(ready_file)
     seen = False
     last = time.monotonic()
