@@ -160,11 +160,13 @@ def draw(all_sites: list[Mutant], src: Path, count: int, seed: int) -> list[Muta
     for m in all_sites:
         by_room.setdefault(m.room(src), []).append(m)
     rooms = [r for r in ROOMS if by_room[r]]
-    chosen = []
+    per_room = []
     for k, r in enumerate(rooms):
         n = count // len(rooms) + (1 if k < count % len(rooms) else 0)
-        chosen += rng.sample(by_room[r], min(n, len(by_room[r])))
-    return chosen
+        per_room.append(rng.sample(by_room[r], min(n, len(by_room[r]))))
+    # run order round-robin over the rooms: a partial run (the log) covers them evenly
+    return [m for rnd in range(max((len(p) for p in per_room), default=0)) for p in per_room if rnd < len(p)
+            for m in [p[rnd]]]
 
 
 def _prepare(work: Path) -> Path:
@@ -252,9 +254,13 @@ def main(args) -> int:
                 if not ok:
                     r.killed += 1
                     r.by_stage[name] = r.by_stage.get(name, 0) + 1
+                    if args.verbose:
+                        tqdm.write(f"  killed by {name}: {m.rel(src)}:{m.line + 1}: {m.op}", file=sys.stderr)
                     break
             else:
                 r.survived.append(m)
+                if args.verbose:
+                    tqdm.write(f"  SURVIVED: {m.rel(src)}:{m.line + 1}: {m.op}: {m.text}", file=sys.stderr)
         finally:
             m.path.write_text(text)
     subprocess.run(["cmake", "--build", str(build)], capture_output=True)
@@ -294,4 +300,5 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=1, help="random seed of the draw (default 1)")
     p.add_argument("--min-rate", type=float, default=None,
                    help="exit 1 when the overall kill rate is below this percentage")
+    p.add_argument("-v", "--verbose", action="store_true", help="print each mutant's fate as it is known")
     p.set_defaults(func=main)
