@@ -19,6 +19,7 @@ endfunction()
 
 lcp_unit_test(test_poly unit/test_poly.c)
 lcp_unit_test(test_math_edges unit/test_math_edges.c)
+lcp_unit_test(test_control_law unit/test_control_law.c)
 lcp_unit_test(test_grid unit/test_grid.c)
 lcp_unit_test(test_predict unit/test_predict.c)
 lcp_unit_test(test_collision unit/test_collision.c)
