@@ -59,6 +59,7 @@ ROOMS = ("control", "decide", "math", "plan", "rules", "segments", "world", "top
 SLOW = r"determinism|odometry|_float|example_minimal"
 #: never run: the ECU's own tests and the symbol check (no lib/ logic).
 NOT_LIB = r"test_ecu|test_fw_edges|test_secoc|forbidden"
+STAGE_NAMES = ("cmocka", "cmocka-slow", "golden", "closed-loop")
 PYTEST_STAGES = (("golden", ["test/py/test_stream_golden.py"]),
                  ("closed-loop", ["test/py/test_scenarios.py", "test/py/test_fault_matrix_bus.py"]))
 
@@ -221,7 +222,10 @@ def main(args) -> int:
     print("lcp mutate: copying the tree and building it once ...", flush=True)
     build = _prepare(work)
     src = work / "src"
-    stages = _stages(build, src)
+    stages = [st for st in _stages(build, src) if args.stages is None or st[0] in args.stages.split(",")]
+    if not stages:
+        print(f"lcp mutate: --stages names none of {', '.join(STAGE_NAMES)}", file=sys.stderr)
+        return 2
     limits = []
     for name, cmd, env in stages:
         ok, dt = _run(cmd, env, src, None)
@@ -269,7 +273,7 @@ def main(args) -> int:
 
 def _report(res: dict[str, Result], src: Path, drawn: int, n_sites: int, args, seconds: float) -> int:
     print(f"\nmutants: {drawn} drawn of {n_sites} sites (seed {args.seed}, stratified over {len(ROOMS)} rooms), "
-          f"{seconds:.0f} s")
+          f"stages {args.stages or ','.join(STAGE_NAMES)}, {seconds:.0f} s")
     print(f"{'room':<10} {'killed':>6} {'survived':>8} {'equiv':>5} {'stillborn':>9} {'kill rate':>9}   killed by stage")
     tk = ts = 0
     for room, r in res.items():
@@ -300,5 +304,8 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=1, help="random seed of the draw (default 1)")
     p.add_argument("--min-rate", type=float, default=None,
                    help="exit 1 when the overall kill rate is below this percentage")
+    p.add_argument("--stages", default=None,
+                   help="comma-separated subset of the kill pipeline (cmocka,cmocka-slow,golden,closed-loop; "
+                        "default all: the figure of docs/testing.md)")
     p.add_argument("-v", "--verbose", action="store_true", help="print each mutant's fate as it is known")
     p.set_defaults(func=main)
