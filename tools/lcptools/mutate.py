@@ -200,6 +200,13 @@ def _stages(build: Path, src: Path) -> list[tuple[str, list[str], dict]]:
     return out
 
 
+def _fast_targets(build: Path) -> list[str]:
+    """The executables of the fast cmocka stage (lcp_unit_test: target name = test name)."""
+    r = subprocess.run(["ctest", "--test-dir", str(build), "-N", "-E", f"{NOT_LIB}|{SLOW}"], capture_output=True,
+                       text=True, check=True)
+    return re.findall(r"Test\s+#\d+: (\S+)", r.stdout)
+
+
 def _run(cmd: list[str], env: dict, cwd: Path, timeout: float | None) -> tuple[bool, float]:
     """(passed, seconds); a timeout is a failure."""
     t0 = time.monotonic()
@@ -234,6 +241,7 @@ def main(args) -> int:
             return 2
         limits.append(max(20.0, 3.0 * dt))
         print(f"lcp mutate: unmutated {name} stage {dt:.1f} s (a mutant's limit {limits[-1]:.0f} s)", flush=True)
+    fast_targets = _fast_targets(build)
     all_sites = sites(src)
     chosen = draw(all_sites, src, args.count, args.seed)
     eq_keys = {(e.file, e.op, e.text): e for e in equivalent}
@@ -250,10 +258,20 @@ def main(args) -> int:
         lines[m.line] = ln[:m.col] + m.new + ln[m.col + len(m.old):]
         m.path.write_text("".join(lines))
         try:
-            if subprocess.run(["cmake", "--build", str(build)], capture_output=True).returncode != 0:
+            # the fast stage's executables first (one compile of the mutated file, relinks);
+            # the rest of the tree (the slow tests' own copies of lib/, lcp-ecu) only when
+            # the mutant gets past it
+            if subprocess.run(["cmake", "--build", str(build), "--target", *fast_targets],
+                              capture_output=True).returncode != 0:
                 r.stillborn += 1
                 continue
+            built_all = False
             for (name, cmd, env), limit in zip(stages, limits):
+                if name != "cmocka" and not built_all:
+                    built_all = True
+                    if subprocess.run(["cmake", "--build", str(build)], capture_output=True).returncode != 0:
+                        r.stillborn += 1
+                        break
                 ok, _ = _run(cmd, env, src, limit)
                 if not ok:
                     r.killed += 1
