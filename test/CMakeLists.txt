@@ -37,6 +37,7 @@ lcp_unit_test(test_input_ranges unit/test_input_ranges.c)
 lcp_unit_test(test_fsm unit/test_fsm.c)
 lcp_unit_test(test_state_edges unit/test_state_edges.c)
 lcp_unit_test(test_edges unit/test_edges.c)
+lcp_unit_test(test_small_edges unit/test_small_edges.c)
 lcp_unit_test(test_reasons unit/test_reasons.c)
 lcp_unit_test(test_decisions unit/test_decisions.c)
 

@@ -28,7 +28,9 @@ overall rate falls below it (the sample `lcp test` runs).
 from __future__ import annotations
 
 import os
+import filecmp
 import random
+import signal
 import re
 import shutil
 import subprocess
@@ -170,6 +172,18 @@ def draw(all_sites: list[Mutant], src: Path, count: int, seed: int) -> list[Muta
             for m in [p[rnd]]]
 
 
+PENDING = BUILD / "mutate" / "mutant-in-place"
+
+
+def _copy_changed(a: str, b: str) -> str:
+    """Copy a file whose content changed, with a new mtime (ninja rebuilds what depends
+    on it); an unchanged one is left alone (nothing rebuilt)."""
+    if os.path.exists(b) and filecmp.cmp(a, b, shallow=False):
+        return b
+    shutil.copyfile(a, b)
+    return b
+
+
 def _prepare(work: Path) -> Path:
     src = work / "src"
     if src.exists():
@@ -178,7 +192,13 @@ def _prepare(work: Path) -> Path:
                 shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
     ignore = shutil.ignore_patterns("build", ".venv", ".git", "out", "__pycache__", ".mypy_cache")
     src.mkdir(parents=True, exist_ok=True)
-    shutil.copytree(ROOT, src, ignore=ignore, dirs_exist_ok=True)
+    shutil.copytree(ROOT, src, ignore=ignore, dirs_exist_ok=True, copy_function=_copy_changed)
+    # a run stopped while a mutant was in place: that file's objects are the mutant's
+    if PENDING.exists():
+        stale = src / PENDING.read_text().strip()
+        if stale.exists():
+            stale.touch()
+        PENDING.unlink()
     if (ROOT / ".venv").exists() and not (src / ".venv").exists():
         (src / ".venv").symlink_to((ROOT / ".venv").resolve())
     build = src / "build" / "dev"
@@ -220,6 +240,9 @@ def _run(cmd: list[str], env: dict, cwd: Path, timeout: float | None) -> tuple[b
 
 def main(args) -> int:
     work = BUILD / "mutate"
+    # SIGTERM / SIGHUP end the run through the finally below (the mutated file restored)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, lambda *_: sys.exit(143))
     equivalent = load_equivalent()
     stale = stale_equivalent(ROOT, equivalent)
     if stale:
@@ -256,6 +279,7 @@ def main(args) -> int:
         lines = text.splitlines(keepends=True)
         ln = lines[m.line]
         lines[m.line] = ln[:m.col] + m.new + ln[m.col + len(m.old):]
+        PENDING.write_text(m.rel(src))
         m.path.write_text("".join(lines))
         try:
             # the fast stage's executables first (one compile of the mutated file, relinks);
@@ -285,6 +309,7 @@ def main(args) -> int:
                     tqdm.write(f"  SURVIVED: {m.rel(src)}:{m.line + 1}: {m.op}: {m.text}", file=sys.stderr)
         finally:
             m.path.write_text(text)
+            PENDING.unlink()
     subprocess.run(["cmake", "--build", str(build)], capture_output=True)
     return _report(res, src, len(chosen), len(all_sites), args, time.monotonic() - t0)
 
