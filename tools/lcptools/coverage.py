@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """Coverage of lib/ and firmware_sim/ from the coverage build (gcov, counted by gcovr),
-and the gate `lcp test` applies: lib/ lines >= 95 %, branches >= 90 %; firmware_sim/
+and the gate `lcp test` applies: lib/ lines >= 95 %, branches >= 95 %; firmware_sim/
 lines >= 90 %, branches >= 80 %. Everything that ran the coverage build counts: the
 cmocka suite, the Python tests (lcp-ecu through $LCP_ECU_PRESET=coverage) and the
 SocketCAN tests in the VM."""
@@ -14,7 +14,7 @@ from pathlib import Path
 
 from lcptools.paths import BUILD, ROOT, VENV_PYTHON
 
-GATES = {"lib/": (95.0, 90.0), "firmware_sim/": (90.0, 80.0)}
+GATES = {"lib/": (95.0, 95.0), "firmware_sim/": (90.0, 80.0)}
 
 
 @dataclass

@@ -15,7 +15,7 @@ Stages (each one reported with its time, none silently skipped):
   8. the SUMO smoke campaign (`lcp sweep tools/campaigns/smoke.yaml`, its criteria);
   9. pytest on a real vcan0 (test/vcan): the host's when the kernel has CAN, else
      inside the VM of `lcp vm` (booted once for the whole step), coverage build too;
- 10. the coverage gate (lib/ lines 95 % branches 90 %, firmware_sim/ 90 % / 80 %);
+ 10. the coverage gate (lib/ lines 95 % branches 95 %, firmware_sim/ 90 % / 80 %);
  11. libFuzzer: each target 60 s ($LCP_FUZZ_SECONDS), saved crash inputs replayed;
  12. cppcheck + MISRA C:2012 against tools/misra_deviations.txt (`lcp lint`).
 It ends with one line `N passed, N failed`; the exit code is 0 only when nothing failed.
