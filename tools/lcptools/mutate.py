@@ -98,6 +98,13 @@ def room_of(rel: str) -> str:
     return parts[2] if len(parts) > 3 else "top"
 
 
+def _code_only(line: str) -> str:
+    """The line with its comments blanked (same length: the columns stay), so that no
+    mutant changes a comment."""
+    line = re.sub(r"/\*.*?(\*/|$)", lambda m: " " * len(m.group(0)), line)
+    return re.sub(r"//.*$", lambda m: " " * len(m.group(0)), line)
+
+
 def sites(src_root: Path) -> list[Mutant]:
     out = []
     files = sorted(list((src_root / "lib" / "src").rglob("*.c")) + list((src_root / "lib" / "src").rglob("*.cpp")))
@@ -105,8 +112,9 @@ def sites(src_root: Path) -> list[Mutant]:
         for i, line in enumerate(f.read_text().splitlines()):
             if SKIP_LINE.search(line):
                 continue
+            code = _code_only(line)
             for pat, rep, name in OPERATORS:
-                for m in re.finditer(pat, line):
+                for m in re.finditer(pat, code):
                     out.append(Mutant(f, i, m.start(), name, rep, m.group(0), line.strip()))
     return out
 
