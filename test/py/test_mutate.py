@@ -5,18 +5,21 @@ keeps the kill rate above a threshold (docs/testing.md has the full figure)."""
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
-from argparse import Namespace
 from pathlib import Path
 
 from lcptools import mutate
 from lcptools.paths import ROOT
 
-#: the sample `lcp test` runs: one mutant a room (seed fixed), and the rate it must keep
+#: the sample `lcp test` runs: one mutant a room (seed fixed) through the cmocka and golden
+#: stages (the closed-loop stage is the full figure's, docs/testing.md), and the rate it
+#: must keep
 SAMPLE_COUNT = 8
 SAMPLE_SEED = 7
+SAMPLE_STAGES = "cmocka,cmocka-slow,golden"
 SAMPLE_MIN_RATE = 75.0
 
 
@@ -51,9 +54,11 @@ def test_draw_is_stratified_over_every_room() -> None:
 
 
 def test_sample_keeps_the_kill_rate() -> None:
-    r = subprocess.run([sys.executable, "-m", "lcptools", "mutate", "--count", str(SAMPLE_COUNT), "--seed",
-                        str(SAMPLE_SEED), "--min-rate", str(SAMPLE_MIN_RATE)], cwd=ROOT, capture_output=True,
-                       text=True, timeout=3600)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "tools"), os.environ.get("PYTHONPATH", "")]))
+    env.pop("LCP_ECU_PRESET", None)
+    argv = [sys.executable, "-m", "lcptools", "mutate", "--count", str(SAMPLE_COUNT), "--seed", str(SAMPLE_SEED),
+            "--stages", SAMPLE_STAGES, "--min-rate", str(SAMPLE_MIN_RATE)]
+    r = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=3600, env=env)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-2000:]
     m = re.search(r"overall: (\d+) killed, (\d+) survived: kill rate ([\d.]+) %", r.stdout)
     assert m, r.stdout[-2000:]

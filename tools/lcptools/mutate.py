@@ -106,7 +106,7 @@ def _code_only(line: str) -> str:
 
 
 def sites(src_root: Path) -> list[Mutant]:
-    out = []
+    out: list[Mutant] = []
     files = sorted(list((src_root / "lib" / "src").rglob("*.c")) + list((src_root / "lib" / "src").rglob("*.cpp")))
     for f in files:
         for i, line in enumerate(f.read_text().splitlines()):
@@ -130,7 +130,7 @@ class Equivalent:
 
 def load_equivalent(path: Path = EQUIVALENT) -> list[Equivalent]:
     """Entries `file | operator | line text | why` (one a line, # comments)."""
-    out = []
+    out: list[Equivalent] = []
     if not path.exists():
         return out
     for n, raw in enumerate(path.read_text().splitlines(), 1):
