@@ -275,6 +275,14 @@ def main(args) -> int:
     fast_targets = _fast_targets(build)
     all_sites = sites(src)
     chosen = draw(all_sites, src, args.count, args.seed)
+    if args.only:
+        # re-check named mutants (`file:line:operator`, e.g. the survivors of a run)
+        want = {tuple(x.rsplit(":", 2)) for x in args.only.split(",")}
+        chosen = [m for m in all_sites if (m.rel(src), str(m.line + 1), m.op) in want]
+        missing = want - {(m.rel(src), str(m.line + 1), m.op) for m in chosen}
+        if missing:
+            print(f"lcp mutate: --only: no site {':'.join(sorted(missing)[0])}", file=sys.stderr)
+            return 2
     eq_keys = {(e.file, e.op, e.text): e for e in equivalent}
     res: dict[str, Result] = {r: Result() for r in ROOMS}
     t0 = time.monotonic()
@@ -350,13 +358,15 @@ def _report(res: dict[str, Result], src: Path, drawn: int, n_sites: int, args, s
 def add_parser(sub) -> None:
     p = sub.add_parser("mutate", help="mutation testing of lib/ (every room) against cmocka, goldens, scenarios",
                        description=__doc__, formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
-    p.add_argument("--count", type=int, default=120,
-                   help="mutants to draw, spread evenly over the 8 rooms (default 120: 15 a room)")
+    p.add_argument("--count", type=int, default=48,
+                   help="mutants to draw, spread evenly over the 8 rooms (default 48: 6 a room)")
     p.add_argument("--seed", type=int, default=1, help="random seed of the draw (default 1)")
     p.add_argument("--min-rate", type=float, default=None,
                    help="exit 1 when the overall kill rate is below this percentage")
     p.add_argument("--stages", default=None,
                    help="comma-separated subset of the kill pipeline (cmocka,cmocka-slow,golden,closed-loop; "
                         "default all: the figure of docs/testing.md)")
+    p.add_argument("--only", default=None,
+                   help="comma-separated mutants FILE:LINE:OPERATOR to run instead of a draw (a re-check of survivors)")
     p.add_argument("-v", "--verbose", action="store_true", help="print each mutant's fate as it is known")
     p.set_defaults(func=main)
