@@ -181,6 +181,7 @@ def draw(all_sites: list[Mutant], src: Path, count: int, seed: int) -> list[Muta
 
 
 PENDING = BUILD / "mutate" / "mutant-in-place"
+NO_ERROR = "-Wno-error=parentheses"
 
 
 def _copy_changed(a: str, b: str) -> str:
@@ -211,7 +212,9 @@ def _prepare(work: Path) -> Path:
         (src / ".venv").symlink_to((ROOT / ".venv").resolve())
     build = src / "build" / "dev"
     subprocess.run(["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
-                    "-DLCP_BUILD_TESTS=ON", f"-DLCP_PYTHON={ROOT / '.venv' / 'bin' / 'python'}", "-Wno-dev"],
+                    "-DLCP_BUILD_TESTS=ON", f"-DLCP_PYTHON={ROOT / '.venv' / 'bin' / 'python'}", "-Wno-dev",
+                    # `a || b && c` of an `||` -> `&&` mutant is legal C: only a style warning
+                    f"-DCMAKE_C_FLAGS={NO_ERROR}", f"-DCMAKE_CXX_FLAGS={NO_ERROR}"],
                    check=True, stdout=subprocess.DEVNULL)
     subprocess.run(["cmake", "--build", str(build)], check=True, stdout=subprocess.DEVNULL)
     return build
