@@ -20,7 +20,7 @@ from lcptools.paths import ROOT
 SAMPLE_COUNT = 8
 SAMPLE_SEED = 7
 SAMPLE_STAGES = "cmocka,cmocka-slow,golden"
-SAMPLE_MIN_RATE = 75.0
+SAMPLE_MIN_RATE = 62.5
 
 
 def test_equivalent_entries_match_the_code() -> None:

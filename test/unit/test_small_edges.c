@@ -124,6 +124,32 @@ static void test_hold_at_the_leftmost_lane(void **state)
     ASSERT_NEAR(in.host.lat_offset_m, 1.7 + 20.0 * sin(0.2) * 0.02, 1e-9);
 }
 
+/* The lane estimate stands in as valid while held no longer than lane_hold_s, the end
+ * included: binary-exact times (0.5 s in steps of 0.125 s) put a tick exactly on it. */
+static void test_hold_time_bound_inclusive(void **state)
+{
+    (void)state;
+    lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.lane_hold_s = LCP_R(0.5);
+    lcp_input_hold_t h;
+    memset(&h, 0, sizeof h);
+    lcp_inputs_t in;
+    memset(&in, 0, sizeof in);
+    in.host.speed_mps = LCP_R(20.0);
+    in.host.lane_width_m = LCP_R(3.5);
+    in.host.lane_index = 1;
+    in.host.lane_count = 3;
+    in.valid = LCP_VALID_ALL;
+    lcp_input_hold_apply(&h, &cfg, LCP_VALID_ALL, 0, LCP_R(0.125), &in);
+    for (int k = 1; k <= 5; ++k) {
+        in.valid = (uint8_t)(LCP_VALID_ALL & ~LCP_VALID_LANE);
+        lcp_input_hold_apply(&h, &cfg, LCP_VALID_ALL, LCP_VALID_LANE, LCP_R(0.125), &in);
+        ASSERT_NEAR(h.lane_held_s, 0.125 * k, 0);
+        assert_int_equal((in.valid & LCP_VALID_LANE) != 0, k <= 4); /* 0.5 s: still valid */
+    }
+}
+
 static void test_ics_standing_no_look_ahead(void **state)
 {
     (void)state;
@@ -159,6 +185,7 @@ int main(void)
         cmocka_unit_test(test_pattern_without_future),
         cmocka_unit_test(test_cah_without_closing_and_pure_cubic),
         cmocka_unit_test(test_hold_at_the_leftmost_lane),
+        cmocka_unit_test(test_hold_time_bound_inclusive),
         cmocka_unit_test(test_ics_standing_no_look_ahead),
         cmocka_unit_test(test_back_passes_without_side),
     };
