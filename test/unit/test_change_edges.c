@@ -103,8 +103,8 @@ static void test_plan_read_back(void **state)
     tr.lat.c[2] = LCP_R(0.1);
     tr.lat_T_s = LCP_R(3.0);
     lcp_change_commit(&S, &tr, LCP_R(4.0));
-    ASSERT_NEAR(S.plan.traj.lat.c[0], 7.0, 0); /* kept in the road frame */
-    ASSERT_NEAR(S.plan.T_s, 4.0, 0);
+    ASSERT_NEAR(S.seg2.plan.traj.lat.c[0], 7.0, 0); /* kept in the road frame */
+    ASSERT_NEAR(S.seg2.plan.T_s, 4.0, 0);
     S.world.now_us = 6500000u;
     ASSERT_NEAR(lcp_change_t(&S), 1.5, 1e-12);
     lcp_host_traj_t h;

@@ -72,6 +72,10 @@ static void make_room(lcp_config_t *c, const char *name, double v)
     } else if (strcmp(name, "follower_brake_max_mps2") == 0 || strcmp(name, "follower_brake_mandatory_mps2") == 0) {
         c->follower_brake_max_mps2 = LCP_R(0.1);
         c->follower_brake_mandatory_mps2 = LCP_R(8.0);
+    } else if (strcmp(name, "ics_brake_mps2") == 0 || strcmp(name, "ics_brake_hardest_mps2") == 0) {
+        /* a continuation never brakes softer than a start: hardest >= -ics_brake */
+        c->ics_brake_mps2 = LCP_R(-1.0);
+        c->ics_brake_hardest_mps2 = LCP_R(20.0);
     }
 }
 
@@ -87,8 +91,8 @@ static void test_every_default_is_the_table(void **state)
         }
     }
     assert_int_equal(c.lon_dv_count, 7);
-    assert_int_equal(c.start_confirm_ticks, 3);
-    assert_int_equal(c.abort_confirm_ticks, 3);
+    ASSERT_NEAR(c.start_confirm_s, 0.06, 1e-7);
+    ASSERT_NEAR(c.abort_confirm_s, 0.06, 1e-7);
     assert_int_equal(c.full_enumeration, 0);
     assert_int_equal(c.pattern_future, 1);
     assert_int_equal(c.rules_disabled, 0);
@@ -209,14 +213,15 @@ static void test_cross_field_boundaries(void **state)
     c.horizon_s = LCP_R(6.5);
     expect(&c, "collision_dt_s", "65 collision intervals");
 
-    static const struct { unsigned v; int ok; } ticks[] = {{0, 0}, {1, 1}, {50, 1}, {51, 0}};
+    /* the hysteresis times: 0..1 s, both ends included */
+    static const struct { double v; int ok; } conf[] = {{-0.01, 0}, {0.0, 1}, {1.0, 1}, {1.01, 0}};
     for (unsigned i = 0; i < 4; ++i) {
         lcp_config_default(&c);
-        c.start_confirm_ticks = ticks[i].v;
-        expect(&c, ticks[i].ok ? NULL : "start_confirm_ticks", "start_confirm_ticks");
+        c.start_confirm_s = (lcp_real_t)conf[i].v;
+        expect(&c, conf[i].ok ? NULL : "start_confirm_s", "start_confirm_s");
         lcp_config_default(&c);
-        c.abort_confirm_ticks = ticks[i].v;
-        expect(&c, ticks[i].ok ? NULL : "abort_confirm_ticks", "abort_confirm_ticks");
+        c.abort_confirm_s = (lcp_real_t)conf[i].v;
+        expect(&c, conf[i].ok ? NULL : "abort_confirm_s", "abort_confirm_s");
     }
     lcp_config_default(&c);
     c.full_enumeration = 1;

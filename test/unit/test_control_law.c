@@ -113,11 +113,11 @@ static void test_pursuit_and_steer(void **state)
     lcp_config_default(&c);
     /* 20 m/s, 0.5 s preview: L = 10 m; e = 1 - (0.2 + 10 sin 0.05); k = 0.001 + 2 e cos(0.05) / 100 */
     double e = 1.0 - (0.2 + 10.0 * sin(0.05));
-    ASSERT_NEAR(lcp_ctrl_pursuit(20, 0.2, 0.05, 1.0, 0.5, 0.001), 0.001 + 2.0 * e * cos(0.05) / 100.0, 1e-9);
+    ASSERT_NEAR(lcp_ctrl_pursuit(&c, 20, 0.2, 0.05, 1.0, 0.5, 0.001), 0.001 + 2.0 * e * cos(0.05) / 100.0, 1e-9);
     /* 4 m/s, 0.5 s: 2 m is below the 5 m floor: L = 5 */
-    ASSERT_NEAR(lcp_ctrl_pursuit(4, 0, 0, 0.5, 0.5, 0), 2.0 * 0.5 / 25.0, 1e-12);
-    ASSERT_NEAR(lcp_ctrl_pursuit(10, 0, 0, 0.5, 0.5, 0), 2.0 * 0.5 / 25.0, 1e-12); /* exactly 5 m */
-    ASSERT_NEAR(lcp_ctrl_pursuit(12, 0, 0, 0.6, 0.5, 0), 2.0 * 0.6 / 36.0, 1e-12);
+    ASSERT_NEAR(lcp_ctrl_pursuit(&c, 4, 0, 0, 0.5, 0.5, 0), 2.0 * 0.5 / 25.0, 1e-12);
+    ASSERT_NEAR(lcp_ctrl_pursuit(&c, 10, 0, 0, 0.5, 0.5, 0), 2.0 * 0.5 / 25.0, 1e-12); /* exactly 5 m */
+    ASSERT_NEAR(lcp_ctrl_pursuit(&c, 12, 0, 0, 0.6, 0.5, 0), 2.0 * 0.6 / 36.0, 1e-12);
     ASSERT_NEAR(lcp_ctrl_steer(&c, LCP_R(0.01)), atan(2.8 * 0.01), 1e-12);
     ASSERT_NEAR(lcp_ctrl_steer(&c, LCP_R(-0.02)), atan(-2.8 * 0.02), 1e-12);
 }

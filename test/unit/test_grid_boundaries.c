@@ -73,16 +73,16 @@ static void test_lane_overlap(void **state)
     (void)state;
     /* own lane [-1.75, 1.75]; a 1.8 m wide body at d: the left lane counts once
      * d + 0.9 - 1.75 > 0.3, i.e. d > 1.15 */
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(1.1), LCP_R(1.8)), LCP_LANE_OWN);
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(1.2), LCP_R(1.8)), LCP_LANE_OWN | LCP_LANE_LEFT);
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(-1.2), LCP_R(1.8)), LCP_LANE_OWN | LCP_LANE_RIGHT);
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(3.5), LCP_R(1.8)), LCP_LANE_LEFT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(1.1), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_OWN);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(1.2), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_OWN | LCP_LANE_LEFT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(-1.2), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_OWN | LCP_LANE_RIGHT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(3.5), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_LEFT);
     /* and leaves the own lane once 1.75 - (d - 0.9) <= 0.3, i.e. d >= 2.35 */
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(2.3), LCP_R(1.8)), LCP_LANE_OWN | LCP_LANE_LEFT);
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(2.4), LCP_R(1.8)), LCP_LANE_LEFT);
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(9.0), LCP_R(1.8)), 0); /* two lanes away */
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(2.3), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_OWN | LCP_LANE_LEFT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(2.4), LCP_R(1.8), LCP_R(0.3)), LCP_LANE_LEFT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(9.0), LCP_R(1.8), LCP_R(0.3)), 0); /* two lanes away */
     /* a body wider than a lane across all three */
-    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(0.0), LCP_R(6.0)), LCP_LANE_OWN | LCP_LANE_LEFT | LCP_LANE_RIGHT);
+    assert_int_equal(lcp_grid_lanes(LCP_R(3.5), LCP_R(0.0), LCP_R(6.0), LCP_R(0.3)), LCP_LANE_OWN | LCP_LANE_LEFT | LCP_LANE_RIGHT);
 }
 
 int main(void)

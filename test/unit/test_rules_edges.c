@@ -71,11 +71,11 @@ static void test_adjacent_bound(void **state)
 
 static void plan(double v0, double a, double T)
 {
-    memset(&S.plan.traj, 0, sizeof S.plan.traj);
-    S.plan.traj.lon.n = 3;
-    S.plan.traj.lon.c[1] = (lcp_real_t)v0;
-    S.plan.traj.lon.c[2] = (lcp_real_t)(0.5 * a);
-    S.plan.traj.lon_T_s = (lcp_real_t)T;
+    memset(&S.seg2.plan.traj, 0, sizeof S.seg2.plan.traj);
+    S.seg2.plan.traj.lon.n = 3;
+    S.seg2.plan.traj.lon.c[1] = (lcp_real_t)v0;
+    S.seg2.plan.traj.lon.c[2] = (lcp_real_t)(0.5 * a);
+    S.seg2.plan.traj.lon_T_s = (lcp_real_t)T;
 }
 
 static void test_seg2_command(void **state)
@@ -109,7 +109,7 @@ static void test_seg2_command(void **state)
     ASSERT_NEAR(cmd.a_mps2, -1.5, 1e-12);
     assert_int_equal(cmd.rule, LCP_RULE_HOLD_BRAKE);
     v.brake = 0;
-    S.hold_brake = 1;
+    S.seg2.hold_brake = 1;
     lcp_seg2_command(&S, &v, &cmd);
     ASSERT_NEAR(cmd.a_mps2, -1.5, 1e-12);
     /* a disabled rule does not bind (HOLD_BRAKE if it may be disabled) */

@@ -20,17 +20,17 @@ static void test_fsm_fallbacks(void **state)
     memset(&S, 0, sizeof S);
     S.fsm.segment = (lcp_segment_t)(LCP_SEG_COUNT_ + 3); /* corrupted */
     S.fsm.side = LCP_SIDE_LEFT;
-    S.behaviour = LCP_BEH_WAIT;
-    S.have_lon_plan = 1;
-    S.confirm_count = 2;
+    S.seg1.behaviour = LCP_BEH_WAIT;
+    S.seg1.have_lon_plan = 1;
+    S.seg1.confirm_count = 2;
     lcp_fsm_safe(&S, 10u);
     assert_int_equal(S.fsm.segment, LCP_SEG_IDLE);
     assert_int_equal(S.fsm.side, LCP_SIDE_NONE);
-    assert_int_equal(S.behaviour, LCP_BEH_NONE);
-    assert_int_equal(S.gap, LCP_GAP_NONE);
-    assert_int_equal(S.have_lon_plan, 0);
-    assert_int_equal(S.confirm_count, 0);
-    assert_int_equal(S.pace_id, LCP_NO_ID);
+    assert_int_equal(S.seg1.behaviour, LCP_BEH_NONE);
+    assert_int_equal(S.seg1.gap, LCP_GAP_NONE);
+    assert_int_equal(S.seg1.have_lon_plan, 0);
+    assert_int_equal(S.seg1.confirm_count, 0);
+    assert_int_equal(S.pace.id, LCP_NO_ID);
     assert_int_equal(S.counters.illegal_transitions, 1u);
     /* begin from MOTION is refused and leaves the side alone */
     memset(&S, 0, sizeof S);
