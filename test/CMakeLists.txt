@@ -112,6 +112,8 @@ if(LCP_WITH_ECU)
   target_link_libraries(test_ecu PRIVATE lcp_ecu_core)
   lcp_unit_test(test_fw_edges unit/test_fw_edges.c)
   target_link_libraries(test_fw_edges PRIVATE lcp_ecu_core)
+  lcp_unit_test(test_input_record unit/test_input_record.c)
+  target_link_libraries(test_input_record PRIVATE lcp_ecu_core)
   # SecOC: RFC 4493 vectors, key files, receive rules (mbedTLS through firmware_sim/secoc.c),
   # and a CMAC probe for the differential test against the Python signer (test_secoc.py).
   lcp_unit_test(test_secoc unit/test_secoc.c)

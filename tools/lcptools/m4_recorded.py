@@ -59,8 +59,8 @@ def _fingerprint(eps: list[Episode], duration_s: float | None) -> str:
     h = hashlib.sha256()
     for p in [ecu_binary(PRESET), *sorted({WORLDS / w for w, _ in FAMILIES.values()})]:
         h.update(p.name.encode() + b"\0" + p.read_bytes())
-    h.update(json.dumps([duration_s] + [[e.family, e.seed] for e in eps], default=str).encode())
-    h.update(json.dumps({f: [w, o] for f, (w, o) in FAMILIES.items()}, sort_keys=True).encode() + str(DENSE_VPH).encode())
+    h.update(json.dumps([duration_s] + [[e.family, e.seed] for e in eps], default=str, allow_nan=False).encode())
+    h.update(json.dumps({f: [w, o] for f, (w, o) in FAMILIES.items()}, sort_keys=True, allow_nan=False).encode() + str(DENSE_VPH).encode())
     return h.hexdigest()
 
 
@@ -98,7 +98,7 @@ def record(per_family: int = DEFAULT_EPISODES, folder: Path = RECORDINGS, worker
         if progress is not None:
             progress(done, len(jobs))
     manifest.write_text(json.dumps({"fingerprint": fp, "episodes": [e.name for e in eps],
-                                    "flow_vph_per_lane": DENSE_VPH}, indent=2) + "\n")
+                                    "flow_vph_per_lane": DENSE_VPH}, indent=2, allow_nan=False) + "\n")
     return paths
 
 
