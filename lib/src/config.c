@@ -168,7 +168,7 @@ static lcp_real_t *field_of(lcp_config_t *cfg, size_t offset)
 
 static const char *name_of(unsigned i)
 {
-    return (const char *)&k_names + k_name_off[i];
+    return &((const char *)&k_names)[k_name_off[i]]; /* indexing, not pointer arithmetic (MISRA 18.4) */
 }
 
 void lcp_config_default(lcp_config_t *cfg)
