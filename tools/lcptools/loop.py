@@ -49,10 +49,11 @@ class Run:
 RESEND_AFTER_S = 2.0
 
 
-def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
-                  stats: dict[str, int] | None = None) -> dict[str, Any]:
-    got: dict[str, Any] = {"preview": {}, "pattern": {}}
-    slow = tick % SLOW_EVERY == 0
+def _await(recv: Callable[[float], Any], take: Callable[[Any], bool], got: dict[str, Any], tick: int,
+           timeout_s: float, resend: Callable[[], None] | None, stats: dict[str, int] | None) -> dict[str, Any]:
+    """The tick's answer from recv (a frame or None after its timeout) until take() says it
+    is complete: frames are sent again after RESEND_AFTER_S of quiet, and no answer within
+    timeout_s is a LoopError. Shared by wait_outputs and wait_frames."""
     deadline = time.monotonic() + timeout_s
     quiet_since = time.monotonic()
     while True:
@@ -60,8 +61,8 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
         if left <= 0:
             raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
                             f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
-        m = bus.recv(timeout=min(left, 0.5))
-        if m is None:
+        item = recv(min(left, 0.5))
+        if item is None:
             if resend is not None and time.monotonic() - quiet_since >= RESEND_AFTER_S:
                 resend()
                 quiet_since = time.monotonic()
@@ -69,9 +70,19 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
                     stats["resends"] = stats.get("resends", 0) + 1
             continue
         quiet_since = time.monotonic()
+        if take(item):
+            return got
+
+
+def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
+                  stats: dict[str, int] | None = None) -> dict[str, Any]:
+    got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    slow = tick % SLOW_EVERY == 0
+
+    def take(m: can.Message) -> bool:
         lay = _rx_layout(m.arbitration_id)
         if lay is None:
-            continue  # not in the DBC, our own frames looped back, or another sender
+            return False  # not in the DBC, our own frames looped back, or another sender
         msg, did = lay
         payload = bytes(m.data)
         if did is not None and not check(did, payload):
@@ -86,8 +97,9 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
         if msg.name == "LCP_STATUS2" and sig["Tick"] != tick:
             raise LoopError(f"tick {tick}: lcp-ecu answered for tick {sig['Tick']}")
         done_fast = all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"))
-        if done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"]):
-            return got
+        return done_fast and (not slow or PATTERN_GROUPS - 1 in got["pattern"])
+
+    return _await(lambda t: bus.recv(timeout=t), take, got, tick, timeout_s, resend, stats)
 
 
 def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
@@ -107,24 +119,7 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
             if _take(got, tick, fr[0], fr[1], slow):
                 return got
             fr = recv(0)
-    deadline = time.monotonic() + timeout_s
-    quiet_since = time.monotonic()
-    while True:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            raise LoopError(f"tick {tick}: no answer from lcp-ecu within {timeout_s:.0f} s "
-                            f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
-        fr = recv(min(left, 0.5))
-        if fr is None:
-            if resend is not None and time.monotonic() - quiet_since >= RESEND_AFTER_S:
-                resend()
-                quiet_since = time.monotonic()
-                if stats is not None:
-                    stats["resends"] = stats.get("resends", 0) + 1
-            continue
-        quiet_since = time.monotonic()
-        if _take(got, tick, fr[0], fr[1], slow):
-            return got
+    return _await(recv, lambda fr: _take(got, tick, fr[0], fr[1], slow), got, tick, timeout_s, resend, stats)
 
 
 def _take(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) -> bool:
