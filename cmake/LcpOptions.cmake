@@ -3,19 +3,20 @@
 # stops configuration with a message that names it.
 
 set(LCP_KNOWN_OPTIONS LCP_LIB_ONLY LCP_BUILD_TESTS LCP_SANITIZE LCP_COVERAGE LCP_PYTHON
-    LCP_EIGEN_RUNTIME_CHECK LCP_MAX_OBJECTS LCP_FUZZ LCP_REAL)
+    LCP_EIGEN_RUNTIME_CHECK LCP_MAX_OBJECTS LCP_FUZZ LCP_REAL LCP_EMBEDDED)
 
 option(LCP_LIB_ONLY "Build only lib/ (cross builds)" OFF)
 option(LCP_BUILD_TESTS "Build the cmocka unit tests" ON)
 option(LCP_COVERAGE "Instrument for gcov coverage" OFF)
 option(LCP_FUZZ "Build the libFuzzer targets (clang; implies ASan + UBSan)" OFF)
+option(LCP_EMBEDDED "Embedded build of lib/: no config field names (lcp_config_field_name() returns NULL)" OFF)
 option(LCP_EIGEN_RUNTIME_CHECK "Tests run with EIGEN_RUNTIME_NO_MALLOC checks" ON)
 set(LCP_SANITIZE "none" CACHE STRING "Sanitizers: none or address,undefined")
 set_property(CACHE LCP_SANITIZE PROPERTY STRINGS none address,undefined)
 set(LCP_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
     "Python with cantools (the project venv made by tools/lcp)")
 
-foreach(opt LCP_LIB_ONLY LCP_BUILD_TESTS LCP_COVERAGE LCP_EIGEN_RUNTIME_CHECK LCP_FUZZ)
+foreach(opt LCP_LIB_ONLY LCP_BUILD_TESTS LCP_COVERAGE LCP_EIGEN_RUNTIME_CHECK LCP_FUZZ LCP_EMBEDDED)
   if(NOT "${${opt}}" MATCHES "^(ON|OFF|TRUE|FALSE|0|1|YES|NO)$")
     message(FATAL_ERROR "${opt}=${${opt}} is not a boolean (use ON or OFF)")
   endif()

@@ -37,6 +37,11 @@ add_library(lcp STATIC
   src/rules/seg2.c
   src/outputs.c
   src/planner.c)
+# The float build's own sin/cos kernels (math/real.h); host builds keep them in double too,
+# for their test against libm (test_fmath).
+if(LCP_REAL STREQUAL "float" OR NOT CMAKE_CROSSCOMPILING)
+  target_sources(lcp PRIVATE src/math/fmath.c)
+endif()
 add_library(lcp::lcp ALIAS lcp)
 target_include_directories(lcp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:include>
@@ -49,6 +54,10 @@ if(LCP_REAL STREQUAL "float")
   target_compile_definitions(lcp PUBLIC LCP_REAL_FLOAT=1)
 else()
   target_compile_definitions(lcp PUBLIC LCP_REAL_FLOAT=0)
+endif()
+# An embedded build carries no config field names (lcp_config_field_name()).
+if(LCP_EMBEDDED)
+  set_property(SOURCE src/config.c APPEND PROPERTY COMPILE_DEFINITIONS LCP_CONFIG_NAMES=0)
 endif()
 # No expression in the core is computed in double behind the real type's back.
 target_compile_options(lcp PRIVATE -Wdouble-promotion -Wfloat-conversion)

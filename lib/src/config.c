@@ -142,33 +142,63 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(acc_coolness, 0.99, 0.0, 1.0) \
     X(pursuit_min_lookahead_m, 5.0, 0.5, 50.0)
 
-#define NAME_FIELD(f, def, lo, hi) char f[sizeof #f];
-#define NAME_INIT(f, def, lo, hi) #f,
-#define NAME_OFF(f, def, lo, hi) (uint16_t)offsetof(names_t, f),
+/* The fields that are not real-valued, in the order lcp_config_validate() checks them
+ * after the real ones. */
+#define LCP_CONFIG_OTHERS(X) \
+    X(lon_dv_count) X(pace_min_samples) X(full_enumeration) X(pattern_future) X(rules_disabled) X(weights)
+
+/* A field's index (lcp_config_check): the real-valued ones in table order, then the others. */
+#define IDX_REAL(f, def, lo, hi) CFG_##f,
+#define IDX_OTHER(f) CFG_##f,
+typedef enum { LCP_CONFIG_REALS(IDX_REAL) LCP_CONFIG_OTHERS(IDX_OTHER) CFG_COUNT } cfg_field_t;
+
 #define FIELD_OFF(f, def, lo, hi) (uint16_t)offsetof(lcp_config_t, f),
 #define DEF(f, def, lo, hi) LCP_R(def),
 #define LO(f, def, lo, hi) LCP_R(lo),
 #define HI(f, def, lo, hi) LCP_R(hi),
-typedef struct {
-    LCP_CONFIG_REALS(NAME_FIELD)
-} names_t;
-static const names_t k_names = {LCP_CONFIG_REALS(NAME_INIT)};
-static const uint16_t k_name_off[] = {LCP_CONFIG_REALS(NAME_OFF)};
 static const uint16_t k_off[] = {LCP_CONFIG_REALS(FIELD_OFF)};
 static const lcp_real_t k_def[] = {LCP_CONFIG_REALS(DEF)};
 static const lcp_real_t k_lo[] = {LCP_CONFIG_REALS(LO)};
 static const lcp_real_t k_hi[] = {LCP_CONFIG_REALS(HI)};
 #define REALS (sizeof k_off / sizeof k_off[0])
-_Static_assert(sizeof(lcp_config_t) <= 65535u && sizeof(names_t) <= 65535u, "config offsets fit 16 bits");
+_Static_assert(sizeof(lcp_config_t) <= 65535u, "config offsets fit 16 bits");
+_Static_assert((unsigned)CFG_COUNT < (unsigned)LCP_CONFIG_FIELD_NONE, "field indices below the none value");
+
+#ifndef LCP_CONFIG_NAMES
+#define LCP_CONFIG_NAMES 1
+#endif
+#if LCP_CONFIG_NAMES
+/* The names in one block (no pointer per field), found by 16-bit offsets. */
+#define NAME_REAL(f, def, lo, hi) char f[sizeof #f];
+#define NAME_OTHER(f) char f[sizeof #f];
+#define INIT_REAL(f, def, lo, hi) #f,
+#define INIT_OTHER(f) #f,
+#define OFF_REAL(f, def, lo, hi) (uint16_t)offsetof(names_t, f),
+#define OFF_OTHER(f) (uint16_t)offsetof(names_t, f),
+typedef struct {
+    LCP_CONFIG_REALS(NAME_REAL)
+    LCP_CONFIG_OTHERS(NAME_OTHER)
+} names_t;
+static const names_t k_names = {LCP_CONFIG_REALS(INIT_REAL) LCP_CONFIG_OTHERS(INIT_OTHER)};
+static const uint16_t k_name_off[] = {LCP_CONFIG_REALS(OFF_REAL) LCP_CONFIG_OTHERS(OFF_OTHER)};
+_Static_assert(sizeof(names_t) <= 65535u, "name offsets fit 16 bits");
+#endif
+
+const char *lcp_config_field_name(unsigned index)
+{
+#if LCP_CONFIG_NAMES
+    if (index < (unsigned)CFG_COUNT) {
+        return &((const char *)&k_names)[k_name_off[index]]; /* indexing, not pointer arithmetic (MISRA 18.4) */
+    }
+#else
+    (void)index;
+#endif
+    return NULL;
+}
 
 static lcp_real_t *field_of(lcp_config_t *cfg, size_t offset)
 {
     return (lcp_real_t *)(void *)((char *)cfg + offset);
-}
-
-static const char *name_of(unsigned i)
-{
-    return &((const char *)&k_names)[k_name_off[i]]; /* indexing, not pointer arithmetic (MISRA 18.4) */
 }
 
 void lcp_config_default(lcp_config_t *cfg)
@@ -184,77 +214,92 @@ void lcp_config_default(lcp_config_t *cfg)
     lcp_behaviour_default_weights(cfg->weights);
 }
 
-static lcp_err_t bad(const char **bad_field, const char *name)
+/* The first bad field's index, CFG_COUNT when every field is good. */
+static cfg_field_t first_bad(const lcp_config_t *cfg)
 {
-    if (bad_field != NULL) {
-        *bad_field = name;
+    for (unsigned i = 0; i < REALS; ++i) {
+        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + k_off[i]);
+        if (!isfinite(v) || v < k_lo[i] || v > k_hi[i]) {
+            return (cfg_field_t)i;
+        }
+    }
+    if (cfg->v_set_mps > cfg->v_max_mps) {
+        return CFG_v_set_mps;
+    }
+    if (-cfg->ics_brake_hardest_mps2 > cfg->ics_brake_mps2) {
+        return CFG_ics_brake_hardest_mps2; /* a continuation never brakes softer than a start (plan/check.h) */
+    }
+    if (cfg->abort_t_max_s < cfg->abort_t_min_s) {
+        return CFG_abort_t_max_s;
+    }
+    if (cfg->follower_brake_mandatory_mps2 < cfg->follower_brake_max_mps2) {
+        return CFG_follower_brake_mandatory_mps2;
+    }
+    if (cfg->lon_t_max_s < cfg->lon_t_min_s || lcp_config_lon_t_count(cfg) > LCP_MAX_LON_T) {
+        return CFG_lon_t_max_s;
+    }
+    if (cfg->lon_dv_count < 1u || 2u * cfg->lon_dv_count + 1u > LCP_MAX_LON_V) {
+        return CFG_lon_dv_count;
+    }
+    if (cfg->lat_t_max_s < cfg->lat_t_min_s || lcp_config_lat_t_count(cfg) > LCP_MAX_LAT_T) {
+        return CFG_lat_t_max_s;
+    }
+    if (cfg->history_dt_s < cfg->tick_s) {
+        return CFG_history_dt_s;
+    }
+    if (cfg->horizon_s / cfg->collision_dt_s > (lcp_real_t)(LCP_MAX_COLLISION_SAMPLES - 1)) {
+        return CFG_collision_dt_s;
+    }
+    if (cfg->pace_min_samples < 2u || cfg->pace_min_samples > LCP_HISTORY_LEN) {
+        return CFG_pace_min_samples;
+    }
+    if (cfg->full_enumeration > 1u) {
+        return CFG_full_enumeration;
+    }
+    if (cfg->pattern_future > 1u) {
+        return CFG_pattern_future;
+    }
+    if ((cfg->rules_disabled & ~(unsigned)LCP_RULES_DISABLEABLE) != 0u) {
+        return CFG_rules_disabled;
+    }
+    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
+        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
+            for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
+                if (!isfinite(cfg->weights[b][r][c])) {
+                    return CFG_weights;
+                }
+            }
+        }
+    }
+    return CFG_COUNT;
+}
+
+lcp_err_t lcp_config_check(const lcp_config_t *cfg, unsigned *bad_index)
+{
+    if (bad_index != NULL) {
+        *bad_index = LCP_CONFIG_FIELD_NONE;
+    }
+    if (cfg == NULL) {
+        return LCP_ERR_NULL;
+    }
+    cfg_field_t f = first_bad(cfg);
+    if (f == CFG_COUNT) {
+        return LCP_OK;
+    }
+    if (bad_index != NULL) {
+        *bad_index = (unsigned)f;
     }
     return LCP_ERR_CONFIG;
 }
 
 lcp_err_t lcp_config_validate(const lcp_config_t *cfg, const char **bad_field)
 {
-    if (cfg == NULL) {
-        return LCP_ERR_NULL;
+    unsigned i;
+    lcp_err_t e = lcp_config_check(cfg, &i);
+    if (bad_field != NULL && e != LCP_ERR_NULL) {
+        *bad_field = lcp_config_field_name(i);
     }
-    if (bad_field != NULL) {
-        *bad_field = NULL;
-    }
-    for (unsigned i = 0; i < REALS; ++i) {
-        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + k_off[i]);
-        if (!isfinite(v) || v < k_lo[i] || v > k_hi[i]) {
-            return bad(bad_field, name_of(i));
-        }
-    }
-    if (cfg->v_set_mps > cfg->v_max_mps) {
-        return bad(bad_field, "v_set_mps");
-    }
-    if (-cfg->ics_brake_hardest_mps2 > cfg->ics_brake_mps2) {
-        return bad(bad_field, "ics_brake_hardest_mps2"); /* a continuation never brakes softer than a start (plan/check.h) */
-    }
-    if (cfg->abort_t_max_s < cfg->abort_t_min_s) {
-        return bad(bad_field, "abort_t_max_s");
-    }
-    if (cfg->follower_brake_mandatory_mps2 < cfg->follower_brake_max_mps2) {
-        return bad(bad_field, "follower_brake_mandatory_mps2");
-    }
-    if (cfg->lon_t_max_s < cfg->lon_t_min_s || lcp_config_lon_t_count(cfg) > LCP_MAX_LON_T) {
-        return bad(bad_field, "lon_t_max_s");
-    }
-    if (cfg->lon_dv_count < 1u || 2u * cfg->lon_dv_count + 1u > LCP_MAX_LON_V) {
-        return bad(bad_field, "lon_dv_count");
-    }
-    if (cfg->lat_t_max_s < cfg->lat_t_min_s || lcp_config_lat_t_count(cfg) > LCP_MAX_LAT_T) {
-        return bad(bad_field, "lat_t_max_s");
-    }
-    if (cfg->history_dt_s < cfg->tick_s) {
-        return bad(bad_field, "history_dt_s");
-    }
-    if (cfg->horizon_s / cfg->collision_dt_s > (lcp_real_t)(LCP_MAX_COLLISION_SAMPLES - 1)) {
-        return bad(bad_field, "collision_dt_s");
-    }
-    if (cfg->pace_min_samples < 2u || cfg->pace_min_samples > LCP_HISTORY_LEN) {
-        return bad(bad_field, "pace_min_samples");
-    }
-    if (cfg->full_enumeration > 1u) {
-        return bad(bad_field, "full_enumeration");
-    }
-    if (cfg->pattern_future > 1u) {
-        return bad(bad_field, "pattern_future");
-    }
-    if ((cfg->rules_disabled & ~(unsigned)LCP_RULES_DISABLEABLE) != 0u) {
-        return bad(bad_field, "rules_disabled");
-    }
-    for (unsigned b = 0; b < LCP_BEHAVIOURS; ++b) {
-        for (unsigned r = 0; r < LCP_PATTERN_ROWS; ++r) {
-            for (unsigned c = 0; c < LCP_PATTERN_COLS; ++c) {
-                if (!isfinite(cfg->weights[b][r][c])) {
-                    return bad(bad_field, "weights");
-                }
-            }
-        }
-    }
-    return LCP_OK;
+    return e;
 }
 
 void lcp_config_weight_factors_default(lcp_real_t rows[LCP_PATTERN_ROWS][LCP_BEHAVIOURS], lcp_real_t cols[LCP_PATTERN_COLS])

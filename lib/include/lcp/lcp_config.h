@@ -192,10 +192,34 @@ typedef struct {
  */
 void lcp_config_default(lcp_config_t *cfg);
 
+/** lcp_config_check()'s index when no field is bad. */
+#define LCP_CONFIG_FIELD_NONE 0xFFFFu
+
 /**
  * @brief Check every field against its range and the sampling grids against the
  *        compile-time capacities.
- * @param[out] bad_field if not NULL, set to the name of the first bad field (static string).
+ * @param[out] bad_index if not NULL, set to the index of the first bad field (the
+ *        real-valued fields in the order of lib/src/config.c's table, then lon_dv_count,
+ *        pace_min_samples, full_enumeration, pattern_future, rules_disabled, weights;
+ *        lcp_config_field_name() names it), LCP_CONFIG_FIELD_NONE if none is bad.
+ * @return LCP_OK, LCP_ERR_NULL or LCP_ERR_CONFIG.
+ * Cost: O(size of weights). Memory: none.
+ */
+lcp_err_t lcp_config_check(const lcp_config_t *cfg, unsigned *bad_index);
+
+/**
+ * @brief The name of field `index` of lcp_config_check() (a static string, the field's
+ *        name in lcp_config_t and the config file), NULL for an index out of range. An
+ *        embedded build (CMake LCP_EMBEDDED=ON, the Cortex-M4F presets) carries no names
+ *        and returns NULL for every index; a host build of the same version names it.
+ * Cost: O(1). Memory: none.
+ */
+const char *lcp_config_field_name(unsigned index);
+
+/**
+ * @brief lcp_config_check() reporting the bad field by name.
+ * @param[out] bad_field if not NULL (and cfg not NULL), set to lcp_config_field_name() of
+ *        the first bad field (NULL when all are good, and in an embedded build).
  * @return LCP_OK, LCP_ERR_NULL or LCP_ERR_CONFIG.
  * Cost: O(size of weights). Memory: none.
  */

@@ -27,78 +27,25 @@
  * smoothly beyond, results stay the same bits on every target). Non-finite in, NaN out
  * (+-1 for tanh(+-inf), 0 / inf for exp). Cost: 10-20 float operations, one or two
  * divisions; no tables, no state. */
-/* sin on [-pi/4, pi/4]. */
-static inline float lcp_f_ksin(float x)
-{
-    const float z = x * x;
-    const float v = z * x;
-    const float r = 8.3333337680e-03f +
-                    z * (-1.9841270114e-04f + z * (2.7557314297e-06f + z * (-2.5050759689e-08f + z * 1.5896910177e-10f)));
-    return x + v * (-1.6666667163e-01f + z * r);
-}
+/* The kernels, out of line (math/fmath.c): one copy in the library, called from every
+ * inlined sin and cos. sin on [-pi/4, pi/4]. */
+float lcp_f_ksin(float x);
+/* cos on [-pi/4, pi/4]. */
+float lcp_f_kcos(float x);
 
-/* cos on [-pi/4, pi/4]; beyond 0.3, 1 - x^2/2 is split at qx (exact: x/4 or 0.28125) so
- * the large part is subtracted without rounding (fdlibm's __kernel_cosf). */
-static inline float lcp_f_kcos(float x)
-{
-    const float z = x * x;
-    const float r = z * (4.1666667908e-02f +
-                         z * (-1.3888889225e-03f +
-                              z * (2.4801587642e-05f + z * (-2.7557314297e-07f + z * (2.0875723372e-09f + z * -1.1359647598e-11f)))));
-    const float ax = fabsf(x);
-    if (ax < 0.3f) {
-        return 1.0f - (0.5f * z - z * r);
-    }
-    const float qx = ax > 0.78125f ? 0.28125f : ax * 0.25f;
-    return (1.0f - qx) - ((0.5f * z - qx) - z * r);
-}
+/* sin and cos of |x| >= pi/4, inf and NaN: reduced to [-pi/4, pi/4] (math/fmath.c). */
+float lcp_f_sin_reduced(float x);
+float lcp_f_cos_reduced(float x);
 
-/* x = q pi/2 + r with |r| <= ~pi/4; returns r, q in {0, 1, 2, 3}. */
-static inline float lcp_f_reduce(float x, unsigned *q)
-{
-    /* pi/2 in three parts (the first two with trailing zero bits: k * part is exact) */
-    const float pio2_1 = 1.5707855225e+00f, pio2_2 = 1.0804273188e-05f, pio2_3 = 6.0770943833e-11f;
-    const float k = floorf(x * 6.3661974669e-01f + 0.5f);
-    /* k as a whole number (|k| < 2^31 for every finite reduced argument used here). */
-    const int32_t ki = fabsf(k) < 2147483520.0f ? (int32_t)k : 0;
-    *q = (unsigned)ki & 3u;
-    return ((x - k * pio2_1) - k * pio2_2) - k * pio2_3;
-}
-
+/* |x| < pi/4 (the common case: headings) inline, the rest out of line. */
 static inline float lcp_f_sin(float x)
 {
-    if (!(fabsf(x) <= 3.4028235e38f)) {
-        return x - x; /* NaN for inf and NaN */
-    }
-    if (fabsf(x) < 0.7853981f) {
-        return lcp_f_ksin(x);
-    }
-    unsigned q;
-    const float r = lcp_f_reduce(x, &q);
-    switch (q) {
-    case 0u: return lcp_f_ksin(r);
-    case 1u: return lcp_f_kcos(r);
-    case 2u: return -lcp_f_ksin(r);
-    default: return -lcp_f_kcos(r);
-    }
+    return fabsf(x) < 0.7853981f ? lcp_f_ksin(x) : lcp_f_sin_reduced(x);
 }
 
 static inline float lcp_f_cos(float x)
 {
-    if (!(fabsf(x) <= 3.4028235e38f)) {
-        return x - x;
-    }
-    if (fabsf(x) < 0.7853981f) {
-        return lcp_f_kcos(x);
-    }
-    unsigned q;
-    const float r = lcp_f_reduce(x, &q);
-    switch (q) {
-    case 0u: return lcp_f_kcos(r);
-    case 1u: return -lcp_f_ksin(r);
-    case 2u: return -lcp_f_kcos(r);
-    default: return lcp_f_ksin(r);
-    }
+    return fabsf(x) < 0.7853981f ? lcp_f_kcos(x) : lcp_f_cos_reduced(x);
 }
 
 /* fdlibm's atanf: |x| reduced to one of five intervals around atan(0, 0.5, 1, 1.5, inf). */
