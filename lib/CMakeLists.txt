@@ -55,9 +55,10 @@ if(LCP_REAL STREQUAL "float")
 else()
   target_compile_definitions(lcp PUBLIC LCP_REAL_FLOAT=0)
 endif()
-# An embedded build carries no config field names (lcp_config_field_name()).
+# An embedded build carries no names: of config fields (lcp_config_field_name()) and of
+# enum values (lcp_*_name(), names.c).
 if(LCP_EMBEDDED)
-  set_property(SOURCE src/config.c APPEND PROPERTY COMPILE_DEFINITIONS LCP_CONFIG_NAMES=0)
+  target_compile_definitions(lcp PRIVATE LCP_EMBEDDED=1)
 endif()
 # No expression in the core is computed in double behind the real type's back.
 target_compile_options(lcp PRIVATE -Wdouble-promotion -Wfloat-conversion)

@@ -152,22 +152,27 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
 #define IDX_OTHER(f) CFG_##f,
 typedef enum { LCP_CONFIG_REALS(IDX_REAL) LCP_CONFIG_OTHERS(IDX_OTHER) CFG_COUNT } cfg_field_t;
 
-#define FIELD_OFF(f, def, lo, hi) (uint16_t)offsetof(lcp_config_t, f),
+/* A real field's place in lcp_config_t in units of lcp_real_t (8 bits: every real field
+ * lies in the first 256 slots, checked below). */
+#define FIELD_OFF(f, def, lo, hi) (uint8_t)(offsetof(lcp_config_t, f) / sizeof(lcp_real_t)),
+#define FIELD_CHECK(f, def, lo, hi) \
+    _Static_assert(offsetof(lcp_config_t, f) % sizeof(lcp_real_t) == 0u && \
+                   offsetof(lcp_config_t, f) / sizeof(lcp_real_t) < 256u, "field " #f " in an 8-bit slot");
 #define DEF(f, def, lo, hi) LCP_R(def),
 #define LO(f, def, lo, hi) LCP_R(lo),
 #define HI(f, def, lo, hi) LCP_R(hi),
-static const uint16_t k_off[] = {LCP_CONFIG_REALS(FIELD_OFF)};
+static const uint8_t k_off[] = {LCP_CONFIG_REALS(FIELD_OFF)};
+LCP_CONFIG_REALS(FIELD_CHECK)
 static const lcp_real_t k_def[] = {LCP_CONFIG_REALS(DEF)};
 static const lcp_real_t k_lo[] = {LCP_CONFIG_REALS(LO)};
 static const lcp_real_t k_hi[] = {LCP_CONFIG_REALS(HI)};
 #define REALS (sizeof k_off / sizeof k_off[0])
-_Static_assert(sizeof(lcp_config_t) <= 65535u, "config offsets fit 16 bits");
 _Static_assert((unsigned)CFG_COUNT < (unsigned)LCP_CONFIG_FIELD_NONE, "field indices below the none value");
 
-#ifndef LCP_CONFIG_NAMES
-#define LCP_CONFIG_NAMES 1
+#ifndef LCP_EMBEDDED
+#define LCP_EMBEDDED 0
 #endif
-#if LCP_CONFIG_NAMES
+#if !LCP_EMBEDDED
 /* The names in one block (no pointer per field), found by 16-bit offsets. */
 #define NAME_REAL(f, def, lo, hi) char f[sizeof #f];
 #define NAME_OTHER(f) char f[sizeof #f];
@@ -186,7 +191,7 @@ _Static_assert(sizeof(names_t) <= 65535u, "name offsets fit 16 bits");
 
 const char *lcp_config_field_name(unsigned index)
 {
-#if LCP_CONFIG_NAMES
+#if !LCP_EMBEDDED
     if (index < (unsigned)CFG_COUNT) {
         return &((const char *)&k_names)[k_name_off[index]]; /* indexing, not pointer arithmetic (MISRA 18.4) */
     }
@@ -196,16 +201,17 @@ const char *lcp_config_field_name(unsigned index)
     return NULL;
 }
 
-static lcp_real_t *field_of(lcp_config_t *cfg, size_t offset)
+/* Real field i of the table. */
+static lcp_real_t *field_of(lcp_config_t *cfg, unsigned i)
 {
-    return (lcp_real_t *)(void *)((char *)cfg + offset);
+    return (lcp_real_t *)(void *)((char *)cfg + (size_t)k_off[i] * sizeof(lcp_real_t));
 }
 
 void lcp_config_default(lcp_config_t *cfg)
 {
     memset(cfg, 0, sizeof *cfg);
     for (unsigned i = 0; i < REALS; ++i) {
-        *field_of(cfg, k_off[i]) = k_def[i];
+        *field_of(cfg, i) = k_def[i];
     }
     cfg->lon_dv_count = 7;
     cfg->pace_min_samples = 5;
@@ -218,7 +224,7 @@ void lcp_config_default(lcp_config_t *cfg)
 static cfg_field_t first_bad(const lcp_config_t *cfg)
 {
     for (unsigned i = 0; i < REALS; ++i) {
-        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + k_off[i]);
+        lcp_real_t v = *(const lcp_real_t *)(const void *)((const char *)cfg + (size_t)k_off[i] * sizeof(lcp_real_t));
         if (!isfinite(v) || v < k_lo[i] || v > k_hi[i]) {
             return (cfg_field_t)i;
         }

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* The embedded build's config validation (LCP_CONFIG_NAMES=0: no field names) against
+/* The embedded build's config validation (LCP_EMBEDDED=1: no field names) against
  * the host build's: lib/src/config.c is compiled here a second time without names (its
  * functions renamed emb_*), next to the library's own. For every real-valued field made
  * bad, each cross-field check and each other field, both report the same index; the
@@ -9,7 +9,7 @@
 #include <math.h>
 #include <string.h>
 
-#define LCP_CONFIG_NAMES 0
+#define LCP_EMBEDDED 1
 #define lcp_config_lon_t_count emb_lon_t_count
 #define lcp_config_lat_t_count emb_lat_t_count
 #define lcp_config_field_name emb_field_name
@@ -79,10 +79,10 @@ static void test_every_real_field(void **state)
     for (unsigned i = 0; i < REALS; ++i) {
         lcp_config_t c;
         lcp_config_default(&c);
-        *field_of(&c, k_off[i]) = (lcp_real_t)NAN;
+        *field_of(&c, i) = (lcp_real_t)NAN;
         assert_int_equal(both_refuse(&c, NULL), i);
         lcp_config_default(&c);
-        *field_of(&c, k_off[i]) = k_hi[i] + lcp_fabs(k_hi[i]) + LCP_R(1.0); /* above the range */
+        *field_of(&c, i) = k_hi[i] + lcp_fabs(k_hi[i]) + LCP_R(1.0); /* above the range */
         assert_int_equal(both_refuse(&c, NULL), i);
     }
     lcp_config_t c;

@@ -241,7 +241,7 @@ void lcp_config_set_weight_factors(lcp_config_t *cfg, const lcp_real_t rows[LCP_
                                    const lcp_real_t cols[LCP_PATTERN_COLS]);
 
 /** @brief Static name of pattern row r ("bias", "tgt_side.speed", "host_speed", ... as in
- *  lcp_types.h, LCP_PR_*), "?" out of range. Cost O(1). */
+ *  lcp_types.h, LCP_PR_*), "?" out of range and in an embedded build. Cost O(1). */
 const char *lcp_pattern_row_name(unsigned r);
 
 /** Sampled segment-1 operation times for cfg (floor((max-min)/step)+1). */

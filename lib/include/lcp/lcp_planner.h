@@ -120,7 +120,8 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
 const lcp_counters_t *lcp_planner_counters(const lcp_planner_t *planner);
 
 /** Static name of a behaviour / segment / reason / category / side / gap / object
- *  behaviour (the X-macro lists of lcp_types.h); "?" out of range. Cost O(1). */
+ *  behaviour (the X-macro lists of lcp_types.h); "?" out of range, and for every value in
+ *  an embedded build (CMake LCP_EMBEDDED=ON: no names carried). Cost O(1). */
 const char *lcp_behaviour_name(lcp_behaviour_t b);
 const char *lcp_segment_name(lcp_segment_t s);
 const char *lcp_reason_name(lcp_reason_t r);

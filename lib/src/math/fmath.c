@@ -42,14 +42,15 @@ static float lcp_f_reduce(float x, unsigned *q)
     return ((x - k * pio2_1) - k * pio2_2) - k * pio2_3;
 }
 
-float lcp_f_sin_reduced(float x)
+/* sin of x in quadrant q + shift: cos(x) = sin(x + pi/2) is shift 1. */
+static float sin_shifted(float x, unsigned shift)
 {
     if (!(fabsf(x) <= 3.4028235e38f)) {
         return x - x; /* NaN for inf and NaN */
     }
     unsigned q;
     const float r = lcp_f_reduce(x, &q);
-    switch (q) {
+    switch ((q + shift) & 3u) {
     case 0u: return lcp_f_ksin(r);
     case 1u: return lcp_f_kcos(r);
     case 2u: return -lcp_f_ksin(r);
@@ -57,17 +58,12 @@ float lcp_f_sin_reduced(float x)
     }
 }
 
+float lcp_f_sin_reduced(float x)
+{
+    return sin_shifted(x, 0u);
+}
+
 float lcp_f_cos_reduced(float x)
 {
-    if (!(fabsf(x) <= 3.4028235e38f)) {
-        return x - x;
-    }
-    unsigned q;
-    const float r = lcp_f_reduce(x, &q);
-    switch (q) {
-    case 0u: return lcp_f_kcos(r);
-    case 1u: return -lcp_f_ksin(r);
-    case 2u: return -lcp_f_kcos(r);
-    default: return lcp_f_ksin(r);
-    }
+    return sin_shifted(x, 1u);
 }
