@@ -32,6 +32,7 @@ add_library(lcp STATIC
   src/segments/seg1_edges.c
   src/segments/lateral_step.c
   src/segments/paced.c
+  src/rules/follow.c
   src/rules/seg1.c
   src/rules/wait.c
   src/rules/seg2.c

@@ -167,7 +167,7 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
      * motion (it keeps the speed profile its check judged). */
     if (p->fsm.segment == LCP_SEG_IDLE || p->fsm.segment == LCP_SEG_BEHAVIOUR) {
         int skip = p->fsm.segment == LCP_SEG_BEHAVIOUR ? lcp_side_sign(p->fsm.side) : 0;
-        lcp_bound_min(&cmd, LCP_RULE_ADJACENT, lcp_world_adjacent_accel(w, skip));
+        lcp_bound_min(&cmd, LCP_RULE_ADJACENT, lcp_rules_adjacent_accel(w, skip));
     }
     /* Input loss, in every segment: without its own motion the host cannot follow
      * anything (the comfortable deceleration exactly, whatever the other rules say);
@@ -240,7 +240,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
         break;
     default:
         lcp_bound_init(&st.cmd, &p->cfg);
-        lcp_bound_min(&st.cmd, LCP_RULE_LANE_LAW, lcp_world_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps));
+        lcp_bound_min(&st.cmd, LCP_RULE_LANE_LAW, lcp_rules_follow_accel(&p->world, 0, 0, p->cfg.v_set_mps));
         lcp_bound_attribute_yield(&p->world, &st.cmd);
         break;
     }

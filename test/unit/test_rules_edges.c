@@ -48,25 +48,25 @@ static void test_adjacent_bound(void **state)
     /* a standing car 100 m ahead in the lane to the right: half lengths 4.6, gap 95.4;
      * closing 30 > 10: -(900 - 100) / (2 * 95.4) */
     S.world.preds[0] = beside(-1, 100, 0);
-    ASSERT_NEAR(lcp_world_adjacent_accel(&S.world, 0), -(900.0 - 100.0) / (2.0 * 95.4), 1e-9);
+    ASSERT_NEAR(lcp_rules_adjacent_accel(&S.world, 0), -(900.0 - 100.0) / (2.0 * 95.4), 1e-9);
     S.world.preds[0] = beside(1, 100, 12); /* to the left, closing 18 */
-    ASSERT_NEAR(lcp_world_adjacent_accel(&S.world, 0), -(324.0 - 100.0) / (2.0 * 95.4), 1e-9);
-    assert_true(lcp_world_adjacent_accel(&S.world, 1) >= 1e8);          /* the skipped lane */
+    ASSERT_NEAR(lcp_rules_adjacent_accel(&S.world, 0), -(324.0 - 100.0) / (2.0 * 95.4), 1e-9);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 1) >= 1e8);          /* the skipped lane */
     S.world.preds[0] = beside(1, 100, 20);                              /* closing exactly 10: allowed */
-    assert_true(lcp_world_adjacent_accel(&S.world, 0) >= 1e8);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 0) >= 1e8);
     S.world.preds[0] = beside(0, 100, 0);                               /* own lane: the leader's law */
-    assert_true(lcp_world_adjacent_accel(&S.world, 0) >= 1e8);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 0) >= 1e8);
     S.world.preds[0] = beside(2, 100, 0);                               /* two lanes away */
-    assert_true(lcp_world_adjacent_accel(&S.world, 0) >= 1e8);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 0) >= 1e8);
     S.world.preds[0] = beside(-1, -4.6, 0);                             /* its front at the host's rear: passed */
-    assert_true(lcp_world_adjacent_accel(&S.world, 0) >= 1e8);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 0) >= 1e8);
     /* two cars: the stronger bound */
     S.world.n = 2;
     S.world.preds[0] = beside(-1, 100, 0);
     S.world.preds[1] = beside(1, 50, 0);
-    ASSERT_NEAR(lcp_world_adjacent_accel(&S.world, 0), -(800.0) / (2.0 * 45.4), 1e-9);
+    ASSERT_NEAR(lcp_rules_adjacent_accel(&S.world, 0), -(800.0) / (2.0 * 45.4), 1e-9);
     S.cfg.adjacent_dv_max_mps = 0; /* no limit */
-    assert_true(lcp_world_adjacent_accel(&S.world, 0) >= 1e8);
+    assert_true(lcp_rules_adjacent_accel(&S.world, 0) >= 1e8);
 }
 
 static void plan(double v0, double a, double T)

@@ -50,12 +50,9 @@ static float sin_shifted(float x, unsigned shift)
     }
     unsigned q;
     const float r = lcp_f_reduce(x, &q);
-    switch ((q + shift) & 3u) {
-    case 0u: return lcp_f_ksin(r);
-    case 1u: return lcp_f_kcos(r);
-    case 2u: return -lcp_f_ksin(r);
-    default: return -lcp_f_kcos(r);
-    }
+    const unsigned k = (q + shift) & 3u; /* quadrants 1, 3: cos; 2, 3: negated */
+    const float y = (k & 1u) != 0u ? lcp_f_kcos(r) : lcp_f_ksin(r);
+    return (k & 2u) != 0u ? -y : y;
 }
 
 float lcp_f_sin_reduced(float x)

@@ -8,6 +8,7 @@
 
 #include "planner_state.h"
 #include "rules/bound.h"
+#include "rules/follow.h"
 
 /** What segment 1's rules read besides the world: the behaviour in effect and its gap. */
 typedef struct {
@@ -64,11 +65,11 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
 int lcp_flow_up_accel(const lcp_state_t *p, const lcp_prediction_t *L, const lcp_prediction_t *F, lcp_real_t *a_mps2);
 
 /** A lane-0 law (LANE_LAW, OWN_LEADER, TARGET_LEADER toward the host's lane) that is bound
- *  by the yield to a car beside moving in (lcp_world_yield_accel) reports YIELD. */
+ *  by the yield to a car beside moving in (lcp_rules_yield_accel) reports YIELD. */
 static inline void lcp_bound_attribute_yield(const lcp_world_t *w, lcp_bound_t *cmd)
 {
     if ((cmd->rule == LCP_RULE_LANE_LAW || cmd->rule == LCP_RULE_OWN_LEADER || cmd->rule == LCP_RULE_TARGET_LEADER) &&
-        cmd->a_mps2 == lcp_world_yield_accel(w)) {
+        cmd->a_mps2 == lcp_rules_yield_accel(w)) {
         cmd->rule = LCP_RULE_YIELD;
     }
 }

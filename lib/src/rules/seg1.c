@@ -144,7 +144,7 @@ static void prepare(const lcp_state_t *p, const lcp_seg1_view_t *v, seg1_eval_t 
     e->gap_pos = 0;
     e->flow_up = 0;
     if (v->pacing || !e->move) {
-        e->lane_mps2 = lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps);
+        e->lane_mps2 = lcp_rules_follow_accel(w, 0, 0, p->cfg.v_set_mps);
     }
     if (v->pacing) {
         return;
@@ -157,7 +157,7 @@ static void prepare(const lcp_state_t *p, const lcp_seg1_view_t *v, seg1_eval_t 
              lcp_flow_up_accel(p, v->leader, v->follower, &a_up);
     if (e->move || e->gap_pos || up) {
         /* The plan may leave v_set on purpose; only the own-lane leader limits it. */
-        e->own_mps2 = lcp_world_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, lcp_own_leader_time_gap_s(p));
+        e->own_mps2 = lcp_rules_follow_accel_tg(w, 0, 0, p->cfg.v_max_mps, lcp_own_leader_time_gap_s(p));
     }
     /* The flow-up law applies where it asks for more than the lane's own law. */
     if (up && lcp_fmin(a_up, e->own_mps2) > e->lane_mps2) {

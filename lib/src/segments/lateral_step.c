@@ -258,7 +258,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
         }
         st->reason = cancelled ? LCP_REASON_ABORT_DONE : LCP_REASON_COMPLETE;
         lcp_bound_init(&st->cmd, &p->cfg);
-        lcp_bound_min(&st->cmd, LCP_RULE_LANE_LAW, lcp_world_follow_accel(w, 0, 0, p->cfg.v_set_mps));
+        lcp_bound_min(&st->cmd, LCP_RULE_LANE_LAW, lcp_rules_follow_accel(w, 0, 0, p->cfg.v_set_mps));
         lcp_bound_attribute_yield(w, &st->cmd);
         st->d_ref_preview_m = LCP_R(0.0);
         return;

@@ -8,7 +8,8 @@
  *   bodies       each object's body now (as measured) for the grid and the pattern
  *   scene        the predictions sampled on the collision grid (world/collision.h)
  *   host         speed, lane centre, lateral state, validity of each input group
- * and the lane and gap queries that the segments ask (leaders, followers, gaps).
+ * and the lane and gap queries that the segments ask (leaders, followers, gaps). The
+ * laws that act on them (following, yield, adjacent lanes) are the rules' (rules/follow.h).
  *
  * Frames: the tick frame has s from the host centre now (forward +) and d from the
  * centre of the host's lane now (left +); road-frame d counts from the centre of lane 0.
@@ -25,6 +26,7 @@
 #include "lcp/lcp_types.h"
 #include "world/collision.h"
 #include "world/predict.h"
+#include "math/real.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -91,47 +93,35 @@ int lcp_world_has_lane(const lcp_world_t *w, lcp_side_t side);
  *  (relative to the host lane), as a bit mask over w->preds. Cost O(n). */
 uint64_t lcp_world_lane_mask(const lcp_world_t *w, int lane_a, int lane_b);
 
+/** The nearest body ahead counted in `lane`: by its lane now or predicted (predicted != 0)
+ *  or now only (lcp_world_leader, lcp_world_leader_now). Cost O(n). */
+int lcp_world_leader_of(const lcp_world_t *w, int lane, int predicted, lcp_real_t *gap_m, lcp_real_t *v_mps);
+
 /** Nearest object ahead in relative lane `lane` (now or predicted) - for the own lane
  *  (lane 0) also any body whose width overlaps the host's corridor now (within
  *  cfg.corridor_margin_m), whatever lane its centre is in: index into w->preds, or -1;
  *  *gap_m bumper to bumper (>= 0) and *v_mps its speed when found. Cost O(n). */
-int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
+static inline int lcp_world_leader(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
+{
+    return lcp_world_leader_of(w, lane, 1, gap_m, v_mps);
+}
 
 /** lcp_world_leader() counting a body in `lane` by where its centre is now, not where its
  *  prediction ends (the corridor rule for lane 0 kept): the leader of a lane the host is
  *  leaving, which a body only predicted to enter it later does not lead. Cost O(n). */
-int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps);
+static inline int lcp_world_leader_now(const lcp_world_t *w, int lane, lcp_real_t *gap_m, lcp_real_t *v_mps)
+{
+    return lcp_world_leader_of(w, lane, 0, gap_m, v_mps);
+}
 
-/** The following law (control/control.h) behind the leaders of lanes a and b (the lowest
- *  of them), free-road speed v_desired_mps. A lane's leaders: its nearest body by
- *  prediction (lcp_world_leader) and its nearest now (lcp_world_leader_now) when that is
- *  another one - a faster car predicted to cut in ahead does not hide a slower leader
- *  beyond it - and, for lane 0, every body ahead in the host's corridor (a car passing
- *  one that stands at the lane's edge does not hide it). For lane 0, while a body beside
- *  the host is predicted to move into its lane, at most -cfg.yield_decel_mps2 (it is let
- *  in). Cost O(n). */
-lcp_real_t lcp_world_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps);
-
-/** The acceleration that keeps the host at most cfg->adjacent_dv_max_mps faster than each
- *  body ahead in a lane beside its own (counted by its centre now; not in lane skip_lane,
- *  relative, 0 = none) when it reaches it: the constant deceleration that brings the
- *  closing speed down to that bound over the bumper gap, and once beside (no gap left) a
- *  proportional pull toward the bound. A car standing or crawling beside the host's lane
- *  may cut in at any moment (a queue at a lane end, a jam in the next lane); passing it
- *  at the bound, the host can stop behind it.
- *  LCP_NO_LIMIT_MPS2 when no body limits (or the bound is 0: off). Cost O(n). */
-/** The yield to a car beside the host (its centre ahead of the host's, its rear behind the
- *  host's front) predicted to move into the host's lane: -cfg.yield_decel_mps2 while one
- *  is there, else LCP_NO_LIMIT_MPS2. Part of every lane-0 following law (rule YIELD).
- *  Cost O(objects). */
-lcp_real_t lcp_world_yield_accel(const lcp_world_t *w);
-
-lcp_real_t lcp_world_adjacent_accel(const lcp_world_t *w, int skip_lane);
-
-/** lcp_world_follow_accel() keeping time_gap_s instead of cfg->time_gap_s (the host behind
- * its new leader during a change: cfg->leader_time_gap_s). Cost as lcp_world_follow_accel(). */
-lcp_real_t lcp_world_follow_accel_tg(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps,
-                                     lcp_real_t time_gap_s);
+/** Whether body i overlaps the host's corridor laterally now (within
+ *  cfg.corridor_margin_m): a vehicle straddling the lane line ahead (a sublane merge, a
+ *  change half done) blocks the host whatever lane its centre is counted in. O(1). */
+static inline int lcp_world_in_corridor(const lcp_world_t *w, unsigned i)
+{
+    return lcp_fabs(w->now[i].d_m - w->d_m) <
+           LCP_R(0.5) * (w->now[i].width_m + w->cfg->host_width_m) + w->cfg->corridor_margin_m;
+}
 
 /**
  * The gap in target lane `tgt` (relative) a behaviour aims for: its leader and follower
