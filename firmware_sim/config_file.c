@@ -20,13 +20,13 @@ typedef struct {
 #define U(f) {#f, offsetof(lcp_config_t, f), K_UNSIGNED}
 static const key_t_ k_keys[] = {
     D(tick_s), D(host_length_m), D(host_width_m), D(wheelbase_m), D(d_min_m), D(alpha_s), D(beta),
-    D(back_factor), D(v_max_mps), D(v_set_mps), D(a_max_mps2), D(a_min_mps2), D(jerk_max_mps3),
+    D(back_factor), D(v_max_mps), D(v_set_mps), D(a_max_mps2), D(decel_max_mps2), D(jerk_max_mps3),
     D(a_lat_max_mps2), D(j_lat_max_mps3), D(time_gap_s), D(lon_t_min_s), D(lon_t_max_s), D(lon_t_step_s),
     D(lon_dv_step_mps), U(lon_dv_count), D(w_dist), D(w_acc), D(lat_t_min_s), D(lat_t_max_s), D(lat_t_step_s),
     D(lat_end_offset_m), D(w_jerk), D(w_time), D(w_error), D(w_heading), D(w_smooth), D(horizon_s),
-    D(collision_dt_s), D(margin_long_m), D(margin_lat_m), D(start_margin_m), D(ics_brake_mps2), D(ics_horizon_s),
+    D(collision_dt_s), D(margin_long_m), D(margin_lat_m), D(start_margin_m), D(ics_decel_mps2), D(ics_horizon_s),
     D(follower_brake_max_mps2), D(leader_brake_max_mps2), D(history_dt_s), D(track_timeout_s), D(start_confirm_s),
-    D(abort_confirm_s), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(invalid_decel_mps2),
+    D(abort_confirm_s), D(max_behaviour_s), D(urgency_dist_m), D(urgency_time_s), D(input_loss_decel_mps2),
     D(preview_dt_s), U(full_enumeration), D(lane_end_margin_m), D(mandatory_urgent_m),
     D(follower_brake_mandatory_mps2), D(behaviour_hysteresis), D(behaviour_dwell_s), D(follower_time_gap_s), D(retry_after_cancel_s), D(follower_min_gap_s), D(leader_time_gap_s), D(wait_patience_s), D(adjacent_dv_max_mps), D(lane_hold_s),
     D(start_follower_share), D(finish_progress), D(envelope_v_floor_mps), D(change_dv_max_mps),

@@ -12,9 +12,9 @@ int lcp_ecu_check_config(const lcp_config_t *cfg, uint32_t period_us, char *msg,
     const double lo = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_MIN;
     const double hi = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_MAX;
     const double step = LCP_DBC_LCP_COMMAND_TARGET_ACCEL_SCALE;
-    if (cfg->a_min_mps2 < lo || cfg->a_max_mps2 > hi) {
-        snprintf(msg, msg_len, "a_min_mps2 = %g / a_max_mps2 = %g: LCP_COMMAND.TargetAccel carries [%g, %g] m/s^2 only",
-                 cfg->a_min_mps2, cfg->a_max_mps2, lo, hi);
+    if (-cfg->decel_max_mps2 < lo || cfg->a_max_mps2 > hi) {
+        snprintf(msg, msg_len, "decel_max_mps2 = %g / a_max_mps2 = %g: LCP_COMMAND.TargetAccel carries [%g, %g] m/s^2 only",
+                 cfg->decel_max_mps2, cfg->a_max_mps2, lo, hi);
         return -1;
     }
     if (cfg->jerk_max_mps3 > LCP_ECU_JERK_LIMIT_MPS3) {
@@ -44,7 +44,7 @@ int lcp_ecu_init(lcp_ecu_t *e, const lcp_config_t *cfg, const lcp_ecu_file_opts_
     lcp_secoc_init_off(&e->secoc);
     lcp_tx_init(&e->tx);
     lcp_gate_init(&e->gate);
-    e->gate_cfg.a_min_mps2 = c.a_min_mps2;
+    e->gate_cfg.a_min_mps2 = -c.decel_max_mps2;
     e->gate_cfg.a_max_mps2 = c.a_max_mps2;
     e->gate_cfg.jerk_max_mps3 = c.jerk_max_mps3;
     e->gate_cfg.a_lat_max_mps2 = c.a_lat_max_mps2;

@@ -33,7 +33,7 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(v_max_mps, 36.0, 5.0, 70.0) \
     X(v_set_mps, 30.0, 0.0, 70.0) \
     X(a_max_mps2, 2.0, 0.1, 4.0) \
-    X(a_min_mps2, -3.5, -8.0, -0.1) \
+    X(decel_max_mps2, 3.5, 0.1, 8.0) \
     X(jerk_max_mps3, 2.5, 0.1, 20.0) \
     X(a_lat_max_mps2, 2.0, 0.1, 6.0) \
     X(j_lat_max_mps3, 5.0, 0.1, 20.0) \
@@ -58,7 +58,7 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(margin_long_m, 1.0, 0.0, 10.0) \
     X(margin_lat_m, 0.3, 0.0, 2.0) \
     X(start_margin_m, 3.0, 0.0, 20.0) \
-    X(ics_brake_mps2, -4.0, -10.0, -1.0) \
+    X(ics_decel_mps2, 4.0, 1.0, 10.0) \
     X(ics_horizon_s, 3.0, 0.5, 10.0) \
     X(start_confirm_s, 0.06, 0.0, 1.0) \
     X(abort_confirm_s, 0.06, 0.0, 1.0) \
@@ -69,7 +69,7 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(max_behaviour_s, 25.0, 1.0, 300.0) \
     X(urgency_dist_m, 1000.0, 10.0, 5000.0) \
     X(urgency_time_s, 40.0, 1.0, 600.0) \
-    X(invalid_decel_mps2, -1.5, -4.0, 0.0) \
+    X(input_loss_decel_mps2, 1.5, 0.0, 4.0) \
     X(preview_dt_s, 0.5, 0.05, 2.0) \
     X(lane_end_margin_m, 10.0, 0.0, 100.0) \
     X(mandatory_urgent_m, 500.0, 10.0, 2000.0) \
@@ -232,7 +232,7 @@ static cfg_field_t first_bad(const lcp_config_t *cfg)
     if (cfg->v_set_mps > cfg->v_max_mps) {
         return CFG_v_set_mps;
     }
-    if (-cfg->ics_brake_hardest_mps2 > cfg->ics_brake_mps2) {
+    if (cfg->ics_brake_hardest_mps2 < cfg->ics_decel_mps2) {
         return CFG_ics_brake_hardest_mps2; /* a continuation never brakes softer than a start (plan/check.h) */
     }
     if (cfg->abort_t_max_s < cfg->abort_t_min_s) {

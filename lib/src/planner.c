@@ -175,9 +175,9 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
      * deceleration). A lost request only ends the change (segments); it does not slow
      * the car. */
     if (!w->host_ok) {
-        lcp_bound_only(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
+        lcp_bound_only(&cmd, LCP_RULE_INPUT_LOSS, -p->cfg.input_loss_decel_mps2);
     } else if (!w->lane_ok || !w->objects_ok) {
-        lcp_bound_min(&cmd, LCP_RULE_INPUT_LOSS, p->cfg.invalid_decel_mps2);
+        lcp_bound_min(&cmd, LCP_RULE_INPUT_LOSS, -p->cfg.input_loss_decel_mps2);
     }
     lcp_real_t a = cmd.a_mps2;
     lcp_real_t kappa = lcp_ctrl_pursuit(&p->cfg, w->v_mps, w->d_m, w->lane_ok ? h->heading_err_rad : LCP_R(0.0), st->d_ref_preview_m,

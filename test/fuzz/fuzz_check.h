@@ -39,7 +39,7 @@ static inline void fuzz_check_frames(const lcp_tx_frame_t *out, unsigned n, cons
             FUZZ_REQUIRE(lcp_e2e_frame_crc(LCP_DBC_LCP_COMMAND_E2E_DATA_ID, d) == d[0], "COMMAND CRC");
             double a = lcp_dbcchk_lcp_command_target_accel_decode(m.target_accel);
             double k = lcp_dbcchk_lcp_command_target_curvature_decode(m.target_curvature);
-            FUZZ_REQUIRE(isfinite(a) && a >= cfg->a_min_mps2 - 1e-9 && a <= cfg->a_max_mps2 + 1e-9, "accel envelope");
+            FUZZ_REQUIRE(isfinite(a) && a >= -cfg->decel_max_mps2 - 1e-9 && a <= cfg->a_max_mps2 + 1e-9, "accel envelope");
             FUZZ_REQUIRE(isfinite(k) && fabs(k) <= cfg->a_lat_max_mps2 / 25.0 + 1e-6, "curvature envelope");
             if (!isnan(*a_prev)) {
                 FUZZ_REQUIRE(fabs(a - *a_prev) <= cfg->jerk_max_mps3 * dt_s + 1e-9, "jerk on the bus");

@@ -58,7 +58,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         (void)lcp_planner_tick(&g_planner, now, &in, &out);
         FUZZ_REQUIRE(isfinite(out.accel_mps2) && isfinite(out.curvature_1pm) && isfinite(out.steer_angle_rad),
                      "outputs finite");
-        FUZZ_REQUIRE(out.accel_mps2 >= cfg.a_min_mps2 && out.accel_mps2 <= cfg.a_max_mps2, "accel envelope");
+        FUZZ_REQUIRE(out.accel_mps2 >= -cfg.decel_max_mps2 && out.accel_mps2 <= cfg.a_max_mps2, "accel envelope");
         FUZZ_REQUIRE(fabs(out.curvature_1pm) <= cfg.a_lat_max_mps2 / 25.0 + 1e-12, "curvature envelope");
         double dt = (last != 0u && now > last && now - last <= LCP_MAX_TICK_GAP_US) ? (double)(now - last) * 1e-6
                                                                                     : cfg.tick_s;

@@ -115,7 +115,7 @@ def test_input_loss_on_the_bus(tmp_path: Path) -> None:
     names = [str(x) for x in rules]
     n1 = int(1.0 / 0.02)
     assert "INPUT_LOSS" not in names[:n1]
-    # the command ramps down to invalid_decel_mps2 within the jerk envelope, then stays
+    # the command ramps down to input_loss_decel_mps2 within the jerk envelope, then stays
     # at that deceleration
     assert names[-200:] == ["INPUT_LOSS"] * 200, names[n1:]
 

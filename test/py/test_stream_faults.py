@@ -83,7 +83,7 @@ def test_config_conflicts_with_the_bus(tmp_path) -> None:
     are errors naming the key; tick_s of a file sets the period."""
     exe = str(ecu_binary())
     trace = "".join(_trace(2))
-    for text, key in (("a_min_mps2 = -8\n", "a_min_mps2"), ("a_max_mps2 = 4\n", "a_max_mps2"),
+    for text, key in (("decel_max_mps2 = 8\n", "decel_max_mps2"), ("a_max_mps2 = 4\n", "a_max_mps2"),
                       ("jerk_max_mps3 = 20\n", "jerk_max_mps3"), ("jerk_max_mps3 = 0.1\n", "jerk_max_mps3")):
         f = tmp_path / "c.cfg"
         f.write_text(text)

@@ -74,7 +74,7 @@ static void assert_stricter(const lcp_config_t *cfg, const lcp_check_profile_t *
     }
     assert_true(lcp_check_min_gap_s(cfg, a) >= lcp_check_min_gap_s(cfg, b));
     /* the ICS test of a brakes no harder (a less negative deceleration is the stricter test) */
-    assert_true(lcp_check_ics_brake_mps2(cfg, a) >= lcp_check_ics_brake_mps2(cfg, b));
+    assert_true(lcp_check_ics_decel_mps2(cfg, a) <= lcp_check_ics_decel_mps2(cfg, b));
 }
 
 static void test_resolved_parameters_keep_the_order(void **state)
@@ -89,13 +89,13 @@ static void test_resolved_parameters_keep_the_order(void **state)
     ASSERT_NEAR(lcp_check_follower_bound_mps2(&cfg, prof(LCP_CHECK_CONTINUE), 2.0), 3.0, 1e-6);
     ASSERT_NEAR(lcp_check_horizon_s(&cfg, prof(LCP_CHECK_START), 5.0), 8.0, 1e-6);
     ASSERT_NEAR(lcp_check_horizon_s(&cfg, prof(LCP_CHECK_CONTINUE), 5.0), 6.0, 1e-6);
-    ASSERT_NEAR(lcp_check_ics_brake_mps2(&cfg, prof(LCP_CHECK_START)), -4.0, 1e-6);
-    ASSERT_NEAR(lcp_check_ics_brake_mps2(&cfg, prof(LCP_CHECK_CONTINUE)), -6.0, 1e-6);
+    ASSERT_NEAR(lcp_check_ics_decel_mps2(&cfg, prof(LCP_CHECK_START)), 4.0, 1e-6);
+    ASSERT_NEAR(lcp_check_ics_decel_mps2(&cfg, prof(LCP_CHECK_CONTINUE)), 6.0, 1e-6);
     uint32_t x = 12345u;
     unsigned valid = 0;
     for (unsigned n = 0; n < 2000u; ++n) {
         lcp_config_default(&cfg);
-        cfg.ics_brake_mps2 = (lcp_real_t)uni(&x, -10.0, -1.0);
+        cfg.ics_decel_mps2 = (lcp_real_t)uni(&x, 1.0, 10.0);
         cfg.ics_brake_hardest_mps2 = (lcp_real_t)uni(&x, 1.0, 20.0);
         cfg.continue_ics_factor = (lcp_real_t)uni(&x, 1.0, 5.0);
         cfg.horizon_s = (lcp_real_t)uni(&x, 2.0, 12.0);

@@ -102,9 +102,9 @@ static void test_ics(void **state)
      * ahead at the stop point is still found (samples spread over the whole stop) */
     lcp_host_traj_t fast = cruise(60, 0);
     p[0] = test_straight_prediction(1790, 0, 0, 0); /* stop after 1800 m */
-    assert_int_equal(lcp_collision_ics_at(&cfg, -LCP_R(1.0), &fast, 0, p, 1, 1u), 1);
+    assert_int_equal(lcp_collision_ics_at(&cfg, LCP_R(1.0), &fast, 0, p, 1, 1u), 1);
     p[0] = test_straight_prediction(1820, 0, 0, 0);
-    assert_int_equal(lcp_collision_ics_at(&cfg, -LCP_R(1.0), &fast, 0, p, 1, 1u), 0);
+    assert_int_equal(lcp_collision_ics_at(&cfg, LCP_R(1.0), &fast, 0, p, 1, 1u), 0);
     /* behind the host at t_end: the follower bound's job */
     p[0] = test_straight_prediction(-20, 0, 35, 0);
     assert_int_equal(lcp_collision_ics(&cfg, &h, 0, p, 1, 1u), 0);

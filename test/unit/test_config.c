@@ -16,7 +16,7 @@ static void test_defaults_valid(void **state)
     assert_null(bad);
     ASSERT_NEAR(c.tick_s, 0.02, 0);
     ASSERT_NEAR(c.a_max_mps2, 2.0, 0);
-    ASSERT_NEAR(c.a_min_mps2, -3.5, 0);
+    ASSERT_NEAR(c.decel_max_mps2, 3.5, 0);
     assert_int_equal(lcp_config_lon_t_count(&c), 8);
     assert_int_equal(lcp_config_lat_t_count(&c), 9);
 }

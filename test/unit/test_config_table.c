@@ -24,7 +24,7 @@ static const doc_row_t k_doc[] = {
     D(tick_s, 0.02, 0.005, 0.1), D(host_length_m, 4.7, 2, 20), D(host_width_m, 1.85, 1, 3),
     D(wheelbase_m, 2.8, 1.5, 8), D(d_min_m, 6.0, 1, 50), D(alpha_s, 0.8, 0, 3), D(beta, 1.2, 1.01, 3),
     D(back_factor, 1.5, 1, 3), D(v_max_mps, 36.0, 5, 70), D(v_set_mps, 30.0, 0, 70),
-    D(a_max_mps2, 2.0, 0.1, 4), D(a_min_mps2, -3.5, -8, -0.1), D(jerk_max_mps3, 2.5, 0.1, 20),
+    D(a_max_mps2, 2.0, 0.1, 4), D(decel_max_mps2, 3.5, 0.1, 8), D(jerk_max_mps3, 2.5, 0.1, 20),
     D(a_lat_max_mps2, 2.0, 0.1, 6), D(j_lat_max_mps3, 5.0, 0.1, 20), D(time_gap_s, 1.5, 0.5, 4),
     D(lon_t_min_s, 1, 0.5, 20), D(lon_t_max_s, 8, 0.5, 20), D(lon_t_step_s, 1.0, 0.1, 5),
     D(lon_dv_step_mps, 1.0, 0.1, 10), D(w_dist, 1, 0, 1e6), D(w_acc, 4, 0, 1e6),
@@ -32,10 +32,10 @@ static const doc_row_t k_doc[] = {
     D(lat_end_offset_m, 0.2, 0, 1), D(w_jerk, 1, 0, 1e6), D(w_time, 5, 0, 1e6), D(w_error, 10, 0, 1e6),
     D(w_heading, 100, 0, 1e6), D(w_smooth, 10, 0, 1e6), D(horizon_s, 8.0, 2, 12),
     D(collision_dt_s, 0.2, 0.05, 1), D(margin_long_m, 1.0, 0, 10), D(margin_lat_m, 0.3, 0, 2),
-    D(start_margin_m, 3.0, 0, 20), D(ics_brake_mps2, -4.0, -10, -1), D(ics_horizon_s, 3.0, 0.5, 10),
+    D(start_margin_m, 3.0, 0, 20), D(ics_decel_mps2, 4.0, 1, 10), D(ics_horizon_s, 3.0, 0.5, 10),
     D(follower_brake_max_mps2, 2.5, 0.1, 8), D(leader_brake_max_mps2, 1.0, 0.1, 4),
     D(history_dt_s, 0.1, 0.005, 1), D(track_timeout_s, 0.5, 0.05, 5), D(max_behaviour_s, 25, 1, 300),
-    D(urgency_dist_m, 1000, 10, 5000), D(urgency_time_s, 40, 1, 600), D(invalid_decel_mps2, -1.5, -4, 0),
+    D(urgency_dist_m, 1000, 10, 5000), D(urgency_time_s, 40, 1, 600), D(input_loss_decel_mps2, 1.5, 0, 4),
     D(lane_end_margin_m, 10.0, 0, 100), D(mandatory_urgent_m, 500.0, 10, 2000),
     D(follower_brake_mandatory_mps2, 3.0, 0.1, 8), D(behaviour_hysteresis, 0.05, 0, 10),
     D(behaviour_dwell_s, 2.0, 0, 10), D(follower_time_gap_s, 1.0, 0.3, 4), D(follower_min_gap_s, 0.6, 0, 3),
@@ -72,9 +72,9 @@ static void make_room(lcp_config_t *c, const char *name, double v)
     } else if (strcmp(name, "follower_brake_max_mps2") == 0 || strcmp(name, "follower_brake_mandatory_mps2") == 0) {
         c->follower_brake_max_mps2 = LCP_R(0.1);
         c->follower_brake_mandatory_mps2 = LCP_R(8.0);
-    } else if (strcmp(name, "ics_brake_mps2") == 0 || strcmp(name, "ics_brake_hardest_mps2") == 0) {
-        /* a continuation never brakes softer than a start: hardest >= -ics_brake */
-        c->ics_brake_mps2 = LCP_R(-1.0);
+    } else if (strcmp(name, "ics_decel_mps2") == 0 || strcmp(name, "ics_brake_hardest_mps2") == 0) {
+        /* a continuation never brakes softer than a start: hardest >= ics_decel */
+        c->ics_decel_mps2 = LCP_R(1.0);
         c->ics_brake_hardest_mps2 = LCP_R(20.0);
     }
 }

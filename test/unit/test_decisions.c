@@ -89,7 +89,7 @@ static void test_lane_end_stops_before_the_end(void **state)
     assert_true(w.v < 0.2);
     assert_int_equal(sim_lane(&w), 0);
     assert_false(w.collided);
-    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+    assert_true(r.max_abs_accel <= cfg.decel_max_mps2 + 1e-9);
     assert_int_equal(c.cancels_seen, 0u); /* mandatory: still looking for a gap */
     assert_true(c.behaviour_ticks > 2000u);
 }
@@ -150,7 +150,7 @@ static void test_lane_end_change_from_a_standstill(void **state)
     assert_int_equal(sim_lane(&w), 1);
     assert_true(c.max_front_in_lane_m <= c.e.end_m - 0.5 * cfg.d_min_m + 0.5);
     assert_true(w.v > 10.0); /* on its way in the lane beside */
-    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+    assert_true(r.max_abs_accel <= cfg.decel_max_mps2 + 1e-9);
     assert_false(w.collided);
 }
 
@@ -870,9 +870,9 @@ static void test_conflict_check_monotone(void **state)
         h.lat_T_s = T;
         h.lon_T_s = T;
         int cont = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T, 0.0,
-                                    T + dflt()->continue_look_s, dflt()->continue_ics_factor * s->cfg.ics_brake_mps2);
+                                    T + dflt()->continue_look_s, dflt()->continue_ics_factor * s->cfg.ics_decel_mps2);
         int start = lcp_lat_conflict(&s->cfg, &s->world.scene, s->world.preds, s->world.n, ~(uint64_t)0, &h, T,
-                                     s->cfg.start_margin_m, s->cfg.horizon_s, s->cfg.ics_brake_mps2);
+                                     s->cfg.start_margin_m, s->cfg.horizon_s, s->cfg.ics_decel_mps2);
         if (cont) {
             assert_true(start);
             conflicts++;
@@ -1531,7 +1531,7 @@ static void test_standing_car_beyond_the_leader_in_the_corridor(void **state)
     assert_false(w.collided);
     assert_true(w.v < 0.2);
     assert_true(gap > 0.0 && gap < 0.5 * cfg.d_min_m + 2.0); /* stopped behind it, near the jam distance */
-    assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9);
+    assert_true(r.max_abs_accel <= cfg.decel_max_mps2 + 1e-9);
 }
 
 /* No request; the host at 25 m/s (v_set 25) with a car beside it in the left lane (its
@@ -1991,7 +1991,7 @@ static void test_car_that_keeps_pace_is_let_pass(void **state)
         assert_int_equal(sim_lane(&w), 0);
         assert_true(w.obj[0].s > w.s); /* behind the car */
         assert_false(w.collided);
-        assert_true(r.max_abs_accel <= -cfg.a_min_mps2 + 1e-9); /* within the envelope */
+        assert_true(r.max_abs_accel <= cfg.decel_max_mps2 + 1e-9); /* within the envelope */
         assert_true(c.min_switch_gap_s >= cfg.behaviour_dwell_s - 1e-9); /* no two switches within the dwell */
     }
 }

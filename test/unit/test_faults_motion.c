@@ -177,7 +177,7 @@ static void run_case(group_t g, kind_t k, phase_t ph, int fault_on, outcome_t *r
         if (!isfinite(out.accel_mps2) || !isfinite(out.curvature_1pm) || !isfinite(out.steer_angle_rad)) {
             res->finite = 0;
         }
-        if (out.accel_mps2 < cfg.a_min_mps2 - 1e-4 || out.accel_mps2 > cfg.a_max_mps2 + 1e-4 ||
+        if (out.accel_mps2 < -cfg.decel_max_mps2 - 1e-4 || out.accel_mps2 > cfg.a_max_mps2 + 1e-4 ||
             fabs(out.curvature_1pm) * fmax(w.v, 5.0) * fmax(w.v, 5.0) > cfg.a_lat_max_mps2 + 1e-3 ||
             (i > 0u && fabs(out.accel_mps2 - prev_a) > cfg.jerk_max_mps3 * w.tick_s + 1e-4)) {
             res->in_envelope = 0;

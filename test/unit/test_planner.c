@@ -291,7 +291,7 @@ static void test_object_loss_in_idle_decelerates(void **state)
     }
     lcp_config_t cfg;
     lcp_config_default(&cfg);
-    ASSERT_NEAR(a_min, cfg.invalid_decel_mps2, 1e-9); /* reached after the jerk ramp */
+    ASSERT_NEAR(a_min, -cfg.input_loss_decel_mps2, 1e-9); /* reached after the jerk ramp */
 }
 
 static void withdraw_at_2s(sim_t *w, const lcp_outputs_t *o, void *ctx)

@@ -160,7 +160,7 @@ static void test_no_safe_option_brakes(void **state)
     assert_true(seen);
     lcp_config_t cfg;
     lcp_config_default(&cfg);
-    assert_true(a_after <= cfg.invalid_decel_mps2 + 1e-9);
+    assert_true(a_after <= -cfg.input_loss_decel_mps2 + 1e-9);
 }
 
 /* Inputs rejected in idle: reason BAD_INPUT with the input error, outputs safe. */

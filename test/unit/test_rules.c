@@ -181,7 +181,7 @@ static void test_input_loss_binds(void **state)
         (void)lcp_planner_tick(&P, 1000000u + 20000u * k, &in, &out);
     }
     assert_int_equal(out.limiting_rule, LCP_RULE_INPUT_LOSS);
-    assert_float_equal(out.accel_mps2, cfg.invalid_decel_mps2, 1e-9);
+    assert_float_equal(out.accel_mps2, -cfg.input_loss_decel_mps2, 1e-9);
 }
 
 static void test_only_bound_rules_can_be_disabled(void **state)

@@ -4,7 +4,7 @@
  * deceleration (closing^2 - dv_max^2) / (2 gap) over the bumper gap; none for a car in the
  * own lane, two lanes away, passed already, slow enough to pass, or in the skipped lane),
  * and segment 2's command: the committed plan's acceleration 0.1 s ahead (0 once it has
- * ended), the free-road law toward v_max, the hold brake (invalid_decel_mps2), each
+ * ended), the free-road law toward v_max, the hold brake (input_loss_decel_mps2), each
  * reported as the rule that set it, and a disabled rule that does not bind. */
 #include "test_util.h"
 

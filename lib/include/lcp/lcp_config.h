@@ -16,7 +16,7 @@
  * | v_max_mps                 | 36.0    | m/s    | 5..70        | speed bound |
  * | v_set_mps                 | 30.0    | m/s    | 0..v_max     | cruise speed when free |
  * | a_max_mps2                | 2.0     | m/s^2  | 0.1..4       | acceleration bound (output envelope) |
- * | a_min_mps2                | -3.5    | m/s^2  | -8..-0.1     | deceleration bound (output envelope) |
+ * | decel_max_mps2            | 3.5     | m/s^2  | 0.1..8       | deceleration bound (output envelope; magnitude) |
  * | jerk_max_mps3             | 2.5     | m/s^3  | 0.1..20      | longitudinal jerk bound |
  * | a_lat_max_mps2            | 2.0     | m/s^2  | 0.1..6       | eq. (8) lateral acceleration bound |
  * | j_lat_max_mps3            | 5.0     | m/s^3  | 0.1..20      | lateral jerk bound (output; UN R79's limit for lane-change systems) |
@@ -35,7 +35,7 @@
  * | collision_dt_s            | 0.2     | s      | 0.05..1      | collision sampling step |
  * | margin_long_m, margin_lat_m | 1.0, 0.3 | m   | 0..10, 0..2  | footprint margins |
  * | start_margin_m            | 3.0     | m      | 0..20        | extra longitudinal margin to start a manoeuvre |
- * | ics_brake_mps2            | -4.0    | m/s^2  | -10..-1      | ICS test: braking manoeuvre |
+ * | ics_decel_mps2            | 4.0     | m/s^2  | 1..10        | ICS test: braking manoeuvre (magnitude) |
  * | ics_horizon_s             | 3.0     | s      | 0.5..10      | ICS test: how long after a candidate |
  * | follower_brake_max_mps2   | 2.5     | m/s^2  | 0.1..8       | max braking imposed on new follower (the ACC law's comfortable 1.5 plus 1 of closing; a start takes 80 %) |
  * | leader_brake_max_mps2     | 1.0     | m/s^2  | 0.1..4       | max braking behind the new leader (a mandatory change: raised with urgency toward follower_brake_mandatory_mps2) |
@@ -46,7 +46,7 @@
  * | max_behaviour_s           | 25      | s      | 1..300       | give up segment 1 after this long |
  * | urgency_dist_m            | 1000    | m      | 10..5000     | distance where urgency starts |
  * | urgency_time_s            | 40      | s      | 1..600       | time where urgency starts |
- * | invalid_decel_mps2        | -1.5    | m/s^2  | -4..0        | comfortable deceleration on input loss |
+ * | input_loss_decel_mps2     | 1.5     | m/s^2  | 0..4         | comfortable deceleration on input loss (magnitude) |
  * | lane_end_margin_m         | 10.0    | m      | 0..100       | own lane ends: stop this far before the end |
  * | mandatory_urgent_m        | 500.0   | m      | 10..2000     | mandatory change: gap acceptance tightens below this distance |
  * | follower_brake_mandatory_mps2 | 3.0 | m/s^2  | follower_brake_max..8 | new-follower braking accepted at the end of a mandatory change |
@@ -90,9 +90,9 @@
  * | leaving_time_gap_s        | 0.6     | s      | 0.0..4.0 | rule LEAVING_LEADER: time gap kept to the leader of the lane the host leaves |
  * | adj_min_gap_m             | 1.0     | m      | 0.0..50.0 | rule ADJACENT: below this bumper gap a body counts as beside the host |
  * | adj_gain_per_s            | 1.0     | 1/s    | 0.0..10.0 | rule ADJACENT: the excess speed over the bound is taken out at this rate |
- * | continue_ics_factor       | 1.5     | -      | 1.0..5.0 | a committed change's ICS test brakes this much harder than the start's (ics_brake_mps2) |
+ * | continue_ics_factor       | 1.5     | -      | 1.0..5.0 | a committed change's ICS test brakes this much harder than the start's (ics_decel_mps2) |
  * | continue_look_s           | 1.0     | s      | 0.0..10.0 | segment 2 checks a plan this long past the end of its lateral motion |
- * | ics_brake_hardest_mps2    | 8.0     | m/s^2  | 1.0..20.0 | the hardest braking the continuation's ICS test assumes (magnitude; at least -ics_brake_mps2) |
+ * | ics_brake_hardest_mps2    | 8.0     | m/s^2  | 1.0..20.0 | the hardest braking the continuation's ICS test assumes (magnitude; at least ics_decel_mps2) |
  * | abort_t_min_s             | 2.0     | s      | 0.5..15.0 | durations of a return to the origin lane: shortest |
  * | abort_t_max_s             | 4.0     | s      | 0.5..15.0 | ... longest (>= abort_t_min_s) |
  * | hold_drift_s              | 0.5     | s      | 0.0..5.0 | a hold with no checked path stops the lateral drift within this much of its speed |
@@ -142,7 +142,7 @@ typedef struct {
     lcp_real_t host_length_m, host_width_m, wheelbase_m;
     lcp_real_t d_min_m, alpha_s, beta, back_factor;
     lcp_real_t v_max_mps, v_set_mps;
-    lcp_real_t a_max_mps2, a_min_mps2, jerk_max_mps3, a_lat_max_mps2, j_lat_max_mps3;
+    lcp_real_t a_max_mps2, decel_max_mps2, jerk_max_mps3, a_lat_max_mps2, j_lat_max_mps3;
     lcp_real_t time_gap_s;
     lcp_real_t lon_t_min_s, lon_t_max_s, lon_t_step_s, lon_dv_step_mps;
     unsigned lon_dv_count;
@@ -150,10 +150,10 @@ typedef struct {
     lcp_real_t lat_t_min_s, lat_t_max_s, lat_t_step_s, lat_end_offset_m;
     lcp_real_t w_jerk, w_time, w_error, w_heading, w_smooth;
     lcp_real_t horizon_s, collision_dt_s, margin_long_m, margin_lat_m, start_margin_m;
-    lcp_real_t ics_brake_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
+    lcp_real_t ics_decel_mps2, ics_horizon_s, follower_brake_max_mps2, leader_brake_max_mps2;
     lcp_real_t history_dt_s, track_timeout_s;
     lcp_real_t start_confirm_s, abort_confirm_s;
-    lcp_real_t max_behaviour_s, urgency_dist_m, urgency_time_s, invalid_decel_mps2;
+    lcp_real_t max_behaviour_s, urgency_dist_m, urgency_time_s, input_loss_decel_mps2;
     lcp_real_t lane_end_margin_m, mandatory_urgent_m, follower_brake_mandatory_mps2;
     lcp_real_t behaviour_hysteresis, behaviour_dwell_s, follower_time_gap_s, retry_after_cancel_s, follower_min_gap_s;
     lcp_real_t leader_time_gap_s, wait_patience_s, adjacent_dv_max_mps;

@@ -103,7 +103,7 @@ void lcp_ctrl_envelope(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t dt_
     if (x != *a) {
         stats->jerk_clipped++;
     }
-    lcp_real_t y = lcp_clamp(x, cfg->a_min_mps2, cfg->a_max_mps2);
+    lcp_real_t y = lcp_clamp(x, -cfg->decel_max_mps2, cfg->a_max_mps2);
     if (y != x) {
         stats->accel_clipped++;
     }

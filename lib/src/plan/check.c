@@ -16,12 +16,6 @@ const lcp_check_profile_t lcp_check_profiles[LCP_CHECKS] = {
     [LCP_CHECK_HOLD] = {0, 0, 0, 0, 0, 0, 0},
 };
 
-int lcp_check_implies(const lcp_check_profile_t *a, const lcp_check_profile_t *b)
-{
-    return a->scene >= b->scene && a->committed <= b->committed && a->hard_bound <= b->hard_bound &&
-           a->margin >= b->margin && a->min_gap >= b->min_gap && a->look <= b->look && a->hard_ics <= b->hard_ics;
-}
-
 lcp_real_t lcp_check_margin_m(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t urgency)
 {
     return c->margin ? cfg->start_margin_m * (LCP_R(1.0) - urgency) : LCP_R(0.0);
@@ -44,8 +38,8 @@ lcp_real_t lcp_check_horizon_s(const lcp_config_t *cfg, const lcp_check_profile_
     return c != NULL && c->look ? lcp_fmin(cfg->horizon_s, T_s + cfg->continue_look_s) : cfg->horizon_s;
 }
 
-lcp_real_t lcp_check_ics_brake_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c)
+lcp_real_t lcp_check_ics_decel_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c)
 {
-    return c != NULL && c->hard_ics ? lcp_fmax(cfg->continue_ics_factor * cfg->ics_brake_mps2, -cfg->ics_brake_hardest_mps2)
-                                    : cfg->ics_brake_mps2;
+    return c != NULL && c->hard_ics ? lcp_fmin(cfg->continue_ics_factor * cfg->ics_decel_mps2, cfg->ics_brake_hardest_mps2)
+                                    : cfg->ics_decel_mps2;
 }

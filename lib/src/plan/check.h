@@ -27,7 +27,7 @@ typedef enum {
  * (lcp_check_implies) when a is at least as strict as b field by field; the resolved
  * parameters are then at least as strict for every valid configuration (lcp_config_validate
  * keeps follower_brake_mandatory_mps2 >= follower_brake_max_mps2, continue_ics_factor >= 1
- * and ics_brake_hardest_mps2 >= -ics_brake_mps2).
+ * and ics_brake_hardest_mps2 >= ics_decel_mps2).
  */
 typedef struct {
     uint8_t scene;       /**< 1 (stricter): judged against the scene; 0: not checked at all */
@@ -41,15 +41,20 @@ typedef struct {
                               crossing, judged against the lane end's braking; 0: no such gap */
     uint8_t look;        /**< 0 (stricter): collisions over horizon_s; 1: over the manoeuvre plus
                               continue_look_s (at most horizon_s) */
-    uint8_t hard_ics;    /**< 0 (stricter): the ICS test brakes at ics_brake_mps2; 1: continue_ics_factor
+    uint8_t hard_ics;    /**< 0 (stricter): the ICS test brakes at ics_decel_mps2; 1: continue_ics_factor
                               times that, at most ics_brake_hardest_mps2 */
 } lcp_check_profile_t;
 
 /** The table (plan/check.c), indexed by lcp_check_id_t. */
 extern const lcp_check_profile_t lcp_check_profiles[LCP_CHECKS];
 
-/** 1 when profile a is at least as strict as b in every field (a passed implies b passes). O(1). */
-int lcp_check_implies(const lcp_check_profile_t *a, const lcp_check_profile_t *b);
+/** 1 when profile a is at least as strict as b in every field (a passed implies b passes);
+ *  the property the table is built to (the tests check it, the planner needs no code). O(1). */
+static inline int lcp_check_implies(const lcp_check_profile_t *a, const lcp_check_profile_t *b)
+{
+    return a->scene >= b->scene && a->committed <= b->committed && a->hard_bound <= b->hard_bound &&
+           a->margin >= b->margin && a->min_gap >= b->min_gap && a->look <= b->look && a->hard_ics <= b->hard_ics;
+}
 
 /** Extra longitudinal margin (m) of c at the urgency urgency (0..1). O(1). */
 lcp_real_t lcp_check_margin_m(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t urgency);
@@ -62,8 +67,8 @@ lcp_real_t lcp_check_follower_bound_mps2(const lcp_config_t *cfg, const lcp_chec
                                          lcp_real_t start_bound_mps2);
 /** Collision horizon (s) for a manoeuvre of lateral duration T_s; c NULL: horizon_s. O(1). */
 lcp_real_t lcp_check_horizon_s(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t T_s);
-/** Braking (m/s^2, < 0) of the ICS test; c NULL: ics_brake_mps2. O(1). */
-lcp_real_t lcp_check_ics_brake_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c);
+/** Deceleration (m/s^2, magnitude > 0) of the ICS test; c NULL: ics_decel_mps2. O(1). */
+lcp_real_t lcp_check_ics_decel_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c);
 
 #ifdef __cplusplus
 }

@@ -202,7 +202,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
         res->rejected_follower = 1;
         veto = fo->veto != LCP_VETO_NONE ? fo->veto : LCP_VETO_FOLLOWER_BRAKE;
     } else if (lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
-                                lcp_check_horizon_s(cfg, pb->check, T), lcp_check_ics_brake_mps2(cfg, pb->check))) {
+                                lcp_check_horizon_s(cfg, pb->check, T), lcp_check_ics_decel_mps2(cfg, pb->check))) {
         veto = LCP_VETO_CONFLICT;
     }
     if (veto != LCP_VETO_NONE && res->veto == LCP_VETO_NONE) {
@@ -213,9 +213,9 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
 
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
-                     lcp_real_t ics_brake_mps2)
+                     lcp_real_t ics_decel_mps2)
 {
-    if (lcp_collision_ics_at(cfg, ics_brake_mps2, traj, T, preds, n, mask)) {
+    if (lcp_collision_ics_at(cfg, ics_decel_mps2, traj, T, preds, n, mask)) {
         return 1;
     }
     const lcp_check_t chk = {mask, margin_m, T};

@@ -73,7 +73,7 @@ typedef struct {
                                           braking they / the host need (reacting followers), not as obstacles
                                           of the scene check - the rules of segment 2's own check */
     const lcp_check_profile_t *check; /**< the profile's horizon and ICS braking (plan/check.h); NULL:
-                                          horizon_s and ics_brake_mps2 */
+                                          horizon_s and ics_decel_mps2 */
 } lcp_lat_problem_t;
 
 typedef struct {
@@ -102,8 +102,8 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
  * The one conflict check of a lateral plan, shared by the start (segment 1, inside
  * lcp_lat_plan) and the continuation (segment 2, every tick): the inevitable-collision
  * test at the plan's end and the sampled check against the scene on [0, horizon_s] with
- * margin_m of extra longitudinal margin, the ICS braking at ics_brake_mps2. Segment 1
- * calls it with the start margin, the full horizon and cfg->ics_brake_mps2, segment 2
+ * margin_m of extra longitudinal margin, the ICS braking at ics_decel_mps2. Segment 1
+ * calls it with the start margin, the full horizon and cfg->ics_decel_mps2, segment 2
  * with no extra margin, the manoeuvre's own time (its rest + cfg.continue_look_s) and
  * cfg.continue_ics_factor times that braking: whatever segment 2 rejects, segment 1
  * rejected in the same world, so a change that starts continues unless the world changes.
@@ -131,7 +131,7 @@ uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *
 
 int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
-                     lcp_real_t ics_brake_mps2);
+                     lcp_real_t ics_decel_mps2);
 
 /**
  * New follower and leader in the target lane (in it now or at the end of the

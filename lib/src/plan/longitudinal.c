@@ -59,7 +59,7 @@ static int within(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T, lc
 
 int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t T)
 {
-    return within(cfg, s, T, cfg->a_min_mps2);
+    return within(cfg, s, T, -cfg->decel_max_mps2);
 }
 
 /* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
@@ -109,9 +109,9 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
     int kmax = (int)cfg->lon_dv_count;
     memset(res, 0, sizeof *res);
     /* the envelope, or the problem's own floor when it is set (and stricter) */
-    lcp_real_t a_lo = cfg->a_min_mps2;
+    lcp_real_t a_lo = -cfg->decel_max_mps2;
     if (pb->a_floor_mps2 < LCP_R(0.0)) {
-        a_lo = lcp_fmax(pb->a_floor_mps2, cfg->a_min_mps2);
+        a_lo = lcp_fmax(pb->a_floor_mps2, -cfg->decel_max_mps2);
     }
     for (unsigned it = 0; it < nt; ++it) {
         int klo = pb->dv_sign > 0 ? 1 : (pb->dv_sign < 0 ? -kmax : 0);

@@ -56,7 +56,7 @@ typedef struct {
     uint64_t own_lane_mask;      /**< scene objects in the host lane */
     lcp_real_t lat_d_m;              /**< host lateral position held during segment 1 */
     lcp_real_t t_min_s;              /**< shortest operation time taken (0: every sampled one) */
-    lcp_real_t a_floor_mps2;         /**< strongest deceleration the plan may use (0: a_min_mps2, the envelope) */
+    lcp_real_t a_floor_mps2;         /**< strongest deceleration the plan may use (0: -decel_max_mps2, the envelope) */
 } lcp_lon_problem_t;
 
 /** The cheapest feasible segment-1 candidate. */

@@ -66,7 +66,7 @@ static lcp_real_t rule_leaving_leader(const seg2_eval_t *e)
 
 static lcp_real_t rule_hold_brake(const seg2_eval_t *e)
 {
-    return e->v->brake || e->p->seg2.hold_brake ? e->p->cfg.invalid_decel_mps2 : LCP_NO_LIMIT_MPS2;
+    return e->v->brake || e->p->seg2.hold_brake ? -e->p->cfg.input_loss_decel_mps2 : LCP_NO_LIMIT_MPS2;
 }
 
 typedef struct {

@@ -10,7 +10,7 @@
 
 lcp_real_t lcp_change_plan_a0(const lcp_state_t *p)
 {
-    lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, p->cfg.a_min_mps2, p->cfg.a_max_mps2);
+    lcp_real_t a0 = lcp_clamp(p->prev_accel_mps2, -p->cfg.decel_max_mps2, p->cfg.a_max_mps2);
     return p->world.v_mps < p->cfg.standstill_mps ? lcp_fmax(a0, LCP_R(0.0)) : a0;
 }
 

@@ -117,7 +117,7 @@ static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
     }
     int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s,
                                     lcp_check_margin_m(&p->cfg, c, LCP_R(0.0)), lcp_check_horizon_s(&p->cfg, c, h->lat_T_s),
-                                    lcp_check_ics_brake_mps2(&p->cfg, c));
+                                    lcp_check_ics_decel_mps2(&p->cfg, c));
     return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 

@@ -52,13 +52,7 @@ static unsigned sample_count(const lcp_config_t *cfg, lcp_real_t t0, lcp_real_t 
     return (unsigned)k + 1u;
 }
 
-int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
-                      const lcp_prediction_t *preds, unsigned n, uint64_t mask)
-{
-    return lcp_collision_ics_at(cfg, cfg->ics_brake_mps2, h, t_end, preds, n, mask);
-}
-
-int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, const lcp_host_traj_t *h,
+int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_decel_mps2, const lcp_host_traj_t *h,
                          lcp_real_t t_end, const lcp_prediction_t *preds, unsigned n, uint64_t mask)
 {
     lcp_real_t s0;
@@ -66,7 +60,7 @@ int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, con
     lcp_real_t v0;
     lcp_real_t vd0;
     lcp_host_traj_at(h, t_end, &s0, &d0, &v0, &vd0);
-    lcp_real_t b = -ics_brake_mps2; /* > 0 */
+    lcp_real_t b = ics_decel_mps2;
     /* Look until the host has stopped, and at least ics_horizon_s. */
     lcp_real_t t_stop = v0 / b;
     lcp_real_t horizon = lcp_fmax(cfg->ics_horizon_s, t_stop);

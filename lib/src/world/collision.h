@@ -49,20 +49,26 @@ int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd,
 
 /**
  * Inevitable collision state test at the end t_end of a candidate: from the host's
- * state at t_end, brake at cfg->ics_brake_mps2 keeping d until stopped (at least
+ * state at t_end, brake at cfg->ics_decel_mps2 keeping d until stopped (at least
  * cfg->ics_horizon_s) and
  * check against the neighbours that are not behind the host (those behind are bound
  * by lcp_follower_brake()), among those whose bit is set in mask. @return 1 when that
  * braking manoeuvre still collides.
  * Cost: O(samples * n).
  */
-int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
-                      const lcp_prediction_t *preds, unsigned n, uint64_t mask);
+static inline int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
+                                    const lcp_prediction_t *preds, unsigned n, uint64_t mask);
 
-/** lcp_collision_ics() braking at ics_brake_mps2 (< 0) instead of cfg->ics_brake_mps2:
+/** lcp_collision_ics() braking at ics_decel_mps2 (magnitude, > 0) instead of cfg->ics_decel_mps2:
  * no copy of the configuration (6-12 KiB) on the stack. Cost as lcp_collision_ics(). */
-int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_brake_mps2, const lcp_host_traj_t *h,
+int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_decel_mps2, const lcp_host_traj_t *h,
                          lcp_real_t t_end, const lcp_prediction_t *preds, unsigned n, uint64_t mask);
+
+static inline int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj_t *h, lcp_real_t t_end,
+                                    const lcp_prediction_t *preds, unsigned n, uint64_t mask)
+{
+    return lcp_collision_ics_at(cfg, cfg->ics_decel_mps2, h, t_end, preds, n, mask);
+}
 
 /**
  * Braking (m/s^2, >= 0) a follower at distance gap_m (bumper to bumper, >= 0) behind the
