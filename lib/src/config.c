@@ -140,7 +140,10 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(pattern_lat_speed_scale_mps, 2.0, 0.1, 20.0) \
     X(idm_b_comf_mps2, 1.5, 0.1, 8.0) \
     X(acc_coolness, 0.99, 0.0, 1.0) \
-    X(pursuit_min_lookahead_m, 5.0, 0.5, 50.0)
+    X(pursuit_min_lookahead_m, 5.0, 0.5, 50.0) \
+    X(pred_w_now, 10.0, 0.01, 1000.0) \
+    X(pred_w_history, 1.0, 0.0, 1000.0) \
+    X(pred_w_anchor, 3.0, 0.01, 1000.0)
 
 /* The fields that are not real-valued, in the order lcp_config_validate() checks them
  * after the real ones. */
@@ -213,9 +216,8 @@ void lcp_config_default(lcp_config_t *cfg)
     for (unsigned i = 0; i < REALS; ++i) {
         *field_of(cfg, i) = k_def[i];
     }
-    cfg->lon_dv_count = 7;
+    cfg->lon_dv_count = 7; /* full_enumeration and rules_disabled stay 0 */
     cfg->pace_min_samples = 5;
-    cfg->full_enumeration = 0;
     cfg->pattern_future = 1;
     lcp_behaviour_default_weights(cfg->weights);
 }

@@ -41,6 +41,7 @@ static const doc_row_t k_doc[] = {
     D(behaviour_dwell_s, 2.0, 0, 10), D(follower_time_gap_s, 1.0, 0.3, 4), D(follower_min_gap_s, 0.6, 0, 3),
     D(leader_time_gap_s, 0.7, 0.3, 4), D(adjacent_dv_max_mps, 10.0, 0, 40), D(wait_patience_s, 3.0, 0, 60),
     D(retry_after_cancel_s, 3.0, 0, 60), D(preview_dt_s, 0.5, 0.05, 2), D(lane_hold_s, 0.3, 0, 2),
+    D(pred_w_now, 10.0, 0.01, 1000), D(pred_w_history, 1.0, 0, 1000), D(pred_w_anchor, 3.0, 0.01, 1000),
 };
 #undef D
 #define N_DOC (sizeof k_doc / sizeof k_doc[0])

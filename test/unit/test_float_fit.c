@@ -12,6 +12,14 @@
 #include "lcp/lcp.h"
 #include "private_api.h"
 
+/* The prediction fit's weights: the configuration's defaults. */
+static const lcp_config_t *pred_cfg(void)
+{
+    static lcp_config_t c;
+    lcp_config_default(&c);
+    return &c;
+}
+
 #if !LCP_REAL_FLOAT
 #error "test_float_fit is the float build's test"
 #endif
@@ -145,7 +153,7 @@ static void test_far_lane_changer_predicted_in_float(void **state)
     t.head = last;
     t.used = 1;
     lcp_prediction_t p;
-    assert_int_equal(lcp_predict_fit(&o, &t, 25.0f, 0.0f, 0.0f, 0.0f, 3.5f, &p), LCP_OK);
+    assert_int_equal(lcp_predict_fit(pred_cfg(), &o, &t, 25.0f, 0.0f, 0.0f, 0.0f, 3.5f, &p), LCP_OK);
     lcp_real_t s, d, v;
     lcp_predict_at(&p, 0.0f, &s, &d, &v);
     ASSERT_NEAR(d, 1.75, 0.05); /* starts where it is (weight 10 on the current point) */

@@ -7,6 +7,14 @@
 #include "lcp/lcp.h"
 #include "private_api.h"
 
+/* The prediction fit's weights: the configuration's defaults. */
+static const lcp_config_t *pred_cfg(void)
+{
+    static lcp_config_t c;
+    lcp_config_default(&c);
+    return &c;
+}
+
 static void test_fit_recovers_cubic_from_noise(void **state)
 {
     (void)state;
@@ -48,7 +56,7 @@ static void test_keeping_vehicle_converges_to_its_lane(void **state)
     o.length_m = 4.5;
     o.width_m = 1.8;
     lcp_prediction_t p;
-    assert_int_equal(lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    assert_int_equal(lcp_predict_fit(pred_cfg(), &o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
     double s, d, v;
     lcp_predict_at(&p, 0.0, &s, &d, &v);
     ASSERT_NEAR(s, 20.0, 1e-12);
@@ -81,7 +89,7 @@ static void test_changing_vehicle_goes_to_target_lane(void **state)
     t.head = 10;
     t.used = 1;
     lcp_prediction_t p;
-    assert_int_equal(lcp_predict_fit(&o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    assert_int_equal(lcp_predict_fit(pred_cfg(), &o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
     assert_int_equal(p.lane_rel, -1);
     assert_int_equal(p.lane_rel_end, 0);
     double s, d, v;
@@ -93,7 +101,7 @@ static void test_changing_vehicle_goes_to_target_lane(void **state)
     o.behaviour = LCP_OBJ_KEEP;
     o.rel_vs_mps = -20.0; /* 5 m/s */
     o.accel_mps2 = -5.0;
-    lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
+    lcp_predict_fit(pred_cfg(), &o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
     lcp_predict_at(&p, 8.0, &s, &d, &v);
     ASSERT_NEAR(v, 0.0, 1e-12);
     ASSERT_NEAR(s, 30.0 + 2.5, 1e-9); /* v^2 / 2a = 25 / 10 */
@@ -126,10 +134,46 @@ static void test_object_extent(void **state)
         ASSERT_NEAR(wid, k[i].width, 1e-5);
         lcp_prediction_t p;
         o.rel_s_m = 20.0;
-        lcp_predict_fit(&o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
+        lcp_predict_fit(pred_cfg(), &o, NULL, 25.0, 0.0, 0.0, 0.0, 3.5, &p);
         ASSERT_NEAR(p.length_m, k[i].length, 1e-5);
         ASSERT_NEAR(p.width_m, k[i].width, 1e-5);
     }
+}
+
+/* The fit's weights are the configuration's: a heavier "now" pulls the fitted curve at
+ * the object onto its measured position, a heavier history onto the past samples. */
+static void test_fit_weights_from_config(void **state)
+{
+    (void)state;
+    lcp_object_t o = {0};
+    o.rel_s_m = 30.0;
+    o.rel_d_m = 0.6; /* off its lane's centre now, the history says it was at 0 */
+    o.length_m = 4.5;
+    o.width_m = 1.8;
+    lcp_track_t t;
+    memset(&t, 0, sizeof t);
+    for (unsigned k = 0; k < 11; ++k) {
+        t.hist[k].s_m = 5.0 + 2.5 * k;
+        t.hist[k].d_m = 0.0;
+    }
+    t.count = 11;
+    t.head = 10;
+    t.used = 1;
+    lcp_config_t c;
+    lcp_config_default(&c);
+    lcp_prediction_t p;
+    assert_int_equal(lcp_predict_fit(&c, &o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    double d_default = lcp_poly_eval(&p.d_of_s, 0.0);
+    c.pred_w_now = 1000.0;
+    assert_int_equal(lcp_predict_fit(&c, &o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    double d_now = lcp_poly_eval(&p.d_of_s, 0.0);
+    c.pred_w_now = 0.01;
+    c.pred_w_history = 1000.0;
+    assert_int_equal(lcp_predict_fit(&c, &o, &t, 25.0, 0.0, 0.0, 0.0, 3.5, &p), LCP_OK);
+    double d_hist = lcp_poly_eval(&p.d_of_s, 0.0);
+    assert_true(d_hist < d_default && d_default < d_now);
+    ASSERT_NEAR(d_now, 0.6, 0.01);
+    ASSERT_NEAR(d_hist, 0.0, 0.05);
 }
 
 int main(void)
@@ -139,6 +183,7 @@ int main(void)
         cmocka_unit_test(test_keeping_vehicle_converges_to_its_lane),
         cmocka_unit_test(test_changing_vehicle_goes_to_target_lane),
         cmocka_unit_test(test_object_extent),
+        cmocka_unit_test(test_fit_weights_from_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -118,6 +118,9 @@
  * | idm_b_comf_mps2           | 1.5     | m/s^2  | 0.1..8.0 | following law (IDM / ACC model): comfortable deceleration b |
  * | acc_coolness              | 0.99    | -      | 0.0..1.0 | following law: the ACC model's coolness c (blend toward the constant-acceleration heuristic) |
  * | pursuit_min_lookahead_m   | 5.0     | m      | 0.5..50.0 | pure pursuit looks at least this far ahead (a short look-ahead at low speed turns small lateral errors into large curvatures) |
+ * | pred_w_now                | 10.0    | -      | 0.01..1000.0 | prediction fit (sec. II-E): weight of the object's position now |
+ * | pred_w_history            | 1.0     | -      | 0.0..1000.0 | prediction fit: weight of each history sample |
+ * | pred_w_anchor             | 3.0     | -      | 0.01..1000.0 | prediction fit: weight of each lane-centre anchor ahead (where the object's lane, or the one it changes to, has it) |
  * | pace_min_samples          | 5       | -      | 2..LCP_HISTORY_LEN | a track's pace (mean speed over its history) needs this many history samples, else its speed now |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
@@ -174,6 +177,7 @@ typedef struct {
     lcp_real_t pattern_speed_scale_mps, pattern_curv_scale_1pm, pattern_accel_scale_mps2;
     lcp_real_t pattern_lat_speed_scale_mps;
     lcp_real_t idm_b_comf_mps2, acc_coolness, pursuit_min_lookahead_m;
+    lcp_real_t pred_w_now, pred_w_history, pred_w_anchor;
     /** History samples a track's pace needs (the table above). */
     unsigned pace_min_samples;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */

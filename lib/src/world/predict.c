@@ -11,9 +11,12 @@
 
 /* Fit abscissae are scaled so the cubic's columns are of similar size. */
 #define PRED_X_SCALE_M LCP_R(50.0)
-#define W_NOW LCP_R(10.0)
-#define W_HIST LCP_R(1.0)
-#define W_ANCHOR LCP_R(3.0)
+
+/* A relative lane index held in [-8, 8]. */
+static int8_t lane_within(int lane)
+{
+    return (int8_t)(lane < -8 ? -8 : (lane > 8 ? 8 : lane));
+}
 
 void lcp_object_extent(const lcp_object_t *o, lcp_real_t *length_m, lcp_real_t *width_m)
 {
@@ -23,7 +26,7 @@ void lcp_object_extent(const lcp_object_t *o, lcp_real_t *length_m, lcp_real_t *
     *width_m = o->width_m * c + o->length_m * s;
 }
 
-lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
+lcp_err_t lcp_predict_fit(const lcp_config_t *cfg, const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
                           lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
                           lcp_real_t lane_width_m, lcp_prediction_t *out)
 {
@@ -50,14 +53,14 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp
     } else if (obj->behaviour == LCP_OBJ_CHANGE_RIGHT) {
         lane_end = lane_rel - 1;
     }
-    out->lane_rel = (int8_t)lcp_clamp((lcp_real_t)lane_rel, -LCP_R(8.0), LCP_R(8.0));
-    out->lane_rel_end = (int8_t)lcp_clamp((lcp_real_t)lane_end, -LCP_R(8.0), LCP_R(8.0));
+    out->lane_rel = lane_within(lane_rel);
+    out->lane_rel_end = lane_within(lane_end);
     out->d_end_m = (lcp_real_t)lane_end * lane_width_m;
 
     /* Current position. */
     x[n] = LCP_R(0.0);
     y[n] = d0;
-    w[n] = W_NOW;
+    w[n] = cfg->pred_w_now;
     ++n;
     /* History, newest first, converted to the tick frame. */
     if (track != NULL) {
@@ -66,7 +69,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp
             lcp_real_t s_rel = track->hist[idx].s_m - host_s_road_m;
             x[n] = (s_rel - out->s0_m) / PRED_X_SCALE_M;
             y[n] = track->hist[idx].d_m - host_lane_d_m;
-            w[n] = W_HIST;
+            w[n] = cfg->pred_w_history;
             ++n;
         }
     }
@@ -76,7 +79,7 @@ lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp
         lcp_real_t ds = lcp_fmax(LCP_R(10.0) + LCP_R(5.0) * (lcp_real_t)k, v * (LCP_R(2.0) + (lcp_real_t)k));
         x[n] = ds / PRED_X_SCALE_M;
         y[n] = out->d_end_m;
-        w[n] = W_ANCHOR;
+        w[n] = cfg->pred_w_anchor;
         ++n;
         out->s_span_m = ds;
     }

@@ -82,13 +82,15 @@ typedef struct {
 } lcp_prediction_t;
 
 /**
- * Fit the prediction of one object from its track history.
+ * Fit the prediction of one object from its track history: a weighted least-squares cubic
+ * d(s) through its position now (weight cfg->pred_w_now), its history (cfg->pred_w_history
+ * each) and lane-centre anchors ahead (cfg->pred_w_anchor each).
  * @param host_s_road_m host odometry now; @param host_lane_d_m d of the host lane centre
  *        in the road frame; @param lane_width_m lane width.
  * Cost: one lcp_lsq_poly_fit. Memory: none beyond *out.
  */
-lcp_err_t lcp_predict_fit(const lcp_object_t *obj, const lcp_track_t *track, lcp_real_t host_speed_mps,
-                          lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
+lcp_err_t lcp_predict_fit(const lcp_config_t *cfg, const lcp_object_t *obj, const lcp_track_t *track,
+                          lcp_real_t host_speed_mps, lcp_real_t host_s_road_m, lcp_real_t host_lane_d_m, lcp_real_t host_offset_m,
                           lcp_real_t lane_width_m, lcp_prediction_t *out);
 
 /** Predicted position (tick frame) and speed of p at time t >= 0. Cost O(1). */

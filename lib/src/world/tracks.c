@@ -102,8 +102,8 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
         lcp_prediction_t *pr = &w->preds[w->n++];
         if (t == NULL || !t->has_fit || t->fit_behaviour != (uint8_t)o->behaviour) {
             /* The current position enters the fit with its own (higher) weight; the
-             * newest history sample may repeat it, which only adds weight 1. */
-            if (lcp_predict_fit(o, t, h->speed_mps, w->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
+             * newest history sample may repeat it, which only adds cfg.pred_w_history. */
+            if (lcp_predict_fit(w->cfg, o, t, h->speed_mps, w->host_s_road_m, lane_d, h->lat_offset_m, h->lane_width_m,
                                 pr) != LCP_OK) {
                 (*fallbacks)++;
             }
