@@ -3,6 +3,7 @@
 #ifndef LCP_UTIL_H
 #define LCP_UTIL_H
 
+#include "lcp/lcp_config.h"
 #include "math/real.h"
 
 /* ---- named constants (sentinels and fixed model numbers) ------------------------- */
@@ -52,6 +53,35 @@ static inline lcp_real_t lcp_norm01(lcp_real_t x, lcp_real_t scale)
 static inline lcp_real_t lcp_start_room_m(lcp_real_t min_gap_s, lcp_real_t v_mps, lcp_real_t d_min_m)
 {
     return min_gap_s * lcp_fmax(v_mps, LCP_R(0.0)) + d_min_m;
+}
+
+/* The desired gap s* (m) of the new follower's time-gap law (IDM: s0 + max(0, v T +
+ * v dv / (2 sqrt(a b))), plan/follower.c lcp_follower_response_need) for a follower at
+ * v_follower_mps behind a host at v_host_mps. */
+static inline lcp_real_t lcp_follower_desired_gap_m(const lcp_config_t *cfg, lcp_real_t v_follower_mps,
+                                                    lcp_real_t v_host_mps)
+{
+    lcp_real_t v = lcp_fmax(v_follower_mps, LCP_R(0.0));
+    return cfg->follower_model_min_gap_m +
+           lcp_fmax(LCP_R(0.0), v * cfg->follower_time_gap_s +
+                                    v * (v - v_host_mps) /
+                                        (LCP_R(2.0) * lcp_sqrt(cfg->follower_model_accel_mps2 * cfg->follower_model_decel_mps2)));
+}
+
+/* The room (m) a start needs behind the host for a target-lane follower at v_mps at the
+ * host's speed: the start room of follower_min_gap_s (lcp_start_room_m) or, when larger,
+ * the gap at which the follower's response needs no more than follower_response_brake_mps2
+ * less the margin (s* sqrt(a / (bound - margin))). The wait's gap share, the pacing rules
+ * and the accelerate past a close follower use it, so they aim at the gap the start
+ * check takes. */
+static inline lcp_real_t lcp_follower_room_m(const lcp_config_t *cfg, lcp_real_t v_mps)
+{
+    lcp_real_t room = lcp_start_room_m(cfg->follower_min_gap_s, v_mps, cfg->d_min_m);
+    lcp_real_t b = cfg->follower_response_brake_mps2 - cfg->follower_response_margin_mps2;
+    lcp_real_t resp = b > LCP_R(0.01) ? lcp_follower_desired_gap_m(cfg, v_mps, v_mps) *
+                                            lcp_sqrt(cfg->follower_model_accel_mps2 / b)
+                                      : LCP_FAR_M;
+    return lcp_fmax(room, resp);
 }
 
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */

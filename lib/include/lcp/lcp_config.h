@@ -118,6 +118,12 @@
  * | idm_b_comf_mps2           | 1.5     | m/s^2  | 0.1..8.0 | following law (IDM / ACC model): comfortable deceleration b |
  * | acc_coolness              | 0.99    | -      | 0.0..1.0 | following law: the ACC model's coolness c (blend toward the constant-acceleration heuristic) |
  * | pursuit_min_lookahead_m   | 5.0     | m      | 0.5..50.0 | pure pursuit looks at least this far ahead (a short look-ahead at low speed turns small lateral errors into large curvatures) |
+ * | follower_reaction_s       | 1.0     | s      | 0.0..3.0 | follower response model: the new follower keeps its predicted acceleration this long after the host's body begins to enter its lane, then follows the host by its time-gap law |
+ * | follower_response_brake_mps2 | 2.0  | m/s^2  | 0.1..8.0 | a start takes a gap only when the new follower's response needs at most this deceleration less the margin (MOBIL's b_safe; a mandatory change: raised with urgency toward follower_brake_mandatory_mps2) |
+ * | follower_response_margin_mps2 | 0.25 | m/s^2 | 0.0..2.0 | ... with this margin |
+ * | follower_model_accel_mps2 | 1.75    | m/s^2  | 0.1..5.0 | the follower's time-gap law (IDM at its desired speed, time gap follower_time_gap_s): maximum acceleration a, which scales its braking a (s* / s)^2 |
+ * | follower_model_decel_mps2 | 3.0     | m/s^2  | 0.1..9.0 | ... comfortable deceleration b (the closing term v dv / (2 sqrt(a b)) of the desired gap s*) |
+ * | follower_model_min_gap_m  | 2.5     | m      | 0.0..10.0 | ... standstill gap s0 |
  * | pace_min_samples          | 5       | -      | 2..LCP_HISTORY_LEN | a track's pace (mean speed over its history) needs this many history samples, else its speed now |
  * | full_enumeration          | 0       | -      | 0, 1         | baseline: no gating, no pruning |
  * | pattern_future            | 1       | -      | 0, 1         | 1: P over [-t_p, +t_f] (eq. 9, predicted +1..+3 s columns); 0: over [-t_p, 0] (eq. 10), future columns 0 |
@@ -174,6 +180,9 @@ typedef struct {
     lcp_real_t pattern_speed_scale_mps, pattern_curv_scale_1pm, pattern_accel_scale_mps2;
     lcp_real_t pattern_lat_speed_scale_mps;
     lcp_real_t idm_b_comf_mps2, acc_coolness, pursuit_min_lookahead_m;
+    /* The new follower's response model of the start check (plan/follower.c). */
+    lcp_real_t follower_reaction_s, follower_response_brake_mps2, follower_response_margin_mps2;
+    lcp_real_t follower_model_accel_mps2, follower_model_decel_mps2, follower_model_min_gap_m;
     /** History samples a track's pace needs (the table above). */
     unsigned pace_min_samples;
     /** 1: benchmark baseline, no category gating and no cost-ordered early stop. */

@@ -59,7 +59,8 @@ extern "C" {
     X(FOLLOWER_DMIN, 3, "follower_dmin") /* a start: the new follower closer than d_min now */ \
     X(LEADER_BRAKE, 4, "leader_brake") /* the host would brake more than the bound behind its new leader */ \
     X(SAME_GAP, 5, "same_gap") /* a target-lane car would pass from ahead of the host to behind it, or back */ \
-    X(CONFLICT, 6, "conflict") /* the path collides with the scene, or ends in an inevitable collision */
+    X(CONFLICT, 6, "conflict") /* the path collides with the scene, or ends in an inevitable collision */ \
+    X(FOLLOWER_RESPONSE, 7, "follower_response") /* a start: the new follower's response (reaction time, then its time-gap law) needs more than follower_response_brake_mps2 less the margin */
 
 #define LCP_ENUM_VETO_(name, value, text) LCP_VETO_##name = value,
 /** See LCP_VETO_LIST. */

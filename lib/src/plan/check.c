@@ -7,19 +7,20 @@
 
 #include "math/real.h"
 
-/*                                              scene committed hard margin min_gap look hard_ics */
+/*                                              scene committed hard margin min_gap look hard_ics response */
 const lcp_check_profile_t lcp_check_profiles[LCP_CHECKS] = {
-    [LCP_CHECK_START] = {1, 0, 0, 1, 1, 0, 0},
-    [LCP_CHECK_CONTINUE] = {1, 1, 1, 0, 0, 1, 1},
-    [LCP_CHECK_FINISH] = {1, 1, 1, 0, 0, 0, 0},
-    [LCP_CHECK_RETURN] = {1, 0, 0, 0, 0, 0, 0},
-    [LCP_CHECK_HOLD] = {0, 0, 0, 0, 0, 0, 0},
+    [LCP_CHECK_START] = {1, 0, 0, 1, 1, 0, 0, 1},
+    [LCP_CHECK_CONTINUE] = {1, 1, 1, 0, 0, 1, 1, 0},
+    [LCP_CHECK_FINISH] = {1, 1, 1, 0, 0, 0, 0, 0},
+    [LCP_CHECK_RETURN] = {1, 0, 0, 0, 0, 0, 0, 0},
+    [LCP_CHECK_HOLD] = {0, 0, 0, 0, 0, 0, 0, 0},
 };
 
 int lcp_check_implies(const lcp_check_profile_t *a, const lcp_check_profile_t *b)
 {
     return a->scene >= b->scene && a->committed <= b->committed && a->hard_bound <= b->hard_bound &&
-           a->margin >= b->margin && a->min_gap >= b->min_gap && a->look <= b->look && a->hard_ics <= b->hard_ics;
+           a->margin >= b->margin && a->min_gap >= b->min_gap && a->look <= b->look && a->hard_ics <= b->hard_ics &&
+           a->response >= b->response;
 }
 
 lcp_real_t lcp_check_margin_m(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t urgency)
@@ -37,6 +38,12 @@ lcp_real_t lcp_check_follower_bound_mps2(const lcp_config_t *cfg, const lcp_chec
 {
     /* never above the hard bound, so a start's follower passes the continuation's bound */
     return c->hard_bound ? cfg->follower_brake_mandatory_mps2 : lcp_fmin(start_bound_mps2, cfg->follower_brake_mandatory_mps2);
+}
+
+lcp_real_t lcp_check_response_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
+                                         lcp_real_t start_bound_mps2)
+{
+    return c->response ? lcp_fmin(start_bound_mps2, cfg->follower_brake_mandatory_mps2) : LCP_R(0.0);
 }
 
 lcp_real_t lcp_check_horizon_s(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t T_s)

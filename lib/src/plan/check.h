@@ -43,6 +43,8 @@ typedef struct {
                               continue_look_s (at most horizon_s) */
     uint8_t hard_ics;    /**< 0 (stricter): the ICS test brakes at ics_brake_mps2; 1: continue_ics_factor
                               times that, at most ics_brake_hardest_mps2 */
+    uint8_t response;    /**< 1 (stricter): the new follower's response model (reaction time, then its
+                              time-gap law) within follower_response_brake_mps2 less the margin; 0: not judged */
 } lcp_check_profile_t;
 
 /** The table (plan/check.c), indexed by lcp_check_id_t. */
@@ -59,6 +61,11 @@ lcp_real_t lcp_check_min_gap_s(const lcp_config_t *cfg, const lcp_check_profile_
  *  by the caller from urgency and the last tick; at most follower_brake_mandatory_mps2) or
  *  follower_brake_mandatory_mps2. O(1). */
 lcp_real_t lcp_check_follower_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
+                                         lcp_real_t start_bound_mps2);
+/** Bound (m/s^2) on the new follower's response of c: start_bound_mps2 (the caller's
+ *  follower_response_brake_mps2 raised with urgency, at most follower_brake_mandatory_mps2)
+ *  when c judges it, else 0 (not judged). O(1). */
+lcp_real_t lcp_check_response_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
                                          lcp_real_t start_bound_mps2);
 /** Collision horizon (s) for a manoeuvre of lateral duration T_s; c NULL: horizon_s. O(1). */
 lcp_real_t lcp_check_horizon_s(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t T_s);

@@ -201,6 +201,13 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
         veto = fo->veto != LCP_VETO_NONE ? fo->veto : LCP_VETO_FOLLOWER_BRAKE;
+    } else if (pb->response_brake_mps2 > LCP_R(0.0) && fo->follower >= 0 &&
+               lcp_lat_follower_response(cfg, traj, T, &pb->preds[fo->follower], pb->target_lane_rel,
+                                         LCP_R(0.5) * pb->d_target_m, pb->host_brake_mps2) +
+                       cfg->follower_response_margin_mps2 >
+                   pb->response_brake_mps2) {
+        res->rejected_follower = 1;
+        veto = LCP_VETO_FOLLOWER_RESPONSE;
     } else if (lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
                                 lcp_check_horizon_s(cfg, pb->check, T), lcp_check_ics_brake_mps2(cfg, pb->check))) {
         veto = LCP_VETO_CONFLICT;
@@ -220,6 +227,35 @@ int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lc
     }
     const lcp_check_t chk = {mask, margin_m, T};
     return lcp_scene_collides(scene, traj, LCP_R(0.0), horizon_s, &chk, NULL);
+}
+
+/* 1 when the centre of traj passes line_d_m toward side on [0, T] (on the planner's
+ * LCP_LAT_SIMPSON_N + 1 samples and at the extremum of the quintic between them, found
+ * where the sampled lateral speed changes sign). */
+static int passes_line(const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t line_d_m, int side)
+{
+    const lcp_real_t sg = side > 0 ? LCP_R(1.0) : -LCP_R(1.0);
+    const lcp_real_t inv_n = LCP_R(1.0) / (lcp_real_t)LCP_LAT_SIMPSON_N;
+    lcp_real_t vd_prev = LCP_R(0.0);
+    lcp_real_t t_prev = LCP_R(0.0);
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        lcp_real_t t = T * (lcp_real_t)k * inv_n;
+        lcp_real_t vd;
+        lcp_real_t d = lcp_poly_eval_d(&traj->lat, t, &vd);
+        if (sg * (d - line_d_m) > LCP_R(0.0)) {
+            return 1;
+        }
+        if (k > 0u && sg * vd_prev > LCP_R(0.0) && sg * vd <= LCP_R(0.0)) {
+            /* the turning point between the samples, by linear interpolation of vd */
+            lcp_real_t tm = t_prev + (t - t_prev) * (vd_prev / (vd_prev - vd));
+            if (sg * (lcp_poly_eval(&traj->lat, tm) - line_d_m) > LCP_R(0.0)) {
+                return 1;
+            }
+        }
+        vd_prev = vd;
+        t_prev = t;
+    }
+    return 0;
 }
 
 lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
@@ -251,6 +287,9 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         lcp_host_traj_t traj;
         lcp_real_t T;
         (void)build(pb, offsets, cfg->lat_t_step_s, c[best].i0, (unsigned)c[best].i1, &traj, &T); /* built once above */
+        if (pb->stay_side != 0 && passes_line(&traj, T, pb->stay_line_d_m, pb->stay_side)) {
+            continue;
+        }
         lcp_fb_out_t fo = {-1, -1, LCP_VETO_NONE};
         lcp_real_t fb = LCP_R(0.0);
         if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fo, res)) {

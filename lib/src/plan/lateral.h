@@ -68,6 +68,12 @@ typedef struct {
     lcp_real_t follower_min_gap_s;       /**< a start: new follower's time gap at the crossing at least this (0: none) */
     lcp_real_t host_brake_mps2;          /**< braking the host is held to until it crosses the line (>= 0; the lane end's stop) */
     lcp_real_t leader_brake_max_mps2;    /**< bound on the host's own braking behind its new leader for this plan (> 0) */
+    lcp_real_t stay_line_d_m;            /**< with stay_side: the lane line a return stays behind (tick frame) */
+    int stay_side;                   /**< +1 / -1: candidates whose centre passes stay_line_d_m toward
+                                          this side are not taken (a return before the crossing); 0: none */
+    lcp_real_t response_brake_mps2;      /**< a start: bound on the new follower's response
+                                              (lcp_lat_follower_response, plus
+                                              follower_response_margin_mps2); 0: not judged */
     int committed;                   /**< 1: a committed change going on (finishing): vehicles of the target
                                           lane behind the host and entirely ahead of it are judged by the
                                           braking they / the host need (reacting followers), not as obstacles
@@ -162,6 +168,33 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                               const lcp_prediction_t *preds, unsigned n, uint64_t mask,
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
                               lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
+
+/**
+ * The new follower's response to the host entering its lane: the deceleration
+ * (m/s^2, >= 0) its time-gap law asks for when it starts to respond. The follower f
+ * perceives the host when the host's body begins to enter the target lane (the host's
+ * side at lane_line_d_m; time t_p), keeps its predicted motion for follower_reaction_s,
+ * and then follows the host by IDM at its desired speed (time gap follower_time_gap_s,
+ * a = follower_model_accel_mps2, b = follower_model_decel_mps2, s0 =
+ * follower_model_min_gap_m): need = a (s* / s)^2, s* = s0 + max(0, v T + v dv / (2
+ * sqrt(a b))). Taken at t_p (a follower that responds at once) and at t_p +
+ * follower_reaction_s (one that reacts late), the larger; the follower at the closer of
+ * its prediction and its pace (no follower is counted on to slow down), the host on its
+ * plan, braking at least host_brake_mps2 (>= 0) until then. LCP_BRAKE_INFEASIBLE_MPS2
+ * when the host and the follower overlap then. Validated against the Krauss safe speed
+ * and IDM / EIDM in test_follower_response. Cost O(LCP_LAT_SIMPSON_N).
+ */
+lcp_real_t lcp_lat_follower_response(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
+                                     const lcp_prediction_t *f, int8_t target_lane_rel, lcp_real_t lane_line_d_m,
+                                     lcp_real_t host_brake_mps2);
+
+/**
+ * The time-gap law of lcp_lat_follower_response for one state: the deceleration
+ * (m/s^2, >= 0) a follower at v_follower_mps needs gap_m (bumper to bumper) behind a
+ * host at v_host_mps; LCP_BRAKE_INFEASIBLE_MPS2 for gap_m <= 0. Cost O(1).
+ */
+lcp_real_t lcp_follower_response_need(const lcp_config_t *cfg, lcp_real_t gap_m, lcp_real_t v_follower_mps,
+                                      lcp_real_t v_host_mps);
 
 #ifdef __cplusplus
 }

@@ -19,25 +19,26 @@ static void gap_edges(const lcp_config_t *cfg, const lcp_prediction_t *L, const 
     *g_l = L != NULL ? L->s0_m - LCP_R(0.5) * L->length_m - hl : LCP_FAR_M;
 }
 
-/* The room the start needs behind the host for follower F (lcp_start_room_m). */
+/* The room the start needs behind the host for follower F (lcp_follower_room_m). */
 static lcp_real_t follower_share_m(const lcp_config_t *cfg, const lcp_prediction_t *F)
 {
-    return lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
+    return lcp_follower_room_m(cfg, F->v0_mps);
 }
 
 /* Where the host should be in a gap (*place_m, as the follower's edge g_f) and the speed
- * it moves with there (*v_gap): the split the start check needs (follower_min_gap_s :
- * leader_time_gap_s); in a wide discretionary gap only as far as the host is short of
+ * it moves with there (*v_gap): the split the start check needs (the follower's room :
+ * the leader's time gap); in a wide discretionary gap only as far as the host is short of
  * the follower's or the leader's share. Returns 0 when it is in a place already. */
 static int gap_place(const lcp_config_t *cfg, const lcp_prediction_t *L, const lcp_prediction_t *F, int mandatory,
                      lcp_real_t g_f, lcp_real_t g_l, lcp_real_t *place_m, lcp_real_t *v_gap, int *behind_leader)
 {
     lcp_real_t room = g_f + g_l;
-    lcp_real_t share = cfg->follower_min_gap_s / (cfg->follower_min_gap_s + cfg->leader_time_gap_s);
-    *place_m = share * room;
-    *behind_leader = 0;
     lcp_real_t fol_need = follower_share_m(cfg, F);
     lcp_real_t lead_need = L != NULL ? cfg->leader_time_gap_s * L->v0_mps + cfg->d_min_m : LCP_R(0.0);
+    lcp_real_t fol_time = fol_need / lcp_fmax(F->v0_mps, LCP_R(1.0));
+    lcp_real_t share = fol_time / (fol_time + cfg->leader_time_gap_s);
+    *place_m = share * room;
+    *behind_leader = 0;
     if (mandatory || room < fol_need + lead_need) {
         return 1;
     }
@@ -72,7 +73,7 @@ int lcp_gap_position_accel(const lcp_state_t *p, const lcp_prediction_t *L, cons
     lcp_real_t room = g_f + g_l;
     /* Only a gap that is acceptable once the host is in its place (the follower's and the
      * leader's time gaps both fit): beside a smaller one, keep speed and let gaps pass. */
-    lcp_real_t need = (cfg->follower_min_gap_s + cfg->leader_time_gap_s) * v_gap;
+    lcp_real_t need = lcp_follower_room_m(cfg, v_gap) + cfg->leader_time_gap_s * v_gap;
     int mandatory = p->world.in->request.mandatory != 0;
     if (room < need || (mandatory && (L == NULL || room > p->cfg.gap_pos_room_m))) {
         return 0;

@@ -145,6 +145,23 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
                    (p->seg1.lc_feasible_prev ? LCP_R(1.0) : p->cfg.start_follower_share);
     }
     pb.follower_brake_max_mps2 = lcp_check_follower_bound_mps2(&p->cfg, c, fb_start);
+    /* The new follower's response (reaction, then its time-gap law) is held to MOBIL's
+     * b_safe, raised with urgency like the other bounds as a mandatory change's end nears. */
+    pb.response_brake_mps2 =
+        lcp_check_response_bound_mps2(&p->cfg, c, raised_with_urgency(p, p->cfg.follower_response_brake_mps2));
+    /* A return decided while the host's centre is still on the origin side stays there: its
+     * candidates must not carry the centre over the line between the origin lane and the
+     * change's target lane (a return that cannot is not found, and the change finishes or
+     * holds instead). Regression: tools/scenarios/abort_stays_on_the_origin_side.yaml. */
+    if (check == LCP_CHECK_RETURN && (p->fsm.segment == LCP_SEG_MOTION || p->fsm.segment == LCP_SEG_ABORTING)) {
+        lcp_real_t line = LCP_R(0.5) * (p->seg2.plan.origin_d_road_m + p->seg2.plan.target_d_road_m) - w->lane_d_road_m;
+        int side = p->seg2.plan.target_d_road_m > p->seg2.plan.origin_d_road_m ? 1 : -1;
+        lcp_real_t sg = (lcp_real_t)side;
+        if (sg * (d0 - line) < LCP_R(0.0) && sg * (d_target - line) < LCP_R(0.0)) {
+            pb.stay_line_d_m = line;
+            pb.stay_side = side;
+        }
+    }
     if (lcp_lat_plan(&p->cfg, &pb, (int)p->cfg.full_enumeration, res) != LCP_OK) {
         p->counters.plan_errors++;
         res->found = 0;
