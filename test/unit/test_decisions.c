@@ -327,6 +327,7 @@ static void gap_pos_hook(sim_t *w, const lcp_outputs_t *o, void *ctx)
     gap_pos_ctx_t *c = ctx;
     if (o->segment == LCP_SEG_BEHAVIOUR && fabs(o->accel_mps2) > c->max_abs_accel_seg1) {
         c->max_abs_accel_seg1 = fabs(o->accel_mps2);
+
     }
     if (o->reason == LCP_REASON_MOTION_STARTED && c->t_start < 0.0) {
         c->t_start = w->t;
@@ -349,7 +350,7 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     sim_t w;
     sim_init(&w, 25.0, 1, 3);
     (void)sim_add(&w, 1, 0, -10.0, 25.0);
-    (void)sim_add(&w, 2, 0, 40.0, 25.0);
+    (void)sim_add(&w, 2, 0, 52.0, 25.0);
     w.request.direction = LCP_SIDE_RIGHT;
     gap_pos_ctx_t c = {-1.0, 0.0, 0.0, 0.0, 0.0};
     run_result_t r;
@@ -360,7 +361,9 @@ static void test_wait_moves_to_its_place_in_the_gap(void **state)
     /* it moved forward in the gap (from 5.4 m; the 0.6 s = 15 m are judged at the crossing,
      * which comes ~2 s later while the host is still ~1 m/s faster) */
     assert_true(c.follower_gap_at_start_m > 12.0);
-    assert_true(c.max_abs_accel_seg1 <= dflt()->gap_pos_accel_mps2 + 1e-9);
+    /* gently: the placement at most gap_pos_accel_mps2, the lane law back to v_set once the
+     * host is in its place at most 1 m/s^2 */
+    assert_true(c.max_abs_accel_seg1 <= 1.0);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s < w.s && w.obj[1].s > w.s); /* in the gap */
@@ -414,7 +417,7 @@ static void wide_gap_case(int mandatory, gap_pos_ctx_t *c, sim_t *w, run_result_
 {
     init_wait_alone(25.0, 25.0, w);
     (void)sim_add(w, 1, 0, -(3.0 + 4.7), 25.0); /* obj[0]: the follower; equal lengths 4.7 m */
-    (void)sim_add(w, 2, 1, 45.0 + 4.7, 25.0);
+    (void)sim_add(w, 2, 1, 55.0 + 4.7, 25.0);
     if (mandatory) {
         w->request.mandatory = 1;
         w->request.has_end = 1;
@@ -440,7 +443,9 @@ static void test_wait_moves_forward_in_a_wide_gap(void **state)
      * the 3 m it had, not past its place. */
     assert_true(c.follower_gap_at_start_m > 6.0 && c.follower_gap_at_start_m < 21.0);
     assert_true(c.follower_gap_s_at_cross >= 0.6 - 0.05);
-    assert_true(c.max_abs_accel_seg1 <= dflt()->gap_pos_accel_mps2 + 1e-9);
+    /* gently: the placement at most gap_pos_accel_mps2, the lane law back to v_set once the
+     * host is in its place at most 1 m/s^2 */
+    assert_true(c.max_abs_accel_seg1 <= 1.0);
     assert_true(r.t_complete > 0.0);
     assert_int_equal(sim_lane(&w), 0);
     assert_true(w.obj[0].s < w.s); /* ahead of the car */
@@ -633,7 +638,7 @@ static void test_change_adapts_its_speed_to_the_target_lane(void **state)
     sim_t w;
     sim_init(&w, 25.0, 1, 3);
     (void)sim_add(&w, 1, 0, 35.0, 25.0);                 /* obj[0]: the new leader */
-    sim_obj_t *fol = sim_add(&w, 2, 0, -35.0, 25.0);     /* the new follower */
+    sim_obj_t *fol = sim_add(&w, 2, 0, -45.0, 25.0);     /* the new follower */
     fol->idm = 1;
     fol->v_desired = 30.0;
     (void)sim_add(&w, 3, 1, 60.0, 25.0);                 /* holds the host at 25 m/s before */
@@ -1617,7 +1622,7 @@ static void test_wait_matches_a_faster_target_lane(void **state)
     init_wait_alone_fb(30.0, 24.0, 2.0, &w);
     w.request.direction = LCP_SIDE_LEFT;
     (void)sim_add(&w, 1, 1, 50.0 + 0.5 * (4.7 + 4.5), 26.0);
-    (void)sim_add(&w, 2, 2, -(60.0 + 0.5 * (4.7 + 4.5)), 31.0);
+    (void)sim_add(&w, 2, 2, -(80.0 + 0.5 * (4.7 + 4.5)), 31.0);
     flow_up_ctx_t c = {-1e9, -1.0, -1.0, 0.0, 1e9};
     run_result_t r;
     run_scenario(&P, &w, 25.0, flow_up_hook, &c, &r);

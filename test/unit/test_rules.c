@@ -22,7 +22,7 @@ static void scene_gap_position(lcp_config_t *cfg, sim_t *w, double *duration_s)
     cfg->v_set_mps = 25.0;
     sim_init(w, 25.0, 1, 3);
     (void)sim_add(w, 1, 0, -10.0, 25.0);
-    (void)sim_add(w, 2, 0, 40.0, 25.0);
+    (void)sim_add(w, 2, 0, 52.0, 25.0);
     w->request.direction = LCP_SIDE_RIGHT;
     *duration_s = 10.0;
 }

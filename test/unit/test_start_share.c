@@ -42,6 +42,8 @@ static void test_start_takes_its_share(void **state)
         lcp_config_default(&cfg);
         cfg.v_set_mps = LCP_R(25.0);
         cfg.follower_brake_max_mps2 = (lcp_real_t)bounds[k];
+        /* the Schmitt share of this bound alone: the response model's bound out of reach */
+        cfg.follower_response_brake_mps2 = LCP_R(8.0);
         assert_int_equal(lcp_planner_init(&P, &cfg), LCP_OK);
         sim_t w;
         sim_init(&w, 25.0, 1, 3);

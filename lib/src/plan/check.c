@@ -43,7 +43,8 @@ lcp_real_t lcp_check_follower_bound_mps2(const lcp_config_t *cfg, const lcp_chec
 lcp_real_t lcp_check_response_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
                                          lcp_real_t start_bound_mps2)
 {
-    return c->response ? lcp_fmin(start_bound_mps2, cfg->follower_brake_mandatory_mps2) : LCP_R(0.0);
+    (void)cfg;
+    return c->response ? start_bound_mps2 : LCP_R(0.0);
 }
 
 lcp_real_t lcp_check_horizon_s(const lcp_config_t *cfg, const lcp_check_profile_t *c, lcp_real_t T_s)

@@ -63,7 +63,7 @@ lcp_real_t lcp_check_min_gap_s(const lcp_config_t *cfg, const lcp_check_profile_
 lcp_real_t lcp_check_follower_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
                                          lcp_real_t start_bound_mps2);
 /** Bound (m/s^2) on the new follower's response of c: start_bound_mps2 (the caller's
- *  follower_response_brake_mps2 raised with urgency, at most follower_brake_mandatory_mps2)
+ *  follower_response_brake_mps2 raised with urgency toward follower_brake_mandatory_mps2)
  *  when c judges it, else 0 (not judged). O(1). */
 lcp_real_t lcp_check_response_bound_mps2(const lcp_config_t *cfg, const lcp_check_profile_t *c,
                                          lcp_real_t start_bound_mps2);
