@@ -40,6 +40,28 @@ def _p95(xs: list[float]) -> float:
     return ys[min(len(ys) - 1, int(math.ceil(0.95 * len(ys))) - 1)]
 
 
+def crossings_after_abort(rows: list[dict[str, Any]]) -> int:
+    """Lane-line crossings of the host's centre after an abort decided on the origin side
+    (definition at the top of lcptools/sumo/metrics.py: each crossing
+    from an abort decided before the centre crossed, up to the next motion, counts)."""
+    n = 0
+    last_motion, last_cross, abort_at = 0, -1, None
+    for i in range(1, len(rows)):
+        seg, prev = rows[i]["segment"], rows[i - 1]["segment"]
+        if seg == 2 and prev != 2:
+            last_motion, abort_at = i, None
+        crossed = rows[i]["lane"] != rows[i - 1]["lane"]
+        if abort_at is not None and crossed:
+            n += 1
+        if crossed:
+            last_cross = i
+        # The row's segment answers the row's host state: a crossing on the tick of the
+        # decision is a crossing before it.
+        if seg == 5 and prev != 5 and last_cross < last_motion:
+            abort_at = i
+    return n
+
+
 def evaluate(run: Run) -> dict[str, Any]:
     sc = run.scenario
     rows = run.rows
@@ -146,6 +168,7 @@ def evaluate(run: Run) -> dict[str, Any]:
         "neighbours": {str(k): v for k, v in per.items()},
         "follower_brake_mps2": follower_brake,
         "max_switches_per_2s": max_sw, "max_front_m": max_front, "returns_after_crossing": returns,
+        "crossings_after_abort": crossings_after_abort(rows),
         "timeline": timeline,
         "rule_ticks": dict(sorted(rule_ticks.items())),
         "check_ticks": dict(sorted(check_ticks.items())),
@@ -197,6 +220,9 @@ def criteria(run: Run, m: dict[str, Any]) -> list[dict[str, Any]]:
     if e.no_return_after_crossing is not None:
         add("no_return_after_crossing", (m["returns_after_crossing"] == 0) == e.no_return_after_crossing,
             f"{m['returns_after_crossing']} returns after the crossing")
+    if e.no_crossing_after_abort is not None:
+        add("no_crossing_after_abort", (m["crossings_after_abort"] == 0) == e.no_crossing_after_abort,
+            f"{m['crossings_after_abort']} lane-line crossings after an abort decided on the origin side")
     if e.limiting_rules is not None:
         missing = [x for x in e.limiting_rules if not m["rule_ticks"].get(x)]
         add("limiting_rules", not missing, f"bound the command: {m['rule_ticks']}, expected {e.limiting_rules}")

@@ -52,6 +52,7 @@ Schema (every key is checked; unknown keys are errors):
       never_past_m: 390               # the host's front bumper never passes this s in its start lane
       max_switches_per_2s: 1          # segment-1 behaviour switches in any 2 s window
       no_return_after_crossing: true  # once its centre crossed the lane line, the host does not go back
+      no_crossing_after_abort: true   # an abort decided before the centre crossed never carries it over a line
       limiting_rules: [flow_up]       # rules (docs/rules.md) that must each bind the command on some tick
 """
 
@@ -146,6 +147,7 @@ class Expect:
     never_past_m: float | None = None
     max_switches_per_2s: int | None = None
     no_return_after_crossing: bool | None = None
+    no_crossing_after_abort: bool | None = None
     limiting_rules: list[str] | None = None
 
 
@@ -319,7 +321,8 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
     e = c.mapping(top.get("expect"), "expect", {"behaviours", "final_lane", "complete_before_s", "no_collision",
                                                 "aborted", "cancelled", "categories", "max_abs_accel_mps2",
                                                 "max_abs_jerk_mps3", "before_end", "never_past_m",
-                                                "max_switches_per_2s", "no_return_after_crossing", "limiting_rules"})
+                                                "max_switches_per_2s", "no_return_after_crossing", "no_crossing_after_abort",
+                                                "limiting_rules"})
     beh = e.get("behaviours")
     if beh is not None and (not isinstance(beh, list) or not all(b in BEHAVIOURS for b in beh)):
         c.fail("expect.behaviours", "a list of " + ", ".join(BEHAVIOURS), beh)
@@ -340,7 +343,8 @@ def parse(data: Any, path: str = "<scenario>") -> Scenario:
                     before_end=c.flag(e, "before_end", "expect", None),
                     never_past_m=c.opt_num(e, "never_past_m", "expect", None, 0, 5000),
                     max_switches_per_2s=c.opt_integer(e, "max_switches_per_2s", "expect", None, 0, 100),
-                    no_return_after_crossing=c.flag(e, "no_return_after_crossing", "expect", None))
+                    no_return_after_crossing=c.flag(e, "no_return_after_crossing", "expect", None),
+                    no_crossing_after_abort=c.flag(e, "no_crossing_after_abort", "expect", None))
     name = top.get("name") or Path(path).stem
     if not isinstance(name, str):
         c.fail("name", "a string", name)

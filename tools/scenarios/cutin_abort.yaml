@@ -15,4 +15,5 @@ expect:
   aborted: true
   final_lane: 2
   no_collision: true
+  no_crossing_after_abort: true
   limiting_rules: [hold_brake]

@@ -39,7 +39,7 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from lcptools.dbc import tick_s
-from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, RULES, SEG_NAMES, max_in_window
+from lcptools.evaluate import BEH_LANE_CHANGE, BEH_NAMES, REASONS, RULES, SEG_NAMES, crossings_after_abort, max_in_window
 from lcptools.sumo.bridge import Episode
 
 if TYPE_CHECKING:
@@ -61,27 +61,6 @@ def p95(xs: list[float]) -> float | None:
     if not xs:
         return None
     return sorted(xs)[max(0, math.ceil(0.95 * len(xs)) - 1)]
-
-
-def crossings_after_abort(rows: list[dict[str, Any]]) -> int:
-    """Lane-line crossings of the host's centre after an abort decided on the origin side
-    (definition at the top of this file)."""
-    n = 0
-    last_motion, last_cross, abort_at = 0, -1, None
-    for i in range(1, len(rows)):
-        seg, prev = rows[i]["segment"], rows[i - 1]["segment"]
-        if seg == SEG_MOTION and prev != SEG_MOTION:
-            last_motion, abort_at = i, None
-        crossed = rows[i]["lane"] != rows[i - 1]["lane"]
-        if abort_at is not None and crossed:
-            n += 1
-        if crossed:
-            last_cross = i
-        # The row's segment answers the row's host state: a crossing on the tick of the
-        # decision is a crossing before it.
-        if seg == SEG_ABORTING and prev != SEG_ABORTING and last_cross < last_motion:
-            abort_at = i
-    return n
 
 
 def _smooth(xs: list[float], n: int) -> list[float]:
