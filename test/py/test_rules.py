@@ -123,7 +123,7 @@ def test_input_loss_on_the_bus(tmp_path: Path) -> None:
 #: A library scenario in which each check vetoes a start or the continuation.
 CHECK_SCENES = {"follower_brake": "rule_flow_up", "follower_gap": "category_a_gap_beside",
                 "follower_dmin": "fig12b_accelerate", "leader_brake": "rule_gap_leader", "same_gap": "fig12a_wait",
-                "conflict": "cutin_abort"}
+                "conflict": "cutin_abort", "follower_response": "closing_follower_response"}
 
 
 def test_every_check_is_reported_on_the_bus() -> None:
