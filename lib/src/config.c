@@ -143,7 +143,13 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(pursuit_min_lookahead_m, 5.0, 0.5, 50.0) \
     X(pred_w_now, 10.0, 0.01, 1000.0) \
     X(pred_w_history, 1.0, 0.0, 1000.0) \
-    X(pred_w_anchor, 3.0, 0.01, 1000.0)
+    X(pred_w_anchor, 3.0, 0.01, 1000.0) \
+    X(follower_reaction_s, 1.0, 0.0, 3.0) \
+    X(follower_response_brake_mps2, 2.0, 0.1, 8.0) \
+    X(follower_response_margin_mps2, 0.25, 0.0, 2.0) \
+    X(follower_model_accel_mps2, 1.75, 0.1, 5.0) \
+    X(follower_model_decel_mps2, 3.0, 0.1, 9.0) \
+    X(follower_model_min_gap_m, 2.5, 0.0, 10.0)
 
 /* The fields that are not real-valued, in the order lcp_config_validate() checks them
  * after the real ones. */
