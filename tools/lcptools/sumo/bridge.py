@@ -131,22 +131,27 @@ def _subscribe(ls: Any) -> list[int]:
 
 
 def read_vehicles(ls: Any, world: SumoWorld, vs: list[int]) -> dict[str, Veh]:
-    """The vehicles in the host's context, in the road frame (centre of the box)."""
+    """The vehicles in the host's context, in the road frame (centre of the box); the
+    host is among them while it is in SUMO (an empty dict once it left)."""
     road = world.road
     tc = ls.constants
+    pos, ang, spd, acc, sig, lng, wid = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ACCELERATION,
+                                         tc.VAR_SIGNALS, tc.VAR_LENGTH, tc.VAR_WIDTH)
+    sd, k = road.sd, road.curvature_1pm  # road.heading(s) is s * k
+    cos, sin, radians, remainder, tau = math.cos, math.sin, math.radians, math.remainder, math.tau
     out: dict[str, Veh] = {}
-    res = ls.vehicle.getContextSubscriptionResults("host")
-    for vid, r in res.items():
-        fx, fy = r[tc.VAR_POSITION]
-        yaw = math.radians(90.0 - r[tc.VAR_ANGLE])
-        length, width = r[tc.VAR_LENGTH], r[tc.VAR_WIDTH]
-        x, y = fx - 0.5 * length * math.cos(yaw), fy - 0.5 * length * math.sin(yaw)
-        s, d = road.sd(x, y)
-        psi = math.remainder(yaw - road.heading(s), math.tau)
-        v = r[tc.VAR_SPEED]
-        vs_ = v * math.cos(psi) / (1.0 - road.curvature_1pm * d)
-        out[vid] = Veh(vid, s, d, v, vs_, v * math.sin(psi), r[tc.VAR_ACCELERATION], psi, length, width,
-                       int(r[tc.VAR_SIGNALS]), x, y, yaw)
+    for vid, r in ls.vehicle.getContextSubscriptionResults("host").items():
+        fx, fy = r[pos]
+        yaw = radians(90.0 - r[ang])
+        length, width = r[lng], r[wid]
+        cy, sy = cos(yaw), sin(yaw)
+        x, y = fx - 0.5 * length * cy, fy - 0.5 * length * sy
+        s, d = sd(x, y)
+        psi = remainder(yaw - s * k, tau)
+        v = r[spd]
+        cp, sp = cos(psi), sin(psi)
+        out[vid] = Veh(vid, s, d, v, v * cp / (1.0 - k * d), v * sp, r[acc], psi, length, width,
+                       int(r[sig]), x, y, yaw)
     return out
 
 
@@ -349,6 +354,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
     # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
     batched = bus is not None and getattr(bus, "binary", False)
+    host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
     for k in range(n_ticks):
         t = k * dt
         cmd: dict[str, Any] = {}
@@ -414,11 +420,11 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         t_sumo = time.perf_counter()
         ls.simulationStep()
         ep.sumo_s += time.perf_counter() - t_sumo
-        if "host" not in ls.vehicle.getIDList():
+        vehs = read_vehicles(ls, world, vs)
+        sh = vehs.get("host")
+        if sh is None:
             ep.end = "host left SUMO"
             break
-        vehs = read_vehicles(ls, world, vs)
-        sh = vehs["host"]
         if bus is None:  # SUMO drives: its host is the truth
             host.s, host.d, host.psi, host.v, host.a = sh.s, sh.d, sh.psi, sh.v, sh.a
         else:
@@ -429,6 +435,11 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         now: set[str] = set()
         for v in vehs.values():
             if v.id == "host" or abs(v.s - host.s) > 30.0:
+                continue
+            # Boxes that overlap have intersecting circumcircles: the others are skipped
+            # before the separating-axis test (the margin is far above rounding).
+            reach = host_radius + 0.5 * math.hypot(v.length, v.width) + 1e-6
+            if (v.x - hx) ** 2 + (v.y - hy) ** 2 > reach * reach:
                 continue
             if overlap(hbox, v.box()):
                 now.add(v.id)
