@@ -219,12 +219,12 @@ def objects(host: HostState, vehs: dict[str, Veh], idmap: IdMap, slots: int) -> 
     near.sort(key=lambda e: (e[0], e[1]))
     near = near[:slots]
     ids = idmap.assign([e[1] for e in near])
+    host_vs, host_vd = host.v * math.cos(host.psi), host.v * math.sin(host.psi)
     out = []
     for _, vid, v, rel_s, rel_d in near:
         beh = 1 if v.signals & BLINK_LEFT else (2 if v.signals & BLINK_RIGHT else 0)
-        out.append(Obj(id=ids[vid], rel_s=rel_s, rel_d=rel_d, rel_vs=v.vs - host.v * math.cos(host.psi),
-                       rel_vd=v.vd - host.v * math.sin(host.psi), accel=v.a, length=v.length, width=v.width,
-                       heading=v.psi, behaviour=beh))
+        # Obj's fields in order: id, rel_s, rel_d, rel_vs, rel_vd, accel, length, width, heading, behaviour
+        out.append(Obj(ids[vid], rel_s, rel_d, v.vs - host_vs, v.vd - host_vd, v.a, v.length, v.width, v.psi, beh))
     return out
 
 
@@ -325,9 +325,10 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             elif not world.mandatory:
                 ls.vehicle.setLaneChangeMode("host", LCM_REQUEST_ONLY)
             ep.rows = []
-            t0 = time.monotonic()
             signer = Signer.from_file(secoc_key) if driver == "lcp" and secoc_key else None
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, signer)
+            src = FrameSource(signer=signer)  # set-up (its layouts compiled), as the bus: before the clock
+            t0 = time.monotonic()
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -339,10 +340,9 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool, observer: Observer | None, signer: Signer | None = None) -> None:
+          keep_rows: bool, observer: Observer | None, src: FrameSource) -> None:
     dt = tick_s()
     road = world.road
-    src = FrameSource(signer=signer)
     idmap = IdMap()
     slots = object_slots()
     drv = _Driver({"none": 0, "left": 1, "right": 2}[world.direction])
