@@ -97,15 +97,15 @@ class InprocBus(can.BusABC):
         n = self._lib.lcp_inproc_feed(data, len(data) // BIN_RECORD.size, self._out, len(self._out) // BIN_RECORD.size)
         if n < 0:
             raise InprocError("the in-process ECU is not open")
-        self._frames.extend((fid, payload[:dlc]) for _t, fid, dlc, _f, _r, payload
-                            in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size)))
+        self._frames.extend([(fid, payload[:dlc]) for _t, fid, dlc, _f, _r, payload
+                             in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size))])
 
     def send_frames(self, frames: list[tuple[int, bytes]], t_s: float) -> None:
         """A tick's frames (id, payload) stamped t_s; the ECU runs on them at SIM_SYNC."""
         t_us = round(t_s * 1e6)
         pack = BIN_RECORD.pack
         data = b"".join([pack(t_us, fid, len(d), 0, 0, d) for fid, d in frames])
-        syncs = sum(1 for fid, _ in frames if fid == SIM_SYNC_ID)
+        syncs = [fid for fid, _ in frames].count(SIM_SYNC_ID)
         if self._in or not syncs:
             self._in += data  # after frames sent one by one, or before the tick's SIM_SYNC
             if syncs:

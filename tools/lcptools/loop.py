@@ -124,7 +124,7 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
 
 def _take(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) -> bool:
     """One received frame into got (wait_outputs' checks); True when the tick's answer is complete."""
-    lay = _rx_fast(fid)
+    lay = _RX_FAST.get(fid) or _rx_fast(fid)
     if lay is None:
         return False  # not in the DBC, our own frames looped back, or another sender
     name, did, unpack = lay
@@ -148,13 +148,18 @@ def _take(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) 
         and (not slow or PATTERN_GROUPS - 1 in got["pattern"])
 
 
+#: _rx_fast's answers for lcp-ecu's frames, looked up without a call per frame.
+_RX_FAST: dict[int, tuple[str, int | None, Callable[[bytes], dict[str, Any] | None] | None]] = {}
+
+
 @lru_cache(maxsize=None)
 def _rx_fast(frame_id: int) -> tuple[str, int | None, Callable[[bytes], dict[str, Any] | None] | None] | None:
     lay = _rx_layout(frame_id)
     if lay is None:
         return None
     msg, did = lay
-    return msg.name, did, checked_unpacker(frame_id) if msg.length == 8 else None
+    _RX_FAST[frame_id] = (msg.name, did, checked_unpacker(frame_id) if msg.length == 8 else None)
+    return _RX_FAST[frame_id]
 
 
 @lru_cache(maxsize=None)

@@ -59,7 +59,7 @@ class EpisodeError(RuntimeError):
     pass
 
 
-@dataclass
+@dataclass(slots=True)
 class Veh:
     """One vehicle in the road frame (centre of its box)."""
     id: str
@@ -253,6 +253,10 @@ def request_frame(world: SumoWorld, h: HostState, direction: int) -> Request:
                    lane_ends=lane_ends)
 
 
+#: The request of a tick without LC_REQUEST (FrameSource.tick_frames reads it only on its cycle).
+_NO_REQUEST = Request()
+
+
 def _collider(host: Box, host_vd: float, other: Veh, host_v: float) -> str:
     """Who ran into whom: the contact normal is the axis of least penetration in the
     host's frame; along it, the body whose own motion closes the contact is the collider."""
@@ -363,9 +367,13 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         direction = drv.want(world, t, segment)
         frames: list[tuple[int, bytes]] = []
         if bus is not None:
-            # The object list goes out every src.slow_every ticks (its DBC cycle): built only then.
-            objs = objects(host, vehs, idmap, slots) if k % src.slow_every == 0 else []
-            frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction), objs)
+            # The object list and the request go out every src.slow_every ticks (their DBC
+            # cycle): built only then.
+            if k % src.slow_every == 0:
+                objs, req = objects(host, vehs, idmap, slots), request_frame(world, host, direction)
+            else:
+                objs, req = [], _NO_REQUEST
+            frames = src.tick_frames(k, host_frame(world, host), req, objs)
             if inject is not None:
                 frames = inject(k, frames, src)
 

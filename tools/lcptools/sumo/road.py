@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ class Road:
     #: netconvert builds the net from it instead of from the pieces.
     opendrive: str | None = field(default=None, repr=False)
 
-    @property
+    @cached_property
     def n_max(self) -> int:
         return max(p.hi for p in self.pieces) + 1
 
