@@ -109,20 +109,22 @@ def _crc_power(m: int, b: int) -> int:
 
 
 @lru_cache(maxsize=None)
-def _crc_pair_tables() -> tuple[list[int], list[int], list[int], list[int]]:
+def _crc_pair_tables() -> tuple[bytes, bytes, bytes, bytes]:
     """The CRC over payload bytes 1..7 as four independent lookups. A table step is
     linear (T[a ^ b] = T[a] ^ T[b]), so after bytes 1..7 the state is
     T^7(start) ^ T^7(b1) ^ T^6(b2) ^ ... ^ T^1(b7): tables of the byte pairs (1,2),
-    (3,4), (5,6), indexed by the pair as a little-endian 16-bit value, and of byte 7."""
+    (3,4), (5,6), indexed by the pair as a little-endian 16-bit value, and of byte 7;
+    bytes, so the three pair tables are 192 KiB (as lists of ints they would be 8 times
+    that, and a co-simulation's cache would feel it)."""
     pw = [[_crc_power(m, b) for b in range(256)] for m in range(8)]
     for a in range(256):  # the linearity the tables rest on
         assert all(_CRC8[a ^ b] == _CRC8[a] ^ _CRC8[b] for b in (1, 2, 4, 8, 16, 32, 64, 128))
 
-    def pair(m_lo: int, m_hi: int) -> list[int]:
+    def pair(m_lo: int, m_hi: int) -> bytes:
         lo, hi = pw[m_lo], pw[m_hi]
-        return [lo[i & 255] ^ hi[i >> 8] for i in range(65536)]
+        return bytes([lo[i & 255] ^ hi[i >> 8] for i in range(65536)])
 
-    return pair(7, 6), pair(5, 4), pair(3, 2), pw[1]
+    return pair(7, 6), pair(5, 4), pair(3, 2), bytes(pw[1])
 
 
 def _crc_lines(word: str, start: int) -> list[str]:

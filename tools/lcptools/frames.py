@@ -101,9 +101,11 @@ class FrameSource:
             objs = objs[:object_slots()]
         out = [self._header(self.obj_cycle & 0xFF, len(objs))]
         self.obj_cycle += 1
-        for k, o in enumerate(objs):
-            out.append(self._obj_a[k](o.id & 0xFF, o.rel_s, o.rel_d, o.rel_vs, o.behaviour))
-            out.append(self._obj_b[k](o.id & 0xFF, o.rel_vd, o.accel, o.length, o.width, o.heading))
+        append = out.append
+        for pack_a, pack_b, o in zip(self._obj_a, self._obj_b, objs):  # slot k: OBJ_A_kk, OBJ_B_kk
+            oid = o.id & 0xFF
+            append(pack_a(oid, o.rel_s, o.rel_d, o.rel_vs, o.behaviour))
+            append(pack_b(oid, o.rel_vd, o.accel, o.length, o.width, o.heading))
         return out
 
     def sync_frame(self, tick: int) -> tuple[int, bytes]:
