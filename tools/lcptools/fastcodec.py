@@ -101,44 +101,6 @@ def _crc_start(did: int) -> int:
     return _CRC8[_CRC8[0xFF ^ (did & 0xFF)] ^ (did >> 8)]
 
 
-def _crc_power(m: int, b: int) -> int:
-    """m table steps of the CRC on a state b with zero data bytes."""
-    for _ in range(m):
-        b = _CRC8[b]
-    return b
-
-
-@lru_cache(maxsize=None)
-def _crc_pair_tables() -> tuple[bytes, bytes, bytes, bytes]:
-    """The CRC over payload bytes 1..7 as four independent lookups. A table step is
-    linear (T[a ^ b] = T[a] ^ T[b]), so after bytes 1..7 the state is
-    T^7(start) ^ T^7(b1) ^ T^6(b2) ^ ... ^ T^1(b7): tables of the byte pairs (1,2),
-    (3,4), (5,6), indexed by the pair as a little-endian 16-bit value, and of byte 7;
-    bytes, so the three pair tables are 192 KiB (as lists of ints they would be 8 times
-    that, and a co-simulation's cache would feel it)."""
-    pw = [[_crc_power(m, b) for b in range(256)] for m in range(8)]
-    for a in range(256):  # the linearity the tables rest on
-        assert all(_CRC8[a ^ b] == _CRC8[a] ^ _CRC8[b] for b in (1, 2, 4, 8, 16, 32, 64, 128))
-
-    def pair(m_lo: int, m_hi: int) -> bytes:
-        lo, hi = pw[m_lo], pw[m_hi]
-        return bytes([lo[i & 255] ^ hi[i >> 8] for i in range(65536)])
-
-    return pair(7, 6), pair(5, 4), pair(3, 2), bytes(pw[1])
-
-
-def _crc_lines(word: str, start: int) -> list[str]:
-    """Generated lines that set x to the CRC state after payload bytes 1..7 of `word`
-    (bytes 1..7 at bits 8..63), from the state `start` after the data id."""
-    return [f"    x = {_crc_power(7, start)} ^ _U12[({word} >> 8) & 65535] ^ _U34[({word} >> 24) & 65535] "
-            f"^ _U56[({word} >> 40) & 65535] ^ _U7[{word} >> 56]"]
-
-
-def _crc_env() -> dict[str, Any]:
-    u12, u34, u56, u7 = _crc_pair_tables()
-    return {"_U12": u12, "_U34": u34, "_U56": u56, "_U7": u7}
-
-
 class Packer:
     """Encodes one message from positional values in the order of `names` (given once:
     an unknown or missing signal is an EncodeError here, not per frame). Shares counters
@@ -189,11 +151,12 @@ class Packer:
             lines += ["    counters = _enc.counters",
                       f"    c = (counters.get({self.frame_id}, -1) + 1) & 15",
                       f"    counters[{self.frame_id}] = c",
-                      "    w |= c << 8"]
-            lines += _crc_lines("w", self._crc0)
+                      "    w |= c << 8",
+                      f"    x = _T[{self._crc0} ^ ((w >> 8) & 255)]"]
+            lines += [f"    x = _T[x ^ ((w >> {8 * k}) & 255)]" for k in range(2, 8)]
             lines.append("    w |= x ^ 255")
         lines.append(f"    return {self.frame_id}, w.to_bytes(8, 'little')")
-        env: dict[str, Any] = {"_slow": self._slow, "_enc": self._enc, "inf": math.inf, "round": round, **_crc_env()}
+        env: dict[str, Any] = {"_slow": self._slow, "_enc": self._enc, "_T": _CRC8, "inf": math.inf, "round": round}
         exec("\n".join(lines), env)  # noqa: S102 - our own layout constants only
         return cast(Callable[..., tuple[int, bytes]], env["frame"])
 
@@ -231,11 +194,13 @@ def _compile_unpack(lay: Layout, check_e2e: bool) -> Callable[[bytes], Any]:
     """One generated function per layout: each signal one shift-and-mask expression,
     sign-extended by (raw ^ sign_bit) - sign_bit, scaled with cantools' own scale and
     offset objects (raw * scale + offset, their types kept), so the values are cantools'."""
-    lines = ["def unpack(p):", "    w = _from(p, 'little')"]
+    lines = ["def unpack(p):"]
     if check_e2e:
         assert lay.data_id is not None
-        lines += _crc_lines("w", _crc_start(lay.data_id))
-        lines.append("    if x ^ 255 != w & 255: return None")
+        lines.append(f"    x = {_crc_start(lay.data_id)}")
+        lines += [f"    x = _T[x ^ p[{k}]]" for k in range(1, 8)]
+        lines.append("    if x ^ 255 != p[0]: return None")
+    lines.append("    w = _from(p, 'little')")
     items = []
     for s in lay.signals:
         raw = f"((w >> {s.start}) & {s.mask})"
@@ -243,6 +208,6 @@ def _compile_unpack(lay: Layout, check_e2e: bool) -> Callable[[bytes], Any]:
             raw = f"(({raw} ^ {s.sign_bit}) - {s.sign_bit})"
         items.append(f"{s.name!r}: " + (f"{raw} * {s.scale!r} + {s.offset!r}" if s.kind == _LINEAR else raw))
     lines.append("    return {" + ", ".join(items) + "}")
-    env: dict[str, Any] = {"_from": int.from_bytes, **_crc_env()}
+    env: dict[str, Any] = {"_T": _CRC8, "_from": int.from_bytes}
     exec("\n".join(lines), env)  # noqa: S102 - our own layout constants only
     return cast(Callable[[bytes], Any], env["unpack"])
