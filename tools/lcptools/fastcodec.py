@@ -140,7 +140,9 @@ class Packer:
         for i, s in enumerate(sigs):
             lo, hi = repr(float(s.lo)), repr(float(s.hi))
             lines.append(f"    if not ({lo} <= v{i} <= {hi}): v{i} = _slow({i}, v{i})")
-            raw = f"round((v{i} - {float(s.offset)!r}) / {float(s.scale)!r})" if s.kind == _LINEAR else f"round(v{i})"
+            # v - 0.0 is v for every float (-0.0, inf and nan included): left out
+            shifted = f"(v{i} - {float(s.offset)!r})" if float(s.offset) != 0.0 else f"v{i}"
+            raw = f"round({shifted} / {float(s.scale)!r})" if s.kind == _LINEAR else f"round(v{i})"
             terms.append(f"(({raw} & {s.mask}) << {s.start})")
         lines.append("    w = " + (" | ".join(terms) if terms else "0"))
         if self._did is not None:

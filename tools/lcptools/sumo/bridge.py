@@ -59,7 +59,7 @@ class EpisodeError(RuntimeError):
     pass
 
 
-@dataclass
+@dataclass(slots=True)
 class Veh:
     """One vehicle in the road frame (centre of its box)."""
     id: str
@@ -131,22 +131,27 @@ def _subscribe(ls: Any) -> list[int]:
 
 
 def read_vehicles(ls: Any, world: SumoWorld, vs: list[int]) -> dict[str, Veh]:
-    """The vehicles in the host's context, in the road frame (centre of the box)."""
+    """The vehicles in the host's context, in the road frame (centre of the box); the
+    host is among them while it is in SUMO (an empty dict once it left)."""
     road = world.road
     tc = ls.constants
+    pos, ang, spd, acc, sig, lng, wid = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ACCELERATION,
+                                         tc.VAR_SIGNALS, tc.VAR_LENGTH, tc.VAR_WIDTH)
+    sd, k = road.sd, road.curvature_1pm  # road.heading(s) is s * k
+    cos, sin, radians, remainder, tau = math.cos, math.sin, math.radians, math.remainder, math.tau
     out: dict[str, Veh] = {}
-    res = ls.vehicle.getContextSubscriptionResults("host")
-    for vid, r in res.items():
-        fx, fy = r[tc.VAR_POSITION]
-        yaw = math.radians(90.0 - r[tc.VAR_ANGLE])
-        length, width = r[tc.VAR_LENGTH], r[tc.VAR_WIDTH]
-        x, y = fx - 0.5 * length * math.cos(yaw), fy - 0.5 * length * math.sin(yaw)
-        s, d = road.sd(x, y)
-        psi = math.remainder(yaw - road.heading(s), math.tau)
-        v = r[tc.VAR_SPEED]
-        vs_ = v * math.cos(psi) / (1.0 - road.curvature_1pm * d)
-        out[vid] = Veh(vid, s, d, v, vs_, v * math.sin(psi), r[tc.VAR_ACCELERATION], psi, length, width,
-                       int(r[tc.VAR_SIGNALS]), x, y, yaw)
+    for vid, r in ls.vehicle.getContextSubscriptionResults("host").items():
+        fx, fy = r[pos]
+        yaw = radians(90.0 - r[ang])
+        length, width = r[lng], r[wid]
+        cy, sy = cos(yaw), sin(yaw)
+        x, y = fx - 0.5 * length * cy, fy - 0.5 * length * sy
+        s, d = sd(x, y)
+        psi = remainder(yaw - s * k, tau)
+        v = r[spd]
+        cp, sp = cos(psi), sin(psi)
+        out[vid] = Veh(vid, s, d, v, v * cp / (1.0 - k * d), v * sp, r[acc], psi, length, width,
+                       int(r[sig]), x, y, yaw)
     return out
 
 
@@ -214,12 +219,12 @@ def objects(host: HostState, vehs: dict[str, Veh], idmap: IdMap, slots: int) -> 
     near.sort(key=lambda e: (e[0], e[1]))
     near = near[:slots]
     ids = idmap.assign([e[1] for e in near])
+    host_vs, host_vd = host.v * math.cos(host.psi), host.v * math.sin(host.psi)
     out = []
     for _, vid, v, rel_s, rel_d in near:
         beh = 1 if v.signals & BLINK_LEFT else (2 if v.signals & BLINK_RIGHT else 0)
-        out.append(Obj(id=ids[vid], rel_s=rel_s, rel_d=rel_d, rel_vs=v.vs - host.v * math.cos(host.psi),
-                       rel_vd=v.vd - host.v * math.sin(host.psi), accel=v.a, length=v.length, width=v.width,
-                       heading=v.psi, behaviour=beh))
+        # Obj's fields in order: id, rel_s, rel_d, rel_vs, rel_vd, accel, length, width, heading, behaviour
+        out.append(Obj(ids[vid], rel_s, rel_d, v.vs - host_vs, v.vd - host_vd, v.a, v.length, v.width, v.psi, beh))
     return out
 
 
@@ -246,6 +251,10 @@ def request_frame(world: SumoWorld, h: HostState, direction: int) -> Request:
             has_end, dist = 1, min(road.end_m - h.s, 5000.0)
     return Request(direction=direction, has_end=has_end, dist_to_end=dist, traffic_side=0, mandatory=has_end,
                    lane_ends=lane_ends)
+
+
+#: The request of a tick without LC_REQUEST (FrameSource.tick_frames reads it only on its cycle).
+_NO_REQUEST = Request()
 
 
 def _collider(host: Box, host_vd: float, other: Veh, host_v: float) -> str:
@@ -320,9 +329,10 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             elif not world.mandatory:
                 ls.vehicle.setLaneChangeMode("host", LCM_REQUEST_ONLY)
             ep.rows = []
-            t0 = time.monotonic()
             signer = Signer.from_file(secoc_key) if driver == "lcp" and secoc_key else None
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, signer)
+            src = FrameSource(signer=signer)  # set-up (its layouts compiled), as the bus: before the clock
+            t0 = time.monotonic()
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -334,10 +344,9 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool, observer: Observer | None, signer: Signer | None = None) -> None:
+          keep_rows: bool, observer: Observer | None, src: FrameSource) -> None:
     dt = tick_s()
     road = world.road
-    src = FrameSource(signer=signer)
     idmap = IdMap()
     slots = object_slots()
     drv = _Driver({"none": 0, "left": 1, "right": 2}[world.direction])
@@ -349,6 +358,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
     # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
     batched = bus is not None and getattr(bus, "binary", False)
+    host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
     for k in range(n_ticks):
         t = k * dt
         cmd: dict[str, Any] = {}
@@ -357,9 +367,13 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         direction = drv.want(world, t, segment)
         frames: list[tuple[int, bytes]] = []
         if bus is not None:
-            # The object list goes out every src.slow_every ticks (its DBC cycle): built only then.
-            objs = objects(host, vehs, idmap, slots) if k % src.slow_every == 0 else []
-            frames = src.tick_frames(k, host_frame(world, host), request_frame(world, host, direction), objs)
+            # The object list and the request go out every src.slow_every ticks (their DBC
+            # cycle): built only then.
+            if k % src.slow_every == 0:
+                objs, req = objects(host, vehs, idmap, slots), request_frame(world, host, direction)
+            else:
+                objs, req = [], _NO_REQUEST
+            frames = src.tick_frames(k, host_frame(world, host), req, objs)
             if inject is not None:
                 frames = inject(k, frames, src)
 
@@ -414,11 +428,11 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         t_sumo = time.perf_counter()
         ls.simulationStep()
         ep.sumo_s += time.perf_counter() - t_sumo
-        if "host" not in ls.vehicle.getIDList():
+        vehs = read_vehicles(ls, world, vs)
+        sh = vehs.get("host")
+        if sh is None:
             ep.end = "host left SUMO"
             break
-        vehs = read_vehicles(ls, world, vs)
-        sh = vehs["host"]
         if bus is None:  # SUMO drives: its host is the truth
             host.s, host.d, host.psi, host.v, host.a = sh.s, sh.d, sh.psi, sh.v, sh.a
         else:
@@ -429,6 +443,11 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         now: set[str] = set()
         for v in vehs.values():
             if v.id == "host" or abs(v.s - host.s) > 30.0:
+                continue
+            # Boxes that overlap have intersecting circumcircles: the others are skipped
+            # before the separating-axis test (the margin is far above rounding).
+            reach = host_radius + 0.5 * math.hypot(v.length, v.width) + 1e-6
+            if (v.x - hx) ** 2 + (v.y - hy) ** 2 > reach * reach:
                 continue
             if overlap(hbox, v.box()):
                 now.add(v.id)
