@@ -6,10 +6,10 @@ description: >
   40-110 m free ahead of it, waiting until the request timed out: the wait placed the
   host only in gaps of at most 80 m with a leader, and its own leader's 1.5 s cruise gap
   held it back). Everyone at 25 m/s: the target-lane car 8 m behind (centre to centre,
-  3.5 m bumper to bumper), nobody ahead of it in range; the own-lane leader 50 m ahead.
-  The wait moves the host forward to the follower's share (0.6 s at the crossing plus
-  d_min), closing on its own leader to no less than leader_time_gap_s, and the host
-  changes in front of the car.
+  3.5 m bumper to bumper), nobody ahead of it in range; the own-lane leader 62 m ahead.
+  The wait moves the host forward to the follower's room (where the car's response to
+  the cut-in fits MOBIL's b_safe: s0 + 1 s at equal speeds), closing on its own leader to
+  no less than leader_time_gap_s, and the host changes in front of the car.
 duration_s: 24
 road: {lanes: 3, lane_width_m: 3.5}
 host: {lane: 1, speed_mps: 25}
@@ -17,7 +17,7 @@ request: {direction: right, at_s: 0.0, release: complete}
 planner: {v_set_mps: 25}
 neighbours:
   - {id: 1, lane: 0, gap_m: -8, speed_mps: 25}
-  - {id: 2, lane: 1, gap_m: 50, speed_mps: 25}
+  - {id: 2, lane: 1, gap_m: 62, speed_mps: 25}
 expect:
   final_lane: 0
   complete_before_s: 20
