@@ -73,6 +73,14 @@ static void assert_stricter(const lcp_config_t *cfg, const lcp_check_profile_t *
         assert_true(lcp_check_horizon_s(cfg, a, T) >= lcp_check_horizon_s(cfg, b, T));
     }
     assert_true(lcp_check_min_gap_s(cfg, a) >= lcp_check_min_gap_s(cfg, b));
+    /* the response model: a judges it wherever b does, with the same bound (0: not judged) */
+    for (int k = 0; k <= 4; ++k) {
+        lcp_real_t rb = cfg->follower_response_brake_mps2 +
+                        (lcp_real_t)k / (lcp_real_t)4 * (cfg->follower_response_mandatory_mps2 - cfg->follower_response_brake_mps2);
+        lcp_real_t ra = lcp_check_response_bound_mps2(cfg, a, rb);
+        lcp_real_t rbb = lcp_check_response_bound_mps2(cfg, b, rb);
+        assert_true(rbb <= LCP_R(0.0) || (ra > LCP_R(0.0) && ra <= rbb));
+    }
     /* the ICS test of a brakes no harder (a less negative deceleration is the stricter test) */
     assert_true(lcp_check_ics_decel_mps2(cfg, a) <= lcp_check_ics_decel_mps2(cfg, b));
 }
@@ -86,6 +94,8 @@ static void test_resolved_parameters_keep_the_order(void **state)
     ASSERT_NEAR(lcp_check_margin_m(&cfg, prof(LCP_CHECK_START), 0.0), 3.0, 1e-6);
     ASSERT_NEAR(lcp_check_margin_m(&cfg, prof(LCP_CHECK_CONTINUE), 0.0), 0.0, 0.0);
     ASSERT_NEAR(lcp_check_min_gap_s(&cfg, prof(LCP_CHECK_START)), 0.6, 1e-6);
+    ASSERT_NEAR(lcp_check_response_bound_mps2(&cfg, prof(LCP_CHECK_START), 2.0), 2.0, 1e-6);
+    ASSERT_NEAR(lcp_check_response_bound_mps2(&cfg, prof(LCP_CHECK_CONTINUE), 2.0), 0.0, 0.0);
     ASSERT_NEAR(lcp_check_follower_bound_mps2(&cfg, prof(LCP_CHECK_CONTINUE), 2.0), 3.0, 1e-6);
     ASSERT_NEAR(lcp_check_horizon_s(&cfg, prof(LCP_CHECK_START), 5.0), 8.0, 1e-6);
     ASSERT_NEAR(lcp_check_horizon_s(&cfg, prof(LCP_CHECK_CONTINUE), 5.0), 6.0, 1e-6);
@@ -106,6 +116,8 @@ static void test_resolved_parameters_keep_the_order(void **state)
         cfg.start_follower_share = (lcp_real_t)uni(&x, 0.1, 1.0);
         cfg.start_margin_m = (lcp_real_t)uni(&x, 0.0, 20.0);
         cfg.follower_min_gap_s = (lcp_real_t)uni(&x, 0.0, 3.0);
+        cfg.follower_response_brake_mps2 = (lcp_real_t)uni(&x, 0.1, 8.0);
+        cfg.follower_response_mandatory_mps2 = (lcp_real_t)uni(&x, 0.1, 8.0);
         if (lcp_config_validate(&cfg, NULL) != LCP_OK) {
             continue;
         }

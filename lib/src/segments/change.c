@@ -25,11 +25,16 @@ lcp_real_t lcp_change_urgency(const lcp_state_t *p)
 }
 
 /* A braking bound of gap acceptance raised linearly with the urgency, from base_mps2
- * toward follower_brake_mandatory_mps2 (never below base_mps2). */
+ * toward top_mps2 (never below base_mps2). */
+static lcp_real_t raised_toward(const lcp_state_t *p, lcp_real_t base_mps2, lcp_real_t top_mps2)
+{
+    return base_mps2 + lcp_change_urgency(p) * lcp_fmax(LCP_R(0.0), top_mps2 - base_mps2);
+}
+
+/* ... toward follower_brake_mandatory_mps2. */
 static lcp_real_t raised_with_urgency(const lcp_state_t *p, lcp_real_t base_mps2)
 {
-    lcp_real_t room = lcp_fmax(LCP_R(0.0), p->cfg.follower_brake_mandatory_mps2 - base_mps2);
-    return base_mps2 + lcp_change_urgency(p) * room;
+    return raised_toward(p, base_mps2, p->cfg.follower_brake_mandatory_mps2);
 }
 
 lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p)
@@ -146,9 +151,12 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     }
     pb.follower_brake_max_mps2 = lcp_check_follower_bound_mps2(&p->cfg, c, fb_start);
     /* The new follower's response (reaction, then its time-gap law) is held to MOBIL's
-     * b_safe, raised with urgency like the other bounds as a mandatory change's end nears. */
-    pb.response_brake_mps2 =
-        lcp_check_response_bound_mps2(&p->cfg, c, raised_with_urgency(p, p->cfg.follower_response_brake_mps2));
+     * b_safe, raised with urgency as a mandatory change's end nears toward
+     * follower_response_mandatory_mps2: without the SUMO-like cooperation of followers that
+     * see a blinking car, an exit in dense traffic is reached only by a gap whose follower
+     * brakes somewhat harder. Regression: tools/campaigns/mandatory_followers_fresh.yaml. */
+    pb.response_brake_mps2 = lcp_check_response_bound_mps2(
+        &p->cfg, c, raised_toward(p, p->cfg.follower_response_brake_mps2, p->cfg.follower_response_mandatory_mps2));
     /* A return decided while the host's centre is still on the origin side stays there: its
      * candidates must not carry the centre over the line between the origin lane and the
      * change's target lane (a return that cannot is not found, and the change finishes or
