@@ -44,6 +44,9 @@ static const key_t_ k_keys[] = {
     D(pattern_speed_scale_mps), D(pattern_curv_scale_1pm), D(pattern_accel_scale_mps2),
     D(pattern_lat_speed_scale_mps),
     D(idm_b_comf_mps2), D(acc_coolness), D(pursuit_min_lookahead_m), D(pred_w_now), D(pred_w_history), D(pred_w_anchor),
+    D(follower_reaction_s), D(follower_response_brake_mps2), D(follower_response_margin_mps2),
+    D(follower_response_mandatory_mps2), D(follower_model_accel_mps2), D(follower_model_decel_mps2),
+    D(follower_model_min_gap_m),
     U(pace_min_samples), U(pattern_future), U(rules_disabled),
     {"gate_steer_rate_max_radps", offsetof(lcp_ecu_file_opts_t, gate_steer_rate_max_radps), K_ECU_DOUBLE},
 };

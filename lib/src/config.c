@@ -147,7 +147,7 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(follower_reaction_s, 1.0, 0.0, 3.0) \
     X(follower_response_brake_mps2, 2.0, 0.1, 8.0) \
     X(follower_response_margin_mps2, 0.25, 0.0, 2.0) \
-    X(follower_response_mandatory_mps2, 3.5, 0.1, 8.0) \
+    X(follower_response_mandatory_mps2, 4.0, 0.1, 8.0) \
     X(follower_model_accel_mps2, 1.75, 0.1, 5.0) \
     X(follower_model_decel_mps2, 3.0, 0.1, 9.0) \
     X(follower_model_min_gap_m, 2.5, 0.0, 10.0)

@@ -71,9 +71,9 @@ static inline lcp_real_t lcp_follower_desired_gap_m(const lcp_config_t *cfg, lcp
 /* The room (m) a start needs behind the host for a target-lane follower at v_mps at the
  * host's speed: the start room of follower_min_gap_s (lcp_start_room_m) or, when larger,
  * the gap at which the follower's response needs no more than follower_response_brake_mps2
- * less the margin (s* sqrt(a / (bound - margin))). The wait's gap share, the pacing rules
- * and the accelerate past a close follower use it, so they aim at the gap the start
- * check takes. */
+ * less the margin (s* sqrt(a / (bound - margin))). The wait's gap share uses it, so the
+ * host waits where the start check takes the gap; the pacing rules keep the start room
+ * (a car that keeps pace closer than that is the one they let pass). */
 static inline lcp_real_t lcp_follower_room_m(const lcp_config_t *cfg, lcp_real_t v_mps)
 {
     lcp_real_t room = lcp_start_room_m(cfg->follower_min_gap_s, v_mps, cfg->d_min_m);

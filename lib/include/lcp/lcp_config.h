@@ -124,7 +124,7 @@
  * | follower_reaction_s       | 1.0     | s      | 0.0..3.0 | follower response model: the new follower keeps its predicted acceleration this long after the host's body begins to enter its lane, then follows the host by its time-gap law |
  * | follower_response_brake_mps2 | 2.0  | m/s^2  | 0.1..8.0 | a start takes a gap only when the new follower's response needs at most this deceleration less the margin (MOBIL's b_safe; a mandatory change: raised with urgency toward follower_response_mandatory_mps2) |
  * | follower_response_margin_mps2 | 0.25 | m/s^2 | 0.0..2.0 | ... with this margin |
- * | follower_response_mandatory_mps2 | 3.5 | m/s^2 | 0.1..8.0 | the response bound of a mandatory change at full urgency (raised linearly from follower_response_brake_mps2) |
+ * | follower_response_mandatory_mps2 | 4.0 | m/s^2 | 0.1..8.0 | the response bound of a mandatory change at full urgency (raised linearly from follower_response_brake_mps2) |
  * | follower_model_accel_mps2 | 1.75    | m/s^2  | 0.1..5.0 | the follower's time-gap law (IDM at its desired speed, time gap follower_time_gap_s): maximum acceleration a, which scales its braking a (s* / s)^2 |
  * | follower_model_decel_mps2 | 3.0     | m/s^2  | 0.1..9.0 | ... comfortable deceleration b (the closing term v dv / (2 sqrt(a b)) of the desired gap s*) |
  * | follower_model_min_gap_m  | 2.5     | m      | 0.0..10.0 | ... standstill gap s0 |

@@ -23,7 +23,7 @@ static int pacing_gap(const lcp_config_t *cfg, const lcp_prediction_t *f, lcp_re
 {
     lcp_real_t v_f = lcp_fmax(f->v0_mps, f->v_pace_mps);
     lcp_real_t gap0 = host_s0_m - f->s0_m - LCP_R(0.5) * (cfg->host_length_m + f->length_m);
-    if (gap0 < LCP_R(0.0) || gap0 >= lcp_fmax(lcp_start_room_m(min_gap_s, v_f, cfg->d_min_m), lcp_follower_room_m(cfg, v_f)) || lcp_fabs(v_f - host_v0_mps) >= cfg->pace_dv_mps) {
+    if (gap0 < LCP_R(0.0) || gap0 >= lcp_start_room_m(min_gap_s, v_f, cfg->d_min_m) || lcp_fabs(v_f - host_v0_mps) >= cfg->pace_dv_mps) {
         return 0;
     }
     *gap_m = gap0 + (host_v0_mps - v_f) * t;

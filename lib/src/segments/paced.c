@@ -34,7 +34,7 @@ static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
         return NULL;
     }
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
-    lcp_real_t room_m = lcp_follower_room_m(cfg, F->v0_mps);
+    lcp_real_t room_m = lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
     if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= p->cfg.pace_dv_mps) {
         return NULL;
     }

@@ -151,7 +151,7 @@ static int beside_follower_close(const lcp_world_t *w, const lcp_prediction_t *p
     }
     const lcp_real_t hl = LCP_R(0.5) * cfg->host_length_m;
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * F->length_m + hl); /* F's front to the host's rear */
-    lcp_real_t share_m = lcp_follower_room_m(cfg, F->v0_mps);
+    lcp_real_t share_m = lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
     if (behind_m < LCP_R(0.0) || behind_m >= share_m) {
         return 0;
     }
