@@ -2,6 +2,8 @@
 /* Polynomials: boundary conditions, exact ranges and closed-form integrals. */
 #include "test_util.h"
 
+#include <string.h>
+
 #include "lcp/lcp.h"
 #include "private_api.h"
 
@@ -124,6 +126,24 @@ static void test_shift_and_mul(void **state)
     assert_int_equal(lcp_poly_mul(&r, &p, &q), LCP_ERR_RANGE); /* degree 15 > capacity */
 }
 
+/* The derivative's coefficients beyond its degree are 0 whatever the input holds there:
+ * p'(t) reads p's coefficients 1..n-1 only. */
+static void test_deriv_reads_only_its_coefficients(void **state)
+{
+    (void)state;
+    lcp_poly_t p;
+    memset(&p, 0, sizeof p);
+    p.n = 2;
+    p.c[0] = 1.0;
+    p.c[1] = 3.0;
+    p.c[2] = 7.0; /* not part of p (n = 2) */
+    lcp_poly_t d;
+    lcp_poly_deriv(&p, &d);
+    assert_int_equal(d.n, 1);
+    ASSERT_NEAR(d.c[0], 3.0, 0);
+    ASSERT_NEAR(d.c[1], 0.0, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -132,6 +152,7 @@ int main(void)
         cmocka_unit_test(test_integral_sq_matches_quadrature),
         cmocka_unit_test(test_range_exact),
         cmocka_unit_test(test_shift_and_mul),
+        cmocka_unit_test(test_deriv_reads_only_its_coefficients),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

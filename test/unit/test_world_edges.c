@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "private_api.h"
+#include "rules/follow.h"
 
 static void test_extent(void **state)
 {
@@ -115,12 +116,39 @@ static void test_rebase(void **state)
     ASSERT_NEAR(W.rebased_m, 0, 0);
 }
 
+/* Rule YIELD at its boundary: a car beside predicted to move into the host's lane whose
+ * rear is exactly level with the host's front is still beside (the host lets it in), one
+ * a millimetre further ahead is a leader and no longer yielded to. */
+static void test_yield_at_the_front_bumper(void **state)
+{
+    (void)state;
+    static lcp_config_t cfg;
+    lcp_config_default(&cfg);
+    cfg.host_length_m = LCP_R(4.0);
+    memset(&W, 0, sizeof W);
+    W.cfg = &cfg;
+    W.n = 1;
+    W.preds[0].s0_m = LCP_R(4.0); /* centre 4 m ahead: rear at 4 - 2 = 2 m = the host's front */
+    W.preds[0].length_m = LCP_R(4.0);
+    W.preds[0].lane_rel = 1;
+    W.preds[0].lane_rel_end = 0;
+    W.now[0].d_m = LCP_R(3.5);
+    W.now[0].width_m = LCP_R(1.8);
+    ASSERT_NEAR(lcp_rules_yield_accel(&W), -cfg.yield_decel_mps2, 0);
+    W.preds[0].s0_m = LCP_R(4.001);
+    assert_true(lcp_rules_yield_accel(&W) >= LCP_R(1e8)); /* no limit */
+    W.preds[0].s0_m = LCP_R(4.0);
+    W.preds[0].lane_rel_end = 1; /* staying in its lane: nothing to let in */
+    assert_true(lcp_rules_yield_accel(&W) >= LCP_R(1e8));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_extent),
         cmocka_unit_test(test_predict_at),
         cmocka_unit_test(test_rebase),
+        cmocka_unit_test(test_yield_at_the_front_bumper),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
