@@ -18,6 +18,7 @@ These builds are made by `lcp test` (dev, float, cortex-m4f, cortex-m4f-double p
 from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -147,3 +148,20 @@ def test_m4_bench_rejects_bad_arguments() -> None:
         m4.run(m4.image("float"), ["--seq", "nosuch"], count=False)
     with pytest.raises(m4.M4Error, match="exited with 2"):
         m4.run(m4.host_twin("float", "float"), ["--objects", "99"], emulated=False, count=False)
+
+
+def test_linked_planner_footprint() -> None:
+    """The planner as an ECU links it (footprint.c, --gc-sections): the link map's kept
+    code and its alignment fill add up to the image's .text (size's text: .text + .rodata), liblcp.a's part is at most the archive's size, the
+    float image computes nothing in soft-float double (the double image, the positive
+    control, does), and nothing allocates or prints."""
+    fp = {real: m4.footprint(real) for real in ("float", "double")}
+    for real, f in fp.items():
+        assert sum(f["by_archive"].values()) == f["text"], (real, f)
+        assert 0 < f["by_archive"]["liblcp.a"] <= m4.lib_size(real)["text"]
+        assert f["by_archive"].get("footprint.c.obj", 0) < 512
+    assert fp["float"]["soft_double"] == []
+    assert {"__aeabi_dadd", "__aeabi_dmul"} <= set(fp["double"]["soft_double"])
+    nm = subprocess.run(["arm-none-eabi-nm", str(m4.footprint_image("float"))], capture_output=True, text=True,
+                        check=True).stdout.split()
+    assert not {"malloc", "_malloc_r", "free", "printf", "_printf_r", "puts", "abort", "exit"} & set(nm)

@@ -245,6 +245,7 @@ def m4_figures(ticks: int, double_ticks: int, episodes: int = 0, rerecord: bool 
             res["rows"][real] = m4.measure(real, ticks=res["ticks"][real], progress=lambda k, n: bar.update(1))
         res[f"summary_{real}"] = m4.summary(res["rows"][real])
         res[f"size_{real}"] = m4.lib_size(real)
+        res[f"footprint_{real}"] = m4.footprint(real)
     res["counting_check"] = m4.counting_check()
     if episodes > 0:
         from lcptools import m4_recorded
@@ -330,6 +331,13 @@ def report_m4(m: dict[str, Any]) -> str:
              f"{'<= 8192':>15}  {ok(sf['stack_bytes'] <= m4.BUDGET_STACK_BYTES)}")
     L.append(f"{'lib/ .text [B]':<40} {zf['text']:>12} {zd['text']:>12} {'<= 98304':>15}  "
              f"{ok(zf['text'] <= m4.BUDGET_TEXT_BYTES)}")
+    ff, fd = m.get("footprint_float"), m.get("footprint_double")
+    if ff and fd:
+        L.append(f"{'planner linked, .text [B]':<40} {ff['text']:>12} {fd['text']:>12} {'<= 98304':>15}  "
+                 f"{ok(ff['text'] <= m4.BUDGET_TEXT_BYTES)} (public API only, --gc-sections; float: "
+                 + ", ".join(f"{k} {v}" for k, v in ff["by_archive"].items()) + ")")
+        L.append(f"{'soft-float double routines linked':<40} {len(ff['soft_double']):>12} {len(fd['soft_double']):>12} "
+                 f"{'0 (float)':>15}  {ok(not ff['soft_double'])}")
     L.append(f"{'lib/ .data + .bss [B]':<40} {zf['data'] + zf['bss']:>12} {zd['data'] + zd['bss']:>12} {'0':>15}  "
              f"{ok(zf['data'] + zf['bss'] == 0)}")
     if "recorded" in m:

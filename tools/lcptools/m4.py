@@ -12,6 +12,7 @@ not measured: instructions x cycles per instruction / clock, with the assumption
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import tempfile
@@ -266,6 +267,69 @@ def lib_size(real: str) -> dict[str, int]:
         raise M4Error(f"arm-none-eabi-size {lib}: {r.stderr.strip()}")
     last = r.stdout.strip().splitlines()[-1].split()
     return {"text": int(last[0]), "data": int(last[1]), "bss": int(last[2])}
+
+
+def footprint_image(real: str) -> Path:
+    return BUILD / TARGET_PRESET[real] / "test" / "bench" / "m4" / "lcp_m4_footprint.elf"
+
+
+# An input section line of a GNU ld map: " .text.name  0xADDR  0xSIZE  archive(member)",
+# the name on its own line when it is long.
+_MAP_SECTION = re.compile(r"^ (\.(?:text|rodata)\S*)(?:\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S+))?\s*$")
+_MAP_FILL = re.compile(r"^ \*fill\*\s+0x[0-9a-f]+\s+0x([0-9a-f]+)")
+_MAP_CONT = re.compile(r"^\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S+)\s*$")
+
+
+def map_text_by_archive(map_text: str) -> dict[str, int]:
+    """Bytes of .text and .rodata input sections the linker kept, by archive (or object
+    file) name, and the alignment fill between them ("alignment"), from a GNU ld map
+    (after "Linker script and memory map"; sections the linker discarded are listed
+    before that line)."""
+    out: dict[str, int] = {}
+    lines = map_text.split("\n")
+    try:
+        i = lines.index("Linker script and memory map") + 1
+    except ValueError:
+        raise M4Error("link map without a memory map section") from None
+    in_code = False
+    while i < len(lines):
+        if lines[i].startswith("."):  # an output section: .text and .rodata are flash code and constants
+            in_code = lines[i].split()[0] in (".text", ".rodata")
+        if in_code and (f := _MAP_FILL.match(lines[i])):
+            out["alignment"] = out.get("alignment", 0) + int(f.group(1), 16)
+        m = _MAP_SECTION.match(lines[i])
+        size, origin = None, None
+        if m and m.group(3):
+            size, origin = int(m.group(3), 16), m.group(4)
+        elif m and i + 1 < len(lines) and (c := _MAP_CONT.match(lines[i + 1])):
+            size, origin = int(c.group(2), 16), c.group(3)
+            i += 1
+        if size and origin:
+            name = Path(origin.split("(")[0]).name
+            out[name] = out.get(name, 0) + size
+        i += 1
+    return out
+
+
+def footprint(real: str) -> dict[str, Any]:
+    """The planner's flash as linked (footprint.c: the public API only, --gc-sections):
+    the image's sizes, the kept code by archive, and the soft-float double routines the
+    image contains (a float build should contain none)."""
+    elf = footprint_image(real)
+    if not elf.exists():
+        raise M4Error(f"{elf} is missing: build the {TARGET_PRESET[real]} preset")
+    r = subprocess.run([_need("arm-none-eabi-size"), str(elf)], capture_output=True, text=True)
+    if r.returncode:
+        raise M4Error(f"arm-none-eabi-size {elf}: {r.stderr.strip()}")
+    text, data, bss = (int(x) for x in r.stdout.strip().splitlines()[-1].split()[:3])
+    by_archive = map_text_by_archive(elf.with_suffix(".map").read_text())
+    nm = subprocess.run([_need("arm-none-eabi-nm"), str(elf)], capture_output=True, text=True)
+    if nm.returncode:
+        raise M4Error(f"arm-none-eabi-nm {elf}: {nm.stderr.strip()}")
+    symbols = {f[-1] for f in (line.split() for line in nm.stdout.splitlines()) if f}
+    soft_double = sorted(s for s in symbols if re.fullmatch(r"__aeabi_(d\w+|[lu]*l2d|f2d|i2d|ui2d)", s))
+    return {"text": text, "data": data, "bss": bss, "by_archive": by_archive, "soft_double": soft_double,
+            "symbols": len(symbols)}
 
 
 def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:

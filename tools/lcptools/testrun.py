@@ -33,7 +33,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lcptools import bus, vm
+from lcptools import bus, m4, vm
 from lcptools.paths import BUILD, ROOT, VENV_PYTHON
 
 
@@ -216,6 +216,12 @@ def _run_stages(args, tally: Tally, t0: float) -> int:
                 lib = BUILD / preset / "lib" / "liblcp.a"
                 r = subprocess.run(["arm-none-eabi-size", "-t", str(lib)], capture_output=True, text=True)
                 print(f"{preset}: " + (r.stdout.strip().splitlines()[-1] if r.stdout else r.stderr))
+                try:
+                    fp = m4.footprint("float" if preset == "cortex-m4f" else "double")
+                    print(f"{preset}: planner linked (public API, --gc-sections): .text {fp['text']} B "
+                          f"({', '.join(f'{k} {v}' for k, v in fp['by_archive'].items())})")
+                except m4.M4Error as e:
+                    print(f"{preset}: planner linked: not measured: {e}")
             tally.add(f"{preset} build", 1, 0)
         else:
             tally.add(f"{preset} build", 0, 1, "build failed")

@@ -66,8 +66,9 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
 {
     const lcp_inputs_t *in = w->in;
     const lcp_host_t *h = &in->host;
-    const uint64_t hist_us = (uint64_t)llround(w->cfg->history_dt_s * LCP_R(1e6));
-    const uint64_t timeout_us = (uint64_t)llround(w->cfg->track_timeout_s * LCP_R(1e6));
+    /* lround's long holds these: the config ranges keep them below 2^31 us */
+    const uint64_t hist_us = (uint64_t)lcp_lround(w->cfg->history_dt_s * LCP_R(1e6));
+    const uint64_t timeout_us = (uint64_t)lcp_lround(w->cfg->track_timeout_s * LCP_R(1e6));
     lcp_real_t lane_d = w->lane_d_road_m;
     /* samples are taken on ticks: history_dt_s rounded up to whole ticks apart */
     const lcp_real_t period_s = lcp_ceil(w->cfg->history_dt_s / w->cfg->tick_s - LCP_R(1e-6)) * w->cfg->tick_s;
@@ -95,7 +96,7 @@ void lcp_world_tracks_update(lcp_world_t *w, uint64_t now_us, uint32_t *fallback
                 }
                 /* Sampling phase by slot: after its first sample a track's next samples
                  * (and so its refits) fall on its own ticks, spreading the fits. */
-                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)llround(w->cfg->tick_s * LCP_R(1e6)) : 0u;
+                uint64_t phase_us = t->count == 1u ? (uint64_t)t->phase * (uint64_t)lcp_lround(w->cfg->tick_s * LCP_R(1e6)) : 0u;
                 t->last_sample_us = now_us - phase_us;
             }
         }

@@ -12,6 +12,13 @@ if(CMAKE_CROSSCOMPILING)
                       -Wl,--gc-sections)
   set_target_properties(lcp_m4_bench PROPERTIES SUFFIX .elf
                         LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
+  # The planner's linked flash (footprint.c): public API only, C library parts included,
+  # a link map for lcp bench's breakdown by archive.
+  add_executable(lcp_m4_footprint footprint.c)
+  target_link_options(lcp_m4_footprint PRIVATE -nostartfiles --specs=nosys.specs -Wl,--gc-sections
+                      -Wl,-e,Reset_Handler -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/lcp_m4_footprint.map)
+  set_target_properties(lcp_m4_footprint PROPERTIES SUFFIX .elf)
+  target_link_libraries(lcp_m4_footprint PRIVATE lcp lcp_flags m)
 else()
   add_executable(lcp_m4_bench ${_m4_sources})
   # Fixed addresses (no PIE): the plugin finds the markers at nm's addresses under qemu-user.
