@@ -247,6 +247,13 @@ lcp_real_t lcp_change_leader_brake_max(const lcp_state_t *p);
  *  hold in that other lane is not). Cost O(1). */
 lcp_real_t lcp_change_lane_end_accel(const lcp_state_t *p);
 
+/** The line between the committed plan's origin and target lanes, in the tick frame
+ *  (*line_d_m), and the side of the target: +1 when it lies to the left of the origin,
+ *  -1 to the right. Returns that side when both d_m and d_to_m are still on the origin
+ *  side of the line (a move from d_m toward d_to_m that must not cross it), else 0.
+ *  Cost O(1). */
+int lcp_change_origin_side(const lcp_state_t *p, lcp_real_t d_m, lcp_real_t d_to_m, lcp_real_t *line_d_m);
+
 /** Commit a tick-frame lateral plan (stored in the road frame) starting now. */
 void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s);
 

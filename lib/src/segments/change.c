@@ -162,10 +162,9 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
      * change's target lane (a return that cannot is not found, and the change finishes or
      * holds instead). Regression: tools/scenarios/abort_stays_on_the_origin_side.yaml. */
     if (check == LCP_CHECK_RETURN && (p->fsm.segment == LCP_SEG_MOTION || p->fsm.segment == LCP_SEG_ABORTING)) {
-        lcp_real_t line = LCP_R(0.5) * (p->seg2.plan.origin_d_road_m + p->seg2.plan.target_d_road_m) - w->lane_d_road_m;
-        int side = p->seg2.plan.target_d_road_m > p->seg2.plan.origin_d_road_m ? 1 : -1;
-        lcp_real_t sg = (lcp_real_t)side;
-        if (sg * (d0 - line) < LCP_R(0.0) && sg * (d_target - line) < LCP_R(0.0)) {
+        lcp_real_t line;
+        int side = lcp_change_origin_side(p, d0, d_target, &line);
+        if (side != 0) {
             pb.stay_line_d_m = line;
             pb.stay_side = side;
         }
@@ -174,6 +173,15 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
         p->counters.plan_errors++;
         res->found = 0;
     }
+}
+
+int lcp_change_origin_side(const lcp_state_t *p, lcp_real_t d_m, lcp_real_t d_to_m, lcp_real_t *line_d_m)
+{
+    const lcp_commit_t *pl = &p->seg2.plan;
+    *line_d_m = LCP_R(0.5) * (pl->origin_d_road_m + pl->target_d_road_m) - p->world.lane_d_road_m;
+    int side = pl->target_d_road_m > pl->origin_d_road_m ? 1 : -1;
+    lcp_real_t sg = (lcp_real_t)side;
+    return sg * (d_m - *line_d_m) < LCP_R(0.0) && sg * (d_to_m - *line_d_m) < LCP_R(0.0) ? side : 0;
 }
 
 void lcp_change_commit(lcp_state_t *p, const lcp_host_traj_t *traj, lcp_real_t T_s)

@@ -25,9 +25,10 @@ static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real
          * centre is still there (a hold never carries the host over the line it was
          * turned back from). Regression: tools/scenarios/abort_stays_on_the_origin_side.yaml. */
         lcp_real_t to = d_tick + p->cfg.hold_drift_s * vd;
-        lcp_real_t line = LCP_R(0.5) * (p->seg2.plan.origin_d_road_m + p->seg2.plan.target_d_road_m) - w->lane_d_road_m;
-        lcp_real_t sg = p->seg2.plan.target_d_road_m > p->seg2.plan.origin_d_road_m ? LCP_R(1.0) : -LCP_R(1.0);
-        if (sg * (d_tick - line) < LCP_R(0.0) && sg * (to_lane - line) < LCP_R(0.0)) {
+        lcp_real_t line;
+        int side = lcp_change_origin_side(p, d_tick, to_lane, &line);
+        if (side != 0) {
+            lcp_real_t sg = (lcp_real_t)side;
             to = line - sg * lcp_fmax(sg * (line - to), LCP_R(0.5) * sg * (line - d_tick));
         }
         lcp_change_plan(p, d_tick, vd, ad, to, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_min_s, LCP_CHECK_HOLD, &h);
