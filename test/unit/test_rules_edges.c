@@ -5,7 +5,8 @@
  * own lane, two lanes away, passed already, slow enough to pass, or in the skipped lane),
  * and segment 2's command: the committed plan's acceleration 0.1 s ahead (0 once it has
  * ended), the free-road law toward v_max, the hold brake (input_loss_decel_mps2), each
- * reported as the rule that set it, and a disabled rule that does not bind. */
+ * reported as the rule that set it, and a disabled rule that does not bind; the change's
+ * line and which moves stay on its origin side (lcp_change_origin_side). */
 #include "test_util.h"
 
 #include <string.h>
@@ -128,11 +129,41 @@ static void test_seg2_command(void **state)
     assert_int_equal(cmd.rule, LCP_RULE_MOTION_PLAN);
 }
 
+/* The change's line is half way between its origin and target lanes, in the tick frame
+ * (road d less the lane the host is in now); a move stays on the origin side only when
+ * both its start and its end are there, and the side is the target's (+1 left). */
+static void test_origin_side(void **state)
+{
+    (void)state;
+    lcp_real_t line = LCP_R(0.0);
+    world(20);
+    S.seg2.plan.origin_d_road_m = LCP_R(3.5);
+    S.seg2.plan.target_d_road_m = LCP_R(7.0);
+    S.world.lane_d_road_m = LCP_R(3.5); /* still in the origin lane */
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(1.0), LCP_R(0.0), &line), 1);
+    ASSERT_NEAR(line, 1.75, 1e-12);
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(1.0), LCP_R(1.9), &line), 0); /* its end crosses */
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(1.8), LCP_R(0.0), &line), 0); /* already over */
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(1.75), LCP_R(0.0), &line), 0); /* on the line */
+    /* the host's lane is the target's now: the line is on its right, at -1.75 */
+    S.world.lane_d_road_m = LCP_R(7.0);
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(-2.5), LCP_R(-3.5), &line), 1);
+    ASSERT_NEAR(line, -1.75, 1e-12);
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(-1.0), LCP_R(-3.5), &line), 0);
+    /* a change to the right: the target's side is -1 */
+    S.seg2.plan.target_d_road_m = LCP_R(0.0);
+    S.world.lane_d_road_m = LCP_R(3.5);
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(-1.0), LCP_R(0.0), &line), -1);
+    ASSERT_NEAR(line, -1.75, 1e-12);
+    assert_int_equal(lcp_change_origin_side(&S, LCP_R(-1.0), LCP_R(-2.0), &line), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_adjacent_bound),
         cmocka_unit_test(test_seg2_command),
+        cmocka_unit_test(test_origin_side),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
