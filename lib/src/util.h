@@ -48,8 +48,8 @@ static inline lcp_real_t lcp_norm01(lcp_real_t x, lcp_real_t scale)
 /* The room (m) a start needs behind the host for a target-lane follower at v_mps: the
  * time gap min_gap_s at that speed (a start's is cfg.follower_min_gap_s; a negative
  * speed counts as standing) plus d_min. One formula for the start check's pacing rule,
- * the wait's gap share, the paper's accelerate past a close follower and the pacing
- * watch, so all four judge the same room. */
+ * the wait's gap share and the paper's accelerate past a close follower, so all three
+ * judge the same room. */
 static inline lcp_real_t lcp_start_room_m(lcp_real_t min_gap_s, lcp_real_t v_mps, lcp_real_t d_min_m)
 {
     return min_gap_s * lcp_fmax(v_mps, LCP_R(0.0)) + d_min_m;
@@ -72,8 +72,7 @@ static inline lcp_real_t lcp_follower_desired_gap_m(const lcp_config_t *cfg, lcp
  * host's speed: the start room of follower_min_gap_s (lcp_start_room_m) or, when larger,
  * the gap at which the follower's response needs no more than follower_response_brake_mps2
  * less the margin (s* sqrt(a / (bound - margin))). The wait's gap share uses it, so the
- * host waits where the start check takes the gap; the pacing rules keep the start room
- * (a car that keeps pace closer than that is the one they let pass). */
+ * host waits where the start check takes the gap; the pacing rules keep the start room. */
 static inline lcp_real_t lcp_follower_room_m(const lcp_config_t *cfg, lcp_real_t v_mps)
 {
     lcp_real_t room = lcp_start_room_m(cfg->follower_min_gap_s, v_mps, cfg->d_min_m);
@@ -82,6 +81,22 @@ static inline lcp_real_t lcp_follower_room_m(const lcp_config_t *cfg, lcp_real_t
                                             lcp_sqrt(cfg->follower_model_accel_mps2 / b)
                                       : LCP_FAR_M;
     return lcp_fmax(room, resp);
+}
+
+/* The room (m) behind the host inside which a target-lane follower at v_mps, keeping the
+ * host's speed, closes the gap ahead of it even for the most urgent start: the start
+ * check's own gap rules (follower_min_gap_s at its speed, d_min) or, when larger, the gap
+ * at which its response needs follower_response_mandatory_mps2 less the margin. A car
+ * further back can be merged ahead of as the end nears; the pacing watch lets pass only
+ * a car inside this room (segments/paced.c). */
+static inline lcp_real_t lcp_blocking_room_m(const lcp_config_t *cfg, lcp_real_t v_mps)
+{
+    lcp_real_t v = lcp_fmax(v_mps, LCP_R(0.0));
+    lcp_real_t rules = lcp_fmax(cfg->follower_min_gap_s * v, cfg->d_min_m);
+    lcp_real_t b = cfg->follower_response_mandatory_mps2 - cfg->follower_response_margin_mps2;
+    lcp_real_t resp = b > LCP_R(0.01) ? lcp_follower_desired_gap_m(cfg, v, v) * lcp_sqrt(cfg->follower_model_accel_mps2 / b)
+                                      : LCP_FAR_M;
+    return lcp_fmax(rules, resp);
 }
 
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */

@@ -18,8 +18,10 @@
 
 /* The follower of the gap beside the host in lane tgt (the last car there whose centre is
  * behind the host's: alongside it or behind) when it keeps pace with the host this tick
- * (its front short of the start's room behind the host, at its speed within
- * cfg.pace_dv_mps), else NULL. */
+ * (its front inside the room where it blocks even the most urgent start,
+ * lcp_blocking_room_m, at its speed within cfg.pace_dv_mps), else NULL. A car further back
+ * is not let pass: slowing for it would only close the gap ahead of it, which the start
+ * takes as the end nears. Regression: tools/scenarios/exit_car_holds_back.yaml. */
 static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
 {
     const lcp_world_t *w = &p->world;
@@ -34,7 +36,7 @@ static const lcp_prediction_t *pacing_now(const lcp_state_t *p, int tgt)
         return NULL;
     }
     lcp_real_t behind_m = -(F->s0_m + LCP_R(0.5) * (F->length_m + cfg->host_length_m)); /* its front to the host's rear */
-    lcp_real_t room_m = lcp_start_room_m(cfg->follower_min_gap_s, F->v0_mps, cfg->d_min_m);
+    lcp_real_t room_m = lcp_blocking_room_m(cfg, F->v0_mps);
     if (behind_m >= room_m || lcp_fabs(F->v0_mps - w->v_mps) >= p->cfg.pace_dv_mps) {
         return NULL;
     }
