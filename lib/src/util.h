@@ -93,10 +93,9 @@ static inline lcp_real_t lcp_blocking_room_m(const lcp_config_t *cfg, lcp_real_t
 {
     lcp_real_t v = lcp_fmax(v_mps, LCP_R(0.0));
     lcp_real_t rules = lcp_fmax(cfg->follower_min_gap_s * v, cfg->d_min_m);
-    lcp_real_t b = cfg->follower_response_mandatory_mps2 - cfg->follower_response_margin_mps2;
-    lcp_real_t resp = b > LCP_R(0.01) ? lcp_follower_desired_gap_m(cfg, v, v) * lcp_sqrt(cfg->follower_model_accel_mps2 / b)
-                                      : LCP_FAR_M;
-    return lcp_fmax(rules, resp);
+    /* a bound at or below the margin leaves no gap acceptable: the room of 0.01 m/s^2 */
+    lcp_real_t b = lcp_fmax(cfg->follower_response_mandatory_mps2 - cfg->follower_response_margin_mps2, LCP_R(0.01));
+    return lcp_fmax(rules, lcp_follower_desired_gap_m(cfg, v, v) * lcp_sqrt(cfg->follower_model_accel_mps2 / b));
 }
 
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */
