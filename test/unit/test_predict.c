@@ -176,6 +176,53 @@ static void test_fit_weights_from_config(void **state)
     ASSERT_NEAR(d_hist, 0.0, 0.05);
 }
 
+/* lcp_predict_lon_at and lcp_host_traj_d_at are the planner's shortcuts for checks that
+ * need only part of lcp_predict_at / lcp_host_traj_at: the same bits of what they give,
+ * for a vehicle that speeds up, keeps its speed and brakes to a stop, before, at and after
+ * the end of its acceleration and of the host's manoeuvre. */
+static void test_partial_evaluations_give_the_same_bits(void **state)
+{
+    (void)state;
+    const double accel[] = {1.5, 0.0, -4.0, -0.5};
+    const double times[] = {0.0, 0.7, 2.0, 3.3, 9.0};
+    unsigned stopped = 0;
+    for (unsigned i = 0; i < sizeof accel / sizeof accel[0]; ++i) {
+        lcp_prediction_t p;
+        memset(&p, 0, sizeof p);
+        p.s0_m = -12.5;
+        p.s_poly0_m = -12.5;
+        p.v0_mps = 7.3;
+        p.a_mps2 = accel[i];
+        p.d_of_s.n = 2;
+        p.d_of_s.c[0] = 3.4;
+        p.d_of_s.c[1] = 0.01;
+        p.s_span_m = 40.0;
+        p.d_end_m = 3.5;
+        for (unsigned k = 0; k < sizeof times / sizeof times[0]; ++k) {
+            double s, d, v, s2 = -1.0, v2 = -1.0;
+            lcp_predict_at(&p, times[k], &s, &d, &v);
+            lcp_predict_lon_at(&p, times[k], &s2, &v2);
+            assert_memory_equal(&s, &s2, sizeof s);
+            assert_memory_equal(&v, &v2, sizeof v);
+            stopped += v == 0.0;
+        }
+    }
+    assert_true(stopped >= 2u); /* the braking one stopped: that branch was compared too */
+    lcp_host_traj_t h;
+    memset(&h, 0, sizeof h);
+    assert_int_equal(lcp_quintic(0.0, 0.1, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);
+    assert_int_equal(lcp_quartic_lon(25.0, 0.3, 26.0, 0.0, 4.0, &h.lon), LCP_OK);
+    h.lat_T_s = 4.0;
+    h.lon_T_s = 4.0;
+    for (unsigned k = 0; k <= 12; ++k) {
+        double t = 0.5 * k, hs, hd, hv, hvd;
+        lcp_host_traj_at(&h, t, &hs, &hd, &hv, &hvd);
+        double d = lcp_host_traj_d_at(&h, t);
+        assert_memory_equal(&d, &hd, sizeof d);
+    }
+    ASSERT_NEAR(lcp_host_traj_d_at(&h, 6.0), 3.5, 1e-12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -184,6 +231,7 @@ int main(void)
         cmocka_unit_test(test_changing_vehicle_goes_to_target_lane),
         cmocka_unit_test(test_object_extent),
         cmocka_unit_test(test_fit_weights_from_config),
+        cmocka_unit_test(test_partial_evaluations_give_the_same_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

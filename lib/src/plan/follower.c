@@ -39,10 +39,6 @@ static lcp_real_t crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8_
                                 lcp_real_t lane_line_d_m)
 {
     lcp_real_t t_cross = LCP_R(0.5) * T;
-    lcp_real_t hs;
-    lcp_real_t hd;
-    lcp_real_t hv;
-    lcp_real_t hvd;
     lcp_real_t t_prev = LCP_R(0.0);
     lcp_real_t past_prev = LCP_R(0.0);
     const lcp_real_t side = target_lane_rel > 0 ? LCP_R(1.0) : -LCP_R(1.0);
@@ -50,7 +46,7 @@ static lcp_real_t crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8_
     const lcp_real_t inv_n = LCP_R(1.0) / (lcp_real_t)LCP_LAT_SIMPSON_N;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N && target_lane_rel != 0; ++k) {
         lcp_real_t t = T * (lcp_real_t)k * inv_n;
-        lcp_host_traj_at(traj, t, &hs, &hd, &hv, &hvd);
+        lcp_real_t hd = lcp_host_traj_d_at(traj, t);
         lcp_real_t past = side * (hd - lane_line_d_m); /* >= 0: at or past the line */
         if (past >= LCP_R(0.0)) {
             t_cross = k == 0u ? t : t_prev + (t - t_prev) * (-past_prev / (past - past_prev));
@@ -93,9 +89,8 @@ static int gap_vehicles(const lcp_prediction_t *preds, unsigned n, uint64_t mask
         int ahead0 = 0;
         for (unsigned m = 0; m < 3; ++m) {
             lcp_real_t os;
-            lcp_real_t od;
             lcp_real_t ov;
-            lcp_predict_at(&preds[i], g->times[m], &os, &od, &ov);
+            lcp_predict_lon_at(&preds[i], g->times[m], &os, &ov);
             /* Nobody is counted on to brake for the host: a vehicle predicted to slow
              * down is also taken at its present speed, and the closer of the two is used
              * for a vehicle behind (the gap must hold if the follower does not brake; if
@@ -270,8 +265,7 @@ static lcp_real_t response_gap(const lcp_config_t *cfg, const lcp_host_traj_t *t
         *v_h = lcp_fmin(*v_h, v0 - host_brake_mps2 * th);
     }
     lcp_real_t fs;
-    lcp_real_t fd;
-    lcp_predict_at(f, t, &fs, &fd, v_f);
+    lcp_predict_lon_at(f, t, &fs, v_f);
     lcp_real_t v_cv = lcp_fmax(f->v0_mps, f->v_pace_mps);
     if (f->s0_m + v_cv * t > fs) {
         fs = f->s0_m + v_cv * t;

@@ -66,17 +66,16 @@ int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real
 static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, lcp_real_t sT, lcp_real_t vT, lcp_real_t T)
 {
     lcp_real_t os;
-    lcp_real_t od;
     lcp_real_t ov;
     if (pb->gap_leader != NULL) {
-        lcp_predict_at(pb->gap_leader, T, &os, &od, &ov);
+        lcp_predict_lon_at(pb->gap_leader, T, &os, &ov);
         lcp_real_t gap = os - sT - LCP_R(0.5) * (cfg->host_length_m + pb->gap_leader->length_m);
         if (gap < cfg->d_min_m) {
             return 0;
         }
     }
     if (pb->gap_follower != NULL) {
-        lcp_predict_at(pb->gap_follower, T, &os, &od, &ov);
+        lcp_predict_lon_at(pb->gap_follower, T, &os, &ov);
         lcp_real_t gap = sT - os - LCP_R(0.5) * (cfg->host_length_m + pb->gap_follower->length_m);
         /* Judged at the set speed the host returns to after the change (see lateral.c). */
         lcp_real_t v_after = vT < cfg->v_set_mps ? vT : cfg->v_set_mps;

@@ -27,6 +27,11 @@ void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, l
     }
 }
 
+lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t)
+{
+    return lcp_poly_eval(&h->lat, t <= h->lat_T_s ? t : h->lat_T_s);
+}
+
 int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd, const lcp_prediction_t *p,
                           lcp_real_t t)
 {

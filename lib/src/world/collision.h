@@ -37,6 +37,9 @@ typedef struct {
 void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
                       lcp_real_t *v_mps, lcp_real_t *vd_mps);
 
+/** d of lcp_host_traj_at (the same bits) alone, without the speeds and s. Cost O(degree). */
+lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t);
+
 /** The first collision found, if any. */
 typedef struct {
     lcp_real_t t_s;     /**< time of the first overlapping sample */

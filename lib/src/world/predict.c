@@ -125,3 +125,20 @@ void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lc
     *d_m = d;
     *v_mps = v;
 }
+
+/* The statements of lcp_predict_at without d (a call from one to the other costs the
+ * scene's sampling more than it saves; test_predict checks that the bits agree). */
+void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps)
+{
+    lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S;
+    lcp_real_t a = p->a_mps2;
+    if (a < LCP_R(0.0) && p->v0_mps + a * ta < LCP_R(0.0)) {
+        lcp_real_t t_stop = p->v0_mps / -a;
+        *s_m = p->s0_m + LCP_R(0.5) * p->v0_mps * t_stop;
+        *v_mps = LCP_R(0.0);
+    } else {
+        lcp_real_t v1 = p->v0_mps + a * ta;
+        *s_m = p->s0_m + (p->v0_mps * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta));
+        *v_mps = v1;
+    }
+}

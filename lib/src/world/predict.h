@@ -96,6 +96,10 @@ lcp_err_t lcp_predict_fit(const lcp_config_t *cfg, const lcp_object_t *obj, cons
 /** Predicted position (tick frame) and speed of p at time t >= 0. Cost O(1). */
 void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m, lcp_real_t *v_mps);
 
+/** The longitudinal part of lcp_predict_at (the same bits of *s_m and *v_mps) without the
+ *  lateral polynomial, for checks that need only s and v. Cost O(1). */
+void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps);
+
 #ifdef __cplusplus
 }
 #endif
