@@ -176,7 +176,7 @@ static void test_fit_weights_from_config(void **state)
     ASSERT_NEAR(d_hist, 0.0, 0.05);
 }
 
-/* lcp_predict_lon_at and lcp_host_traj_d_at are the planner's shortcuts for checks that
+/* lcp_predict_lon_at, lcp_predict_d_of_s and lcp_host_traj_d_at are the planner's shortcuts for checks that
  * need only part of lcp_predict_at / lcp_host_traj_at: the same bits of what they give,
  * for a vehicle that speeds up, keeps its speed and brakes to a stop, before, at and after
  * the end of its acceleration and of the host's manoeuvre. */
@@ -186,6 +186,7 @@ static void test_partial_evaluations_give_the_same_bits(void **state)
     const double accel[] = {1.5, 0.0, -4.0, -0.5};
     const double times[] = {0.0, 0.7, 2.0, 3.3, 9.0};
     unsigned stopped = 0;
+    unsigned beyond = 0;
     for (unsigned i = 0; i < sizeof accel / sizeof accel[0]; ++i) {
         lcp_prediction_t p;
         memset(&p, 0, sizeof p);
@@ -204,10 +205,14 @@ static void test_partial_evaluations_give_the_same_bits(void **state)
             lcp_predict_lon_at(&p, times[k], &s2, &v2);
             assert_memory_equal(&s, &s2, sizeof s);
             assert_memory_equal(&v, &v2, sizeof v);
+            double d2 = lcp_predict_d_of_s(&p, s2);
+            assert_memory_equal(&d, &d2, sizeof d);
+            beyond += s2 - p.s_poly0_m > p.s_span_m;
             stopped += v == 0.0;
         }
     }
     assert_true(stopped >= 2u); /* the braking one stopped: that branch was compared too */
+    assert_true(beyond >= 2u);  /* and d beyond the fit's span (the lane centre) */
     lcp_host_traj_t h;
     memset(&h, 0, sizeof h);
     assert_int_equal(lcp_quintic(0.0, 0.1, 0.0, 3.5, 0.0, 0.0, 4.0, &h.lat), LCP_OK);

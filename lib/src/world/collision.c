@@ -36,12 +36,15 @@ int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd,
                           lcp_real_t t)
 {
     lcp_real_t os;
-    lcp_real_t od;
     lcp_real_t ov;
-    lcp_predict_at(p, t, &os, &od, &ov);
+    /* d (a polynomial) only when s overlaps: most samples are apart along the lane */
+    lcp_predict_lon_at(p, t, &os, &ov);
     lcp_real_t ls = LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m;
+    if (!(lcp_fabs(hs - os) < ls)) {
+        return 0;
+    }
     lcp_real_t ld = LCP_R(0.5) * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m;
-    return lcp_fabs(hs - os) < ls && lcp_fabs(hd - od) < ld;
+    return lcp_fabs(hd - lcp_predict_d_of_s(p, os)) < ld;
 }
 
 static unsigned sample_count(const lcp_config_t *cfg, lcp_real_t t0, lcp_real_t t1)

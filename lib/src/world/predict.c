@@ -142,3 +142,9 @@ void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m
         *v_mps = v1;
     }
 }
+
+lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m)
+{
+    lcp_real_t x = s_m - p->s_poly0_m;
+    return x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
+}

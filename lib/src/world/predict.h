@@ -100,6 +100,10 @@ void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lc
  *  lateral polynomial, for checks that need only s and v. Cost O(1). */
 void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps);
 
+/** The lateral part of lcp_predict_at: *d_m of the time at which lcp_predict_lon_at gave
+ *  s_m (the same bits), for checks that need d only where s says it matters. Cost O(1). */
+lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m);
+
 #ifdef __cplusplus
 }
 #endif
