@@ -65,12 +65,34 @@ typedef struct {
     lcp_real_t f_s[3], l_s[3], f_v[3], l_v[3];
 } gap3_t;
 
+void lcp_fb_lane_build(const lcp_prediction_t *preds, unsigned n, uint64_t mask, int8_t target_lane_rel, int reacting,
+                       lcp_fb_lane_t *lane)
+{
+    lane->n = 0;
+    for (unsigned i = 0; i < n; ++i) {
+        /* In the target lane now or at the end of its prediction: nobody is counted on
+         * to leave the lane (a drift within it looks like a change to the fit). */
+        if (!((mask >> i) & 1u) || (preds[i].lane_rel_end != target_lane_rel && preds[i].lane_rel != target_lane_rel)) {
+            continue;
+        }
+        unsigned j = lane->n++;
+        lane->idx[j] = (uint8_t)i;
+        lcp_predict_lon_at(&preds[i], LCP_R(0.0), &lane->s0_m[j], &lane->v0_mps[j]);
+        /* A start takes a vehicle behind at its pace (mean speed over its history)
+         * when that is faster than its speed now: a dawdling follower's dip is not a
+         * gap. Regression: test_decisions test_start_takes_the_follower_at_its_pace.
+         * reacting = 1 (a committed change): followers keep their present speed, they
+         * have the host ahead of them and react to it (no extrapolated speeding up). */
+        lane->v_cv_mps[j] = reacting ? preds[i].v0_mps : lcp_fmax(preds[i].v0_mps, preds[i].v_pace_mps);
+    }
+    lane->reacting = reacting;
+}
+
 /* Target-lane vehicles at the three times: the gap must stay the same gap (no vehicle
  * changes from ahead of the host to behind it, or back: squeezing past a car diagonally
  * is not a lane change anyone expects; returns 0), and the nearest behind / ahead are the
  * new follower / leader at the lane crossing and at the end. */
-static int gap_vehicles(const lcp_prediction_t *preds, unsigned n, uint64_t mask, int8_t target_lane_rel,
-                        int reacting, gap3_t *g)
+static int gap_vehicles(const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, gap3_t *g)
 {
     for (unsigned m = 0; m < 3; ++m) {
         g->fi[m] = -1;
@@ -80,29 +102,23 @@ static int gap_vehicles(const lcp_prediction_t *preds, unsigned n, uint64_t mask
         g->f_v[m] = 0;
         g->l_v[m] = 0;
     }
-    for (unsigned i = 0; i < n; ++i) {
-        /* In the target lane now or at the end of its prediction: nobody is counted on
-         * to leave the lane (a drift within it looks like a change to the fit). */
-        if (!((mask >> i) & 1u) || (preds[i].lane_rel_end != target_lane_rel && preds[i].lane_rel != target_lane_rel)) {
-            continue;
-        }
+    for (unsigned j = 0; j < lane->n; ++j) {
+        const unsigned i = lane->idx[j];
         int ahead0 = 0;
         for (unsigned m = 0; m < 3; ++m) {
-            lcp_real_t os;
-            lcp_real_t ov;
-            lcp_predict_lon_at(&preds[i], g->times[m], &os, &ov);
+            lcp_real_t os = lane->s0_m[j];
+            lcp_real_t ov = lane->v0_mps[j];
+            if (m > 0u) {
+                lcp_predict_lon_at(&preds[i], g->times[m], &os, &ov);
+            }
             /* Nobody is counted on to brake for the host: a vehicle predicted to slow
-             * down is also taken at its present speed, and the closer of the two is used
-             * for a vehicle behind (the gap must hold if the follower does not brake; if
-             * it would then pass the host, the gap is not the same gap: infeasible).
-             * reacting = 1 (a committed change): followers keep their present speed, they
-             * have the host ahead of them and react to it (no extrapolated speeding up). */
-            /* A start takes a vehicle behind at its pace (mean speed over its history)
-             * when that is faster than its speed now: a dawdling follower's dip is not a
-             * gap. Regression: test_decisions test_start_takes_the_follower_at_its_pace. */
-            lcp_real_t v_cv = reacting ? preds[i].v0_mps : lcp_fmax(preds[i].v0_mps, preds[i].v_pace_mps);
+             * down is also taken at its present speed (at its pace, lcp_fb_lane_build),
+             * and the closer of the two is used for a vehicle behind (the gap must hold if
+             * the follower does not brake; if it would then pass the host, the gap is not
+             * the same gap: infeasible). */
+            lcp_real_t v_cv = lane->v_cv_mps[j];
             lcp_real_t os_cv = preds[i].s0_m + v_cv * g->times[m];
-            if (m > 0u && !ahead0 && (os_cv > os || reacting)) {
+            if (m > 0u && !ahead0 && (os_cv > os || lane->reacting)) {
                 os = os_cv;
                 ov = v_cv;
             }
@@ -196,6 +212,17 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                               int8_t target_lane_rel, lcp_real_t lane_line_d_m, int reacting, lcp_real_t min_gap_s,
                               lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
 {
+    lcp_fb_lane_t lane;
+    lcp_fb_lane_build(preds, n, mask, target_lane_rel, reacting, &lane);
+    return lcp_lat_follower_brake_in(cfg, traj, T, preds, &lane, target_lane_rel, lane_line_d_m, min_gap_s,
+                                     host_brake_mps2, leader_brake_max_mps2, o);
+}
+
+lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
+                                     const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, int8_t target_lane_rel,
+                                     lcp_real_t lane_line_d_m, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
+                                     lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
+{
     gap3_t g;
     g.times[0] = LCP_R(0.0);
     g.times[1] = crossing_time(traj, T, target_lane_rel, lane_line_d_m);
@@ -208,7 +235,7 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
     o->follower = -1;
     o->leader = -1;
     o->veto = LCP_VETO_NONE;
-    if (!gap_vehicles(preds, n, mask, target_lane_rel, reacting, &g)) {
+    if (!gap_vehicles(preds, lane, &g)) {
         o->veto = LCP_VETO_SAME_GAP;
         return LCP_BRAKE_INFEASIBLE_MPS2;
     }

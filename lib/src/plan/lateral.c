@@ -191,12 +191,11 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
  * bounds, then the inevitable-collision test, then the sampled collision check over the
  * whole horizon (the host keeps its end speed after T in the new lane). mask: the scene
  * objects checked as obstacles; judged: those the follower/leader bounds judge. */
-static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, uint64_t judged,
+static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, const lcp_fb_lane_t *lane,
                     const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, lcp_fb_out_t *fo, lcp_lat_result_t *res)
 {
-    *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
-                                 LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s,
-                                 pb->host_brake_mps2, pb->leader_brake_max_mps2, fo);
+    *fb = lcp_lat_follower_brake_in(cfg, traj, T, pb->preds, lane, pb->target_lane_rel, LCP_R(0.5) * pb->d_target_m,
+                                    pb->follower_min_gap_s, pb->host_brake_mps2, pb->leader_brake_max_mps2, fo);
     lcp_veto_t veto = LCP_VETO_NONE;
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
@@ -282,7 +281,12 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS)
                   : ~(uint64_t)0;
     const uint64_t mask = pb->mask & ~reacting;
-    const uint64_t judged = pb->mask & followers;
+    /* the judged vehicles' part of the follower check that no candidate changes */
+    lcp_fb_lane_t lane;
+    lane.n = 0;
+    if (pb->scene != NULL) {
+        lcp_fb_lane_build(pb->preds, pb->scene->n, pb->mask & followers, pb->target_lane_rel, pb->committed, &lane);
+    }
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
         lcp_real_t T;
@@ -292,7 +296,7 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         }
         lcp_fb_out_t fo = {-1, -1, LCP_VETO_NONE};
         lcp_real_t fb = LCP_R(0.0);
-        if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fo, res)) {
+        if (pb->scene != NULL && !feasible(cfg, pb, mask, &lane, &traj, T, &fb, &fo, res)) {
             continue;
         }
         res->feasible++;

@@ -170,6 +170,33 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                               lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
 
 /**
+ * The vehicles lcp_lat_follower_brake judges (masked, in target_lane_rel now or at the end
+ * of their prediction) and what of them does not depend on the candidate: their position
+ * and speed now (lcp_predict_lon_at at 0) and the speed they are taken at besides their
+ * prediction (reacting: the present one, else the faster of it and their pace). Built once
+ * per plan, read by every candidate. Memory: LCP_MAX_OBJECTS * (1 + 3 lcp_real_t) + a few
+ * bytes (420 B float, 804 B double).
+ */
+typedef struct {
+    unsigned n;                                /**< vehicles, in prediction order */
+    int reacting;
+    uint8_t idx[LCP_MAX_OBJECTS];              /**< their prediction indices */
+    lcp_real_t s0_m[LCP_MAX_OBJECTS], v0_mps[LCP_MAX_OBJECTS], v_cv_mps[LCP_MAX_OBJECTS];
+} lcp_fb_lane_t;
+
+/** Fill *lane for lcp_lat_follower_brake_in (arguments as lcp_lat_follower_brake; n <=
+ *  LCP_MAX_OBJECTS). Cost O(n). */
+void lcp_fb_lane_build(const lcp_prediction_t *preds, unsigned n, uint64_t mask, int8_t target_lane_rel, int reacting,
+                       lcp_fb_lane_t *lane);
+
+/** lcp_lat_follower_brake on a lane made by lcp_fb_lane_build from the same preds (the same
+ *  result bit for bit). Cost O(lane->n + LCP_LAT_SIMPSON_N). */
+lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
+                                     const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, int8_t target_lane_rel,
+                                     lcp_real_t lane_line_d_m, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
+                                     lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
+
+/**
  * The new follower's response to the host entering its lane: the deceleration
  * (m/s^2, >= 0) its time-gap law asks for when it starts to respond. The follower f
  * perceives the host when the host's body begins to enter the target lane (the host's
