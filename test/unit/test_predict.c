@@ -176,7 +176,7 @@ static void test_fit_weights_from_config(void **state)
     ASSERT_NEAR(d_hist, 0.0, 0.05);
 }
 
-/* lcp_predict_lon_at, lcp_predict_d_of_s and lcp_host_traj_d_at are the planner's shortcuts for checks that
+/* lcp_predict_lon_at, lcp_predict_d_of_s, lcp_predict_samples and lcp_host_traj_d_at are the planner's shortcuts for checks that
  * need only part of lcp_predict_at / lcp_host_traj_at: the same bits of what they give,
  * for a vehicle that speeds up, keeps its speed and brakes to a stop, before, at and after
  * the end of its acceleration and of the host's manoeuvre. */
@@ -212,6 +212,30 @@ static void test_partial_evaluations_give_the_same_bits(void **state)
         }
     }
     assert_true(stopped >= 2u); /* the braking one stopped: that branch was compared too */
+    for (unsigned i = 0; i < sizeof accel / sizeof accel[0]; ++i) {
+        lcp_prediction_t p;
+        memset(&p, 0, sizeof p);
+        p.s0_m = 30.0;
+        p.s_poly0_m = 29.0;
+        p.v0_mps = 6.1;
+        p.a_mps2 = accel[i];
+        p.d_of_s.n = 4;
+        p.d_of_s.c[0] = -3.3;
+        p.d_of_s.c[1] = -0.02;
+        p.d_of_s.c[2] = 1e-3;
+        p.d_of_s.c[3] = -2e-5;
+        p.s_span_m = 25.0;
+        p.d_end_m = -3.5;
+        float ss[40], dd[40];
+        lcp_predict_samples(&p, 0.25, 40u, ss, dd);
+        for (unsigned k = 0; k < 40u; ++k) {
+            double s, d, v;
+            lcp_predict_at(&p, 0.25 * (double)k, &s, &d, &v);
+            float fs = (float)s, fd = (float)d;
+            assert_memory_equal(&fs, &ss[k], sizeof fs);
+            assert_memory_equal(&fd, &dd[k], sizeof fd);
+        }
+    }
     assert_true(beyond >= 2u);  /* and d beyond the fit's span (the lane centre) */
     lcp_host_traj_t h;
     memset(&h, 0, sizeof h);

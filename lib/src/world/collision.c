@@ -133,14 +133,7 @@ void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, uns
         const lcp_prediction_t *p = &preds[i];
         scene->half_len_m[i] = (float)(LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m);
         scene->half_wid_m[i] = (float)(LCP_R(0.5) * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m);
-        for (unsigned k = 0; k < ns; ++k) {
-            lcp_real_t s;
-            lcp_real_t d;
-            lcp_real_t v;
-            lcp_predict_at(p, scene->dt_s * (lcp_real_t)k, &s, &d, &v);
-            scene->s_m[i][k] = (float)s;
-            scene->d_m[i][k] = (float)d;
-        }
+        lcp_predict_samples(p, scene->dt_s, ns, scene->s_m[i], scene->d_m[i]);
     }
 }
 

@@ -148,3 +148,38 @@ lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m)
     lcp_real_t x = s_m - p->s_poly0_m;
     return x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
 }
+
+void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m, float *d_m)
+{
+    /* The statements of lcp_predict_at at t = dt_s k with the prediction in locals (the
+     * float stores below could alias it), so no call and no reload per sample. */
+    const lcp_poly_t poly = p->d_of_s;
+    const lcp_real_t s0 = p->s0_m;
+    const lcp_real_t v0 = p->v0_mps;
+    const lcp_real_t a = p->a_mps2;
+    const lcp_real_t s_poly0 = p->s_poly0_m;
+    const lcp_real_t span = p->s_span_m;
+    const lcp_real_t d_end = p->d_end_m;
+    for (unsigned k = 0; k < ns; ++k) {
+        lcp_real_t t = dt_s * (lcp_real_t)k;
+        lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S;
+        lcp_real_t ds;
+        if (a < LCP_R(0.0) && v0 + a * ta < LCP_R(0.0)) {
+            lcp_real_t t_stop = v0 / -a;
+            ds = LCP_R(0.5) * v0 * t_stop;
+        } else {
+            lcp_real_t v1 = v0 + a * ta;
+            ds = v0 * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta);
+        }
+        lcp_real_t x = s0 + ds - s_poly0;
+        lcp_real_t d = d_end;
+        if (x <= span) {
+            d = LCP_R(0.0);
+            for (unsigned i = poly.n; i-- > 0;) {
+                d = d * x + poly.c[i];
+            }
+        }
+        s_m[k] = (float)(s0 + ds);
+        d_m[k] = (float)d;
+    }
+}

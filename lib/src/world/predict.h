@@ -104,6 +104,10 @@ void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m
  *  s_m (the same bits), for checks that need d only where s says it matters. Cost O(1). */
 lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m);
 
+/** s_m[k] and d_m[k] (k < ns) = lcp_predict_at of p at t = dt_s k, rounded to float (the
+ *  same bits as calling it for each k): the scene's sampling. Cost O(ns). */
+void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m, float *d_m);
+
 #ifdef __cplusplus
 }
 #endif
