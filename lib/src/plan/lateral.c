@@ -39,6 +39,31 @@ static void derivs_at(const deriv_polys_t *p, lcp_real_t t, derivs_t *o)
     o->y3 = lcp_poly_eval(&p->d3, t);
 }
 
+/* The longitudinal derivatives at the Simpson samples of one duration: the same for every
+ * end offset of it (the quartic depends on T alone), evaluated by the first candidate
+ * that reaches a sample (samples are visited in order) and read by the others. */
+typedef struct {
+    unsigned filled; /* samples 0 .. filled - 1 are set */
+    lcp_real_t x1[LCP_LAT_SIMPSON_N + 1], x2[LCP_LAT_SIMPSON_N + 1], x3[LCP_LAT_SIMPSON_N + 1];
+} lon_samples_t;
+
+/* derivs_at at sample k (time t), the longitudinal part from (or into) *ls. */
+static void derivs_at_sample(const deriv_polys_t *p, lcp_real_t t, unsigned k, lon_samples_t *ls, derivs_t *o)
+{
+    if (k >= ls->filled) {
+        ls->x1[k] = lcp_poly_eval(&p->s1, t);
+        ls->x2[k] = lcp_poly_eval(&p->s2, t);
+        ls->x3[k] = lcp_poly_eval(&p->s3, t);
+        ls->filled = k + 1u;
+    }
+    o->x1 = ls->x1[k];
+    o->x2 = ls->x2[k];
+    o->x3 = ls->x3[k];
+    o->y1 = lcp_poly_eval(&p->d1, t);
+    o->y2 = lcp_poly_eval(&p->d2, t);
+    o->y3 = lcp_poly_eval(&p->d3, t);
+}
+
 /* Speeds below this are treated as this for curvature (no division by ~0). */
 #define LAT_V_FLOOR LCP_R(0.5)
 
@@ -62,7 +87,8 @@ lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_
  * stop_early = 1 (the planner's hot path) returns 0 at the first violation without a
  * cost; 0 computes the cost whatever the bounds say. */
 static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, lcp_real_t T,
-                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lcp_real_t *cost_out)
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lon_samples_t *ls,
+                    lcp_real_t *cost_out)
 {
     lcp_real_t mn;
     lcp_real_t mx;
@@ -82,7 +108,7 @@ static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_
      * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
      * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        derivs_at(dp, h * (lcp_real_t)k, &q);
+        derivs_at_sample(dp, h * (lcp_real_t)k, k, ls, &q);
         lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
         lcp_real_t v2f = v2 > LAT_V_FLOOR * LAT_V_FLOOR ? v2 : LAT_V_FLOOR * LAT_V_FLOOR;
         lcp_real_t vf = lcp_sqrt(v2f); /* = max(|v|, LAT_V_FLOOR) */
@@ -118,8 +144,10 @@ lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_
 {
     deriv_polys_t dp;
     lcp_real_t cost = LCP_R(0.0);
+    lon_samples_t ls;
+    ls.filled = 0;
     deriv_polys(s, d, &dp);
-    (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &cost);
+    (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &ls, &cost);
     return cost;
 }
 
@@ -128,8 +156,10 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 {
     deriv_polys_t dp;
     lcp_real_t cost = LCP_R(0.0);
+    lon_samples_t ls;
+    ls.filled = 0;
     deriv_polys(s, d, &dp);
-    return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &cost);
+    return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &ls, &cost);
 }
 
 /* Candidates are kept compact (lcp_cand_t: time index, end-offset index, cost) and
@@ -159,6 +189,8 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
         if (pb->t_min_s + cfg->lat_t_step_s * (lcp_real_t)it > pb->t_max_s + LCP_R(1e-9)) {
             break;
         }
+        lon_samples_t ls;
+        ls.filled = 0;
         for (unsigned io = 0; io < n_off; ++io) {
             lcp_host_traj_t traj;
             lcp_real_t T;
@@ -174,7 +206,7 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
             deriv_polys_t dp;
             deriv_polys(&traj.lon, &traj.lat, &dp);
             lcp_real_t cost;
-            if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &cost)) {
+            if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &ls, &cost)) {
                 continue;
             }
             c[*nc].i0 = (unsigned char)it;
