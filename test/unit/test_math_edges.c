@@ -191,6 +191,33 @@ static void test_names_out_of_range(void **state)
     assert_string_equal(lcp_veto_name((lcp_veto_t)LCP_VETO_COUNT_), "?");
 }
 
+/* lcp_fmin / lcp_fmax against the C library's fmin / fmax, bit for bit: ordinary values
+ * both ways round, equal values and signed zeros (y comes back), a NaN on either side
+ * (the other comes back), infinities. */
+static void test_fmin_fmax_are_the_c_librarys(void **state)
+{
+    (void)state;
+    const lcp_real_t v[] = {LCP_R(1.5), -LCP_R(2.0), LCP_R(0.0), -LCP_R(0.0), LCP_REAL_INF, -LCP_REAL_INF, LCP_R(1.5)};
+    for (unsigned i = 0; i < sizeof v / sizeof v[0]; ++i) {
+        for (unsigned j = 0; j < sizeof v / sizeof v[0]; ++j) {
+#if LCP_REAL_FLOAT
+            lcp_real_t want_min = fminf(v[i], v[j]), want_max = fmaxf(v[i], v[j]);
+#else
+            lcp_real_t want_min = fmin(v[i], v[j]), want_max = fmax(v[i], v[j]);
+#endif
+            lcp_real_t got_min = lcp_fmin(v[i], v[j]), got_max = lcp_fmax(v[i], v[j]);
+            assert_memory_equal(&got_min, &want_min, sizeof got_min);
+            assert_memory_equal(&got_max, &want_max, sizeof got_max);
+        }
+        lcp_real_t nan = (lcp_real_t)NAN;
+        assert_memory_equal(&(lcp_real_t){lcp_fmin(nan, v[i])}, &v[i], sizeof v[i]);
+        assert_memory_equal(&(lcp_real_t){lcp_fmin(v[i], nan)}, &v[i], sizeof v[i]);
+        assert_memory_equal(&(lcp_real_t){lcp_fmax(nan, v[i])}, &v[i], sizeof v[i]);
+        assert_memory_equal(&(lcp_real_t){lcp_fmax(v[i], nan)}, &v[i], sizeof v[i]);
+    }
+    assert_true(isnan(lcp_fmin((lcp_real_t)NAN, (lcp_real_t)NAN)) && isnan(lcp_fmax((lcp_real_t)NAN, (lcp_real_t)NAN)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -200,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_lsq_bad_arguments),
         cmocka_unit_test(test_lsq_exact_and_rank_deficient),
         cmocka_unit_test(test_names_out_of_range),
+        cmocka_unit_test(test_fmin_fmax_are_the_c_librarys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,9 +2,10 @@
 /* Math functions in lcp_real_t: one name per operation, sqrtf/sqrt etc. chosen with
  * the real type, so no call promotes a float to double. In the float build the
  * transcendental ones are our own (below): the same bits on every target, where
- * libm's differ between C libraries; sqrt, fabs, floor, ceil, lround, fmin and fmax are
- * exact operations in every C library. The double build keeps libm's, whose results its
- * references (stream goldens, the Python twins) were made with. */
+ * libm's differ between C libraries; sqrt, fabs, floor, ceil and lround are exact
+ * operations in every C library, fmin and fmax ours (inline, the same results). The
+ * double build keeps libm's transcendental functions, whose results its references
+ * (stream goldens, the Python twins) were made with. */
 #ifndef LCP_MATH_REAL_H
 #define LCP_MATH_REAL_H
 
@@ -165,8 +166,6 @@ static inline float lcp_f_tanh(float x)
 #define lcp_pow powf /* not on the planner's path: lcp_pow_real() multiplies whole exponents out */
 #define lcp_tanh lcp_f_tanh
 #define lcp_lround lroundf
-#define lcp_fmin fminf
-#define lcp_fmax fmaxf
 #else
 #define lcp_sqrt sqrt
 #define lcp_fabs fabs
@@ -178,9 +177,21 @@ static inline float lcp_f_tanh(float x)
 #define lcp_pow pow
 #define lcp_tanh tanh
 #define lcp_lround lround
-#define lcp_fmin fmin
-#define lcp_fmax fmax
 #endif
+
+/* C's fmin and fmax, inline (in newlib they are calls that classify both arguments, ~30
+ * instructions on the Cortex-M4F): a NaN argument gives the other, else the smaller /
+ * larger, and x when the two compare equal - glibc's choice for signed zeros (newlib
+ * returns y there), so every target gives the host's bits. */
+static inline lcp_real_t lcp_fmin(lcp_real_t x, lcp_real_t y)
+{
+    return (x <= y || y != y) ? x : y;
+}
+
+static inline lcp_real_t lcp_fmax(lcp_real_t x, lcp_real_t y)
+{
+    return (x >= y || y != y) ? x : y;
+}
 
 /** Largest whole exponent lcp_pow_real() takes by multiplication. */
 #define LCP_POWI_MAX 16u
