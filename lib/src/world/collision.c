@@ -168,6 +168,20 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
             }
         }
     }
+    /* The objects checked up to behind_until_s and after it, in index order (the first
+     * hit is the same): the masks turned into lists once, not tested per sample. */
+    uint8_t all[LCP_MAX_OBJECTS];
+    uint8_t later[LCP_MAX_OBJECTS];
+    unsigned n_all = 0;
+    unsigned n_later = 0;
+    for (unsigned i = 0; i < scene->n; ++i) {
+        if ((chk->mask >> i) & 1u) {
+            all[n_all++] = (uint8_t)i;
+            if (!((followers >> i) & 1u)) {
+                later[n_later++] = (uint8_t)i;
+            }
+        }
+    }
     for (unsigned k = k0; k <= k1; ++k) {
         lcp_real_t t = scene->dt_s * (lcp_real_t)k;
         lcp_real_t hs;
@@ -175,11 +189,11 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
         lcp_real_t hv;
         lcp_real_t hvd;
         lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
-        uint64_t mask = t <= chk->behind_until_s ? chk->mask : (chk->mask & ~followers);
-        for (unsigned i = 0; i < scene->n; ++i) {
-            if (!((mask >> i) & 1u)) {
-                continue;
-            }
+        const int early = t <= chk->behind_until_s;
+        const uint8_t *list = early ? all : later;
+        const unsigned nl = early ? n_all : n_later;
+        for (unsigned j = 0; j < nl; ++j) {
+            const unsigned i = list[j];
             if (lcp_fabs(hs - (lcp_real_t)scene->s_m[i][k]) < (lcp_real_t)scene->half_len_m[i] + chk->extra_long_m &&
                 lcp_fabs(hd - (lcp_real_t)scene->d_m[i][k]) < (lcp_real_t)scene->half_wid_m[i]) {
                 if (hit != NULL) {
