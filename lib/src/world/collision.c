@@ -96,10 +96,13 @@ int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_decel_mps2, con
         if ((od - d0 >= ld && od2 - d0 >= ld) || (d0 - od >= ld && d0 - od2 >= ld)) {
             continue;
         }
+        /* lcp_collision_overlap at each sample, its footprint hoisted out of the loop */
+        lcp_real_t ls = LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m;
         for (unsigned k = 0; k < ns; ++k) {
             lcp_real_t tau = dt * (lcp_real_t)k;
             lcp_real_t ds = tau < t_stop ? v0 * tau - LCP_R(0.5) * b * tau * tau : LCP_R(0.5) * v0 * t_stop;
-            if (lcp_collision_overlap(cfg, s0 + ds, d0, p, t_end + tau)) {
+            lcp_predict_lon_at(p, t_end + tau, &os, &ov);
+            if (lcp_fabs(s0 + ds - os) < ls && lcp_fabs(d0 - lcp_predict_d_of_s(p, os)) < ld) {
                 return 1;
             }
         }
