@@ -5,27 +5,6 @@
 #include "math/real.h"
 #include <string.h>
 
-lcp_real_t lcp_poly_eval(const lcp_poly_t *p, lcp_real_t t)
-{
-    lcp_real_t y = LCP_R(0.0);
-    for (unsigned i = p->n; i-- > 0;) {
-        y = y * t + p->c[i];
-    }
-    return y;
-}
-
-lcp_real_t lcp_poly_eval_d(const lcp_poly_t *p, lcp_real_t t, lcp_real_t *dp_dt)
-{
-    lcp_real_t y = LCP_R(0.0);
-    lcp_real_t dy = LCP_R(0.0);
-    for (unsigned i = p->n; i-- > 0;) {
-        dy = dy * t + y;
-        y = y * t + p->c[i];
-    }
-    *dp_dt = dy;
-    return y;
-}
-
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
     lcp_poly_t r;

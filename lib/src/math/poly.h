@@ -26,10 +26,29 @@ typedef struct {
     unsigned n; /**< number of coefficients in use, 1..LCP_POLY_MAX_COEF */
 } lcp_poly_t;
 
-/** p(t) by Horner's rule. */
-lcp_real_t lcp_poly_eval(const lcp_poly_t *p, lcp_real_t t);
-/** p(t) and, in *dp_dt, p'(t), in one Horner pass. */
-lcp_real_t lcp_poly_eval_d(const lcp_poly_t *p, lcp_real_t t, lcp_real_t *dp_dt);
+/** p(t) by Horner's rule. Inline: the planner's most frequent call (a call costs about
+ *  as much as the few multiply-adds it does). O(n). */
+static inline lcp_real_t lcp_poly_eval(const lcp_poly_t *p, lcp_real_t t)
+{
+    lcp_real_t y = LCP_R(0.0);
+    for (unsigned i = p->n; i-- > 0;) {
+        y = y * t + p->c[i];
+    }
+    return y;
+}
+
+/** p(t) and, in *dp_dt, p'(t), in one Horner pass. O(n). */
+static inline lcp_real_t lcp_poly_eval_d(const lcp_poly_t *p, lcp_real_t t, lcp_real_t *dp_dt)
+{
+    lcp_real_t y = LCP_R(0.0);
+    lcp_real_t dy = LCP_R(0.0);
+    for (unsigned i = p->n; i-- > 0;) {
+        dy = dy * t + y;
+        y = y * t + p->c[i];
+    }
+    *dp_dt = dy;
+    return y;
+}
 /** out = dp/dt (out may alias p). */
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out);
 /** out = a * b. @return LCP_ERR_RANGE if the product needs more than LCP_POLY_MAX_COEF. */
