@@ -3,12 +3,13 @@
 #include "math/poly.h"
 
 #include "math/real.h"
-#include <string.h>
+
+const lcp_poly_t lcp_poly_zero = {{LCP_R(0.0)}, 0u};
 
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
     lcp_poly_t r;
-    memset(&r, 0, sizeof r);
+    r = lcp_poly_zero;
     if (p->n <= 1) {
         r.n = 1;
     } else {
@@ -26,7 +27,7 @@ lcp_err_t lcp_poly_mul(const lcp_poly_t *a, const lcp_poly_t *b, lcp_poly_t *out
         return LCP_ERR_RANGE;
     }
     lcp_poly_t r;
-    memset(&r, 0, sizeof r);
+    r = lcp_poly_zero;
     r.n = a->n + b->n - 1u;
     for (unsigned i = 0; i < a->n; ++i) {
         for (unsigned j = 0; j < b->n; ++j) {
@@ -40,7 +41,7 @@ lcp_err_t lcp_poly_mul(const lcp_poly_t *a, const lcp_poly_t *b, lcp_poly_t *out
 void lcp_poly_axpy(const lcp_poly_t *a, lcp_real_t k, const lcp_poly_t *b, lcp_poly_t *out)
 {
     lcp_poly_t r;
-    memset(&r, 0, sizeof r);
+    r = lcp_poly_zero;
     r.n = a->n > b->n ? a->n : b->n;
     for (unsigned i = 0; i < r.n; ++i) {
         lcp_real_t av = i < a->n ? a->c[i] : LCP_R(0.0);
@@ -143,7 +144,7 @@ lcp_err_t lcp_quartic_lon(lcp_real_t v0, lcp_real_t a0, lcp_real_t vT, lcp_real_
     lcp_real_t ba = aT - a0;
     lcp_real_t c3 = (LCP_R(12.0) * T * T * bv - LCP_R(4.0) * T * T * T * ba) / (LCP_R(12.0) * T * T * T * T);
     lcp_real_t c4 = (LCP_R(3.0) * T * T * ba - LCP_R(6.0) * T * bv) / (LCP_R(12.0) * T * T * T * T);
-    memset(s, 0, sizeof *s);
+    *s = lcp_poly_zero;
     s->n = 5;
     s->c[1] = v0;
     s->c[2] = LCP_R(0.5) * a0;
@@ -167,7 +168,7 @@ lcp_err_t lcp_quintic(lcp_real_t d0, lcp_real_t v0, lcp_real_t a0, lcp_real_t dT
     lcp_real_t h0 = dT - (d0 + v0 * T + LCP_R(0.5) * a0 * T2);
     lcp_real_t h1 = vT - (v0 + a0 * T);
     lcp_real_t h2 = aT - a0;
-    memset(d, 0, sizeof *d);
+    *d = lcp_poly_zero;
     d->n = 6;
     d->c[0] = d0;
     d->c[1] = v0;

@@ -26,6 +26,10 @@ typedef struct {
     unsigned n; /**< number of coefficients in use, 1..LCP_POLY_MAX_COEF */
 } lcp_poly_t;
 
+/** The zero polynomial (n = 0, every byte 0): assigned where a polynomial is cleared, a
+ *  few word copies instead of a memset call. */
+extern const lcp_poly_t lcp_poly_zero;
+
 /** p(t) by Horner's rule. Inline: the planner's most frequent call (a call costs about
  *  as much as the few multiply-adds it does). O(n). */
 static inline lcp_real_t lcp_poly_eval(const lcp_poly_t *p, lcp_real_t t)

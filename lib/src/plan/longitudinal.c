@@ -23,7 +23,7 @@ lcp_real_t lcp_lon_cost(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real_t
         lcp_real_t r = lcp_lon_reserve(cfg, ref->v0_mps + ref->a_mps2 * T);
         lcp_real_t off = (lcp_real_t)ref->kind * -(r + ref->half_lengths_m);
         lcp_poly_t target;
-        memset(&target, 0, sizeof target);
+        target = lcp_poly_zero;
         target.n = 3;
         target.c[0] = ref->s0_m + off;
         target.c[1] = ref->v0_mps;
@@ -147,7 +147,7 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
         lcp_real_t vT;
         (void)build(cfg, pb, c[best].i0, c[best].i1, &h.lon, &T, &vT); /* built once above */
         h.lon_T_s = T;
-        memset(&h.lat, 0, sizeof h.lat);
+        h.lat = lcp_poly_zero;
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
         h.lat_T_s = LCP_R(0.0);
