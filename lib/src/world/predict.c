@@ -137,16 +137,23 @@ void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns
     const lcp_real_t s_poly0 = p->s_poly0_m;
     const lcp_real_t span = p->s_span_m;
     const lcp_real_t d_end = p->d_end_m;
+    /* From LCP_PRED_ACCEL_S on (ta constant) the terms of ta are the same every sample:
+     * computed once, by the same operations. */
+    const lcp_real_t ta_l = LCP_PRED_ACCEL_S;
+    const int stop_l = a < LCP_R(0.0) && v0 + a * ta_l < LCP_R(0.0);
+    const lcp_real_t v1_l = v0 + a * ta_l;
+    const lcp_real_t base_l = stop_l ? LCP_R(0.5) * v0 * (v0 / -a) : v0 * ta_l + LCP_R(0.5) * a * ta_l * ta_l;
     for (unsigned k = 0; k < ns; ++k) {
         lcp_real_t t = dt_s * (lcp_real_t)k;
-        lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S;
         lcp_real_t ds;
-        if (a < LCP_R(0.0) && v0 + a * ta < LCP_R(0.0)) {
+        if (!(t < LCP_PRED_ACCEL_S)) {
+            ds = stop_l ? base_l : base_l + v1_l * (t - ta_l);
+        } else if (a < LCP_R(0.0) && v0 + a * t < LCP_R(0.0)) {
             lcp_real_t t_stop = v0 / -a;
             ds = LCP_R(0.5) * v0 * t_stop;
         } else {
-            lcp_real_t v1 = v0 + a * ta;
-            ds = v0 * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta);
+            lcp_real_t v1 = v0 + a * t;
+            ds = v0 * t + LCP_R(0.5) * a * t * t + v1 * (t - t);
         }
         lcp_real_t x = s0 + ds - s_poly0;
         lcp_real_t d = d_end;
