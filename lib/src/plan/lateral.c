@@ -39,6 +39,31 @@ static void derivs_at(const deriv_polys_t *p, lcp_real_t t, derivs_t *o)
     o->y3 = lcp_poly_eval(&p->d3, t);
 }
 
+/* The longitudinal derivatives at the Simpson samples of one duration: the same for every
+ * end offset of it (the quartic depends on T alone), evaluated by the first candidate
+ * that reaches a sample (samples are visited in order) and read by the others. */
+typedef struct {
+    unsigned filled; /* samples 0 .. filled - 1 are set */
+    lcp_real_t x1[LCP_LAT_SIMPSON_N + 1], x2[LCP_LAT_SIMPSON_N + 1], x3[LCP_LAT_SIMPSON_N + 1];
+} lon_samples_t;
+
+/* derivs_at at sample k (time t), the longitudinal part from (or into) *ls. */
+static void derivs_at_sample(const deriv_polys_t *p, lcp_real_t t, unsigned k, lon_samples_t *ls, derivs_t *o)
+{
+    if (k >= ls->filled) {
+        ls->x1[k] = lcp_poly_eval(&p->s1, t);
+        ls->x2[k] = lcp_poly_eval(&p->s2, t);
+        ls->x3[k] = lcp_poly_eval(&p->s3, t);
+        ls->filled = k + 1u;
+    }
+    o->x1 = ls->x1[k];
+    o->x2 = ls->x2[k];
+    o->x3 = ls->x3[k];
+    o->y1 = lcp_poly_eval(&p->d1, t);
+    o->y2 = lcp_poly_eval(&p->d2, t);
+    o->y3 = lcp_poly_eval(&p->d3, t);
+}
+
 /* Speeds below this are treated as this for curvature (no division by ~0). */
 #define LAT_V_FLOOR LCP_R(0.5)
 
@@ -62,7 +87,8 @@ lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_
  * stop_early = 1 (the planner's hot path) returns 0 at the first violation without a
  * cost; 0 computes the cost whatever the bounds say. */
 static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_poly_t *d, lcp_real_t T,
-                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lcp_real_t *cost_out)
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lon_samples_t *ls,
+                    lcp_real_t *cost_out)
 {
     lcp_real_t mn;
     lcp_real_t mx;
@@ -82,7 +108,7 @@ static int lat_eval(const lcp_config_t *cfg, const deriv_polys_t *dp, const lcp_
      * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
      * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
-        derivs_at(dp, h * (lcp_real_t)k, &q);
+        derivs_at_sample(dp, h * (lcp_real_t)k, k, ls, &q);
         lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
         lcp_real_t v2f = v2 > LAT_V_FLOOR * LAT_V_FLOOR ? v2 : LAT_V_FLOOR * LAT_V_FLOOR;
         lcp_real_t vf = lcp_sqrt(v2f); /* = max(|v|, LAT_V_FLOOR) */
@@ -118,8 +144,10 @@ lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_
 {
     deriv_polys_t dp;
     lcp_real_t cost = LCP_R(0.0);
+    lon_samples_t ls;
+    ls.filled = 0;
     deriv_polys(s, d, &dp);
-    (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &cost);
+    (void)lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &ls, &cost);
     return cost;
 }
 
@@ -128,8 +156,10 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
 {
     deriv_polys_t dp;
     lcp_real_t cost = LCP_R(0.0);
+    lon_samples_t ls;
+    ls.filled = 0;
     deriv_polys(s, d, &dp);
-    return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &cost);
+    return lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &ls, &cost);
 }
 
 /* Candidates are kept compact (lcp_cand_t: time index, end-offset index, cost) and
@@ -159,6 +189,8 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
         if (pb->t_min_s + cfg->lat_t_step_s * (lcp_real_t)it > pb->t_max_s + LCP_R(1e-9)) {
             break;
         }
+        lon_samples_t ls;
+        ls.filled = 0;
         for (unsigned io = 0; io < n_off; ++io) {
             lcp_host_traj_t traj;
             lcp_real_t T;
@@ -174,7 +206,7 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
             deriv_polys_t dp;
             deriv_polys(&traj.lon, &traj.lat, &dp);
             lcp_real_t cost;
-            if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &cost)) {
+            if (!lat_eval(cfg, &dp, &traj.lat, T, pb->d_target_m, pb->kappa_road_1pm, 1, &ls, &cost)) {
                 continue;
             }
             c[*nc].i0 = (unsigned char)it;
@@ -191,12 +223,11 @@ static lcp_err_t collect(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, c
  * bounds, then the inevitable-collision test, then the sampled collision check over the
  * whole horizon (the host keeps its end speed after T in the new lane). mask: the scene
  * objects checked as obstacles; judged: those the follower/leader bounds judge. */
-static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, uint64_t judged,
+static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64_t mask, const lcp_fb_lane_t *lane,
                     const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t *fb, lcp_fb_out_t *fo, lcp_lat_result_t *res)
 {
-    *fb = lcp_lat_follower_brake(cfg, traj, T, pb->preds, pb->scene->n, judged, pb->target_lane_rel,
-                                 LCP_R(0.5) * pb->d_target_m, pb->committed, pb->follower_min_gap_s,
-                                 pb->host_brake_mps2, pb->leader_brake_max_mps2, fo);
+    *fb = lcp_lat_follower_brake_in(cfg, traj, T, pb->preds, lane, pb->target_lane_rel, LCP_R(0.5) * pb->d_target_m,
+                                    pb->follower_min_gap_s, pb->host_brake_mps2, pb->leader_brake_max_mps2, fo);
     lcp_veto_t veto = LCP_VETO_NONE;
     if (*fb > pb->follower_brake_max_mps2) {
         res->rejected_follower = 1;
@@ -282,7 +313,12 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS)
                   : ~(uint64_t)0;
     const uint64_t mask = pb->mask & ~reacting;
-    const uint64_t judged = pb->mask & followers;
+    /* the judged vehicles' part of the follower check that no candidate changes */
+    lcp_fb_lane_t lane;
+    lane.n = 0;
+    if (pb->scene != NULL) {
+        lcp_fb_lane_build(pb->preds, pb->scene->n, pb->mask & followers, pb->target_lane_rel, pb->committed, &lane);
+    }
     for (unsigned best; (best = lcp_cand_next(c, done, nc)) < nc;) {
         lcp_host_traj_t traj;
         lcp_real_t T;
@@ -292,7 +328,7 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
         }
         lcp_fb_out_t fo = {-1, -1, LCP_VETO_NONE};
         lcp_real_t fb = LCP_R(0.0);
-        if (pb->scene != NULL && !feasible(cfg, pb, mask, judged, &traj, T, &fb, &fo, res)) {
+        if (pb->scene != NULL && !feasible(cfg, pb, mask, &lane, &traj, T, &fb, &fo, res)) {
             continue;
         }
         res->feasible++;

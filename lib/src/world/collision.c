@@ -8,35 +8,19 @@
 #include "util.h"
 #include "control/control.h"
 
-void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
-                      lcp_real_t *v_mps, lcp_real_t *vd_mps)
-{
-    if (t <= h->lon_T_s) {
-        *s_m = lcp_poly_eval_d(&h->lon, t, v_mps);
-    } else {
-        lcp_real_t vT;
-        lcp_real_t sT = lcp_poly_eval_d(&h->lon, h->lon_T_s, &vT);
-        *s_m = sT + vT * (t - h->lon_T_s);
-        *v_mps = vT;
-    }
-    if (t <= h->lat_T_s) {
-        *d_m = lcp_poly_eval_d(&h->lat, t, vd_mps);
-    } else {
-        *d_m = lcp_poly_eval(&h->lat, h->lat_T_s);
-        *vd_mps = LCP_R(0.0);
-    }
-}
-
 int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd, const lcp_prediction_t *p,
                           lcp_real_t t)
 {
     lcp_real_t os;
-    lcp_real_t od;
     lcp_real_t ov;
-    lcp_predict_at(p, t, &os, &od, &ov);
+    /* d (a polynomial) only when s overlaps: most samples are apart along the lane */
+    lcp_predict_lon_at(p, t, &os, &ov);
     lcp_real_t ls = LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m;
+    if (!(lcp_fabs(hs - os) < ls)) {
+        return 0;
+    }
     lcp_real_t ld = LCP_R(0.5) * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m;
-    return lcp_fabs(hs - os) < ls && lcp_fabs(hd - od) < ld;
+    return lcp_fabs(hd - lcp_predict_d_of_s(p, os)) < ld;
 }
 
 static unsigned sample_count(const lcp_config_t *cfg, lcp_real_t t0, lcp_real_t t1)
@@ -88,10 +72,13 @@ int lcp_collision_ics_at(const lcp_config_t *cfg, lcp_real_t ics_decel_mps2, con
         if ((od - d0 >= ld && od2 - d0 >= ld) || (d0 - od >= ld && d0 - od2 >= ld)) {
             continue;
         }
+        /* lcp_collision_overlap at each sample, its footprint hoisted out of the loop */
+        lcp_real_t ls = LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m;
         for (unsigned k = 0; k < ns; ++k) {
             lcp_real_t tau = dt * (lcp_real_t)k;
             lcp_real_t ds = tau < t_stop ? v0 * tau - LCP_R(0.5) * b * tau * tau : LCP_R(0.5) * v0 * t_stop;
-            if (lcp_collision_overlap(cfg, s0 + ds, d0, p, t_end + tau)) {
+            lcp_predict_lon_at(p, t_end + tau, &os, &ov);
+            if (lcp_fabs(s0 + ds - os) < ls && lcp_fabs(d0 - lcp_predict_d_of_s(p, os)) < ld) {
                 return 1;
             }
         }
@@ -125,14 +112,7 @@ void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, uns
         const lcp_prediction_t *p = &preds[i];
         scene->half_len_m[i] = (float)(LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m);
         scene->half_wid_m[i] = (float)(LCP_R(0.5) * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m);
-        for (unsigned k = 0; k < ns; ++k) {
-            lcp_real_t s;
-            lcp_real_t d;
-            lcp_real_t v;
-            lcp_predict_at(p, scene->dt_s * (lcp_real_t)k, &s, &d, &v);
-            scene->s_m[i][k] = (float)s;
-            scene->d_m[i][k] = (float)d;
-        }
+        lcp_predict_samples(p, scene->dt_s, ns, scene->s_m[i], scene->d_m[i]);
     }
 }
 
@@ -167,6 +147,20 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
             }
         }
     }
+    /* The objects checked up to behind_until_s and after it, in index order (the first
+     * hit is the same): the masks turned into lists once, not tested per sample. */
+    uint8_t all[LCP_MAX_OBJECTS];
+    uint8_t later[LCP_MAX_OBJECTS];
+    unsigned n_all = 0;
+    unsigned n_later = 0;
+    for (unsigned i = 0; i < scene->n; ++i) {
+        if ((chk->mask >> i) & 1u) {
+            all[n_all++] = (uint8_t)i;
+            if (!((followers >> i) & 1u)) {
+                later[n_later++] = (uint8_t)i;
+            }
+        }
+    }
     for (unsigned k = k0; k <= k1; ++k) {
         lcp_real_t t = scene->dt_s * (lcp_real_t)k;
         lcp_real_t hs;
@@ -174,11 +168,11 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
         lcp_real_t hv;
         lcp_real_t hvd;
         lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
-        uint64_t mask = t <= chk->behind_until_s ? chk->mask : (chk->mask & ~followers);
-        for (unsigned i = 0; i < scene->n; ++i) {
-            if (!((mask >> i) & 1u)) {
-                continue;
-            }
+        const int early = t <= chk->behind_until_s;
+        const uint8_t *list = early ? all : later;
+        const unsigned nl = early ? n_all : n_later;
+        for (unsigned j = 0; j < nl; ++j) {
+            const unsigned i = list[j];
             if (lcp_fabs(hs - (lcp_real_t)scene->s_m[i][k]) < (lcp_real_t)scene->half_len_m[i] + chk->extra_long_m &&
                 lcp_fabs(hd - (lcp_real_t)scene->d_m[i][k]) < (lcp_real_t)scene->half_wid_m[i]) {
                 if (hit != NULL) {
