@@ -309,7 +309,7 @@ def _finish(args, res: dict[str, Any], t_start: float) -> int:
 def report_m4(m: dict[str, Any]) -> str:
     if "error" in m:
         return f"Emulated Cortex-M4F: not measured: {m['error']}"
-    L = [f"Instructions per planner tick on the emulated Cortex-M4F (QEMU mps2-an386, float -O3, double -Os, our TCG plugin counting "
+    L = [f"Instructions per planner tick on the emulated Cortex-M4F (QEMU mps2-an386, -Os, our TCG plugin counting "
          f"every guest instruction between markers around lcp_planner_tick; the first {m['ticks']['float']} (float) / "
          f"{m['ticks']['double']} (double) ticks of each sequence's segment; ms = max instructions x {m['cpi']} cycles/instruction (assumed) / {m['clock_mhz']:.0f} MHz)"]
     L.append(m4.table(m["rows"]))
