@@ -8,6 +8,30 @@
 #include "util.h"
 #include "control/control.h"
 
+void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
+                      lcp_real_t *v_mps, lcp_real_t *vd_mps)
+{
+    if (t <= h->lon_T_s) {
+        *s_m = lcp_poly_eval_d(&h->lon, t, v_mps);
+    } else {
+        lcp_real_t vT;
+        lcp_real_t sT = lcp_poly_eval_d(&h->lon, h->lon_T_s, &vT);
+        *s_m = sT + vT * (t - h->lon_T_s);
+        *v_mps = vT;
+    }
+    if (t <= h->lat_T_s) {
+        *d_m = lcp_poly_eval_d(&h->lat, t, vd_mps);
+    } else {
+        *d_m = lcp_poly_eval(&h->lat, h->lat_T_s);
+        *vd_mps = LCP_R(0.0);
+    }
+}
+
+lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t)
+{
+    return lcp_poly_eval(&h->lat, t <= h->lat_T_s ? t : h->lat_T_s);
+}
+
 int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd, const lcp_prediction_t *p,
                           lcp_real_t t)
 {

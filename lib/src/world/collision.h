@@ -33,32 +33,12 @@ typedef struct {
     lcp_real_t lat_T_s;
 } lcp_host_traj_t;
 
-/** Position and speeds of the host trajectory at t >= 0 (inline: per sample of every
- *  check). Cost O(degree). */
-static inline void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
-                                    lcp_real_t *v_mps, lcp_real_t *vd_mps)
-{
-    if (t <= h->lon_T_s) {
-        *s_m = lcp_poly_eval_d(&h->lon, t, v_mps);
-    } else {
-        lcp_real_t vT;
-        lcp_real_t sT = lcp_poly_eval_d(&h->lon, h->lon_T_s, &vT);
-        *s_m = sT + vT * (t - h->lon_T_s);
-        *v_mps = vT;
-    }
-    if (t <= h->lat_T_s) {
-        *d_m = lcp_poly_eval_d(&h->lat, t, vd_mps);
-    } else {
-        *d_m = lcp_poly_eval(&h->lat, h->lat_T_s);
-        *vd_mps = LCP_R(0.0);
-    }
-}
+/** Position and speeds of the host trajectory at t >= 0. Cost O(degree). */
+void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m,
+                      lcp_real_t *v_mps, lcp_real_t *vd_mps);
 
 /** d of lcp_host_traj_at (the same bits) alone, without the speeds and s. Cost O(degree). */
-static inline lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t)
-{
-    return lcp_poly_eval(&h->lat, t <= h->lat_T_s ? t : h->lat_T_s);
-}
+lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t);
 
 /** The first collision found, if any. */
 typedef struct {
