@@ -126,6 +126,29 @@ void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lc
     *v_mps = v;
 }
 
+/* The statements of lcp_predict_at without d (a call from one to the other costs the
+ * scene's sampling more than it saves; test_predict checks that the bits agree). */
+void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps)
+{
+    lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S;
+    lcp_real_t a = p->a_mps2;
+    if (a < LCP_R(0.0) && p->v0_mps + a * ta < LCP_R(0.0)) {
+        lcp_real_t t_stop = p->v0_mps / -a;
+        *s_m = p->s0_m + LCP_R(0.5) * p->v0_mps * t_stop;
+        *v_mps = LCP_R(0.0);
+    } else {
+        lcp_real_t v1 = p->v0_mps + a * ta;
+        *s_m = p->s0_m + (p->v0_mps * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta));
+        *v_mps = v1;
+    }
+}
+
+lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m)
+{
+    lcp_real_t x = s_m - p->s_poly0_m;
+    return x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
+}
+
 void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m, float *d_m)
 {
     /* The statements of lcp_predict_at at t = dt_s k with the prediction in locals (the

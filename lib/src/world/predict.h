@@ -96,31 +96,13 @@ lcp_err_t lcp_predict_fit(const lcp_config_t *cfg, const lcp_object_t *obj, cons
 /** Predicted position (tick frame) and speed of p at time t >= 0. Cost O(1). */
 void lcp_predict_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *d_m, lcp_real_t *v_mps);
 
-/** The longitudinal part of lcp_predict_at (the same bits of *s_m and *v_mps: its
- *  statements without d) for checks that need only s and v. Inline: called per vehicle and
- *  candidate (test_predict checks the bits agree). Cost O(1). */
-static inline void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps)
-{
-    lcp_real_t ta = t < LCP_PRED_ACCEL_S ? t : LCP_PRED_ACCEL_S;
-    lcp_real_t a = p->a_mps2;
-    if (a < LCP_R(0.0) && p->v0_mps + a * ta < LCP_R(0.0)) {
-        lcp_real_t t_stop = p->v0_mps / -a;
-        *s_m = p->s0_m + LCP_R(0.5) * p->v0_mps * t_stop;
-        *v_mps = LCP_R(0.0);
-    } else {
-        lcp_real_t v1 = p->v0_mps + a * ta;
-        *s_m = p->s0_m + (p->v0_mps * ta + LCP_R(0.5) * a * ta * ta + v1 * (t - ta));
-        *v_mps = v1;
-    }
-}
+/** The longitudinal part of lcp_predict_at (the same bits of *s_m and *v_mps) without the
+ *  lateral polynomial, for checks that need only s and v. Cost O(1). */
+void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m, lcp_real_t *v_mps);
 
 /** The lateral part of lcp_predict_at: *d_m of the time at which lcp_predict_lon_at gave
  *  s_m (the same bits), for checks that need d only where s says it matters. Cost O(1). */
-static inline lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m)
-{
-    lcp_real_t x = s_m - p->s_poly0_m;
-    return x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
-}
+lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m);
 
 /** s_m[k] and d_m[k] (k < ns) = lcp_predict_at of p at t = dt_s k, rounded to float (the
  *  same bits as calling it for each k): the scene's sampling. Cost O(ns). */
