@@ -68,6 +68,14 @@ static inline lcp_real_t lcp_follower_desired_gap_m(const lcp_config_t *cfg, lcp
                                         (LCP_R(2.0) * lcp_sqrt(cfg->follower_model_accel_mps2 * cfg->follower_model_decel_mps2)));
 }
 
+/* The bumper gap (m) behind the host at which the response of a follower at v_mps, at the
+ * host's speed, needs b_mps2 (> 0): the IDM interaction term a (s* / s)^2 of
+ * lcp_follower_response_need solved for s. */
+static inline lcp_real_t lcp_response_room_m(const lcp_config_t *cfg, lcp_real_t v_mps, lcp_real_t b_mps2)
+{
+    return lcp_follower_desired_gap_m(cfg, v_mps, v_mps) * lcp_sqrt(cfg->follower_model_accel_mps2 / b_mps2);
+}
+
 /* The room (m) a start needs behind the host for a target-lane follower at v_mps at the
  * host's speed: the start room of follower_min_gap_s (lcp_start_room_m) or, when larger,
  * the gap at which the follower's response needs no more than follower_response_brake_mps2
@@ -77,9 +85,7 @@ static inline lcp_real_t lcp_follower_room_m(const lcp_config_t *cfg, lcp_real_t
 {
     lcp_real_t room = lcp_start_room_m(cfg->follower_min_gap_s, v_mps, cfg->d_min_m);
     lcp_real_t b = cfg->follower_response_brake_mps2 - cfg->follower_response_margin_mps2;
-    lcp_real_t resp = b > LCP_R(0.01) ? lcp_follower_desired_gap_m(cfg, v_mps, v_mps) *
-                                            lcp_sqrt(cfg->follower_model_accel_mps2 / b)
-                                      : LCP_FAR_M;
+    lcp_real_t resp = b > LCP_R(0.01) ? lcp_response_room_m(cfg, v_mps, b) : LCP_FAR_M;
     return lcp_fmax(room, resp);
 }
 
@@ -95,7 +101,7 @@ static inline lcp_real_t lcp_blocking_room_m(const lcp_config_t *cfg, lcp_real_t
     lcp_real_t rules = lcp_fmax(cfg->follower_min_gap_s * v, cfg->d_min_m);
     /* a bound at or below the margin leaves no gap acceptable: the room of 0.01 m/s^2 */
     lcp_real_t b = lcp_fmax(cfg->follower_response_mandatory_mps2 - cfg->follower_response_margin_mps2, LCP_R(0.01));
-    return lcp_fmax(rules, lcp_follower_desired_gap_m(cfg, v, v) * lcp_sqrt(cfg->follower_model_accel_mps2 / b));
+    return lcp_fmax(rules, lcp_response_room_m(cfg, v, b));
 }
 
 /* Map x in [-scale, scale] (clamped) to [-1, 1]. */
