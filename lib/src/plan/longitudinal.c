@@ -62,24 +62,42 @@ int lcp_lon_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, lcp_real
     return within(cfg, s, T, -cfg->decel_max_mps2);
 }
 
-/* Does the host end (at T) inside the gap with d_min to both and a tolerable follower? */
-static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, lcp_real_t sT, lcp_real_t vT, lcp_real_t T)
+/* The gap's leader and follower at one operation time T (the same for every final
+ * speed of it): predicted once per T, read by every candidate of that T. */
+typedef struct {
+    lcp_real_t lead_s_m, fol_s_m, fol_v_mps;
+} gap_at_t;
+
+static void gap_at(const lcp_lon_problem_t *pb, lcp_real_t T, gap_at_t *g)
 {
-    lcp_real_t os;
     lcp_real_t ov;
+    g->lead_s_m = LCP_R(0.0);
+    g->fol_s_m = LCP_R(0.0);
+    g->fol_v_mps = LCP_R(0.0);
     if (pb->gap_leader != NULL) {
-        lcp_predict_lon_at(pb->gap_leader, T, &os, &ov);
-        lcp_real_t gap = os - sT - LCP_R(0.5) * (cfg->host_length_m + pb->gap_leader->length_m);
+        lcp_predict_lon_at(pb->gap_leader, T, &g->lead_s_m, &ov);
+    }
+    if (pb->gap_follower != NULL) {
+        lcp_predict_lon_at(pb->gap_follower, T, &g->fol_s_m, &g->fol_v_mps);
+    }
+}
+
+/* Does the host end (at T, position sT, speed vT) inside the gap with d_min to both and
+ * a tolerable follower? */
+static int ends_in_gap(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, const gap_at_t *g, lcp_real_t sT,
+                       lcp_real_t vT)
+{
+    if (pb->gap_leader != NULL) {
+        lcp_real_t gap = g->lead_s_m - sT - LCP_R(0.5) * (cfg->host_length_m + pb->gap_leader->length_m);
         if (gap < cfg->d_min_m) {
             return 0;
         }
     }
     if (pb->gap_follower != NULL) {
-        lcp_predict_lon_at(pb->gap_follower, T, &os, &ov);
-        lcp_real_t gap = sT - os - LCP_R(0.5) * (cfg->host_length_m + pb->gap_follower->length_m);
+        lcp_real_t gap = sT - g->fol_s_m - LCP_R(0.5) * (cfg->host_length_m + pb->gap_follower->length_m);
         /* Judged at the set speed the host returns to after the change (see lateral.c). */
         lcp_real_t v_after = vT < cfg->v_set_mps ? vT : cfg->v_set_mps;
-        if (gap < cfg->d_min_m || lcp_follower_brake_need(cfg, gap, ov, v_after) > cfg->follower_brake_max_mps2) {
+        if (gap < cfg->d_min_m || lcp_follower_brake_need(cfg, gap, g->fol_v_mps, v_after) > cfg->follower_brake_max_mps2) {
             return 0;
         }
     }
@@ -113,6 +131,8 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
         a_lo = lcp_fmax(pb->a_floor_mps2, -cfg->decel_max_mps2);
     }
     for (unsigned it = 0; it < nt; ++it) {
+        gap_at_t g;
+        gap_at(pb, cfg->lon_t_min_s + cfg->lon_t_step_s * (lcp_real_t)it, &g); /* build's T */
         int klo = pb->dv_sign > 0 ? 1 : (pb->dv_sign < 0 ? -kmax : 0);
         int khi = pb->dv_sign > 0 ? kmax : (pb->dv_sign < 0 ? -1 : 0);
         for (int k = klo; k <= khi && nc < LCP_MAX_LON_T * LCP_MAX_LON_V; ++k) {
@@ -128,7 +148,10 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
                 continue;
             }
             res->evaluated++;
-            if (!within(cfg, &s, T, a_lo)) {
+            /* The end-of-profile gap test first (a few operations), then the exact
+             * bounds, and the cost only for those that pass both: a candidate has to pass
+             * all, so the set in cost order, and the answer, are the same. */
+            if (!ends_in_gap(cfg, pb, &g, lcp_poly_eval(&s, T), vT) || !within(cfg, &s, T, a_lo)) {
                 continue;
             }
             c[nc].i0 = (unsigned char)it;
@@ -151,12 +174,9 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
         h.lat.n = 1;
         h.lat.c[0] = pb->lat_d_m;
         h.lat_T_s = LCP_R(0.0);
-        /* Cheap end-of-profile gap test first, then the sampled check. In its own lane the
-         * host leaves its followers' job to them (the state table already forbids
-         * decelerating with the own back cell occupied). */
-        if (!ends_in_gap(cfg, pb, lcp_poly_eval(&h.lon, T), vT, T)) {
-            continue;
-        }
+        /* The sampled check (the gap test passed above). In its own lane the host leaves
+         * its followers' job to them (the state table already forbids decelerating with
+         * the own back cell occupied). */
         const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, LCP_R(0.0)};
         if (lcp_scene_collides(pb->scene, &h, LCP_R(0.0), T, &chk, NULL)) {
             continue;
