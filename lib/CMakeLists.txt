@@ -23,7 +23,9 @@ add_library(lcp STATIC
   src/decide/behaviour.c
   src/plan/longitudinal.c
   src/plan/lateral.c
+  src/plan/lat_eval.c
   src/plan/follower.c
+  src/plan/response.c
   src/plan/check.c
   src/control/control.c
   src/segments/fsm.c

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Segment 2's judgement of the target lane's vehicles: the new follower's braking and
- * time gap and the host's braking behind its new leader (lcp_lat_follower_brake), and
- * which vehicles a committed change judges by braking (lcp_lat_reacting_mask). */
+ * time gap and the host's braking behind its new leader (lcp_lat_follower_brake; the
+ * follower's response model and the reacting vehicles: plan/response.c). */
 #include "plan/lateral.h"
 
 #include "math/real.h"
@@ -35,8 +35,8 @@ static int pacing_gap(const lcp_config_t *cfg, const lcp_prediction_t *f, lcp_re
  * one before, linearly interpolated (else T/2). Not the first sample itself: a symmetric
  * change crosses exactly at T/2, a sample, where rounding decided which sample counted -
  * and the follower was judged 1/N of T apart in float and double. */
-static lcp_real_t crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8_t target_lane_rel,
-                                lcp_real_t lane_line_d_m)
+lcp_real_t lcp_lat_crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8_t target_lane_rel,
+                                 lcp_real_t lane_line_d_m)
 {
     lcp_real_t t_cross = LCP_R(0.5) * T;
     lcp_real_t t_prev = LCP_R(0.0);
@@ -88,68 +88,69 @@ void lcp_fb_lane_build(const lcp_prediction_t *preds, unsigned n, uint64_t mask,
     lane->reacting = reacting;
 }
 
-/* Target-lane vehicles at the three times: the gap must stay the same gap (no vehicle
- * changes from ahead of the host to behind it, or back: squeezing past a car diagonally
- * is not a lane change anyone expects; returns 0), and the nearest behind / ahead are the
- * new follower / leader at the lane crossing and at the end. */
-static int gap_vehicles(const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, gap3_t *g)
+/* Lane vehicle j at time t (t > 0), behind the host now unless ahead0: its prediction, or
+ * for a vehicle behind the closer of it and its speed taken constant (lcp_fb_lane_build;
+ * nobody is counted on to brake for the host: if it would then pass the host, the gap is
+ * not the same gap), or that speed alone for a reacting one. */
+static void lane_vehicle_at(const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, unsigned j, int ahead0,
+                            lcp_real_t t, lcp_real_t *os, lcp_real_t *ov)
 {
-    for (unsigned m = 0; m < 3; ++m) {
-        g->fi[m] = -1;
-        g->li[m] = -1;
-        g->f_s[m] = -LCP_FAR_M;
-        g->l_s[m] = LCP_FAR_M;
-        g->f_v[m] = 0;
-        g->l_v[m] = 0;
+    const lcp_prediction_t *q = &preds[lane->idx[j]];
+    lcp_predict_lon_at(q, t, os, ov);
+    lcp_real_t v_cv = lane->v_cv_mps[j];
+    lcp_real_t os_cv = q->s0_m + v_cv * t;
+    if (!ahead0 && (os_cv > *os || lane->reacting)) {
+        *os = os_cv;
+        *ov = v_cv;
     }
+}
+
+/* Target-lane vehicles at time index m of g (0 now, 1 the crossing, 2 the end; m = 0
+ * first): the nearest behind / ahead of the host are the new follower / leader then. The
+ * gap must stay the same gap: 0 when a vehicle is on the other side of the host than now
+ * (squeezing past a car diagonally is not a lane change anyone expects). */
+static int gap_vehicles_at(const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, unsigned m, gap3_t *g)
+{
+    g->fi[m] = -1;
+    g->li[m] = -1;
+    g->f_s[m] = -LCP_FAR_M;
+    g->l_s[m] = LCP_FAR_M;
+    g->f_v[m] = 0;
+    g->l_v[m] = 0;
     for (unsigned j = 0; j < lane->n; ++j) {
         const unsigned i = lane->idx[j];
-        int ahead0 = 0;
-        for (unsigned m = 0; m < 3; ++m) {
-            lcp_real_t os = lane->s0_m[j];
-            lcp_real_t ov = lane->v0_mps[j];
-            if (m > 0u) {
-                lcp_predict_lon_at(&preds[i], g->times[m], &os, &ov);
-            }
-            /* Nobody is counted on to brake for the host: a vehicle predicted to slow
-             * down is also taken at its present speed (at its pace, lcp_fb_lane_build),
-             * and the closer of the two is used for a vehicle behind (the gap must hold if
-             * the follower does not brake; if it would then pass the host, the gap is not
-             * the same gap: infeasible). */
-            lcp_real_t v_cv = lane->v_cv_mps[j];
-            lcp_real_t os_cv = preds[i].s0_m + v_cv * g->times[m];
-            if (m > 0u && !ahead0 && (os_cv > os || lane->reacting)) {
-                os = os_cv;
-                ov = v_cv;
-            }
-            int ahead = os > g->h_s[m];
-            if (m == 0u) {
-                ahead0 = ahead;
-            } else if (ahead != ahead0) {
-                return 0;
-            }
-            if (!ahead && os > g->f_s[m]) {
-                g->f_s[m] = os;
-                g->f_v[m] = ov;
-                g->fi[m] = (int)i;
-            }
-            if (ahead && os < g->l_s[m]) {
-                g->l_s[m] = os;
-                g->l_v[m] = ov;
-                g->li[m] = (int)i;
-            }
+        lcp_real_t os = lane->s0_m[j];
+        lcp_real_t ov = lane->v0_mps[j];
+        const int ahead0 = os > g->h_s[0];
+        if (m > 0u) {
+            lane_vehicle_at(preds, lane, j, ahead0, g->times[m], &os, &ov);
+        }
+        int ahead = os > g->h_s[m];
+        if (ahead != ahead0) {
+            return 0;
+        }
+        if (!ahead && os > g->f_s[m]) {
+            g->f_s[m] = os;
+            g->f_v[m] = ov;
+            g->fi[m] = (int)i;
+        }
+        if (ahead && os < g->l_s[m]) {
+            g->l_s[m] = os;
+            g->l_v[m] = ov;
+            g->li[m] = (int)i;
         }
     }
     return 1;
 }
 
 /* The bounds at time index m (1: the crossing, 2: the end): the host behind its new
- * leader, then the new follower behind the host; the follower's braking raises *worst.
- * The check that rejects, or LCP_VETO_NONE. */
+ * leader, then the new follower behind the host, whose braking goes to *need (*judged =
+ * 1; 0 without a new follower). The check that rejects, or LCP_VETO_NONE. */
 static lcp_veto_t judge_at(const lcp_config_t *cfg, const lcp_prediction_t *preds, const gap3_t *g, unsigned m,
                            lcp_real_t min_gap_s, lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2,
-                           lcp_real_t *worst)
+                           int *judged, lcp_real_t *need)
 {
+    *judged = 0;
     lcp_real_t t = g->times[m];
     /* The host behind its new leader first: the braking the following law (the one that
      * will drive it there) asks for must stay small, so that plan and execution agree;
@@ -203,7 +204,8 @@ static lcp_veto_t judge_at(const lcp_config_t *cfg, const lcp_prediction_t *pred
         (gap < min_gap_s * g->f_v[m] || (paced && gap_p < lcp_fmin(min_gap_s, cfg->pace_min_gap_s) * v_p))) {
         return LCP_VETO_FOLLOWER_GAP;
     }
-    *worst = lcp_fmax(*worst, lcp_follower_brake_need(cfg, gap, g->f_v[m], hv_eff));
+    *judged = 1;
+    *need = lcp_follower_brake_need(cfg, gap, g->f_v[m], hv_eff);
     return LCP_VETO_NONE;
 }
 
@@ -218,24 +220,82 @@ lcp_real_t lcp_lat_follower_brake(const lcp_config_t *cfg, const lcp_host_traj_t
                                      host_brake_mps2, leader_brake_max_mps2, o);
 }
 
+/* The host at time index m of g. */
+static void host_at(const lcp_host_traj_t *traj, unsigned m, gap3_t *g)
+{
+    lcp_real_t hd;
+    lcp_real_t hvd;
+    lcp_host_traj_at(traj, g->times[m], &g->h_s[m], &hd, &g->h_v[m], &hvd);
+}
+
+void lcp_fb_end_fill(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T, const lcp_prediction_t *preds,
+                     const lcp_fb_lane_t *lane, lcp_real_t leader_brake_max_mps2, lcp_fb_end_t *e)
+{
+    gap3_t g;
+    g.times[0] = LCP_R(0.0);
+    g.times[2] = T;
+    host_at(traj, 0u, &g);
+    host_at(traj, 2u, &g);
+    e->filled = 1;
+    e->same_gap = !gap_vehicles_at(preds, lane, 2u, &g);
+    e->h_s_m = g.h_s[2];
+    e->h_v_mps = g.h_v[2];
+    e->fi = g.fi[2];
+    e->li = g.li[2];
+    e->f_s_m = g.f_s[2];
+    e->l_s_m = g.l_s[2];
+    e->f_v_mps = g.f_v[2];
+    e->l_v_mps = g.l_v[2];
+    e->leader_veto = LCP_VETO_NONE;
+    e->judged = 0;
+    e->need_mps2 = LCP_R(0.0);
+    if (!e->same_gap) {
+        /* the follower's part with no braking imposed on the host (host_brake_mps2 = 0) */
+        e->leader_veto = judge_at(cfg, preds, &g, 2u, LCP_R(0.0), LCP_R(0.0), leader_brake_max_mps2, &e->judged,
+                                  &e->need_mps2);
+    }
+}
+
+int lcp_fb_end_rejects(const lcp_fb_end_t *e, lcp_real_t host_brake_mps2, lcp_real_t follower_brake_max_mps2)
+{
+    return e->same_gap || e->leader_veto != LCP_VETO_NONE ||
+           (!(host_brake_mps2 > LCP_R(0.0)) && e->judged && e->need_mps2 > follower_brake_max_mps2);
+}
+
 lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                                      const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, int8_t target_lane_rel,
                                      lcp_real_t lane_line_d_m, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
                                      lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
 {
+    lcp_fb_end_t e;
+    lcp_fb_end_fill(cfg, traj, T, preds, lane, leader_brake_max_mps2, &e);
+    return lcp_lat_follower_brake_end(cfg, traj, T, preds, lane, &e, target_lane_rel, lane_line_d_m, min_gap_s,
+                                      host_brake_mps2, leader_brake_max_mps2, o);
+}
+
+lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
+                                      const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, const lcp_fb_end_t *e,
+                                      int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t min_gap_s,
+                                      lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
+{
     gap3_t g;
     g.times[0] = LCP_R(0.0);
-    g.times[1] = crossing_time(traj, T, target_lane_rel, lane_line_d_m);
+    g.times[1] = lcp_lat_crossing_time(traj, T, target_lane_rel, lane_line_d_m);
     g.times[2] = T;
-    for (unsigned m = 0; m < 3; ++m) {
-        lcp_real_t hd;
-        lcp_real_t hvd;
-        lcp_host_traj_at(traj, g.times[m], &g.h_s[m], &hd, &g.h_v[m], &hvd);
-    }
+    host_at(traj, 0u, &g);
+    host_at(traj, 1u, &g);
+    g.h_s[2] = e->h_s_m;
+    g.h_v[2] = e->h_v_mps;
+    g.fi[2] = e->fi;
+    g.li[2] = e->li;
+    g.f_s[2] = e->f_s_m;
+    g.l_s[2] = e->l_s_m;
+    g.f_v[2] = e->f_v_mps;
+    g.l_v[2] = e->l_v_mps;
     o->follower = -1;
     o->leader = -1;
     o->veto = LCP_VETO_NONE;
-    if (!gap_vehicles(preds, lane, &g)) {
+    if (e->same_gap || !gap_vehicles_at(preds, lane, 0u, &g) || !gap_vehicles_at(preds, lane, 1u, &g)) {
         o->veto = LCP_VETO_SAME_GAP;
         return LCP_BRAKE_INFEASIBLE_MPS2;
     }
@@ -252,89 +312,21 @@ lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_tra
     }
     lcp_real_t worst = LCP_R(0.0);
     for (unsigned m = 1; m < 3; ++m) {
-        o->veto = judge_at(cfg, preds, &g, m, min_gap_s, host_brake_mps2, leader_brake_max_mps2, &worst);
+        int judged = 0;
+        lcp_real_t need = LCP_R(0.0);
+        if (m == 2u && !(host_brake_mps2 > LCP_R(0.0))) {
+            o->veto = e->leader_veto; /* the end's judgement, made without host braking */
+            judged = e->judged;
+            need = e->need_mps2;
+        } else {
+            o->veto = judge_at(cfg, preds, &g, m, min_gap_s, host_brake_mps2, leader_brake_max_mps2, &judged, &need);
+        }
         if (o->veto != LCP_VETO_NONE) {
             return LCP_BRAKE_INFEASIBLE_MPS2;
         }
+        if (judged) {
+            worst = lcp_fmax(worst, need);
+        }
     }
     return worst;
-}
-
-lcp_real_t lcp_follower_response_need(const lcp_config_t *cfg, lcp_real_t gap_m, lcp_real_t v_follower_mps,
-                                      lcp_real_t v_host_mps)
-{
-    if (!(gap_m > LCP_R(0.0))) {
-        return LCP_BRAKE_INFEASIBLE_MPS2;
-    }
-    const lcp_real_t a = cfg->follower_model_accel_mps2;
-    lcp_real_t r = lcp_follower_desired_gap_m(cfg, v_follower_mps, v_host_mps) / gap_m;
-    /* IDM's interaction term at the follower's desired speed (its free-road term then
-     * asks for nothing): the most a follower that cruises braking-free asks for. */
-    return lcp_fmin(a * r * r, LCP_BRAKE_INFEASIBLE_MPS2);
-}
-
-/* The follower's bumper gap behind the host and both speeds at t: the host on its plan,
- * braking at least host_brake_mps2 up to t (to a stop at most); the follower at the
- * closer of its prediction and its pace. */
-static lcp_real_t response_gap(const lcp_config_t *cfg, const lcp_host_traj_t *traj, const lcp_prediction_t *f,
-                               lcp_real_t t, lcp_real_t host_brake_mps2, lcp_real_t *v_f, lcp_real_t *v_h)
-{
-    lcp_real_t hs;
-    lcp_real_t hd;
-    lcp_real_t hvd;
-    lcp_host_traj_at(traj, t, &hs, &hd, v_h, &hvd);
-    if (host_brake_mps2 > LCP_R(0.0)) {
-        lcp_real_t s0;
-        lcp_real_t v0;
-        lcp_host_traj_at(traj, LCP_R(0.0), &s0, &hd, &v0, &hvd);
-        lcp_real_t th = lcp_fmin(t, v0 / host_brake_mps2);
-        hs = lcp_fmin(hs, s0 + v0 * th - LCP_R(0.5) * host_brake_mps2 * th * th);
-        *v_h = lcp_fmin(*v_h, v0 - host_brake_mps2 * th);
-    }
-    lcp_real_t fs;
-    lcp_predict_lon_at(f, t, &fs, v_f);
-    lcp_real_t v_cv = lcp_fmax(f->v0_mps, f->v_pace_mps);
-    if (f->s0_m + v_cv * t > fs) {
-        fs = f->s0_m + v_cv * t;
-        *v_f = v_cv;
-    }
-    return hs - fs - LCP_R(0.5) * (cfg->host_length_m + f->length_m);
-}
-
-lcp_real_t lcp_lat_follower_response(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
-                                     const lcp_prediction_t *f, int8_t target_lane_rel, lcp_real_t lane_line_d_m,
-                                     lcp_real_t host_brake_mps2)
-{
-    const lcp_real_t side = target_lane_rel > 0 ? LCP_R(1.0) : -LCP_R(1.0);
-    /* the host's side reaches the line when its centre is half its width before it */
-    lcp_real_t t_p = crossing_time(traj, T, target_lane_rel, lane_line_d_m - side * LCP_R(0.5) * cfg->host_width_m);
-    lcp_real_t need = LCP_R(0.0);
-    for (unsigned k = 0; k < 2u; ++k) {
-        lcp_real_t v_f;
-        lcp_real_t v_h;
-        lcp_real_t t = t_p + (k == 0u ? LCP_R(0.0) : cfg->follower_reaction_s);
-        lcp_real_t gap = response_gap(cfg, traj, f, t, host_brake_mps2, &v_f, &v_h);
-        need = lcp_fmax(need, lcp_follower_response_need(cfg, gap, v_f, lcp_fmax(v_h, LCP_R(0.0))));
-    }
-    return need;
-}
-
-uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
-                               unsigned which)
-{
-    uint64_t m = 0;
-    /* the host lane's followers stay in the scene check */
-    const unsigned kinds = goal_rel == 0 ? (which & LCP_REACT_LEADERS) : which;
-    for (unsigned i = 0; i < n; ++i) {
-        const lcp_prediction_t *q = &preds[i];
-        if (q->lane_rel != goal_rel && q->lane_rel_end != goal_rel) {
-            continue;
-        }
-        int behind = q->s0_m < LCP_R(0.0);
-        int ahead = q->s0_m - LCP_R(0.5) * (q->length_m + cfg->host_length_m) > LCP_R(0.0);
-        if ((behind && (kinds & LCP_REACT_FOLLOWERS)) || (ahead && (kinds & LCP_REACT_LEADERS))) {
-            m |= (uint64_t)1 << i;
-        }
-    }
-    return m;
 }

@@ -189,12 +189,54 @@ typedef struct {
 void lcp_fb_lane_build(const lcp_prediction_t *preds, unsigned n, uint64_t mask, int8_t target_lane_rel, int reacting,
                        lcp_fb_lane_t *lane);
 
+/**
+ * What lcp_lat_follower_brake_in judges at a candidate's end T, which depends on its
+ * longitudinal profile alone (every end offset of a duration shares it): the host and the
+ * lane's vehicles at T, the new follower / leader there and the bounds judged there with
+ * no braking imposed on the host. Filled once per duration (lcp_fb_end_fill), read by each
+ * candidate of it (lcp_lat_follower_brake_end). Memory: ~48 B float.
+ */
+typedef struct {
+    int filled;                  /**< set by lcp_fb_end_fill */
+    int same_gap;                /**< a vehicle is on the other side of the host at T than now */
+    lcp_real_t h_s_m, h_v_mps;   /**< the host at T */
+    int fi, li;                  /**< new follower / leader at T (prediction indices, -1 none) */
+    lcp_real_t f_s_m, l_s_m, f_v_mps, l_v_mps;
+    lcp_veto_t leader_veto;      /**< LCP_VETO_LEADER_BRAKE: the host brakes beyond the bound behind its leader at T */
+    int judged;                  /**< a new follower at T: need_mps2 is its braking there */
+    lcp_real_t need_mps2;
+} lcp_fb_end_t;
+
+/** Fill *e for candidates of duration T (traj one of them; lane and leader bound as for
+ *  lcp_lat_follower_brake_in). Cost O(lane->n). */
+void lcp_fb_end_fill(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T, const lcp_prediction_t *preds,
+                     const lcp_fb_lane_t *lane, lcp_real_t leader_brake_max_mps2, lcp_fb_end_t *e);
+
+/** 1 when *e alone shows that lcp_lat_follower_brake_end of each candidate of its duration
+ *  returns more than follower_brake_max_mps2 (the same gap lost, the leader bound, or the
+ *  follower's braking at T when the host is not held to host_brake_mps2 > 0). O(1). */
+int lcp_fb_end_rejects(const lcp_fb_end_t *e, lcp_real_t host_brake_mps2, lcp_real_t follower_brake_max_mps2);
+
+/** lcp_lat_follower_brake_in with the end's part from *e (filled for this duration): the
+ *  same result bit for bit. Cost O(lane->n + LCP_LAT_SIMPSON_N). */
+lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
+                                      const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, const lcp_fb_end_t *e,
+                                      int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t min_gap_s,
+                                      lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
+
 /** lcp_lat_follower_brake on a lane made by lcp_fb_lane_build from the same preds (the same
  *  result bit for bit). Cost O(lane->n + LCP_LAT_SIMPSON_N). */
 lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                                      const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, int8_t target_lane_rel,
                                      lcp_real_t lane_line_d_m, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
                                      lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
+
+/** Moment (s, in [0, T]) the host centre on traj crosses the lane line at lane_line_d_m
+ *  toward target_lane_rel: between the first of LCP_LAT_SIMPSON_N + 1 samples past it and
+ *  the one before, linearly interpolated; T/2 when it does not cross (or target_lane_rel
+ *  is 0). Cost O(LCP_LAT_SIMPSON_N). */
+lcp_real_t lcp_lat_crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8_t target_lane_rel,
+                                 lcp_real_t lane_line_d_m);
 
 /**
  * The new follower's response to the host entering its lane: the deceleration

@@ -1,0 +1,150 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* Segment 2's evaluation of one candidate: slip bound eq. (8) and cost eq. (7). */
+#include "plan/lat_eval.h"
+
+#include "math/real.h"
+
+typedef struct {
+    lcp_real_t x1, x2, x3, y1, y2, y3;
+} derivs_t;
+
+void lcp_lat_derivs_lon(const lcp_poly_t *s, lcp_lat_derivs_t *o)
+{
+    lcp_poly_deriv(s, &o->s1);
+    lcp_poly_deriv(&o->s1, &o->s2);
+    lcp_poly_deriv(&o->s2, &o->s3);
+}
+
+void lcp_lat_derivs_lat(const lcp_poly_t *d, lcp_lat_derivs_t *o)
+{
+    lcp_poly_deriv(d, &o->d1);
+    lcp_poly_deriv(&o->d1, &o->d2);
+    lcp_poly_deriv(&o->d2, &o->d3);
+}
+
+static void deriv_polys(const lcp_poly_t *s, const lcp_poly_t *d, lcp_lat_derivs_t *o)
+{
+    lcp_lat_derivs_lon(s, o);
+    lcp_lat_derivs_lat(d, o);
+}
+
+static void derivs_at(const lcp_lat_derivs_t *p, lcp_real_t t, derivs_t *o)
+{
+    o->x1 = lcp_poly_eval(&p->s1, t);
+    o->x2 = lcp_poly_eval(&p->s2, t);
+    o->x3 = lcp_poly_eval(&p->s3, t);
+    o->y1 = lcp_poly_eval(&p->d1, t);
+    o->y2 = lcp_poly_eval(&p->d2, t);
+    o->y3 = lcp_poly_eval(&p->d3, t);
+}
+
+/* derivs_at at sample k (time t), the longitudinal part from (or into) *ls. */
+static void derivs_at_sample(const lcp_lat_derivs_t *p, lcp_real_t t, unsigned k, lcp_lat_lon_samples_t *ls, derivs_t *o)
+{
+    if (k >= ls->filled) {
+        ls->x1[k] = lcp_poly_eval(&p->s1, t);
+        ls->x2[k] = lcp_poly_eval(&p->s2, t);
+        ls->x3[k] = lcp_poly_eval(&p->s3, t);
+        ls->filled = k + 1u;
+    }
+    o->x1 = ls->x1[k];
+    o->x2 = ls->x2[k];
+    o->x3 = ls->x3[k];
+    o->y1 = lcp_poly_eval(&p->d1, t);
+    o->y2 = lcp_poly_eval(&p->d2, t);
+    o->y3 = lcp_poly_eval(&p->d3, t);
+}
+
+/* Speeds below this are treated as this for curvature (no division by ~0). */
+#define LAT_V_FLOOR LCP_R(0.5)
+
+static lcp_real_t curvature_of(const derivs_t *q)
+{
+    lcp_real_t v2 = lcp_fmax(q->x1 * q->x1 + q->y1 * q->y1, LAT_V_FLOOR * LAT_V_FLOOR);
+    return (q->x1 * q->y2 - q->y1 * q->x2) / (v2 * lcp_sqrt(v2));
+}
+
+lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t t)
+{
+    lcp_lat_derivs_t p;
+    derivs_t q;
+    deriv_polys(s, d, &p);
+    derivs_at(&p, t, &q);
+    return curvature_of(&q);
+}
+
+int lcp_lat_eval(const lcp_config_t *cfg, const lcp_lat_derivs_t *dp, const lcp_poly_t *d, lcp_real_t T,
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lcp_lat_lon_samples_t *ls,
+                    lcp_real_t *cost_out)
+{
+    lcp_real_t mn;
+    lcp_real_t mx;
+    int within = 1;
+    if (lcp_poly_range(&dp->d2, LCP_R(0.0), T, &mn, &mx) != LCP_OK || mn < -cfg->a_lat_max_mps2 ||
+        mx > cfg->a_lat_max_mps2) {
+        within = 0;
+        if (stop_early) {
+            return 0;
+        }
+    }
+    lcp_real_t h = T / (lcp_real_t)LCP_LAT_SIMPSON_N;
+    lcp_real_t acc = LCP_R(0.0);
+    derivs_t q;
+    /* Per sample one square root and one divide (the FPU's 14-cycle operations): the
+     * speed v (floored), 1/v^2, and from them kappa = num / v^3 and its rate
+     * kappa' = dnum / v^3 - 1.5 num (v^2)' / v^5 (analytic), with shared
+     * subexpressions; the bound |kappa| v^2 <= a_lat_max is compared multiplied out. */
+    for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
+        derivs_at_sample(dp, h * (lcp_real_t)k, k, ls, &q);
+        lcp_real_t v2 = q.x1 * q.x1 + q.y1 * q.y1;
+        lcp_real_t v2f = v2 > LAT_V_FLOOR * LAT_V_FLOOR ? v2 : LAT_V_FLOOR * LAT_V_FLOOR;
+        lcp_real_t vf = lcp_sqrt(v2f); /* = max(|v|, LAT_V_FLOOR) */
+        lcp_real_t inv_v2 = LCP_R(1.0) / v2f;
+        lcp_real_t inv_v = vf * inv_v2;
+        lcp_real_t inv_v3 = inv_v2 * inv_v;
+        lcp_real_t num = q.x1 * q.y2 - q.y1 * q.x2;
+        lcp_real_t kappa = kappa_road_1pm + num * inv_v3;
+        if (v2 > LAT_V_FLOOR * LAT_V_FLOOR && lcp_fabs(kappa) * v2 > cfg->a_lat_max_mps2) {
+            within = 0;
+            if (stop_early) {
+                return 0;
+            }
+        }
+        lcp_real_t dnum = q.x1 * q.y3 - q.y1 * q.x3;
+        lcp_real_t dv2 = LCP_R(2.0) * (q.x1 * q.x2 + q.y1 * q.y2);
+        lcp_real_t kr = inv_v3 * (dnum - LCP_R(1.5) * num * dv2 * inv_v2);
+        lcp_real_t wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? LCP_R(1.0) : ((k % 2u) ? LCP_R(4.0) : LCP_R(2.0));
+        acc += wgt * kr * kr * inv_v;
+    }
+    lcp_real_t cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
+    cost += cfg->w_time * T;
+    lcp_real_t e = lcp_poly_eval(d, T) - d_target_m;
+    cost += cfg->w_error * e * e;
+    lcp_real_t ke = curvature_of(&q); /* the last sample is t = T: kappa(T) - kappa_road */
+    cost += cfg->w_heading * ke * ke;
+    *cost_out = cost + cfg->w_smooth * acc * h / LCP_R(3.0);
+    return within;
+}
+
+lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm)
+{
+    lcp_lat_derivs_t dp;
+    lcp_real_t cost = LCP_R(0.0);
+    lcp_lat_lon_samples_t ls;
+    ls.filled = 0;
+    deriv_polys(s, d, &dp);
+    (void)lcp_lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &ls, &cost);
+    return cost;
+}
+
+int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_t T,
+                          lcp_real_t kappa_road_1pm)
+{
+    lcp_lat_derivs_t dp;
+    lcp_real_t cost = LCP_R(0.0);
+    lcp_lat_lon_samples_t ls;
+    ls.filled = 0;
+    deriv_polys(s, d, &dp);
+    return lcp_lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &ls, &cost);
+}
