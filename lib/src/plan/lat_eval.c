@@ -38,21 +38,57 @@ static void derivs_at(const lcp_lat_derivs_t *p, lcp_real_t t, derivs_t *o)
     o->y3 = lcp_poly_eval(&p->d3, t);
 }
 
-/* derivs_at at sample k (time t), the longitudinal part from (or into) *ls. */
+/* lcp_poly_eval of 2 to 5 coefficients with its operations written out (the same bits:
+ * Horner from 0): the lateral and longitudinal derivatives at each Simpson sample are
+ * the planner's most frequent evaluations, and a loop over n costs more than they do. */
+static inline lcp_real_t horner2(const lcp_real_t *c, lcp_real_t t)
+{
+    return (LCP_R(0.0) * t + c[1]) * t + c[0];
+}
+
+static inline lcp_real_t horner3(const lcp_real_t *c, lcp_real_t t)
+{
+    return ((LCP_R(0.0) * t + c[2]) * t + c[1]) * t + c[0];
+}
+
+static inline lcp_real_t horner4(const lcp_real_t *c, lcp_real_t t)
+{
+    return (((LCP_R(0.0) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+}
+
+static inline lcp_real_t horner5(const lcp_real_t *c, lcp_real_t t)
+{
+    return ((((LCP_R(0.0) * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+}
+
+/* derivs_at at sample k (time t), the longitudinal part from (or into) *ls; written out
+ * for the planner's quartic s and quintic d. */
 static void derivs_at_sample(const lcp_lat_derivs_t *p, lcp_real_t t, unsigned k, lcp_lat_lon_samples_t *ls, derivs_t *o)
 {
     if (k >= ls->filled) {
-        ls->x1[k] = lcp_poly_eval(&p->s1, t);
-        ls->x2[k] = lcp_poly_eval(&p->s2, t);
-        ls->x3[k] = lcp_poly_eval(&p->s3, t);
+        if (p->s1.n == 4u && p->s2.n == 3u && p->s3.n == 2u) {
+            ls->x1[k] = horner4(p->s1.c, t);
+            ls->x2[k] = horner3(p->s2.c, t);
+            ls->x3[k] = horner2(p->s3.c, t);
+        } else {
+            ls->x1[k] = lcp_poly_eval(&p->s1, t);
+            ls->x2[k] = lcp_poly_eval(&p->s2, t);
+            ls->x3[k] = lcp_poly_eval(&p->s3, t);
+        }
         ls->filled = k + 1u;
     }
     o->x1 = ls->x1[k];
     o->x2 = ls->x2[k];
     o->x3 = ls->x3[k];
-    o->y1 = lcp_poly_eval(&p->d1, t);
-    o->y2 = lcp_poly_eval(&p->d2, t);
-    o->y3 = lcp_poly_eval(&p->d3, t);
+    if (p->d1.n == 5u && p->d2.n == 4u && p->d3.n == 3u) {
+        o->y1 = horner5(p->d1.c, t);
+        o->y2 = horner4(p->d2.c, t);
+        o->y3 = horner3(p->d3.c, t);
+    } else {
+        o->y1 = lcp_poly_eval(&p->d1, t);
+        o->y2 = lcp_poly_eval(&p->d2, t);
+        o->y3 = lcp_poly_eval(&p->d3, t);
+    }
 }
 
 /* Speeds below this are treated as this for curvature (no division by ~0). */
