@@ -865,7 +865,7 @@ static void test_conflict_check_monotone(void **state)
         lcp_outputs_t out;
         sim_inputs(&w, &in);
         lcp_planner_tick(&P, 1000000u + (uint64_t)k * 20000u, &in, &out);
-        const lcp_state_t *s = (const lcp_state_t *)(const void *)&P;
+        lcp_state_t *s = (lcp_state_t *)(void *)&P;
         lcp_host_traj_t h;
         memset(&h, 0, sizeof h);
         double T = 3.0 + 4.0 * (double)rand() / RAND_MAX;

@@ -145,7 +145,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
     return veto == LCP_VETO_NONE;
 }
 
-int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
+int lcp_lat_conflict(const lcp_config_t *cfg, lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
                      lcp_real_t ics_decel_mps2)
 {

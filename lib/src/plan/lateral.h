@@ -59,7 +59,7 @@ typedef struct {
     lcp_real_t kappa_road_1pm;
     lcp_real_t t_min_s, t_max_s;         /**< durations to sample (cfg step) */
     int sample_offsets;              /**< 1: also d_target +- lat_end_offset */
-    const lcp_scene_t *scene;        /**< NULL: no collision / ICS / follower checks at all */
+    lcp_scene_t *scene;              /**< NULL: no collision / ICS / follower checks at all (sampled into as checked) */
     const lcp_prediction_t *preds;   /**< the predictions of the scene (ICS, follower) */
     uint64_t mask;                   /**< scene objects to check */
     int8_t target_lane_rel;          /**< lane the host ends in, relative to the host lane now */
@@ -135,7 +135,7 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
 uint64_t lcp_lat_reacting_mask(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, int8_t goal_rel,
                                unsigned which);
 
-int lcp_lat_conflict(const lcp_config_t *cfg, const lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
+int lcp_lat_conflict(const lcp_config_t *cfg, lcp_scene_t *scene, const lcp_prediction_t *preds, unsigned n,
                      uint64_t mask, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t margin_m, lcp_real_t horizon_s,
                      lcp_real_t ics_decel_mps2);
 

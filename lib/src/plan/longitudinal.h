@@ -52,7 +52,7 @@ typedef struct {
     lcp_lon_ref_t ref;
     const lcp_prediction_t *gap_leader;   /**< NULL when the gap has none */
     const lcp_prediction_t *gap_follower; /**< NULL when the gap has none */
-    const lcp_scene_t *scene;    /**< predictions sampled for the collision check */
+    lcp_scene_t *scene;          /**< predictions sampled for the collision check (sampled into as checked) */
     uint64_t own_lane_mask;      /**< scene objects in the host lane */
     lcp_real_t lat_d_m;              /**< host lateral position held during segment 1 */
     lcp_real_t t_min_s;              /**< shortest operation time taken (0: every sampled one) */

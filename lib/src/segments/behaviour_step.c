@@ -63,7 +63,7 @@ static void plan_adjust(lcp_state_t *p, int tgt, lcp_behaviour_t b, seg1_options
     }
     pb.gap_leader = o->gl[b];
     pb.gap_follower = o->gf[b];
-    pb.scene = &w->scene;
+    pb.scene = &p->world.scene;
     pb.own_lane_mask = lcp_world_lane_mask(w, 0, 0);
     pb.lat_d_m = w->d_m;
     /* A behaviour entered must be able to last its dwell: a new accelerate / decelerate

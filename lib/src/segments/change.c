@@ -122,7 +122,7 @@ void lcp_change_plan(lcp_state_t *p, lcp_real_t d0, lcp_real_t vd0, lcp_real_t a
     pb.t_min_s = t_min;
     pb.t_max_s = t_max;
     pb.sample_offsets = 1;
-    pb.scene = c->scene ? &w->scene : NULL;
+    pb.scene = c->scene ? &p->world.scene : NULL;
     pb.committed = c->committed;
     pb.check = c;
     pb.preds = w->preds;

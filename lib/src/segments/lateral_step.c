@@ -99,7 +99,7 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
 /* A tick-frame plan h (from now) against the scene: the check segment 2 runs every tick
  * on the committed plan (a motion, a return or a hold), the start's check with less
  * (see lcp_lat_conflict). */
-static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
+static lcp_veto_t traj_unsafe(lcp_state_t *p, const lcp_host_traj_t *h)
 {
     const lcp_world_t *w = &p->world;
     lcp_real_t goal = p->fsm.segment == LCP_SEG_ABORTING ? p->seg2.plan.origin_d_road_m : p->seg2.plan.target_d_road_m;
@@ -124,14 +124,14 @@ static lcp_veto_t traj_unsafe(const lcp_state_t *p, const lcp_host_traj_t *h)
             return fo.veto != LCP_VETO_NONE ? fo.veto : LCP_VETO_FOLLOWER_BRAKE;
         }
     }
-    int conflict = lcp_lat_conflict(&p->cfg, &w->scene, w->preds, w->n, mask, h, h->lat_T_s,
+    int conflict = lcp_lat_conflict(&p->cfg, &p->world.scene, w->preds, w->n, mask, h, h->lat_T_s,
                                     lcp_check_margin_m(&p->cfg, c, LCP_R(0.0)), lcp_check_horizon_s(&p->cfg, c, h->lat_T_s),
                                     lcp_check_ics_decel_mps2(&p->cfg, c));
     return conflict ? LCP_VETO_CONFLICT : LCP_VETO_NONE;
 }
 
 /* The committed plan from its time t on, checked as traj_unsafe() does. */
-static lcp_veto_t plan_unsafe(const lcp_state_t *p)
+static lcp_veto_t plan_unsafe(lcp_state_t *p)
 {
     lcp_host_traj_t h;
     lcp_change_from(p, lcp_change_t(p), &h);

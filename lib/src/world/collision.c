@@ -132,15 +132,16 @@ void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, uns
     scene->n = n > LCP_MAX_OBJECTS ? LCP_MAX_OBJECTS : n;
     scene->samples = ns;
     scene->dt_s = ns > 1u ? cfg->horizon_s / (lcp_real_t)(ns - 1u) : LCP_R(0.0);
+    scene->preds = preds;
+    scene->sampled = 0;
     for (unsigned i = 0; i < scene->n; ++i) {
         const lcp_prediction_t *p = &preds[i];
         scene->half_len_m[i] = (float)(LCP_R(0.5) * (cfg->host_length_m + p->length_m) + cfg->margin_long_m);
         scene->half_wid_m[i] = (float)(LCP_R(0.5) * (cfg->host_width_m + p->width_m) + cfg->margin_lat_m);
-        lcp_predict_samples(p, scene->dt_s, ns, scene->s_m[i], scene->d_m[i]);
     }
 }
 
-int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t t0, lcp_real_t t1,
+int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t t0, lcp_real_t t1,
                        const lcp_check_t *chk, lcp_hit_t *hit)
 {
     if (hit != NULL) {
@@ -154,9 +155,28 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
     lcp_real_t k1d = lcp_floor(t1 / scene->dt_s);
     unsigned k0 = k0d < LCP_R(0.0) ? 0u : (unsigned)k0d;
     unsigned k1 = k1d >= (lcp_real_t)scene->samples ? scene->samples - 1u : (k1d < LCP_R(0.0) ? 0u : (unsigned)k1d);
+    /* The objects checked, in index order (the first hit is the same), as a list made
+     * once, not a mask tested per sample; each sampled now if no check has looked at it
+     * yet this tick. */
+    uint8_t all[LCP_MAX_OBJECTS];
+    unsigned n_all = 0;
+    for (unsigned i = 0; i < scene->n; ++i) {
+        if ((chk->mask >> i) & 1u) {
+            all[n_all++] = (uint8_t)i;
+            if (!((scene->sampled >> i) & 1u)) {
+                lcp_predict_samples(&scene->preds[i], scene->dt_s, scene->samples, scene->s_m[i], scene->d_m[i]);
+                scene->sampled |= (uint64_t)1u << i;
+            }
+        }
+    }
     /* Followers: objects behind the host when the check of objects behind ends. From
-     * then on they are not checked (their job, bounded by lcp_follower_brake). */
-    uint64_t followers = 0;
+     * then on they are not checked (their job, bounded by lcp_follower_brake): the
+     * objects checked after behind_until_s. */
+    uint8_t later[LCP_MAX_OBJECTS];
+    unsigned n_later = n_all;
+    for (unsigned j = 0; j < n_all; ++j) {
+        later[j] = all[j];
+    }
     lcp_real_t kbd = lcp_floor(chk->behind_until_s / scene->dt_s);
     if (kbd < (lcp_real_t)scene->samples) {
         unsigned kb = kbd < LCP_R(0.0) ? 0u : (unsigned)kbd;
@@ -165,23 +185,10 @@ int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_r
         lcp_real_t hv;
         lcp_real_t hvd;
         lcp_host_traj_at(h, scene->dt_s * (lcp_real_t)kb, &hs, &hd, &hv, &hvd);
-        for (unsigned i = 0; i < scene->n; ++i) {
-            if ((lcp_real_t)scene->s_m[i][kb] < hs) {
-                followers |= (uint64_t)1u << i;
-            }
-        }
-    }
-    /* The objects checked up to behind_until_s and after it, in index order (the first
-     * hit is the same): the masks turned into lists once, not tested per sample. */
-    uint8_t all[LCP_MAX_OBJECTS];
-    uint8_t later[LCP_MAX_OBJECTS];
-    unsigned n_all = 0;
-    unsigned n_later = 0;
-    for (unsigned i = 0; i < scene->n; ++i) {
-        if ((chk->mask >> i) & 1u) {
-            all[n_all++] = (uint8_t)i;
-            if (!((followers >> i) & 1u)) {
-                later[n_later++] = (uint8_t)i;
+        n_later = 0;
+        for (unsigned j = 0; j < n_all; ++j) {
+            if (!((lcp_real_t)scene->s_m[all[j]][kb] < hs)) {
+                later[n_later++] = all[j];
             }
         }
     }

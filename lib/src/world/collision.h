@@ -83,14 +83,17 @@ static inline int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj
 lcp_real_t lcp_follower_brake(lcp_real_t gap_m, lcp_real_t v_follower_mps, lcp_real_t v_host_mps, lcp_real_t d_min_m);
 
 /**
- * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, computed once
- * per tick so that each candidate check is a table scan (float keeps it at
+ * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, each prediction
+ * sampled once per tick when a check first looks at it, so that each candidate check is a
+ * table scan and a tick samples only the neighbours its checks look at (float keeps it at
  * 2 * 4 * LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES bytes).
  */
 typedef struct {
-    unsigned n;            /**< predictions sampled */
+    unsigned n;            /**< predictions of the scene */
     unsigned samples;      /**< samples per prediction, <= LCP_MAX_COLLISION_SAMPLES */
     lcp_real_t dt_s;
+    const lcp_prediction_t *preds; /**< the n predictions (they must not change while the scene is used) */
+    uint64_t sampled;      /**< bit i: s_m[i] and d_m[i] hold prediction i's samples */
     float s_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float d_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float half_len_m[LCP_MAX_OBJECTS];   /**< half footprint length incl. host and margin */
@@ -98,8 +101,9 @@ typedef struct {
 } lcp_scene_t;
 
 /**
- * Sample n (<= LCP_MAX_OBJECTS) predictions over [0, cfg->horizon_s].
- * Cost O(n * samples). Memory: *scene only.
+ * The scene of n (<= LCP_MAX_OBJECTS) predictions over [0, cfg->horizon_s]: their grid
+ * and footprints; their samples are taken by lcp_scene_collides when first needed.
+ * Cost O(n). Memory: *scene only (it refers to preds).
  */
 void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, lcp_scene_t *scene);
 
@@ -115,10 +119,11 @@ typedef struct {
 
 /**
  * Check h against the scene on the grid samples inside [t0, t1] (clipped to the
- * horizon) as `chk` says. @return 1 and *hit (may be NULL) at the first overlap, else 0.
+ * horizon) as `chk` says; the masked predictions not sampled yet are sampled into the
+ * scene first. @return 1 and *hit (may be NULL) at the first overlap, else 0.
  * Cost O(samples * popcount(mask)).
  */
-int lcp_scene_collides(const lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t t0, lcp_real_t t1,
+int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t t0, lcp_real_t t1,
                        const lcp_check_t *chk, lcp_hit_t *hit);
 
 /**
