@@ -4,6 +4,7 @@
 
 #include "math/real.h"
 #include <stddef.h>
+#include <string.h>
 
 #include "util.h"
 #include "control/control.h"
@@ -126,6 +127,18 @@ lcp_real_t lcp_follower_brake(lcp_real_t gap_m, lcp_real_t v_follower_mps, lcp_r
     return dv * dv / (LCP_R(2.0) * room);
 }
 
+/* d of prediction i at sample k, taken the first time it is asked for this tick. */
+static float scene_d(lcp_scene_t *scene, unsigned i, unsigned k)
+{
+    uint32_t *w = &scene->d_done[i][k / 32u];
+    const uint32_t bit = (uint32_t)1u << (k % 32u);
+    if (!(*w & bit)) {
+        scene->d_m[i][k] = lcp_predict_sample_d(&scene->preds[i], scene->dt_s, k);
+        *w |= bit;
+    }
+    return scene->d_m[i][k];
+}
+
 void lcp_scene_build(const lcp_config_t *cfg, const lcp_prediction_t *preds, unsigned n, lcp_scene_t *scene)
 {
     unsigned ns = sample_count(cfg, LCP_R(0.0), cfg->horizon_s);
@@ -164,7 +177,8 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
         if ((chk->mask >> i) & 1u) {
             all[n_all++] = (uint8_t)i;
             if (!((scene->sampled >> i) & 1u)) {
-                lcp_predict_samples(&scene->preds[i], scene->dt_s, scene->samples, scene->s_m[i], scene->d_m[i]);
+                lcp_predict_samples_s(&scene->preds[i], scene->dt_s, scene->samples, scene->s_m[i]);
+                memset(scene->d_done[i], 0, sizeof scene->d_done[i]);
                 scene->sampled |= (uint64_t)1u << i;
             }
         }
@@ -205,7 +219,7 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
         for (unsigned j = 0; j < nl; ++j) {
             const unsigned i = list[j];
             if (lcp_fabs(hs - (lcp_real_t)scene->s_m[i][k]) < (lcp_real_t)scene->half_len_m[i] + chk->extra_long_m &&
-                lcp_fabs(hd - (lcp_real_t)scene->d_m[i][k]) < (lcp_real_t)scene->half_wid_m[i]) {
+                lcp_fabs(hd - (lcp_real_t)scene_d(scene, i, k)) < (lcp_real_t)scene->half_wid_m[i]) {
                 if (hit != NULL) {
                     hit->t_s = t;
                     hit->index = (int)i;

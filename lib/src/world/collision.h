@@ -83,9 +83,10 @@ static inline int lcp_collision_ics(const lcp_config_t *cfg, const lcp_host_traj
 lcp_real_t lcp_follower_brake(lcp_real_t gap_m, lcp_real_t v_follower_mps, lcp_real_t v_host_mps, lcp_real_t d_min_m);
 
 /**
- * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, each prediction
- * sampled once per tick when a check first looks at it, so that each candidate check is a
- * table scan and a tick samples only the neighbours its checks look at (float keeps it at
+ * Predicted neighbour positions on the fixed sample grid t_k = k * dt_s, sampled once per
+ * tick where a check first needs them - a prediction's s when a check first looks at it,
+ * its d at a sample only where s overlaps the host - so that each candidate check is a
+ * table scan and a tick samples only what its checks look at (float keeps it at
  * 2 * 4 * LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES bytes).
  */
 typedef struct {
@@ -93,7 +94,8 @@ typedef struct {
     unsigned samples;      /**< samples per prediction, <= LCP_MAX_COLLISION_SAMPLES */
     lcp_real_t dt_s;
     const lcp_prediction_t *preds; /**< the n predictions (they must not change while the scene is used) */
-    uint64_t sampled;      /**< bit i: s_m[i] and d_m[i] hold prediction i's samples */
+    uint64_t sampled;      /**< bit i: s_m[i] holds prediction i's samples */
+    uint32_t d_done[LCP_MAX_OBJECTS][(LCP_MAX_COLLISION_SAMPLES + 31) / 32]; /**< bit k: d_m[i][k] is set */
     float s_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float d_m[LCP_MAX_OBJECTS][LCP_MAX_COLLISION_SAMPLES];
     float half_len_m[LCP_MAX_OBJECTS];   /**< half footprint length incl. host and margin */

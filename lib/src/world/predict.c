@@ -149,44 +149,70 @@ lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m)
     return x <= p->s_span_m ? lcp_poly_eval(&p->d_of_s, x) : p->d_end_m;
 }
 
+/* The longitudinal part of lcp_predict_at on the scene's sample grid, with the
+ * prediction in locals (the float stores of the samples could alias it): from
+ * LCP_PRED_ACCEL_S on (ta constant) the terms of ta are the same every sample, computed
+ * once by the same operations. */
+typedef struct {
+    lcp_real_t s0, v0, a, base_l, v1_l;
+    int stop_l;
+} sample_lon_t;
+
+static void sample_lon_init(const lcp_prediction_t *p, sample_lon_t *q)
+{
+    const lcp_real_t ta_l = LCP_PRED_ACCEL_S;
+    q->s0 = p->s0_m;
+    q->v0 = p->v0_mps;
+    q->a = p->a_mps2;
+    q->stop_l = q->a < LCP_R(0.0) && q->v0 + q->a * ta_l < LCP_R(0.0);
+    q->v1_l = q->v0 + q->a * ta_l;
+    q->base_l = q->stop_l ? LCP_R(0.5) * q->v0 * (q->v0 / -q->a) : q->v0 * ta_l + LCP_R(0.5) * q->a * ta_l * ta_l;
+}
+
+/* ds of lcp_predict_at at t (the same bits). */
+static lcp_real_t sample_ds(const sample_lon_t *q, lcp_real_t t)
+{
+    const lcp_real_t v0 = q->v0;
+    const lcp_real_t a = q->a;
+    if (!(t < LCP_PRED_ACCEL_S)) {
+        return q->stop_l ? q->base_l : q->base_l + q->v1_l * (t - LCP_PRED_ACCEL_S);
+    }
+    if (a < LCP_R(0.0) && v0 + a * t < LCP_R(0.0)) {
+        lcp_real_t t_stop = v0 / -a;
+        return LCP_R(0.5) * v0 * t_stop;
+    }
+    lcp_real_t v1 = v0 + a * t;
+    return v0 * t + LCP_R(0.5) * a * t * t + v1 * (t - t);
+}
+
+void lcp_predict_samples_s(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m)
+{
+    sample_lon_t q;
+    sample_lon_init(p, &q);
+    for (unsigned k = 0; k < ns; ++k) {
+        s_m[k] = (float)(q.s0 + sample_ds(&q, dt_s * (lcp_real_t)k));
+    }
+}
+
+float lcp_predict_sample_d(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned k)
+{
+    sample_lon_t q;
+    sample_lon_init(p, &q);
+    lcp_real_t x = q.s0 + sample_ds(&q, dt_s * (lcp_real_t)k) - p->s_poly0_m;
+    lcp_real_t d = p->d_end_m;
+    if (x <= p->s_span_m) {
+        d = LCP_R(0.0);
+        for (unsigned i = p->d_of_s.n; i-- > 0;) {
+            d = d * x + p->d_of_s.c[i];
+        }
+    }
+    return (float)d;
+}
+
 void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m, float *d_m)
 {
-    /* The statements of lcp_predict_at at t = dt_s k with the prediction in locals (the
-     * float stores below could alias it), so no call and no reload per sample. */
-    const lcp_poly_t poly = p->d_of_s;
-    const lcp_real_t s0 = p->s0_m;
-    const lcp_real_t v0 = p->v0_mps;
-    const lcp_real_t a = p->a_mps2;
-    const lcp_real_t s_poly0 = p->s_poly0_m;
-    const lcp_real_t span = p->s_span_m;
-    const lcp_real_t d_end = p->d_end_m;
-    /* From LCP_PRED_ACCEL_S on (ta constant) the terms of ta are the same every sample:
-     * computed once, by the same operations. */
-    const lcp_real_t ta_l = LCP_PRED_ACCEL_S;
-    const int stop_l = a < LCP_R(0.0) && v0 + a * ta_l < LCP_R(0.0);
-    const lcp_real_t v1_l = v0 + a * ta_l;
-    const lcp_real_t base_l = stop_l ? LCP_R(0.5) * v0 * (v0 / -a) : v0 * ta_l + LCP_R(0.5) * a * ta_l * ta_l;
+    lcp_predict_samples_s(p, dt_s, ns, s_m);
     for (unsigned k = 0; k < ns; ++k) {
-        lcp_real_t t = dt_s * (lcp_real_t)k;
-        lcp_real_t ds;
-        if (!(t < LCP_PRED_ACCEL_S)) {
-            ds = stop_l ? base_l : base_l + v1_l * (t - ta_l);
-        } else if (a < LCP_R(0.0) && v0 + a * t < LCP_R(0.0)) {
-            lcp_real_t t_stop = v0 / -a;
-            ds = LCP_R(0.5) * v0 * t_stop;
-        } else {
-            lcp_real_t v1 = v0 + a * t;
-            ds = v0 * t + LCP_R(0.5) * a * t * t + v1 * (t - t);
-        }
-        lcp_real_t x = s0 + ds - s_poly0;
-        lcp_real_t d = d_end;
-        if (x <= span) {
-            d = LCP_R(0.0);
-            for (unsigned i = poly.n; i-- > 0;) {
-                d = d * x + poly.c[i];
-            }
-        }
-        s_m[k] = (float)(s0 + ds);
-        d_m[k] = (float)d;
+        d_m[k] = lcp_predict_sample_d(p, dt_s, k);
     }
 }

@@ -105,8 +105,16 @@ void lcp_predict_lon_at(const lcp_prediction_t *p, lcp_real_t t, lcp_real_t *s_m
 lcp_real_t lcp_predict_d_of_s(const lcp_prediction_t *p, lcp_real_t s_m);
 
 /** s_m[k] and d_m[k] (k < ns) = lcp_predict_at of p at t = dt_s k, rounded to float (the
- *  same bits as calling it for each k): the scene's sampling. Cost O(ns). */
+ *  same bits as calling it for each k): the scene's sampling, made of the two below.
+ *  Cost O(ns). */
 void lcp_predict_samples(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m, float *d_m);
+
+/** The s_m[k] of lcp_predict_samples alone (the same bits). Cost O(ns). */
+void lcp_predict_samples_s(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned ns, float *s_m);
+
+/** The d_m[k] of lcp_predict_samples for one k (the same bits): the scene takes d only
+ *  where s says it matters. Cost O(1). */
+float lcp_predict_sample_d(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned k);
 
 #ifdef __cplusplus
 }
