@@ -53,6 +53,32 @@ static inline lcp_real_t lcp_poly_eval_d(const lcp_poly_t *p, lcp_real_t t, lcp_
     *dp_dt = dy;
     return y;
 }
+/** lcp_poly_eval of a quintic (exactly 6 coefficients c) with its operations written
+ *  out: the same bits, no loop (the planner's lateral profiles, sampled per candidate). */
+static inline lcp_real_t lcp_poly_eval6(const lcp_real_t *c, lcp_real_t t)
+{
+    return (((((LCP_R(0.0) * t + c[5]) * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+}
+
+/** lcp_poly_eval_d of a quintic (exactly 6 coefficients c), written out: the same bits. */
+static inline lcp_real_t lcp_poly_eval_d6(const lcp_real_t *c, lcp_real_t t, lcp_real_t *dp_dt)
+{
+    lcp_real_t dy = LCP_R(0.0) * t + LCP_R(0.0);
+    lcp_real_t y = LCP_R(0.0) * t + c[5];
+    dy = dy * t + y;
+    y = y * t + c[4];
+    dy = dy * t + y;
+    y = y * t + c[3];
+    dy = dy * t + y;
+    y = y * t + c[2];
+    dy = dy * t + y;
+    y = y * t + c[1];
+    dy = dy * t + y;
+    y = y * t + c[0];
+    *dp_dt = dy;
+    return y;
+}
+
 /** out = dp/dt (out may alias p). */
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out);
 /** out = a * b. @return LCP_ERR_RANGE if the product needs more than LCP_POLY_MAX_COEF. */

@@ -44,9 +44,12 @@ lcp_real_t lcp_lat_crossing_time(const lcp_host_traj_t *traj, lcp_real_t T, int8
     const lcp_real_t side = target_lane_rel > 0 ? LCP_R(1.0) : -LCP_R(1.0);
     /* 1/N is exact (N a power of two), so t is the same as T k / N without a divide. */
     const lcp_real_t inv_n = LCP_R(1.0) / (lcp_real_t)LCP_LAT_SIMPSON_N;
+    const int quintic = traj->lat.n == 6u;
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N && target_lane_rel != 0; ++k) {
         lcp_real_t t = T * (lcp_real_t)k * inv_n;
-        lcp_real_t hd = lcp_host_traj_d_at(traj, t);
+        /* lcp_host_traj_d_at, written out for a quintic */
+        lcp_real_t hd = quintic ? lcp_poly_eval6(traj->lat.c, t <= traj->lat_T_s ? t : traj->lat_T_s)
+                                : lcp_host_traj_d_at(traj, t);
         lcp_real_t past = side * (hd - lane_line_d_m); /* >= 0: at or past the line */
         if (past >= LCP_R(0.0)) {
             t_cross = k == 0u ? t : t_prev + (t - t_prev) * (-past_prev / (past - past_prev));

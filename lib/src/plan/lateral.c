@@ -168,7 +168,7 @@ static int passes_line(const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t lin
     for (unsigned k = 0; k <= LCP_LAT_SIMPSON_N; ++k) {
         lcp_real_t t = T * (lcp_real_t)k * inv_n;
         lcp_real_t vd;
-        lcp_real_t d = lcp_poly_eval_d(&traj->lat, t, &vd);
+        lcp_real_t d = traj->lat.n == 6u ? lcp_poly_eval_d6(traj->lat.c, t, &vd) : lcp_poly_eval_d(&traj->lat, t, &vd);
         if (sg * (d - line_d_m) > LCP_R(0.0)) {
             return 1;
         }
