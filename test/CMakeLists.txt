@@ -53,6 +53,7 @@ lcp_unit_test(test_edges unit/test_edges.c)
 lcp_unit_test(test_small_edges unit/test_small_edges.c)
 lcp_unit_test(test_reasons unit/test_reasons.c)
 lcp_unit_test(test_decisions unit/test_decisions.c)
+lcp_unit_test(test_plan_order unit/test_plan_order.c)
 lcp_unit_test(test_fmath unit/test_fmath.c)
 
 # Determinism across optimisation levels: the same 60+ s closed-loop run, built from the
