@@ -63,11 +63,12 @@ void lcp_world_forget(lcp_world_t *w);
 
 /**
  * Build this tick's world: host values, odometry (advanced by dt_s), tracks and their
- * predictions (world/tracks.c), bodies and the scene. `in` must be sanitised and must
- * outlive the tick. Prediction fits that fail fall back to straight motion and are
- * counted in *fallbacks.
+ * predictions (world/tracks.c), bodies and the scene (its samples are taken by the
+ * checks that need them, lcp_scene_collides). `in` must be sanitised and must outlive the
+ * tick. Prediction fits that fail fall back to straight motion and are counted in
+ * *fallbacks.
  * @return LCP_OK or LCP_ERR_NULL. Cost: one fit per track that has a new history
- * sample + the scene, O(LCP_MAX_OBJECTS * LCP_MAX_COLLISION_SAMPLES). Memory: *w only.
+ * sample + the scene's footprints, O(LCP_MAX_OBJECTS). Memory: *w only.
  */
 lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_us, lcp_real_t dt_s,
                           const lcp_inputs_t *in, uint32_t *fallbacks);
