@@ -11,7 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/** @return the ABI version of these functions (1); the loader checks it. */
+/** @return the ABI version of these functions (2); the loader checks it. */
 int lcp_inproc_version(void);
 
 /**
@@ -31,6 +31,39 @@ int lcp_inproc_open(const char *config, char *msg, size_t msg_len);
  * Cost: one planner tick per SIM_SYNC fed; no allocation.
  */
 long lcp_inproc_feed(const uint8_t *in, size_t n, uint8_t *out, size_t cap);
+
+/** Message layouts lcp_inproc_pack_feed can pack (indices 0..LCP_INPROC_PACK_LAYOUTS-1). */
+#define LCP_INPROC_PACK_LAYOUTS 128
+/** Most signals a packed layout carries. */
+#define LCP_INPROC_PACK_SIGNALS 16
+
+/** The CRC-8 table of the E2E protection (the caller's, lcptools.dbc), for packed frames. */
+void lcp_inproc_pack_crc(const uint8_t table[256]);
+
+/**
+ * Define packed layout idx: a little-endian 8-byte frame frame_id of nsig integer-coded
+ * signals (the caller's order: start bit, length, linear (raw * scale + offset) or
+ * identity, the physical range [lo, hi]); data_id >= 0 adds the E2E alive counter
+ * (byte 1 bits 0..3, restarting at 0) and CRC-8 (byte 0) of lcptools.dbc.protect.
+ * @return 0, or -1 when idx, nsig or a signal's bits are out of range.
+ */
+int lcp_inproc_pack_layout(unsigned idx, uint32_t frame_id, int data_id, unsigned nsig, const uint8_t *start,
+                           const uint8_t *length, const uint8_t *linear, const double *scale, const double *offset,
+                           const double *lo, const double *hi);
+
+/**
+ * Pack and feed nmsg frames, layouts msgs[0..nmsg), from the physical values vals (each
+ * layout's signals in its order, nvals in all) as lcptools.fastcodec.Packer packs them
+ * (a value outside its range saturated, its index in sat[0..sat_cap) and counted in
+ * *n_sat; raw = round half to even of (value - offset) / scale), then handled as
+ * lcp_inproc_feed handles their records; the answer goes to out as records, at most cap.
+ * The frames' payloads go to payloads[8 * nmsg] unless it is NULL (a byte-for-byte resend).
+ * @return the records written, -1 when not open, -2 when a layout index or the value
+ * count is wrong, -3 - i when vals[i] is not finite (nothing fed then).
+ * Cost: as lcp_inproc_feed, plus O(nvals); no allocation.
+ */
+long lcp_inproc_pack_feed(const uint16_t *msgs, size_t nmsg, const double *vals, size_t nvals, uint8_t *payloads,
+                          uint8_t *out, size_t cap, uint32_t *sat, size_t sat_cap, size_t *n_sat);
 
 /** Stop: lcp-ecu's exit summary (and its start note on SecOC) into buf[len], NUL-terminated. */
 void lcp_inproc_close(char *buf, size_t len);

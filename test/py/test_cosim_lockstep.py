@@ -73,6 +73,80 @@ def test_episode_identical_on_candump_binary_and_inproc(tmp_path: Path, seed: in
         assert m == ref_m or _nan_equal(m, ref_m), kind
 
 
+def test_inproc_packs_frame_source_frames_bit_for_bit() -> None:
+    """The in-process ECU packing a tick's frames from their values (InprocBus.send_values,
+    the co-simulation's path) gives FrameSource.tick_frames' bytes, E2E counter and CRC
+    included: random ticks with values out of range (saturated and counted alike), on
+    the half of a raw step (round half to even) and whole numbers as ints; the ECU's
+    answers equal those to the same frames fed as records; a value that is not finite is
+    the packers' EncodeError."""
+    import math
+    import random
+
+    from lcptools.dbc import EncodeError
+    from lcptools.frames import FrameSource, Host, Obj, Request
+
+    rng = random.Random(38)
+
+    def val(lo: float, hi: float, step: float) -> float:
+        r = rng.random()
+        if r < 0.1:
+            return hi + rng.uniform(0, hi - lo)  # saturated
+        if r < 0.2:
+            return lo - rng.uniform(0, hi - lo)
+        if r < 0.3:
+            return (rng.randint(int(lo / step), int(hi / step) - 1) + 0.5) * step  # a half step
+        return rng.uniform(lo, hi)
+
+    ticks = []
+    for k in range(120):
+        h = Host(speed=val(0, 70, 0.01), accel=val(-15, 15, 0.01), yaw_rate=val(-2, 2, 0.004),
+                 steer=val(-1, 1, 0.002), lat_offset=val(-4, 4, 0.002), heading=val(-0.5, 0.5, 0.00025),
+                 curvature=val(-0.02, 0.02, 1e-5), lane_width=val(2.5, 5.5, 0.05),
+                 lane_index=rng.choice([0, 1, 2, 2.5, 3.5, 9]), lane_count=rng.choice([1, 3, 4, 0, 12]))
+        r = Request(direction=rng.randint(0, 2), has_end=rng.randint(0, 1), dist_to_end=val(0, 5000, 0.1),
+                    time_to_end=val(0, 600, 0.2), mandatory=rng.randint(0, 1), lane_ends=rng.randint(0, 1))
+        objs = [Obj(id=rng.randint(1, 300), rel_s=val(-250, 250, 0.04), rel_d=val(-20, 20, 0.04),
+                    rel_vs=val(-70, 70, 0.04), rel_vd=val(-10, 10, 0.04), accel=val(-15, 15, 0.04),
+                    length=val(0.5, 30, 0.1), width=val(0.3, 4, 0.1), heading=val(-2, 2, 0.004),
+                    behaviour=rng.randint(0, 2)) for _ in range(rng.choice([0, 1, 5, 32, 40]))]
+        ticks.append((h, r, objs))
+    ref, want_answers = FrameSource(), []
+    want_frames = [ref.tick_frames(k, h, r, o) for k, (h, r, o) in enumerate(ticks)]
+    bus = inproc.InprocBus()
+    try:
+        for k, frames in enumerate(want_frames):
+            bus.send_frames(frames, k * 0.02)
+            want_answers.append(_drain(bus))
+    finally:
+        bus.shutdown()
+    src = FrameSource()
+    bus = inproc.InprocBus()
+    try:
+        bus.pack_layouts(src.packers())
+        for k, (h, r, o) in enumerate(ticks):
+            seq, vals = src.tick_values(k, h, r, o)
+            bus.send_values(seq, vals)
+            assert bus.last_packed_frames() == want_frames[k], k
+            assert _drain(bus) == want_answers[k], k
+        assert src.enc.saturated == ref.enc.saturated and sum(src.enc.saturated.values()) > 100
+        assert (src.obj_cycle, src.overflows, src.objects_cut) == (ref.obj_cycle, ref.overflows, ref.objects_cut)
+        seq, vals = src.tick_values(1, Host(accel=math.nan), Request(), [])
+        with pytest.raises(EncodeError, match="HOST_MOTION.Accel = nan: not a finite number"):
+            bus.send_values(seq, vals)
+    finally:
+        bus.shutdown()
+
+
+def _drain(bus: inproc.InprocBus) -> list[tuple[int, bytes]]:
+    out = []
+    fr = bus.recv_frame(0)
+    while fr is not None:
+        out.append(fr)
+        fr = bus.recv_frame(0)
+    return out
+
+
 def _nan_equal(a: Any, b: Any) -> bool:
     """Equality where nan equals nan (rows carry nan for signals not sent)."""
     if isinstance(a, float) and isinstance(b, float):

@@ -121,6 +121,9 @@ class Packer:
         self.frame_id = lay.frame_id
         self._enc = enc
         sigs = [by_name[n] for n in names]
+        #: The signals in the order of `names` (what pack takes), and the E2E data id.
+        self.signals = tuple(sigs)
+        self.data_id = lay.data_id
         self._keys = tuple(f"{message}.{s.name}" for s in sigs)
         self._bounds = tuple((s.lo, s.hi) for s in sigs)
         self._did = lay.data_id
@@ -159,6 +162,15 @@ class Packer:
         env: dict[str, Any] = {"_slow": self._slow, "_enc": self._enc, "_T": _CRC8, "inf": math.inf, "round": round}
         exec("\n".join(lines), env)  # noqa: S102 - our own layout constants only
         return cast(Callable[..., tuple[int, bytes]], env["frame"])
+
+    def saturated(self, i: int) -> None:
+        """Count a saturation of value i, as pack counts one (for frames packed elsewhere)."""
+        sat = self._enc.saturated
+        sat[self._keys[i]] = sat.get(self._keys[i], 0) + 1
+
+    def not_finite(self, i: int, v: float) -> EncodeError:
+        """The error pack raises for a value i that is not finite."""
+        return EncodeError(f"{self._keys[i]} = {v}: not a finite number")
 
     def _slow(self, i: int, v: float) -> float:
         key = self._keys[i]

@@ -11,6 +11,7 @@ With a SecOC signer, each group's authenticator follows the group (docs/secoc.md
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 from lcptools.dbc import Encoder, every_ticks, object_slots
 from lcptools.fastcodec import Packer
@@ -68,7 +69,12 @@ class FrameSource:
     def __post_init__(self) -> None:
         # Precomputed layouts (lcptools.fastcodec): the same bytes as Encoder.encode,
         # sharing its counters and saturation counts.
-        p = lambda m, *names: Packer(self.enc, m, names).pack  # noqa: E731
+        self._packers: list[Packer] = []
+
+        def p(m: str, *names: str) -> Callable[..., tuple[int, bytes]]:
+            self._packers.append(Packer(self.enc, m, names))
+            return self._packers[-1].pack
+
         self._motion = p("HOST_MOTION", "Speed", "Accel", "YawRate", "SteerAngle")
         self._lane = p("HOST_LANE", "LatOffset", "HeadingErr", "Curvature", "LaneWidth", "LaneIndex", "LaneCount")
         self._request = p("LC_REQUEST", "Direction", "HasEnd", "TrafficSide", "DistToEnd", "TimeToEnd", "Mandatory",
@@ -78,6 +84,14 @@ class FrameSource:
         self._obj_b = [p(f"OBJ_B_{k:02d}", "Id", "RelVd", "Accel", "Length", "Width", "Heading")
                        for k in range(object_slots())]
         self._sync = p("SIM_SYNC", "Tick")
+        # tick_values' layout indices (into packers())
+        n = object_slots()
+        self._i_obj_a, self._i_obj_b = 4, 4 + n
+        self._seqs: dict[int, tuple[int, ...]] = {-1: (0, 1, 4 + 2 * n)}
+
+    def packers(self) -> list[Packer]:
+        """The message packers, in the order of tick_values' layout indices."""
+        return list(self._packers)
 
     def host_frames(self, h: Host) -> list[tuple[int, bytes]]:
         return [self._motion(h.speed, h.accel, h.yaw_rate, h.steer),
@@ -110,6 +124,35 @@ class FrameSource:
 
     def sync_frame(self, tick: int) -> tuple[int, bytes]:
         return self._sync(tick)
+
+    def tick_values(self, tick: int, host: Host, req: Request, objs: list[Obj]) -> tuple[tuple[int, ...], list[float]]:
+        """tick_frames (without a signer) as the frames' layouts (indices into packers())
+        and their signal values in order, for a bus that packs them itself
+        (lcptools.inproc.InprocBus.send_values): the same frames, and the object cycle
+        and overflow counts kept alike."""
+        vals = [host.speed, host.accel, host.yaw_rate, host.steer,
+                host.lat_offset, host.heading, host.curvature, host.lane_width, host.lane_index, host.lane_count]
+        if tick % self.slow_every != 0:
+            vals.append(tick)
+            return self._seqs[-1], vals
+        slots = object_slots()
+        if len(objs) > slots:
+            self.overflows += 1
+            self.objects_cut += len(objs) - slots
+            objs = objs[:slots]
+        vals += [req.direction, req.has_end, req.traffic_side, req.dist_to_end, req.time_to_end, req.mandatory,
+                 req.lane_ends, self.obj_cycle & 0xFF, len(objs)]
+        self.obj_cycle += 1
+        for o in objs:
+            oid = o.id & 0xFF
+            vals += [oid, o.rel_s, o.rel_d, o.rel_vs, o.behaviour, oid, o.rel_vd, o.accel, o.length, o.width, o.heading]
+        vals.append(tick)
+        seq = self._seqs.get(len(objs))
+        if seq is None:
+            a, b = self._i_obj_a, self._i_obj_b
+            seq = self._seqs[len(objs)] = (0, 1, 2, 3) + tuple(i for k in range(len(objs)) for i in (a + k, b + k)) \
+                + (self._seqs[-1][2],)
+        return seq, vals
 
     def tick_frames(self, tick: int, host: Host, req: Request, objs: list[Obj], *,
                     send_objects: bool = True) -> list[tuple[int, bytes]]:

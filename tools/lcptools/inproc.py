@@ -13,19 +13,26 @@ loaded host. One instance per process (the ECU state is static, as in lcp-ecu).
 
 from __future__ import annotations
 
+import array
 import collections
 import ctypes
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Sequence
 
 import can
 
 from lcptools.streambus import BIN_EFF, BIN_ERR, BIN_RECORD, BIN_RTR, SIM_SYNC_ID
 
+if TYPE_CHECKING:
+    from lcptools.fastcodec import Packer
+
 #: Most frames lcp-ecu answers one SIM_SYNC with (firmware_sim/tx.h LCP_TX_MAX_FRAMES is below).
 _OUT_PER_SYNC = 64
-_ABI_VERSION = 1
+_ABI_VERSION = 2
+#: Saturated values reported per packed call (more are counted, not named: cannot happen
+#: with fewer values).
+_SAT_CAP = 1024
 
 
 class InprocError(can.CanOperationError):
@@ -57,6 +64,16 @@ def _load(path: Path) -> Any:
     lib.lcp_inproc_open.restype = ctypes.c_int
     lib.lcp_inproc_feed.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_size_t]
     lib.lcp_inproc_feed.restype = ctypes.c_long
+    lib.lcp_inproc_pack_crc.argtypes = [ctypes.c_char_p]
+    lib.lcp_inproc_pack_crc.restype = None
+    lib.lcp_inproc_pack_layout.argtypes = [ctypes.c_uint, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint] + \
+        [ctypes.c_char_p] * 3 + [ctypes.POINTER(ctypes.c_double)] * 4
+    lib.lcp_inproc_pack_layout.restype = ctypes.c_int
+    # pointers as addresses (ints): no conversion per call
+    lib.lcp_inproc_pack_feed.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_size_t,
+                                         ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p,
+                                         ctypes.c_size_t, ctypes.c_void_p]
+    lib.lcp_inproc_pack_feed.restype = ctypes.c_long
     lib.lcp_inproc_close.argtypes = [ctypes.c_char_p, ctypes.c_size_t]
     lib.lcp_inproc_close.restype = None
     _open_lib = lib
@@ -80,6 +97,9 @@ class InprocBus(can.BusABC):
         self._out = ctypes.create_string_buffer(BIN_RECORD.size * _OUT_PER_SYNC * 4)
         self._frames: collections.deque[tuple[int, bytes]] = collections.deque()
         self._closed = False
+        self._packers: list[Packer] = []
+        self._seq_arrays: dict[tuple[int, ...], tuple[array.array, int, int]] = {}
+        self._last_seq: tuple[int, ...] = ()
         self.channel_info = f"lcp-ecu in-process ({path})"
         self.stderr_text = ""
         super().__init__(channel=channel, **kwargs)
@@ -112,6 +132,86 @@ class InprocBus(can.BusABC):
                 self._feed(syncs)
         else:
             self._feed(syncs, data)
+
+    def pack_layouts(self, packers: Sequence[Packer]) -> None:
+        """Let the ECU's side pack frames (send_values): layout i = packers[i]'s message and
+        signal order, with its E2E counter continuing in C from here (so a message is sent
+        either through these layouts or through its Packer for a whole run, not both)."""
+        from lcptools.dbc import _CRC8
+        from lcptools.fastcodec import _LINEAR
+
+        if len(packers) > 128:
+            raise InprocError(f"{len(packers)} layouts: the in-process ECU packs at most 128")
+        self._lib.lcp_inproc_pack_crc(bytes(_CRC8))
+        for i, pk in enumerate(packers):
+            sigs = pk.signals
+            n = len(sigs)
+            dbl = lambda xs: (ctypes.c_double * max(1, n))(*[float(x) for x in xs])  # noqa: E731
+            if self._lib.lcp_inproc_pack_layout(
+                    i, pk.frame_id, -1 if pk.data_id is None else pk.data_id, n,
+                    bytes(s.start for s in sigs), bytes(s.mask.bit_length() for s in sigs),
+                    bytes(int(s.kind == _LINEAR) for s in sigs), dbl(s.scale for s in sigs),
+                    dbl(s.offset for s in sigs), dbl(s.lo for s in sigs), dbl(s.hi for s in sigs)) != 0:
+                raise InprocError(f"{pk.message}: no packed layout for it in the in-process ECU")
+        self._packers = list(packers)
+        self._payloads = ctypes.create_string_buffer(8 * 256)
+        self._sat = (ctypes.c_uint32 * _SAT_CAP)()
+        self._n_sat = ctypes.c_size_t(0)
+        self._addr = (ctypes.addressof(self._payloads), ctypes.addressof(self._sat), ctypes.addressof(self._n_sat))
+
+    def send_values(self, seq: tuple[int, ...], values: list[float]) -> None:
+        """A tick's frames as layouts (pack_layouts' indices, SIM_SYNC among them) and their
+        signal values in order: packed as the Packers pack them (saturation counted in
+        their Encoder, a value that is not finite an EncodeError) and fed at once."""
+        if self._closed:
+            raise InprocError("the in-process ECU is closed")
+        if self._in:
+            self._feed(0)  # frames sent one by one before: first, in order
+        sa = self._seq_arrays.get(seq)
+        if sa is None:
+            if len(seq) > 256 or any(not 0 <= i < len(self._packers) for i in seq):
+                raise InprocError(f"layouts {seq}: not all defined (pack_layouts)")
+            arr = array.array("H", seq)
+            syncs = sum(1 for i in seq if self._packers[i].frame_id == SIM_SYNC_ID)
+            sa = self._seq_arrays[seq] = (arr, arr.buffer_info()[0], BIN_RECORD.size * _OUT_PER_SYNC * max(1, syncs))
+        vals = array.array("d", values)
+        if len(self._out) < sa[2]:
+            self._out = ctypes.create_string_buffer(sa[2])
+        pay, sat, n_sat = self._addr
+        n = self._lib.lcp_inproc_pack_feed(sa[1], len(seq), vals.buffer_info()[0], len(vals), pay,
+                                           ctypes.addressof(self._out), len(self._out) // BIN_RECORD.size,
+                                           sat, _SAT_CAP, n_sat)
+        if n < 0:
+            self._packed_error(n, seq, values)
+        self._last_seq = seq
+        if self._n_sat.value:
+            for v in self._sat[:min(self._n_sat.value, _SAT_CAP)]:
+                pk, i = self._value_owner(seq, v)
+                pk.saturated(i)
+        self._frames.extend([(fid, payload[:dlc]) for _t, fid, dlc, _f, _r, payload
+                             in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size))])
+
+    def last_packed_frames(self) -> list[tuple[int, bytes]]:
+        """The frames of the last send_values, (id, payload) byte for byte (a resend)."""
+        seq, pay = self._last_seq, self._payloads.raw if self._last_seq else b""
+        return [(self._packers[i].frame_id, pay[8 * k:8 * k + 8]) for k, i in enumerate(seq)]
+
+    def _value_owner(self, seq: tuple[int, ...], v: int) -> tuple[Packer, int]:
+        """(packer, signal index) of value v of a send_values call."""
+        for i in seq:
+            n = len(self._packers[i].signals)
+            if v < n:
+                return self._packers[i], v
+            v -= n
+        raise IndexError(v)
+
+    def _packed_error(self, n: int, seq: tuple[int, ...], values: list[float]) -> None:
+        if n == -1:
+            raise InprocError("the in-process ECU is not open")
+        if n == -2:
+            raise InprocError(f"layouts {seq} with {len(values)} values: not their signals' count")
+        pk, i = self._value_owner(seq, -3 - n)
+        raise pk.not_finite(i, values[-3 - n])
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         flags = (BIN_EFF if msg.is_extended_id else 0) | (BIN_RTR if msg.is_remote_frame else 0) | \

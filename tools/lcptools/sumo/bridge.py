@@ -358,6 +358,11 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
     # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
     batched = bus is not None and getattr(bus, "binary", False)
+    # The in-process core packs the frames itself from their values (InprocBus.send_values:
+    # the same bytes); the frames as bytes are needed only to change or watch them.
+    packed = batched and inject is None and observer is None and src.signer is None and hasattr(bus, "send_values")
+    if packed:
+        bus.pack_layouts(src.packers())
     host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
     for k in range(n_ticks):
         t = k * dt
@@ -373,20 +378,29 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 objs, req = objects(host, vehs, idmap, slots), request_frame(world, host, direction)
             else:
                 objs, req = [], _NO_REQUEST
-            frames = src.tick_frames(k, host_frame(world, host), req, objs)
-            if inject is not None:
-                frames = inject(k, frames, src)
+            if packed:
+                seq, vals = src.tick_values(k, host_frame(world, host), req, objs)
 
-            if batched:
-                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                    bus.send_frames(frames, k * dt)
+                def send_tick(k: int = k) -> None:  # a resend: the same frames, byte for byte
+                    bus.send_frames(bus.last_packed_frames(), k * dt)
+
+                t_ecu = time.perf_counter()
+                bus.send_values(seq, vals)
             else:
-                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                    for fid, data in frames:
-                        bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
+                frames = src.tick_frames(k, host_frame(world, host), req, objs)
+                if inject is not None:
+                    frames = inject(k, frames, src)
+                if batched:
+                    def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                        bus.send_frames(frames, k * dt)
+                else:
+                    def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                        for fid, data in frames:
+                            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False,
+                                                 timestamp=k * dt))
 
-            t_ecu = time.perf_counter()
-            send_tick()
+                t_ecu = time.perf_counter()
+                send_tick()
             if observer is not None:
                 observer(k, ls, host, frames, idmap.ids)
             out = (loop.wait_frames if batched else loop.wait_outputs)(bus, k, timeout_s, resend=send_tick,
