@@ -138,6 +138,57 @@ def test_inproc_packs_frame_source_frames_bit_for_bit() -> None:
         bus.shutdown()
 
 
+def test_wait_frames_only_decodes_the_messages_asked_for() -> None:
+    """wait_frames(only=...) on the in-process ECU's answers: the messages asked for equal
+    the full answer's, nothing else is decoded, a slow tick still ends on its last pattern
+    group, and a bad CRC is still a LoopError."""
+    from lcptools import loop
+    from lcptools.frames import FrameSource, Host, Request
+
+    only = frozenset({"LCP_COMMAND", "LCP_STATUS"})
+    answers = []
+    src = FrameSource()
+    bus = inproc.InprocBus()
+    try:
+        bus.pack_layouts(src.packers())
+        for k in range(12):
+            seq, vals = src.tick_values(k, Host(speed=20.0 + k), Request(direction=1), [])
+            bus.send_values(seq, vals)
+            answers.append(_drain(bus))
+    finally:
+        bus.shutdown()
+
+    class Frames:  # the recorded answers as a bus that has them at once
+        answers_at_once = True
+
+        def __init__(self, frames: list[tuple[int, bytes]]) -> None:
+            self.frames = list(frames)
+
+        def recv_frame(self, timeout: float | None = None) -> tuple[int, bytes] | None:
+            return self.frames.pop(0) if self.frames else None
+
+    for k, frames in enumerate(answers):
+        full = loop.wait_frames(Frames(frames), k, 1.0)
+        b = Frames(frames + [(0x7FF, bytes(8))])
+        part = loop.wait_frames(b, k, 1.0, only=only)
+        assert b.frames == [(0x7FF, bytes(8))], k  # the answer ended where the full one does
+        kept = only | {"LCP_STATUS2", "pattern"}  # LCP_STATUS2 and the pattern end an answer
+        assert {n: part[n] for n in kept} == {n: full[n] for n in kept}
+        assert set(part) == kept | {"preview"} and not part["preview"]
+        if k % loop.SLOW_EVERY == 0:
+            assert len(full["preview"]) > 0 and "LCP_DIAG" in full and loop.PATTERN_GROUPS - 1 in part["pattern"]
+    status2 = database_id("LCP_STATUS2")
+    bad = [(fid, bytes([d[0] ^ 1]) + d[1:]) if fid == status2 else (fid, d) for fid, d in answers[0]]
+    with pytest.raises(loop.LoopError, match="bad CRC from lcp-ecu on LCP_STATUS2"):
+        loop.wait_frames(Frames(bad), 0, 1.0, only=only)
+
+
+def database_id(name: str) -> int:
+    from lcptools.dbc import database
+
+    return int(database().get_message_by_name(name).frame_id)
+
+
 def _drain(bus: inproc.InprocBus) -> list[tuple[int, bytes]]:
     out = []
     fr = bus.recv_frame(0)

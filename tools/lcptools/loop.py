@@ -103,11 +103,42 @@ def wait_outputs(bus: can.BusABC, tick: int, timeout_s: float, resend: Callable[
 
 
 def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None] | None = None,
-                stats: dict[str, int] | None = None) -> dict[str, Any]:
+                stats: dict[str, int] | None = None, only: frozenset[str] | None = None) -> dict[str, Any]:
     """wait_outputs for a bus with recv_frame (StreamBus, RecordingBus): the same answer,
     the same checks and recovery, with frames as (id, payload) and decoded with the
-    precomputed layouts (lcptools.fastcodec, cantools' values to the last bit)."""
+    precomputed layouts (lcptools.fastcodec, cantools' values to the last bit). With
+    `only` (message names), the answer holds those messages, the ones that end it
+    (LCP_COMMAND, LCP_STATUS, LCP_STATUS2, LCP_PATTERN) and the E2E-protected ones
+    (checked as always); the other frames are passed over, not decoded."""
     got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    return _wait_frames(bus, tick, timeout_s, resend, stats, got, _take if only is None else _taker(only))
+
+
+#: The messages _take needs to tell that a tick's answer is complete.
+_ENDS = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2", "LCP_PATTERN"})
+
+
+@lru_cache(maxsize=None)
+def _taker(only: frozenset[str]) -> Callable[[dict[str, Any], int, int, bytes, bool], bool]:
+    """_take for wait_frames(only=...): lcp-ecu's unprotected 8-byte frames outside `only`
+    and _ENDS (the messages that end an answer) are passed over, not decoded."""
+    skip = set()
+    for m in database().messages:
+        lay = _rx_fast(m.frame_id)
+        if lay is not None and m.name not in only and m.name not in _ENDS and lay[1] is None and lay[2] is not None:
+            skip.add(m.frame_id)
+
+    def take_only(got: dict[str, Any], tick: int, fid: int, payload: bytes, slow: bool) -> bool:
+        if fid in skip and len(payload) == 8:
+            return False  # the answer is complete only on a frame of _ENDS
+        return _take(got, tick, fid, payload, slow)
+
+    return take_only
+
+
+def _wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None] | None,
+                 stats: dict[str, int] | None, got: dict[str, Any],
+                 _take: Callable[[dict[str, Any], int, int, bytes, bool], bool]) -> dict[str, Any]:
     slow = tick % SLOW_EVERY == 0
     recv = bus.recv_frame
     if getattr(bus, "answers_at_once", False):

@@ -253,6 +253,9 @@ def request_frame(world: SumoWorld, h: HostState, direction: int) -> Request:
                    lane_ends=lane_ends)
 
 
+#: lcp-ecu's messages a tick's row reads.
+_READ = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"})
+
 #: The request of a tick without LC_REQUEST (FrameSource.tick_frames reads it only on its cycle).
 _NO_REQUEST = Request()
 
@@ -403,8 +406,10 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 send_tick()
             if observer is not None:
                 observer(k, ls, host, frames, idmap.ids)
-            out = (loop.wait_frames if batched else loop.wait_outputs)(bus, k, timeout_s, resend=send_tick,
-                                                                      stats=ep.stats)
+            if batched:  # the messages the bridge reads; the others are only checked
+                out = loop.wait_frames(bus, k, timeout_s, resend=send_tick, stats=ep.stats, only=_READ)
+            else:
+                out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
             ep.ecu_s += time.perf_counter() - t_ecu
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
