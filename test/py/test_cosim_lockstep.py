@@ -73,6 +73,27 @@ def test_episode_identical_on_candump_binary_and_inproc(tmp_path: Path, seed: in
         assert m == ref_m or _nan_equal(m, ref_m), kind
 
 
+def test_recorded_inproc_episode_keeps_its_frames() -> None:
+    """An in-process episode behind a RecordingBus (lcp sumo --out: the frame log) sends
+    its frames through the recorder, not packed past it: every tick's frames are kept, and
+    the episode is the same as without the recorder."""
+    from lcptools.record import RecordingBus
+
+    world = worldfile.load(HIGHWAY, {**OVER, "duration_s": 2})
+    rec: list[RecordingBus] = []
+
+    def make(cfg: Path | None) -> Any:
+        rec.append(RecordingBus(inproc.InprocBus(config=cfg)))
+        return rec[-1]
+
+    ep = bridge.run_episode(world, 1, driver="lcp", cache=NET_CACHE, bus_factory=make)
+    plain = bridge.run_episode(world, 1, driver="lcp", cache=NET_CACHE, bus_factory=_factory("inproc"))
+    syncs = [f for f in rec[0].frames if f.tx and f.frame_id == 0x100]
+    assert len(syncs) == len(ep.rows) == 100
+    assert sum(1 for f in rec[0].frames if not f.tx) >= 3 * len(ep.rows)
+    assert all(a == b or _nan_equal(a, b) for a, b in zip(ep.rows, plain.rows)) and len(ep.rows) == len(plain.rows)
+
+
 def test_inproc_packs_frame_source_frames_bit_for_bit() -> None:
     """The in-process ECU packing a tick's frames from their values (InprocBus.send_values,
     the co-simulation's path) gives FrameSource.tick_frames' bytes, E2E counter and CRC

@@ -29,6 +29,7 @@ from typing import Any, Callable
 import can
 
 from lcptools import faultinject, loop
+from lcptools.inproc import InprocBus
 from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.secoc import Signer
@@ -334,8 +335,14 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             ep.rows = []
             signer = Signer.from_file(secoc_key) if driver == "lcp" and secoc_key else None
             src = FrameSource(signer=signer)  # set-up (its layouts compiled), as the bus: before the clock
+            # The in-process core packs the frames itself from their values (InprocBus.send_values:
+            # the same bytes); the frames as bytes are needed only to change, watch or record
+            # them (a RecordingBus around it is not an InprocBus).
+            packed = isinstance(bus, InprocBus) and world.faults.empty and observer is None and signer is None
+            if packed:
+                bus.pack_layouts(src.packers())
             t0 = time.monotonic()
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src)
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src, packed)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -347,7 +354,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool, observer: Observer | None, src: FrameSource) -> None:
+          keep_rows: bool, observer: Observer | None, src: FrameSource, packed: bool = False) -> None:
     dt = tick_s()
     road = world.road
     idmap = IdMap()
@@ -361,11 +368,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
     # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
     batched = bus is not None and getattr(bus, "binary", False)
-    # The in-process core packs the frames itself from their values (InprocBus.send_values:
-    # the same bytes); the frames as bytes are needed only to change or watch them.
-    packed = batched and inject is None and observer is None and src.signer is None and hasattr(bus, "send_values")
-    if packed:
-        bus.pack_layouts(src.packers())
+    # packed: the bus packs the frames from their values (run_episode set its layouts up)
+    assert not packed or (batched and inject is None and observer is None and src.signer is None)
     host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
     for k in range(n_ticks):
         t = k * dt
