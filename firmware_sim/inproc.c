@@ -271,8 +271,10 @@ long lcp_inproc_pack_feed(const uint16_t *msgs, size_t nmsg, const double *vals,
             w |= (uint64_t)l->counter << 8;
             unsigned did = (unsigned)l->data_id;
             uint8_t x = s_crc8[s_crc8[0xFFu ^ (did & 0xFFu)] ^ (did >> 8)];
+            uint64_t rest = w >> 8;
             for (unsigned k = 1; k < 8u; ++k) {
-                x = s_crc8[x ^ (uint8_t)(w >> (8u * k))];
+                x = s_crc8[x ^ (uint8_t)rest];
+                rest >>= 8;
             }
             w |= (uint64_t)(x ^ 0xFFu);
         }
@@ -280,8 +282,10 @@ long lcp_inproc_pack_feed(const uint16_t *msgs, size_t nmsg, const double *vals,
         memset(&f, 0, sizeof f);
         f.id = l->frame_id;
         f.dlc = 8;
+        uint64_t bytes = w;
         for (unsigned k = 0; k < 8u; ++k) {
-            f.data[k] = (uint8_t)(w >> (8u * k));
+            f.data[k] = (uint8_t)bytes;
+            bytes >>= 8;
         }
         if (payloads != NULL) {
             memcpy(payloads + 8u * m, f.data, 8u);
