@@ -30,8 +30,7 @@ if TYPE_CHECKING:
 #: Most frames lcp-ecu answers one SIM_SYNC with (firmware_sim/tx.h LCP_TX_MAX_FRAMES is below).
 _OUT_PER_SYNC = 64
 _ABI_VERSION = 2
-#: Saturated values reported per packed call (more are counted, not named: cannot happen
-#: with fewer values).
+#: Saturated values the C side names per packed call (a tick has fewer values than this).
 _SAT_CAP = 1024
 
 
@@ -69,7 +68,7 @@ def _load(path: Path) -> Any:
     lib.lcp_inproc_pack_layout.argtypes = [ctypes.c_uint, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint] + \
         [ctypes.c_char_p] * 3 + [ctypes.POINTER(ctypes.c_double)] * 4
     lib.lcp_inproc_pack_layout.restype = ctypes.c_int
-    # pointers as addresses (ints): no conversion per call
+    # buffers passed by address (ints), taken once: no ctypes object per buffer and call
     lib.lcp_inproc_pack_feed.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_size_t,
                                          ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p,
                                          ctypes.c_size_t, ctypes.c_void_p]
