@@ -73,6 +73,152 @@ def test_episode_identical_on_candump_binary_and_inproc(tmp_path: Path, seed: in
         assert m == ref_m or _nan_equal(m, ref_m), kind
 
 
+def test_recorded_inproc_episode_keeps_its_frames() -> None:
+    """An in-process episode behind a RecordingBus (lcp sumo --out: the frame log) sends
+    its frames through the recorder, not packed past it: every tick's frames are kept, and
+    the episode is the same as without the recorder."""
+    from lcptools.record import RecordingBus
+
+    world = worldfile.load(HIGHWAY, {**OVER, "duration_s": 2})
+    rec: list[RecordingBus] = []
+
+    def make(cfg: Path | None) -> Any:
+        rec.append(RecordingBus(inproc.InprocBus(config=cfg)))
+        return rec[-1]
+
+    ep = bridge.run_episode(world, 1, driver="lcp", cache=NET_CACHE, bus_factory=make)
+    plain = bridge.run_episode(world, 1, driver="lcp", cache=NET_CACHE, bus_factory=_factory("inproc"))
+    syncs = [f for f in rec[0].frames if f.tx and f.frame_id == 0x100]
+    assert len(syncs) == len(ep.rows) == 100
+    assert sum(1 for f in rec[0].frames if not f.tx) >= 3 * len(ep.rows)
+    assert all(a == b or _nan_equal(a, b) for a, b in zip(ep.rows, plain.rows)) and len(ep.rows) == len(plain.rows)
+
+
+def test_inproc_packs_frame_source_frames_bit_for_bit() -> None:
+    """The in-process ECU packing a tick's frames from their values (InprocBus.send_values,
+    the co-simulation's path) gives FrameSource.tick_frames' bytes, E2E counter and CRC
+    included: random ticks with values out of range (saturated and counted alike), on
+    the half of a raw step (round half to even) and whole numbers as ints; the ECU's
+    answers equal those to the same frames fed as records; a value that is not finite is
+    the packers' EncodeError."""
+    import math
+    import random
+
+    from lcptools.dbc import EncodeError
+    from lcptools.frames import FrameSource, Host, Obj, Request
+
+    rng = random.Random(38)
+
+    def val(lo: float, hi: float, step: float) -> float:
+        r = rng.random()
+        if r < 0.1:
+            return hi + rng.uniform(0, hi - lo)  # saturated
+        if r < 0.2:
+            return lo - rng.uniform(0, hi - lo)
+        if r < 0.3:
+            return (rng.randint(int(lo / step), int(hi / step) - 1) + 0.5) * step  # a half step
+        return rng.uniform(lo, hi)
+
+    ticks = []
+    for k in range(120):
+        h = Host(speed=val(0, 70, 0.01), accel=val(-15, 15, 0.01), yaw_rate=val(-2, 2, 0.004),
+                 steer=val(-1, 1, 0.002), lat_offset=val(-4, 4, 0.002), heading=val(-0.5, 0.5, 0.00025),
+                 curvature=val(-0.02, 0.02, 1e-5), lane_width=val(2.5, 5.5, 0.05),
+                 lane_index=rng.choice([0, 1, 2, 2.5, 3.5, 9]), lane_count=rng.choice([1, 3, 4, 0, 12]))
+        r = Request(direction=rng.randint(0, 2), has_end=rng.randint(0, 1), dist_to_end=val(0, 5000, 0.1),
+                    time_to_end=val(0, 600, 0.2), mandatory=rng.randint(0, 1), lane_ends=rng.randint(0, 1))
+        objs = [Obj(id=rng.randint(1, 300), rel_s=val(-250, 250, 0.04), rel_d=val(-20, 20, 0.04),
+                    rel_vs=val(-70, 70, 0.04), rel_vd=val(-10, 10, 0.04), accel=val(-15, 15, 0.04),
+                    length=val(0.5, 30, 0.1), width=val(0.3, 4, 0.1), heading=val(-2, 2, 0.004),
+                    behaviour=rng.randint(0, 2)) for _ in range(rng.choice([0, 1, 5, 32, 40]))]
+        ticks.append((h, r, objs))
+    ref, want_answers = FrameSource(), []
+    want_frames = [ref.tick_frames(k, h, r, o) for k, (h, r, o) in enumerate(ticks)]
+    bus = inproc.InprocBus()
+    try:
+        for k, frames in enumerate(want_frames):
+            bus.send_frames(frames, k * 0.02)
+            want_answers.append(_drain(bus))
+    finally:
+        bus.shutdown()
+    src = FrameSource()
+    bus = inproc.InprocBus()
+    try:
+        bus.pack_layouts(src.packers())
+        for k, (h, r, o) in enumerate(ticks):
+            seq, vals = src.tick_values(k, h, r, o)
+            bus.send_values(seq, vals)
+            assert bus.last_packed_frames() == want_frames[k], k
+            assert _drain(bus) == want_answers[k], k
+        assert src.enc.saturated == ref.enc.saturated and sum(src.enc.saturated.values()) > 100
+        assert (src.obj_cycle, src.overflows, src.objects_cut) == (ref.obj_cycle, ref.overflows, ref.objects_cut)
+        seq, vals = src.tick_values(1, Host(accel=math.nan), Request(), [])
+        with pytest.raises(EncodeError, match="HOST_MOTION.Accel = nan: not a finite number"):
+            bus.send_values(seq, vals)
+    finally:
+        bus.shutdown()
+
+
+def test_wait_frames_only_decodes_the_messages_asked_for() -> None:
+    """wait_frames(only=...) on the in-process ECU's answers: the messages asked for equal
+    the full answer's, nothing else is decoded, a slow tick still ends on its last pattern
+    group, and a bad CRC is still a LoopError."""
+    from lcptools import loop
+    from lcptools.frames import FrameSource, Host, Request
+
+    only = frozenset({"LCP_COMMAND", "LCP_STATUS"})
+    answers = []
+    src = FrameSource()
+    bus = inproc.InprocBus()
+    try:
+        bus.pack_layouts(src.packers())
+        for k in range(12):
+            seq, vals = src.tick_values(k, Host(speed=20.0 + k), Request(direction=1), [])
+            bus.send_values(seq, vals)
+            answers.append(_drain(bus))
+    finally:
+        bus.shutdown()
+
+    class Frames:  # the recorded answers as a bus that has them at once
+        answers_at_once = True
+
+        def __init__(self, frames: list[tuple[int, bytes]]) -> None:
+            self.frames = list(frames)
+
+        def recv_frame(self, timeout: float | None = None) -> tuple[int, bytes] | None:
+            return self.frames.pop(0) if self.frames else None
+
+    for k, frames in enumerate(answers):
+        full = loop.wait_frames(Frames(frames), k, 1.0)
+        b = Frames(frames + [(0x7FF, bytes(8))])
+        part = loop.wait_frames(b, k, 1.0, only=only)
+        assert b.frames == [(0x7FF, bytes(8))], k  # the answer ended where the full one does
+        kept = only | {"LCP_STATUS2", "pattern"}  # LCP_STATUS2 and the pattern end an answer
+        assert {n: part[n] for n in kept} == {n: full[n] for n in kept}
+        assert set(part) == kept | {"preview"} and not part["preview"]
+        if k % loop.SLOW_EVERY == 0:
+            assert len(full["preview"]) > 0 and "LCP_DIAG" in full and loop.PATTERN_GROUPS - 1 in part["pattern"]
+    status2 = database_id("LCP_STATUS2")
+    bad = [(fid, bytes([d[0] ^ 1]) + d[1:]) if fid == status2 else (fid, d) for fid, d in answers[0]]
+    with pytest.raises(loop.LoopError, match="bad CRC from lcp-ecu on LCP_STATUS2"):
+        loop.wait_frames(Frames(bad), 0, 1.0, only=only)
+
+
+def database_id(name: str) -> int:
+    from lcptools.dbc import database
+
+    return int(database().get_message_by_name(name).frame_id)
+
+
+def _drain(bus: inproc.InprocBus) -> list[tuple[int, bytes]]:
+    out = []
+    fr = bus.recv_frame(0)
+    while fr is not None:
+        out.append(fr)
+        fr = bus.recv_frame(0)
+    return out
+
+
 def _nan_equal(a: Any, b: Any) -> bool:
     """Equality where nan equals nan (rows carry nan for signals not sent)."""
     if isinstance(a, float) and isinstance(b, float):

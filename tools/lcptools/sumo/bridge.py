@@ -29,6 +29,7 @@ from typing import Any, Callable
 import can
 
 from lcptools import faultinject, loop
+from lcptools.inproc import InprocBus
 from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.secoc import Signer
@@ -253,6 +254,9 @@ def request_frame(world: SumoWorld, h: HostState, direction: int) -> Request:
                    lane_ends=lane_ends)
 
 
+#: lcp-ecu's messages a tick's row reads.
+_READ = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"})
+
 #: The request of a tick without LC_REQUEST (FrameSource.tick_frames reads it only on its cycle).
 _NO_REQUEST = Request()
 
@@ -331,8 +335,14 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             ep.rows = []
             signer = Signer.from_file(secoc_key) if driver == "lcp" and secoc_key else None
             src = FrameSource(signer=signer)  # set-up (its layouts compiled), as the bus: before the clock
+            # The in-process core packs the frames itself from their values (InprocBus.send_values:
+            # the same bytes); the frames as bytes are needed only to change, watch or record
+            # them (a RecordingBus around it is not an InprocBus).
+            packed = isinstance(bus, InprocBus) and world.faults.empty and observer is None and signer is None
+            if packed:
+                bus.pack_layouts(src.packers())
             t0 = time.monotonic()
-            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src)
+            _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src, packed)
             ep.wall_s = time.monotonic() - t0
         finally:
             if bus is not None:
@@ -344,7 +354,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
 
 def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str, Veh], host: HostState,
           bus: Any, n_ticks: int, timeout_s: float, progress: Callable[[int, int], None] | None,
-          keep_rows: bool, observer: Observer | None, src: FrameSource) -> None:
+          keep_rows: bool, observer: Observer | None, src: FrameSource, packed: bool = False) -> None:
     dt = tick_s()
     road = world.road
     idmap = IdMap()
@@ -358,6 +368,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # lcp-ecu on binary pipes (StreamBus(binary=True)): a tick's frames in one write and
     # (id, payload) pairs both ways; any other bus gets one can.Message per frame.
     batched = bus is not None and getattr(bus, "binary", False)
+    # packed: the bus packs the frames from their values (run_episode set its layouts up)
+    assert not packed or (batched and inject is None and observer is None and src.signer is None)
     host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
     for k in range(n_ticks):
         t = k * dt
@@ -373,24 +385,35 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 objs, req = objects(host, vehs, idmap, slots), request_frame(world, host, direction)
             else:
                 objs, req = [], _NO_REQUEST
-            frames = src.tick_frames(k, host_frame(world, host), req, objs)
-            if inject is not None:
-                frames = inject(k, frames, src)
+            if packed:
+                seq, vals = src.tick_values(k, host_frame(world, host), req, objs)
 
-            if batched:
-                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                    bus.send_frames(frames, k * dt)
+                def send_tick(k: int = k) -> None:  # a resend: the same frames, byte for byte
+                    bus.send_frames(bus.last_packed_frames(), k * dt)
+
+                t_ecu = time.perf_counter()
+                bus.send_values(seq, vals)
             else:
-                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                    for fid, data in frames:
-                        bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=k * dt))
+                frames = src.tick_frames(k, host_frame(world, host), req, objs)
+                if inject is not None:
+                    frames = inject(k, frames, src)
+                if batched:
+                    def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                        bus.send_frames(frames, k * dt)
+                else:
+                    def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
+                        for fid, data in frames:
+                            bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False,
+                                                 timestamp=k * dt))
 
-            t_ecu = time.perf_counter()
-            send_tick()
+                t_ecu = time.perf_counter()
+                send_tick()
             if observer is not None:
                 observer(k, ls, host, frames, idmap.ids)
-            out = (loop.wait_frames if batched else loop.wait_outputs)(bus, k, timeout_s, resend=send_tick,
-                                                                      stats=ep.stats)
+            if batched:  # the messages the bridge reads; the others are only checked
+                out = loop.wait_frames(bus, k, timeout_s, resend=send_tick, stats=ep.stats, only=_READ)
+            else:
+                out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
             ep.ecu_s += time.perf_counter() - t_ecu
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
