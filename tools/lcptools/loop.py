@@ -122,7 +122,7 @@ _ENDS = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2", "LCP_PATTERN"})
 def _taker(only: frozenset[str]) -> Callable[[dict[str, Any], int, int, bytes, bool], bool]:
     """_take for wait_frames(only=...): lcp-ecu's unprotected 8-byte frames outside `only`
     and _ENDS (the messages that end an answer) are passed over, not decoded."""
-    skip = set()
+    skip: set[int] = set()
     for m in database().messages:
         lay = _rx_fast(m.frame_id)
         if lay is not None and m.name not in only and m.name not in _ENDS and lay[1] is None and lay[2] is not None:

@@ -339,7 +339,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             # the same bytes); the frames as bytes are needed only to change, watch or record
             # them (a RecordingBus around it is not an InprocBus).
             packed = isinstance(bus, InprocBus) and world.faults.empty and observer is None and signer is None
-            if packed:
+            if packed and isinstance(bus, InprocBus):
                 bus.pack_layouts(src.packers())
             t0 = time.monotonic()
             _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src, packed)
@@ -388,7 +388,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
             if packed:
                 seq, vals = src.tick_values(k, host_frame(world, host), req, objs)
 
-                def send_tick(k: int = k) -> None:  # a resend: the same frames, byte for byte
+                # a resend: the same frames, byte for byte (frames: the variants' signature)
+                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
                     bus.send_frames(bus.last_packed_frames(), k * dt)
 
                 t_ecu = time.perf_counter()
