@@ -114,6 +114,9 @@ static void lane_vehicle_at(const lcp_prediction_t *preds, const lcp_fb_lane_t *
  * (squeezing past a car diagonally is not a lane change anyone expects). */
 static int gap_vehicles_at(const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, unsigned m, gap3_t *g)
 {
+    if (m > 2u) {
+        return 0; /* the three times only: now, the crossing, the end */
+    }
     g->fi[m] = -1;
     g->li[m] = -1;
     g->f_s[m] = -LCP_FAR_M;

@@ -109,6 +109,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
                     const lcp_host_traj_t *traj, lcp_real_t T, unsigned it, lat_order_t *ord, lcp_real_t *fb,
                     lcp_fb_out_t *fo, lcp_lat_result_t *res)
 {
+    lcp_scene_t *scene = pb->scene; /* sampled into as checked (the problem itself is const) */
     lcp_fb_end_t *e = &ord->end[it];
     if (!e->filled) {
         lcp_fb_end_fill(cfg, traj, T, pb->preds, lane, pb->leader_brake_max_mps2, e);
@@ -135,7 +136,7 @@ static int feasible(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, uint64
                response_rejects(cfg, pb, traj, T, fo->follower)) {
         res->rejected_follower = 1;
         veto = LCP_VETO_FOLLOWER_RESPONSE;
-    } else if (lcp_lat_conflict(cfg, pb->scene, pb->preds, pb->scene->n, mask, traj, T, pb->extra_margin_m,
+    } else if (lcp_lat_conflict(cfg, scene, pb->preds, scene->n, mask, traj, T, pb->extra_margin_m,
                                 lcp_check_horizon_s(cfg, pb->check, T), lcp_check_ics_decel_mps2(cfg, pb->check))) {
         veto = LCP_VETO_CONFLICT;
     }

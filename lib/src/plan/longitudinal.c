@@ -119,6 +119,7 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
     if (cfg == NULL || pb == NULL || res == NULL || pb->scene == NULL) {
         return LCP_ERR_NULL;
     }
+    lcp_scene_t *scene = pb->scene; /* sampled into as checked (the problem itself is const) */
     lcp_err_t first_err = LCP_OK;
     lcp_cand_t c[LCP_MAX_LON_T * LCP_MAX_LON_V];
     unsigned nc = 0;
@@ -126,10 +127,8 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
     int kmax = (int)cfg->lon_dv_count;
     memset(res, 0, sizeof *res);
     /* the envelope, or the problem's own floor when it is set (and stricter) */
-    lcp_real_t a_lo = -cfg->decel_max_mps2;
-    if (pb->a_floor_mps2 < LCP_R(0.0)) {
-        a_lo = lcp_fmax(pb->a_floor_mps2, -cfg->decel_max_mps2);
-    }
+    const lcp_real_t a_lo = pb->a_floor_mps2 < LCP_R(0.0) ? lcp_fmax(pb->a_floor_mps2, -cfg->decel_max_mps2)
+                                                         : -cfg->decel_max_mps2;
     for (unsigned it = 0; it < nt; ++it) {
         gap_at_t g;
         gap_at(pb, cfg->lon_t_min_s + cfg->lon_t_step_s * (lcp_real_t)it, &g); /* build's T */
@@ -178,7 +177,7 @@ lcp_err_t lcp_lon_plan(const lcp_config_t *cfg, const lcp_lon_problem_t *pb, int
          * its followers' job to them (the state table already forbids decelerating with
          * the own back cell occupied). */
         const lcp_check_t chk = {pb->own_lane_mask, cfg->start_margin_m, LCP_R(0.0)};
-        if (lcp_scene_collides(pb->scene, &h, LCP_R(0.0), T, &chk, NULL)) {
+        if (lcp_scene_collides(scene, &h, LCP_R(0.0), T, &chk, NULL)) {
             continue;
         }
         res->feasible++;
