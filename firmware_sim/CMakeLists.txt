@@ -24,7 +24,7 @@ if(NOT CMAKE_CROSSCOMPILING AND NOT LCP_FUZZ AND LCP_SANITIZE STREQUAL "none" AN
   # mbedTLS's static archive is not position-independent: its shared library comes first,
   # so no member of the archive is linked in.
   find_library(MBEDCRYPTO_SHARED NAMES libmbedcrypto.so REQUIRED)
-  add_library(lcp_ecu_inproc SHARED inproc.c)
+  add_library(lcp_ecu_inproc SHARED inproc.c inproc_answer.c)
   target_link_libraries(lcp_ecu_inproc PRIVATE ${MBEDCRYPTO_SHARED} lcp_ecu_core lcp_flags)
   # PIE objects address their own globals PC-relative; -Bsymbolic binds them inside the
   # library (nothing outside may interpose them), which is what makes that valid here.

@@ -16,6 +16,7 @@
 #include "config_file.h"
 #include "ecu.h"
 #include "inproc.h"
+#include "inproc_answer.h"
 #include "transport.h"
 
 static lcp_ecu_t s_ecu;
@@ -24,13 +25,15 @@ static uint64_t s_period_us;
 static uint32_t s_last_sync;
 static int s_have_sync;
 static unsigned s_last_n;
+/* The E2E CRC-8 table (lcp_inproc_pack_crc): packed frames and the answer's checks. */
+static uint8_t s_crc8[256];
 static uint64_t s_last_t_us;
 /* What lcp-ecu prints at start (the key in use), given back with the summary. */
 static char s_start_note[LCP_CONFIG_PATH_MAX + 96];
 
 int lcp_inproc_version(void)
 {
-    return 2;
+    return 3;
 }
 
 int lcp_inproc_open(const char *config, char *msg, size_t msg_len)
@@ -93,6 +96,7 @@ int lcp_inproc_open(const char *config, char *msg, size_t msg_len)
     s_have_sync = 0;
     s_last_n = 0;
     s_last_t_us = 0;
+    lcp_inproc_answer_reset();
     s_open = 1;
     return 0;
 }
@@ -107,6 +111,7 @@ static size_t emit(const lcp_tx_frame_t *f, unsigned n, uint64_t t_us, uint8_t *
         fr.dlc = 8;
         memcpy(fr.data, f[i].data, 8);
         lcp_bin_encode(out + at * LCP_BIN_RECORD_BYTES, t_us, &fr);
+        lcp_inproc_answer_frame(fr.id, fr.data, s_crc8);
         s_ecu.frames_out++;
     }
     return at;
@@ -185,7 +190,6 @@ typedef struct {
 
 static pack_layout_t s_lay[LCP_INPROC_PACK_LAYOUTS];
 static unsigned s_nlay;
-static uint8_t s_crc8[256];
 
 void lcp_inproc_pack_crc(const uint8_t table[256])
 {

@@ -11,7 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/** @return the ABI version of these functions (2); the loader checks it. */
+/** @return the ABI version of these functions (3); the loader checks it. */
 int lcp_inproc_version(void);
 
 /**
@@ -64,6 +64,37 @@ int lcp_inproc_pack_layout(unsigned idx, uint32_t frame_id, int data_id, unsigne
  */
 long lcp_inproc_pack_feed(const uint16_t *msgs, size_t nmsg, const double *vals, size_t nvals, uint8_t *payloads,
                           uint8_t *out, size_t cap, uint32_t *sat, size_t sat_cap, size_t *n_sat);
+
+/** Message layouts of the decoded answer (indices 0..LCP_INPROC_ANSWER_LAYOUTS-1). */
+#define LCP_INPROC_ANSWER_LAYOUTS 16
+/** Most signals an answer layout carries. */
+#define LCP_INPROC_ANSWER_SIGNALS 16
+
+/**
+ * Define answer layout idx: every frame frame_id the ECU sends from now on is decoded into
+ * nsig physical values (the caller's order: start bit, length <= 53, signed (two's
+ * complement), linear (raw * scale + offset) or the raw value), as lcptools.fastcodec's
+ * unpackers decode it; data_id >= 0 checks its E2E CRC-8 first (the table of
+ * lcp_inproc_pack_crc), a frame that fails is marked bad and not decoded. nsig = 0 with a
+ * data_id only checks. One layout per frame id.
+ * @return 0, or -1 when idx, nsig, a signal's bits or a repeated frame id are out of range.
+ */
+int lcp_inproc_answer_layout(unsigned idx, uint32_t frame_id, int data_id, unsigned nsig, const uint8_t *start,
+                             const uint8_t *length, const uint8_t *is_signed, const uint8_t *linear,
+                             const double *scale, const double *offset);
+
+/** Forget every answer layout, value and mark (lcp_inproc_open does it too). */
+void lcp_inproc_answer_reset(void);
+
+/**
+ * The answer decoded since the last call (a frame sent twice: its last values): the
+ * values of layouts 0, 1, ... in order, each layout's nsig of them (the first nvals into
+ * vals); *bad gets bit i set when a frame of layout i failed its CRC check. Both marks
+ * are cleared.
+ * @return the mask of the layouts whose frame was sent (bit i: layout i).
+ * Cost: O(values); no allocation.
+ */
+long lcp_inproc_answer(double *vals, size_t nvals, uint32_t *bad);
 
 /** Stop: lcp-ecu's exit summary (and its start note on SecOC) into buf[len], NUL-terminated. */
 void lcp_inproc_close(char *buf, size_t len);

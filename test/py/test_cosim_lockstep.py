@@ -204,6 +204,72 @@ def test_wait_frames_only_decodes_the_messages_asked_for() -> None:
         loop.wait_frames(Frames(bad), 0, 1.0, only=only)
 
 
+def test_the_answer_decoded_in_process_equals_its_frames_decoded() -> None:
+    """loop.decode_answers / answer_of (the answer decoded inside the in-process ECU, as
+    the co-simulation reads it) against wait_frames(only=...) on the frames of the same
+    ticks in a second run: the same messages with the same keys, values and types (ints
+    as ints, floats to the last bit) on 150 ticks with traffic around the host, slow
+    ticks included; a frame failing its CRC check is a LoopError naming its message."""
+    import dataclasses
+    import random
+
+    from lcptools import loop
+    from lcptools.fastcodec import layout
+    from lcptools.frames import FrameSource, Host, Obj, Request
+
+    only = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2"})
+    rng = random.Random(7)
+    ticks = []
+    for k in range(150):
+        objs = [Obj(id=i + 1, rel_s=rng.uniform(-60, 60), rel_d=rng.choice([-3.5, 0.0, 3.5]) + rng.uniform(-0.3, 0.3),
+                    rel_vs=rng.uniform(-4, 4), rel_vd=rng.uniform(-0.3, 0.3), accel=rng.uniform(-1, 1),
+                    length=4.5, width=1.8, heading=0.0, behaviour=rng.randint(0, 2)) for i in range(rng.randint(0, 12))]
+        ticks.append((Host(speed=25.0 + 0.02 * k, lane_width=3.5, lane_index=1, lane_count=3),
+                      Request(direction=1 if k > 20 else 0), objs))
+
+    def run(decoded: bool) -> list[dict[str, Any]]:
+        src, out = FrameSource(), []
+        bus = inproc.InprocBus()
+        try:
+            bus.pack_layouts(src.packers())
+            if decoded:
+                loop.decode_answers(bus, only)
+            for k, (h, r, o) in enumerate(ticks):
+                bus.send_values(*src.tick_values(k, h, r, o if k % src.slow_every == 0 else []))
+                out.append(loop.answer_of(bus, k) if decoded else loop.wait_frames(bus, k, 1.0, only=only))
+        finally:
+            bus.shutdown()
+        return out
+
+    frames, decoded = run(False), run(True)
+    slow = 0
+    for k, (a, b) in enumerate(zip(frames, decoded)):
+        for n in only:
+            assert repr(b[n]) == repr(a[n]), (k, n)  # repr: types and every float digit
+        if k % loop.SLOW_EVERY == 0:
+            slow += 1
+            assert loop.PATTERN_GROUPS - 1 in b["pattern"] and loop.PATTERN_GROUPS - 1 in a["pattern"]
+    assert slow >= 10 and len({a["LCP_COMMAND"]["TargetAccel"] for a in frames}) > 20
+
+    # The check itself: a layout whose data id is not the message's fails every frame.
+    src = FrameSource()
+    bus = inproc.InprocBus()
+    try:
+        bus.pack_layouts(src.packers())
+        lay = layout("LCP_STATUS2")
+        assert lay.data_id is not None
+        bus.answer_layouts([layout("LCP_COMMAND"), layout("LCP_STATUS"), dataclasses.replace(lay, data_id=lay.data_id ^ 1)])
+        bus.send_values(*src.tick_values(0, Host(speed=20.0), Request(), []))
+        with pytest.raises(loop.LoopError, match="tick 0: bad CRC from lcp-ecu on LCP_STATUS2"):
+            loop.answer_of(bus, 0)
+        bus.answer_layouts([layout("LCP_COMMAND"), layout("LCP_STATUS")])  # replaces the three
+        bus.send_values(*src.tick_values(1, Host(speed=20.0), Request(), []))
+        with pytest.raises(loop.LoopError, match=r"tick 1: no answer from lcp-ecu \(got \['LCP_COMMAND', 'LCP_STATUS'\]\)"):
+            loop.answer_of(bus, 1)
+    finally:
+        bus.shutdown()
+
+
 def database_id(name: str) -> int:
     from lcptools.dbc import database
 

@@ -18,18 +18,18 @@ import collections
 import ctypes
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import can
 
 from lcptools.streambus import BIN_EFF, BIN_ERR, BIN_RECORD, BIN_RTR, SIM_SYNC_ID
 
 if TYPE_CHECKING:
-    from lcptools.fastcodec import Packer
+    from lcptools.fastcodec import Layout, Packer
 
 #: Most frames lcp-ecu answers one SIM_SYNC with (firmware_sim/tx.h LCP_TX_MAX_FRAMES is below).
 _OUT_PER_SYNC = 64
-_ABI_VERSION = 2
+_ABI_VERSION = 3
 #: Saturated values the C side names per packed call (a tick has fewer values than this).
 _SAT_CAP = 1024
 
@@ -73,6 +73,13 @@ def _load(path: Path) -> Any:
                                          ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p,
                                          ctypes.c_size_t, ctypes.c_void_p]
     lib.lcp_inproc_pack_feed.restype = ctypes.c_long
+    lib.lcp_inproc_answer_layout.argtypes = [ctypes.c_uint, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint] + \
+        [ctypes.c_char_p] * 4 + [ctypes.POINTER(ctypes.c_double)] * 2
+    lib.lcp_inproc_answer_layout.restype = ctypes.c_int
+    lib.lcp_inproc_answer.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
+    lib.lcp_inproc_answer.restype = ctypes.c_long
+    lib.lcp_inproc_answer_reset.argtypes = []
+    lib.lcp_inproc_answer_reset.restype = None
     lib.lcp_inproc_close.argtypes = [ctypes.c_char_p, ctypes.c_size_t]
     lib.lcp_inproc_close.restype = None
     _open_lib = lib
@@ -99,6 +106,7 @@ class InprocBus(can.BusABC):
         self._packers: list[Packer] = []
         self._seq_arrays: dict[tuple[int, ...], tuple[array.array, int, int]] = {}
         self._last_seq: tuple[int, ...] = ()
+        self._answer: list[tuple[str, Callable[[Any], dict[str, Any]] | None]] = []
         self.channel_info = f"lcp-ecu in-process ({path})"
         self.stderr_text = ""
         super().__init__(channel=channel, **kwargs)
@@ -187,8 +195,72 @@ class InprocBus(can.BusABC):
             for v in self._sat[:min(self._n_sat.value, _SAT_CAP)]:
                 pk, i = self._value_owner(seq, v)
                 pk.saturated(i)
+        if self._answer:
+            return  # the answer is read decoded (answer()), not as frames
         self._frames.extend([(fid, payload[:dlc]) for _t, fid, dlc, _f, _r, payload
                              in BIN_RECORD.iter_unpack(ctypes.string_at(self._out, n * BIN_RECORD.size))])
+
+    def answer_layouts(self, layouts: Sequence[Layout], check_only: Sequence[Layout] = ()) -> None:
+        """Let the ECU's side decode its answer (answer()): from now on every frame it sends
+        of a message of `layouts` is decoded into that message's values, as
+        fastcodec.checked_unpacker decodes it (the same keys, values and types), and the E2E
+        CRC of those and of the protected messages of `check_only` is checked; the frames
+        of send_values are then not kept as records (recv_frame gets none of them)."""
+        from lcptools.fastcodec import _LINEAR
+
+        all_ = [(lay, True) for lay in layouts] + [(lay, False) for lay in check_only if lay.data_id is not None]
+        if len(all_) > 16:
+            raise InprocError(f"{len(all_)} answer layouts: the in-process ECU decodes at most 16")
+        answer: list[tuple[str, Callable[[Any], dict[str, Any]] | None]] = []
+        at = 0
+        self._lib.lcp_inproc_answer_reset()  # these layouts replace any defined before
+        self._answer = []
+        for i, (lay, read) in enumerate(all_):
+            sigs = lay.signals if read else ()
+            n = len(sigs)
+            dbl = lambda xs: (ctypes.c_double * max(1, n))(*[float(x) for x in xs])  # noqa: E731
+            if self._lib.lcp_inproc_answer_layout(
+                    i, lay.frame_id, -1 if lay.data_id is None else lay.data_id, n,
+                    bytes(s.start for s in sigs), bytes(s.mask.bit_length() for s in sigs),
+                    bytes(int(s.sign_bit != 0) for s in sigs), bytes(int(s.kind == _LINEAR) for s in sigs),
+                    dbl(s.scale for s in sigs), dbl(s.offset for s in sigs)) != 0:
+                raise InprocError(f"{lay.name}: no answer layout for it in the in-process ECU")
+            if not read:
+                answer.append((lay.name, None))
+                continue
+            # value k as the unpacker gives it: an int where raw * scale + offset is one
+            # (identity, or integer scale and offset), else the float
+            items = []
+            for k, s in enumerate(sigs):
+                is_int = s.kind != _LINEAR or (isinstance(s.scale, int) and isinstance(s.offset, int))
+                items.append(f"{s.name!r}: " + (f"int(a[{at + k}])" if is_int else f"a[{at + k}]"))
+            env: dict[str, Any] = {}
+            exec(f"def build(a): return {{{', '.join(items)}}}", env)  # noqa: S102 - our own layout constants
+            answer.append((lay.name, env["build"]))
+            at += n
+        self._ans = (ctypes.c_double * max(1, at))()
+        self._ans_view = memoryview(self._ans).cast("B").cast("d")
+        self._ans_bad = ctypes.c_uint32(0)
+        self._ans_addr = (ctypes.addressof(self._ans), at, ctypes.addressof(self._ans_bad))
+        self._answer = answer
+
+    def answer(self) -> tuple[dict[str, dict[str, Any]], list[str]]:
+        """What the ECU sent since the last call, decoded (answer_layouts): {message: its
+        values} of the messages read (a message sent twice: its last frame), and the
+        messages of which a frame failed its CRC check (not decoded then)."""
+        if self._closed:
+            raise InprocError("the in-process ECU is closed")
+        seen = self._lib.lcp_inproc_answer(*self._ans_addr)
+        bad = self._ans_bad.value
+        got: dict[str, dict[str, Any]] = {}
+        failed: list[str] = []
+        a = self._ans_view
+        for i, (name, build) in enumerate(self._answer):
+            if bad >> i & 1:
+                failed.append(name)
+            elif build is not None and seen >> i & 1:
+                got[name] = build(a)
+        return got, failed
 
     def last_packed_frames(self) -> list[tuple[int, bytes]]:
         """The frames of the last send_values, (id, payload) byte for byte (a resend)."""

@@ -114,6 +114,40 @@ def wait_frames(bus: Any, tick: int, timeout_s: float, resend: Callable[[], None
     return _wait_frames(bus, tick, timeout_s, resend, stats, got, _take if only is None else _taker(only))
 
 
+def decode_answers(bus: Any, only: frozenset[str]) -> None:
+    """Let an in-process ECU (lcptools.inproc.InprocBus) decode its answers itself, for
+    answer_of: the messages of `only` and the ones that end an answer are decoded there,
+    every E2E-protected message of lcp-ecu is CRC-checked there."""
+    from lcptools.fastcodec import layout
+
+    read = sorted(set(only) | _ENDS)
+    msgs = [m for m in database().messages if m.senders == ["LCP_ECU"]]
+    bus.answer_layouts([layout(n) for n in read],
+                       check_only=[layout(m.name) for m in msgs if m.name not in read and data_id(m) is not None])
+
+
+def answer_of(bus: Any, tick: int) -> dict[str, Any]:
+    """wait_frames(only=...) for a bus set up by decode_answers: the whole answer is there
+    when the tick's frames went in (nothing to wait for), read decoded, with the same
+    checks: a frame that fails its CRC, a STATUS2 of another tick, a message missing."""
+    got: dict[str, Any] = {"preview": {}, "pattern": {}}
+    dec, bad = bus.answer()
+    if bad:
+        raise LoopError(f"tick {tick}: bad CRC from lcp-ecu on {bad[0]}")
+    got.update(dec)
+    pat = got.pop("LCP_PATTERN", None)
+    if pat is not None:
+        got["pattern"][int(pat["Group"])] = pat  # the last group sent (they go out in order)
+    if "LCP_STATUS2" in got and got["LCP_STATUS2"]["Tick"] != tick:
+        raise LoopError(f"tick {tick}: lcp-ecu answered for tick {got['LCP_STATUS2']['Tick']}")
+    slow = tick % SLOW_EVERY == 0
+    if not all(k in got for k in ("LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2")) \
+            or (slow and PATTERN_GROUPS - 1 not in got["pattern"]):
+        raise LoopError(f"tick {tick}: no answer from lcp-ecu "
+                        f"(got {sorted(k for k in got if k not in ('preview', 'pattern'))})")
+    return got
+
+
 #: The messages _take needs to tell that a tick's answer is complete.
 _ENDS = frozenset({"LCP_COMMAND", "LCP_STATUS", "LCP_STATUS2", "LCP_PATTERN"})
 

@@ -341,6 +341,7 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             packed = isinstance(bus, InprocBus) and world.faults.empty and observer is None and signer is None
             if packed and isinstance(bus, InprocBus):
                 bus.pack_layouts(src.packers())
+                loop.decode_answers(bus, _READ)
             t0 = time.monotonic()
             _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src, packed)
             ep.wall_s = time.monotonic() - t0
@@ -387,11 +388,6 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 objs, req = [], _NO_REQUEST
             if packed:
                 seq, vals = src.tick_values(k, host_frame(world, host), req, objs)
-
-                # a resend: the same frames, byte for byte (frames: the variants' signature)
-                def send_tick(frames: list[tuple[int, bytes]] = frames, k: int = k) -> None:
-                    bus.send_frames(bus.last_packed_frames(), k * dt)
-
                 t_ecu = time.perf_counter()
                 bus.send_values(seq, vals)
             else:
@@ -411,7 +407,9 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
                 send_tick()
             if observer is not None:
                 observer(k, ls, host, frames, idmap.ids)
-            if batched:  # the messages the bridge reads; the others are only checked
+            if packed:  # decoded where it is sent; nothing to wait for
+                out = loop.answer_of(bus, k)
+            elif batched:  # the messages the bridge reads; the others are only checked
                 out = loop.wait_frames(bus, k, timeout_s, resend=send_tick, stats=ep.stats, only=_READ)
             else:
                 out = loop.wait_outputs(bus, k, timeout_s, resend=send_tick, stats=ep.stats)
