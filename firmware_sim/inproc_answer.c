@@ -23,11 +23,11 @@ typedef struct {
     double offset[LCP_INPROC_ANSWER_SIGNALS];
 } answer_layout_t;
 
-static answer_layout_t s_lay[LCP_INPROC_ANSWER_LAYOUTS];
-static unsigned s_nlay;
-static double s_vals[LCP_INPROC_ANSWER_LAYOUTS][LCP_INPROC_ANSWER_SIGNALS];
-static uint32_t s_seen; /* bit i: layout i's frame was sent since the last lcp_inproc_answer */
-static uint32_t s_bad;  /* bit i: ... and one of them failed its CRC check */
+static answer_layout_t s_ans_lay[LCP_INPROC_ANSWER_LAYOUTS];
+static unsigned s_ans_nlay;
+static double s_ans_vals[LCP_INPROC_ANSWER_LAYOUTS][LCP_INPROC_ANSWER_SIGNALS];
+static uint32_t s_ans_seen; /* bit i: layout i's frame was sent since the last lcp_inproc_answer */
+static uint32_t s_ans_bad;  /* bit i: ... and one of them failed its CRC check */
 
 #if LCP_INPROC_ANSWER_LAYOUTS > 32
 #error "LCP_INPROC_ANSWER_LAYOUTS: the seen and bad masks are 32-bit"
@@ -35,11 +35,11 @@ static uint32_t s_bad;  /* bit i: ... and one of them failed its CRC check */
 
 void lcp_inproc_answer_reset(void)
 {
-    memset(s_lay, 0, sizeof s_lay);
-    memset(s_vals, 0, sizeof s_vals);
-    s_nlay = 0;
-    s_seen = 0;
-    s_bad = 0;
+    memset(s_ans_lay, 0, sizeof s_ans_lay);
+    memset(s_ans_vals, 0, sizeof s_ans_vals);
+    s_ans_nlay = 0;
+    s_ans_seen = 0;
+    s_ans_bad = 0;
 }
 
 int lcp_inproc_answer_layout(unsigned idx, uint32_t frame_id, int data_id, unsigned nsig, const uint8_t *start,
@@ -49,12 +49,12 @@ int lcp_inproc_answer_layout(unsigned idx, uint32_t frame_id, int data_id, unsig
     if (idx >= LCP_INPROC_ANSWER_LAYOUTS || nsig > LCP_INPROC_ANSWER_SIGNALS || data_id > 0xFFFF) {
         return -1;
     }
-    for (unsigned k = 0; k < s_nlay; ++k) {
-        if (k != idx && s_lay[k].used && s_lay[k].frame_id == frame_id) {
+    for (unsigned k = 0; k < s_ans_nlay; ++k) {
+        if (k != idx && s_ans_lay[k].used && s_ans_lay[k].frame_id == frame_id) {
             return -1; /* one layout per frame id */
         }
     }
-    answer_layout_t *l = &s_lay[idx];
+    answer_layout_t *l = &s_ans_lay[idx];
     memset(l, 0, sizeof *l);
     l->frame_id = frame_id;
     l->data_id = data_id;
@@ -73,8 +73,8 @@ int lcp_inproc_answer_layout(unsigned idx, uint32_t frame_id, int data_id, unsig
     }
     l->nsig = nsig;
     l->used = 1;
-    if (idx >= s_nlay) {
-        s_nlay = idx + 1u;
+    if (idx >= s_ans_nlay) {
+        s_ans_nlay = idx + 1u;
     }
     return 0;
 }
@@ -92,29 +92,30 @@ static int crc_ok(unsigned did, const uint8_t data[8], const uint8_t crc8[256])
 
 void lcp_inproc_answer_frame(uint32_t id, const uint8_t data[8], const uint8_t crc8[256])
 {
-    for (unsigned k = 0; k < s_nlay; ++k) {
-        const answer_layout_t *l = &s_lay[k];
+    for (unsigned k = 0; k < s_ans_nlay; ++k) {
+        const answer_layout_t *l = &s_ans_lay[k];
         if (!l->used || l->frame_id != id) {
             continue;
         }
-        s_seen |= 1u << k;
+        s_ans_seen |= 1u << k;
         if (l->data_id >= 0 && !crc_ok((unsigned)l->data_id, data, crc8)) {
-            s_bad |= 1u << k;
+            s_ans_bad |= 1u << k;
             return;
         }
         uint64_t w = 0;
-        for (unsigned b = 8u; b-- > 0u;) {
-            w = (w << 8) | data[b];
+        for (unsigned b = 0; b < 8u; ++b) {
+            unsigned shift = 8u * b;
+            w |= (uint64_t)data[b] << shift;
         }
         for (unsigned i = 0; i < l->nsig; ++i) {
             uint64_t mask = ((uint64_t)1 << l->length[i]) - 1u;
             uint64_t u = (w >> l->start[i]) & mask;
             int64_t raw = (int64_t)u;
-            if (l->is_signed[i] && (u >> (l->length[i] - 1u)) != 0u) {
-                raw = (int64_t)u - ((int64_t)1 << l->length[i]);
+            if (l->is_signed[i] != 0u && (u >> (l->length[i] - 1u)) != 0u) {
+                raw = -(int64_t)(((uint64_t)1 << l->length[i]) - u); /* u - 2^length, two's complement */
             }
             double r = (double)raw;
-            s_vals[k][i] = l->linear[i] ? r * l->scale[i] + l->offset[i] : r;
+            s_ans_vals[k][i] = l->linear[i] != 0u ? r * l->scale[i] + l->offset[i] : r;
         }
         return;
     }
@@ -123,14 +124,14 @@ void lcp_inproc_answer_frame(uint32_t id, const uint8_t data[8], const uint8_t c
 long lcp_inproc_answer(double *vals, size_t nvals, uint32_t *bad)
 {
     size_t at = 0;
-    for (unsigned k = 0; k < s_nlay && at < nvals; ++k) {
-        for (unsigned i = 0; i < s_lay[k].nsig && at < nvals; ++i) {
-            vals[at++] = s_vals[k][i];
+    for (unsigned k = 0; k < s_ans_nlay && at < nvals; ++k) {
+        for (unsigned i = 0; i < s_ans_lay[k].nsig && at < nvals; ++i) {
+            vals[at++] = s_ans_vals[k][i];
         }
     }
-    uint32_t seen = s_seen;
-    *bad = s_bad;
-    s_seen = 0;
-    s_bad = 0;
+    uint32_t seen = s_ans_seen;
+    *bad = s_ans_bad;
+    s_ans_seen = 0;
+    s_ans_bad = 0;
     return (long)seen;
 }
