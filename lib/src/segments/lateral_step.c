@@ -14,11 +14,20 @@
  * centre if there is one, else the least lateral motion (the lateral speed brought to
  * zero where the host is); the host brakes (track()) until the segment ends. */
 static void hold_lane(lcp_state_t *p, lcp_real_t d_tick, lcp_real_t vd, lcp_real_t ad, lcp_real_t to_lane, int lane_rel,
-                      lcp_step_t *st)
+                      const lcp_lat_result_t *planned, uint32_t planned_errors, lcp_step_t *st)
 {
     const lcp_world_t *w = &p->world;
     lcp_lat_result_t h;
-    lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &h);
+    /* The checked move to the lane's centre is a return search; when the caller has just
+     * run that very search (same start, goal and durations), its result is taken, and
+     * counted as if run again (candidates and plan errors), so nothing reported changes. */
+    if (planned != NULL) {
+        h = *planned;
+        p->counters.plan_errors += planned_errors;
+    } else {
+        lcp_change_plan(p, d_tick, vd, ad, to_lane, lane_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN,
+                        &h);
+    }
     st->candidates = (uint16_t)(st->candidates + h.evaluated);
     if (!h.found) {
         /* The least lateral motion; held to the origin side of the change's line while the
@@ -69,7 +78,9 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
     lcp_real_t rest = lcp_fmax(LCP_R(1.0), p->seg2.plan.T_s - t);
     /* Finishing is judged as segment 2 judges the committed plan (FINISH: committed, hard bound). */
     lcp_change_plan(p, d_tick, vd, ad, to_target, tgt_rel, lcp_fmax(LCP_R(1.0), rest - LCP_R(1.0)), rest + LCP_R(1.0), LCP_CHECK_FINISH, &fin);
+    const uint32_t errors_before = p->counters.plan_errors;
     lcp_change_plan(p, d_tick, vd, ad, to_origin, org_rel, p->cfg.abort_t_min_s, p->cfg.abort_t_max_s, LCP_CHECK_RETURN, &ab);
+    const uint32_t ab_errors = p->counters.plan_errors - errors_before;
     st->candidates = (uint16_t)(st->candidates + fin.evaluated + ab.evaluated);
     st->feasible = (uint16_t)(st->feasible + fin.feasible + ab.feasible);
     lcp_reason_t why;
@@ -86,7 +97,12 @@ static lcp_reason_t finish_or_abort(lcp_state_t *p, lcp_reason_t abort_reason, l
         }
         why = abort_reason;
     } else {
-        hold_lane(p, d_tick, vd, ad, crossed ? to_target : to_origin, crossed ? tgt_rel : org_rel, st);
+        /* Short of the line the hold goes to the origin lane: its return search is ab. */
+        if (crossed) {
+            hold_lane(p, d_tick, vd, ad, to_target, tgt_rel, NULL, 0u, st);
+        } else {
+            hold_lane(p, d_tick, vd, ad, to_origin, org_rel, &ab, ab_errors, st);
+        }
         lcp_fsm_go(p, LCP_SEG_ABORTING, w->now_us);
         p->counters.aborts++;
         p->counters.no_safe_option++;
