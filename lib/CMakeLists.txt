@@ -11,6 +11,7 @@ add_library(lcp STATIC
   src/inputs.c
   src/input_hold.c
   src/math/poly.c
+  src/math/poly_zero.c
   src/math/lsq_fit.cpp
   src/world/predict.c
   src/world/tracks.c

@@ -4,8 +4,6 @@
 
 #include "math/real.h"
 
-const lcp_poly_t lcp_poly_zero = {{LCP_R(0.0)}, 0u};
-
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
     lcp_poly_t r;

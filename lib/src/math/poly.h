@@ -26,7 +26,7 @@ typedef struct {
     unsigned n; /**< number of coefficients in use, 1..LCP_POLY_MAX_COEF */
 } lcp_poly_t;
 
-/** The zero polynomial (n = 0, every byte 0): assigned where a polynomial is cleared, a
+/** The zero polynomial (n = 0, every byte 0; math/poly_zero.c): assigned where a polynomial is cleared, a
  *  few word copies instead of a memset call. */
 extern const lcp_poly_t lcp_poly_zero;
 
