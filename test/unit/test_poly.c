@@ -84,6 +84,28 @@ static void test_integral_sq_matches_quadrature(void **state)
     ASSERT_NEAR(lcp_poly_integral_sq(&q, 2.0), 26.0 / 3.0, 1e-12);
 }
 
+/* The fused integral of the square gives the bits of its definition: the product
+ * (lcp_poly_mul) integrated (lcp_poly_integral over [0, T]), for every degree whose
+ * square fits the product buffer, with zero, negative-zero and large coefficients. */
+static void test_integral_sq_bits_of_product_and_integral(void **state)
+{
+    (void)state;
+    uint32_t seed = 29;
+    for (unsigned trial = 0; trial < 600; ++trial) {
+        lcp_poly_t p = {{0}, 1u + trial % 6u};
+        for (unsigned k = 0; k < p.n; ++k) {
+            double u = test_rand(&seed);
+            p.c[k] = u < 0.1 ? 0.0 : (u < 0.2 ? -0.0 : (test_rand(&seed) - 0.5) * pow(10.0, 6.0 * test_rand(&seed) - 3.0));
+        }
+        double T = trial % 50u == 0u ? 0.0 : 0.1 + 9.9 * test_rand(&seed);
+        lcp_poly_t sq;
+        assert_int_equal(lcp_poly_mul(&p, &p, &sq), LCP_OK);
+        lcp_real_t want = lcp_poly_integral(&sq, 0.0, T);
+        lcp_real_t got = lcp_poly_integral_sq(&p, T);
+        assert_memory_equal(&got, &want, sizeof got);
+    }
+}
+
 static void test_range_exact(void **state)
 {
     (void)state;
@@ -150,6 +172,7 @@ int main(void)
         cmocka_unit_test(test_quartic_boundaries),
         cmocka_unit_test(test_quintic_boundaries),
         cmocka_unit_test(test_integral_sq_matches_quadrature),
+        cmocka_unit_test(test_integral_sq_bits_of_product_and_integral),
         cmocka_unit_test(test_range_exact),
         cmocka_unit_test(test_shift_and_mul),
         cmocka_unit_test(test_deriv_reads_only_its_coefficients),

@@ -66,6 +66,27 @@ lcp_real_t lcp_poly_integral(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1)
 
 lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
 {
+    const unsigned n = p->n;
+    if (n >= 1u && n + n - 1u <= LCP_POLY_MAX_COEF) {
+        /* The operations of lcp_poly_mul(p, p) and lcp_poly_integral(square, 0, T) fused,
+         * with neither product nor copies stored: each coefficient of the square, from the
+         * highest down, as the product's sum in its order (ascending i, from 0), divided
+         * once and taken by both antiderivatives' Horner steps (at T and at 0). */
+        lcp_real_t y_T = LCP_R(0.0);
+        lcp_real_t y_0 = LCP_R(0.0);
+        for (unsigned k = n + n - 1u; k-- > 0u;) {
+            const unsigned i_lo = k >= n ? k - (n - 1u) : 0u;
+            const unsigned i_hi = k < n ? k : n - 1u;
+            lcp_real_t sq_k = LCP_R(0.0);
+            for (unsigned i = i_lo; i <= i_hi; ++i) {
+                sq_k += p->c[i] * p->c[k - i];
+            }
+            const lcp_real_t q = sq_k / (lcp_real_t)(k + 1u);
+            y_T = y_T * T + q;
+            y_0 = y_0 * LCP_R(0.0) + q;
+        }
+        return y_T * T - y_0 * LCP_R(0.0);
+    }
     lcp_poly_t sq;
     if (lcp_poly_mul(p, p, &sq) != LCP_OK) {
         /* Degree too high for the product buffer: sum of c_i c_j T^(i+j+1)/(i+j+1). */
