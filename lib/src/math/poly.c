@@ -64,9 +64,57 @@ lcp_real_t lcp_poly_integral(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1)
     return antideriv(p, t1) - antideriv(p, t0);
 }
 
+/* One coefficient sq_k (of t^k) of the square taken by the Horner steps of both
+ * antiderivatives (at T and at 0), divided once. */
+static inline void sq_step(lcp_real_t sq_k, unsigned k, lcp_real_t T, lcp_real_t *y_T, lcp_real_t *y_0)
+{
+    const lcp_real_t q = sq_k / (lcp_real_t)(k + 1u);
+    *y_T = *y_T * T + q;
+    *y_0 = *y_0 * LCP_R(0.0) + q;
+}
+
+/* lcp_poly_integral_sq of the planners' two degrees with the sums written out (the
+ * same operations in the same order as the loops below): 3 coefficients (the lateral
+ * jerk, the longitudinal acceleration) and 5 (the distance error of a quartic). */
+static lcp_real_t integral_sq3(const lcp_real_t *c, lcp_real_t T)
+{
+    const lcp_real_t z = LCP_R(0.0);
+    lcp_real_t y_T = z;
+    lcp_real_t y_0 = z;
+    sq_step(z + c[2] * c[2], 4u, T, &y_T, &y_0);
+    sq_step((z + c[1] * c[2]) + c[2] * c[1], 3u, T, &y_T, &y_0);
+    sq_step(((z + c[0] * c[2]) + c[1] * c[1]) + c[2] * c[0], 2u, T, &y_T, &y_0);
+    sq_step((z + c[0] * c[1]) + c[1] * c[0], 1u, T, &y_T, &y_0);
+    sq_step(z + c[0] * c[0], 0u, T, &y_T, &y_0);
+    return y_T * T - y_0 * z;
+}
+
+static lcp_real_t integral_sq5(const lcp_real_t *c, lcp_real_t T)
+{
+    const lcp_real_t z = LCP_R(0.0);
+    lcp_real_t y_T = z;
+    lcp_real_t y_0 = z;
+    sq_step(z + c[4] * c[4], 8u, T, &y_T, &y_0);
+    sq_step((z + c[3] * c[4]) + c[4] * c[3], 7u, T, &y_T, &y_0);
+    sq_step(((z + c[2] * c[4]) + c[3] * c[3]) + c[4] * c[2], 6u, T, &y_T, &y_0);
+    sq_step((((z + c[1] * c[4]) + c[2] * c[3]) + c[3] * c[2]) + c[4] * c[1], 5u, T, &y_T, &y_0);
+    sq_step(((((z + c[0] * c[4]) + c[1] * c[3]) + c[2] * c[2]) + c[3] * c[1]) + c[4] * c[0], 4u, T, &y_T, &y_0);
+    sq_step((((z + c[0] * c[3]) + c[1] * c[2]) + c[2] * c[1]) + c[3] * c[0], 3u, T, &y_T, &y_0);
+    sq_step(((z + c[0] * c[2]) + c[1] * c[1]) + c[2] * c[0], 2u, T, &y_T, &y_0);
+    sq_step((z + c[0] * c[1]) + c[1] * c[0], 1u, T, &y_T, &y_0);
+    sq_step(z + c[0] * c[0], 0u, T, &y_T, &y_0);
+    return y_T * T - y_0 * z;
+}
+
 lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
 {
     const unsigned n = p->n;
+    if (n == 3u) {
+        return integral_sq3(p->c, T);
+    }
+    if (n == 5u) {
+        return integral_sq5(p->c, T);
+    }
     if (n >= 1u && n + n - 1u <= LCP_POLY_MAX_COEF) {
         /* The operations of lcp_poly_mul(p, p) and lcp_poly_integral(square, 0, T) fused,
          * with neither product nor copies stored: each coefficient of the square, from the
