@@ -16,20 +16,29 @@ void lcp_grid_cells(const lcp_config_t *cfg, lcp_real_t rel_speed_mps, lcp_grid_
     cells->back_end_m = -half - cfg->back_factor * (cfg->d_min_m + cfg->alpha_s * closing_back);
 }
 
+/* bit when [lo, hi] overlaps the lane [lane_lo, lane_hi] by more than overlap_m, else 0. */
+static inline unsigned lane_bit(lcp_real_t lo, lcp_real_t hi, lcp_real_t lane_lo, lcp_real_t lane_hi,
+                                lcp_real_t overlap_m, unsigned bit)
+{
+    lcp_real_t overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
+    return overlap > overlap_m ? bit : 0u;
+}
+
 uint8_t lcp_grid_lanes(lcp_real_t lane_width_m, lcp_real_t d_m, lcp_real_t width_m, lcp_real_t overlap_m)
 {
     lcp_real_t lo = d_m - LCP_R(0.5) * width_m;
     lcp_real_t hi = d_m + LCP_R(0.5) * width_m;
-    uint8_t mask = 0;
-    for (int k = -1; k <= 1; ++k) {
-        lcp_real_t lane_lo = ((lcp_real_t)k - LCP_R(0.5)) * lane_width_m;
-        lcp_real_t lane_hi = ((lcp_real_t)k + LCP_R(0.5)) * lane_width_m;
-        lcp_real_t overlap = (hi < lane_hi ? hi : lane_hi) - (lo > lane_lo ? lo : lane_lo);
-        if (overlap > overlap_m) {
-            mask = (uint8_t)(mask | (1u << (unsigned)(k + 1)));
-        }
-    }
-    return mask;
+    /* Lanes k = -1, 0, 1 between the lines (k -+ 0.5) lane widths, each line computed
+     * once (a lane's left line is its neighbour's right one), written out: the pattern's
+     * columns place every neighbour many times a tick. */
+    const lcp_real_t l0 = LCP_R(-1.5) * lane_width_m;
+    const lcp_real_t l1 = LCP_R(-0.5) * lane_width_m;
+    const lcp_real_t l2 = LCP_R(0.5) * lane_width_m;
+    const lcp_real_t l3 = LCP_R(1.5) * lane_width_m;
+    unsigned mask = lane_bit(lo, hi, l0, l1, overlap_m, 1u);
+    mask |= lane_bit(lo, hi, l1, l2, overlap_m, 2u);
+    mask |= lane_bit(lo, hi, l2, l3, overlap_m, 4u);
+    return (uint8_t)mask;
 }
 
 lcp_grid_place_t lcp_grid_place(const lcp_config_t *cfg, lcp_real_t lane_width_m, const lcp_body_t *body)
