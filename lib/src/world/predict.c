@@ -169,6 +169,19 @@ static void sample_lon_init(const lcp_prediction_t *p, sample_lon_t *q)
     q->base_l = q->stop_l ? LCP_R(0.5) * q->v0 * (q->v0 / -q->a) : q->v0 * ta_l + LCP_R(0.5) * q->a * ta_l * ta_l;
 }
 
+/* sample_ds before LCP_PRED_ACCEL_S (t < LCP_PRED_ACCEL_S). */
+static inline lcp_real_t sample_ds_accel(const sample_lon_t *q, lcp_real_t t)
+{
+    const lcp_real_t v0 = q->v0;
+    const lcp_real_t a = q->a;
+    if (a < LCP_R(0.0) && v0 + a * t < LCP_R(0.0)) {
+        lcp_real_t t_stop = v0 / -a;
+        return LCP_R(0.5) * v0 * t_stop;
+    }
+    lcp_real_t v1 = v0 + a * t;
+    return v0 * t + LCP_R(0.5) * a * t * t + v1 * (t - t);
+}
+
 /* ds of lcp_predict_at at t (the same bits). */
 static lcp_real_t sample_ds(const sample_lon_t *q, lcp_real_t t)
 {
@@ -189,8 +202,25 @@ void lcp_predict_samples_s(const lcp_prediction_t *p, lcp_real_t dt_s, unsigned 
 {
     sample_lon_t q;
     sample_lon_init(p, &q);
-    for (unsigned k = 0; k < ns; ++k) {
-        s_m[k] = (float)(q.s0 + sample_ds(&q, dt_s * (lcp_real_t)k));
+    /* sample_ds at each sample, its branch on t taken once: the sample times do not
+     * decrease, so the samples before LCP_PRED_ACCEL_S come first; the ones from it on
+     * are all the stopped position, or the constant-speed line. */
+    unsigned k = 0;
+    for (; k < ns; ++k) {
+        const lcp_real_t t = dt_s * (lcp_real_t)k;
+        if (!(t < LCP_PRED_ACCEL_S)) {
+            break;
+        }
+        s_m[k] = (float)(q.s0 + sample_ds_accel(&q, t));
+    }
+    if (q.stop_l) {
+        const float s_stop = (float)(q.s0 + q.base_l);
+        for (; k < ns; ++k) {
+            s_m[k] = s_stop;
+        }
+    }
+    for (; k < ns; ++k) {
+        s_m[k] = (float)(q.s0 + (q.base_l + q.v1_l * (dt_s * (lcp_real_t)k - LCP_PRED_ACCEL_S)));
     }
 }
 
