@@ -249,6 +249,30 @@ static void test_partial_evaluations_give_the_same_bits(void **state)
         double d = lcp_host_traj_d_at(&h, t);
         assert_memory_equal(&d, &hd, sizeof d);
     }
+    /* lcp_host_traj_pos_at: s and d, before and after each part's end, for the planners'
+     * quartic and quintic (written out) and for other degrees (a line, a constant). */
+    for (unsigned shape = 0; shape < 2u; ++shape) {
+        lcp_host_traj_t g = h;
+        if (shape == 1u) {
+            memset(&g.lon, 0, sizeof g.lon);
+            g.lon.n = 2;
+            g.lon.c[1] = 24.5;
+            memset(&g.lat, 0, sizeof g.lat);
+            g.lat.n = 1;
+            g.lat.c[0] = -0.7;
+            g.lon_T_s = 2.5;
+            g.lat_T_s = 0.0;
+        }
+        lcp_host_end_t e;
+        lcp_host_traj_end(&g, &e);
+        for (unsigned k = 0; k <= 25; ++k) {
+            double t = 0.3 * k, hs, hd, hv, hvd, s2 = -1.0, d2 = -1.0;
+            lcp_host_traj_at(&g, t, &hs, &hd, &hv, &hvd);
+            lcp_host_traj_pos_at(&g, &e, t, &s2, &d2);
+            assert_memory_equal(&s2, &hs, sizeof hs);
+            assert_memory_equal(&d2, &hd, sizeof hd);
+        }
+    }
     ASSERT_NEAR(lcp_host_traj_d_at(&h, 6.0), 3.5, 1e-12);
 }
 

@@ -33,6 +33,43 @@ lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t)
     return lcp_poly_eval(&h->lat, t <= h->lat_T_s ? t : h->lat_T_s);
 }
 
+void lcp_host_traj_end(const lcp_host_traj_t *h, lcp_host_end_t *e)
+{
+    e->s_T_m = lcp_poly_eval_d(&h->lon, h->lon_T_s, &e->v_T_mps);
+    e->d_T_m = lcp_poly_eval(&h->lat, h->lat_T_s);
+}
+
+/* lcp_poly_eval of exactly 5 coefficients (a quartic speed profile), written out: the
+ * same bits. */
+static inline lcp_real_t eval5(const lcp_real_t *c, lcp_real_t t)
+{
+    return ((((LCP_R(0.0) * t + c[4]) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+}
+
+/* lcp_host_traj_pos_at, inlined into the scene check. The value of Horner's rule does not
+ * depend on the derivative lcp_poly_eval_d carries along, so plain evaluation gives the
+ * same bits; the planners' quartic and quintic are written out. */
+static inline void host_pos_at(const lcp_host_traj_t *h, const lcp_host_end_t *e, lcp_real_t t, lcp_real_t *s_m,
+                               lcp_real_t *d_m)
+{
+    if (t <= h->lon_T_s) {
+        *s_m = h->lon.n == 5u ? eval5(h->lon.c, t) : lcp_poly_eval(&h->lon, t);
+    } else {
+        *s_m = e->s_T_m + e->v_T_mps * (t - h->lon_T_s);
+    }
+    if (t <= h->lat_T_s) {
+        *d_m = h->lat.n == 6u ? lcp_poly_eval6(h->lat.c, t) : lcp_poly_eval(&h->lat, t);
+    } else {
+        *d_m = e->d_T_m;
+    }
+}
+
+void lcp_host_traj_pos_at(const lcp_host_traj_t *h, const lcp_host_end_t *e, lcp_real_t t, lcp_real_t *s_m,
+                          lcp_real_t *d_m)
+{
+    host_pos_at(h, e, t, s_m, d_m);
+}
+
 int lcp_collision_overlap(const lcp_config_t *cfg, lcp_real_t hs, lcp_real_t hd, const lcp_prediction_t *p,
                           lcp_real_t t)
 {
@@ -191,14 +228,14 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
     for (unsigned j = 0; j < n_all; ++j) {
         later[j] = all[j];
     }
+    lcp_host_end_t he;
+    lcp_host_traj_end(h, &he);
     lcp_real_t kbd = lcp_floor(chk->behind_until_s / scene->dt_s);
     if (kbd < (lcp_real_t)scene->samples) {
         unsigned kb = kbd < LCP_R(0.0) ? 0u : (unsigned)kbd;
         lcp_real_t hs;
         lcp_real_t hd;
-        lcp_real_t hv;
-        lcp_real_t hvd;
-        lcp_host_traj_at(h, scene->dt_s * (lcp_real_t)kb, &hs, &hd, &hv, &hvd);
+        host_pos_at(h, &he, scene->dt_s * (lcp_real_t)kb, &hs, &hd);
         n_later = 0;
         for (unsigned j = 0; j < n_all; ++j) {
             if (!((lcp_real_t)scene->s_m[all[j]][kb] < hs)) {
@@ -210,9 +247,7 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
         lcp_real_t t = scene->dt_s * (lcp_real_t)k;
         lcp_real_t hs;
         lcp_real_t hd;
-        lcp_real_t hv;
-        lcp_real_t hvd;
-        lcp_host_traj_at(h, t, &hs, &hd, &hv, &hvd);
+        host_pos_at(h, &he, t, &hs, &hd);
         const int early = t <= chk->behind_until_s;
         const uint8_t *list = early ? all : later;
         const unsigned nl = early ? n_all : n_later;

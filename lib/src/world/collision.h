@@ -40,6 +40,20 @@ void lcp_host_traj_at(const lcp_host_traj_t *h, lcp_real_t t, lcp_real_t *s_m, l
 /** d of lcp_host_traj_at (the same bits) alone, without the speeds and s. Cost O(degree). */
 lcp_real_t lcp_host_traj_d_at(const lcp_host_traj_t *h, lcp_real_t t);
 
+/** What lcp_host_traj_at holds after the ends of a trajectory's two parts: s and speed
+ *  at lon_T, d at lat_T (lcp_host_traj_end). */
+typedef struct {
+    lcp_real_t s_T_m, v_T_mps, d_T_m;
+} lcp_host_end_t;
+
+/** The end state of h, for lcp_host_traj_pos_at. Cost O(degree). */
+void lcp_host_traj_end(const lcp_host_traj_t *h, lcp_host_end_t *e);
+
+/** s and d of lcp_host_traj_at (the same bits) without the speeds, given the end state
+ *  e of h (lcp_host_traj_end): the scene check's position at each sample. Cost O(degree). */
+void lcp_host_traj_pos_at(const lcp_host_traj_t *h, const lcp_host_end_t *e, lcp_real_t t, lcp_real_t *s_m,
+                          lcp_real_t *d_m);
+
 /** The first collision found, if any. */
 typedef struct {
     lcp_real_t t_s;     /**< time of the first overlapping sample */
