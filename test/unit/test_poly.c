@@ -166,6 +166,38 @@ static void test_deriv_reads_only_its_coefficients(void **state)
     ASSERT_NEAR(d.c[1], 0.0, 0);
 }
 
+/* lcp_poly_deriv gives the bytes of its definition (i c_i at i - 1, every other
+ * coefficient zero, n - 1 of them, at least 1) for every size, into another polynomial
+ * and in place, whatever the unused coefficients of the input hold. */
+static void test_deriv_bytes_of_definition(void **state)
+{
+    (void)state;
+    uint32_t seed = 41;
+    for (unsigned n = 0; n <= LCP_POLY_MAX_COEF; ++n) {
+        for (unsigned trial = 0; trial < 20u; ++trial) {
+            lcp_poly_t p;
+            for (unsigned k = 0; k < LCP_POLY_MAX_COEF; ++k) {
+                p.c[k] = (test_rand(&seed) - 0.5) * 100.0;
+            }
+            p.n = n;
+            lcp_poly_t want;
+            memset(&want, 0, sizeof want);
+            want.n = n <= 1u ? 1u : n - 1u;
+            for (unsigned i = 1; i < n; ++i) {
+                want.c[i - 1u] = (lcp_real_t)i * p.c[i];
+            }
+            lcp_poly_t got;
+            memset(&got, 0xA5, sizeof got);
+            lcp_poly_deriv(&p, &got);
+            assert_int_equal(got.n, want.n);
+            assert_memory_equal(got.c, want.c, sizeof want.c);
+            lcp_poly_deriv(&p, &p);
+            assert_int_equal(p.n, want.n);
+            assert_memory_equal(p.c, want.c, sizeof want.c);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -176,6 +208,7 @@ int main(void)
         cmocka_unit_test(test_range_exact),
         cmocka_unit_test(test_shift_and_mul),
         cmocka_unit_test(test_deriv_reads_only_its_coefficients),
+        cmocka_unit_test(test_deriv_bytes_of_definition),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

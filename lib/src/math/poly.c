@@ -6,6 +6,33 @@
 
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
+    const unsigned n = p->n;
+    if (n >= 2u && n <= 6u) {
+        /* Up to a quintic (the planners' profiles and their derivatives) written out: the
+         * loop's products, and the same bytes (the unused coefficients zero). The inputs
+         * are read first: out may alias p. */
+        const lcp_real_t c1 = p->c[1];
+        const lcp_real_t c2 = p->c[2];
+        const lcp_real_t c3 = p->c[3];
+        const lcp_real_t c4 = p->c[4];
+        const lcp_real_t c5 = p->c[5];
+        *out = lcp_poly_zero;
+        out->n = n - 1u;
+        out->c[0] = LCP_R(1.0) * c1;
+        if (n > 2u) {
+            out->c[1] = LCP_R(2.0) * c2;
+        }
+        if (n > 3u) {
+            out->c[2] = LCP_R(3.0) * c3;
+        }
+        if (n > 4u) {
+            out->c[3] = LCP_R(4.0) * c4;
+        }
+        if (n > 5u) {
+            out->c[4] = LCP_R(5.0) * c5;
+        }
+        return;
+    }
     lcp_poly_t r;
     r = lcp_poly_zero;
     if (p->n <= 1) {
@@ -149,12 +176,26 @@ lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
     return lcp_poly_integral(&sq, LCP_R(0.0), T);
 }
 
+/* lcp_poly_eval with the cubic and quadratic (the ranges' usual polynomials: the planners'
+ * accelerations and speeds) written out: the same bits. */
+static inline lcp_real_t eval_low(const lcp_poly_t *p, lcp_real_t t)
+{
+    const lcp_real_t *c = p->c;
+    if (p->n == 4u) {
+        return (((LCP_R(0.0) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+    }
+    if (p->n == 3u) {
+        return ((LCP_R(0.0) * t + c[2]) * t + c[1]) * t + c[0];
+    }
+    return lcp_poly_eval(p, t);
+}
+
 static void range_visit(const lcp_poly_t *p, lcp_real_t t, lcp_real_t t0, lcp_real_t t1, lcp_real_t *mn, lcp_real_t *mx)
 {
     if (t < t0 || t > t1) {
         return;
     }
-    lcp_real_t y = lcp_poly_eval(p, t);
+    lcp_real_t y = eval_low(p, t);
     if (y < *mn) {
         *mn = y;
     }
@@ -172,7 +213,7 @@ lcp_err_t lcp_poly_range(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1, lcp_
     if (deg > 3) {
         return LCP_ERR_RANGE;
     }
-    lcp_real_t mn = lcp_poly_eval(p, t0);
+    lcp_real_t mn = eval_low(p, t0);
     lcp_real_t mx = mn;
     range_visit(p, t1, t0, t1, &mn, &mx);
     /* Stationary points: roots of c1 + 2 c2 t + 3 c3 t^2. */
