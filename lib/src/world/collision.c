@@ -209,9 +209,11 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
      * once, not a mask tested per sample; each sampled now if no check has looked at it
      * yet this tick. */
     uint8_t all[LCP_MAX_OBJECTS];
+    lcp_real_t lim_all[LCP_MAX_OBJECTS]; /* all[j]'s along-lane bound, once per check */
     unsigned n_all = 0;
     for (unsigned i = 0; i < scene->n; ++i) {
         if ((chk->mask >> i) & 1u) {
+            lim_all[n_all] = (lcp_real_t)scene->half_len_m[i] + chk->extra_long_m;
             all[n_all++] = (uint8_t)i;
             if (!((scene->sampled >> i) & 1u)) {
                 lcp_predict_samples_s(&scene->preds[i], scene->dt_s, scene->samples, scene->s_m[i]);
@@ -224,9 +226,11 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
      * then on they are not checked (their job, bounded by lcp_follower_brake): the
      * objects checked after behind_until_s. */
     uint8_t later[LCP_MAX_OBJECTS];
+    lcp_real_t lim_later[LCP_MAX_OBJECTS];
     unsigned n_later = n_all;
     for (unsigned j = 0; j < n_all; ++j) {
         later[j] = all[j];
+        lim_later[j] = lim_all[j];
     }
     lcp_host_end_t he;
     lcp_host_traj_end(h, &he);
@@ -239,6 +243,7 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
         n_later = 0;
         for (unsigned j = 0; j < n_all; ++j) {
             if (!((lcp_real_t)scene->s_m[all[j]][kb] < hs)) {
+                lim_later[n_later] = lim_all[j];
                 later[n_later++] = all[j];
             }
         }
@@ -250,10 +255,11 @@ int lcp_scene_collides(lcp_scene_t *scene, const lcp_host_traj_t *h, lcp_real_t 
         host_pos_at(h, &he, t, &hs, &hd);
         const int early = t <= chk->behind_until_s;
         const uint8_t *list = early ? all : later;
+        const lcp_real_t *lim = early ? lim_all : lim_later;
         const unsigned nl = early ? n_all : n_later;
         for (unsigned j = 0; j < nl; ++j) {
             const unsigned i = list[j];
-            if (lcp_fabs(hs - (lcp_real_t)scene->s_m[i][k]) < (lcp_real_t)scene->half_len_m[i] + chk->extra_long_m &&
+            if (lcp_fabs(hs - (lcp_real_t)scene->s_m[i][k]) < lim[j] &&
                 lcp_fabs(hd - (lcp_real_t)scene_d(scene, i, k)) < (lcp_real_t)scene->half_wid_m[i]) {
                 if (hit != NULL) {
                     hit->t_s = t;
