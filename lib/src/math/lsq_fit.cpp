@@ -20,6 +20,33 @@ static constexpr lcp_real_t kRankTol = 1e-5f;
 static constexpr lcp_real_t kRankTol = 1e-12;
 #endif
 
+// The Givens rotation of rows i - 1 and i that zeroes A(i, j), on A and b: Eigen's
+// A.applyOnTheLeft(i - 1, i, G.adjoint()) written out with its operations
+// (apply_rotation_in_the_plane, skipped when it is the identity), on the columns from j
+// on only: those before j hold entries below the diagonal, which nothing reads again (a
+// rotation mixes the two rows within each column; the columns do not interact).
+template <typename MatA, typename VecB>
+static inline void rotate_rows(MatA &A, VecB &b, int i, int j)
+{
+    Eigen::JacobiRotation<lcp_real_t> G;
+    G.makeGivens(A(i - 1, j), A(i, j));
+    const lcp_real_t c = G.c();
+    const lcp_real_t s = -G.s(); // the adjoint's
+    if (c == LCP_R(1.0) && s == LCP_R(0.0)) {
+        return;
+    }
+    for (int k = j; k < static_cast<int>(MatA::ColsAtCompileTime); ++k) {
+        const lcp_real_t xi = A(i - 1, k);
+        const lcp_real_t yi = A(i, k);
+        A(i - 1, k) = c * xi + s * yi;
+        A(i, k) = -s * xi + c * yi;
+    }
+    const lcp_real_t xi = b(i - 1);
+    const lcp_real_t yi = b(i);
+    b(i - 1) = c * xi + s * yi;
+    b(i) = -s * xi + c * yi;
+}
+
 extern "C" lcp_err_t lcp_lsq_poly_fit(const lcp_real_t *x, const lcp_real_t *y, const lcp_real_t *w, unsigned n,
                                       unsigned degree, lcp_real_t *coef)
 {
@@ -55,32 +82,11 @@ extern "C" lcp_err_t lcp_lsq_poly_fit(const lcp_real_t *x, const lcp_real_t *y, 
         b(static_cast<int>(i)) = sw * y[i];
     }
     // Q^T A = R by Givens rotations, bottom-up in each column; the same rotations on b.
-    // Each is A.applyOnTheLeft(i - 1, i, G.adjoint()) written out with Eigen's operations
-    // (apply_rotation_in_the_plane: skipped when it is the identity), on the columns from
-    // j on only: those before j hold entries below the diagonal, which nothing reads again
-    // (a rotation mixes the two rows within each column; the columns do not interact).
     for (int j = 0; j < kCols; ++j) {
         for (int i = kRows - 1; i > j; --i) {
-            if (A(i, j) == LCP_R(0.0)) {
-                continue;
+            if (A(i, j) != LCP_R(0.0)) {
+                rotate_rows(A, b, i, j);
             }
-            Eigen::JacobiRotation<lcp_real_t> G;
-            G.makeGivens(A(i - 1, j), A(i, j));
-            const lcp_real_t c = G.c();
-            const lcp_real_t s = -G.s(); // the adjoint's
-            if (c == LCP_R(1.0) && s == LCP_R(0.0)) {
-                continue;
-            }
-            for (int k = j; k < kCols; ++k) {
-                const lcp_real_t xi = A(i - 1, k);
-                const lcp_real_t yi = A(i, k);
-                A(i - 1, k) = c * xi + s * yi;
-                A(i, k) = -s * xi + c * yi;
-            }
-            const lcp_real_t xi = b(i - 1);
-            const lcp_real_t yi = b(i);
-            b(i - 1) = c * xi + s * yi;
-            b(i) = -s * xi + c * yi;
         }
     }
     // Back substitution on R; a (numerically) zero pivot means the column is not
