@@ -100,9 +100,11 @@ static inline void sq_step(lcp_real_t sq_k, unsigned k, lcp_real_t T, lcp_real_t
     *y_0 = *y_0 * LCP_R(0.0) + q;
 }
 
-/* lcp_poly_integral_sq of the planners' two degrees with the sums written out (the
- * same operations in the same order as the loops below): 3 coefficients (the lateral
- * jerk, the longitudinal acceleration) and 5 (the distance error of a quartic). */
+/* lcp_poly_integral_sq of the planners' two degrees with lcp_poly_mul(p, p) and
+ * lcp_poly_integral(square, 0, T) fused and written out (the same operations in the same
+ * order, nothing stored: each coefficient of the square from the highest down, as the
+ * product's sum in its order, ascending i from 0): 3 coefficients (the lateral jerk, the
+ * longitudinal acceleration) and 5 (the distance error of a quartic). */
 static lcp_real_t integral_sq3(const lcp_real_t *c, lcp_real_t T)
 {
     const lcp_real_t z = LCP_R(0.0);
@@ -141,26 +143,6 @@ lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
     }
     if (n == 5u) {
         return integral_sq5(p->c, T);
-    }
-    if (n >= 1u && n + n - 1u <= LCP_POLY_MAX_COEF) {
-        /* The operations of lcp_poly_mul(p, p) and lcp_poly_integral(square, 0, T) fused,
-         * with neither product nor copies stored: each coefficient of the square, from the
-         * highest down, as the product's sum in its order (ascending i, from 0), divided
-         * once and taken by both antiderivatives' Horner steps (at T and at 0). */
-        lcp_real_t y_T = LCP_R(0.0);
-        lcp_real_t y_0 = LCP_R(0.0);
-        for (unsigned k = n + n - 1u; k-- > 0u;) {
-            const unsigned i_lo = k >= n ? k - (n - 1u) : 0u;
-            const unsigned i_hi = k < n ? k : n - 1u;
-            lcp_real_t sq_k = LCP_R(0.0);
-            for (unsigned i = i_lo; i <= i_hi; ++i) {
-                sq_k += p->c[i] * p->c[k - i];
-            }
-            const lcp_real_t q = sq_k / (lcp_real_t)(k + 1u);
-            y_T = y_T * T + q;
-            y_0 = y_0 * LCP_R(0.0) + q;
-        }
-        return y_T * T - y_0 * LCP_R(0.0);
     }
     lcp_poly_t sq;
     if (lcp_poly_mul(p, p, &sq) != LCP_OK) {
