@@ -4,10 +4,35 @@
 
 #include "math/real.h"
 
-const lcp_poly_t lcp_poly_zero = {{LCP_R(0.0)}, 0u};
-
 void lcp_poly_deriv(const lcp_poly_t *p, lcp_poly_t *out)
 {
+    const unsigned n = p->n;
+    if (n >= 2u && n <= 6u) {
+        /* Up to a quintic (the planners' profiles and their derivatives) written out: the
+         * loop's products, and the same bytes (the unused coefficients zero). The inputs
+         * are read first: out may alias p. */
+        const lcp_real_t c1 = p->c[1];
+        const lcp_real_t c2 = p->c[2];
+        const lcp_real_t c3 = p->c[3];
+        const lcp_real_t c4 = p->c[4];
+        const lcp_real_t c5 = p->c[5];
+        *out = lcp_poly_zero;
+        out->n = n - 1u;
+        out->c[0] = LCP_R(1.0) * c1;
+        if (n > 2u) {
+            out->c[1] = LCP_R(2.0) * c2;
+        }
+        if (n > 3u) {
+            out->c[2] = LCP_R(3.0) * c3;
+        }
+        if (n > 4u) {
+            out->c[3] = LCP_R(4.0) * c4;
+        }
+        if (n > 5u) {
+            out->c[4] = LCP_R(5.0) * c5;
+        }
+        return;
+    }
     lcp_poly_t r;
     r = lcp_poly_zero;
     if (p->n <= 1) {
@@ -66,8 +91,59 @@ lcp_real_t lcp_poly_integral(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1)
     return antideriv(p, t1) - antideriv(p, t0);
 }
 
+/* One coefficient sq_k (of t^k) of the square taken by the Horner steps of both
+ * antiderivatives (at T and at 0), divided once. */
+static inline void sq_step(lcp_real_t sq_k, unsigned k, lcp_real_t T, lcp_real_t *y_T, lcp_real_t *y_0)
+{
+    const lcp_real_t q = sq_k / (lcp_real_t)(k + 1u);
+    *y_T = *y_T * T + q;
+    *y_0 = *y_0 * LCP_R(0.0) + q;
+}
+
+/* lcp_poly_integral_sq of the planners' two degrees with lcp_poly_mul(p, p) and
+ * lcp_poly_integral(square, 0, T) fused and written out (the same operations in the same
+ * order, nothing stored: each coefficient of the square from the highest down, as the
+ * product's sum in its order, ascending i from 0): 3 coefficients (the lateral jerk, the
+ * longitudinal acceleration) and 5 (the distance error of a quartic). */
+static lcp_real_t integral_sq3(const lcp_real_t *c, lcp_real_t T)
+{
+    const lcp_real_t z = LCP_R(0.0);
+    lcp_real_t y_T = z;
+    lcp_real_t y_0 = z;
+    sq_step(z + c[2] * c[2], 4u, T, &y_T, &y_0);
+    sq_step((z + c[1] * c[2]) + c[2] * c[1], 3u, T, &y_T, &y_0);
+    sq_step(((z + c[0] * c[2]) + c[1] * c[1]) + c[2] * c[0], 2u, T, &y_T, &y_0);
+    sq_step((z + c[0] * c[1]) + c[1] * c[0], 1u, T, &y_T, &y_0);
+    sq_step(z + c[0] * c[0], 0u, T, &y_T, &y_0);
+    return y_T * T - y_0 * z;
+}
+
+static lcp_real_t integral_sq5(const lcp_real_t *c, lcp_real_t T)
+{
+    const lcp_real_t z = LCP_R(0.0);
+    lcp_real_t y_T = z;
+    lcp_real_t y_0 = z;
+    sq_step(z + c[4] * c[4], 8u, T, &y_T, &y_0);
+    sq_step((z + c[3] * c[4]) + c[4] * c[3], 7u, T, &y_T, &y_0);
+    sq_step(((z + c[2] * c[4]) + c[3] * c[3]) + c[4] * c[2], 6u, T, &y_T, &y_0);
+    sq_step((((z + c[1] * c[4]) + c[2] * c[3]) + c[3] * c[2]) + c[4] * c[1], 5u, T, &y_T, &y_0);
+    sq_step(((((z + c[0] * c[4]) + c[1] * c[3]) + c[2] * c[2]) + c[3] * c[1]) + c[4] * c[0], 4u, T, &y_T, &y_0);
+    sq_step((((z + c[0] * c[3]) + c[1] * c[2]) + c[2] * c[1]) + c[3] * c[0], 3u, T, &y_T, &y_0);
+    sq_step(((z + c[0] * c[2]) + c[1] * c[1]) + c[2] * c[0], 2u, T, &y_T, &y_0);
+    sq_step((z + c[0] * c[1]) + c[1] * c[0], 1u, T, &y_T, &y_0);
+    sq_step(z + c[0] * c[0], 0u, T, &y_T, &y_0);
+    return y_T * T - y_0 * z;
+}
+
 lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
 {
+    const unsigned n = p->n;
+    if (n == 3u) {
+        return integral_sq3(p->c, T);
+    }
+    if (n == 5u) {
+        return integral_sq5(p->c, T);
+    }
     lcp_poly_t sq;
     if (lcp_poly_mul(p, p, &sq) != LCP_OK) {
         /* Degree too high for the product buffer: sum of c_i c_j T^(i+j+1)/(i+j+1). */
@@ -82,12 +158,26 @@ lcp_real_t lcp_poly_integral_sq(const lcp_poly_t *p, lcp_real_t T)
     return lcp_poly_integral(&sq, LCP_R(0.0), T);
 }
 
+/* lcp_poly_eval with the cubic and quadratic (the ranges' usual polynomials: the planners'
+ * accelerations and speeds) written out: the same bits. */
+static inline lcp_real_t eval_low(const lcp_poly_t *p, lcp_real_t t)
+{
+    const lcp_real_t *c = p->c;
+    if (p->n == 4u) {
+        return (((LCP_R(0.0) * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
+    }
+    if (p->n == 3u) {
+        return ((LCP_R(0.0) * t + c[2]) * t + c[1]) * t + c[0];
+    }
+    return lcp_poly_eval(p, t);
+}
+
 static void range_visit(const lcp_poly_t *p, lcp_real_t t, lcp_real_t t0, lcp_real_t t1, lcp_real_t *mn, lcp_real_t *mx)
 {
     if (t < t0 || t > t1) {
         return;
     }
-    lcp_real_t y = lcp_poly_eval(p, t);
+    lcp_real_t y = eval_low(p, t);
     if (y < *mn) {
         *mn = y;
     }
@@ -105,7 +195,7 @@ lcp_err_t lcp_poly_range(const lcp_poly_t *p, lcp_real_t t0, lcp_real_t t1, lcp_
     if (deg > 3) {
         return LCP_ERR_RANGE;
     }
-    lcp_real_t mn = lcp_poly_eval(p, t0);
+    lcp_real_t mn = eval_low(p, t0);
     lcp_real_t mx = mn;
     range_visit(p, t1, t0, t1, &mn, &mx);
     /* Stationary points: roots of c1 + 2 c2 t + 3 c3 t^2. */
