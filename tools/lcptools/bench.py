@@ -199,19 +199,22 @@ def cosim_speed() -> dict[str, Any]:
 COSIM_RATIO_MIN = 0.8
 
 
-def cosim_vs_sumo(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> dict[str, Any]:
+def cosim_vs_sumo(seeds: tuple[int, ...] = (1, 2, 3, 4, 5, 6)) -> dict[str, Any]:
     """lcp against SUMO's own driver on the same traffic (3 lanes at 2000 veh/h/lane, 40 s,
     the same seeds): one episode at a time in its own worker process, lcp and SUMO's driver
     interleaved (lcp first on even rounds, SUMO first on odd ones, so a change of this
     shared host's load hits both alike). Real-time factor = simulated seconds / wall
-    seconds of the episodes' loops, summed per driver; lcp runs with the default lockstep
-    (lcp-ecu's core in-process), release build."""
+    seconds of the episodes' loops, summed per driver; the same over the loops' CPU time
+    (the thread's own time: what other processes on a shared host take is not in it,
+    what the episode's own work costs is); lcp runs with the default lockstep (lcp-ecu's
+    core in-process), release build."""
     from lcptools.sumo.episode import Job, run_all
 
     world = str(ROOT / "tools" / "sumo" / "highway.yaml")
     over = {"traffic.flow_vph_per_lane": 2000, "duration_s": 40}
     sim = {"lcp": 0.0, "sumo": 0.0}
     wall = {"lcp": 0.0, "sumo": 0.0}
+    cpu = {"lcp": 0.0, "sumo": 0.0}
     each: dict[str, list[float]] = {"lcp": [], "sumo": []}
     for i, seed in enumerate(seeds):
         for drv in (("lcp", "sumo") if i % 2 == 0 else ("sumo", "lcp")):
@@ -219,9 +222,13 @@ def cosim_vs_sumo(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> dict[str, Any]:
             m = next(run_all([job], 1))
             sim[drv] += m["sim_s"]
             wall[drv] += m["wall_s"]
+            cpu[drv] += m["cpu_s"]
             each[drv].append(m["x_real_time"])
     lcp_x, sumo_x = sim["lcp"] / wall["lcp"], sim["sumo"] / wall["sumo"]
+    lcp_c, sumo_c = sim["lcp"] / cpu["lcp"], sim["sumo"] / cpu["sumo"]
     return {"lcp_x_rt": round(lcp_x, 2), "sumo_x_rt": round(sumo_x, 2), "lcp_over_sumo": round(lcp_x / sumo_x, 3),
+            "lcp_x_rt_cpu": round(lcp_c, 2), "sumo_x_rt_cpu": round(sumo_c, 2),
+            "lcp_over_sumo_cpu": round(lcp_c / sumo_c, 3),
             "x_rt_each": each, "seeds": list(seeds), "lockstep": "inproc"}
 
 
@@ -416,6 +423,11 @@ def report(res: dict[str, Any]) -> str:
                          f"{cs['lcp_x_rt']:.1f} / {cs['sumo_x_rt']:.1f} = {cs['lcp_over_sumo']:.2f}",
                          f">= {COSIM_RATIO_MIN}", f"{ok}; same traffic, seeds {cs['seeds']}, interleaved, "
                          "one episode at a time"))
+            if "lcp_x_rt_cpu" in cs:
+                ok = "met" if cs["lcp_over_sumo_cpu"] >= COSIM_RATIO_MIN else "MISSED"
+                rows.append(("the same over the loops' CPU time [x real time]",
+                             f"{cs['lcp_x_rt_cpu']:.1f} / {cs['sumo_x_rt_cpu']:.1f} = {cs['lcp_over_sumo_cpu']:.2f}",
+                             f">= {COSIM_RATIO_MIN}", f"{ok}; the thread's own time (other processes' load left out)"))
     v = res.get("vcan")
     if v and "error" not in v:
         mark = " (emulated VM)" if v.get("emulated") else ""

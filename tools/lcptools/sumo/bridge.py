@@ -93,6 +93,9 @@ class Episode:
     placement_err_m: list[float] = field(default_factory=list)
     end: str = "duration"
     wall_s: float = 0.0
+    #: CPU time of this process's thread in the same loop (what other processes on a
+    #: shared host take from the wall time is not in it).
+    cpu_s: float = 0.0
     stats: dict[str, int] = field(default_factory=dict)
     transport: str = ""
     #: Wall time spent in SUMO's steps and on lcp-ecu's answers (the rest is the bridge).
@@ -342,9 +345,9 @@ def run_episode(world: SumoWorld, seed: int, *, driver: str = "lcp", bus_factory
             if packed and isinstance(bus, InprocBus):
                 bus.pack_layouts(src.packers())
                 loop.decode_answers(bus, _READ)
-            t0 = time.monotonic()
+            t0, c0 = time.monotonic(), time.thread_time()
             _loop(ls, ep, world, vs, vehs, host, bus, n_ticks, timeout_s, progress, keep_rows, observer, src, packed)
-            ep.wall_s = time.monotonic() - t0
+            ep.wall_s, ep.cpu_s = time.monotonic() - t0, time.thread_time() - c0
         finally:
             if bus is not None:
                 bus.shutdown()

@@ -245,7 +245,7 @@ def episode_metrics(ep: Episode, rss_params: RssParams | None = None) -> dict[st
         "world": w.name, "family": w.family, "seed": ep.seed, "driver": ep.driver, "direction": w.direction,
         "flow_vph_per_lane": round(sum(w.traffic.flow_vph) / len(w.traffic.flow_vph), 1),
         "car_following": w.traffic.car_following, "transport": ep.transport,
-        "sim_s": round(sim_s, 2), "wall_s": round(ep.wall_s, 3),
+        "sim_s": round(sim_s, 2), "wall_s": round(ep.wall_s, 3), "cpu_s": round(ep.cpu_s, 3),
         "x_real_time": round(sim_s / ep.wall_s, 2) if ep.wall_s > 0 else None,
         "end": ep.end, "success": bool(success),
         "collisions": len(collisions), "collisions_by_host": host_caused, "collision_list": collisions,
