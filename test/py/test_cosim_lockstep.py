@@ -26,7 +26,7 @@ HIGHWAY = ROOT / "tools" / "sumo" / "highway.yaml"
 FAULTS = ROOT / "tools" / "sumo" / "highway_faults.yaml"
 #: Short, dense, and through the lane change (request at 5 s, lateral motion ~5.5..10 s).
 OVER = {"traffic.flow_vph_per_lane": 2000, "duration_s": 11}
-TIMING = ("wall_s", "x_real_time", "sumo_share", "ecu_share")
+TIMING = ("wall_s", "cpu_s", "x_real_time", "sumo_share", "ecu_share")
 
 
 def _factory(kind: str):
