@@ -35,7 +35,7 @@ static const key_t_ k_keys[] = {
     D(gap_pos_room_m), D(corridor_margin_m), D(yield_decel_mps2), D(pace_dv_mps), D(pace_time_s),
     D(pace_host_dv_mps), D(pace_follow_share), D(pace_pass_dv_mps), D(pace_gain_per_s), D(pace_decel_mps2),
     D(pace_v_watch_mps), D(pace_v_min_mps), D(pace_pass_max_s), D(pace_min_gap_s),
-    D(leader_steady_decel_mps2), D(leaving_time_gap_s), D(adj_min_gap_m), D(adj_gain_per_s),
+    D(leader_steady_decel_mps2), D(leaving_time_gap_s), D(gap_relax_s), D(adj_min_gap_m), D(adj_gain_per_s),
     D(continue_ics_factor), D(continue_look_s), D(ics_brake_hardest_mps2), D(abort_t_min_s),
     D(abort_t_max_s), D(hold_drift_s), D(done_tol_m), D(done_grace_s), D(refresh_dv_mps),
     D(refresh_t_min_s), D(pursuit_preview_s), D(cmd_look_s), D(behaviour_confirm_s), D(keep_plan_min_s),

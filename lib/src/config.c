@@ -111,6 +111,7 @@ unsigned lcp_config_lat_t_count(const lcp_config_t *cfg)
     X(pace_min_gap_s, 0.5, 0.0, 3.0) \
     X(leader_steady_decel_mps2, 0.5, 0.0, 8.0) \
     X(leaving_time_gap_s, 0.6, 0.0, 4.0) \
+    X(gap_relax_s, 10.0, 0.0, 120.0) \
     X(adj_min_gap_m, 1.0, 0.0, 50.0) \
     X(adj_gain_per_s, 1.0, 0.0, 10.0) \
     X(continue_ics_factor, 1.5, 1.0, 5.0) \

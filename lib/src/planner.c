@@ -195,6 +195,27 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
     out->steer_angle_rad = lcp_ctrl_steer(&p->cfg, kappa);
 }
 
+/* Headway relaxation (Schakel, Knoop and van Arem 2012): after a completed change the
+ * host keeps the time gap it accepted behind its new leader (leader_time_gap_s) and lets
+ * it grow back to time_gap_s over cfg.gap_relax_s, instead of braking at once to open the
+ * whole difference - braking the new follower pays for. Regression:
+ * tools/scenarios/gap_relaxes_after_the_change.yaml. */
+static lcp_real_t lane_time_gap(lcp_state_t *p, uint64_t now_us)
+{
+    lcp_real_t tg = p->cfg.time_gap_s;
+    if (!p->relax_on || now_us < p->relax_from_us || p->cfg.gap_relax_s <= LCP_R(0.0) ||
+        p->cfg.leader_time_gap_s >= tg) {
+        p->relax_on = 0;
+        return tg;
+    }
+    lcp_real_t k = (lcp_real_t)(now_us - p->relax_from_us) * LCP_R(1e-6) / p->cfg.gap_relax_s;
+    if (k >= LCP_R(1.0)) {
+        p->relax_on = 0;
+        return tg;
+    }
+    return p->cfg.leader_time_gap_s + (tg - p->cfg.leader_time_gap_s) * k;
+}
+
 lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_inputs_t *inputs, lcp_outputs_t *out)
 {
     if (planner == NULL || inputs == NULL || out == NULL) {
@@ -215,6 +236,7 @@ lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_in
     out->input_error = (uint8_t)ierr;
     out->tick = p->counters.ticks;
     (void)lcp_world_build(&p->world, &p->cfg, now_us, dt_s, &p->work_inputs, &p->counters.prediction_fallbacks);
+    p->world.lane_time_gap_s = lane_time_gap(p, now_us);
     if (p->seg2.plan.origin_end_s_road_m < LCP_FAR_M) {
         p->seg2.plan.origin_end_s_road_m -= p->world.rebased_m; /* kept on the world's odometry */
     }

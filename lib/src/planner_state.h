@@ -97,6 +97,9 @@ typedef struct {
     lcp_seg2_state_t seg2;     /* segment 2: the committed plan and its checks */
     lcp_pacing_t pace;         /* the pacing watch of segment 1 (segments/paced.c) */
     lcp_real_t prev_accel_mps2, prev_curv_1pm;
+    uint64_t relax_from_us;    /* when the last completed change ended (the lane law's time gap relaxes
+                                  from there over cfg.gap_relax_s); relaxing only while relax_on */
+    uint8_t relax_on;
     lcp_counters_t counters;
     lcp_inputs_t work_inputs;  /* sanitised inputs (kept here to bound the stack) */
     lcp_input_hold_t input_hold; /* last good host record, bridging bad fields */

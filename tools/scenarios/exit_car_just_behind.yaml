@@ -25,4 +25,4 @@ expect:
   before_end: true
   no_collision: true
   max_abs_accel_mps2: 3.5
-  limiting_rules: [target_leader]
+  limiting_rules: [own_leader]

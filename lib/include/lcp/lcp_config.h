@@ -88,6 +88,7 @@
  * | pace_min_gap_s            | 0.5     | s      | 0.0..3.0 | start check: a pacing follower, as if it matched the host's speed changes, is still at least this time gap behind at the crossing |
  * | leader_steady_decel_mps2  | 0.5     | m/s^2  | 0.0..8.0 | rule NEW_LEADER_CAP: a new leader braking less than this is not braking |
  * | leaving_time_gap_s        | 0.6     | s      | 0.0..4.0 | rule LEAVING_LEADER: time gap kept to the leader of the lane the host leaves |
+ * | gap_relax_s               | 10.0    | s      | 0.0..120.0 | after a completed change the lane law's time gap returns from leader_time_gap_s to time_gap_s linearly over this long (headway relaxation; 0 = at once) |
  * | adj_min_gap_m             | 1.0     | m      | 0.0..50.0 | rule ADJACENT: below this bumper gap a body counts as beside the host |
  * | adj_gain_per_s            | 1.0     | 1/s    | 0.0..10.0 | rule ADJACENT: the excess speed over the bound is taken out at this rate |
  * | continue_ics_factor       | 1.5     | -      | 1.0..5.0 | a committed change's ICS test brakes this much harder than the start's (ics_decel_mps2) |
@@ -176,6 +177,7 @@ typedef struct {
     lcp_real_t corridor_margin_m, yield_decel_mps2, pace_dv_mps, pace_time_s, pace_host_dv_mps;
     lcp_real_t pace_follow_share, pace_pass_dv_mps, pace_gain_per_s, pace_decel_mps2, pace_v_watch_mps;
     lcp_real_t pace_v_min_mps, pace_pass_max_s, pace_min_gap_s, leader_steady_decel_mps2, leaving_time_gap_s;
+    lcp_real_t gap_relax_s;
     lcp_real_t adj_min_gap_m, adj_gain_per_s, continue_ics_factor, continue_look_s, ics_brake_hardest_mps2;
     lcp_real_t abort_t_min_s, abort_t_max_s, hold_drift_s, done_tol_m, done_grace_s, refresh_dv_mps;
     lcp_real_t refresh_t_min_s, pursuit_preview_s, cmd_look_s, behaviour_confirm_s, keep_plan_min_s;

@@ -29,7 +29,7 @@ extern "C" {
 
 #define LCP_RULE_LIST(X) \
     X(NONE, 0, "none", NONE) /* no bound was active */ \
-    X(LANE_LAW, 1, "lane_law", BOUND) /* the own lane's following law toward v_set at time_gap_s (lane keeping, wait) */ \
+    X(LANE_LAW, 1, "lane_law", BOUND) /* the own lane's following law toward v_set at time_gap_s, relaxed to it over gap_relax_s after a change (lane keeping, wait) */ \
     X(YIELD, 2, "yield", BOUND) /* a car beside predicted to move into the own lane is let in: slow gently while it is beside */ \
     X(BEHAVIOUR_PLAN, 3, "behaviour_plan", BOUND) /* segment 1: the accelerate / decelerate plan toward its gap (eq. 5) */ \
     X(OWN_LEADER, 4, "own_leader", BOUND) /* segment 1 moves: the own-lane leader at the change's gap, up to v_max */ \

@@ -10,7 +10,7 @@
 
 lcp_real_t lcp_rules_follow_accel(const lcp_world_t *w, int lane_a, int lane_b, lcp_real_t v_desired_mps)
 {
-    return lcp_rules_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->cfg->time_gap_s);
+    return lcp_rules_follow_accel_tg(w, lane_a, lane_b, v_desired_mps, w->lane_time_gap_s);
 }
 
 /* Rule YIELD: a body beside the host (its centre ahead of the host's, its rear behind the

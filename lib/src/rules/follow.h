@@ -10,8 +10,8 @@
 
 #include "world/world.h"
 
-/** The following law (control/control.h) behind the leaders of lanes a and b (the lowest
- *  of them), free-road speed v_desired_mps. A lane's leaders: its nearest body by
+/** The following law (control/control.h) at the lane law's time gap (w->lane_time_gap_s)
+ *  behind the leaders of lanes a and b (the lowest of them), free-road speed v_desired_mps. A lane's leaders: its nearest body by
  *  prediction (lcp_world_leader) and its nearest now (lcp_world_leader_now) when that is
  *  another one - a faster car predicted to cut in ahead does not hide a slower leader
  *  beyond it - and, for lane 0, every body ahead in the host's corridor (a car passing

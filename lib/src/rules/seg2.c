@@ -87,9 +87,11 @@ void lcp_seg2_command(const lcp_state_t *p, const lcp_seg2_view_t *v, lcp_bound_
     seg2_eval_t e;
     e.p = p;
     e.v = v;
-    /* Toward the target lane the host keeps the gap its check judged (leader_time_gap_s);
-     * after the change the lane-keeping law re-opens it to time_gap_s gently. */
-    lcp_real_t tg = v->lane_goal != 0 ? p->cfg.leader_time_gap_s : p->cfg.time_gap_s;
+    /* A change keeps the gap its check judged behind the new leader (leader_time_gap_s),
+     * before the crossing and after it; the lane law re-opens it to time_gap_s once the
+     * change is complete, gently (planner.c, cfg.gap_relax_s). A return keeps its lane's law. */
+    lcp_real_t tg = v->lane_goal != 0 || p->fsm.segment == LCP_SEG_MOTION ? p->cfg.leader_time_gap_s
+                                                                          : p->world.lane_time_gap_s;
     e.law_mps2 = lcp_rules_follow_accel_tg(w, v->lane_goal, v->lane_goal, p->cfg.v_max_mps, tg);
     e.capped = 0;
     if (p->fsm.segment == LCP_SEG_MOTION && v->lane_goal != 0 && (p->cfg.rules_disabled & LCP_RULE_BIT(LCP_RULE_NEW_LEADER_CAP)) == 0u) {

@@ -21,6 +21,7 @@ lcp_err_t lcp_world_build(lcp_world_t *w, const lcp_config_t *cfg, uint64_t now_
     }
     const lcp_host_t *h = &in->host;
     w->cfg = cfg;
+    w->lane_time_gap_s = cfg->time_gap_s;
     w->in = in;
     w->now_us = now_us;
     w->dt_s = dt_s;

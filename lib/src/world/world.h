@@ -46,6 +46,8 @@ typedef struct {
     lcp_real_t v_mps;                       /**< host speed */
     lcp_real_t lane_d_road_m;               /**< host lane centre, road frame */
     lcp_real_t d_m, vd_mps;                 /**< host lateral position / speed, tick frame */
+    lcp_real_t lane_time_gap_s;             /**< the lane law's time gap: cfg->time_gap_s, less while it
+                                                 relaxes after a change (set by the planner after the build) */
     uint8_t host_ok, lane_ok, objects_ok, request_ok; /**< LCP_VALID_* groups valid */
     unsigned n;                         /**< objects = predictions = bodies */
     lcp_prediction_t preds[LCP_MAX_OBJECTS];
