@@ -203,17 +203,14 @@ static void control(lcp_state_t *p, const lcp_step_t *st, lcp_outputs_t *out)
 static lcp_real_t lane_time_gap(lcp_state_t *p, uint64_t now_us)
 {
     lcp_real_t tg = p->cfg.time_gap_s;
-    if (!p->relax_on || now_us < p->relax_from_us || p->cfg.gap_relax_s <= LCP_R(0.0) ||
-        p->cfg.leader_time_gap_s >= tg) {
+    /* unsigned difference: a clock that went back reads as long past (the relaxation is
+     * over); gap_relax_s = 0 ends it at once */
+    lcp_real_t since_s = (lcp_real_t)(now_us - p->relax_from_us) * LCP_R(1e-6);
+    if (!p->relax_on || since_s >= p->cfg.gap_relax_s) {
         p->relax_on = 0;
         return tg;
     }
-    lcp_real_t k = (lcp_real_t)(now_us - p->relax_from_us) * LCP_R(1e-6) / p->cfg.gap_relax_s;
-    if (k >= LCP_R(1.0)) {
-        p->relax_on = 0;
-        return tg;
-    }
-    return p->cfg.leader_time_gap_s + (tg - p->cfg.leader_time_gap_s) * k;
+    return p->cfg.leader_time_gap_s + (tg - p->cfg.leader_time_gap_s) * (since_s / p->cfg.gap_relax_s);
 }
 
 lcp_err_t lcp_planner_tick(lcp_planner_t *planner, uint64_t now_us, const lcp_inputs_t *inputs, lcp_outputs_t *out)

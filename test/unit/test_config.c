@@ -77,12 +77,37 @@ static void test_error_strings(void **state)
     assert_string_equal(lcp_behaviour_name(LCP_BEH_DECELERATE), "decelerate");
 }
 
+/* The out-parameters are optional: NULL is no answer, not an error; a NULL config is
+ * LCP_ERR_NULL and leaves the name untouched. */
+static void test_check_without_out_pointers(void **state)
+{
+    (void)state;
+    lcp_config_t c;
+    lcp_config_default(&c);
+    assert_int_equal(lcp_config_check(&c, NULL), LCP_OK);
+    c.gap_relax_s = -1.0; /* below its range 0..120 */
+    assert_int_equal(lcp_config_check(&c, NULL), LCP_ERR_CONFIG);
+    assert_int_equal(lcp_config_validate(&c, NULL), LCP_ERR_CONFIG);
+    const char *bad = NULL;
+    assert_int_equal(lcp_config_validate(&c, &bad), LCP_ERR_CONFIG);
+    assert_string_equal(bad, "gap_relax_s");
+    const char *untouched = "untouched";
+    assert_int_equal(lcp_config_validate(NULL, &untouched), LCP_ERR_NULL);
+    assert_string_equal(untouched, "untouched");
+    /* a count above its range's upper end (the history it is taken from) */
+    lcp_config_default(&c);
+    c.pace_min_samples = LCP_HISTORY_LEN + 1u;
+    assert_int_equal(lcp_config_validate(&c, &bad), LCP_ERR_CONFIG);
+    assert_string_equal(bad, "pace_min_samples");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_valid),
         cmocka_unit_test(test_bad_fields_named),
         cmocka_unit_test(test_error_strings),
+        cmocka_unit_test(test_check_without_out_pointers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -285,8 +285,7 @@ void lcp_lateral_step(lcp_state_t *p, lcp_step_t *st)
         if (!cancelled) {
             p->relax_on = 1; /* the lane law starts from the change's gap (planner.c) */
             p->relax_from_us = w->now_us;
-            p->world.lane_time_gap_s = p->cfg.leader_time_gap_s < p->cfg.time_gap_s ? p->cfg.leader_time_gap_s
-                                                                                    : p->cfg.time_gap_s;
+            p->world.lane_time_gap_s = p->cfg.leader_time_gap_s;
         }
         lcp_bound_init(&st->cmd, &p->cfg);
         lcp_bound_min(&st->cmd, LCP_RULE_LANE_LAW, lcp_rules_follow_accel(w, 0, 0, p->cfg.v_set_mps));
