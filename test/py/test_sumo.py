@@ -253,6 +253,41 @@ def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None
     assert sum(settled) / len(settled) < expect + 8.0  # and it does follow (dawdling lags it)
 
 
+def test_cars_in_the_lane_beside_judge_the_host_by_a_cars_braking(tmp_path: Path) -> None:
+    """SL2015 keeps a car from overtaking a slower car in the lane to its left: it follows
+    that car as a leader, assuming the leader's own decel (not its apparentDecel). lcp's
+    host declares a car's decel, so a faster car 60 m behind it in the right lane passes it
+    as it passes any car: it keeps its free speed (SUMO's own host gets the same). With the
+    host's former decel of 10 m/s^2 that car braked to the host's speed at once (-4.5 m/s^2
+    bursts of Krauss' action steps) - and counted as the new follower's braking when the
+    host later changed in ahead of it."""
+    world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1, "host.speed_mps": 28.0})
+    ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
+    try:
+        ls.simulationStep()
+        ls.vehicle.setSpeedMode("host", 0)
+        ls.vehicle.setLaneChangeMode("host", 0)
+        host_s = ls.vehicle.getLanePosition("host")
+        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="0",
+                       departPos=f"{host_s - world.host.length_m - 60.0:.2f}", departSpeed="31.5")
+        ls.vehicle.setSpeedFactor("car1", 31.5 / world.road.speed_limit_mps)
+        speeds, accels = [], []
+        for _ in range(150):  # 3 s
+            ls.vehicle.setSpeed("host", 28.0)
+            ls.simulationStep()
+            if "car1" in ls.vehicle.getIDList():
+                ls.vehicle.setLaneChangeMode("car1", 0)
+                speeds.append(ls.vehicle.getSpeed("car1"))
+                accels.append(ls.vehicle.getAcceleration("car1"))
+        decels = ls.vehicle.getDecel("host"), ls.vehicle.getDecel("car1")
+    finally:
+        ls.close()
+    assert len(speeds) > 140
+    assert min(speeds) > 30.5  # dawdling only (sigma 0.5 of 2.6 m/s^2), no braking to 28 m/s
+    assert min(accels) > -2.0
+    assert decels[0] == pytest.approx(decels[1])
+
+
 @pytest.mark.parametrize("cooperation, attr", [(0.0, "0.00"), (0.3, "0.30"), (None, "1.00")])
 def test_traffic_cooperation_reaches_the_cars_lane_change_model(tmp_path: Path, cooperation: float | None,
                                                                 attr: str) -> None:

@@ -251,11 +251,13 @@ def route_xml(world: SumoWorld, seed: int, driver: str, v_set_mps: float) -> str
                  f'laneChangeModel="SL2015" {coop}speedDev="0" maxSpeedLat="1.0" latAlignment="center" '
                  f'actionStepLength="{tr.action_step_s:g}"/>')
     # lcp's host: SUMO only places it (speed mode 0, lane-change mode 0, changeSublane), so
-    # its limits are wide and its lateral speed is not what bounds it. Its apparentDecel is
-    # the car's default (HOST_APPARENT_DECEL_MPS2): Krauss followers keep the gap that lets
-    # them stop behind a leader braking at that rate, so the wide decel would make every
-    # car behind the host brake for it (at 58 m and 2.7 m/s closing, -5.9 m/s^2).
-    lines.append(f'  <vType id="host_lcp" length="{h.length_m}" width="{h.width_m}" accel="10" decel="10" '
+    # its acceleration and lateral limits are wide and do not bound it. Its decel and
+    # apparentDecel are a car's (HOST_APPARENT_DECEL_MPS2): the other cars judge a leader
+    # by them - Krauss followers keep the gap that stops them behind a leader braking at
+    # its apparentDecel, and SL2015 follows a slower car in the lane to the left (no
+    # overtaking on the right) assuming its decel - so a wider decel made every car behind
+    # the host, in its lane or the lane beside, keep far back and brake for it.
+    lines.append(f'  <vType id="host_lcp" length="{h.length_m}" width="{h.width_m}" accel="10" decel="{HOST_APPARENT_DECEL_MPS2:g}" '
                  f'apparentDecel="{HOST_APPARENT_DECEL_MPS2:g}" '
                  f'emergencyDecel="20" maxSpeed="70" carFollowModel="Krauss" sigma="0" laneChangeModel="SL2015" '
                  f'maxSpeedLat="10" lcAccelLat="50" latAlignment="center" speedDev="0" color="1,0,0"/>')
