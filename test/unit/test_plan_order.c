@@ -22,14 +22,23 @@ static double urand(double lo, double hi)
     return lo + (hi - lo) * (double)rand() / RAND_MAX;
 }
 
-/* A random dense three-lane scene, the planner ticked once on it (the world built). */
-static lcp_state_t *random_scene(unsigned k)
+/* A random dense three-lane scene, the planner ticked once on it (the world built);
+ * with lane_end, the host's lane ends 60 to 400 m ahead (a mandatory change, which holds
+ * the host to the braking of its stop until it crosses: host_brake_mps2 > 0). */
+static lcp_state_t *random_scene(unsigned k, int lane_end)
 {
     sim_t w;
     sim_init(&w, urand(18.0, 30.0), 1, 3);
     int n = 6 + rand() % 18;
     for (int i = 0; i < n; ++i) {
         sim_add(&w, (uint16_t)(i + 1), rand() % 3, urand(-70.0, 70.0), urand(14.0, 32.0));
+    }
+    if (lane_end) {
+        w.request.direction = LCP_SIDE_LEFT;
+        w.request.has_end = 1;
+        w.request.mandatory = 1;
+        w.request.lane_ends = 1;
+        w.request.dist_to_end_m = urand(60.0, 400.0);
     }
     lcp_inputs_t in;
     lcp_outputs_t out;
@@ -46,9 +55,8 @@ static void lat_both(lcp_state_t *s, int tgt, lcp_check_id_t check, int full, lc
     s->cfg.full_enumeration = 0u;
 }
 
-static void test_lat_plan_as_full_evaluation(void **state)
+static void lat_plan_as_full_evaluation(int lane_end)
 {
-    (void)state;
     lcp_config_t cfg;
     lcp_config_default(&cfg);
     cfg.v_set_mps = 25.0;
@@ -59,7 +67,7 @@ static void test_lat_plan_as_full_evaluation(void **state)
     memset(vetoes, 0, sizeof vetoes);
     const lcp_check_id_t checks[] = {LCP_CHECK_START, LCP_CHECK_CONTINUE, LCP_CHECK_FINISH, LCP_CHECK_RETURN};
     for (unsigned k = 0; k < 150u; ++k) {
-        lcp_state_t *s = random_scene(k);
+        lcp_state_t *s = random_scene(k, lane_end);
         for (unsigned c = 0; c < sizeof checks / sizeof checks[0]; ++c) {
             for (int tgt = -1; tgt <= 1; tgt += 2) {
                 lcp_lat_result_t a;
@@ -89,6 +97,20 @@ static void test_lat_plan_as_full_evaluation(void **state)
     assert_true(found >= 20u);
     assert_true(vetoes[LCP_VETO_CONFLICT] >= 5u);
     assert_true(vetoes[LCP_VETO_FOLLOWER_BRAKE] + vetoes[LCP_VETO_LEADER_BRAKE] + vetoes[LCP_VETO_SAME_GAP] >= 5u);
+}
+
+static void test_lat_plan_as_full_evaluation(void **state)
+{
+    (void)state;
+    lat_plan_as_full_evaluation(0);
+}
+
+/* The same before a lane end: the end's judgement with the host braking until it crosses
+ * (lcp_fb_cand_rejects) rejects later candidates before their cost is exact. */
+static void test_lat_plan_as_full_evaluation_at_a_lane_end(void **state)
+{
+    (void)state;
+    lat_plan_as_full_evaluation(1);
 }
 
 /* lcp_lon_plan by brute force from the public pieces (the header's description): every
@@ -158,7 +180,7 @@ static void test_lon_plan_as_full_evaluation(void **state)
     unsigned found = 0;
     unsigned none = 0;
     for (unsigned k = 0; k < 300u; ++k) {
-        lcp_state_t *s = random_scene(k);
+        lcp_state_t *s = random_scene(k, 0);
         const lcp_world_t *w = &s->world;
         lcp_lon_problem_t pb;
         memset(&pb, 0, sizeof pb);
@@ -201,6 +223,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lat_plan_as_full_evaluation),
+        cmocka_unit_test(test_lat_plan_as_full_evaluation_at_a_lane_end),
         cmocka_unit_test(test_lon_plan_as_full_evaluation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

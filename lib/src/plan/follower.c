@@ -274,30 +274,88 @@ lcp_real_t lcp_lat_follower_brake_in(const lcp_config_t *cfg, const lcp_host_tra
                                      lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
 {
     lcp_fb_end_t e;
+    lcp_fb_cand_t k;
     lcp_fb_end_fill(cfg, traj, T, preds, lane, leader_brake_max_mps2, &e);
-    return lcp_lat_follower_brake_end(cfg, traj, T, preds, lane, &e, target_lane_rel, lane_line_d_m, min_gap_s,
-                                      host_brake_mps2, leader_brake_max_mps2, o);
+    lcp_fb_cand_fill(cfg, traj, T, preds, &e, target_lane_rel, lane_line_d_m, host_brake_mps2, leader_brake_max_mps2, &k);
+    return lcp_lat_follower_brake_end(cfg, traj, T, preds, lane, &e, &k, min_gap_s, host_brake_mps2, leader_brake_max_mps2,
+                                      o);
+}
+
+/* A start also needs the follower at the minimum safe distance (d_min, eq. 4) now (g at
+ * m = 0): a gap that only the host's own acceleration is to open before it crosses rests
+ * on the follower not keeping pace - and one that will not pass on the right, or follows
+ * the flow, does (its prediction from the history cannot know). */
+static int too_close_now(const lcp_config_t *cfg, const lcp_prediction_t *preds, const gap3_t *g, lcp_real_t min_gap_s)
+{
+    return min_gap_s > LCP_R(0.0) && g->fi[0] >= 0 &&
+           g->h_s[0] - g->f_s[0] - LCP_R(0.5) * (cfg->host_length_m + preds[g->fi[0]].length_m) < cfg->d_min_m;
+}
+
+int lcp_fb_now_rejects(const lcp_config_t *cfg, const lcp_host_traj_t *traj, const lcp_prediction_t *preds,
+                       const lcp_fb_lane_t *lane, lcp_real_t min_gap_s)
+{
+    gap3_t g;
+    g.times[0] = LCP_R(0.0);
+    host_at(traj, 0u, &g);
+    (void)gap_vehicles_at(preds, lane, 0u, &g); /* at m = 0 every vehicle is on its own side */
+    return too_close_now(cfg, preds, &g, min_gap_s);
+}
+
+/* The times (the crossing at t_cross_s) and the end's part of g for a candidate of *e's
+ * duration T (the host now and at the crossing and the vehicles then are left to the
+ * caller). */
+static void end_into(lcp_real_t T, const lcp_fb_end_t *e, lcp_real_t t_cross_s, gap3_t *g)
+{
+    g->times[0] = LCP_R(0.0);
+    g->times[1] = t_cross_s;
+    g->times[2] = T;
+    g->h_s[2] = e->h_s_m;
+    g->h_v[2] = e->h_v_mps;
+    g->fi[2] = e->fi;
+    g->li[2] = e->li;
+    g->f_s[2] = e->f_s_m;
+    g->l_s[2] = e->l_s_m;
+    g->f_v[2] = e->f_v_mps;
+    g->l_v[2] = e->l_v_mps;
+}
+
+void lcp_fb_cand_fill(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T, const lcp_prediction_t *preds,
+                      const lcp_fb_end_t *e, int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t host_brake_mps2,
+                      lcp_real_t leader_brake_max_mps2, lcp_fb_cand_t *k)
+{
+    gap3_t g;
+    end_into(T, e, lcp_lat_crossing_time(traj, T, target_lane_rel, lane_line_d_m), &g);
+    k->filled = 1;
+    k->t_cross_s = g.times[1];
+    if (host_brake_mps2 > LCP_R(0.0)) {
+        host_at(traj, 0u, &g);
+        k->judged = 0;
+        k->need_mps2 = LCP_R(0.0);
+        k->end_veto = judge_at(cfg, preds, &g, 2u, LCP_R(0.0), host_brake_mps2, leader_brake_max_mps2, &k->judged,
+                               &k->need_mps2);
+    } else {
+        k->end_veto = e->leader_veto; /* the end's judgement, made without host braking */
+        k->judged = e->judged;
+        k->need_mps2 = e->need_mps2;
+    }
+}
+
+int lcp_fb_cand_rejects(const lcp_fb_cand_t *k, lcp_real_t follower_brake_max_mps2)
+{
+    /* lcp_lat_follower_brake_end returns LCP_BRAKE_INFEASIBLE_MPS2 on any veto, else the
+     * larger of the needs at the crossing and at the end */
+    return k->end_veto != LCP_VETO_NONE || (k->judged && k->need_mps2 > follower_brake_max_mps2);
 }
 
 lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                                       const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, const lcp_fb_end_t *e,
-                                      int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t min_gap_s,
-                                      lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
+                                      const lcp_fb_cand_t *k, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
+                                      lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o)
 {
     gap3_t g;
-    g.times[0] = LCP_R(0.0);
-    g.times[1] = lcp_lat_crossing_time(traj, T, target_lane_rel, lane_line_d_m);
-    g.times[2] = T;
+    end_into(T, e, k->t_cross_s, &g);
     host_at(traj, 0u, &g);
     host_at(traj, 1u, &g);
-    g.h_s[2] = e->h_s_m;
-    g.h_v[2] = e->h_v_mps;
-    g.fi[2] = e->fi;
-    g.li[2] = e->li;
-    g.f_s[2] = e->f_s_m;
-    g.l_s[2] = e->l_s_m;
-    g.f_v[2] = e->f_v_mps;
-    g.l_v[2] = e->l_v_mps;
     o->follower = -1;
     o->leader = -1;
     o->veto = LCP_VETO_NONE;
@@ -307,12 +365,7 @@ lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_tr
     }
     o->follower = g.fi[2];
     o->leader = g.li[2];
-    /* A start also needs the follower at the minimum safe distance (d_min, eq. 4) now: a
-     * gap that only the host's own acceleration is to open before it crosses rests on the
-     * follower not keeping pace - and one that will not pass on the right, or follows the
-     * flow, does (its prediction from the history cannot know). */
-    if (min_gap_s > LCP_R(0.0) && g.fi[0] >= 0 &&
-        g.h_s[0] - g.f_s[0] - LCP_R(0.5) * (cfg->host_length_m + preds[g.fi[0]].length_m) < cfg->d_min_m) {
+    if (too_close_now(cfg, preds, &g, min_gap_s)) {
         o->veto = LCP_VETO_FOLLOWER_DMIN;
         return LCP_BRAKE_INFEASIBLE_MPS2;
     }
@@ -320,10 +373,10 @@ lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_tr
     for (unsigned m = 1; m < 3; ++m) {
         int judged = 0;
         lcp_real_t need = LCP_R(0.0);
-        if (m == 2u && !(host_brake_mps2 > LCP_R(0.0))) {
-            o->veto = e->leader_veto; /* the end's judgement, made without host braking */
-            judged = e->judged;
-            need = e->need_mps2;
+        if (m == 2u) {
+            o->veto = k->end_veto; /* the end's judgement (lcp_fb_cand_fill) */
+            judged = k->judged;
+            need = k->need_mps2;
         } else {
             o->veto = judge_at(cfg, preds, &g, m, min_gap_s, host_brake_mps2, leader_brake_max_mps2, &judged, &need);
         }

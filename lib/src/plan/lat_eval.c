@@ -109,9 +109,18 @@ lcp_real_t lcp_lat_curvature(const lcp_poly_t *s, const lcp_poly_t *d, lcp_real_
     return curvature_of(&q);
 }
 
-int lcp_lat_eval(const lcp_config_t *cfg, const lcp_lat_derivs_t *dp, const lcp_poly_t *d, lcp_real_t T,
-                    lcp_real_t d_target_m, lcp_real_t kappa_road_1pm, int stop_early, lcp_lat_lon_samples_t *ls,
-                    lcp_real_t *cost_out)
+lcp_real_t lcp_lat_cost_head(const lcp_config_t *cfg, const lcp_lat_derivs_t *dp, const lcp_poly_t *d, lcp_real_t T,
+                             lcp_real_t d_target_m)
+{
+    lcp_real_t cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
+    cost += cfg->w_time * T;
+    lcp_real_t e = lcp_poly_eval(d, T) - d_target_m;
+    cost += cfg->w_error * e * e;
+    return cost;
+}
+
+int lcp_lat_eval(const lcp_config_t *cfg, const lcp_lat_derivs_t *dp, lcp_real_t head, lcp_real_t T,
+                 lcp_real_t kappa_road_1pm, int stop_early, lcp_lat_lon_samples_t *ls, lcp_real_t *cost_out)
 {
     lcp_real_t mn;
     lcp_real_t mx;
@@ -152,10 +161,7 @@ int lcp_lat_eval(const lcp_config_t *cfg, const lcp_lat_derivs_t *dp, const lcp_
         lcp_real_t wgt = (k == 0 || k == LCP_LAT_SIMPSON_N) ? LCP_R(1.0) : ((k % 2u) ? LCP_R(4.0) : LCP_R(2.0));
         acc += wgt * kr * kr * inv_v;
     }
-    lcp_real_t cost = cfg->w_jerk * lcp_poly_integral_sq(&dp->d3, T);
-    cost += cfg->w_time * T;
-    lcp_real_t e = lcp_poly_eval(d, T) - d_target_m;
-    cost += cfg->w_error * e * e;
+    lcp_real_t cost = head;
     lcp_real_t ke = curvature_of(&q); /* the last sample is t = T: kappa(T) - kappa_road */
     cost += cfg->w_heading * ke * ke;
     *cost_out = cost + cfg->w_smooth * acc * h / LCP_R(3.0);
@@ -170,7 +176,7 @@ lcp_real_t lcp_lat_cost(const lcp_config_t *cfg, const lcp_poly_t *s, const lcp_
     lcp_lat_lon_samples_t ls;
     ls.filled = 0;
     deriv_polys(s, d, &dp);
-    (void)lcp_lat_eval(cfg, &dp, d, T, d_target_m, kappa_road_1pm, 0, &ls, &cost);
+    (void)lcp_lat_eval(cfg, &dp, lcp_lat_cost_head(cfg, &dp, d, T, d_target_m), T, kappa_road_1pm, 0, &ls, &cost);
     return cost;
 }
 
@@ -182,5 +188,5 @@ int lcp_lat_within_bounds(const lcp_config_t *cfg, const lcp_poly_t *s, const lc
     lcp_lat_lon_samples_t ls;
     ls.filled = 0;
     deriv_polys(s, d, &dp);
-    return lcp_lat_eval(cfg, &dp, d, T, LCP_R(0.0), kappa_road_1pm, 1, &ls, &cost);
+    return lcp_lat_eval(cfg, &dp, LCP_R(0.0), T, kappa_road_1pm, 1, &ls, &cost);
 }

@@ -217,12 +217,47 @@ void lcp_fb_end_fill(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_r
  *  follower's braking at T when the host is not held to host_brake_mps2 > 0). O(1). */
 int lcp_fb_end_rejects(const lcp_fb_end_t *e, lcp_real_t host_brake_mps2, lcp_real_t follower_brake_max_mps2);
 
-/** lcp_lat_follower_brake_in with the end's part from *e (filled for this duration): the
- *  same result bit for bit. Cost O(lane->n + LCP_LAT_SIMPSON_N). */
+/** 1 when the lane's vehicles now (the host at traj's start) show that
+ *  lcp_lat_follower_brake_end returns LCP_BRAKE_INFEASIBLE_MPS2 for a start (min_gap_s >
+ *  0): the new follower closer than d_min now. Every candidate of a plan starts at the
+ *  host's state now (s = 0 in the tick frame), so the answer is the same for all of them.
+ *  Arguments as lcp_lat_follower_brake_end. Cost O(lane->n). */
+int lcp_fb_now_rejects(const lcp_config_t *cfg, const lcp_host_traj_t *traj, const lcp_prediction_t *preds,
+                       const lcp_fb_lane_t *lane, lcp_real_t min_gap_s);
+
+/**
+ * One candidate's part of lcp_lat_follower_brake_end that needs neither the vehicles now
+ * nor those at its crossing: the crossing time and the judgement at its end T - with the
+ * host braking host_brake_mps2 until the crossing when that is > 0, else *e's (made
+ * without). Filled once per candidate (lcp_fb_cand_fill), read by lcp_fb_cand_rejects
+ * and lcp_lat_follower_brake_end. Memory: ~20 B float.
+ */
+typedef struct {
+    int filled;                  /**< set by lcp_fb_cand_fill */
+    lcp_real_t t_cross_s;        /**< the crossing (lcp_lat_crossing_time) */
+    lcp_veto_t end_veto;         /**< LCP_VETO_LEADER_BRAKE: the host brakes beyond the bound behind its leader at T */
+    int judged;                  /**< a new follower at T: need_mps2 is its braking there */
+    lcp_real_t need_mps2;
+} lcp_fb_cand_t;
+
+/** Fill *k for candidate traj of *e's duration T (the other arguments as
+ *  lcp_lat_follower_brake_in). Cost O(LCP_LAT_SIMPSON_N). */
+void lcp_fb_cand_fill(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T, const lcp_prediction_t *preds,
+                      const lcp_fb_end_t *e, int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t host_brake_mps2,
+                      lcp_real_t leader_brake_max_mps2, lcp_fb_cand_t *k);
+
+/** 1 when *k alone shows that lcp_lat_follower_brake_end of its candidate returns more
+ *  than follower_brake_max_mps2 (the leader bound or the follower's braking at T), without
+ *  the vehicles now or at the crossing. O(1). */
+int lcp_fb_cand_rejects(const lcp_fb_cand_t *k, lcp_real_t follower_brake_max_mps2);
+
+/** lcp_lat_follower_brake_in with the end's part from *e (filled for this duration) and
+ *  the candidate's from *k (filled for traj): the same result bit for bit. Cost
+ *  O(lane->n). */
 lcp_real_t lcp_lat_follower_brake_end(const lcp_config_t *cfg, const lcp_host_traj_t *traj, lcp_real_t T,
                                       const lcp_prediction_t *preds, const lcp_fb_lane_t *lane, const lcp_fb_end_t *e,
-                                      int8_t target_lane_rel, lcp_real_t lane_line_d_m, lcp_real_t min_gap_s,
-                                      lcp_real_t host_brake_mps2, lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
+                                      const lcp_fb_cand_t *k, lcp_real_t min_gap_s, lcp_real_t host_brake_mps2,
+                                      lcp_real_t leader_brake_max_mps2, lcp_fb_out_t *o);
 
 /** lcp_lat_follower_brake on a lane made by lcp_fb_lane_build from the same preds (the same
  *  result bit for bit). Cost O(lane->n + LCP_LAT_SIMPSON_N). */
