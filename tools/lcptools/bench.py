@@ -451,10 +451,10 @@ def add_parser(sub) -> None:
                    help="measured ticks per sequence and object count on the emulated M4F, float (default 1000)")
     p.add_argument("--m4-double-ticks", type=int, default=250,
                    help="the same for the double build, ~16x the instructions (default 250)")
-    p.add_argument("--m4-episodes", type=int, default=3,
+    p.add_argument("--m4-episodes", type=int, default=10,
                    help="dense SUMO episodes per family (left, right, lane drop; 2000 veh/h/lane) whose recorded "
-                   "inputs the float build replays on the emulated M4F (bench.json m4.recorded; default 3, "
-                   "~20,000 ticks; the issue's 30 episodes: 10; 0 skips)")
+                   "inputs the float build replays on the emulated M4F (bench.json m4.recorded; default 10: 30 "
+                   "episodes, 65,000 ticks; 0 skips)")
     p.add_argument("--m4-rerecord", action="store_true",
                    help="record the episodes again (default: reuse build/m4-recordings when made from the same "
                    "lcp-ecu, world files and episode list)")

@@ -32,10 +32,9 @@ FAMILIES: dict[str, tuple[str, dict[str, Any]]] = {
     "right": ("highway.yaml", {"request.direction": "right"}),
     "lane_drop": ("lane_drop.yaml", {}),
 }
-#: Default episodes per family: 3 x 3 = 9 episodes, 19,500 ticks, ~2.5 min of co-simulation
-#: on two shared cores the first time; --m4-episodes 10 gives 30 episodes and 65,000 ticks
-#: (~7.5 min to record, ~2.5 min to replay on the M4F and the host twin).
-DEFAULT_EPISODES = 3
+#: Default episodes per family: 10 x 3 = 30 episodes, 65,000 ticks (recorded in ~1.5 min on
+#: two cores the first time, replayed on the M4F and the host twin in ~1 min).
+DEFAULT_EPISODES = 10
 RECORDINGS = BUILD / "m4-recordings"
 PRESET = "float"  # the recordings' lcp-ecu: the real type of the M4F image
 WORST_TICKS = 5
