@@ -269,6 +269,49 @@ static void settle(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, const l
     }
 }
 
+/* What lcp_lat_plan computes once per plan: the scene mask of the candidates' check
+ * (returned), the judged vehicles' part of the follower check that no candidate changes
+ * (*lane) and the order's state before the first candidate (*ord). Committed: segment 2's
+ * own check (lateral_step.c plan_unsafe) - the followers by their braking, the leaders
+ * followed, neither as obstacles of the scene check. */
+static uint64_t plan_setup(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, lcp_fb_lane_t *lane, lat_order_t *ord)
+{
+    const int committed = pb->scene != NULL && pb->committed;
+    const uint64_t reacting =
+        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH) : 0u;
+    const uint64_t followers =
+        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS)
+                  : ~(uint64_t)0;
+    lane->n = 0;
+    if (pb->scene != NULL) {
+        lcp_fb_lane_build(pb->preds, pb->scene->n, pb->mask & followers, pb->target_lane_rel, pb->committed, lane);
+    }
+    ord->later = 0;
+    ord->response_first = 0;
+    ord->now_rejects = -1;
+    for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
+        ord->end[it].filled = 0;
+    }
+    return pb->mask & ~reacting;
+}
+
+/* A feasible candidate: counted, and the result when it is the cheapest so far. */
+static void take(lcp_lat_result_t *res, const lcp_host_traj_t *traj, lcp_real_t T, lcp_real_t cost, lcp_real_t fb,
+                 const lcp_fb_out_t *fo)
+{
+    res->feasible++;
+    if (!res->found || cost < res->cost) {
+        res->found = 1;
+        res->veto = LCP_VETO_NONE;
+        res->traj = *traj;
+        res->T_s = T;
+        res->cost = cost;
+        res->follower_brake_mps2 = fb;
+        res->follower_index = fo->follower;
+        res->leader_index = fo->leader;
+    }
+}
+
 lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int exhaustive, lcp_lat_result_t *res)
 {
     if (cfg == NULL || pb == NULL || res == NULL || (pb->scene != NULL && pb->preds == NULL)) {
@@ -283,29 +326,9 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
     lcp_err_t err = collect(cfg, pb, offsets, c, &nc, res);
     unsigned char done[LCP_MAX_LAT_T * LCP_MAX_LAT_END];
     memset(done, 0, sizeof done);
-    /* Committed: segment 2's own check (lateral_step.c plan_unsafe) - the followers by
-     * their braking, the leaders followed, neither as obstacles of the scene check. Once
-     * per plan, not per candidate. */
-    const int committed = pb->scene != NULL && pb->committed;
-    const uint64_t reacting =
-        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_BOTH) : 0u;
-    const uint64_t followers =
-        committed ? lcp_lat_reacting_mask(cfg, pb->preds, pb->scene->n, pb->target_lane_rel, LCP_REACT_FOLLOWERS)
-                  : ~(uint64_t)0;
-    const uint64_t mask = pb->mask & ~reacting;
-    /* the judged vehicles' part of the follower check that no candidate changes */
     lcp_fb_lane_t lane;
-    lane.n = 0;
-    if (pb->scene != NULL) {
-        lcp_fb_lane_build(pb->preds, pb->scene->n, pb->mask & followers, pb->target_lane_rel, pb->committed, &lane);
-    }
     lat_order_t ord;
-    ord.later = 0;
-    ord.response_first = 0;
-    ord.now_rejects = -1;
-    for (unsigned it = 0; it < LCP_MAX_LAT_T; ++it) {
-        ord.end[it].filled = 0;
-    }
+    const uint64_t mask = plan_setup(cfg, pb, &lane, &ord);
     /* The cost order by bounds: a candidate's key is its cost's head (a bound below its
      * cost: the other terms of eq. (7) are finite, >= 0 and added after it) until it
      * comes first; then it gets its exact cost and goes back in line (or out, when it is
@@ -350,17 +373,7 @@ lcp_err_t lcp_lat_plan(const lcp_config_t *cfg, const lcp_lat_problem_t *pb, int
             }
             continue;
         }
-        res->feasible++;
-        if (!res->found || c[best].cost < res->cost) {
-            res->found = 1;
-            res->veto = LCP_VETO_NONE;
-            res->traj = traj;
-            res->T_s = T;
-            res->cost = c[best].cost;
-            res->follower_brake_mps2 = fb;
-            res->follower_index = fo.follower;
-            res->leader_index = fo.leader;
-        }
+        take(res, &traj, T, c[best].cost, fb, &fo);
         if (!exhaustive) {
             break;
         }
