@@ -15,6 +15,7 @@ import random
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -217,12 +218,11 @@ def test_box_check_sees_a_straddling_overlap_that_sumo_misses(tmp_path: Path) ->
     assert all(ours[5:])
 
 
-def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None:
-    """Krauss keeps the gap that stops a follower behind a leader braking at the leader's
-    apparentDecel. lcp's host has wide SUMO limits (SUMO only places it), but the cars
-    behind it must judge it as a car: following it at 28 m/s they settle at Krauss' own
-    equilibrium gap for equal decelerations, tau * v + minGap = 30.5 m (bumper to bumper),
-    not at the 78 m that the host's decel of 10 m/s^2 made them keep (and brake for)."""
+def _host_and_car_behind(tmp_path: Path, car_lane: int, gap_m: float, car_mps: float,
+                         car_free_mps: float) -> tuple[Any, worldfile.SumoWorld]:
+    """An empty highway with lcp's host placed by SUMO in lane 1 at 28 m/s (speed and
+    lane-change mode 0) and a car gap_m behind its rear in car_lane at car_mps, free to
+    reach car_free_mps; SUMO has made one step. The caller closes the returned libsumo."""
     world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1, "host.speed_mps": 28.0})
     ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
     try:
@@ -230,10 +230,24 @@ def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None
         ls.vehicle.setSpeedMode("host", 0)
         ls.vehicle.setLaneChangeMode("host", 0)
         host_s = ls.vehicle.getLanePosition("host")
-        # 100 m behind at the host's speed, free to reach 30.7 m/s (speed factor on 36.1 m/s)
-        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="1",
-                       departPos=f"{host_s - world.host.length_m - 100.0:.2f}", departSpeed="28")
-        ls.vehicle.setSpeedFactor("car1", 30.7 / world.road.speed_limit_mps)
+        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane=str(car_lane),
+                       departPos=f"{host_s - world.host.length_m - gap_m:.2f}", departSpeed=f"{car_mps:g}")
+        ls.vehicle.setSpeedFactor("car1", car_free_mps / world.road.speed_limit_mps)
+    except BaseException:
+        ls.close()
+        raise
+    return ls, world
+
+
+def test_cars_behind_the_host_judge_it_by_a_cars_braking(tmp_path: Path) -> None:
+    """Krauss keeps the gap that stops a follower behind a leader braking at the leader's
+    apparentDecel. lcp's host has wide SUMO limits (SUMO only places it), but the cars
+    behind it must judge it as a car: following it at 28 m/s they settle at Krauss' own
+    equilibrium gap for equal decelerations, tau * v + minGap = 30.5 m (bumper to bumper),
+    not at the 78 m that the host's decel of 10 m/s^2 made them keep (and brake for)."""
+    # 100 m behind at the host's speed, free to reach 30.7 m/s (speed factor on 36.1 m/s)
+    ls, world = _host_and_car_behind(tmp_path, 1, 100.0, 28.0, 30.7)
+    try:
         gaps = []
         for _ in range(3500):  # 70 s
             ls.vehicle.setSpeed("host", 28.0)
@@ -261,16 +275,8 @@ def test_cars_in_the_lane_beside_judge_the_host_by_a_cars_braking(tmp_path: Path
     host's former decel of 10 m/s^2 that car braked to the host's speed at once (-4.5 m/s^2
     bursts of Krauss' action steps) - and counted as the new follower's braking when the
     host later changed in ahead of it."""
-    world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1, "host.speed_mps": 28.0})
-    ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
+    ls, _ = _host_and_car_behind(tmp_path, 0, 60.0, 31.5, 31.5)
     try:
-        ls.simulationStep()
-        ls.vehicle.setSpeedMode("host", 0)
-        ls.vehicle.setLaneChangeMode("host", 0)
-        host_s = ls.vehicle.getLanePosition("host")
-        ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="0",
-                       departPos=f"{host_s - world.host.length_m - 60.0:.2f}", departSpeed="31.5")
-        ls.vehicle.setSpeedFactor("car1", 31.5 / world.road.speed_limit_mps)
         speeds, accels = [], []
         for _ in range(150):  # 3 s
             ls.vehicle.setSpeed("host", 28.0)
