@@ -64,3 +64,34 @@ def test_sample_keeps_the_kill_rate() -> None:
     assert m, r.stdout[-2000:]
     assert int(m.group(1)) + int(m.group(2)) >= SAMPLE_COUNT - 2  # stillborn / equivalent ones aside
     assert float(m.group(3)) >= SAMPLE_MIN_RATE
+
+
+def _alive(pid: int) -> bool:
+    """True while `pid` runs (a killed process that nobody reaped yet is a zombie: not alive)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, IndexError):
+        return False
+    return state not in ("Z", "X")
+
+
+def test_a_timed_out_stage_leaves_no_process(tmp_path: Path) -> None:
+    """A mutant that loops runs in a test executable started by ctest: on the stage's time
+    limit everything the stage started is killed, not only its first process (an orphaned
+    loop would hold a core for the rest of the run)."""
+    import time
+
+    pid_file = tmp_path / "pid"
+    cmd = ["sh", "-c", f"sh -c 'while :; do :; done' & echo $! > {pid_file}; wait"]
+    ok, dt = mutate._run(cmd, dict(os.environ), tmp_path, 1.0)
+    assert not ok and dt >= 1.0
+    pid = int(pid_file.read_text())
+    deadline = time.monotonic() + 10.0
+    while _alive(pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(pid), f"the looping grandchild {pid} outlived its stage"
+
+
+def test_a_passing_and_a_failing_stage() -> None:
+    assert mutate._run(["true"], dict(os.environ), ROOT, 10.0)[0]
+    assert not mutate._run(["false"], dict(os.environ), ROOT, 10.0)[0]

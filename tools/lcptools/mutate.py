@@ -239,14 +239,31 @@ def _fast_targets(build: Path) -> list[str]:
 
 
 def _run(cmd: list[str], env: dict, cwd: Path, timeout: float | None) -> tuple[bool, float]:
-    """(passed, seconds); a timeout is a failure."""
+    """(passed, seconds); a timeout is a failure.
+
+    The stage runs in its own process group and the whole group is killed on a timeout:
+    a mutant that loops forever runs inside a test executable that ctest (or pytest)
+    started, and killing only ctest would leave that executable spinning on a core for
+    the rest of the machine's run."""
     t0 = time.monotonic()
+    proc = subprocess.Popen(cmd, env=env, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
     try:
-        r = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-        ok = r.returncode == 0
+        ok = proc.wait(timeout=timeout) == 0
     except subprocess.TimeoutExpired:
         ok = False
+    finally:
+        _kill_group(proc)
     return ok, time.monotonic() - t0
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    """SIGKILL every process left in `proc`'s group (a finished stage's group is empty)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    proc.wait()
 
 
 def main(args) -> int:
