@@ -34,6 +34,7 @@ from lcptools.dbc import object_slots, tick_s
 from lcptools.frames import FrameSource, Host, Obj, Request
 from lcptools.secoc import Signer
 from lcptools.sumo import net
+from lcptools.sumo.courtesy import Courtesy
 from lcptools.sumo.geometry import Box, overlap
 from lcptools.sumo.worldfile import SumoWorld
 from lcptools.world import HostState, step_host
@@ -375,6 +376,9 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
     # packed: the bus packs the frames from their values (run_episode set its layouts up)
     assert not packed or (batched and inject is None and observer is None and src.signer is None)
     host_radius = 0.5 * math.hypot(hs.length_m, hs.width_m)
+    # The cars see lcp's indicator (SUMO's own driver informs them through its lane-change model).
+    courtesy = Courtesy(world.traffic.cooperation if world.traffic.indicator else 0.0, road.lane_of, hs.length_m,
+                        world.duration_s) if bus is not None else None
     for k in range(n_ticks):
         t = k * dt
         cmd: dict[str, Any] = {}
@@ -419,6 +423,8 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
             ep.ecu_s += time.perf_counter() - t_ecu
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
+            if courtesy is not None:
+                courtesy.update(ls, host.s, host.d, vehs, segment, int(st["Side"]))
         elif direction and not requested_sumo:
             tgt = world.target_lane
             assert tgt is not None
@@ -506,3 +512,5 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         if host.s > road.length_m - 60.0:
             ep.end = "end_of_road"
             break
+    if courtesy is not None and courtesy.requests:
+        ep.stats["courtesy_requests"] = courtesy.requests

@@ -32,8 +32,11 @@ the file and the field):
       cooperation: 1.0               # 0..1, SUMO's lcCooperative and lcCooperativeSpeed of the
                                      # cars: how far they change lanes and adapt their speed to
                                      # make room for a blocked changer whose own lane-change model
-                                     # wants in (SUMO's driver; lcp's host sends SUMO no intention).
-                                     # 1 = SUMO's default; 0 = none, traffic that does not make room
+                                     # wants in (SUMO's driver). 1 = SUMO's default; 0 = none,
+                                     # traffic that does not make room
+      indicator: true                # the cars see lcp's indicator: while lcp works on a change,
+                                     # the would-be follower opens a gap as far as `cooperation`
+                                     # lets it (sumo/courtesy.py); false = lcp asks no car
     host:
       lane: 1                        # global lane (0 = the rightmost lane anywhere on the road)
       start_m: 300                   # initial s (centre of the host)
@@ -85,6 +88,7 @@ class Traffic:
     exit_share: float
     action_step_s: float
     cooperation: float = 1.0  # SUMO's lcCooperative / lcCooperativeSpeed of the cars
+    indicator: bool = True  # the cars see lcp's indicator (sumo/courtesy.py)
 
 
 @dataclass(frozen=True)
@@ -208,7 +212,8 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
     main = tuple(range(1, lanes + 1)) if family == "onramp" else tuple(range(lanes))
 
     tr = c.mapping(top.get("traffic"), "traffic", {"flow_vph_per_lane", "speed_factor_mean", "speed_factor_dev",
-                                                   "car_following", "exit_share", "action_step_s", "cooperation"})
+                                                   "car_following", "exit_share", "action_step_s", "cooperation",
+                                                   "indicator"})
     flow_raw = tr.get("flow_vph_per_lane", 1500)
     flows: list[float] = []
     if isinstance(flow_raw, list):
@@ -224,7 +229,8 @@ def _parse(c: _Ctx, data: Any, path: str) -> SumoWorld:
                       car_following=c.choice(tr, "car_following", "traffic", "Krauss", CAR_FOLLOWING),
                       exit_share=c.num(tr, "exit_share", "traffic", 0.1, 0.0, 1.0),
                       action_step_s=c.num(tr, "action_step_s", "traffic", 0.1, 0.02, 1.0),
-                      cooperation=c.num(tr, "cooperation", "traffic", 1.0, 0.0, 1.0))
+                      cooperation=c.num(tr, "cooperation", "traffic", 1.0, 0.0, 1.0),
+                      indicator=bool(c.flag(tr, "indicator", "traffic", True)))
 
     hs = c.mapping(top.get("host"), "host", {"lane", "start_m", "speed_mps", "length_m", "width_m", "wheelbase_m",
                                              "accel_lag_s", "steer_lag_s"})
