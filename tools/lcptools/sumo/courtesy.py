@@ -19,7 +19,7 @@ traffic.cooperation 0 (the uncooperative campaigns) no car is asked.
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Any, Mapping, Protocol
 
 #: The time headway a courteous car opens behind the host [s] (above SUMO's default tau
 #: 1 s, as openGap only lengthens headways) and how fast it gets there [1/s].
@@ -55,7 +55,7 @@ class Courtesy:
         #: How many cars were asked in the episode (a metric of the help lcp got).
         self.requests = 0
 
-    def update(self, ls: Any, host_s: float, host_d: float, vehs: dict[str, _Veh], segment: int,
+    def update(self, ls: Any, host_s: float, host_d: float, vehs: Mapping[str, _Veh], segment: int,
                side: int) -> None:
         """Ask the would-be follower for room while lcp indicates, release it otherwise."""
         if self.decel_mps2 <= 0.0:
@@ -68,7 +68,7 @@ class Courtesy:
             self.target_lane = self.lane_of(host_d) + (1 if side == SIDE_LEFT else -1)
         self._ask(ls, self._follower(host_s, vehs))
 
-    def _follower(self, host_s: float, vehs: dict[str, _Veh]) -> str | None:
+    def _follower(self, host_s: float, vehs: Mapping[str, _Veh]) -> str | None:
         front = host_s + self.host_half_m
         best: tuple[float, str] | None = None
         for v in vehs.values():
