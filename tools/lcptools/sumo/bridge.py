@@ -512,5 +512,3 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
         if host.s > road.length_m - 60.0:
             ep.end = "end_of_road"
             break
-    if courtesy is not None and courtesy.requests:
-        ep.stats["courtesy_requests"] = courtesy.requests

@@ -52,7 +52,7 @@ class Courtesy:
         self.duration_s = duration_s
         self.target_lane: int | None = None
         self.asked: str | None = None
-        #: How many cars were asked in the episode (a metric of the help lcp got).
+        #: How many cars were asked in the episode.
         self.requests = 0
 
     def update(self, ls: Any, host_s: float, host_d: float, vehs: Mapping[str, _Veh], segment: int,
