@@ -21,6 +21,9 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Protocol
 
+from lcptools.dbc import choice_names
+from lcptools.evaluate import SEG_NAMES
+
 #: The time headway a courteous car opens behind the host [s] (above SUMO's default tau
 #: 1 s, as openGap only lengthens headways) and how fast it gets there [1/s].
 COURTESY_TIME_GAP_S = 1.5
@@ -29,10 +32,11 @@ COURTESY_CHANGE_RATE_PER_S = 1.0
 COURTESY_DECEL_MPS2 = 1.0
 #: Cars farther behind the host than this are not asked (they are not blocking) [m].
 COURTESY_RANGE_M = 80.0
-#: LCP_STATUS Segment codes during which lcp's indicator is on (BEHAVIOUR, MOTION).
-INDICATING_SEGMENTS = frozenset({1, 2})
-#: LCP_STATUS Side codes.
-SIDE_LEFT, SIDE_RIGHT = 1, 2
+#: LCP_STATUS Segment codes during which lcp's indicator is on, and its Side codes (the DBC's
+#: VAL_ tables, as every other tool reads them).
+INDICATING_SEGMENTS = frozenset(k for k, n in SEG_NAMES.items() if n in ("behaviour", "motion"))
+_SIDES = {n: k for k, n in choice_names("LCP_STATUS", "Side").items()}
+SIDE_LEFT, SIDE_RIGHT = _SIDES["left"], _SIDES["right"]
 
 
 class _Veh(Protocol):
