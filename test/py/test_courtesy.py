@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from lcptools.paths import ROOT
+from lcptools.paths import ROOT, ecu_binary
+from lcptools.streambus import StreamBus
 from lcptools.sumo import bridge, courtesy, worldfile
 from lcptools.sumo.episode import NET_CACHE
 
@@ -104,3 +105,17 @@ def test_the_car_is_released_when_the_indicator_goes_off(tmp_path: Path) -> None
 def test_indicating_left_asks_no_car_in_the_lane_to_the_right(tmp_path: Path) -> None:
     _, _, asked = _drive(tmp_path, 1.0, [1] * 50, side=courtesy.SIDE_LEFT)
     assert asked == 0
+
+
+@pytest.mark.parametrize("indicator", [True, False])
+def test_the_bridge_lets_the_cars_see_lcps_indicator(indicator: bool) -> None:
+    """In a co-simulated episode (highway seed 10, right, 1500 veh/h/lane: docs/sumo.md) a
+    right-lane car keeps pace behind lcp's host; with traffic.indicator it makes room and lcp
+    completes the change within 20 s, without it lcp is still looking for a gap at the end."""
+    world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 1500, "request.direction": "right",
+                                     "traffic.indicator": indicator, "duration_s": 20})
+    ep = bridge.run_episode(world, 10, driver="lcp", cache=NET_CACHE,
+                            bus_factory=lambda cfg: StreamBus(ecu=ecu_binary(), config=cfg))
+    completed = any(r["segment"] == bridge.SEG_COMPLETE for r in ep.rows)
+    assert completed == indicator
+    assert (ep.rows[-1]["lane"] == world.target_lane) == indicator
