@@ -21,12 +21,14 @@ HOST_MPS = 28.0
 STEP_S = 0.02
 
 
-def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = courtesy.SIDE_RIGHT
-           ) -> tuple[list[float], list[float], int]:
+def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = courtesy.SIDE_RIGHT,
+           alongside: bool = False, gap: int = 0) -> tuple[list[float], list[float], int]:
     """The host at 28 m/s in lane 1 of an empty highway, car1 5 m behind its rear in lane 0
-    at the same speed and free to go faster; per 20 ms step the Courtesy of `cooperation` is
-    updated with that step's LCP_STATUS Segment. Returns car1's bumper gap to the host [m]
-    and its acceleration per step, and the cars asked."""
+    at the same speed and free to go faster (`alongside`: its front 2 m ahead of the host's,
+    at most as fast as the host); per 20 ms step the Courtesy of `cooperation` is updated
+    with that step's LCP_STATUS Segment and `gap` (LCP_STATUS Gap). Returns car1's bumper gap
+    to the host [m] (negative while alongside) and its acceleration per step, and the cars
+    asked."""
     world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1,
                                      "host.speed_mps": HOST_MPS})
     ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
@@ -36,9 +38,12 @@ def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = 
         ls.vehicle.setSpeedMode("host", 0)
         ls.vehicle.setLaneChangeMode("host", 0)
         host_s = ls.vehicle.getLanePosition("host")
+        pos = host_s + 2.0 if alongside else host_s - world.host.length_m - 5.0
         ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="0",
-                       departPos=f"{host_s - world.host.length_m - 5.0:.2f}", departSpeed=f"{HOST_MPS:g}")
+                       departPos=f"{pos:.2f}", departSpeed=f"{HOST_MPS:g}")
         ls.vehicle.setSpeedFactor("car1", 31.0 / world.road.speed_limit_mps)
+        if alongside:
+            ls.vehicle.setMaxSpeed("car1", HOST_MPS)
         vs = bridge._subscribe(ls)
         ls.simulationStep()
         ls.vehicle.setLaneChangeMode("car1", 0)
@@ -46,7 +51,7 @@ def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = 
         c = courtesy.Courtesy(cooperation, world.road.lane_of, world.host.length_m, 40.0)
         for seg in segments:
             vehs = bridge.read_vehicles(ls, world, vs)
-            c.update(ls, vehs["host"].s, vehs["host"].d, vehs, seg, side)
+            c.update(ls, vehs["host"].s, vehs["host"].d, vehs, seg, side, gap)
             ls.vehicle.setSpeed("host", HOST_MPS)
             ls.simulationStep()
             gaps.append(ls.vehicle.getLanePosition("host") - world.host.length_m - ls.vehicle.getLanePosition("car1"))
@@ -105,6 +110,23 @@ def test_the_car_is_released_when_the_indicator_goes_off(tmp_path: Path) -> None
 def test_indicating_left_asks_no_car_in_the_lane_to_the_right(tmp_path: Path) -> None:
     _, _, asked = _drive(tmp_path, 1.0, [1] * 50, side=courtesy.SIDE_LEFT)
     assert asked == 0
+
+
+def test_a_car_alongside_falls_back_unless_the_host_aims_behind_it(tmp_path: Path) -> None:
+    """A car alongside (its front ahead of the host's, its rear behind) that keeps the host's
+    speed is asked to fall back while lcp aims for the gap beside or ahead (highway EIDM right
+    1500 seed 9 and 2000 seed 2: such a car kept pace for the whole request); while lcp aims for
+    the gap behind it - falling back itself - it is not asked, so the two do not brake together."""
+    (tmp_path / "beside").mkdir()
+    (tmp_path / "behind").mkdir()
+    gaps, accels, asked = _drive(tmp_path / "beside", 1.0, [1] * 500, alongside=True, gap=2)
+    assert asked == 1
+    assert gaps[0] < -5.0  # alongside: the host's rear is ahead of car1's front by less than nothing
+    assert gaps[-1] > 0.5 * courtesy.COURTESY_TIME_GAP_S * HOST_MPS  # fell back behind the host
+    assert -2.0 < _worst_1s_mps2(accels) < -0.8 * courtesy.COURTESY_DECEL_MPS2
+    gaps, _, asked = _drive(tmp_path / "behind", 1.0, [1] * 250, alongside=True, gap=courtesy.GAP_BEHIND)
+    assert asked == 0
+    assert max(gaps) < -5.0  # still alongside
 
 
 @pytest.mark.parametrize("indicator", [True, False])

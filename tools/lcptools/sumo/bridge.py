@@ -424,7 +424,7 @@ def _loop(ls: Any, ep: Episode, world: SumoWorld, vs: list[int], vehs: dict[str,
             cmd, st, st2 = out["LCP_COMMAND"], out["LCP_STATUS"], out["LCP_STATUS2"]
             segment = int(st["Segment"])
             if courtesy is not None:
-                courtesy.update(ls, host.s, host.d, vehs, segment, int(st["Side"]))
+                courtesy.update(ls, host.s, host.d, vehs, segment, int(st["Side"]), int(st["Gap"]))
         elif direction and not requested_sumo:
             tgt = world.target_lane
             assert tgt is not None

@@ -8,8 +8,11 @@ in the same traffic SUMO's driver is helped and lcp is not, and a car that keeps
 lcp's host (SL2015's ban on overtaking on the right caps it at the host's speed) never falls
 back. A driver sees an indicator instead. While lcp works on a change (LCP_STATUS Segment
 BEHAVIOUR or MOTION, with its Side) this module tells the car that would become the host's
-follower in the target lane - the nearest car there whose front is behind the host's front -
-to open a gap behind the host, with SUMO's own gap controller (vehicle.openGap, the host as
+follower in the target lane to open a gap behind the host - the nearest car there that is not
+wholly ahead of the host (its rear behind the host's front: a car alongside is asked to fall
+back, as a driver alongside an indicating car does), or, while lcp aims for the gap behind
+(LCP_STATUS Gap BEHIND: it falls back itself), the nearest car whose front is behind the
+host's front - with SUMO's own gap controller (vehicle.openGap, the host as
 the reference vehicle): its time headway to the host grows to COURTESY_TIME_GAP_S within
 1 / COURTESY_CHANGE_RATE_PER_S seconds and it brakes for that at most traffic.cooperation x
 COURTESY_DECEL_MPS2 (the comfortable bound of docs/sumo.md, not an emergency). The car is
@@ -37,6 +40,7 @@ COURTESY_RANGE_M = 80.0
 INDICATING_SEGMENTS = frozenset(k for k, n in SEG_NAMES.items() if n in ("behaviour", "motion"))
 _SIDES = {n: k for k, n in choice_names("LCP_STATUS", "Side").items()}
 SIDE_LEFT, SIDE_RIGHT = _SIDES["left"], _SIDES["right"]
+GAP_BEHIND = {n: k for k, n in choice_names("LCP_STATUS", "Gap").items()}["behind"]
 
 
 class _Veh(Protocol):
@@ -60,7 +64,7 @@ class Courtesy:
         self.requests = 0
 
     def update(self, ls: Any, host_s: float, host_d: float, vehs: Mapping[str, _Veh], segment: int,
-               side: int) -> None:
+               side: int, gap: int = 0) -> None:
         """Ask the would-be follower for room while lcp indicates, release it otherwise."""
         if self.decel_mps2 <= 0.0:
             return
@@ -70,16 +74,17 @@ class Courtesy:
             return
         if self.target_lane is None:  # fixed for the change: the host straddles later
             self.target_lane = self.lane_of(host_d) + (1 if side == SIDE_LEFT else -1)
-        self._ask(ls, self._follower(host_s, vehs))
+        self._ask(ls, self._follower(host_s, vehs, alongside=gap != GAP_BEHIND))
 
-    def _follower(self, host_s: float, vehs: Mapping[str, _Veh]) -> str | None:
+    def _follower(self, host_s: float, vehs: Mapping[str, _Veh], alongside: bool) -> str | None:
         front = host_s + self.host_half_m
         best: tuple[float, str] | None = None
         for v in vehs.values():
             if v.id == "host" or self.lane_of(v.d) != self.target_lane:
                 continue
             car_front = v.s + 0.5 * v.length
-            if front - COURTESY_RANGE_M <= car_front < front and (best is None or car_front > best[0]):
+            behind = v.s - 0.5 * v.length < front if alongside else car_front < front
+            if car_front >= front - COURTESY_RANGE_M and behind and (best is None or car_front > best[0]):
                 best = (car_front, v.id)
         return None if best is None else best[1]
 
