@@ -22,15 +22,15 @@ STEP_S = 0.02
 
 
 def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = courtesy.SIDE_RIGHT,
-           alongside: bool = False, gap: int = 0, host_mps: float = HOST_MPS) -> tuple[list[float], list[float], int]:
-    """The host at `host_mps` (28 m/s) in lane 1 of an empty highway, car1 5 m behind its rear in lane 0
+           alongside: bool = False, gap: int = 0) -> tuple[list[float], list[float], int]:
+    """The host at 28 m/s in lane 1 of an empty highway, car1 5 m behind its rear in lane 0
     at the same speed and free to go faster (`alongside`: its front 2 m ahead of the host's,
     at most as fast as the host); per 20 ms step the Courtesy of `cooperation` is updated
     with that step's LCP_STATUS Segment and `gap` (LCP_STATUS Gap). Returns car1's bumper gap
     to the host [m] (negative while alongside) and its acceleration per step, and the cars
     asked."""
     world = worldfile.load(HIGHWAY, {"traffic.flow_vph_per_lane": 0, "host.lane": 1,
-                                     "host.speed_mps": host_mps})
+                                     "host.speed_mps": HOST_MPS})
     ls = bridge.start(world, 1, "lcp", tmp_path, NET_CACHE, 30.0)
     gaps, accels = [], []
     try:
@@ -40,10 +40,10 @@ def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = 
         host_s = ls.vehicle.getLanePosition("host")
         pos = host_s + 2.0 if alongside else host_s - world.host.length_m - 5.0
         ls.vehicle.add("car1", "main", typeID="car", depart="now", departLane="0",
-                       departPos=f"{pos:.2f}", departSpeed=f"{host_mps:g}")
+                       departPos=f"{pos:.2f}", departSpeed=f"{HOST_MPS:g}")
         ls.vehicle.setSpeedFactor("car1", 31.0 / world.road.speed_limit_mps)
         if alongside:
-            ls.vehicle.setMaxSpeed("car1", host_mps)
+            ls.vehicle.setMaxSpeed("car1", HOST_MPS)
         vs = bridge._subscribe(ls)
         ls.simulationStep()
         ls.vehicle.setLaneChangeMode("car1", 0)
@@ -52,7 +52,7 @@ def _drive(tmp_path: Path, cooperation: float, segments: list[int], side: int = 
         for seg in segments:
             vehs = bridge.read_vehicles(ls, world, vs)
             c.update(ls, vehs["host"].s, vehs["host"].d, vehs, seg, side, gap)
-            ls.vehicle.setSpeed("host", host_mps)
+            ls.vehicle.setSpeed("host", HOST_MPS)
             ls.simulationStep()
             gaps.append(ls.vehicle.getLanePosition("host") - world.host.length_m - ls.vehicle.getLanePosition("car1"))
             accels.append(ls.vehicle.getAcceleration("car1"))
@@ -110,16 +110,6 @@ def test_the_car_is_released_when_the_indicator_goes_off(tmp_path: Path) -> None
 def test_indicating_left_asks_no_car_in_the_lane_to_the_right(tmp_path: Path) -> None:
     _, _, asked = _drive(tmp_path, 1.0, [1] * 50, side=courtesy.SIDE_LEFT)
     assert asked == 0
-
-
-def test_in_a_queue_the_car_leaves_room_to_merge_into(tmp_path: Path) -> None:
-    """At 2 m/s (a queue before a lane drop: lane_drop seed 401 at 2000 veh/h/lane ended
-    without a change) the 1.5 s headway is 3 m, no room for a car; the courteous car leaves at
-    least COURTESY_SPACE_M behind the host."""
-    gaps, _, asked = _drive(tmp_path, 1.0, [1] * 500, host_mps=2.0)
-    assert asked == 1
-    assert gaps[0] < 6.0
-    assert courtesy.COURTESY_SPACE_M - 0.5 < gaps[-1] < 2.0 * courtesy.COURTESY_SPACE_M
 
 
 def test_a_car_alongside_falls_back_unless_the_host_aims_behind_it(tmp_path: Path) -> None:

@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0
 name: highway_alongside_fresh
 description: >
-  Issue 39's check of two courtesy rules (sumo/courtesy.py): a target-lane car alongside the
+  Issue 39's check of a courtesy rule (sumo/courtesy.py): a target-lane car alongside the
   host (its rear behind the host's front) is asked to fall back unless lcp aims for the gap
-  behind it, and the asked car leaves at least 8 m behind the host (a queue), on seeds not used by any other campaign: the highway world on seeds 501-503 with Krauss,
+  behind it, on seeds not used by any other campaign: the highway world on seeds 501-503 with Krauss,
   IDM and EIDM cars at 1500 and 2000 veh/h/lane, left and right; lcp and SUMO's driver. Run once with the
   courtesy of before (commit 10b0845: only cars whose front is behind the host's front are
-  asked, with no least gap) and once as shipped (CHANGELOG.md).
+  asked) and once as shipped (CHANGELOG.md).
 worlds: [../sumo/highway.yaml]
 seeds: {first: 501, count: 3}
 drivers: [lcp, sumo]

@@ -1,23 +1,23 @@
 # SPDX-License-Identifier: Apache-2.0
 """Cars that see lcp's indicator: SUMO's cooperation for a host that SUMO only places.
 
-SUMO's lane-change model (SL2015) tells the car that blocks its driver's change of the wish,
-and a cooperative car (lcCooperative > 0) slows to let the changer in. lcp's host is placed by
-the bridge with its own lane-change model off, so no car ever learns of its wish: in the same
-traffic SUMO's driver is helped and lcp is not, and a car that keeps pace beside lcp's host
-(SL2015's ban on overtaking on the right caps it at the host's speed) never falls back. A
-driver sees an indicator instead. While lcp works on a change (LCP_STATUS Segment BEHAVIOUR or
-MOTION, with its Side) this module tells the car that would become the host's follower in the
-target lane to open a gap behind the host - the nearest car there that is not wholly ahead of
-the host (its rear behind the host's front: a car alongside is asked to fall back, as a driver
-alongside an indicating car does), or, while lcp aims for the gap behind (LCP_STATUS Gap
-BEHIND: it falls back itself), the nearest car whose front is behind the host's front - with
-SUMO's own gap controller (vehicle.openGap, the host as the reference vehicle): its time
-headway to the host grows to COURTESY_TIME_GAP_S (its bumper gap to at least COURTESY_SPACE_M,
-what counts in a queue) within 1 / COURTESY_CHANGE_RATE_PER_S seconds and it brakes for that
-at most traffic.cooperation x COURTESY_DECEL_MPS2 (the comfortable bound of docs/sumo.md, not
-an emergency). The car is released when the indicator goes off or another car becomes the
-would-be follower; with traffic.cooperation 0 (the uncooperative campaigns) no car is asked.
+SUMO's lane-change model (SL2015) tells the car that blocks its driver's change of the
+wish, and a cooperative car (lcCooperative > 0) slows to let the changer in. lcp's host is
+placed by the bridge with its own lane-change model off, so no car ever learns of its wish:
+in the same traffic SUMO's driver is helped and lcp is not, and a car that keeps pace beside
+lcp's host (SL2015's ban on overtaking on the right caps it at the host's speed) never falls
+back. A driver sees an indicator instead. While lcp works on a change (LCP_STATUS Segment
+BEHAVIOUR or MOTION, with its Side) this module tells the car that would become the host's
+follower in the target lane to open a gap behind the host - the nearest car there that is not
+wholly ahead of the host (its rear behind the host's front: a car alongside is asked to fall
+back, as a driver alongside an indicating car does), or, while lcp aims for the gap behind
+(LCP_STATUS Gap BEHIND: it falls back itself), the nearest car whose front is behind the
+host's front - with SUMO's own gap controller (vehicle.openGap, the host as
+the reference vehicle): its time headway to the host grows to COURTESY_TIME_GAP_S within
+1 / COURTESY_CHANGE_RATE_PER_S seconds and it brakes for that at most traffic.cooperation x
+COURTESY_DECEL_MPS2 (the comfortable bound of docs/sumo.md, not an emergency). The car is
+released when the indicator goes off or another car becomes the would-be follower; with
+traffic.cooperation 0 (the uncooperative campaigns) no car is asked.
 """
 
 from __future__ import annotations
@@ -31,11 +31,6 @@ from lcptools.evaluate import SEG_NAMES
 #: 1 s, as openGap only lengthens headways) and how fast it gets there [1/s].
 COURTESY_TIME_GAP_S = 1.5
 COURTESY_CHANGE_RATE_PER_S = 1.0
-#: The least bumper gap a courteous car leaves behind the host [m]: at crawling speed, in a
-#: queue before a lane drop, the time headway alone leaves no room to merge into (1.5 s at
-#: 2 m/s is 3 m), and a driver letting one car in leaves about a car length and a half - above
-#: the planner's minimum safe distance (d_min_m, 6 m by default).
-COURTESY_SPACE_M = 8.0
 #: The most a fully cooperative car brakes to open the gap [m/s^2].
 COURTESY_DECEL_MPS2 = 1.0
 #: Cars farther behind the host than this are not asked (they are not blocking) [m].
@@ -104,5 +99,5 @@ class Courtesy:
         self.asked = vid
         if vid is not None:
             tau = max(COURTESY_TIME_GAP_S, ls.vehicle.getTau(vid))
-            ls.vehicle.openGap(vid, tau, COURTESY_SPACE_M, self.duration_s, COURTESY_CHANGE_RATE_PER_S, self.decel_mps2, "host")
+            ls.vehicle.openGap(vid, tau, 0.0, self.duration_s, COURTESY_CHANGE_RATE_PER_S, self.decel_mps2, "host")
             self.requests += 1
